@@ -1,0 +1,73 @@
+cmake_minimum_required(VERSION 3.18)
+project(armcal VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Camera calibration, ArUco marker-map pose and arm kinematic identification")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(ARMCAL_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(ARMCAL_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d aruco videoio)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Ceres REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+pkg_check_modules(XLSXWRITER REQUIRED IMPORTED_TARGET xlsxwriter)
+find_package(Threads REQUIRED)
+
+include(cmake/ArmcalModule.cmake)
+
+# Library modules, in data-flow order (see README "Architecture").
+foreach(module core camera sim markers kinematics calibration report)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/src/${module}/CMakeLists.txt)
+    add_subdirectory(src/${module})
+  endif()
+endforeach()
+
+# Umbrella target.
+add_library(armcal INTERFACE)
+add_library(armcal::armcal ALIAS armcal)
+target_link_libraries(armcal INTERFACE ${ARMCAL_MODULE_TARGETS})
+
+add_subdirectory(apps/armcal)
+
+if(ARMCAL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ARMCAL_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()
+
+# Installation and an exported package config so other projects can find_package(armcal).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(DIRECTORY include/armcal DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS ${ARMCAL_MODULE_TARGETS} armcal EXPORT armcalTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT armcalTargets NAMESPACE armcal:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/armcal)
+configure_package_config_file(cmake/armcalConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/armcalConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/armcal)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/armcalConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/armcalConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/armcalConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/armcal)

@@ -1,0 +1,11 @@
+# Every bench/*.cpp is one Google Benchmark program, bench_<name>, linked against the whole library.
+file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+set(ARMCAL_BENCH_TARGETS "")
+foreach(src ${bench_srcs})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE armcal::armcal benchmark::benchmark)
+  target_compile_definitions(${name} PRIVATE ARMCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+  list(APPEND ARMCAL_BENCH_TARGETS ${name})
+endforeach()

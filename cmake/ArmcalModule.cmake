@@ -1,0 +1,28 @@
+# armcal_module(NAME DEPS ...): a static library armcal_<NAME> (alias armcal::<NAME>) built from
+# every .cpp in src/<NAME>/, public headers in include/armcal/<NAME>/.
+set(ARMCAL_MODULE_TARGETS "" CACHE INTERNAL "")
+function(armcal_module name)
+  cmake_parse_arguments(M "" "" "DEPS" ${ARGN})
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  add_library(armcal_${name} STATIC ${srcs})
+  add_library(armcal::${name} ALIAS armcal_${name})
+  set_target_properties(armcal_${name} PROPERTIES EXPORT_NAME ${name})
+  target_include_directories(armcal_${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_compile_features(armcal_${name} PUBLIC cxx_std_17)
+  target_compile_options(armcal_${name} PRIVATE -Wall -Wextra -Wpedantic)
+  target_link_libraries(armcal_${name} PUBLIC ${M_DEPS})
+  set(ARMCAL_MODULE_TARGETS ${ARMCAL_MODULE_TARGETS} armcal_${name} CACHE INTERNAL "")
+endfunction()
+
+# armcal_test(NAME SOURCES... DEPS ...): a GoogleTest executable registered with CTest.
+function(armcal_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_DEPS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    ARMCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    ARMCAL_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+endfunction()

@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages armcal needs to build, test and run its demo.
+# Idempotent: packages already installed are skipped by apt. Uses sudo when not root.
+set -euo pipefail
+
+PKGS=(
+  build-essential cmake pkg-config
+  libopencv-dev libopencv-contrib-dev
+  libeigen3-dev libceres-dev
+  libcli11-dev nlohmann-json3-dev libyaml-cpp-dev
+  libcairo2-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  liborocos-kdl-dev
+  libxlsxwriter-dev
+  poppler-utils
+)
+# The browser check of the HTML report needs chromium; it is optional for building.
+if [ "${ARMCAL_WITH_BROWSER:-1}" = "1" ]; then
+  PKGS+=(chromium)
+fi
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+
+missing=()
+for p in "${PKGS[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#PKGS[@]} packages already installed" >&2
+  exit 0
+fi
+
+echo "install-deps: installing ${missing[*]}" >&2
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -q
+$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"

@@ -1,0 +1,133 @@
+#include "armcal/camera/camera_model.hpp"
+
+#include <Eigen/LU>
+#include <cmath>
+#include <sstream>
+
+#include "armcal/core/error.hpp"
+
+namespace armcal {
+
+Eigen::Vector2d CameraModel::project(const Eigen::Vector3d& cam_p) const {
+  const auto K = intrinsics();
+  Eigen::Vector2d q;
+  projectToPixel(K.data(), dist.data(), cam_p.data(), q.data());
+  return q;
+}
+
+Eigen::Vector2d CameraModel::projectNormalized(const Eigen::Vector2d& xy) const {
+  double xd, yd;
+  distortNormalized(dist.data(), xy.x(), xy.y(), &xd, &yd);
+  return {fx * xd + cx, fy * yd + cy};
+}
+
+Unprojection CameraModel::unproject(const Eigen::Vector2d& q_px, int max_iterations) const {
+  const double k1 = dist[0], k2 = dist[1], p1 = dist[2], p2 = dist[3], k3 = dist[4];
+  const Eigen::Vector2d target((q_px.x() - cx) / fx, (q_px.y() - cy) / fy);
+  Unprojection out;
+  Eigen::Vector2d xy = target;
+  for (int it = 0; it <= max_iterations; ++it) {
+    const double x = xy.x(), y = xy.y();
+    const double r2 = x * x + y * y;
+    const double radial = 1 + r2 * (k1 + r2 * (k2 + r2 * k3));
+    const double dradial_dr2 = k1 + r2 * (2 * k2 + 3 * k3 * r2);
+    Eigen::Vector2d f(x * radial + 2 * p1 * x * y + p2 * (r2 + 2 * x * x),
+                      y * radial + p1 * (r2 + 2 * y * y) + 2 * p2 * x * y);
+    const Eigen::Vector2d err = f - target;
+    out.residual = err.norm();
+    out.iterations = it;
+    if (out.residual < 1e-12) {
+      out.converged = true;
+      break;
+    }
+    if (it == max_iterations) break;
+    Eigen::Matrix2d J;
+    J(0, 0) = radial + x * dradial_dr2 * 2 * x + 2 * p1 * y + p2 * 6 * x;
+    J(0, 1) = x * dradial_dr2 * 2 * y + 2 * p1 * x + p2 * 2 * y;
+    J(1, 0) = y * dradial_dr2 * 2 * x + p1 * 2 * x + 2 * p2 * y;
+    J(1, 1) = radial + y * dradial_dr2 * 2 * y + p1 * 6 * y + 2 * p2 * x;
+    const double det = J.determinant();
+    if (!std::isfinite(det) || std::abs(det) < 1e-15) break;  // distortion not invertible here
+    xy -= J.inverse() * err;
+    if (!xy.allFinite()) break;
+  }
+  out.xy = xy;
+  return out;
+}
+
+cv::Mat CameraModel::cameraMatrix() const {
+  return (cv::Mat_<double>(3, 3) << fx, 0, cx, 0, fy, cy, 0, 0, 1);
+}
+
+cv::Mat CameraModel::distCoeffs() const {
+  return (cv::Mat_<double>(1, 5) << dist[0], dist[1], dist[2], dist[3], dist[4]);
+}
+
+CameraModel CameraModel::fromOpenCV(const cv::Mat& K, const cv::Mat& D, int width, int height,
+                                    const std::string& what) {
+  if (K.rows != 3 || K.cols != 3) {
+    std::ostringstream m;
+    m << what << ": camera_matrix: expected 3x3, got " << K.rows << "x" << K.cols;
+    throw InputError(m.str());
+  }
+  cv::Mat K64, D64;
+  K.convertTo(K64, CV_64F);
+  CameraModel cam;
+  cam.width = width;
+  cam.height = height;
+  cam.fx = K64.at<double>(0, 0);
+  cam.fy = K64.at<double>(1, 1);
+  cam.cx = K64.at<double>(0, 2);
+  cam.cy = K64.at<double>(1, 2);
+  if (std::abs(K64.at<double>(0, 1)) > 1e-9) {
+    throw InputError(what + ": camera_matrix: non-zero skew is not supported");
+  }
+  if (!D.empty()) {
+    D.reshape(1, 1).convertTo(D64, CV_64F);
+    const int n = D64.cols;
+    if (n < 4) {
+      throw InputError(what + ": distortion_coefficients: expected 4 or 5 values, got " +
+                       std::to_string(n));
+    }
+    for (int i = 0; i < std::min(n, 5); ++i) cam.dist[i] = D64.at<double>(0, i);
+    for (int i = 5; i < n; ++i) {
+      if (D64.at<double>(0, i) != 0.0) {
+        throw InputError(what + ": distortion_coefficients: only the 5-coefficient model "
+                                "(k1 k2 p1 p2 k3) is supported; coefficient " +
+                         std::to_string(i + 1) + " is non-zero");
+      }
+    }
+  }
+  cam.validate(what);
+  return cam;
+}
+
+void CameraModel::validate(const std::string& what) const {
+  if (width <= 0 || height <= 0) {
+    throw InputError(what + ": image size must be positive, got " + std::to_string(width) + "x" +
+                     std::to_string(height));
+  }
+  if (!(fx > 0) || !(fy > 0) || !std::isfinite(fx) || !std::isfinite(fy)) {
+    throw InputError(what + ": camera_matrix: focal lengths must be positive and finite");
+  }
+  if (!std::isfinite(cx) || !std::isfinite(cy)) {
+    throw InputError(what + ": camera_matrix: principal point must be finite");
+  }
+  for (double d : dist) {
+    if (!std::isfinite(d)) throw InputError(what + ": distortion_coefficients: non-finite value");
+  }
+}
+
+CameraModel paperBaslerCamera() {
+  CameraModel cam;
+  cam.width = 2430;
+  cam.height = 1984;
+  cam.fx = 7567;
+  cam.fy = 7590;
+  cam.cx = 1239;
+  cam.cy = 1023;
+  cam.dist = {-0.263, -4.48, -2.89e-3, -6.08e-4, 51.3};
+  return cam;
+}
+
+}  // namespace armcal

@@ -1,0 +1,15 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+# One test executable per module: tests/<module>/*.cpp -> test_<module>.
+foreach(module core camera sim markers kinematics calibration report cli)
+  file(GLOB test_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
+  if(test_srcs)
+    armcal_test(test_${module} SOURCES ${test_srcs} DEPS armcal::armcal)
+    target_include_directories(test_${module} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  endif()
+endforeach()
+# CLI tests run the built tool; they need it built first.
+if(TARGET test_cli)
+  add_dependencies(test_cli armcal_cli)
+  target_compile_definitions(test_cli PRIVATE ARMCAL_EXE="$<TARGET_FILE:armcal_cli>")
+endif()
