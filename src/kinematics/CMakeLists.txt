@@ -1,0 +1,1 @@
+armcal_module(kinematics DEPS armcal::core Eigen3::Eigen yaml-cpp PkgConfig::CAIRO)
