@@ -3,13 +3,21 @@
 // A map is a set of square ArUco markers of one dictionary placed on a flat sheet. Each marker is
 // placed by its centre (x, y) in the map frame and an in-plane rotation ψ about the map's z axis:
 // map_T_marker = Trans(x, y, 0)·Rz(ψ) (docs/conventions.md, "Markers"). The map file format is
-// docs/formats/marker_map.md; the paper's three maps are presets.
+// docs/formats/marker_map.md; the paper's three maps are presets. Everything is in metres and
+// radians once loaded, whatever `units:` the file declared.
+//
+// A marker of side s drawn from a dictionary of n×n data bits is an (n+2)×(n+2) grid of square
+// cells of side s/(n+2): the outer ring of cells is black (the border), the inner n×n cells are
+// the dictionary's bits (1 = white), row 0 at the top of the marker (marker +y), column 0 at its
+// left (marker −x) — exactly what cv::aruco::drawMarker draws.
 //
 //   armcal::MarkerMap map = armcal::markerMapPreset("paper_a");  // 2x3, ids 14-19, 8 cm
 //   auto corners = map.cornersInMap(0);  // 4 corners of the first marker, map frame, metres
+//   for (const auto& n : armcal::markerNeighbours(map)) ...      // 14-15 vertical 9.45 cm, ...
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 #include <filesystem>
 #include <opencv2/aruco.hpp>
@@ -35,6 +43,8 @@ struct MarkerMap {
   std::string dictionary_name;                 ///< "DICT_6X6_250" or the custom dictionary file.
   cv::Ptr<cv::aruco::Dictionary> dictionary;   ///< The dictionary's bit patterns.
   std::vector<MarkerPlacement> markers;        ///< The markers, in file order.
+  /// Absolute path of a custom dictionary file; empty for an OpenCV predefined dictionary.
+  std::filesystem::path dictionary_file;
 
   /// Index of marker `id` in `markers`, or -1 when the map has no such marker.
   int indexOf(int id) const;
@@ -45,10 +55,40 @@ struct MarkerMap {
   /// Throws InputError naming `where` for: no markers, duplicate ids, ids outside the dictionary,
   /// non-positive sizes, overlapping markers.
   void validate(const std::string& where) const;
+
+  /// Side of one bit cell of markers[index] (size / (markerSize + 2)), metres.
+  double cellSize(std::size_t index) const;
+  /// Axis-aligned bounding box of all marker squares in the map frame, metres (empty map: empty box).
+  Eigen::AlignedBox2d extent() const;
 };
 
+/// Two neighbouring markers of a map and the true distance between their centres — the truth the
+/// paper's Table 2 compares its measured distances with.
+struct MarkerNeighbour {
+  int id_a = 0, id_b = 0;   ///< Marker ids; id_b is right of (horizontal) or below (vertical) id_a.
+  bool horizontal = true;   ///< true: same row (|Δy| < half a side), false: same column.
+  double dx = 0, dy = 0;    ///< map_p(b) − map_p(a), metres.
+  double distance = 0;      ///< |map_p(b) − map_p(a)|, metres.
+};
+
+/// For every marker, its nearest neighbour to the right in the same row and its nearest neighbour
+/// below in the same column (a row/column is "same" when the centres differ by less than half a
+/// marker side across it). Sorted horizontal first, then by id_a.
+std::vector<MarkerNeighbour> markerNeighbours(const MarkerMap& map);
+
 /// Loads a map file (YAML, docs/formats/marker_map.md); errors name the file and the field.
+/// A relative custom-dictionary path is resolved against the map file's directory. The map is
+/// validated (MarkerMap::validate) before it is returned.
 MarkerMap loadMarkerMap(const std::filesystem::path& path);
+
+/// Parses a map from YAML text; `where` names it in errors and `base_dir` resolves a relative
+/// custom-dictionary path.
+MarkerMap parseMarkerMap(const std::string& yaml_text, const std::string& where,
+                         const std::filesystem::path& base_dir);
+
+/// The map file text (format armcal.marker_map, version 1, metres/radians) that saveMarkerMap
+/// writes; a custom dictionary is referenced relative to `out_dir` when possible.
+std::string markerMapYaml(const MarkerMap& map, const std::filesystem::path& out_dir);
 
 /// Writes a map file atomically (same format as loadMarkerMap reads).
 void saveMarkerMap(const std::filesystem::path& path, const MarkerMap& map, Overwrite policy);
@@ -67,7 +107,9 @@ MarkerMap markerMapPreset(const std::string& name);
 std::vector<std::string> markerMapPresetNames();
 
 /// An OpenCV predefined dictionary by name ("DICT_6X6_250", ...) or a custom dictionary file in
-/// OpenCV's YAML format (nmarkers, markersize, maxCorrectionBits, marker_0 ...).
+/// OpenCV's YAML format (nmarkers, markersize, maxCorrectionBits, marker_0 ...). Throws
+/// InputError for an unknown name, a missing file or a malformed field (named). See
+/// armcal/markers/dictionary.hpp for the helpers around dictionaries.
 cv::Ptr<cv::aruco::Dictionary> loadDictionary(const std::string& name_or_path);
 
 }  // namespace armcal

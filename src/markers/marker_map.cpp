@@ -1,0 +1,201 @@
+// MarkerMap geometry, validation, the grid shorthand and the paper's presets.
+#include "armcal/markers/marker_map.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "armcal/core/error.hpp"
+#include "armcal/markers/dictionary.hpp"
+
+namespace armcal {
+namespace {
+
+/// Corners of markers[index] projected to 2-D (map x, y).
+std::array<Eigen::Vector2d, 4> corners2d(const MarkerMap& map, std::size_t index) {
+  const auto c3 = map.cornersInMap(index);
+  return {c3[0].head<2>(), c3[1].head<2>(), c3[2].head<2>(), c3[3].head<2>()};
+}
+
+/// Penetration depth of two convex quadrilaterals along their separating axes (separating axis
+/// theorem): <= 0 when they are disjoint or only touch, > 0 (metres) when their interiors overlap.
+double overlapDepth(const std::array<Eigen::Vector2d, 4>& a, const std::array<Eigen::Vector2d, 4>& b) {
+  double depth = std::numeric_limits<double>::infinity();
+  for (const auto* poly : {&a, &b}) {
+    for (int e = 0; e < 4; ++e) {
+      const Eigen::Vector2d edge = (*poly)[(e + 1) % 4] - (*poly)[e];
+      const Eigen::Vector2d axis = Eigen::Vector2d(-edge.y(), edge.x()).normalized();
+      double amin = 1e300, amax = -1e300, bmin = 1e300, bmax = -1e300;
+      for (const auto& p : a) { amin = std::min(amin, axis.dot(p)); amax = std::max(amax, axis.dot(p)); }
+      for (const auto& p : b) { bmin = std::min(bmin, axis.dot(p)); bmax = std::max(bmax, axis.dot(p)); }
+      depth = std::min(depth, std::min(amax, bmax) - std::max(amin, bmin));
+    }
+  }
+  return depth;
+}
+
+std::string cm(double metres) {
+  std::ostringstream s;
+  s.precision(6);
+  s << metres * 100 << " cm";
+  return s.str();
+}
+
+}  // namespace
+
+int MarkerMap::indexOf(int id) const {
+  for (std::size_t i = 0; i < markers.size(); ++i) {
+    if (markers[i].id == id) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+Pose MarkerMap::mapTMarker(std::size_t index) const {
+  const MarkerPlacement& m = markers.at(index);
+  Pose map_T_marker = Pose::Identity();
+  map_T_marker.translate(Eigen::Vector3d(m.x, m.y, 0.0));
+  map_T_marker.rotate(Eigen::AngleAxisd(m.rotation, Eigen::Vector3d::UnitZ()));
+  return map_T_marker;
+}
+
+std::array<Eigen::Vector3d, 4> MarkerMap::cornersInMap(std::size_t index) const {
+  const double h = markers.at(index).size / 2;
+  const Pose map_T_marker = mapTMarker(index);
+  return {map_T_marker * Eigen::Vector3d(-h, h, 0), map_T_marker * Eigen::Vector3d(h, h, 0),
+          map_T_marker * Eigen::Vector3d(h, -h, 0), map_T_marker * Eigen::Vector3d(-h, -h, 0)};
+}
+
+double MarkerMap::cellSize(std::size_t index) const {
+  if (!dictionary) throw InputError("marker map '" + name + "': no dictionary loaded");
+  return markers.at(index).size / (dictionary->markerSize + 2);
+}
+
+Eigen::AlignedBox2d MarkerMap::extent() const {
+  Eigen::AlignedBox2d box;
+  for (std::size_t i = 0; i < markers.size(); ++i) {
+    for (const auto& c : cornersInMap(i)) box.extend(c.head<2>());
+  }
+  return box;
+}
+
+void MarkerMap::validate(const std::string& where) const {
+  if (!dictionary) throw InputError(where + ": field 'dictionary': no dictionary loaded");
+  if (markers.empty()) throw InputError(where + ": field 'markers': the map has no markers");
+  const int n = dictionarySize(*dictionary);
+  for (std::size_t i = 0; i < markers.size(); ++i) {
+    const MarkerPlacement& m = markers[i];
+    const std::string field = where + ": markers[" + std::to_string(i) + "] (id " + std::to_string(m.id) + ")";
+    if (m.id < 0 || m.id >= n) {
+      throw InputError(field + ": field 'id': " + std::to_string(m.id) + " is outside dictionary " +
+                       dictionary_name + " (ids 0.." + std::to_string(n - 1) + ")");
+    }
+    if (!std::isfinite(m.size) || m.size <= 0 || m.size > 10.0) {
+      throw InputError(field + ": field 'size': expected a marker side in (0, 10] m, got " +
+                       std::to_string(m.size) + " m");
+    }
+    if (!std::isfinite(m.x) || !std::isfinite(m.y) || !std::isfinite(m.rotation)) {
+      throw InputError(field + ": placement is not finite");
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      if (markers[j].id == m.id) {
+        throw InputError(field + ": field 'id': duplicate id " + std::to_string(m.id) + " (also markers[" +
+                         std::to_string(j) + "])");
+      }
+    }
+  }
+  constexpr double kTouchTolerance = 1e-7;  // 0.1 µm: markers may touch but not overlap.
+  for (std::size_t i = 0; i < markers.size(); ++i) {
+    const auto ci = corners2d(*this, i);
+    for (std::size_t j = 0; j < i; ++j) {
+      const double d = overlapDepth(ci, corners2d(*this, j));
+      if (d > kTouchTolerance) {
+        throw InputError(where + ": markers[" + std::to_string(i) + "] (id " + std::to_string(markers[i].id) +
+                         ") overlaps markers[" + std::to_string(j) + "] (id " + std::to_string(markers[j].id) +
+                         ") by " + cm(d) + "; centres (" + cm(markers[i].x) + ", " + cm(markers[i].y) + ") and (" +
+                         cm(markers[j].x) + ", " + cm(markers[j].y) + ")");
+      }
+    }
+  }
+}
+
+std::vector<MarkerNeighbour> markerNeighbours(const MarkerMap& map) {
+  std::vector<MarkerNeighbour> out;
+  const auto& ms = map.markers;
+  for (const bool horizontal : {true, false}) {
+    std::vector<MarkerNeighbour> part;
+    for (std::size_t a = 0; a < ms.size(); ++a) {
+      int best = -1;
+      double best_d = 0;
+      for (std::size_t b = 0; b < ms.size(); ++b) {
+        if (a == b) continue;
+        const double dx = ms[b].x - ms[a].x, dy = ms[b].y - ms[a].y;
+        const double half = 0.5 * std::min(ms[a].size, ms[b].size);
+        const double along = horizontal ? dx : -dy;     // right, or down the page
+        const double across = horizontal ? dy : dx;
+        if (along <= 0 || std::abs(across) >= half) continue;
+        if (best < 0 || along < best_d) { best = static_cast<int>(b); best_d = along; }
+      }
+      if (best < 0) continue;
+      MarkerNeighbour n;
+      n.id_a = ms[a].id;
+      n.id_b = ms[best].id;
+      n.horizontal = horizontal;
+      n.dx = ms[best].x - ms[a].x;
+      n.dy = ms[best].y - ms[a].y;
+      n.distance = std::hypot(n.dx, n.dy);
+      part.push_back(n);
+    }
+    std::stable_sort(part.begin(), part.end(),
+                     [](const MarkerNeighbour& l, const MarkerNeighbour& r) { return l.id_a < r.id_a; });
+    out.insert(out.end(), part.begin(), part.end());
+  }
+  return out;
+}
+
+MarkerMap makeGridMap(const std::string& name, const std::string& dictionary_name, int cols, int rows,
+                      int first_id, double size, double pitch_x, double pitch_y, bool column_major) {
+  const std::string where = "grid map '" + name + "'";
+  if (cols < 1 || rows < 1) {
+    throw InputError(where + ": expected at least 1x1 markers, got " + std::to_string(cols) + "x" + std::to_string(rows));
+  }
+  if (!std::isfinite(size) || size <= 0) throw InputError(where + ": marker size must be > 0");
+  if (!std::isfinite(pitch_x) || !std::isfinite(pitch_y) || (cols > 1 && pitch_x <= 0) || (rows > 1 && pitch_y <= 0)) {
+    throw InputError(where + ": pitch must be > 0");
+  }
+  if (first_id < 0) throw InputError(where + ": first id must be >= 0, got " + std::to_string(first_id));
+  MarkerMap map;
+  map.name = name;
+  map.dictionary_name = dictionary_name;
+  map.dictionary = loadDictionary(dictionary_name);
+  if (!predefinedDictionary(dictionary_name)) {
+    map.dictionary_file = std::filesystem::absolute(dictionary_name).lexically_normal();
+  }
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      MarkerPlacement m;
+      m.id = first_id + (column_major ? c * rows + r : r * cols + c);
+      m.x = (c - 0.5 * (cols - 1)) * pitch_x;
+      m.y = (0.5 * (rows - 1) - r) * pitch_y;  // row 0 at the top of the page (map +y)
+      m.size = size;
+      map.markers.push_back(m);
+    }
+  }
+  std::stable_sort(map.markers.begin(), map.markers.end(),
+                   [](const MarkerPlacement& a, const MarkerPlacement& b) { return a.id < b.id; });
+  map.validate(where);
+  return map;
+}
+
+std::vector<std::string> markerMapPresetNames() { return {"paper_a", "paper_b", "paper_c"}; }
+
+MarkerMap markerMapPreset(const std::string& name) {
+  // The paper's Fig. 3 maps (section 3.2, Tables 2-3): DICT_6X6_250, true pitches from Table 3.
+  if (name == "paper_a") return makeGridMap(name, "DICT_6X6_250", 2, 3, 14, 0.08, 0.1135, 0.0945, true);
+  if (name == "paper_b") return makeGridMap(name, "DICT_6X6_250", 2, 3, 20, 0.08, 0.1134, 0.0958, true);
+  if (name == "paper_c") return makeGridMap(name, "DICT_6X6_250", 3, 3, 1, 0.06, 0.0718, 0.0686, true);
+  std::string known;
+  for (const auto& n : markerMapPresetNames()) known += (known.empty() ? "" : ", ") + n;
+  throw InputError("unknown map preset '" + name + "' (known: " + known + ")");
+}
+
+}  // namespace armcal
