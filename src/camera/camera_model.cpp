@@ -21,18 +21,34 @@ Eigen::Vector2d CameraModel::projectNormalized(const Eigen::Vector2d& xy) const 
   return {fx * xd + cx, fy * yd + cy};
 }
 
-Unprojection CameraModel::unproject(const Eigen::Vector2d& q_px, int max_iterations) const {
+Eigen::Matrix2d CameraModel::distortionJacobian(const Eigen::Vector2d& xy) const {
   const double k1 = dist[0], k2 = dist[1], p1 = dist[2], p2 = dist[3], k3 = dist[4];
+  const double x = xy.x(), y = xy.y();
+  const double r2 = x * x + y * y;
+  const double radial = 1 + r2 * (k1 + r2 * (k2 + r2 * k3));
+  const double dradial_dr2 = k1 + r2 * (2 * k2 + 3 * k3 * r2);
+  Eigen::Matrix2d J;
+  J(0, 0) = radial + x * dradial_dr2 * 2 * x + 2 * p1 * y + p2 * 6 * x;
+  J(0, 1) = x * dradial_dr2 * 2 * y + 2 * p1 * x + p2 * 2 * y;
+  J(1, 0) = y * dradial_dr2 * 2 * x + p1 * 2 * x + 2 * p2 * y;
+  J(1, 1) = radial + y * dradial_dr2 * 2 * y + p1 * 6 * y + 2 * p2 * x;
+  return J;
+}
+
+Unprojection CameraModel::unproject(const Eigen::Vector2d& q_px, int max_iterations) const {
+  const Eigen::Vector2d xd((q_px.x() - cx) / fx, (q_px.y() - cy) / fy);
+  return unproject(q_px, xd, max_iterations);
+}
+
+Unprojection CameraModel::unproject(const Eigen::Vector2d& q_px, const Eigen::Vector2d& xy_guess,
+                                    int max_iterations) const {
   const Eigen::Vector2d target((q_px.x() - cx) / fx, (q_px.y() - cy) / fy);
   Unprojection out;
-  Eigen::Vector2d xy = target;
+  Eigen::Vector2d xy = xy_guess;
+  bool have_jacobian = false;
   for (int it = 0; it <= max_iterations; ++it) {
-    const double x = xy.x(), y = xy.y();
-    const double r2 = x * x + y * y;
-    const double radial = 1 + r2 * (k1 + r2 * (k2 + r2 * k3));
-    const double dradial_dr2 = k1 + r2 * (2 * k2 + 3 * k3 * r2);
-    Eigen::Vector2d f(x * radial + 2 * p1 * x * y + p2 * (r2 + 2 * x * x),
-                      y * radial + p1 * (r2 + 2 * y * y) + 2 * p2 * x * y);
+    Eigen::Vector2d f;
+    distortNormalized(dist.data(), xy.x(), xy.y(), &f.x(), &f.y());
     const Eigen::Vector2d err = f - target;
     out.residual = err.norm();
     out.iterations = it;
@@ -41,17 +57,15 @@ Unprojection CameraModel::unproject(const Eigen::Vector2d& q_px, int max_iterati
       break;
     }
     if (it == max_iterations) break;
-    Eigen::Matrix2d J;
-    J(0, 0) = radial + x * dradial_dr2 * 2 * x + 2 * p1 * y + p2 * 6 * x;
-    J(0, 1) = x * dradial_dr2 * 2 * y + 2 * p1 * x + p2 * 2 * y;
-    J(1, 0) = y * dradial_dr2 * 2 * x + p1 * 2 * x + 2 * p2 * y;
-    J(1, 1) = radial + y * dradial_dr2 * 2 * y + p1 * 6 * y + 2 * p2 * x;
-    const double det = J.determinant();
+    out.jacobian = distortionJacobian(xy);
+    have_jacobian = true;
+    const double det = out.jacobian.determinant();
     if (!std::isfinite(det) || std::abs(det) < 1e-15) break;  // distortion not invertible here
-    xy -= J.inverse() * err;
+    xy -= out.jacobian.inverse() * err;
     if (!xy.allFinite()) break;
   }
   out.xy = xy;
+  if (!have_jacobian && xy.allFinite()) out.jacobian = distortionJacobian(xy);
   return out;
 }
 

@@ -58,6 +58,9 @@ struct Unprojection {
   bool converged = false;    ///< |distort(xy) − xd| < 1e-12 reached.
   int iterations = 0;        ///< Newton iterations used.
   double residual = 0;       ///< Final |distort(xy) − xd| in normalised units.
+  /// ∂(xd, yd)/∂(x, y), the distortion Jacobian at (or within one Newton step of) `xy`;
+  /// its inverse times diag(1/fx, 1/fy) maps pixel offsets to normalised offsets.
+  Eigen::Matrix2d jacobian = Eigen::Matrix2d::Identity();
 };
 
 /// A calibrated camera: image size, intrinsics and 5 distortion coefficients.
@@ -80,6 +83,14 @@ struct CameraModel {
   /// Undistorted normalised coordinates of a pixel, by Newton's method on the distortion
   /// (analytic 2×2 Jacobian), to 1e-12 normalised units or `converged = false`.
   Unprojection unproject(const Eigen::Vector2d& q_px, int max_iterations = 50) const;
+
+  /// As unproject(q_px), but Newton starts from `xy_guess` (undistorted normalised coordinates),
+  /// e.g. the solution of a neighbouring pixel: converges in 1–2 iterations when the guess is close.
+  Unprojection unproject(const Eigen::Vector2d& q_px, const Eigen::Vector2d& xy_guess,
+                         int max_iterations = 50) const;
+
+  /// ∂(xd, yd)/∂(x, y): Jacobian of the distortion (normalised units) at undistorted `xy`.
+  Eigen::Matrix2d distortionJacobian(const Eigen::Vector2d& xy) const;
 
   /// 3×3 camera matrix K (CV_64F), as OpenCV expects it.
   cv::Mat cameraMatrix() const;

@@ -1,0 +1,169 @@
+#include "armcal/sim/render_truth.hpp"
+
+#include "armcal/core/error.hpp"
+#include "armcal/core/json_document.hpp"
+
+namespace armcal {
+
+namespace {
+constexpr const char* kFormat = "armcal.render_truth";
+constexpr int kVersion = 1;
+
+nlohmann::json vec(const Eigen::VectorXd& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v[i]);
+  return a;
+}
+
+template <int N>
+Eigen::Matrix<double, N, 1> readVec(const nlohmann::json& j, const std::string& where) {
+  if (!j.is_array() || j.size() != N) {
+    throw InputError(where + ": expected an array of " + std::to_string(N) + " numbers");
+  }
+  Eigen::Matrix<double, N, 1> v;
+  for (int i = 0; i < N; ++i) {
+    if (!j[i].is_number()) throw InputError(where + ": expected numbers");
+    v[i] = j[i].get<double>();
+  }
+  return v;
+}
+
+const nlohmann::json& field(const nlohmann::json& j, const char* key, const std::string& where) {
+  if (!j.is_object() || !j.contains(key)) throw InputError(where + ": missing field '" + key + "'");
+  return j.at(key);
+}
+}  // namespace
+
+RenderTruth computeRenderTruth(const CameraModel& camera, const Pose& cam_T_target,
+                               const std::vector<Eigen::Vector3d>& target_p, const std::vector<int>& ids) {
+  if (!ids.empty() && ids.size() != target_p.size()) {
+    throw InputError("render truth: " + std::to_string(ids.size()) + " ids for " +
+                     std::to_string(target_p.size()) + " points");
+  }
+  RenderTruth truth;
+  truth.camera = camera;
+  truth.cam_T_target = cam_T_target;
+  // The printed face is seen when the camera centre is on the −z side of the plane.
+  const Eigen::Vector3d target_cam = cam_T_target.inverse().translation();
+  const bool facing = target_cam.z() < 0;
+  for (std::size_t i = 0; i < target_p.size(); ++i) {
+    PointTruth p;
+    p.id = ids.empty() ? static_cast<int>(i) : ids[i];
+    p.target_p = target_p[i];
+    p.cam_p = cam_T_target * target_p[i];
+    p.in_front = p.cam_p.z() > 0;
+    p.facing = facing;
+    if (p.in_front) {
+      p.q_px = camera.project(p.cam_p);
+      p.in_image = p.q_px.x() >= -0.5 && p.q_px.x() <= camera.width - 0.5 && p.q_px.y() >= -0.5 &&
+                   p.q_px.y() <= camera.height - 0.5;
+      const Eigen::Vector2d xy(p.cam_p.x() / p.cam_p.z(), p.cam_p.y() / p.cam_p.z());
+      const Unprojection un = camera.unproject(p.q_px);
+      p.unfolded = un.converged && (un.xy - xy).norm() < 1e-9;
+    }
+    p.visible = p.in_front && p.in_image && p.facing && p.unfolded;
+    truth.points.push_back(p);
+  }
+  return truth;
+}
+
+nlohmann::json renderTruthJson(const RenderTruth& t) {
+  nlohmann::json doc = jsonDocument(kFormat, kVersion);
+  doc["image"] = t.image_file;
+  doc["pixel_convention"] = "integer coordinates are pixel centres; the image spans [-0.5, w-0.5] x [-0.5, h-0.5]";
+  const CameraModel& c = t.camera;
+  doc["camera"] = {{"image_width", c.width}, {"image_height", c.height}, {"fx", c.fx},   {"fy", c.fy},
+                   {"cx", c.cx},            {"cy", c.cy},              {"dist", vec(Eigen::Map<const Eigen::Matrix<double, 5, 1>>(c.dist.data()))}};
+  cv::Vec3d rvec, tvec;
+  toRvecTvec(t.cam_T_target, rvec, tvec);
+  Eigen::Matrix<double, 16, 1> m;
+  const Eigen::Matrix4d M = t.cam_T_target.matrix();
+  for (int r = 0; r < 4; ++r)
+    for (int col = 0; col < 4; ++col) m[r * 4 + col] = M(r, col);
+  doc["cam_T_target"] = {{"matrix", vec(m)},
+                         {"rvec", {rvec[0], rvec[1], rvec[2]}},
+                         {"tvec", {tvec[0], tvec[1], tvec[2]}},
+                         {"roll_pitch_yaw", vec(rollPitchYaw(t.cam_T_target.linear()))}};
+  const RenderOptions& o = t.options;
+  doc["render"] = {{"black_level", o.black_level},     {"white_level", o.white_level},
+                   {"background", o.background},       {"blur_sigma_px", o.blur_sigma_px},
+                   {"noise_sigma", o.noise_sigma},     {"noise_seed", o.noise_seed},
+                   {"edge_samples", o.edge_samples}};
+  doc["target"] = t.target;
+  nlohmann::json pts = nlohmann::json::array();
+  for (const PointTruth& p : t.points) {
+    nlohmann::json j = {{"id", p.id},
+                        {"target_p", vec(p.target_p)},
+                        {"cam_p", vec(p.cam_p)},
+                        {"in_front", p.in_front},
+                        {"in_image", p.in_image},
+                        {"facing", p.facing},
+                        {"unfolded", p.unfolded},
+                        {"visible", p.visible}};
+    j["q_px"] = p.in_front ? vec(p.q_px) : nlohmann::json(nullptr);
+    pts.push_back(j);
+  }
+  doc["points"] = pts;
+  return doc;
+}
+
+void writeRenderTruth(const std::filesystem::path& path, const RenderTruth& truth, Overwrite policy) {
+  writeJsonAtomically(path, renderTruthJson(truth), policy);
+}
+
+RenderTruth readRenderTruth(const std::filesystem::path& path) {
+  const std::string where = path.string();
+  const nlohmann::json doc = readJsonDocument(path, kFormat, kVersion);
+  RenderTruth t;
+  try {
+    if (doc.contains("image") && doc["image"].is_string()) t.image_file = doc["image"].get<std::string>();
+    const auto& c = field(doc, "camera", where);
+    t.camera.width = field(c, "image_width", where + ": camera").get<int>();
+    t.camera.height = field(c, "image_height", where + ": camera").get<int>();
+    t.camera.fx = field(c, "fx", where + ": camera").get<double>();
+    t.camera.fy = field(c, "fy", where + ": camera").get<double>();
+    t.camera.cx = field(c, "cx", where + ": camera").get<double>();
+    t.camera.cy = field(c, "cy", where + ": camera").get<double>();
+    const auto d = readVec<5>(field(c, "dist", where + ": camera"), where + ": camera.dist");
+    for (int i = 0; i < 5; ++i) t.camera.dist[i] = d[i];
+    t.camera.validate(where + ": camera");
+    const auto m = readVec<16>(field(field(doc, "cam_T_target", where), "matrix", where + ": cam_T_target"),
+                               where + ": cam_T_target.matrix");
+    Eigen::Matrix4d M;
+    for (int r = 0; r < 4; ++r)
+      for (int col = 0; col < 4; ++col) M(r, col) = m[r * 4 + col];
+    t.cam_T_target = poseFromMatrix(M, where + ": cam_T_target.matrix");
+    if (doc.contains("render")) {
+      const auto& r = doc["render"];
+      t.options.black_level = r.value("black_level", t.options.black_level);
+      t.options.white_level = r.value("white_level", t.options.white_level);
+      t.options.background = r.value("background", t.options.background);
+      t.options.blur_sigma_px = r.value("blur_sigma_px", t.options.blur_sigma_px);
+      t.options.noise_sigma = r.value("noise_sigma", t.options.noise_sigma);
+      t.options.noise_seed = r.value("noise_seed", t.options.noise_seed);
+      t.options.edge_samples = r.value("edge_samples", t.options.edge_samples);
+    }
+    if (doc.contains("target")) t.target = doc["target"];
+    const auto& pts = field(doc, "points", where);
+    if (!pts.is_array()) throw InputError(where + ": field 'points': expected an array");
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const std::string pw = where + ": points[" + std::to_string(i) + "]";
+      PointTruth p;
+      p.id = field(pts[i], "id", pw).get<int>();
+      p.target_p = readVec<3>(field(pts[i], "target_p", pw), pw + ".target_p");
+      p.cam_p = readVec<3>(field(pts[i], "cam_p", pw), pw + ".cam_p");
+      p.in_front = field(pts[i], "in_front", pw).get<bool>();
+      p.in_image = field(pts[i], "in_image", pw).get<bool>();
+      p.facing = field(pts[i], "facing", pw).get<bool>();
+      p.unfolded = field(pts[i], "unfolded", pw).get<bool>();
+      p.visible = field(pts[i], "visible", pw).get<bool>();
+      if (p.in_front) p.q_px = readVec<2>(field(pts[i], "q_px", pw), pw + ".q_px");
+      t.points.push_back(p);
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(where + ": malformed render truth (" + e.what() + ")");
+  }
+  return t;
+}
+
+}  // namespace armcal
