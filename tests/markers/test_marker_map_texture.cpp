@@ -10,8 +10,10 @@
 #include <random>
 
 #include "armcal/markers/marker_map.hpp"
+#include "armcal/camera/camera_model.hpp"
 #include "armcal/markers/dictionary.hpp"
 #include "armcal/markers/marker_map_texture.hpp"
+#include "armcal/sim/renderer.hpp"
 #include "support/test_support.hpp"
 
 namespace armcal {
@@ -162,6 +164,44 @@ TEST(MarkerMapTexture, SingleMarkersMapMatchesThePrintedTutorialSheet) {
   ASSERT_EQ(ours.size(), sheet.size());
   cv::Mat sheet_bw = sheet > 127;
   EXPECT_EQ(cv::countNonZero(ours != sheet_bw), 0);
+}
+
+TEST(MarkerMapTexture, RenderedByTheSimRendererDecodesAtTheProjectedCorners) {
+  // The paper's camera sees the A4 sheet of map a from 1.3 m, tilted; OpenCV finds every marker
+  // where the camera model projects the map's corners.
+  const CameraModel cam = paperBaslerCamera();
+  const MarkerMap map = markerMapPreset("paper_a");
+  const MarkerMapTexture sheet(map, MarkerMapTexture::sheetBounds(0.210, 0.297));
+  Pose cam_T_map = Pose::Identity();
+  cam_T_map.linear() = fromRollPitchYaw(M_PI + 0.15, -0.12, 0.05);  // Rx(pi): map z toward the camera
+  cam_T_map.translation() = Eigen::Vector3d(0.01, -0.005, 1.3);
+  RenderOptions opt;
+  opt.blur_sigma_px = 0.8;
+  opt.noise_sigma = 1.5;
+  const cv::Mat img = renderPlanarTarget(cam, sheet, cam_T_map, opt);
+  auto params = cv::aruco::DetectorParameters::create();
+  params->cornerRefinementMethod = cv::aruco::CORNER_REFINE_SUBPIX;
+  std::vector<std::vector<cv::Point2f>> corners;
+  std::vector<int> ids;
+  cv::aruco::detectMarkers(img, map.dictionary, corners, ids, params);
+  ASSERT_EQ(ids.size(), 6u);
+  double worst = 0, worst_centre = 0;
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    const int index = map.indexOf(ids[k]);
+    ASSERT_GE(index, 0);
+    const auto truth = map.cornersInMap(static_cast<std::size_t>(index));
+    Eigen::Vector2d centre_err = Eigen::Vector2d::Zero();
+    for (int c = 0; c < 4; ++c) {
+      const Eigen::Vector2d q = cam.project(cam_T_map * truth[c]);
+      const Eigen::Vector2d d(corners[k][c].x - q.x(), corners[k][c].y - q.y());
+      worst = std::max(worst, d.norm());
+      centre_err += d / 4;
+    }
+    worst_centre = std::max(worst_centre, centre_err.norm());
+  }
+  std::cout << "rendered paper_a: worst corner " << worst << " px, worst centre " << worst_centre << " px\n";
+  EXPECT_LT(worst, 0.5);
+  EXPECT_LT(worst_centre, 0.15);
 }
 
 }  // namespace
