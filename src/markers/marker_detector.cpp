@@ -1,0 +1,551 @@
+#include "armcal/markers/marker_detector.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <opencv2/aruco.hpp>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+
+#include "armcal/core/error.hpp"
+
+namespace armcal {
+namespace {
+
+// Bilinear sample of an 8-bit image at (x, y) (pixel centres at integers); caller keeps it inside.
+inline double sampleBilinear(const cv::Mat& g, double x, double y) {
+  const int x0 = static_cast<int>(std::floor(x));
+  const int y0 = static_cast<int>(std::floor(y));
+  const double ax = x - x0, ay = y - y0;
+  const uchar* r0 = g.ptr<uchar>(y0) + x0;
+  const uchar* r1 = r0 + g.step[0];
+  const double top = r0[0] + ax * (r0[1] - r0[0]);
+  const double bot = r1[0] + ax * (r1[1] - r1[0]);
+  return top + ay * (bot - top);
+}
+
+inline bool insideForSampling(const cv::Mat& g, double x, double y) {
+  return x >= 0 && y >= 0 && x < g.cols - 1 && y < g.rows - 1;
+}
+
+// A line n·x = c in undistorted normalised coordinates (|n| = 1).
+struct Line {
+  Eigen::Vector2d n;
+  double c;
+};
+
+struct EdgePoint {
+  Eigen::Vector2d xy;  // undistorted normalised
+  double w;            // weight (contrast)
+};
+
+// Weighted total-least-squares line through points (indices `use`).
+bool fitLine(const std::vector<EdgePoint>& pts, const std::vector<char>& use, Line* line) {
+  double sw = 0;
+  Eigen::Vector2d mean(0, 0);
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if (use[i]) {
+      sw += pts[i].w;
+      mean += pts[i].w * pts[i].xy;
+    }
+  if (sw <= 0) return false;
+  mean /= sw;
+  Eigen::Matrix2d C = Eigen::Matrix2d::Zero();
+  int n = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if (use[i]) {
+      const Eigen::Vector2d d = pts[i].xy - mean;
+      C += pts[i].w * d * d.transpose();
+      ++n;
+    }
+  if (n < 3) return false;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(C);
+  line->n = es.eigenvectors().col(0);  // smallest eigenvalue: the normal
+  line->c = line->n.dot(mean);
+  return true;
+}
+
+// Finds the white→black step along the inward normal of the edge a→b (pixels) at `samples`
+// points and returns the undistorted edge points.
+bool sampleEdge(const cv::Mat& g, const CameraModel& cam, const Eigen::Vector2d& xa, const Eigen::Vector2d& xb,
+                const Eigen::Vector2d& inward_px, double search_px, const MarkerDetectorOptions& o,
+                std::vector<EdgePoint>* out) {
+  out->clear();
+  const int n_samples = o.edge_samples;
+  const double step = 0.5;
+  const int half = std::max(2, static_cast<int>(std::ceil(search_px / step)));
+  const int m = 2 * half + 1;
+  double prof[512];
+  double deriv[512];
+  if (m + 2 > 512) return false;
+  for (int k = 0; k < n_samples; ++k) {
+    const double t = o.edge_margin + (1 - 2 * o.edge_margin) * (k + 0.5) / n_samples;
+    const Eigen::Vector2d x0 = xa + t * (xb - xa);  // on the undistorted edge
+    const Eigen::Vector2d p0 = cam.projectNormalized(x0);
+    const Eigen::Vector2d first = p0 - (half + 1) * step * inward_px;
+    const Eigen::Vector2d last = p0 + (half + 1) * step * inward_px;
+    if (!insideForSampling(g, first.x(), first.y()) || !insideForSampling(g, last.x(), last.y())) continue;
+    for (int j = 0; j < m + 2; ++j) {
+      const Eigen::Vector2d p = first + (j * step) * inward_px;
+      prof[j] = sampleBilinear(g, p.x(), p.y());
+    }
+    // deriv[j] at offset s_j = (j - half) * step, j = 0..m-1 (central difference).
+    int jmin = -1;
+    double dmin = 0;
+    for (int j = 0; j < m; ++j) {
+      deriv[j] = prof[j + 2] - prof[j];
+      if (deriv[j] < dmin) {
+        dmin = deriv[j];
+        jmin = j;
+      }
+    }
+    if (jmin <= 0 || jmin >= m - 1 || dmin > -4.0) continue;  // no step, or at the window's end
+    // Area (first-moment) locator: within a window of ±w around the step, the edge is where a
+    // perfect step between the window's end levels would have the same integral. It is exact for
+    // any symmetric blur and for area-sampled pixels, unlike a peak fit of the derivative.
+    double s = (jmin - half) * step;
+    const double w = o.edge_window_px;
+    const int kw = static_cast<int>(std::ceil(w / step));
+    bool ok = true;
+    double contrast = 0;
+    for (int it = 0; it < 2 && ok; ++it) {
+      double vals[256];
+      if (2 * kw + 1 > 256) return false;
+      for (int k = 0; k <= 2 * kw; ++k) {
+        const Eigen::Vector2d p = p0 + (s + (k - kw) * step) * inward_px;
+        if (!insideForSampling(g, p.x(), p.y())) {
+          ok = false;
+          break;
+        }
+        vals[k] = sampleBilinear(g, p.x(), p.y());
+      }
+      if (!ok) break;
+      const double hi = 0.5 * (vals[0] + vals[1]);                // outside: white paper
+      const double lo = 0.5 * (vals[2 * kw] + vals[2 * kw - 1]);  // inside: black border
+      contrast = hi - lo;
+      if (contrast < 8) {
+        ok = false;
+        break;
+      }
+      double area = 0;  // ∫ (I − lo) ds over the window, trapezoid rule
+      for (int k = 0; k < 2 * kw; ++k) area += 0.5 * (vals[k] + vals[k + 1] - 2 * lo) * step;
+      const double a = s - kw * step;
+      const double e = a + area / contrast;
+      if (std::abs(e - s) > w) {
+        ok = false;
+        break;
+      }
+      s = e;
+    }
+    if (!ok) continue;
+    const double d0 = contrast;
+    // Undistort p0 + s·n by linearising the distortion at x0 (|s| is a few pixels).
+    const double e = 1e-6;
+    const Eigen::Vector2d jx = (cam.projectNormalized(x0 + Eigen::Vector2d(e, 0)) - p0) / e;
+    const Eigen::Vector2d jy = (cam.projectNormalized(x0 + Eigen::Vector2d(0, e)) - p0) / e;
+    Eigen::Matrix2d J;
+    J << jx, jy;
+    const Eigen::Vector2d dxy = J.inverse() * (s * inward_px);
+    out->push_back({x0 + dxy, d0});
+  }
+  return static_cast<int>(out->size()) >= std::max(4, n_samples / 4);
+}
+
+bool intersect(const Line& a, const Line& b, Eigen::Vector2d* x) {
+  Eigen::Matrix2d A;
+  A << a.n.transpose(), b.n.transpose();
+  const double det = A.determinant();
+  if (std::abs(det) < 1e-9) return false;
+  *x = A.inverse() * Eigen::Vector2d(a.c, b.c);
+  return true;
+}
+
+double signedArea(const MarkerCorners& c) {
+  double a = 0;
+  for (int i = 0; i < 4; ++i) {
+    const auto& p = c[i];
+    const auto& q = c[(i + 1) % 4];
+    a += p.x() * q.y() - q.x() * p.y();
+  }
+  return a / 2;
+}
+
+cv::Mat toGray(const cv::Mat& image) {
+  if (image.channels() == 1) return image;
+  cv::Mat g;
+  cv::cvtColor(image, g, image.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
+  return g;
+}
+
+// Reads the marker's bits through the homography of its corners and checks it is `expected_id`
+// in rotation 0 (so the corner order is right).
+bool verifyMarkerId(const cv::Mat& g, const MarkerCorners& c, const cv::aruco::Dictionary& dict, int expected_id) {
+  const int bits = dict.markerSize;
+  const int cells = bits + 2;
+  std::vector<cv::Point2f> src = {{0, 0}, {float(cells), 0}, {float(cells), float(cells)}, {0, float(cells)}};
+  std::vector<cv::Point2f> dst(4);
+  for (int i = 0; i < 4; ++i) dst[i] = {float(c[i].x()), float(c[i].y())};
+  const cv::Matx33d H = cv::getPerspectiveTransform(src, dst);
+  std::vector<double> mean(cells * cells);
+  for (int r = 0; r < cells; ++r)
+    for (int col = 0; col < cells; ++col) {
+      double s = 0;
+      int n = 0;
+      for (double dy : {0.3, 0.5, 0.7})
+        for (double dx : {0.3, 0.5, 0.7}) {
+          const cv::Vec3d p = H * cv::Vec3d(col + dx, r + dy, 1);
+          const double x = p[0] / p[2], y = p[1] / p[2];
+          if (!insideForSampling(g, x, y)) return false;
+          s += sampleBilinear(g, x, y);
+          ++n;
+        }
+      mean[r * cells + col] = s / n;
+    }
+  // Otsu threshold on the cell means.
+  std::vector<double> sorted = mean;
+  std::sort(sorted.begin(), sorted.end());
+  double best = -1, thr = 0;
+  const double total = std::accumulate(sorted.begin(), sorted.end(), 0.0);
+  double below = 0;
+  for (std::size_t i = 0; i + 1 < sorted.size(); ++i) {
+    below += sorted[i];
+    const double n0 = double(i + 1), n1 = double(sorted.size() - i - 1);
+    const double m0 = below / n0, m1 = (total - below) / n1;
+    const double between = n0 * n1 * (m0 - m1) * (m0 - m1);
+    if (between > best) {
+      best = between;
+      thr = (sorted[i] + sorted[i + 1]) / 2;
+    }
+  }
+  if (sorted.back() - sorted.front() < 20) return false;  // no contrast
+  int border_white = 0;
+  cv::Mat onlyBits(bits, bits, CV_8UC1);
+  for (int r = 0; r < cells; ++r)
+    for (int col = 0; col < cells; ++col) {
+      const bool white = mean[r * cells + col] > thr;
+      if (r == 0 || col == 0 || r == cells - 1 || col == cells - 1) {
+        border_white += white;
+      } else {
+        onlyBits.at<uchar>(r - 1, col - 1) = white ? 1 : 0;
+      }
+    }
+  if (border_white > cells / 2) return false;
+  int idx = -1, rotation = -1;
+  if (!dict.identify(onlyBits, idx, rotation, 0.6)) return false;
+  return idx == expected_id && rotation == 0;
+}
+
+MarkerCorners cornersFromCv(const std::vector<cv::Point2f>& c, int factor) {
+  MarkerCorners out;
+  for (int i = 0; i < 4; ++i) {
+    // Pixel-centre convention: small-image pixel centre u maps to (u + 0.5)·f − 0.5.
+    out[i] = Eigen::Vector2d((c[i].x + 0.5) * factor - 0.5, (c[i].y + 0.5) * factor - 0.5);
+  }
+  return out;
+}
+
+struct Candidate {
+  int id;
+  MarkerCorners corners_px;
+};
+
+void candidateSearch(const cv::Mat& g, const MarkerMap& map, const MarkerDetectorOptions& o,
+                     std::vector<Candidate>* found, std::vector<int>* foreign, int* factor_out) {
+  int factor = 1;
+  if (o.max_candidate_width > 0) factor = std::max(1, (g.cols + o.max_candidate_width - 1) / o.max_candidate_width);
+  cv::Mat small;
+  if (factor > 1) {
+    cv::resize(g, small, cv::Size(g.cols / factor, g.rows / factor), 0, 0, cv::INTER_AREA);
+  } else {
+    small = g;
+  }
+  cv::Ptr<cv::aruco::DetectorParameters> params = cv::aruco::DetectorParameters::create();
+  params->cornerRefinementMethod = cv::aruco::CORNER_REFINE_NONE;
+  if (o.aruco3_candidates) {
+    params->useAruco3Detection = true;
+    params->minMarkerLengthRatioOriginalImg = static_cast<float>(o.min_marker_ratio);
+  } else {
+    params->minMarkerPerimeterRate = 4 * o.min_marker_ratio;
+  }
+  std::vector<std::vector<cv::Point2f>> corners;
+  std::vector<int> ids;
+  cv::aruco::detectMarkers(small, map.dictionary, corners, ids, params);
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    if (map.indexOf(ids[i]) < 0) {
+      foreign->push_back(ids[i]);
+      continue;
+    }
+    found->push_back({ids[i], cornersFromCv(corners[i], factor)});
+  }
+  *factor_out = factor;
+}
+
+void refine(const cv::Mat& g, const CameraModel& cam, const MarkerDetectorOptions& o, double first_search,
+            MarkerDetection* d) {
+  switch (o.refinement) {
+    case CornerRefinement::kNone:
+      return;
+    case CornerRefinement::kOpenCvSubpix: {
+      std::vector<cv::Point2f> pts(4);
+      for (int i = 0; i < 4; ++i) pts[i] = {float(d->corners_px[i].x()), float(d->corners_px[i].y())};
+      cv::cornerSubPix(g, pts, cv::Size(5, 5), cv::Size(-1, -1),
+                       cv::TermCriteria(cv::TermCriteria::MAX_ITER | cv::TermCriteria::EPS, 30, 0.01));
+      for (int i = 0; i < 4; ++i) d->corners_px[i] = {pts[i].x, pts[i].y};
+      return;
+    }
+    case CornerRefinement::kEdgeLines: {
+      MarkerCorners c = d->corners_px;
+      double rms = -1;
+      if (refineCornersByEdges(g, cam, c, first_search, o, &rms) && rms <= o.max_edge_rms_px) {
+        d->corners_px = c;
+        d->edge_rms_px = rms;
+      }
+      return;
+    }
+  }
+}
+
+}  // namespace
+
+CornerRefinement parseCornerRefinement(const std::string& name, const std::string& what) {
+  if (name == "none") return CornerRefinement::kNone;
+  if (name == "subpix") return CornerRefinement::kOpenCvSubpix;
+  if (name == "edges") return CornerRefinement::kEdgeLines;
+  throw InputError(what + ": unknown corner refinement '" + name + "' (expected none, subpix or edges)");
+}
+
+std::string toString(CornerRefinement r) {
+  switch (r) {
+    case CornerRefinement::kNone: return "none";
+    case CornerRefinement::kOpenCvSubpix: return "subpix";
+    case CornerRefinement::kEdgeLines: return "edges";
+  }
+  return "?";
+}
+
+bool MarkerDetectorOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (max_candidate_width < 0) return fail("max_candidate_width must be >= 0");
+  if (!(min_marker_ratio > 0 && min_marker_ratio < 1)) return fail("min_marker_ratio must be in (0, 1)");
+  if (edge_samples < 8 || edge_samples > 4096) return fail("edge_samples must be in [8, 4096]");
+  if (!(edge_margin >= 0 && edge_margin < 0.45)) return fail("edge_margin must be in [0, 0.45)");
+  if (refine_iterations < 1 || refine_iterations > 10) return fail("refine_iterations must be in [1, 10]");
+  if (!(edge_search_px >= 1 && edge_search_px <= 100)) return fail("edge_search_px must be in [1, 100]");
+  if (!(first_search_px >= 0 && first_search_px <= 100)) return fail("first_search_px must be in [0, 100]");
+  if (!(hint_search_px >= 1 && hint_search_px <= 100)) return fail("hint_search_px must be in [1, 100]");
+  if (!(edge_window_px >= 1 && edge_window_px <= 50)) return fail("edge_window_px must be in [1, 50]");
+  if (!(max_edge_rms_px > 0)) return fail("max_edge_rms_px must be > 0");
+  if (!(duplicate_tolerance_px > 0)) return fail("duplicate_tolerance_px must be > 0");
+  return true;
+}
+
+bool refineCornersByEdges(const cv::Mat& gray, const CameraModel& cam, MarkerCorners& corners_px,
+                          double search_px, const MarkerDetectorOptions& o, double* edge_rms_px) {
+  MarkerCorners c = corners_px;
+  if (signedArea(c) < 0) return false;  // not clockwise in the image: not a marker seen from the front
+  double rms_px = 0;
+  for (int pass = 0; pass < o.refine_iterations; ++pass) {
+    const double search = pass == 0 ? search_px : o.edge_search_px;
+    std::array<Eigen::Vector2d, 4> xy;
+    for (int i = 0; i < 4; ++i) {
+      const Unprojection u = cam.unproject(c[i]);
+      if (!u.converged) return false;
+      xy[i] = u.xy;
+    }
+    std::array<Line, 4> lines;
+    double sum2 = 0;
+    int count = 0;
+    std::vector<EdgePoint> pts;
+    for (int e = 0; e < 4; ++e) {
+      const int a = e, b = (e + 1) % 4;
+      Eigen::Vector2d dir = c[b] - c[a];
+      const double len = dir.norm();
+      if (len < 4) return false;
+      dir /= len;
+      const Eigen::Vector2d inward(-dir.y(), dir.x());  // clockwise corners in y-down pixels
+      if (!sampleEdge(gray, cam, xy[a], xy[b], inward, search, o, &pts)) return false;
+      std::vector<char> use(pts.size(), 1);
+      if (!fitLine(pts, use, &lines[e])) return false;
+      // One round of outlier rejection at 3 robust sigmas (at least 0.1 px).
+      std::vector<double> r(pts.size());
+      for (std::size_t i = 0; i < pts.size(); ++i) r[i] = std::abs(lines[e].n.dot(pts[i].xy) - lines[e].c);
+      std::vector<double> rs = r;
+      std::nth_element(rs.begin(), rs.begin() + rs.size() / 2, rs.end());
+      const double sigma = 1.4826 * rs[rs.size() / 2];
+      const double limit = std::max(3 * sigma, 0.1 / cam.fx);
+      int kept = 0;
+      for (std::size_t i = 0; i < pts.size(); ++i) kept += (use[i] = r[i] <= limit);
+      if (kept < 4 || !fitLine(pts, use, &lines[e])) return false;
+      for (std::size_t i = 0; i < pts.size(); ++i)
+        if (use[i]) {
+          const double d = (lines[e].n.dot(pts[i].xy) - lines[e].c) * cam.fx;
+          sum2 += d * d;
+          ++count;
+        }
+    }
+    MarkerCorners next;
+    for (int i = 0; i < 4; ++i) {
+      Eigen::Vector2d x;
+      if (!intersect(lines[(i + 3) % 4], lines[i], &x)) return false;
+      next[i] = cam.projectNormalized(x);
+      if ((next[i] - c[i]).norm() > 2 * search + 2) return false;  // ran away: not this marker's edge
+    }
+    c = next;
+    rms_px = std::sqrt(sum2 / std::max(1, count));
+  }
+  corners_px = c;
+  if (edge_rms_px) *edge_rms_px = rms_px;
+  return true;
+}
+
+std::vector<MarkerHint> predictMarkerHints(const MarkerMap& map, const CameraModel& cam, const Pose& cam_T_map) {
+  std::vector<MarkerHint> hints;
+  for (std::size_t i = 0; i < map.markers.size(); ++i) {
+    const auto corners = map.cornersInMap(i);
+    MarkerHint h;
+    h.id = map.markers[i].id;
+    bool ok = true;
+    for (int k = 0; k < 4 && ok; ++k) {
+      const Eigen::Vector3d cam_p = cam_T_map * corners[k];
+      if (cam_p.z() <= 0) {
+        ok = false;
+        break;
+      }
+      h.corners_px[k] = cam.project(cam_p);
+      ok = h.corners_px[k].x() > 2 && h.corners_px[k].y() > 2 && h.corners_px[k].x() < cam.width - 3 &&
+           h.corners_px[k].y() < cam.height - 3;
+    }
+    if (ok) hints.push_back(h);
+  }
+  return hints;
+}
+
+MarkerDetections detectMapMarkers(const cv::Mat& image, const MarkerMap& map, const CameraModel& camera,
+                                  const MarkerDetectorOptions& o, const std::vector<MarkerHint>& hints) {
+  std::string why;
+  if (!o.IsValid(&why)) throw InputError("marker detector options: " + why);
+  if (image.empty()) throw InputError("detectMapMarkers: empty image");
+  if (image.depth() != CV_8U) throw InputError("detectMapMarkers: expected an 8-bit image");
+  if (image.cols != camera.width || image.rows != camera.height) {
+    std::ostringstream m;
+    m << "image is " << image.cols << "x" << image.rows << " px but the camera calibration is for "
+      << camera.width << "x" << camera.height << " px";
+    throw InputError(m.str());
+  }
+  if (!map.dictionary) throw InputError("detectMapMarkers: map '" + map.name + "' has no dictionary");
+  const cv::Mat g = toGray(image);
+  MarkerDetections out;
+
+  std::vector<MarkerDetection> found;
+  // Hinted path: refine at the predicted place, verify the bits.
+  if (!hints.empty()) {
+    bool all_ok = true;
+    for (const MarkerHint& h : hints) {
+      const int idx = map.indexOf(h.id);
+      if (idx < 0) continue;
+      MarkerDetection d;
+      d.id = h.id;
+      d.map_index = idx;
+      d.corners_px = h.corners_px;
+      double rms = -1;
+      MarkerCorners c = h.corners_px;
+      if (!refineCornersByEdges(g, camera, c, o.hint_search_px, o, &rms) || rms > o.max_edge_rms_px ||
+          !verifyMarkerId(g, c, *map.dictionary, h.id)) {
+        all_ok = false;
+        break;
+      }
+      if (o.refinement == CornerRefinement::kEdgeLines) {
+        d.corners_px = c;
+        d.edge_rms_px = rms;
+      } else {
+        d.corners_px = c;
+        MarkerDetectorOptions other = o;
+        refine(g, camera, other, 0, &d);
+      }
+      found.push_back(d);
+    }
+    if (all_ok && !found.empty()) {
+      out.used_hints = true;
+    } else {
+      found.clear();
+    }
+  }
+  if (!out.used_hints) {
+    std::vector<Candidate> cands;
+    candidateSearch(g, map, o, &cands, &out.foreign_ids, &out.downscale);
+    const double first = o.first_search_px > 0 ? o.first_search_px : 1.5 * out.downscale + 1.5;
+    for (const Candidate& cand : cands) {
+      MarkerDetection d;
+      d.id = cand.id;
+      d.map_index = map.indexOf(cand.id);
+      d.corners_px = cand.corners_px;
+      if (o.refinement == CornerRefinement::kOpenCvSubpix && out.downscale > 1) {
+        // Bring the corners near their full-resolution place first: cornerSubPix's 5x5 window
+        // cannot bridge a downscale factor's error.
+        MarkerCorners c = d.corners_px;
+        double rms;
+        if (refineCornersByEdges(g, camera, c, first, o, &rms)) d.corners_px = c;
+      }
+      refine(g, camera, o, first, &d);
+      found.push_back(d);
+    }
+  }
+  for (auto& d : found) {
+    d.pose = estimateSingleMarkerPose(d.corners_px, map.markers[d.map_index].size, camera, o.pose);
+  }
+
+  // Duplicated ids: keep the copy consistent with the other markers' poses.
+  std::map<int, std::vector<std::size_t>> by_id;
+  for (std::size_t i = 0; i < found.size(); ++i) by_id[found[i].id].push_back(i);
+  std::vector<char> keep(found.size(), 1);
+  for (const auto& [id, idxs] : by_id) {
+    if (idxs.size() < 2) continue;
+    // Votes from every unique marker's best pose.
+    std::vector<int> votes(idxs.size(), 0);
+    for (const auto& [other_id, others] : by_id) {
+      if (others.size() != 1) continue;
+      const MarkerDetection& ref = found[others[0]];
+      const Pose cam_T_map = ref.pose.cam_T_marker[0] * map.mapTMarker(ref.map_index).inverse();
+      const auto obj = map.cornersInMap(found[idxs[0]].map_index);
+      for (std::size_t k = 0; k < idxs.size(); ++k) {
+        const double e = reprojectionRms(camera, cam_T_map, obj.data(), found[idxs[k]].corners_px.data(), 4);
+        if (e < o.duplicate_tolerance_px) ++votes[k];
+      }
+    }
+    int best = -1, best_votes = 0, n_best = 0;
+    for (std::size_t k = 0; k < idxs.size(); ++k) {
+      if (votes[k] > best_votes) {
+        best_votes = votes[k];
+        best = static_cast<int>(k);
+        n_best = 1;
+      } else if (votes[k] == best_votes && votes[k] > 0) {
+        ++n_best;
+      }
+    }
+    for (std::size_t k = 0; k < idxs.size(); ++k) {
+      if (best >= 0 && n_best == 1 && static_cast<int>(k) == best) continue;
+      keep[idxs[k]] = 0;
+      std::ostringstream why_rej;
+      why_rej << "id " << id << " seen " << idxs.size() << " times; ";
+      if (best >= 0 && n_best == 1) {
+        why_rej << "this copy is inconsistent with the other markers (kept the consistent one)";
+      } else {
+        why_rej << "no other marker decides which copy is the map's, so all copies were dropped";
+      }
+      out.rejected.push_back({id, found[idxs[k]].corners_px, why_rej.str()});
+    }
+  }
+  for (std::size_t i = 0; i < found.size(); ++i)
+    if (keep[i]) out.markers.push_back(found[i]);
+  std::sort(out.markers.begin(), out.markers.end(),
+            [](const MarkerDetection& a, const MarkerDetection& b) { return a.id < b.id; });
+  std::sort(out.foreign_ids.begin(), out.foreign_ids.end());
+  return out;
+}
+
+}  // namespace armcal
