@@ -55,16 +55,44 @@ void MarkerMapTexture::build(const MarkerMap& map) {
     }
     squares_.push_back(std::move(sq));
   }
+  // Bucket side: about one marker, so each bucket holds a handful of squares.
+  double min_x = 1e300, min_y = 1e300, max_x = -1e300, max_y = -1e300, side = 0;
+  for (const Square& q : squares_) {
+    min_x = std::min(min_x, q.min_x);
+    min_y = std::min(min_y, q.min_y);
+    max_x = std::max(max_x, q.max_x);
+    max_y = std::max(max_y, q.max_y);
+    side = std::max(side, q.max_x - q.min_x);
+  }
+  grid_x0_ = min_x;
+  grid_y0_ = min_y;
+  grid_inv_ = 1.0 / side;
+  grid_nx_ = std::max(1, static_cast<int>(std::ceil((max_x - min_x) * grid_inv_)));
+  grid_ny_ = std::max(1, static_cast<int>(std::ceil((max_y - min_y) * grid_inv_)));
+  buckets_.assign(static_cast<std::size_t>(grid_nx_ * grid_ny_), {});
+  for (std::size_t i = 0; i < squares_.size(); ++i) {
+    const Square& q = squares_[i];
+    const int i0 = std::clamp(static_cast<int>(std::floor((q.min_x - grid_x0_) * grid_inv_)), 0, grid_nx_ - 1);
+    const int i1 = std::clamp(static_cast<int>(std::floor((q.max_x - grid_x0_) * grid_inv_)), 0, grid_nx_ - 1);
+    const int j0 = std::clamp(static_cast<int>(std::floor((q.min_y - grid_y0_) * grid_inv_)), 0, grid_ny_ - 1);
+    const int j1 = std::clamp(static_cast<int>(std::floor((q.max_y - grid_y0_) * grid_inv_)), 0, grid_ny_ - 1);
+    for (int j = j0; j <= j1; ++j) {
+      for (int k = i0; k <= i1; ++k) buckets_[static_cast<std::size_t>(j * grid_nx_ + k)].push_back(static_cast<int>(i));
+    }
+  }
 }
 
 int MarkerMapTexture::markerAt(double x, double y) const {
-  for (std::size_t i = 0; i < squares_.size(); ++i) {
-    const Square& s = squares_[i];
+  const double gx = (x - grid_x0_) * grid_inv_, gy = (y - grid_y0_) * grid_inv_;
+  if (!(gx >= 0 && gy >= 0 && gx <= grid_nx_ && gy <= grid_ny_)) return -1;  // also rejects NaN
+  const int bi = std::min(static_cast<int>(gx), grid_nx_ - 1), bj = std::min(static_cast<int>(gy), grid_ny_ - 1);
+  for (const int i : buckets_[static_cast<std::size_t>(bj * grid_nx_ + bi)]) {
+    const Square& s = squares_[static_cast<std::size_t>(i)];
     if (x < s.min_x || x > s.max_x || y < s.min_y || y > s.max_y) continue;
     const double dx = x - s.cx, dy = y - s.cy;
     const double mx = s.cos_r * dx + s.sin_r * dy;   // marker frame: Rz(-ψ)·(p - c)
     const double my = -s.sin_r * dx + s.cos_r * dy;
-    if (mx >= -s.half && mx < s.half && my > -s.half && my <= s.half) return static_cast<int>(i);
+    if (mx >= -s.half && mx < s.half && my > -s.half && my <= s.half) return i;
   }
   return -1;
 }

@@ -1,10 +1,14 @@
 // Printable maps measured the way a user would check a print: the PDF is rasterised by poppler
 // (pdftoppm, 300 dpi), the markers are found by OpenCV's cv::aruco::detectMarkers, and the marker
-// sides, centre pitches, rulers and scale bar are measured on the raster against their nominal size.
+// sides (edge to edge, as a vernier would), centre pitches, rulers and scale bar are measured on the
+// raster against their nominal size.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <array>
 #include <cstdlib>
+#include <limits>
+#include <map>
 #include <fstream>
 #include <iostream>
 #include <iterator>
@@ -42,7 +46,38 @@ struct Measured {
   double worst_side_rel = 0, worst_pitch_rel = 0, worst_position_px = 0;
 };
 
-/// Detects every marker of `map` in `img` and measures sides, pitches and positions.
+/// Sub-pixel position (pixel-centre coordinates) where the intensity along a line crosses
+/// mid-grey, scanning from `from` (white, outside the marker) towards `to`; box-filtered raster
+/// edges make this the edge itself, as a vernier's jaw would find it.
+double edgeAlong(const cv::Mat& img, bool along_row, int line, int from, int to) {
+  const int step = to > from ? 1 : -1;
+  const auto at = [&](int i) { return static_cast<double>(along_row ? img.at<uchar>(line, i) : img.at<uchar>(i, line)); };
+  for (int i = from; i != to; i += step) {
+    const double a = at(i), b = at(i + step);
+    if (a >= 127.5 && b < 127.5) return i + step * (a - 127.5) / (a - b);
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+/// Outer edges (left, right, top, bottom; pixels) of an axis-aligned marker located by its
+/// detected corners, each averaged over 21 scan lines through the marker.
+std::array<double, 4> markerEdges(const cv::Mat& img, const std::vector<cv::Point2f>& c) {
+  const double l = (c[0].x + c[3].x) / 2, r = (c[1].x + c[2].x) / 2, t = (c[0].y + c[1].y) / 2, b = (c[2].y + c[3].y) / 2;
+  std::array<double, 4> e{0, 0, 0, 0};
+  constexpr int kLines = 21;
+  for (int k = 0; k < kLines; ++k) {
+    const double f = 0.1 + 0.8 * k / (kLines - 1);
+    const int row = static_cast<int>(std::lround(t + f * (b - t))), col = static_cast<int>(std::lround(l + f * (r - l)));
+    e[0] += edgeAlong(img, true, row, static_cast<int>(l) - 6, static_cast<int>(l) + 6) / kLines;
+    e[1] += edgeAlong(img, true, row, static_cast<int>(r) + 6, static_cast<int>(r) - 6) / kLines;
+    e[2] += edgeAlong(img, false, col, static_cast<int>(t) - 6, static_cast<int>(t) + 6) / kLines;
+    e[3] += edgeAlong(img, false, col, static_cast<int>(b) + 6, static_cast<int>(b) - 6) / kLines;
+  }
+  return e;
+}
+
+/// Detects every marker of `map` in `img` (OpenCV), checks its corners against the layout, and
+/// measures sides and centre pitches on the raster's edges. The maps printed here are axis-aligned.
 Measured measure(const MarkerMap& map, const PrintLayout& layout, const cv::Mat& img) {
   auto params = cv::aruco::DetectorParameters::create();
   params->cornerRefinementMethod = cv::aruco::CORNER_REFINE_SUBPIX;
@@ -57,18 +92,15 @@ Measured measure(const MarkerMap& map, const PrintLayout& layout, const cv::Mat&
     EXPECT_GE(index, 0) << "unexpected id " << ids[k];
     if (index < 0) continue;
     const double nominal = map.markers[static_cast<std::size_t>(index)].size;
-    cv::Point2d c(0, 0);
-    for (int e = 0; e < 4; ++e) {
-      const cv::Point2f d = corners[k][(e + 1) % 4] - corners[k][e];
-      const double side = std::hypot(d.x, d.y) / kPxPerMetre;
-      m.worst_side_rel = std::max(m.worst_side_rel, std::abs(side - nominal) / nominal);
-      c += cv::Point2d(corners[k][e]) / 4.0;
+    const auto e = markerEdges(img, corners[k]);
+    for (const double side_px : {e[1] - e[0], e[3] - e[2]}) {
+      m.worst_side_rel = std::max(m.worst_side_rel, std::abs(side_px / kPxPerMetre - nominal) / nominal);
     }
-    centre_m[ids[k]] = (c + cv::Point2d(0.5, 0.5)) / kPxPerMetre;
+    centre_m[ids[k]] = cv::Point2d((e[0] + e[1]) / 2 + 0.5, (e[2] + e[3]) / 2 + 0.5) / kPxPerMetre;
     const auto truth = map.cornersInMap(static_cast<std::size_t>(index));
-    for (int e = 0; e < 4; ++e) {
-      const cv::Point2d q = toPx({layout.map_origin.x() + truth[e].x(), layout.map_origin.y() - truth[e].y()});
-      m.worst_position_px = std::max(m.worst_position_px, std::hypot(corners[k][e].x - q.x, corners[k][e].y - q.y));
+    for (int c = 0; c < 4; ++c) {
+      const cv::Point2d q = toPx({layout.map_origin.x() + truth[c].x(), layout.map_origin.y() - truth[c].y()});
+      m.worst_position_px = std::max(m.worst_position_px, std::hypot(corners[k][c].x - q.x, corners[k][c].y - q.y));
     }
   }
   for (const auto& n : markerNeighbours(map)) {
@@ -143,6 +175,8 @@ TEST(MapPrint, PdfOfEveryPresetPrintsAtExactSize) {
       const double span_m = (ticks.back() - ticks.front()) / kPxPerMetre;
       const double nominal = 0.01 * static_cast<double>(ticks.size() - 1);
       EXPECT_LT(std::abs(span_m - nominal) / nominal, 0.001) << name << (horizontal ? " horizontal" : " vertical");
+      std::cout << name << (horizontal ? " horizontal" : " vertical") << " ruler: " << nominal * 100 << " cm span, error "
+                << std::abs(span_m - nominal) / nominal * 100 << " %\n";
       // The ruler's zero is the map's left (top) edge.
       const double zero = horizontal ? layout.map_origin.x() + map.extent().min().x()
                                      : layout.map_origin.y() - map.extent().max().y();
@@ -157,6 +191,7 @@ TEST(MapPrint, PdfOfEveryPresetPrintsAtExactSize) {
       if (img.at<uchar>(static_cast<int>(std::lround(mid.y)), u) < 128) { if (first < 0) first = u; last = u; }
     }
     EXPECT_NEAR((last - first + 1) / kPxPerMetre, bar->length, 1.5 / kPxPerMetre) << name;
+    std::cout << name << " scale bar: " << (last - first + 1) / kPxPerMetre * 1000 << " mm for " << bar->length * 1000 << " mm\n";
 
     // Quiet zone: nothing printed from 0.3 mm to 1.7 mm around every marker.
     for (std::size_t i = 0; i < map.markers.size(); ++i) {
@@ -174,6 +209,24 @@ TEST(MapPrint, PdfOfEveryPresetPrintsAtExactSize) {
       EXPECT_EQ(dark, 0) << name << " id " << map.markers[i].id;
     }
   }
+}
+
+TEST(MapPrint, CustomDictionaryBoardOnFitPaper) {
+  // The OpenCV tutorial GridBoard with its custom dictionary (tests/data/markers), 35 markers.
+  const MarkerMap map = loadMarkerMap(std::filesystem::path(ARMCAL_SOURCE_DIR) / "tests/data/markers/aruco_gridboard_map.yaml");
+  const auto dir = test::scratchDir("gridboard");
+  PrintOptions opts;
+  opts.paper = "fit";
+  const PrintLayout layout = printMarkerMap(map, dir / "gb.pdf", opts, Overwrite::kRefuse);
+  EXPECT_TRUE(layout.warnings.empty());
+  const cv::Mat img = rasterisePdf(dir / "gb.pdf");
+  ASSERT_FALSE(img.empty());
+  const Measured m = measure(map, layout, img);
+  std::cout << "gridboard (fit): side error " << m.worst_side_rel * 100 << " %, pitch error " << m.worst_pitch_rel * 100
+            << " %, corner position " << m.worst_position_px << " px @300 dpi\n";
+  EXPECT_LT(m.worst_side_rel, 0.001);
+  EXPECT_LT(m.worst_pitch_rel, 0.001);
+  EXPECT_LT(m.worst_position_px, 1.0);
 }
 
 TEST(MapPrint, PngAtChosenDpiHasExactSizeAndResolutionTag) {

@@ -102,6 +102,35 @@ TEST(MarkerMapTexture, RandomRotationsKeepTheCornerOrder) {
   expectDecodes(map, MarkerMapTexture(map, 0.02), 1500.0, 0.5, 0.15);
 }
 
+TEST(MarkerMapTexture, MarkerLookupAgreesWithCornerPolygonsOnRandomMaps) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> ang(-M_PI, M_PI), size(0.01, 0.035), unit(0, 1);
+  for (int trial = 0; trial < 5; ++trial) {
+    MarkerMap map;
+    map.dictionary_name = "DICT_4X4_250";
+    map.dictionary = loadDictionary(map.dictionary_name);
+    for (int k = 0; k < 100; ++k) {  // 10 x 10 cells of 5 cm, markers at most 3.5 cm: no overlap
+      map.markers.push_back({k, (k % 10) * 0.05 + 0.005 * unit(rng), (k / 10) * 0.05, ang(rng), size(rng)});
+    }
+    const MarkerMapTexture t(map, 0.01);
+    const PlaneBounds b = t.bounds();
+    for (int s = 0; s < 20000; ++s) {
+      const Eigen::Vector2d p(b.min_x + (b.max_x - b.min_x) * unit(rng), b.min_y + (b.max_y - b.min_y) * unit(rng));
+      int expected = -1;
+      for (std::size_t i = 0; i < map.markers.size() && expected < 0; ++i) {
+        const auto c = map.cornersInMap(i);  // clockwise seen from +z: inside = right of every edge
+        bool inside = true;
+        for (int e = 0; e < 4; ++e) {
+          const Eigen::Vector2d a = c[e].head<2>(), d = c[(e + 1) % 4].head<2>() - a, r = p - a;
+          inside = inside && d.x() * r.y() - d.y() * r.x() < 0;
+        }
+        if (inside) expected = static_cast<int>(i);
+      }
+      ASSERT_EQ(t.markerAt(p.x(), p.y()), expected) << "trial " << trial << " point " << p.transpose();
+    }
+  }
+}
+
 TEST(MarkerMapTexture, CellEdgesAreExact) {
   const MarkerMap map = markerMapPreset("paper_a");
   const MarkerMapTexture t(map);

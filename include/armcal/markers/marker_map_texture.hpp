@@ -53,6 +53,11 @@ class MarkerMapTexture : public PlanarTexture {
   void build(const MarkerMap& map);
   std::vector<Square> squares_;
   PlaneBounds sheet_;
+  // Uniform bucket grid over the markers' bounds: bucket (i, j) lists the squares overlapping it,
+  // so a lookup tests O(1) squares however many markers the map has.
+  double grid_x0_ = 0, grid_y0_ = 0, grid_inv_ = 1;
+  int grid_nx_ = 0, grid_ny_ = 0;
+  std::vector<std::vector<int>> buckets_;
 };
 
 }  // namespace armcal
