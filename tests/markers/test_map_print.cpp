@@ -16,7 +16,9 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "armcal/core/error.hpp"
+#include "armcal/camera/camera_model.hpp"
 #include "armcal/markers/map_printer.hpp"
+#include "armcal/markers/marker_detector.hpp"
 #include "armcal/markers/marker_map.hpp"
 #include "support/test_support.hpp"
 
@@ -44,6 +46,7 @@ cv::Point2d toPx(const Eigen::Vector2d& page) { return {page.x() * kPxPerMetre -
 
 struct Measured {
   double worst_side_rel = 0, worst_pitch_rel = 0, worst_position_px = 0;
+  double ours_side_rel = 0, ours_position_px = 0;  // armcal's own detector (edge-line corners)
 };
 
 /// Sub-pixel position (pixel-centre coordinates) where the intensity along a line crosses
@@ -78,7 +81,9 @@ std::array<double, 4> markerEdges(const cv::Mat& img, const std::vector<cv::Poin
 
 /// Detects every marker of `map` in `img` (OpenCV), checks its corners against the layout, and
 /// measures sides and centre pitches on the raster's edges. The maps printed here are axis-aligned.
-Measured measure(const MarkerMap& map, const PrintLayout& layout, const cv::Mat& img) {
+/// `check_positions` = false when the raster's page offset is unknown (a browser rendering).
+Measured measure(const MarkerMap& map, const PrintLayout& layout, const cv::Mat& img, double px_per_metre = kPxPerMetre,
+                 bool check_positions = true) {
   auto params = cv::aruco::DetectorParameters::create();
   params->cornerRefinementMethod = cv::aruco::CORNER_REFINE_SUBPIX;
   std::vector<std::vector<cv::Point2f>> corners;
@@ -94,13 +99,34 @@ Measured measure(const MarkerMap& map, const PrintLayout& layout, const cv::Mat&
     const double nominal = map.markers[static_cast<std::size_t>(index)].size;
     const auto e = markerEdges(img, corners[k]);
     for (const double side_px : {e[1] - e[0], e[3] - e[2]}) {
-      m.worst_side_rel = std::max(m.worst_side_rel, std::abs(side_px / kPxPerMetre - nominal) / nominal);
+      m.worst_side_rel = std::max(m.worst_side_rel, std::abs(side_px / px_per_metre - nominal) / nominal);
     }
-    centre_m[ids[k]] = cv::Point2d((e[0] + e[1]) / 2 + 0.5, (e[2] + e[3]) / 2 + 0.5) / kPxPerMetre;
+    centre_m[ids[k]] = cv::Point2d((e[0] + e[1]) / 2 + 0.5, (e[2] + e[3]) / 2 + 0.5) / px_per_metre;
     const auto truth = map.cornersInMap(static_cast<std::size_t>(index));
-    for (int c = 0; c < 4; ++c) {
+    for (int c = 0; c < 4 && check_positions; ++c) {
       const cv::Point2d q = toPx({layout.map_origin.x() + truth[c].x(), layout.map_origin.y() - truth[c].y()});
       m.worst_position_px = std::max(m.worst_position_px, std::hypot(corners[k][c].x - q.x, corners[k][c].y - q.y));
+    }
+  }
+  // armcal's detector on the same raster (a distortion-free "camera" of the raster's size).
+  CameraModel flat;
+  flat.width = img.cols;
+  flat.height = img.rows;
+  flat.fx = flat.fy = 1000;
+  flat.cx = img.cols / 2.0;
+  flat.cy = img.rows / 2.0;
+  const MarkerDetections ours = detectMapMarkers(img, map, flat);
+  EXPECT_EQ(ours.markers.size(), map.markers.size()) << map.name << " (armcal detector)";
+  for (const MarkerDetection& d : ours.markers) {
+    const MarkerPlacement& placed = map.markers[static_cast<std::size_t>(d.map_index)];
+    const auto truth = map.cornersInMap(static_cast<std::size_t>(d.map_index));
+    for (int c = 0; c < 4; ++c) {
+      const Eigen::Vector2d q = d.corners_px[c];
+      const Eigen::Vector2d q_next = d.corners_px[(c + 1) % 4];
+      m.ours_side_rel = std::max(m.ours_side_rel, std::abs((q_next - q).norm() / px_per_metre - placed.size) / placed.size);
+      if (!check_positions) continue;
+      const cv::Point2d t = toPx({layout.map_origin.x() + truth[c].x(), layout.map_origin.y() - truth[c].y()});
+      m.ours_position_px = std::max(m.ours_position_px, std::hypot(q.x() - t.x, q.y() - t.y));
     }
   }
   for (const auto& n : markerNeighbours(map)) {
@@ -156,6 +182,10 @@ TEST(MapPrint, PdfOfEveryPresetPrintsAtExactSize) {
     EXPECT_LT(m.worst_side_rel, 0.001) << name;
     EXPECT_LT(m.worst_pitch_rel, 0.001) << name;
     EXPECT_LT(m.worst_position_px, 1.0) << name;
+    std::cout << name << " armcal detector: side error " << m.ours_side_rel * 100 << " %, corner position "
+              << m.ours_position_px << " px\n";
+    EXPECT_LT(m.ours_side_rel, 0.001) << name;
+    EXPECT_LT(m.ours_position_px, 0.5) << name;
 
     // Rulers: the cm ticks (the only ticks longer than 1.75 mm) are 10 mm apart.
     for (const bool horizontal : {true, false}) {
@@ -227,6 +257,9 @@ TEST(MapPrint, CustomDictionaryBoardOnFitPaper) {
   EXPECT_LT(m.worst_side_rel, 0.001);
   EXPECT_LT(m.worst_pitch_rel, 0.001);
   EXPECT_LT(m.worst_position_px, 1.0);
+  std::cout << "  armcal detector: side error " << m.ours_side_rel * 100 << " %, corner position " << m.ours_position_px << " px\n";
+  EXPECT_LT(m.ours_side_rel, 0.001);
+  EXPECT_LT(m.ours_position_px, 0.5);
 }
 
 TEST(MapPrint, PngAtChosenDpiHasExactSizeAndResolutionTag) {
@@ -271,6 +304,25 @@ TEST(MapPrint, SvgDeclaresThePhysicalPageSize) {
   EXPECT_NEAR(std::stod(attr("width")), 0.210 / 0.0254 * 72, 1e-4);
   EXPECT_NEAR(std::stod(attr("height")), 0.297 / 0.0254 * 72, 1e-4);
   EXPECT_NE(attr("viewBox").find("0 0 595.27"), std::string::npos) << attr("viewBox");
+}
+
+TEST(MapPrint, SvgRenderedByChromiumHasExactSize) {
+  // An independent SVG renderer: headless Chromium at 3 CSS px per px, i.e. 288 dpi.
+  if (std::system("command -v chromium > /dev/null 2>&1") != 0) GTEST_SKIP() << "chromium not installed (optional)";
+  const MarkerMap map = markerMapPreset("paper_a");
+  const auto dir = test::scratchDir("svg_chromium");
+  const PrintLayout layout = printMarkerMap(map, dir / "a.svg", PrintOptions{}, Overwrite::kRefuse);
+  const std::string cmd = "timeout 120 chromium --headless --no-sandbox --disable-gpu --hide-scrollbars "
+                          "--force-device-scale-factor=3 --window-size=794,1123 --screenshot='" + (dir / "a.png").string() +
+                          "' 'file://" + (dir / "a.svg").string() + "' > /dev/null 2>&1";
+  if (std::system(cmd.c_str()) != 0 || !std::filesystem::exists(dir / "a.png")) GTEST_SKIP() << "chromium could not render";
+  const cv::Mat img = cv::imread((dir / "a.png").string(), cv::IMREAD_GRAYSCALE);
+  const double px_per_metre = 3 * 96 / 0.0254;
+  const Measured m = measure(map, layout, img, px_per_metre, false);
+  std::cout << "paper_a SVG (chromium, 288 dpi): side error " << m.worst_side_rel * 100 << " %, pitch error "
+            << m.worst_pitch_rel * 100 << " %\n";
+  EXPECT_LT(m.worst_side_rel, 0.001);
+  EXPECT_LT(m.worst_pitch_rel, 0.001);
 }
 
 TEST(MapPrint, PaperChoiceAndBadInput) {
