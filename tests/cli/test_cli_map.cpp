@@ -125,6 +125,11 @@ TEST(CliMap, BadInputFailsCleanlyWithoutOutput) {
   }
   ::chmod((dir / "ro").c_str(), 0755);
   expectError("map print --preset paper_a -o " + q(dir / "nodir" / "a.pdf"), "does not exist");
+  // Unwritable even for root: a "directory" that is a file, and an output that is a directory.
+  expectError("map print --preset paper_a -o " + q(dir / "exists.yaml" / "a.pdf"), "does not exist");
+  std::filesystem::create_directories(dir / "out.pdf");
+  expectError("map print --preset paper_a -o " + q(dir / "out.pdf"), "is a directory");
+  expectError("map make --preset paper_a -o " + q(dir / "out.pdf"), "is a directory");
   // No stray temporary files were left behind.
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
     EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
