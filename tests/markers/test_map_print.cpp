@@ -62,10 +62,11 @@ double edgeAlong(const cv::Mat& img, bool along_row, int line, int from, int to)
   return std::numeric_limits<double>::quiet_NaN();
 }
 
-/// Outer edges (left, right, top, bottom; pixels) of an axis-aligned marker located by its
-/// detected corners, each averaged over 21 scan lines through the marker.
+/// Outer edges (left, right, top, bottom; pixels) of an axis-aligned marker (rotation k·90°)
+/// located by its detected corners, each averaged over 21 scan lines through the marker.
 std::array<double, 4> markerEdges(const cv::Mat& img, const std::vector<cv::Point2f>& c) {
-  const double l = (c[0].x + c[3].x) / 2, r = (c[1].x + c[2].x) / 2, t = (c[0].y + c[1].y) / 2, b = (c[2].y + c[3].y) / 2;
+  double l = 1e9, r = -1e9, t = 1e9, b = -1e9;  // any corner order: the marker may be rotated by k·90°
+  for (const auto& p : c) { l = std::min<double>(l, p.x); r = std::max<double>(r, p.x); t = std::min<double>(t, p.y); b = std::max<double>(b, p.y); }
   std::array<double, 4> e{0, 0, 0, 0};
   constexpr int kLines = 21;
   for (int k = 0; k < kLines; ++k) {
@@ -97,11 +98,14 @@ Measured measure(const MarkerMap& map, const PrintLayout& layout, const cv::Mat&
     EXPECT_GE(index, 0) << "unexpected id " << ids[k];
     if (index < 0) continue;
     const double nominal = map.markers[static_cast<std::size_t>(index)].size;
-    const auto e = markerEdges(img, corners[k]);
-    for (const double side_px : {e[1] - e[0], e[3] - e[2]}) {
-      m.worst_side_rel = std::max(m.worst_side_rel, std::abs(side_px / px_per_metre - nominal) / nominal);
+    const double quarter_turns = map.markers[static_cast<std::size_t>(index)].rotation / (M_PI / 2);
+    if (std::abs(quarter_turns - std::round(quarter_turns)) < 1e-9) {  // edges are scan-line measurable
+      const auto e = markerEdges(img, corners[k]);
+      for (const double side_px : {e[1] - e[0], e[3] - e[2]}) {
+        m.worst_side_rel = std::max(m.worst_side_rel, std::abs(side_px / px_per_metre - nominal) / nominal);
+      }
+      centre_m[ids[k]] = cv::Point2d((e[0] + e[1]) / 2 + 0.5, (e[2] + e[3]) / 2 + 0.5) / px_per_metre;
     }
-    centre_m[ids[k]] = cv::Point2d((e[0] + e[1]) / 2 + 0.5, (e[2] + e[3]) / 2 + 0.5) / px_per_metre;
     const auto truth = map.cornersInMap(static_cast<std::size_t>(index));
     for (int c = 0; c < 4 && check_positions; ++c) {
       const cv::Point2d q = toPx({layout.map_origin.x() + truth[c].x(), layout.map_origin.y() - truth[c].y()});
@@ -259,6 +263,28 @@ TEST(MapPrint, CustomDictionaryBoardOnFitPaper) {
   EXPECT_LT(m.worst_position_px, 1.0);
   std::cout << "  armcal detector: side error " << m.ours_side_rel * 100 << " %, corner position " << m.ours_position_px << " px\n";
   EXPECT_LT(m.ours_side_rel, 0.001);
+  EXPECT_LT(m.ours_position_px, 0.5);
+}
+
+TEST(MapPrint, RotatedMarkersPrintInTheirCornerOrder) {
+  // Rotations of 0, 90, 180, -90 and 30 degrees: each corner must land where map_T_marker puts it.
+  const MarkerMap map = parseMarkerMap(
+      "format: armcal.marker_map\nformat_version: 1\nname: rotated\ndictionary: DICT_5X5_100\nunits: cm\nmarker_size: 4\n"
+      "markers:\n  - {id: 7, x: 0, y: 0}\n  - {id: 8, x: 7, y: 0, rotation_deg: 90}\n  - {id: 9, x: 0, y: -7, rotation_deg: 180}\n"
+      "  - {id: 10, x: 7, y: -7, rotation_deg: -90}\n  - {id: 11, x: 14, y: -3.5, rotation_deg: 30}\n",
+      "rotated.yaml", ".");
+  const auto dir = test::scratchDir("rotated");
+  PrintOptions opts;
+  opts.paper = "fit";
+  const PrintLayout layout = printMarkerMap(map, dir / "r.pdf", opts, Overwrite::kRefuse);
+  EXPECT_TRUE(layout.warnings.empty()) << (layout.warnings.empty() ? "" : layout.warnings[0]);
+  const cv::Mat img = rasterisePdf(dir / "r.pdf");
+  ASSERT_FALSE(img.empty());
+  const Measured m = measure(map, layout, img);
+  std::cout << "rotated: side error " << m.worst_side_rel * 100 << " %, corner position " << m.worst_position_px
+            << " px; armcal detector " << m.ours_position_px << " px\n";
+  EXPECT_LT(m.worst_side_rel, 0.001);
+  EXPECT_LT(m.worst_position_px, 1.0);
   EXPECT_LT(m.ours_position_px, 0.5);
 }
 
