@@ -489,6 +489,7 @@ Layout computeLayout(const MarkerMap& map, const PrintOptions& options) {
   }
 
   // Each marker's id beside it: below, above, right or left, in that order of preference.
+  std::vector<int> unlabelled;
   for (std::size_t i = 0; i < map.markers.size(); ++i) {
     const std::string text = "id " + std::to_string(map.markers[i].id);
     const auto e = tm.extents(text, kFont);
@@ -507,7 +508,14 @@ Layout computeLayout(const MarkerMap& map, const PrintOptions& options) {
         break;
       }
     }
-    if (!placed) out.warnings.push_back("no room for the label '" + text + "'");
+    if (!placed) unlabelled.push_back(map.markers[i].id);
+  }
+  if (!unlabelled.empty()) {
+    std::string list;
+    for (std::size_t k = 0; k < unlabelled.size() && k < 10; ++k) list += (k ? ", " : "") + std::to_string(unlabelled[k]);
+    if (unlabelled.size() > 10) list += ", ...";
+    out.warnings.push_back("no room beside " + std::to_string(unlabelled.size()) + " of " + std::to_string(map.markers.size()) +
+                           " markers for their id labels (ids " + list + "); `armcal map show` lists them");
   }
   return L;
 }
@@ -579,6 +587,17 @@ PrintLayout printMarkerMap(const MarkerMap& map, const fs::path& path, const Pri
     throw InputError(path.string() + ": unknown output format '" + path.extension().string() + "' (expected .pdf, .svg or .png)");
   }
   const Layout L = computeLayout(map, options);
+  if (ext == ".png") {
+    constexpr double kMaxSide = 32767;  // cairo's image surface limit
+    const double longest = std::max(L.out.page_width, L.out.page_height) * options.dpi / kMetrePerInch;
+    if (longest > kMaxSide) {
+      throw InputError(path.string() + ": a PNG of this " + mm(std::max(L.out.page_width, L.out.page_height), 0) +
+                       " page at " + std::to_string(static_cast<int>(options.dpi)) + " dpi would be " +
+                       std::to_string(static_cast<long>(longest)) + " px long (at most 32767): use --dpi " +
+                       std::to_string(static_cast<int>(std::floor(kMaxSide * kMetrePerInch / std::max(L.out.page_width, L.out.page_height)))) +
+                       " or less, or a PDF");
+    }
+  }
   checkWritable(path, policy);
   writeAtomically(path, [&](const fs::path& tmp) {
     const double wpt = L.out.page_width * kPtPerMetre, hpt = L.out.page_height * kPtPerMetre;

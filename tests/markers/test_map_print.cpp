@@ -387,6 +387,16 @@ TEST(MapPrint, PaperChoiceAndBadInput) {
   EXPECT_EQ(std::filesystem::file_size(dir / "a.pdf"), size);
   EXPECT_NO_THROW(printMarkerMap(a, dir / "a.pdf", PrintOptions{}, Overwrite::kAllow));
   EXPECT_THROW(printMarkerMap(a, dir / "missing" / "a.pdf", PrintOptions{}, Overwrite::kRefuse), InputError);
+  PrintOptions huge;
+  huge.dpi = 2400;
+  huge.paper = "fit";
+  try {  // 1.02 m at 2400 dpi is 96 000 px: refused before anything is drawn
+    printMarkerMap(makeGridMap("big", "DICT_4X4_250", 10, 10, 0, 0.08, 0.1, 0.1, true), dir / "big.png", huge, Overwrite::kRefuse);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("use --dpi"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "big.png"));
 }
 
 }  // namespace
