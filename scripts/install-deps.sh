@@ -11,7 +11,7 @@ PKGS=(
   libcairo2-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   liborocos-kdl-dev
-  libxlsxwriter-dev
+  libxlsxwriter-dev zlib1g-dev
   poppler-utils
 )
 # The browser check of the HTML report needs chromium; it is optional for building.

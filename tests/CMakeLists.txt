@@ -13,3 +13,8 @@ if(TARGET test_cli)
   add_dependencies(test_cli armcal_cli)
   target_compile_definitions(test_cli PRIVATE ARMCAL_EXE="$<TARGET_FILE:armcal_cli>")
 endif()
+# The workbook test reads the .xlsx (a zip) back with zlib, independently of libxlsxwriter.
+if(TARGET test_report)
+  find_package(ZLIB REQUIRED)
+  target_link_libraries(test_report PRIVATE ZLIB::ZLIB)
+endif()
