@@ -7,7 +7,6 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <regex>
 #include <stdexcept>
 #include <variant>
 
@@ -272,7 +271,7 @@ struct Figure::Impl {
   std::string title;
   int width = 760, height = 460;
   AxisSpec xaxis, yaxis;
-  bool equal_aspect = false, ydown = false, grid = true, hide_axes = false;
+  bool equal_aspect = false, ydown = false, grid = true, hide_axes = false, y_from_zero = false;
   LegendPosition legend = LegendPosition::kBest;
   std::string note;
   std::vector<Series> series;
@@ -329,6 +328,10 @@ Figure& Figure::xRange(double lo, double hi) {
 }
 Figure& Figure::yRange(double lo, double hi) {
   impl_->yaxis.range = std::make_pair(lo, hi);
+  return *this;
+}
+Figure& Figure::yFromZero(bool on) {
+  impl_->y_from_zero = on;
   return *this;
 }
 Figure& Figure::equalAspect(bool on) {
@@ -558,6 +561,10 @@ Layout Figure::Impl::layout(cairo_t* cr) const {
       }
     }
   }
+  if (y_from_zero && by.valid()) {
+    by.add(0.0);
+    by.anchor_zero = true;
+  }
   L.x_categorical = xcat;
   L.y_categorical = ycat;
   L.ydown = ydown || ycat;
@@ -617,11 +624,11 @@ Layout Figure::Impl::layout(cairo_t* cr) const {
   const double approx_w = width - 110.0, approx_h = height - top - 60.0;
   L.xt = ticksFor(L.xlo, L.xhi, xfixed, xcat, xaxis.categories.size(), approx_w, 90.0);
   L.yt = ticksFor(L.ylo, L.yhi, yfixed, ycat, yaxis.categories.size(), approx_h, 55.0);
-  // Follow-the-data axes end at the outermost ticks when that costs little space (≤ 25 % more
+  // Follow-the-data axes end at the outermost ticks when that costs little space (≤ 15 % more
   // than the padded data span); otherwise they keep the padded span with the ticks inside it.
   auto settle = [](NiceTicks& t, double& lo, double& hi, bool fixed, bool categorical, double span_px, double per) {
     if (fixed || categorical) return;
-    if (t.hi - t.lo <= 1.25 * (hi - lo)) {
+    if (t.hi - t.lo <= 1.15 * (hi - lo)) {
       lo = t.lo;
       hi = t.hi;
     } else {
@@ -1122,6 +1129,18 @@ void Figure::Impl::render(cairo_t* cr) const {
 void Figure::draw(cairo_t* cr) const { impl_->render(cr); }
 
 namespace {
+void replaceAll(std::string& s, const std::string& from, const std::string& to) {
+  std::string out;
+  out.reserve(s.size() + s.size() / 16);
+  std::size_t i = 0;
+  for (std::size_t j = s.find(from); j != std::string::npos; j = s.find(from, i)) {
+    out.append(s, i, j - i).append(to);
+    i = j + from.size();
+  }
+  out.append(s, i, std::string::npos);
+  s.swap(out);
+}
+
 cairo_status_t appendToString(void* closure, const unsigned char* data, unsigned int length) {
   static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
   return CAIRO_STATUS_SUCCESS;
@@ -1144,12 +1163,9 @@ std::string Figure::toSvg(const std::string& id_prefix) const {
   // Drop the XML declaration (not allowed inside HTML), prefix ids, add a <title>.
   if (svg.rfind("<?xml", 0) == 0) svg.erase(0, svg.find('\n') + 1);
   if (!id_prefix.empty()) {
-    static const std::regex id_re("id=\"");
-    static const std::regex href_re("href=\"#");
-    static const std::regex url_re("url\\(#");
-    svg = std::regex_replace(svg, id_re, "id=\"" + id_prefix);
-    svg = std::regex_replace(svg, href_re, "href=\"#" + id_prefix);
-    svg = std::regex_replace(svg, url_re, "url(#" + id_prefix);
+    replaceAll(svg, "id=\"", "id=\"" + id_prefix);
+    replaceAll(svg, "href=\"#", "href=\"#" + id_prefix);
+    replaceAll(svg, "url(#", "url(#" + id_prefix);
   }
   const std::size_t open = svg.find("<svg");
   const std::size_t close = open == std::string::npos ? open : svg.find('>', open);

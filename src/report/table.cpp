@@ -156,7 +156,10 @@ std::string Table::toHtml() const {
   o << "<table>";
   if (!title_.empty()) o << "<caption>" << htmlEscape(title_) << "</caption>";
   o << "<thead><tr>";
-  for (std::size_t c = 0; c < columns_.size(); ++c) o << "<th>" << htmlEscape(headerText(c)) << "</th>";
+  for (std::size_t c = 0; c < columns_.size(); ++c) {
+    const bool numeric = !rows_.empty() && std::holds_alternative<double>(rows_[0][c]);  // as toText
+    o << (numeric ? "<th class=\"num\">" : "<th>") << htmlEscape(headerText(c)) << "</th>";
+  }
   o << "</tr></thead><tbody>";
   for (std::size_t r = 0; r < rows_.size(); ++r) {
     o << "<tr>";

@@ -133,8 +133,12 @@ TEST(Plot, BarsGroupedWithLabels) {
   EXPECT_TRUE(colorNear(img, paletteColor(0), a.x, a.y, 1));
   EXPECT_FALSE(colorNear(img, paletteColor(1), b.x, b.y, 1));
   EXPECT_TRUE(colorNear(img, paletteColor(1), c.x, c.y, 1));
-  // Bars start at zero: zero is the axis bottom.
-  EXPECT_NEAR(f.dataToPixel(0, 0).y, f.dataToPixel(0, 0).y, 0);
+  // Bars start at zero: zero is the bottom of the plot frame (y = 0 maps below y = 1, by the same
+  // amount as 1 → 2), and the frame starts there: colour 0 just above zero, none below.
+  const PixelPoint zero = f.dataToPixel(-0.2, 0.0);
+  EXPECT_NEAR(zero.y - f.dataToPixel(-0.2, 1.0).y, f.dataToPixel(-0.2, 1.0).y - f.dataToPixel(-0.2, 2.0).y, 1e-9);
+  EXPECT_TRUE(colorNear(img, paletteColor(0), zero.x, zero.y - 3, 1));
+  EXPECT_FALSE(colorNear(img, paletteColor(0), zero.x, zero.y + 4, 1));
   const std::string svg = f.toSvg();
   std::string why;
   EXPECT_TRUE(wellFormedXml(svg, &why)) << why;
@@ -259,6 +263,18 @@ TEST(Plot, SvgIsWellFormedWithPrefixedIdsAndTitle) {
   f.writeSvg(dir / "f.svg", armcal::Overwrite::kRefuse);
   EXPECT_THROW(f.writeSvg(dir / "f.svg", armcal::Overwrite::kRefuse), armcal::InputError);
   EXPECT_NO_THROW(f.writeSvg(dir / "f.svg", armcal::Overwrite::kAllow));
+}
+
+TEST(Plot, YFromZeroAnchorsTheAxis) {
+  Figure f;
+  f.line("rms", {1, 2, 3}, {0.4, 0.5, 0.45});
+  Figure g = f;
+  g.yFromZero();
+  // Without the anchor zero is off the plot (below its bottom); with it zero is the bottom.
+  EXPECT_GT(f.dataToPixel(1, 0).y, f.dataToPixel(1, 0.4).y + 100);
+  const double bottom = g.dataToPixel(1, 0).y;
+  EXPECT_LT(bottom, g.height());
+  EXPECT_GT(bottom, g.dataToPixel(1, 0.4).y);
 }
 
 TEST(Plot, MorePathsForMoreData) {

@@ -105,6 +105,8 @@ class Figure {
   /// Fixes an axis range (data units); ticks are then chosen inside it. Unset = follow the data.
   Figure& xRange(double lo, double hi);
   Figure& yRange(double lo, double hi);
+  /// The y axis starts at (or ends at) zero even when the data do not reach it (errors, counts).
+  Figure& yFromZero(bool on = true);
   /// One data unit is the same length on both axes.
   Figure& equalAspect(bool on = true);
   /// y grows downwards (image coordinates).

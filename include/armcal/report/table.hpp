@@ -56,7 +56,8 @@ class Table {
   std::string toCsv() const;
   /// GitHub-flavoured Markdown table with the title as a heading.
   std::string toMarkdown() const;
-  /// HTML <table> (escaped), with the title as <caption>.
+  /// HTML <table> (escaped), with the title as <caption>; numeric cells and the headers of numeric
+  /// columns (first row holds a number) carry class="num" for right alignment.
   std::string toHtml() const;
   /// {"title", "columns": [{"header","unit"}], "rows": [[...]]}, numbers at full precision.
   nlohmann::json toJson() const;
