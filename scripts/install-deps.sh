@@ -8,7 +8,7 @@ PKGS=(
   libopencv-dev libopencv-contrib-dev
   libeigen3-dev libceres-dev
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev
-  libcairo2-dev
+  libcairo2-dev fonts-dejavu-core
   libgtest-dev libgmock-dev libbenchmark-dev
   liborocos-kdl-dev
   libxlsxwriter-dev zlib1g-dev

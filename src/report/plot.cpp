@@ -34,6 +34,19 @@ Color paletteColor(std::size_t i) {
   return Color::hex(kPalette[i % (sizeof kPalette / sizeof kPalette[0])]);
 }
 
+Color viridis(double t) {
+  // matplotlib's viridis sampled at t = 0, 0.1, …, 1 (sRGB), linearly interpolated.
+  static const unsigned char kStops[11][3] = {{68, 1, 84},    {72, 36, 117},  {65, 68, 135},  {53, 95, 141},
+                                              {42, 120, 142}, {33, 145, 140}, {34, 168, 132}, {68, 191, 112},
+                                              {122, 209, 81}, {189, 223, 38}, {253, 231, 37}};
+  if (!std::isfinite(t)) t = 0.0;
+  t = std::clamp(t, 0.0, 1.0) * 10.0;
+  const int i = std::min(9, static_cast<int>(t));
+  const double f = t - i;
+  auto mix = [&](int k) { return ((1 - f) * kStops[i][k] + f * kStops[i + 1][k]) / 255.0; };
+  return {mix(0), mix(1), mix(2), 1.0};
+}
+
 namespace {
 
 constexpr const char* kFont = "DejaVu Sans";
@@ -86,7 +99,14 @@ struct RefLine {
   Style style;
   Color color;
 };
-using Series = std::variant<LineSeries, BarSeries, ErrorSeries, HistSeries, QuiverSeries, RefLine>;
+struct HeatSeries {
+  std::vector<double> values;
+  int rows = 0, cols = 0;
+  double x_lo = 0, x_hi = 1, y_lo = 0, y_hi = 1;
+  double v_lo = 0, v_hi = 1;
+  std::string label;
+};
+using Series = std::variant<LineSeries, BarSeries, ErrorSeries, HistSeries, QuiverSeries, RefLine, HeatSeries>;
 
 struct AxisSpec {
   std::string label, unit;
@@ -477,6 +497,26 @@ Figure& Figure::quiver(const std::string& name, const std::vector<double>& x, co
   return *this;
 }
 
+Figure& Figure::heatMap(const std::vector<double>& values, int rows, int cols, double x_lo, double x_hi, double y_lo,
+                        double y_hi, const std::string& label, const std::string& unit, double v_lo, double v_hi) {
+  if (rows < 0 || cols < 0 || values.size() != static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols)) {
+    throw std::invalid_argument("plot heatMap '" + label + "': " + std::to_string(values.size()) + " values for " +
+                                std::to_string(rows) + " x " + std::to_string(cols) + " cells");
+  }
+  HeatSeries h{values, rows, cols, x_lo, x_hi, y_lo, y_hi, v_lo, v_hi, unit.empty() ? label : label + " [" + unit + "]"};
+  if (!(v_lo < v_hi)) {
+    h.v_lo = std::numeric_limits<double>::infinity();
+    h.v_hi = -h.v_lo;
+    for (double v : values) {
+      if (std::isfinite(v)) { h.v_lo = std::min(h.v_lo, v); h.v_hi = std::max(h.v_hi, v); }
+    }
+    if (!(h.v_lo <= h.v_hi)) { h.v_lo = 0.0; h.v_hi = 1.0; }
+    if (h.v_lo == h.v_hi) { h.v_lo -= 0.5; h.v_hi += 0.5; }
+  }
+  impl_->series.emplace_back(std::move(h));
+  return *this;
+}
+
 Figure& Figure::referenceLine(const std::string& name, double a, double b, Style style) {
   if (!style.color) style.color = Color::hex(0x888888);
   if (style.dash == Dash::kSolid) style.dash = Dash::kDashed;
@@ -559,6 +599,9 @@ Layout Figure::Impl::layout(cairo_t* cr) const {
       for (std::size_t i = 0; i < q->x.size(); ++i) {
         if (std::isfinite(q->x[i]) && std::isfinite(q->y[i])) { bx.add(q->x[i]); by.add(q->y[i]); }
       }
+    } else if (const auto* hm = std::get_if<HeatSeries>(&s)) {
+      bx.add(hm->x_lo); bx.add(hm->x_hi);
+      by.add(hm->y_lo); by.add(hm->y_hi);
     }
   }
   if (y_from_zero && by.valid()) {
@@ -648,6 +691,17 @@ Layout Figure::Impl::layout(cairo_t* cr) const {
     if (!yaxis.text().empty()) left += kLabelSize + 8.0;
     bottom += kTickSize + 10.0;
     if (!xaxis.text().empty()) bottom += kLabelSize + 8.0;
+  }
+  // Colour bar of a heat map on the right: bar, tick labels, rotated label.
+  for (const Series& s : series) {
+    if (const auto* hm = std::get_if<HeatSeries>(&s)) {
+      setFont(cr, kTickSize);
+      const NiceTicks t = niceTicksWithin(hm->v_lo, hm->v_hi, 5);
+      double w = 0.0;
+      for (double v : t.values) w = std::max(w, textWidth(cr, t.format(v)));
+      right += 18.0 + 14.0 + 6.0 + w + (hm->label.empty() ? 0.0 : kLabelSize + 10.0);
+      break;
+    }
   }
   // Legend outside on the right.
   if (legend == LegendPosition::kOutsideRight) {
@@ -829,6 +883,20 @@ void Figure::Impl::drawSeries(cairo_t* cr, const Layout& L) const {
         cairo_arc(cr, xa, ya, 1.3, 0, 2 * M_PI);
         cairo_fill(cr);
         drawArrow(cr, xa, ya, xb, yb, q->style.line_width);
+      }
+    } else if (const auto* hm = std::get_if<HeatSeries>(&s)) {
+      const double cw = (hm->x_hi - hm->x_lo) / std::max(1, hm->cols), ch = (hm->y_hi - hm->y_lo) / std::max(1, hm->rows);
+      for (int r = 0; r < hm->rows; ++r) {
+        for (int c = 0; c < hm->cols; ++c) {
+          const double v = hm->values[static_cast<std::size_t>(r) * hm->cols + c];
+          if (!std::isfinite(v)) continue;
+          const double xa = L.X(hm->x_lo + c * cw), xb = L.X(hm->x_lo + (c + 1) * cw);
+          const double ya = L.Y(hm->y_lo + r * ch), yb = L.Y(hm->y_lo + (r + 1) * ch);
+          // 0.3 px overlap hides anti-aliasing seams between cells.
+          cairo_rectangle(cr, std::min(xa, xb) - 0.3, std::min(ya, yb) - 0.3, std::abs(xb - xa) + 0.6, std::abs(yb - ya) + 0.6);
+          setColor(cr, viridis((v - hm->v_lo) / (hm->v_hi - hm->v_lo)));
+          cairo_fill(cr);
+        }
       }
     } else if (const auto* r = std::get_if<RefLine>(&s)) {
       if (std::isfinite(r->a) && std::isfinite(r->b)) {
@@ -1086,6 +1154,45 @@ void Figure::Impl::render(cairo_t* cr) const {
       drawArrow(cr, bx + 8.0, by + 10.0, bx + 8.0 + len_px, by + 10.0, q->style.line_width + 0.3);
       setColor(cr, kInk);
       drawText(cr, label, bx + 8.0, by + bh - 7.0, 0.0, 1.0);
+      break;
+    }
+  }
+
+  // Colour bar of the (first) heat map.
+  for (const Series& s : series) {
+    if (const auto* hm = std::get_if<HeatSeries>(&s)) {
+      const double bx = L.x1 + 18.0, bw = 14.0;
+      const int slices = 96;
+      for (int k = 0; k < slices; ++k) {
+        const double ya = L.y1 - (L.y1 - L.y0) * k / slices, yb = L.y1 - (L.y1 - L.y0) * (k + 1) / slices;
+        cairo_rectangle(cr, bx, yb - 0.3, bw, ya - yb + 0.6);
+        setColor(cr, viridis((k + 0.5) / slices));
+        cairo_fill(cr);
+      }
+      setColor(cr, kFrame);
+      cairo_set_line_width(cr, 0.8);
+      cairo_rectangle(cr, bx, L.y0, bw, L.y1 - L.y0);
+      cairo_stroke(cr);
+      setFont(cr, kTickSize);
+      const NiceTicks t = niceTicksWithin(hm->v_lo, hm->v_hi, 5);
+      double w = 0.0;
+      for (double v : t.values) {
+        const double y = L.y1 - (v - hm->v_lo) / (hm->v_hi - hm->v_lo) * (L.y1 - L.y0);
+        setColor(cr, kFrame);
+        cairo_move_to(cr, bx + bw, y); cairo_line_to(cr, bx + bw + 4.0, y);
+        cairo_stroke(cr);
+        setColor(cr, kInk);
+        drawText(cr, t.format(v), bx + bw + 6.0, y, 0.0, 0.5);
+        w = std::max(w, textWidth(cr, t.format(v)));
+      }
+      if (!hm->label.empty()) {
+        setFont(cr, kLabelSize);
+        cairo_save(cr);
+        cairo_translate(cr, bx + bw + 10.0 + w, 0.5 * (L.y0 + L.y1));
+        cairo_rotate(cr, M_PI / 2.0);
+        drawText(cr, hm->label, 0.0, 0.0, 0.5, 1.0);
+        cairo_restore(cr);
+      }
       break;
     }
   }

@@ -207,6 +207,32 @@ TEST(Plot, QuiverOverImageHasYDownAndScaleArrow) {
   EXPECT_DOUBLE_EQ(g.quiverScale(), 10.0);
 }
 
+TEST(Plot, HeatMapCellsAndColourBar) {
+  // 4 rows × 6 cols over a 600 × 400 px image; value = column index; one NaN cell.
+  std::vector<double> v;
+  for (int r = 0; r < 4; ++r) for (int c = 0; c < 6; ++c) v.push_back(c);
+  v[2 * 6 + 3] = kNaN;
+  Figure f("RMS residual over the image", 700, 420);
+  f.imageAxes(600, 400).heatMap(v, 4, 6, -0.5, 599.5, -0.5, 399.5, "RMS residual", "px");
+  const cv::Mat img = renderPng(f, "heat");
+  const PixelPoint first = f.dataToPixel(50, 50), last = f.dataToPixel(550, 350), nan = f.dataToPixel(350, 250);
+  EXPECT_TRUE(colorNear(img, viridis(0.0), first.x, first.y, 1));
+  EXPECT_TRUE(colorNear(img, viridis(1.0), last.x, last.y, 1));
+  EXPECT_TRUE(colorNear(img, viridis(0.6), f.dataToPixel(350, 50).x, f.dataToPixel(350, 50).y, 1));
+  EXPECT_TRUE(colorNear(img, Color::hex(0xFFFFFF), nan.x, nan.y, 1));  // NaN cell blank
+  // The colour bar right of the plot shows both ends of the map.
+  const int right = static_cast<int>(f.dataToPixel(599.5, 0).x);
+  const cv::Rect bar(right + 5, 0, img.cols - right - 5, img.rows);
+  EXPECT_GT(countColor(img, viridis(0.0), 20, bar), 10);
+  EXPECT_GT(countColor(img, viridis(1.0), 20, bar), 10);
+  EXPECT_THROW(f.heatMap({1, 2, 3}, 2, 2, 0, 1, 0, 1, "x"), std::invalid_argument);
+  // viridis: the published end points, clamped outside [0, 1].
+  EXPECT_EQ(viridis(0.0).css(), "#440154");
+  EXPECT_EQ(viridis(1.0).css(), "#fde725");
+  EXPECT_EQ(viridis(-3.0).css(), "#440154");
+  EXPECT_EQ(viridis(kNaN).css(), "#440154");
+}
+
 TEST(Plot, Scene3dProjectsAndDrawsTriad) {
   using Eigen::Vector3d;
   const View3d view = View3d::fromDegrees(-60, 25);
@@ -226,6 +252,7 @@ TEST(Plot, Scene3dProjectsAndDrawsTriad) {
   armcal::Pose base_T_cam = armcal::Pose::Identity();
   base_T_cam.translation() = Vector3d(0.25, 0.2, 0.45);
   scene.frame(base_T_cam, 0.05).groundGrid();
+  EXPECT_THROW(scene.segments("bad", {{0, 0, 0}}, {}), std::invalid_argument);
   const Figure f = scene.toFigure("Arm", "m", 640, 480);
   const cv::Mat img = renderPng(f, "scene3d");
   ASSERT_EQ(img.cols, 640);
@@ -303,6 +330,8 @@ TEST(Plot, DegenerateDataNeverCrash) {
   figs.back().line("x", {0, 1}, {0, 1}).xLabel("a very long label", "unit");
   figs.emplace_back("huge values");
   figs.back().line("big", {0, 1}, {1e300, -1e300}).xRange(3, 3).yRange(kNaN, 1);
+  figs.emplace_back("empty heat map");
+  figs.back().heatMap({}, 0, 0, 0, 1, 0, 1, "v").heatMap({kNaN}, 1, 1, 0, 1, 0, 1, "nan");
   figs.emplace_back("zero quiver");
   figs.back().imageAxes(0, 0).quiver("q", {0}, {0}, {0}, {0});
   for (std::size_t i = 0; i < figs.size(); ++i) {

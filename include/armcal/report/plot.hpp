@@ -2,7 +2,7 @@
 //
 // A Figure is a titled pair of axes (labels with units, "nice" ticks, a light grid, a legend) and a
 // list of series: lines, scatter markers, grouped bars, error bars (estimate ± σ with an optional
-// truth marker), histograms and a residual vector field ("quiver") drawn over an image-sized frame
+// truth marker), histograms, heat maps with a colour bar, and a residual vector field ("quiver") drawn over an image-sized frame
 // with y pointing down. Series take their colours from a colour-blind-safe palette (Okabe & Ito)
 // unless a Style says otherwise. Non-finite values are skipped (a NaN breaks a line), empty series
 // draw nothing, a zero-width range is widened: no input makes a Figure throw while rendering.
@@ -45,6 +45,10 @@ struct Color {
 
 /// The i-th colour of the categorical palette (Okabe–Ito, colour-blind safe; wraps after 8).
 Color paletteColor(std::size_t i);
+
+/// The viridis colour map (perceptually uniform, colour-blind safe) at t ∈ [0, 1] (clamped;
+/// NaN gives the t = 0 colour).
+Color viridis(double t);
 
 /// Marker shapes for scatter plots and line vertices.
 enum class Marker { kNone, kCircle, kSquare, kTriangle, kDiamond, kCross, kPlus };
@@ -158,6 +162,14 @@ class Figure {
   Figure& quiver(const std::string& name, const std::vector<double>& x, const std::vector<double>& y,
                  const std::vector<double>& dx, const std::vector<double>& dy, double scale = 0.0,
                  Style style = {});
+  /// A heat map of a `rows` × `cols` grid of `values` (row-major; row 0 spans y ∈ [y_lo, y_lo + h],
+  /// column 0 x ∈ [x_lo, x_lo + w]) covering [x_lo, x_hi] × [y_lo, y_hi] in data units, coloured
+  /// with viridis from `v_lo` to `v_hi` (default, when v_lo ≥ v_hi: the finite minimum and maximum),
+  /// with a colour bar at the right labelled "label [unit]". Non-finite cells stay blank.
+  /// Throws std::invalid_argument when values.size() ≠ rows · cols.
+  Figure& heatMap(const std::vector<double>& values, int rows, int cols, double x_lo, double x_hi, double y_lo,
+                  double y_hi, const std::string& label, const std::string& unit = {}, double v_lo = 0.0,
+                  double v_hi = 0.0);
   /// A straight reference line y = a + b·x across the plot (dashed grey unless styled).
   Figure& referenceLine(const std::string& name, double a, double b, Style style = {});
   /// An axes triad in the lower-left corner: the screen directions (right, up; unit length) of three
