@@ -1,0 +1,260 @@
+// `armcal ik`: inverse kinematics — every closed-form solution (Reactor-class arms) with its FK
+// error, like the paper's Table 5, or the numeric solution for any other DH chain.
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "armcal/core/json_document.hpp"
+#include "armcal/kinematics/forward_kinematics.hpp"
+#include "armcal/kinematics/numeric_ik.hpp"
+#include "armcal/kinematics/reactor_ik.hpp"
+#include "armcal/report/table.hpp"
+#include "command.hpp"
+#include "robot_args.hpp"
+
+namespace {
+
+struct Options {
+  std::string robot = "phantomx_reactor";
+  std::vector<double> position, approach, htm, current;
+  double roll = 0;
+  bool has_roll = false;
+  bool deg = false;
+  bool json = false;
+  bool numeric = false;
+  bool all = false;
+  bool allow_outside = false;
+  std::string prefer = "nearest";
+  double tolerance = 1e-4;
+  double angle_tolerance_deg = 0.1;
+  std::uint64_t seed = 1;
+};
+
+std::string fmtG(double v, int prec = 3) {
+  std::ostringstream s;
+  s << std::setprecision(prec) << v;
+  return s.str();
+}
+
+int run(const Options& o, bool roll_given) {
+  using namespace armcal;
+  using namespace armcal::cli;
+  const RobotModel arm = robotModelByName(o.robot);
+  const int n = arm.dof();
+  if (!(o.tolerance > 0) || !(o.angle_tolerance_deg > 0)) throw InputError("--tolerance and --angle-tolerance must be > 0");
+  const double angle_tol = o.angle_tolerance_deg * kRadPerDeg;
+
+  // The target.
+  IkPoseTarget target;
+  if (!o.htm.empty()) {
+    if (!o.position.empty() || !o.approach.empty() || roll_given) {
+      throw InputError("give either --htm or --position/--approach [--roll], not both");
+    }
+    if (o.htm.size() != 16) throw InputError("--htm: expected 16 numbers (row-major 4x4), got " + std::to_string(o.htm.size()));
+    Eigen::Matrix4d M;
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 4; ++c) M(r, c) = o.htm[4 * r + c];
+    target = IkPoseTarget::fromPose(poseFromMatrix(M, "--htm"));
+  } else {
+    if (o.position.size() != 3) throw InputError("--position: expected 3 numbers x y z [m] (or give --htm)");
+    const Eigen::Vector3d p(o.position[0], o.position[1], o.position[2]);
+    if (!p.allFinite()) throw InputError("--position: values must be finite");
+    if (o.approach.size() != 3) throw InputError("--approach: expected 3 numbers ax ay az (the ee z axis)");
+    const Eigen::Vector3d a(o.approach[0], o.approach[1], o.approach[2]);
+    if (!a.allFinite() || a.norm() < 1e-12) throw InputError("--approach: expected a finite non-zero direction");
+    if (roll_given) {
+      if (!std::isfinite(o.roll)) throw InputError("--roll: must be finite");
+      target = IkPoseTarget::fromPositionApproachRoll(p, a, o.roll * (o.deg ? kRadPerDeg : 1.0));
+    } else {
+      target = IkPoseTarget::fromPositionApproach(p, a);
+    }
+  }
+  const bool six_d = target.base_v_x.has_value();
+  Eigen::VectorXd q_current = Eigen::VectorXd::Zero(n);
+  if (!o.current.empty()) q_current = jointVectorFromCli(arm, o.current, o.deg, "--current");
+  IkPreference pref = IkPreference::kNearest;
+  if (o.prefer == "low-elbow") pref = IkPreference::kLowElbow;
+  else if (o.prefer != "nearest") throw InputError("--prefer: expected 'nearest' or 'low-elbow', got '" + o.prefer + "'");
+
+  const std::string why_not_closed = reactorIkInapplicableReason(arm);
+  const bool closed = !o.numeric && why_not_closed.empty();
+
+  std::vector<IkSolution> sols, others;
+  double pos_res = 0, ang_res = 0;
+  std::string method;
+  int iterations = 0;
+  bool numeric_converged = true;
+  if (closed) {
+    const ReactorIkResult r = solveReactorIk(arm, target, q_current);
+    sols = r.solutions;
+    if (o.all) others = r.other_branch;
+    pos_res = r.position_residual;
+    ang_res = r.angle_residual;
+    method = "closed form (Reactor class)";
+  } else {
+    NumericIkTarget t = six_d ? NumericIkTarget::pose(target.pose())
+                              : NumericIkTarget::positionDirection(target.base_p_ee, target.base_v_approach);
+    NumericIkOptions opt;
+    opt.seed = o.seed;
+    opt.respect_limits = !o.allow_outside;
+    const NumericIkResult r = solveNumericIk(arm, t, q_current, opt);
+    IkSolution s;
+    s.q = r.q;
+    s.position_error = r.position_error;
+    s.angle_error = r.angle_error;
+    s.within_limits = jointsOutsideLimits(arm, r.q).empty();
+    sols.push_back(s);
+    pos_res = r.position_error;
+    ang_res = r.angle_error;
+    iterations = r.iterations;
+    numeric_converged = r.converged;
+    method = "numeric (Levenberg-Marquardt, " + std::to_string(r.starts) + " starts)" +
+             (why_not_closed.empty() ? "" : "; closed form not applicable: " + why_not_closed);
+  }
+  ReactorIkResult pick;
+  pick.solutions = sols;
+  const int preferred = preferredSolution(pick, q_current, pref);
+
+  Table table(std::string("Inverse kinematics of ") + arm.name + " — " + method);
+  table.addColumn("solution").addColumn("branch");
+  for (int i = 0; i < n; ++i) table.addColumn("q" + std::to_string(i + 1), jointUnit(arm, i, o.deg), o.deg ? 2 : 5);
+  table.addColumn("x", "m", 4).addColumn("y", "m", 4).addColumn("z", "m", 4);
+  table.addColumn("FK position error", "m", -1).addColumn(six_d ? "FK rotation error" : "FK approach error", "deg", -1);
+  table.addColumn("limits").addColumn("preferred");
+  auto addRows = [&](const std::vector<IkSolution>& list, const std::string& prefix, bool mark) {
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const IkSolution& s = list[k];
+      const Pose fk = forwardKinematics(arm, s.q);
+      std::vector<Cell> row{prefix + std::to_string(k + 1), closed ? branchName(s) : std::string("numeric")};
+      for (int i = 0; i < n; ++i) row.emplace_back(jointForDisplay(arm, i, s.q[i], o.deg));
+      row.emplace_back(fk.translation().x());
+      row.emplace_back(fk.translation().y());
+      row.emplace_back(fk.translation().z());
+      row.emplace_back(s.position_error);
+      row.emplace_back(s.angle_error / kRadPerDeg);
+      const std::string v = describeLimitViolations(arm, s.q);
+      row.emplace_back(v.empty() ? std::string("ok") : v);
+      row.emplace_back(mark && static_cast<int>(k) == preferred ? std::string("*") : std::string());
+      table.addRow(row);
+    }
+  };
+  addRows(sols, "", true);
+  addRows(others, "other ", false);
+  const bool reachable = pos_res <= o.tolerance && ang_res <= angle_tol && numeric_converged;
+  {
+    std::ostringstream note;
+    note << "target: position (" << target.base_p_ee.transpose() << ") m, approach (" << target.base_v_approach.transpose()
+         << ")" << (six_d ? ", x axis (" + fmtG(target.base_v_x->x(), 6) + " " + fmtG(target.base_v_x->y(), 6) + " " +
+                                fmtG(target.base_v_x->z(), 6) + ")"
+                          : std::string(", roll free (q5 from --current)"));
+    table.addNote(note.str());
+    std::ostringstream res;
+    res << "closest reachable pose: " << fmtG(pos_res) << " m and " << fmtG(ang_res / kRadPerDeg) << " deg from the target"
+        << (reachable ? " (within --tolerance " + fmtG(o.tolerance) + " m / --angle-tolerance " + fmtG(o.angle_tolerance_deg) + " deg)"
+                      : "");
+    table.addNote(res.str());
+    if (closed && !others.empty()) {
+      table.addNote("'other' rows: the other shoulder root of the position; they reach a different pose (cf. the paper's Table 5 rows 1-2)");
+    }
+    table.addNote(std::string("preferred: ") + (pref == IkPreference::kNearest ? "nearest to --current" : "lowest elbow (links closer to the base)") +
+                  ", among solutions within the joint limits");
+  }
+
+  int preferred_in_limits = -1;
+  if (preferred >= 0 && sols[preferred].within_limits) preferred_in_limits = preferred;
+  if (o.json) {
+    nlohmann::json doc = jsonDocument("armcal.ik", 1);
+    doc["robot"] = arm.name;
+    doc["method"] = method;
+    doc["target"] = {{"position_m", {target.base_p_ee.x(), target.base_p_ee.y(), target.base_p_ee.z()}},
+                     {"approach", {target.base_v_approach.x(), target.base_v_approach.y(), target.base_v_approach.z()}}};
+    if (six_d) doc["target"]["x_axis"] = {target.base_v_x->x(), target.base_v_x->y(), target.base_v_x->z()};
+    doc["reachable"] = reachable;
+    doc["position_residual_m"] = pos_res;
+    doc["angle_residual_rad"] = ang_res;
+    auto solJson = [&](const std::vector<IkSolution>& list) {
+      nlohmann::json a = nlohmann::json::array();
+      for (const IkSolution& s : list) {
+        a.push_back({{"q", std::vector<double>(s.q.data(), s.q.data() + s.q.size())},
+                     {"branch", closed ? branchName(s) : std::string("numeric")},
+                     {"position_error_m", s.position_error},
+                     {"angle_error_rad", s.angle_error},
+                     {"within_limits", s.within_limits},
+                     {"elbow_height_m", s.elbow_height}});
+      }
+      return a;
+    };
+    doc["solutions"] = solJson(sols);
+    if (!others.empty()) doc["other_branch"] = solJson(others);
+    doc["preferred"] = preferred;
+    if (!closed) doc["iterations"] = iterations;
+    std::cout << doc.dump(2) << "\n";
+  } else {
+    std::cout << table.toText();
+  }
+  if (!numeric_converged) {
+    throw NotConvergedError("numeric IK did not converge: closest pose found is " + fmtG(pos_res) + " m and " +
+                            fmtG(ang_res / kRadPerDeg) + " deg away (the target may be unreachable)");
+  }
+  if (!reachable) {
+    throw UnreachableError("unreachable: closest pose is " + fmtG(pos_res) + " m and " + fmtG(ang_res / kRadPerDeg) +
+                           " deg away (tolerances " + fmtG(o.tolerance) + " m, " + fmtG(o.angle_tolerance_deg) + " deg)");
+  }
+  if (preferred_in_limits < 0 && !o.allow_outside) {
+    throw UnreachableError("unreachable within the joint limits: every solution has a joint outside its limits (" +
+                           describeLimitViolations(arm, sols.empty() ? q_current : sols[0].q) +
+                           "); pass --allow-outside-limits to accept");
+  }
+  return 0;
+}
+
+const bool registered = armcal::cli::registerCommand(
+    "ik", "Inverse kinematics: every solution for an ee pose, with FK errors (paper Table 5)",
+    [](CLI::App& app) -> armcal::cli::Runner {
+      auto o = std::make_shared<Options>();
+      app.footer(
+          "Target: --position x y z [m] and --approach ax ay az (the ee z axis, base frame); optionally\n"
+          "--roll r about the approach, measured from x0 = normalise(base z x approach) (base x if the\n"
+          "approach is vertical). Without --roll the target is 5-D and q5 is taken from --current.\n"
+          "Or --htm with the 16 numbers of base_T_ee (row-major, metres).\n\n"
+          "Reactor-class arms (5 revolute joints, alpha1 = +-90, alpha2 = alpha3 = 0, a4 = 0, alpha4 = +-90,\n"
+          "e.g. phantomx_reactor) are solved in closed form: every solution (up to 4: shoulder front/back\n"
+          "x elbow up/down) is printed with its FK error. A 5-DOF arm cannot take an arbitrary 6-D pose:\n"
+          "then the solutions of the closest reachable pose are printed (position kept, approach projected\n"
+          "onto the arm's plane, best roll) with the residual; if the residual exceeds --tolerance /\n"
+          "--angle-tolerance the command fails with exit 4 ('unreachable: closest pose is ... away').\n"
+          "Other arms (or --numeric) use Levenberg-Marquardt with seeded random restarts (exit 5 if it\n"
+          "does not converge). Solutions outside the joint limits are listed but not preferred; if none is\n"
+          "inside, exit 4 unless --allow-outside-limits.\n\n"
+          "Examples:\n"
+          "  # the paper's Table 5 target, 5-D (roll free):\n"
+          "  armcal ik --robot phantomx_reactor --deg --position 0.0334 -0.1908 0.1834 --approach 0.33983 -0.94049 0\n"
+          "  # ... with the roll of the paper's solution 3 (q5 = -180 deg is outside the AX-12's +-150 deg):\n"
+          "  armcal ik --robot phantomx_reactor --deg --position 0.0334 -0.1908 0.1834 --approach 0.33983 -0.94049 0 \\\n"
+          "            --roll -90 --allow-outside-limits --all\n"
+          "  armcal ik --robot arm.yaml --htm 1 0 0 0.2  0 1 0 0  0 0 1 0.1  0 0 0 1 --json\n"
+          "Exit codes: 0 ok, 2 bad input, 4 unreachable, 5 numeric solver did not converge.\n"
+          "JSON output: docs/kinematics.md (format armcal.ik, version 1).");
+      app.add_option("--robot", o->robot, armcal::cli::robotOptionHelp())->capture_default_str();
+      app.add_option("--position", o->position, "Target ee position x y z [m], base frame")->expected(3)->allow_extra_args(false);
+      app.add_option("--approach", o->approach, "Target approach axis (ee z) ax ay az, base frame")->expected(3)->allow_extra_args(false);
+      CLI::Option* roll = app.add_option("--roll", o->roll, "Roll about the approach (rad, or deg with --deg)");
+      app.add_option("--htm", o->htm, "Target base_T_ee: 16 numbers, row-major")->expected(16)->allow_extra_args(false);
+      app.add_option("--current", o->current, "Current configuration (for the preferred solution and a free q5)")->expected(-1);
+      app.add_option("--prefer", o->prefer, "Preferred solution: nearest (to --current) or low-elbow (the paper's choice)")
+          ->capture_default_str();
+      app.add_option("--tolerance", o->tolerance, "Largest position residual accepted as reachable [m]")->capture_default_str();
+      app.add_option("--angle-tolerance", o->angle_tolerance_deg, "Largest angle residual accepted as reachable [deg]")
+          ->capture_default_str();
+      app.add_flag("--deg", o->deg, "Angles (--roll, --current, printed joints) in degrees");
+      app.add_flag("--numeric", o->numeric, "Use the numeric solver even for Reactor-class arms");
+      app.add_flag("--all", o->all, "Also list the other shoulder root's configurations (they reach another pose)");
+      app.add_flag("--allow-outside-limits", o->allow_outside, "Accept solutions outside the joint limits");
+      app.add_option("--seed", o->seed, "Seed of the numeric solver's random restarts")->capture_default_str();
+      app.add_flag("--json", o->json, "Print JSON (format armcal.ik) instead of a table");
+      return [o, roll]() { return run(*o, roll->count() > 0); };
+    },
+    41);
+
+}  // namespace
