@@ -1,67 +1,102 @@
 #include "armcal/kinematics/forward_kinematics.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "armcal/core/error.hpp"
+#include "fast_trig.hpp"
 
 namespace armcal {
 
 namespace {
 
-// Post-multiplies (R, p) by one DH row, exploiting the row's structure (no full 4x4 product):
-// standard Rz(θ)Tz(b)Tx(a)Rx(α) costs 18 multiplications instead of 36 for a general frame.
-inline void applyDhRow(DhConvention conv, double ct, double st, double ca, double sa, double a,
-                       double b, Eigen::Matrix3d& R, Eigen::Vector3d& p) {
-  const Eigen::Vector3d r0 = R.col(0), r1 = R.col(1), r2 = R.col(2);
-  if (conv == DhConvention::kStandard) {
-    const Eigen::Vector3d c0 = ct * r0 + st * r1;
-    const Eigen::Vector3d t = ct * r1 - st * r0;
-    p += a * c0 + b * r2;
-    R.col(0) = c0;
-    R.col(1) = ca * t + sa * r2;
-    R.col(2) = ca * r2 - sa * t;
+constexpr double kHalfPi = 1.57079632679489661923;
+const double kCosHalfPi = std::cos(kHalfPi);  // 6.1e-17, exactly what std::cos gives
+
+// cos α, sin α — without trig for the twists real arms use (0, ±90°), bit-identical to std::cos/sin.
+inline void twistTrig(double alpha, double& ca, double& sa) {
+  if (alpha == 0.0) {
+    ca = 1.0, sa = 0.0;
+  } else if (alpha == kHalfPi) {
+    ca = kCosHalfPi, sa = 1.0;
+  } else if (alpha == -kHalfPi) {
+    ca = kCosHalfPi, sa = -1.0;
   } else {
-    const Eigen::Vector3d c1 = ca * r1 + sa * r2;
-    const Eigen::Vector3d c2 = ca * r2 - sa * r1;
-    p += a * r0 + b * c2;
-    R.col(0) = ct * r0 + st * c1;
-    R.col(1) = ct * c1 - st * r0;
-    R.col(2) = c2;
+    ::sincos(alpha, &sa, &ca);
   }
+}
+
+// Post-multiplies the frame (R column-major in r[0..8], origin in p[0..2]) by one DH row,
+// exploiting the row's structure instead of a general 4x4 product: standard
+// Rz(θ)Tz(b)Tx(a)Rx(α) costs 24 multiplications (a general frame product: 36).
+inline void applyDhRow(DhConvention conv, double ct, double st, double ca, double sa, double a, double b,
+                       double* r, double* p) {
+  double* r0 = r;
+  double* r1 = r + 3;
+  double* r2 = r + 6;
+  if (conv == DhConvention::kStandard) {
+    for (int k = 0; k < 3; ++k) {
+      const double c0 = ct * r0[k] + st * r1[k];
+      const double t = ct * r1[k] - st * r0[k];
+      p[k] += a * c0 + b * r2[k];
+      r0[k] = c0;
+      r1[k] = ca * t + sa * r2[k];
+      r2[k] = ca * r2[k] - sa * t;
+    }
+  } else {
+    for (int k = 0; k < 3; ++k) {
+      const double c1 = ca * r1[k] + sa * r2[k];
+      const double c2 = ca * r2[k] - sa * r1[k];
+      p[k] += a * r0[k] + b * c2;
+      const double n0 = ct * r0[k] + st * c1;
+      r1[k] = ct * c1 - st * r0[k];
+      r0[k] = n0;
+      r2[k] = c2;
+    }
+  }
+}
+
+inline Pose toPose(const double* r, const double* p) {
+  Pose T;
+  double* m = T.matrix().data();  // column-major 4x4
+  for (int c = 0; c < 3; ++c) {
+    m[4 * c] = r[3 * c], m[4 * c + 1] = r[3 * c + 1], m[4 * c + 2] = r[3 * c + 2], m[4 * c + 3] = 0.0;
+  }
+  m[12] = p[0], m[13] = p[1], m[14] = p[2], m[15] = 1.0;
+  return T;
 }
 
 template <bool kStoreFrames>
 Pose chain(const RobotModel& model, const double* q, Pose* frames) {
-  Eigen::Matrix3d R = model.base_T_0.linear();
-  Eigen::Vector3d p = model.base_T_0.translation();
+  double r[9], p[3];
+  const Eigen::Matrix3d& R0 = model.base_T_0.linear();
+  for (int c = 0; c < 3; ++c) {
+    for (int k = 0; k < 3; ++k) r[3 * c + k] = R0(k, c);
+    p[c] = model.base_T_0.translation()[c];
+  }
   if (kStoreFrames) frames[0] = model.base_T_0;
   const int n = model.dof();
-  for (int i = 0; i < n; ++i) {
-    const DhJoint& j = model.joints[i];
-    const bool rev = j.type == JointType::kRevolute;
-    const double theta = rev ? q[i] + j.theta_offset : j.theta_offset;
-    const double b = rev ? j.b : j.b + q[i];
-    double st, ct;
-    ::sincos(theta, &st, &ct);
-    // Twists of real arms are almost always 0 or ±90°: skip the trig for those.
-    double ca, sa;
-    if (j.alpha == 0.0) {
-      ca = 1.0, sa = 0.0;
-    } else {
-      ::sincos(j.alpha, &sa, &ca);
+  const DhJoint* joints = model.joints.data();
+  // All joint trig first (independent of each other, so the pipeline overlaps them), then the chain.
+  constexpr int kBlock = 8;
+  double st[kBlock], ct[kBlock];
+  for (int i0 = 0; i0 < n; i0 += kBlock) {
+    const int i1 = std::min(n, i0 + kBlock);
+    for (int i = i0; i < i1; ++i) {
+      const DhJoint& j = joints[i];
+      const double theta = j.type == JointType::kRevolute ? q[i] + j.theta_offset : j.theta_offset;
+      detail::fastSinCos(theta, &st[i - i0], &ct[i - i0]);
     }
-    applyDhRow(model.convention, ct, st, ca, sa, j.a, b, R, p);
-    if (kStoreFrames) {
-      Pose& F = frames[i + 1];
-      F.linear() = R;
-      F.translation() = p;
-      F.makeAffine();
+    for (int i = i0; i < i1; ++i) {
+      const DhJoint& j = joints[i];
+      const double b = j.type == JointType::kRevolute ? j.b : j.b + q[i];
+      double ca, sa;
+      twistTrig(j.alpha, ca, sa);
+      applyDhRow(model.convention, ct[i - i0], st[i - i0], ca, sa, j.a, b, r, p);
+      if (kStoreFrames) frames[i + 1] = toPose(r, p);
     }
   }
-  Pose T = Pose::Identity();
-  T.linear() = R;
-  T.translation() = p;
-  return T;
+  return toPose(r, p);
 }
 
 }  // namespace

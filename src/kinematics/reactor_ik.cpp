@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "armcal/core/error.hpp"
+#include "fast_trig.hpp"
 #include "armcal/kinematics/forward_kinematics.hpp"
 
 namespace armcal {
@@ -12,9 +13,13 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
+// a mod 2π in [−π, π] (std::remainder is a slow libm call; this is exact enough for |a| < 1e6).
 double wrapPi(double a) {
-  a = std::remainder(a, 2 * kPi);  // (-π, π]
-  return a;
+  constexpr double kTwoPi = 2 * kPi;
+  if (!(std::abs(a) < 1e6)) return std::remainder(a, kTwoPi);
+  const double t = a / kTwoPi;
+  const long k = static_cast<long>(t + (t >= 0 ? 0.5 : -0.5));
+  return a - kTwoPi * static_cast<double>(k);
 }
 
 // The representative of angle `a` (mod 2π) inside [lo, hi] nearest to `ref`, or the wrapped angle
@@ -36,9 +41,6 @@ double fitAngle(double a, double lo, double hi, double ref) {
 
 bool near(double v, double target) { return std::abs(v - target) < 1e-12; }
 
-Eigen::Matrix3d rotZ(double t) {
-  return Eigen::AngleAxisd(t, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-}
 Eigen::Matrix3d rotX(double t) {
   return Eigen::AngleAxisd(t, Eigen::Vector3d::UnitX()).toRotationMatrix();
 }
@@ -122,26 +124,39 @@ ReactorIkResult solveReactorIk(const RobotModel& m, const IkPoseTarget& target, 
                      std::to_string(q_reference.size()));
   }
   const auto& J = m.joints;
-  Eigen::VectorXd qref = q_reference.size() == 5 ? q_reference : Eigen::VectorXd::Zero(5);
+  double qref[5] = {0, 0, 0, 0, 0};
+  if (q_reference.size() == 5) {
+    for (int i = 0; i < 5; ++i) qref[i] = q_reference[i];
+  }
   const double s1 = J[0].alpha > 0 ? 1.0 : -1.0;  // sign of sin α1
   const double s4 = J[3].alpha > 0 ? 1.0 : -1.0;
+  const double ca1 = std::cos(J[0].alpha), sa1 = std::sin(J[0].alpha);
+  const double ca4 = std::cos(J[3].alpha), sa4 = std::sin(J[3].alpha);
   const double d = J[1].b + J[2].b + J[3].b;
   const double a1 = J[0].a, b1 = J[0].b, a2 = J[1].a, a3 = J[2].a, b5 = J[4].b;
   // Constant tail of joint 5: frame5 = [Rz(θ5)·Tz(b5)]·C, C = Tx(a5)·Rx(α5).
-  Pose C = Pose::Identity();
-  C.linear() = rotX(J[4].alpha);
-  C.translation() = Eigen::Vector3d(J[4].a, 0, 0);
   const bool has_c = !near(J[4].a, 0) || !near(wrapPi(J[4].alpha), 0);
   if (has_c && !target.base_v_x) {
     throw InputError(m.name + ": a 5-D (position + approach) target needs a5 = 0 and alpha5 = 0; give a full pose");
   }
 
   // Target in frame 0, for the frame 5' = frame5 · C⁻¹ (whose z is the joint-5 axis).
-  const Pose zero_T_base = m.base_T_0.inverse();
+  const bool has_base = !m.base_T_0.matrix().isIdentity(0.0);
+  const Pose zero_T_base = has_base ? Pose(m.base_T_0.inverse()) : Pose::Identity();
   Eigen::Vector3d p, a;
-  std::optional<Eigen::Matrix3d> R0t;  // requested rotation of 5' in frame 0
-  if (target.base_v_x) {
-    const Pose zero_T_5p = zero_T_base * target.pose() * C.inverse();
+  Eigen::Matrix3d R0t = Eigen::Matrix3d::Identity();  // requested rotation of 5' in frame 0
+  Eigen::Matrix3d target_R = Eigen::Matrix3d::Identity();
+  const bool six_d = target.base_v_x.has_value();
+  if (six_d) {
+    const Pose base_T_target = target.pose();
+    target_R = base_T_target.linear();
+    Pose zero_T_5p = has_base ? Pose(zero_T_base * base_T_target) : base_T_target;
+    if (has_c) {
+      Pose C = Pose::Identity();
+      C.linear() = rotX(J[4].alpha);
+      C.translation() = Eigen::Vector3d(J[4].a, 0, 0);
+      zero_T_5p = zero_T_5p * C.inverse();
+    }
     p = zero_T_5p.translation();
     a = zero_T_5p.linear().col(2);
     R0t = zero_T_5p.linear();
@@ -155,47 +170,51 @@ ReactorIkResult solveReactorIk(const RobotModel& m, const IkPoseTarget& target, 
   const double phi = std::atan2(p.y(), p.x());
   const double k = r > 0 ? std::clamp(s1 * d / r, -1.0, 1.0) : 0.0;
   const double asn = std::asin(k);
-  std::vector<double> theta1s = {phi + asn, phi + kPi - asn};
-  if (std::abs(std::abs(k) - 1.0) < 1e-15) theta1s.resize(1);  // position on the θ1-singular cylinder
+  const double theta1s[2] = {phi + asn, phi + kPi - asn};
+  const int n_theta1 = std::abs(std::abs(k) - 1.0) < 1e-15 ? 1 : 2;  // 1: on the θ1-singular cylinder
 
-  struct Branch {
-    std::vector<IkSolution> sols;
-    double pos_res = 0, ang_res = 0;
-    Pose reached;
-  };
-  std::vector<Branch> branches;
-  const IkPoseTarget& T = target;
-  std::optional<Eigen::Matrix3d> target_R;
-  if (T.base_v_x) target_R = T.pose().linear();
-  for (std::size_t bi = 0; bi < theta1s.size(); ++bi) {
+  IkSolution cand[4];
+  int n_cand[2] = {0, 0};
+  double pos_res[2] = {0, 0}, ang_res[2] = {0, 0};
+  Pose reached[2];
+  const Eigen::Vector3d up = m.base_T_0.linear().transpose().col(2);  // base z in frame 0
+  for (int bi = 0; bi < n_theta1; ++bi) {
     const double th1 = theta1s[bi];
-    const Eigen::Matrix3d R01 = rotZ(th1) * rotX(J[0].alpha);
-    const Eigen::Vector3d o1 = rotZ(th1) * Eigen::Vector3d(a1, 0, b1);
+    double st1, ct1;
+    detail::fastSinCos(th1, &st1, &ct1);
+    Eigen::Matrix3d R01;
+    R01 << ct1, -st1 * ca1, st1 * sa1, st1, ct1 * ca1, -ct1 * sa1, 0, sa1, ca1;
+    const Eigen::Vector3d o1(a1 * ct1, a1 * st1, b1);
     const Eigen::Vector3d p1 = R01.transpose() * (p - o1);
-    Eigen::Vector3d a1v = R01.transpose() * a;
+    const Eigen::Vector3d a1v = R01.transpose() * a;
     // Project the approach onto the arm plane (drop its z1 component).
     Eigen::Vector2d ap(a1v.x(), a1v.y());
-    double psi;
-    if (ap.norm() < 1e-12) {
+    double psi, spsi, cpsi;
+    const double apn = ap.norm();
+    if (apn < 1e-12) {
       // Approach along z1: no direction in the plane is closer than another; keep the reference ψ.
       psi = qref[1] + qref[2] + qref[3] + J[1].theta_offset + J[2].theta_offset + J[3].theta_offset;
+      detail::fastSinCos(psi, &spsi, &cpsi);
     } else {
-      ap.normalize();
-      psi = std::atan2(s4 * ap.x(), -s4 * ap.y());
+      // e(ψ) = s4·(sin ψ, −cos ψ) = ap / |ap|.
+      spsi = s4 * ap.x() / apn;
+      cpsi = -s4 * ap.y() / apn;
+      psi = std::atan2(spsi, cpsi);
     }
     // The wrist w(ψ) = p1 − b5·e(ψ) must lie in the 2R annulus [|a2 − a3|, a2 + a3]. If the
     // projected ψ puts it outside while some other ψ does not, move ψ to the nearest feasible one:
     // that keeps the position exact with the closest reachable approach.
     if (std::abs(b5) > 0) {
-      const double P = p1.x(), Q = p1.y(), R = std::hypot(P, Q), gam = std::atan2(Q, P);
+      const double P = p1.x(), Q = p1.y(), R = std::hypot(P, Q);
       const double rmin = std::abs(a2 - a3), rmax = a2 + a3;
       // |w|² = R² + b5² − 2·b5·s4·R·sin(ψ − γ)  ∈ [rmin², rmax²]
       const double k2 = 2 * b5 * s4 * R;
       if (std::abs(k2) > 1e-15) {
-        double x1 = (R * R + b5 * b5 - rmax * rmax) / k2, x2 = (R * R + b5 * b5 - rmin * rmin) / k2;
+        const double x1 = (R * R + b5 * b5 - rmax * rmax) / k2, x2 = (R * R + b5 * b5 - rmin * rmin) / k2;
         const double lo = std::max(-1.0, std::min(x1, x2)), hi = std::min(1.0, std::max(x1, x2));
-        const double sv = std::sin(psi - gam);
+        const double sv = (spsi * P - cpsi * Q) / R;  // sin(ψ − γ), γ = atan2(Q, P)
         if (lo <= hi && (sv < lo - 1e-12 || sv > hi + 1e-12)) {
+          const double gam = std::atan2(Q, P);
           double best_psi = psi, best_d = 1e9;
           for (double x : {lo, hi}) {
             for (double c : {gam + std::asin(x), gam + kPi - std::asin(x)}) {
@@ -204,74 +223,85 @@ ReactorIkResult solveReactorIk(const RobotModel& m, const IkPoseTarget& target, 
             }
           }
           psi = best_psi;
+          detail::fastSinCos(psi, &spsi, &cpsi);
         }
       }
     }
-    const Eigen::Vector2d apsi(s4 * std::sin(psi), -s4 * std::cos(psi));
-    // Wrist point in the plane.
-    const double u = p1.x() - b5 * apsi.x(), v = p1.y() - b5 * apsi.y();
-    double c3 = (u * u + v * v - a2 * a2 - a3 * a3) / (2 * a2 * a3);
-    c3 = std::clamp(c3, -1.0, 1.0);
+    // Wrist point in the plane: p1 − b5·e(ψ), e(ψ) = s4·(sin ψ, −cos ψ).
+    const double u = p1.x() - b5 * s4 * spsi, v = p1.y() + b5 * s4 * cpsi;
+    const double c3 = std::clamp((u * u + v * v - a2 * a2 - a3 * a3) / (2 * a2 * a3), -1.0, 1.0);
     const double th3a = std::acos(c3);
-    std::vector<double> theta3s = {th3a, -th3a};
-    if (th3a < 1e-12 || kPi - th3a < 1e-12) theta3s.resize(1);
+    const double theta3s[2] = {th3a, -th3a};
+    const double s3a = std::sqrt(std::max(0.0, 1.0 - c3 * c3));
+    const int n_theta3 = (th3a < 1e-12 || kPi - th3a < 1e-12) ? 1 : 2;
     // θ5: maximise tr(R1tᵀ · Rz(ψ)Rx(α4)Rz(θ5)).
     double th5 = qref[4] + J[4].theta_offset;
-    if (R0t) {
-      const Eigen::Matrix3d M = (rotZ(psi) * rotX(J[3].alpha)).transpose() * R01.transpose() * *R0t;
+    if (six_d) {
+      Eigen::Matrix3d R14;  // Rz(ψ)·Rx(α4)
+      R14 << cpsi, -spsi * ca4, spsi * sa4, spsi, cpsi * ca4, -cpsi * sa4, 0, sa4, ca4;
+      const Eigen::Matrix3d M = (R01 * R14).transpose() * R0t;
       th5 = std::atan2(M(1, 0) - M(0, 1), M(0, 0) + M(1, 1));
     }
-    Branch br;
-    for (double th3 : theta3s) {
-      const double th2 = std::atan2(v, u) - std::atan2(a3 * std::sin(th3), a2 + a3 * std::cos(th3));
+    const Eigen::Vector3d o1b = o1 + J[1].b * R01.col(2);
+    const Eigen::Vector3d sw = R01 * Eigen::Vector3d(u, v, 0);  // shoulder → wrist
+    Eigen::Vector3d nrm = R01.col(2).cross(sw);                // in-plane normal of that line
+    if (nrm.dot(up) < 0) nrm = -nrm;
+    const bool line_vertical = std::abs(nrm.dot(up)) <= 1e-12 * nrm.norm();
+    for (int ei = 0; ei < n_theta3; ++ei) {
+      const double th3 = theta3s[ei];
+      // θ2 = atan2(v, u) − atan2(a3 s3, a2 + a3 c3), as one atan2 (also giving cos/sin θ2).
+      const double s3 = ei == 0 ? s3a : -s3a, k1 = a2 + a3 * c3, k2 = a3 * s3;
+      const double X = u * k1 + v * k2, Y = v * k1 - u * k2;
+      const double th2 = std::atan2(Y, X);
+      const double h = std::sqrt(X * X + Y * Y);
+      const double c2 = h > 0 ? X / h : 1.0, s2 = h > 0 ? Y / h : 0.0;
       const double th4 = psi - th2 - th3;
       const double theta[5] = {th1, th2, th3, th4, th5};
-      IkSolution s;
+      IkSolution& s = cand[2 * bi + n_cand[bi]++];
       s.q.resize(5);
-      for (int i = 0; i < 5; ++i) s.q[i] = fitAngle(theta[i] - J[i].theta_offset, J[i].q_min, J[i].q_max, qref[i]);
-      s.within_limits = jointsOutsideLimits(m, s.q).empty();
-      // Elbow origin (frame 2) in frame 0: o1 + R01·(a2 c2, a2 s2, b2).
-      const Eigen::Vector3d o2 = o1 + R01 * Eigen::Vector3d(a2 * std::cos(th2), a2 * std::sin(th2), J[1].b);
-      s.elbow_height = (m.base_T_0 * o2).z();
-      // Elbow "up" = the elbow on the upper side of the shoulder–wrist line, seen in the base frame.
-      const Eigen::Vector3d w0 = o1 + R01 * Eigen::Vector3d(u, v, J[1].b);
-      const Eigen::Vector3d o1b = o1 + R01 * Eigen::Vector3d(0, 0, J[1].b);
-      const Eigen::Vector3d sw = w0 - o1b, se = o2 - o1b;
-      const Eigen::Vector3d up = m.base_T_0.linear().transpose().col(2);  // base z in frame 0
-      Eigen::Vector3d n = R01.col(2).cross(sw);  // in-plane normal of the shoulder–wrist line
-      if (n.dot(up) < 0) n = -n;
-      s.elbow_up = std::abs(n.dot(up)) > 1e-12 * n.norm() ? se.dot(n) > 0 : th3 < 0;
+      s.within_limits = true;
+      for (int i = 0; i < 5; ++i) {
+        s.q[i] = fitAngle(theta[i] - J[i].theta_offset, J[i].q_min, J[i].q_max, qref[i]);
+        s.within_limits = s.within_limits && s.q[i] >= J[i].q_min && s.q[i] <= J[i].q_max;
+      }
+      // Elbow origin (frame 2) in frame 0: o1b + R01·(a2 c2, a2 s2, 0).
+      const Eigen::Vector3d se = R01 * Eigen::Vector3d(a2 * c2, a2 * s2, 0);
+      s.elbow_height = (m.base_T_0 * (o1b + se)).z();
+      // Elbow "up": on the upper side of the shoulder–wrist line, seen in the base frame.
+      s.elbow_up = line_vertical ? th3 < 0 : se.dot(nrm) > 0;
       s.shoulder_front = bi == 0;
       const Pose fk = forwardKinematicsUnchecked(m, s.q.data());
-      s.position_error = (fk.translation() - T.base_p_ee).norm();
-      s.angle_error = target_R ? rotationAngleBetween(fk.linear(), *target_R)
-                               : angleBetween(fk.linear().col(2), T.base_v_approach);
-      if (br.sols.empty()) {
-        br.reached = fk;
-        br.pos_res = s.position_error;
-        br.ang_res = s.angle_error;
+      s.position_error = (fk.translation() - target.base_p_ee).norm();
+      if (six_d) {
+        // Rotation angle from the chord: |Ra − Rb|_F = 2·√2·sin(θ/2) (accurate near 0).
+        const double chord = (fk.linear() - target_R).norm();
+        s.angle_error = 2.0 * std::asin(std::min(1.0, chord / (2.0 * std::sqrt(2.0))));
+      } else {
+        s.angle_error = angleBetween(fk.linear().col(2), target.base_v_approach);
       }
-      br.sols.push_back(s);
+      if (n_cand[bi] == 1) {
+        reached[bi] = fk;
+        pos_res[bi] = s.position_error;
+        ang_res[bi] = s.angle_error;
+      }
     }
-    branches.push_back(br);
   }
   // The θ1 root with the smaller residual (position first, then angle) is the closest reachable
   // pose; with equal residuals (vertical approach) both roots' solutions are kept.
   ReactorIkResult res;
-  std::size_t best = 0;
-  for (std::size_t i = 1; i < branches.size(); ++i) {
-    const Branch& b = branches[i];
-    const Branch& c = branches[best];
-    if (b.pos_res < c.pos_res - 1e-12 || (std::abs(b.pos_res - c.pos_res) <= 1e-12 && b.ang_res < c.ang_res - 1e-12)) best = i;
+  int best = 0;
+  if (n_theta1 == 2 && (pos_res[1] < pos_res[0] - 1e-12 ||
+                        (std::abs(pos_res[1] - pos_res[0]) <= 1e-12 && ang_res[1] < ang_res[0] - 1e-12))) {
+    best = 1;
   }
-  res.reached = branches[best].reached;
-  res.position_residual = branches[best].pos_res;
-  res.angle_residual = branches[best].ang_res;
-  for (std::size_t i = 0; i < branches.size(); ++i) {
-    const Branch& b = branches[i];
-    const bool same = std::abs(b.pos_res - res.position_residual) <= 1e-10 && std::abs(b.ang_res - res.angle_residual) <= 1e-10;
-    auto& dst = (i == best || same) ? res.solutions : res.other_branch;
-    dst.insert(dst.end(), b.sols.begin(), b.sols.end());
+  res.reached = reached[best];
+  res.position_residual = pos_res[best];
+  res.angle_residual = ang_res[best];
+  res.solutions.reserve(4);
+  for (int bi = 0; bi < n_theta1; ++bi) {
+    const bool same = std::abs(pos_res[bi] - res.position_residual) <= 1e-10 && std::abs(ang_res[bi] - res.angle_residual) <= 1e-10;
+    auto& dst = (bi == best || same) ? res.solutions : res.other_branch;
+    for (int e = 0; e < n_cand[bi]; ++e) dst.push_back(std::move(cand[2 * bi + e]));
   }
   return res;
 }
