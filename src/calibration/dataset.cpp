@@ -1,0 +1,317 @@
+#include "armcal/calibration/dataset.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "armcal/core/error.hpp"
+#include "armcal/core/yaml_util.hpp"
+
+namespace armcal {
+
+namespace fs = std::filesystem;
+
+namespace {
+constexpr int kDatasetVersion = 1;
+constexpr int kTruthVersion = 1;
+
+void checkFormat(const YAML::Node& root, const std::string& format, int max_version,
+                 const std::string& where) {
+  const std::string f = yamlString(root, "format", where);
+  if (f != format) throw InputError(where + ": field 'format': expected '" + format + "', got '" + f + "'");
+  const int v = yamlInt(root, "format_version", where);
+  if (v < 1 || v > max_version) {
+    throw InputError(where + ": field 'format_version': expected 1.." + std::to_string(max_version) +
+                     ", got " + std::to_string(v));
+  }
+}
+
+void emitPose(YAML::Emitter& out, const std::string& key, const Pose& T) {
+  out << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (double v : poseToRowMajor(T)) out << v;
+  out << YAML::EndSeq;
+}
+
+void emitJoints(YAML::Emitter& out, const std::string& key, const std::vector<double>& q, double to_rad) {
+  out << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (double v : q) out << v / to_rad;
+  out << YAML::EndSeq;
+}
+
+Pose yamlPose(const YAML::Node& node, const std::string& key, const std::string& where) {
+  return poseFromRowMajor(yamlDoubles(node, key, 16, where), where + ": field '" + key + "'");
+}
+
+std::vector<std::string> splitCsvLine(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cur;
+  bool quoted = false;
+  for (char c : line) {
+    if (c == '"') {
+      quoted = !quoted;
+    } else if (c == ',' && !quoted) {
+      out.push_back(cur);
+      cur.clear();
+    } else if (c != '\r') {
+      cur += c;
+    }
+  }
+  out.push_back(cur);
+  for (auto& s : out) {
+    const auto b = s.find_first_not_of(" \t");
+    const auto e = s.find_last_not_of(" \t");
+    s = b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
+  }
+  return out;
+}
+}  // namespace
+
+double jointUnitToRadians(const std::string& units, const std::string& where) {
+  if (units == "rad") return 1.0;
+  if (units == "deg") return M_PI / 180.0;
+  throw InputError(where + ": joint units: expected 'rad' or 'deg', got '" + units + "'");
+}
+
+std::vector<double> poseToRowMajor(const Pose& T) {
+  std::vector<double> m(16);
+  const Eigen::Matrix4d M = T.matrix();
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) m[r * 4 + c] = M(r, c);
+  return m;
+}
+
+Pose poseFromRowMajor(const std::vector<double>& m, const std::string& what) {
+  if (m.size() != 16) throw InputError(what + ": expected 16 numbers (row-major 4x4), got " + std::to_string(m.size()));
+  Eigen::Matrix4d M;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) M(r, c) = m[r * 4 + c];
+  return poseFromMatrix(M, what);
+}
+
+fs::path Dataset::resolve(const fs::path& relative) const {
+  if (relative.is_absolute()) return relative;
+  return folder / relative;
+}
+
+std::vector<std::size_t> Dataset::calibrationIndices() const {
+  std::vector<std::size_t> idx;
+  for (std::size_t i = 0; i < samples.size(); ++i)
+    if (!samples[i].held_out) idx.push_back(i);
+  return idx;
+}
+
+std::vector<std::size_t> Dataset::heldOutIndices() const {
+  std::vector<std::size_t> idx;
+  for (std::size_t i = 0; i < samples.size(); ++i)
+    if (samples[i].held_out) idx.push_back(i);
+  return idx;
+}
+
+std::vector<DatasetSample> loadJointCsv(const fs::path& csv, const std::string& units) {
+  const double to_rad = jointUnitToRadians(units, csv.string());
+  std::istringstream in(readTextFile(csv));
+  std::string line;
+  int line_no = 0;
+  bool have_header = false;
+  std::vector<DatasetSample> samples;
+  std::size_t n_joints = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty() || line[0] == '#' || line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const auto cells = splitCsvLine(line);
+    const std::string where = csv.string() + ": line " + std::to_string(line_no);
+    if (!have_header) {
+      if (cells.size() < 3 || cells[0] != "sample" || cells[1] != "image") {
+        throw InputError(where + ": expected the header 'sample,image,q1,...,qn'");
+      }
+      n_joints = cells.size() - 2;
+      have_header = true;
+      continue;
+    }
+    DatasetSample s;
+    s.name = cells[0];
+    if (cells.size() < 2) throw InputError(where + ": expected 'sample,image,q1..qn'");
+    s.image = cells[1];
+    if (cells.size() - 2 != n_joints) {
+      throw InputError(where + " (sample '" + s.name + "'): expected " + std::to_string(n_joints) +
+                       " joint values as the header declares, got " + std::to_string(cells.size() - 2));
+    }
+    for (std::size_t j = 2; j < cells.size(); ++j) {
+      char* end = nullptr;
+      const double v = std::strtod(cells[j].c_str(), &end);
+      if (cells[j].empty() || *end != '\0' || !std::isfinite(v)) {
+        throw InputError(where + " (sample '" + s.name + "'): column " + std::to_string(j + 1) +
+                         ": expected a number, got '" + cells[j] + "'");
+      }
+      s.q.push_back(v * to_rad);
+    }
+    samples.push_back(std::move(s));
+  }
+  if (!have_header) throw InputError(csv.string() + ": empty CSV (expected 'sample,image,q1,...,qn')");
+  return samples;
+}
+
+void saveJointCsv(const fs::path& csv, const std::vector<std::vector<double>>& q,
+                  const std::vector<std::string>& names, const std::vector<std::string>& images,
+                  const std::string& units, Overwrite policy) {
+  const double to_rad = jointUnitToRadians(units, csv.string());
+  std::ostringstream out;
+  out.precision(12);
+  const std::size_t n = q.empty() ? 0 : q[0].size();
+  out << "sample,image";
+  for (std::size_t j = 0; j < n; ++j) out << ",q" << j + 1;
+  out << "\n";
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    out << (i < names.size() ? names[i] : "s" + std::to_string(i)) << ","
+        << (i < images.size() ? images[i] : std::string());
+    for (double v : q[i]) out << "," << v / to_rad;
+    out << "\n";
+  }
+  writeTextAtomically(csv, out.str(), policy);
+}
+
+Dataset loadDataset(const fs::path& dir_or_yaml) {
+  fs::path yaml = dir_or_yaml;
+  std::error_code ec;
+  if (fs::is_directory(dir_or_yaml, ec)) yaml = dir_or_yaml / "dataset.yaml";
+  const std::string file = yaml.string();
+  const YAML::Node root = loadYamlFile(yaml);
+  checkFormat(root, "armcal.dataset", kDatasetVersion, file);
+
+  Dataset ds;
+  ds.folder = yaml.parent_path().empty() ? fs::path(".") : yaml.parent_path();
+  ds.robot_file = yamlString(root, "robot", file);
+  ds.camera_file = yamlString(root, "camera", file);
+  ds.map_file = yamlString(root, "map", file);
+  if (root["truth"]) ds.truth_file = yamlString(root, "truth", file);
+  if (root["description"]) ds.description = yamlString(root, "description", file);
+  ds.joint_units = root["joint_units"] ? yamlString(root, "joint_units", file) : "rad";
+  const double to_rad = jointUnitToRadians(ds.joint_units, file + ": field 'joint_units'");
+
+  if (root["joints_csv"]) {
+    ds.joints_csv = yamlString(root, "joints_csv", file);
+    ds.samples = loadJointCsv(ds.resolve(ds.joints_csv), ds.joint_units);
+  }
+  const YAML::Node samples = root["samples"];
+  if (samples && !samples.IsSequence()) throw InputError(file + ": field 'samples': expected a list");
+  if (samples && !ds.joints_csv.empty() && samples.size() > 0) {
+    throw InputError(file + ": give the joint readings either in 'samples' or in 'joints_csv', not both");
+  }
+  if (samples) {
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      const YAML::Node s = samples[i];
+      DatasetSample d;
+      const std::string where = file + ": samples[" + std::to_string(i) + "]";
+      d.name = s["name"] ? yamlString(s, "name", where) : "s" + std::to_string(i);
+      const std::string w = file + ": sample '" + d.name + "'";
+      d.image = yamlString(s, "image", w);
+      for (double v : yamlDoubles(s, "q", -1, w)) d.q.push_back(v * to_rad);
+      if (s["role"]) {
+        const std::string role = yamlString(s, "role", w);
+        if (role != "calibration" && role != "held_out") {
+          throw InputError(w + ": field 'role': expected 'calibration' or 'held_out', got '" + role + "'");
+        }
+        d.held_out = role == "held_out";
+      }
+      if (s["q_true"]) {
+        std::vector<double> qt;
+        for (double v : yamlDoubles(s, "q_true", -1, w)) qt.push_back(v * to_rad);
+        d.q_true = qt;
+      }
+      if (s["base_T_cam_true"]) d.base_T_cam_true = yamlPose(s, "base_T_cam_true", w);
+      ds.samples.push_back(std::move(d));
+    }
+  }
+  if (ds.samples.empty()) throw InputError(file + ": no samples (field 'samples' or 'joints_csv')");
+  std::set<std::string> names;
+  for (const auto& s : ds.samples) {
+    if (!names.insert(s.name).second) throw InputError(file + ": duplicate sample name '" + s.name + "'");
+  }
+  return ds;
+}
+
+void validateJointCount(const Dataset& ds, std::size_t n_joints) {
+  const std::string file =
+      ds.joints_csv.empty() ? (ds.folder / "dataset.yaml").string() : ds.resolve(ds.joints_csv).string();
+  for (const auto& s : ds.samples) {
+    if (s.q.size() != n_joints) {
+      throw InputError(file + ": sample '" + s.name + "': expected " + std::to_string(n_joints) +
+                       " joint values (the robot model " + ds.robot_file.string() + " has " +
+                       std::to_string(n_joints) + " joints), got " + std::to_string(s.q.size()));
+    }
+    if (s.q_true && s.q_true->size() != n_joints) {
+      throw InputError((ds.folder / "dataset.yaml").string() + ": sample '" + s.name + "': field 'q_true': expected " +
+                       std::to_string(n_joints) + " joint values, got " + std::to_string(s.q_true->size()));
+    }
+  }
+}
+
+void saveDataset(const Dataset& ds, Overwrite policy) {
+  const double to_rad = jointUnitToRadians(ds.joint_units, "dataset");
+  YAML::Emitter out;
+  out.SetDoublePrecision(12);
+  out << YAML::BeginMap;
+  out << YAML::Key << "format" << YAML::Value << "armcal.dataset";
+  out << YAML::Key << "format_version" << YAML::Value << kDatasetVersion;
+  if (!ds.description.empty()) out << YAML::Key << "description" << YAML::Value << ds.description;
+  out << YAML::Key << "robot" << YAML::Value << ds.robot_file.generic_string();
+  out << YAML::Key << "camera" << YAML::Value << ds.camera_file.generic_string();
+  out << YAML::Key << "map" << YAML::Value << ds.map_file.generic_string();
+  if (!ds.truth_file.empty()) out << YAML::Key << "truth" << YAML::Value << ds.truth_file.generic_string();
+  out << YAML::Key << "joint_units" << YAML::Value << ds.joint_units;
+  out << YAML::Key << "samples" << YAML::Value << YAML::BeginSeq;
+  for (const auto& s : ds.samples) {
+    out << YAML::BeginMap;
+    out << YAML::Key << "name" << YAML::Value << s.name;
+    out << YAML::Key << "image" << YAML::Value << s.image.generic_string();
+    out << YAML::Key << "role" << YAML::Value << (s.held_out ? "held_out" : "calibration");
+    emitJoints(out, "q", s.q, to_rad);
+    if (s.q_true) emitJoints(out, "q_true", *s.q_true, to_rad);
+    if (s.base_T_cam_true) emitPose(out, "base_T_cam_true", *s.base_T_cam_true);
+    out << YAML::EndMap;
+  }
+  out << YAML::EndSeq << YAML::EndMap;
+  writeTextAtomically(ds.folder / "dataset.yaml", std::string(out.c_str()) + "\n", policy);
+}
+
+SimulationTruth loadSimulationTruth(const fs::path& path) {
+  const std::string file = path.string();
+  const YAML::Node root = loadYamlFile(path);
+  checkFormat(root, "armcal.simulation_truth", kTruthVersion, file);
+  SimulationTruth t;
+  t.robot_file = yamlString(root, "robot", file);
+  t.ee_T_cam = yamlPose(root, "ee_T_cam", file);
+  t.base_T_map = yamlPose(root, "base_T_map", file);
+  t.joint_quantum = yamlDoubleOr(root, "joint_quantum_rad", 0.0, file);
+  if (root["quantisation_floor"]) {
+    const YAML::Node f = root["quantisation_floor"];
+    const std::string w = file + ": quantisation_floor";
+    t.floor_mean_m = yamlDouble(f, "held_out_mean_m", w);
+    t.floor_max_m = yamlDouble(f, "held_out_max_m", w);
+    t.floor_all_mean_m = yamlDouble(f, "all_mean_m", w);
+  }
+  return t;
+}
+
+void saveSimulationTruth(const fs::path& path, const SimulationTruth& t, Overwrite policy) {
+  YAML::Emitter out;
+  out.SetDoublePrecision(15);
+  out << YAML::BeginMap;
+  out << YAML::Key << "format" << YAML::Value << "armcal.simulation_truth";
+  out << YAML::Key << "format_version" << YAML::Value << kTruthVersion;
+  out << YAML::Key << "robot" << YAML::Value << t.robot_file.generic_string();
+  emitPose(out, "ee_T_cam", t.ee_T_cam);
+  emitPose(out, "base_T_map", t.base_T_map);
+  out << YAML::Key << "joint_quantum_rad" << YAML::Value << t.joint_quantum;
+  out << YAML::Key << "quantisation_floor" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "held_out_mean_m" << YAML::Value << t.floor_mean_m;
+  out << YAML::Key << "held_out_max_m" << YAML::Value << t.floor_max_m;
+  out << YAML::Key << "all_mean_m" << YAML::Value << t.floor_all_mean_m;
+  out << YAML::EndMap << YAML::EndMap;
+  writeTextAtomically(path, std::string(out.c_str()) + "\n", policy);
+}
+
+}  // namespace armcal

@@ -1,0 +1,625 @@
+#include "armcal/calibration/identification.hpp"
+
+#include <ceres/ceres.h>
+
+#include <Eigen/QR>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <numeric>
+#include <random>
+#include <sstream>
+
+#include "armcal/core/error.hpp"
+#include "armcal/kinematics/forward_kinematics.hpp"
+
+namespace armcal {
+
+namespace {
+
+constexpr int kPoseSize = 6;
+constexpr int kIntrSize = 4;
+constexpr double kLengthScale = 1e-3;  // 1 mm
+constexpr double kAngleScale = 1e-3;   // 1 mrad
+constexpr double kPixelScale = 1.0;    // 1 px
+
+/// R = Rz(c)·Ry(b)·Rx(a) for any scalar.
+template <typename T>
+Eigen::Matrix<T, 3, 3> rotZYX(const T& a, const T& b, const T& c) {
+  using std::cos;
+  using std::sin;
+  const T ca = cos(a), sa = sin(a), cb = cos(b), sb = sin(b), cc = cos(c), sc = sin(c);
+  Eigen::Matrix<T, 3, 3> R;
+  R(0, 0) = cc * cb; R(0, 1) = cc * sb * sa - sc * ca; R(0, 2) = cc * sb * ca + sc * sa;
+  R(1, 0) = sc * cb; R(1, 1) = sc * sb * sa + cc * ca; R(1, 2) = sc * sb * ca - cc * sa;
+  R(2, 0) = -sb;     R(2, 1) = cb * sa;                R(2, 2) = cb * ca;
+  return R;
+}
+
+/// Pose from (x, y, z, rx, ry, rz): translation (x, y, z), rotation Rz(rz)·Ry(ry)·Rx(rx)·R0.
+template <typename T>
+Isometry3<T> poseFromIncrement(const T* p, const Eigen::Matrix3d& R0) {
+  Isometry3<T> X = Isometry3<T>::Identity();
+  X.linear() = rotZYX(p[3], p[4], p[5]) * R0.cast<T>();
+  X.translation() << p[0], p[1], p[2];
+  return X;
+}
+
+Pose poseFromIncrementD(const double* p, const Eigen::Matrix3d& R0) {
+  Pose out = Pose::Identity();
+  out.matrix() = poseFromIncrement<double>(p, R0).matrix();
+  return out;
+}
+
+/// Residuals of the 4 corners of one marker in one sample.
+struct MarkerResidual {
+  const RobotModel* model;
+  Eigen::VectorXd q;
+  Eigen::Matrix3d R0_ee, R0_map;
+  std::array<double, 5> dist;
+  std::array<Eigen::Vector3d, 4> map_p;
+  std::array<Eigen::Vector2d, 4> q_px;
+
+  template <typename T>
+  bool operator()(T const* const* p, T* r) const {
+    const Isometry3<T> base_T_ee = model->base_T_0.cast<T>() * dhChainTransform<T, double>(*model, p[0], q.data());
+    const Isometry3<T> ee_T_cam = poseFromIncrement(p[1], R0_ee);
+    const Isometry3<T> base_T_map = poseFromIncrement(p[2], R0_map);
+    const Isometry3<T> cam_T_map = (base_T_ee * ee_T_cam).inverse(Eigen::Isometry) * base_T_map;
+    T dist_t[5];
+    for (int k = 0; k < 5; ++k) dist_t[k] = T(dist[k]);
+    for (int j = 0; j < 4; ++j) {
+      const Eigen::Matrix<T, 3, 1> cam_p = cam_T_map * map_p[j].cast<T>();
+      if (!(cam_p(2) > T(1e-9))) return false;
+      T px[2];
+      projectToPixel(p[3], dist_t, cam_p.data(), px);
+      r[2 * j] = px[0] - T(q_px[j].x());
+      r[2 * j + 1] = px[1] - T(q_px[j].y());
+    }
+    return true;
+  }
+};
+
+/// The parameter vectors, the cost functions, and their evaluation.
+struct ResidualModel {
+  const RobotModel* model = nullptr;
+  std::vector<double> dh;       // 4n
+  double ee[kPoseSize] = {0};
+  double map[kPoseSize] = {0};
+  double intr[kIntrSize] = {0};
+  Eigen::Matrix3d R0_ee = Eigen::Matrix3d::Identity(), R0_map = Eigen::Matrix3d::Identity();
+  std::vector<std::unique_ptr<ceres::CostFunction>> costs;
+  std::vector<std::size_t> cost_sample;  // sample index of each cost
+
+  std::size_t n_dh() const { return dh.size(); }
+  std::size_t n_params() const { return dh.size() + 2 * kPoseSize + kIntrSize; }
+  std::vector<double*> blocks() { return {dh.data(), ee, map, intr}; }
+
+  void init(const RobotModel& m, const CameraModel& cam, const Pose& ee_T_cam, const Pose& base_T_map,
+            const std::vector<IdentificationSample>& samples) {
+    model = &m;
+    dh = m.dhParameters();
+    R0_ee = ee_T_cam.linear();
+    R0_map = base_T_map.linear();
+    for (int k = 0; k < 3; ++k) {
+      ee[k] = ee_T_cam.translation()(k);
+      map[k] = base_T_map.translation()(k);
+      ee[k + 3] = map[k + 3] = 0;
+    }
+    const auto K = cam.intrinsics();
+    std::copy(K.begin(), K.end(), intr);
+    for (std::size_t s = 0; s < samples.size(); ++s) {
+      const auto& obs = samples[s].observation;
+      for (std::size_t m4 = 0; m4 + 3 < obs.q_px.size(); m4 += 4) {
+        auto* f = new MarkerResidual{&m, samples[s].q, R0_ee, R0_map, cam.dist, {}, {}};
+        for (int j = 0; j < 4; ++j) {
+          f->map_p[j] = obs.map_p[m4 + j];
+          f->q_px[j] = obs.q_px[m4 + j];
+        }
+        auto* cost = new ceres::DynamicAutoDiffCostFunction<MarkerResidual, 16>(f);
+        cost->AddParameterBlock(static_cast<int>(dh.size()));
+        cost->AddParameterBlock(kPoseSize);
+        cost->AddParameterBlock(kPoseSize);
+        cost->AddParameterBlock(kIntrSize);
+        cost->SetNumResiduals(8);
+        costs.emplace_back(cost);
+        cost_sample.push_back(s);
+      }
+    }
+  }
+
+  /// Residuals (and optionally the full Jacobian, all columns, unscaled) at the current values.
+  bool evaluate(Eigen::VectorXd* r, Eigen::MatrixXd* J) {
+    const std::size_t m = costs.size() * 8;
+    r->resize(static_cast<Eigen::Index>(m));
+    if (J) J->setZero(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(n_params()));
+    std::vector<double*> b = blocks();
+    const int sizes[4] = {static_cast<int>(dh.size()), kPoseSize, kPoseSize, kIntrSize};
+    std::vector<std::vector<double>> jac(4);
+    for (int k = 0; k < 4; ++k) jac[k].resize(8 * sizes[k]);
+    double* jp[4] = {jac[0].data(), jac[1].data(), jac[2].data(), jac[3].data()};
+    for (std::size_t c = 0; c < costs.size(); ++c) {
+      double res[8];
+      if (!costs[c]->Evaluate(b.data(), res, J ? jp : nullptr)) return false;
+      for (int i = 0; i < 8; ++i) (*r)(static_cast<Eigen::Index>(8 * c + i)) = res[i];
+      if (!J) continue;
+      int col0 = 0;
+      for (int k = 0; k < 4; ++k) {
+        for (int i = 0; i < 8; ++i)
+          for (int j = 0; j < sizes[k]; ++j) (*J)(static_cast<Eigen::Index>(8 * c + i), col0 + j) = jac[k][i * sizes[k] + j];
+        col0 += sizes[k];
+      }
+    }
+    return true;
+  }
+
+  Pose eeTCam() const { return poseFromIncrementD(ee, R0_ee); }
+  Pose baseTMap() const { return poseFromIncrementD(map, R0_map); }
+};
+
+std::vector<std::string> parameterNames(const RobotModel& m) {
+  std::vector<std::string> names;
+  for (int i = 0; i < m.dof(); ++i) {
+    const std::string j = m.joints[i].name.empty() ? "q" + std::to_string(i + 1) : m.joints[i].name;
+    for (const char* p : {".theta_offset", ".b", ".a", ".alpha"}) names.push_back(j + p);
+  }
+  for (const char* g : {"ee_T_cam", "base_T_map"})
+    for (const char* p : {".x", ".y", ".z", ".rx", ".ry", ".rz"}) names.push_back(std::string(g) + p);
+  for (const char* p : {"fx", "fy", "cx", "cy"}) names.push_back(p);
+  return names;
+}
+
+std::vector<double> parameterScales(const RobotModel& m) {
+  std::vector<double> s;
+  for (int i = 0; i < m.dof(); ++i) {
+    const bool rev = m.joints[i].type == JointType::kRevolute;
+    (void)rev;
+    s.insert(s.end(), {kAngleScale, kLengthScale, kLengthScale, kAngleScale});
+  }
+  for (int g = 0; g < 2; ++g) s.insert(s.end(), {kLengthScale, kLengthScale, kLengthScale, kAngleScale, kAngleScale, kAngleScale});
+  s.insert(s.end(), {kPixelScale, kPixelScale, kPixelScale, kPixelScale});
+  return s;
+}
+
+std::vector<std::string> parameterUnits(const RobotModel& m) {
+  std::vector<std::string> u;
+  for (int i = 0; i < m.dof(); ++i) u.insert(u.end(), {"rad", "m", "m", "rad"});
+  for (int g = 0; g < 2; ++g) u.insert(u.end(), {"m", "m", "m", "rad", "rad", "rad"});
+  u.insert(u.end(), {"px", "px", "px", "px"});
+  return u;
+}
+
+Eigen::MatrixXd scaleColumns(Eigen::MatrixXd J, const std::vector<double>& scales) {
+  for (Eigen::Index c = 0; c < J.cols(); ++c) J.col(c) *= scales[static_cast<std::size_t>(c)];
+  return J;
+}
+
+void checkSamples(const RobotModel& model, const std::vector<IdentificationSample>& samples) {
+  for (const auto& s : samples) {
+    if (s.q.size() != model.dof()) {
+      throw InputError("sample '" + s.name + "': expected " + std::to_string(model.dof()) +
+                       " joint values for robot '" + model.name + "', got " + std::to_string(s.q.size()));
+    }
+    if (!s.q.allFinite()) throw InputError("sample '" + s.name + "': non-finite joint value");
+    if (s.observation.q_px.empty() || s.observation.q_px.size() % 4 != 0 ||
+        s.observation.map_p.size() != s.observation.q_px.size()) {
+      throw InputError("sample '" + s.name + "': expected map corners in groups of 4, got " +
+                       std::to_string(s.observation.q_px.size()));
+    }
+  }
+}
+
+}  // namespace
+
+RobustLoss parseRobustLoss(const std::string& name, const std::string& what) {
+  if (name == "none") return RobustLoss::kNone;
+  if (name == "huber") return RobustLoss::kHuber;
+  if (name == "cauchy") return RobustLoss::kCauchy;
+  throw InputError(what + ": expected 'none', 'huber' or 'cauchy', got '" + name + "'");
+}
+
+bool IdentificationOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& e) {
+    if (error) *error = e;
+    return false;
+  };
+  if (!(loss_scale_px > 0) || !std::isfinite(loss_scale_px)) return fail("loss_scale_px must be > 0");
+  if (!(rank_tolerance > 0 && rank_tolerance < 1)) return fail("rank_tolerance must be in (0, 1)");
+  if (max_iterations < 1) return fail("max_iterations must be >= 1");
+  if (threads < 1) return fail("threads must be >= 1");
+  return true;
+}
+
+std::size_t minimumSamples(std::size_t unknowns) { return (2 * unknowns + 5) / 6; }
+
+std::vector<std::size_t> identificationPriority(std::size_t n_joints) {
+  const std::size_t n_dh = 4 * n_joints;
+  std::vector<std::size_t> order;
+  for (std::size_t k = 0; k < 6; ++k) order.push_back(n_dh + 6 + k);  // base_T_map
+  for (std::size_t k = 0; k < 6; ++k) order.push_back(n_dh + k);      // ee_T_cam
+  for (std::size_t k = 0; k < 4; ++k) order.push_back(n_dh + 12 + k); // intrinsics
+  for (std::size_t k = 0; k < n_dh; ++k) order.push_back(k);          // DH, joint by joint
+  return order;
+}
+
+IdentifiabilityAnalysis analyseIdentifiability(const Eigen::MatrixXd& J, const std::vector<std::string>& names,
+                                               double tol, const std::vector<bool>& excluded,
+                                               const std::vector<std::size_t>& order_in) {
+  const std::size_t n = static_cast<std::size_t>(J.cols());
+  std::vector<std::size_t> order = order_in;
+  if (order.empty()) {
+    order.resize(n);
+    std::iota(order.begin(), order.end(), 0);
+  }
+  IdentifiabilityAnalysis a;
+  a.identifiable.assign(n, false);
+  a.absorbed_into.assign(n, "");
+  Eigen::MatrixXd Q(J.rows(), 0);
+  std::vector<std::size_t> kept;
+  for (std::size_t c : order) {
+    if (!excluded.empty() && excluded[c]) continue;
+    const Eigen::VectorXd col = J.col(static_cast<Eigen::Index>(c));
+    const double norm = col.norm();
+    if (norm <= 0) {
+      a.absorbed_into[c] = "(no effect on the residuals)";
+      continue;
+    }
+    Eigen::VectorXd res = col;
+    for (int pass = 0; pass < 2; ++pass) res -= Q * (Q.transpose() * res);  // re-orthogonalised
+    if (res.norm() > tol * norm) {
+      Q.conservativeResize(Eigen::NoChange, Q.cols() + 1);
+      Q.col(Q.cols() - 1) = res / res.norm();
+      kept.push_back(c);
+      a.identifiable[c] = true;
+      continue;
+    }
+    // Which kept parameters absorb it: least-squares fit of its column by theirs.
+    Eigen::MatrixXd Jk(J.rows(), static_cast<Eigen::Index>(kept.size()));
+    for (std::size_t k = 0; k < kept.size(); ++k) Jk.col(static_cast<Eigen::Index>(k)) = J.col(static_cast<Eigen::Index>(kept[k]));
+    const Eigen::VectorXd w = Jk.colPivHouseholderQr().solve(col);
+    std::vector<std::size_t> idx(kept.size());
+    std::iota(idx.begin(), idx.end(), 0);
+    std::sort(idx.begin(), idx.end(), [&](std::size_t x, std::size_t y) { return std::abs(w(x)) > std::abs(w(y)); });
+    std::ostringstream os;
+    os.precision(3);
+    const double wmax = idx.empty() ? 0 : std::abs(w(idx[0]));
+    int shown = 0;
+    for (std::size_t k : idx) {
+      if (shown == 4 || std::abs(w(k)) < 0.1 * wmax) break;
+      if (shown++) os << ", ";
+      os << names[kept[k]] << " (" << w(k) << ")";
+    }
+    a.absorbed_into[c] = os.str();
+  }
+  return a;
+}
+
+Observability observability(const Eigen::MatrixXd& J, const std::vector<std::string>& names, std::size_t samples) {
+  Observability o;
+  if (J.cols() == 0) return o;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeThinV);
+  o.singular_values = svd.singularValues();
+  const Eigen::Index L = o.singular_values.size();
+  const double smin = o.singular_values(L - 1);
+  o.condition_number = smin > 0 ? o.singular_values(0) / smin : std::numeric_limits<double>::infinity();
+  double log_sum = 0;
+  for (Eigen::Index i = 0; i < L; ++i) log_sum += std::log(std::max(o.singular_values(i), 1e-300));
+  o.o1 = std::exp(log_sum / static_cast<double>(L)) / std::sqrt(static_cast<double>(std::max<std::size_t>(1, samples)));
+  const Eigen::VectorXd v = svd.matrixV().col(L - 1);
+  std::vector<Eigen::Index> idx(static_cast<std::size_t>(v.size()));
+  std::iota(idx.begin(), idx.end(), 0);
+  std::sort(idx.begin(), idx.end(), [&](Eigen::Index a, Eigen::Index b) { return std::abs(v(a)) > std::abs(v(b)); });
+  std::ostringstream os;
+  os.precision(2);
+  for (std::size_t k = 0; k < std::min<std::size_t>(3, idx.size()); ++k) {
+    if (k) os << " ";
+    os << (v(idx[k]) >= 0 ? "+" : "") << v(idx[k]) << "·" << names[static_cast<std::size_t>(idx[k])];
+  }
+  o.weakest_direction = os.str();
+  return o;
+}
+
+Eigen::MatrixXd scaledJacobian(const RobotModel& model, const CameraModel& camera, const Pose& ee_T_cam,
+                               const Pose& base_T_map, const std::vector<IdentificationSample>& samples,
+                               bool with_intrinsics, std::vector<std::string>* parameter_names) {
+  ResidualModel rm;
+  rm.init(model, camera, ee_T_cam, base_T_map, samples);
+  Eigen::VectorXd r;
+  Eigen::MatrixXd J;
+  if (!rm.evaluate(&r, &J)) throw InputError("scaledJacobian: a map corner is behind the camera");
+  J = scaleColumns(J, parameterScales(model));
+  if (parameter_names) *parameter_names = parameterNames(model);
+  if (!with_intrinsics) {
+    J.conservativeResize(Eigen::NoChange, J.cols() - kIntrSize);
+    if (parameter_names) parameter_names->resize(parameter_names->size() - kIntrSize);
+  }
+  return J;
+}
+
+IdentificationResult identifyKinematics(const IdentificationProblem& problem, const IdentificationOptions& options) {
+  std::string err;
+  if (!options.IsValid(&err)) throw InputError("identification options: " + err);
+  problem.nominal.validate("robot model");
+  checkSamples(problem.nominal, problem.samples);
+  const auto t0 = std::chrono::steady_clock::now();
+
+  const std::vector<std::string> names = parameterNames(problem.nominal);
+  const std::vector<double> scales = parameterScales(problem.nominal);
+  const std::vector<std::string> units = parameterUnits(problem.nominal);
+  const std::size_t n_dh = 4 * static_cast<std::size_t>(problem.nominal.dof());
+  const std::size_t P = names.size() - (options.refine_intrinsics ? 0 : kIntrSize);
+  const std::size_t needed = minimumSamples(P);
+  if (problem.samples.size() < needed) {
+    throw InputError("too few samples: " + std::to_string(problem.samples.size()) + " given, at least " +
+                     std::to_string(needed) + " needed for " + std::to_string(P) +
+                     " unknowns (each image fixes at most 6 pose degrees of freedom; armcal asks for twice the unknowns)");
+  }
+
+  ResidualModel rm;
+  rm.init(problem.nominal, problem.camera, problem.ee_T_cam, problem.base_T_map, problem.samples);
+
+  // Which parameters are held fixed: intrinsics unless refined, user-fixed names, and the
+  // structurally unidentifiable ones found at the starting point.
+  std::vector<bool> excluded(names.size(), false);
+  std::vector<std::string> reason(names.size());
+  if (!options.refine_intrinsics) {
+    for (std::size_t k = names.size() - kIntrSize; k < names.size(); ++k) {
+      excluded[k] = true;
+      reason[k] = "intrinsics not refined";
+    }
+  }
+  for (const auto& f : options.fixed) {
+    const auto it = std::find(names.begin(), names.end(), f);
+    if (it == names.end()) {
+      std::string all;
+      for (const auto& n : names) all += (all.empty() ? "" : ", ") + n;
+      throw InputError("fixed parameter '" + f + "' is not a parameter of this model (parameters: " + all + ")");
+    }
+    excluded[static_cast<std::size_t>(it - names.begin())] = true;
+    reason[static_cast<std::size_t>(it - names.begin())] = "fixed by user";
+  }
+  Eigen::VectorXd r;
+  Eigen::MatrixXd J;
+  if (!rm.evaluate(&r, &J)) {
+    throw InputError("identification: at the starting point a map corner is behind the camera; check the "
+                     "hand-eye initialisation (ee_T_cam, base_T_map)");
+  }
+  IdentificationResult result;
+  result.initial_rms_px = std::sqrt(r.squaredNorm() / static_cast<double>(r.size() / 2));
+  const IdentifiabilityAnalysis ana = analyseIdentifiability(scaleColumns(J, scales), names, options.rank_tolerance,
+                                                             excluded, identificationPriority(problem.nominal.dof()));
+  std::vector<bool> estimated(names.size(), false);
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    estimated[k] = !excluded[k] && ana.identifiable[k];
+    if (!excluded[k] && !ana.identifiable[k]) reason[k] = "unidentifiable";
+  }
+  const std::vector<double> start_dh = rm.dh;
+  const Pose start_ee = rm.eeTCam(), start_map = rm.baseTMap();
+
+  // The Ceres problem over the estimated parameters.
+  ceres::Problem::Options popt;
+  popt.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  popt.loss_function_ownership = ceres::TAKE_OWNERSHIP;
+  popt.manifold_ownership = ceres::TAKE_OWNERSHIP;
+  ceres::Problem cp(popt);
+  const std::vector<double*> blocks = rm.blocks();
+  for (const auto& cost : rm.costs) {
+    ceres::LossFunction* loss = nullptr;
+    const double s2 = options.loss_scale_px;
+    if (options.loss == RobustLoss::kHuber) loss = new ceres::HuberLoss(s2);
+    if (options.loss == RobustLoss::kCauchy) loss = new ceres::CauchyLoss(s2);
+    cp.AddResidualBlock(cost.get(), loss, blocks);
+  }
+  const std::size_t offsets[4] = {0, n_dh, n_dh + kPoseSize, n_dh + 2 * kPoseSize};
+  const int sizes[4] = {static_cast<int>(n_dh), kPoseSize, kPoseSize, kIntrSize};
+  for (int b = 0; b < 4; ++b) {
+    std::vector<int> constant;
+    for (int j = 0; j < sizes[b]; ++j)
+      if (!estimated[offsets[b] + static_cast<std::size_t>(j)]) constant.push_back(j);
+    if (static_cast<int>(constant.size()) == sizes[b]) {
+      cp.SetParameterBlockConstant(blocks[static_cast<std::size_t>(b)]);
+    } else if (!constant.empty()) {
+      cp.SetManifold(blocks[static_cast<std::size_t>(b)], new ceres::SubsetManifold(sizes[b], constant));
+    }
+  }
+  ceres::Solver::Options sopt;
+  sopt.linear_solver_type = ceres::DENSE_QR;
+  sopt.max_num_iterations = options.max_iterations;
+  sopt.num_threads = options.threads;
+  sopt.function_tolerance = 1e-12;
+  sopt.parameter_tolerance = 1e-12;
+  sopt.gradient_tolerance = 1e-14;
+  sopt.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(sopt, &cp, &summary);
+  result.converged = summary.termination_type == ceres::CONVERGENCE && summary.IsSolutionUsable();
+  result.message = summary.message;
+  result.iterations = static_cast<int>(summary.iterations.size()) - 1;
+
+  // Outputs.
+  result.model = problem.nominal;
+  result.model.setDhParameters(rm.dh);
+  result.ee_T_cam = rm.eeTCam();
+  result.base_T_map = rm.baseTMap();
+  result.camera = problem.camera;
+  result.camera.fx = rm.intr[0];
+  result.camera.fy = rm.intr[1];
+  result.camera.cx = rm.intr[2];
+  result.camera.cy = rm.intr[3];
+
+  if (!rm.evaluate(&r, &J)) {
+    result.converged = false;
+    result.message += " (a map corner ended behind the camera)";
+    return result;
+  }
+  const std::size_t m = static_cast<std::size_t>(r.size());
+  result.residual_count = m;
+  double max_sq = 0;
+  for (Eigen::Index i = 0; i + 1 < r.size(); i += 2) max_sq = std::max(max_sq, r(i) * r(i) + r(i + 1) * r(i + 1));
+  result.rms_px = std::sqrt(r.squaredNorm() / static_cast<double>(m / 2));
+  result.max_px = std::sqrt(max_sq);
+  for (Eigen::Index c = 0; c < r.size(); c += 8) {
+    if (std::sqrt(r.segment(c, 8).squaredNorm() / 4) > 3 * options.loss_scale_px) ++result.outlier_markers;
+  }
+
+  std::vector<std::size_t> est_idx;
+  for (std::size_t k = 0; k < names.size(); ++k)
+    if (estimated[k]) est_idx.push_back(k);
+  result.estimated_count = est_idx.size();
+  Eigen::MatrixXd Je(J.rows(), static_cast<Eigen::Index>(est_idx.size()));
+  std::vector<std::string> est_names;
+  for (std::size_t k = 0; k < est_idx.size(); ++k) {
+    Je.col(static_cast<Eigen::Index>(k)) = J.col(static_cast<Eigen::Index>(est_idx[k])) * scales[est_idx[k]];
+    est_names.push_back(names[est_idx[k]]);
+  }
+  result.observability = observability(Je, est_names, problem.samples.size());
+  // Covariance of the estimates: s²·(JᵀJ)⁻¹ in scaled units, then back to SI.
+  const double dof = static_cast<double>(m) - static_cast<double>(est_idx.size());
+  const double s2 = dof > 0 ? r.squaredNorm() / dof : 0;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(Je, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  Eigen::VectorXd inv_s2 = svd.singularValues();
+  for (Eigen::Index i = 0; i < inv_s2.size(); ++i) inv_s2(i) = inv_s2(i) > 0 ? 1.0 / (inv_s2(i) * inv_s2(i)) : 0;
+  const Eigen::MatrixXd cov = svd.matrixV() * inv_s2.asDiagonal() * svd.matrixV().transpose() * s2;
+
+  // Parameter table: start/estimate in SI; pose rotations as increments about the frame axes.
+  std::vector<double> start(names.size()), value(names.size());
+  for (std::size_t k = 0; k < n_dh; ++k) {
+    start[k] = start_dh[k];
+    value[k] = rm.dh[k];
+  }
+  for (int k = 0; k < kPoseSize; ++k) {
+    start[n_dh + k] = k < 3 ? start_ee.translation()(k) : 0.0;
+    value[n_dh + k] = rm.ee[k];
+    start[n_dh + kPoseSize + k] = k < 3 ? start_map.translation()(k) : 0.0;
+    value[n_dh + kPoseSize + k] = rm.map[k];
+  }
+  const auto K0 = problem.camera.intrinsics();
+  for (int k = 0; k < kIntrSize; ++k) {
+    start[n_dh + 2 * kPoseSize + k] = K0[static_cast<std::size_t>(k)];
+    value[n_dh + 2 * kPoseSize + k] = rm.intr[k];
+  }
+  std::size_t e = 0;
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    if (!options.refine_intrinsics && k >= names.size() - kIntrSize) break;
+    IdentifiedParameter p;
+    p.name = names[k];
+    p.unit = units[k];
+    p.start = start[k];
+    p.estimate = value[k];
+    p.estimated = estimated[k];
+    p.reason = reason[k];
+    if (estimated[k]) {
+      p.sigma = std::sqrt(std::max(0.0, cov(static_cast<Eigen::Index>(e), static_cast<Eigen::Index>(e)))) * scales[k];
+      ++e;
+    } else {
+      p.absorbed_into = ana.absorbed_into[k];
+    }
+    result.parameters.push_back(p);
+  }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+Pose baseTCam(const RobotModel& model, const Eigen::VectorXd& q, const Pose& ee_T_cam) {
+  return forwardKinematics(model, q) * ee_T_cam;
+}
+
+double PoseErrors::mean_position_m() const {
+  return position_m.empty() ? 0 : std::accumulate(position_m.begin(), position_m.end(), 0.0) / position_m.size();
+}
+double PoseErrors::max_position_m() const {
+  return position_m.empty() ? 0 : *std::max_element(position_m.begin(), position_m.end());
+}
+double PoseErrors::mean_rotation_rad() const {
+  return rotation_rad.empty() ? 0 : std::accumulate(rotation_rad.begin(), rotation_rad.end(), 0.0) / rotation_rad.size();
+}
+double PoseErrors::max_rotation_rad() const {
+  return rotation_rad.empty() ? 0 : *std::max_element(rotation_rad.begin(), rotation_rad.end());
+}
+
+PoseErrors predictionErrors(const RobotModel& model, const Pose& ee_T_cam, const Pose& base_T_map,
+                            const std::vector<Eigen::VectorXd>& q, const std::vector<Pose>& map_T_cam_ref) {
+  if (q.size() != map_T_cam_ref.size()) throw InputError("predictionErrors: list sizes differ");
+  PoseErrors e;
+  const Pose map_T_base = base_T_map.inverse();
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    const Pose map_T_cam = map_T_base * baseTCam(model, q[i], ee_T_cam);
+    e.position_m.push_back((map_T_cam.translation() - map_T_cam_ref[i].translation()).norm());
+    e.rotation_rad.push_back(rotationAngleBetween(map_T_cam.linear(), map_T_cam_ref[i].linear()));
+  }
+  return e;
+}
+
+double reprojectionRms(const RobotModel& model, const CameraModel& camera, const Pose& ee_T_cam,
+                       const Pose& base_T_map, const std::vector<IdentificationSample>& samples) {
+  double sum = 0;
+  std::size_t n = 0;
+  for (const auto& s : samples) {
+    const Pose cam_T_map = baseTCam(model, s.q, ee_T_cam).inverse() * base_T_map;
+    for (std::size_t i = 0; i < s.observation.q_px.size(); ++i) {
+      const Eigen::Vector3d cam_p = cam_T_map * s.observation.map_p[i];
+      if (cam_p.z() <= 0) return std::numeric_limits<double>::infinity();
+      sum += (camera.project(cam_p) - s.observation.q_px[i]).squaredNorm();
+      ++n;
+    }
+  }
+  return n ? std::sqrt(sum / static_cast<double>(n)) : 0;
+}
+
+CrossValidation crossValidate(const IdentificationProblem& problem, const IdentificationOptions& options, int folds,
+                              unsigned seed) {
+  if (folds < 2) throw InputError("cross-validation: need at least 2 folds, got " + std::to_string(folds));
+  const std::size_t n = problem.samples.size();
+  if (static_cast<std::size_t>(folds) > n) {
+    throw InputError("cross-validation: " + std::to_string(folds) + " folds but only " + std::to_string(n) + " samples");
+  }
+  std::vector<std::size_t> idx(n);
+  std::iota(idx.begin(), idx.end(), 0);
+  std::mt19937 rng(seed);
+  std::shuffle(idx.begin(), idx.end(), rng);
+  CrossValidation cv;
+  cv.folds = folds;
+  double sum_sq = 0, sum_pos = 0;
+  std::size_t corners = 0, held = 0;
+  for (int f = 0; f < folds; ++f) {
+    const std::size_t b = n * static_cast<std::size_t>(f) / static_cast<std::size_t>(folds);
+    const std::size_t e = n * static_cast<std::size_t>(f + 1) / static_cast<std::size_t>(folds);
+    IdentificationProblem train = problem;
+    train.samples.clear();
+    std::vector<IdentificationSample> test;
+    for (std::size_t k = 0; k < n; ++k) ((k >= b && k < e) ? test : train.samples).push_back(problem.samples[idx[k]]);
+    IdentificationResult fit;
+    try {
+      fit = identifyKinematics(train, options);
+    } catch (const InputError&) {
+      ++cv.failed_folds;
+      continue;
+    }
+    if (!fit.converged) {
+      ++cv.failed_folds;
+      continue;
+    }
+    const double rms = reprojectionRms(fit.model, fit.camera, fit.ee_T_cam, fit.base_T_map, test);
+    double pos = 0;
+    std::size_t c = 0;
+    for (const auto& s : test) {
+      c += s.observation.q_px.size();
+      const Pose map_T_cam_vision = estimateCamTMap(s.observation, fit.camera).inverse();
+      const Pose map_T_cam = fit.base_T_map.inverse() * baseTCam(fit.model, s.q, fit.ee_T_cam);
+      pos += (map_T_cam.translation() - map_T_cam_vision.translation()).norm();
+    }
+    cv.fold_rms_px.push_back(rms);
+    cv.fold_position_m.push_back(test.empty() ? 0 : pos / static_cast<double>(test.size()));
+    sum_sq += rms * rms * static_cast<double>(c);
+    corners += c;
+    sum_pos += pos;
+    held += test.size();
+  }
+  cv.rms_px = corners ? std::sqrt(sum_sq / static_cast<double>(corners)) : 0;
+  cv.mean_position_m = held ? sum_pos / static_cast<double>(held) : 0;
+  return cv;
+}
+
+}  // namespace armcal

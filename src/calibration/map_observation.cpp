@@ -1,0 +1,144 @@
+#include "armcal/calibration/map_observation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/aruco.hpp>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "armcal/core/error.hpp"
+
+namespace armcal {
+
+namespace {
+std::vector<cv::Point3d> toCv(const std::vector<Eigen::Vector3d>& p) {
+  std::vector<cv::Point3d> out;
+  for (const auto& v : p) out.emplace_back(v.x(), v.y(), v.z());
+  return out;
+}
+std::vector<cv::Point2d> toCv(const std::vector<Eigen::Vector2d>& p) {
+  std::vector<cv::Point2d> out;
+  for (const auto& v : p) out.emplace_back(v.x(), v.y());
+  return out;
+}
+}  // namespace
+
+MapObservation observeMap(const cv::Mat& image, const MarkerMap& map, const CameraModel& camera) {
+  if (image.empty()) throw InputError("observeMap: empty image");
+  cv::Mat gray = image;
+  if (image.channels() == 3) cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
+  if (gray.type() != CV_8UC1) throw InputError("observeMap: expected an 8-bit image");
+  if (gray.cols != camera.width || gray.rows != camera.height) {
+    throw InputError("observeMap: image is " + std::to_string(gray.cols) + "x" + std::to_string(gray.rows) +
+                     " but the camera is " + std::to_string(camera.width) + "x" + std::to_string(camera.height));
+  }
+  // Candidate search on a downscaled copy (markers are hundreds of pixels wide in a 5 MP frame),
+  // then sub-pixel corners at full resolution.
+  int scale = 1;
+  while (gray.cols / (scale + 1) >= 640 && gray.cols / scale > 800) ++scale;
+  cv::Mat small = gray;
+  if (scale > 1) cv::resize(gray, small, cv::Size(gray.cols / scale, gray.rows / scale), 0, 0, cv::INTER_AREA);
+  std::vector<int> ids;
+  std::vector<std::vector<cv::Point2f>> corners;
+  cv::Ptr<cv::aruco::DetectorParameters> params = cv::aruco::DetectorParameters::create();
+  cv::aruco::detectMarkers(small, map.dictionary, corners, ids, params);
+
+  MapObservation obs;
+  std::vector<std::pair<int, std::size_t>> order;
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    if (map.indexOf(ids[k]) >= 0) order.emplace_back(ids[k], k);
+  }
+  std::sort(order.begin(), order.end());
+  for (std::size_t k = 0; k + 1 < order.size(); ++k) {
+    if (order[k].first == order[k + 1].first) {  // an id seen twice cannot be trusted: drop both
+      const int dup = order[k].first;
+      order.erase(std::remove_if(order.begin(), order.end(), [&](const auto& o) { return o.first == dup; }),
+                  order.end());
+      k = static_cast<std::size_t>(-1);
+    }
+  }
+  for (const auto& [id, k] : order) {
+    std::vector<cv::Point2f> c = corners[k];
+    for (auto& p : c) p = cv::Point2f((p.x + 0.5f) * scale - 0.5f, (p.y + 0.5f) * scale - 0.5f);
+    const double side = cv::norm(c[0] - c[1]);
+    const int win = std::max(3, std::min(25, static_cast<int>(side / 12)));
+    cv::cornerSubPix(gray, c, cv::Size(win, win), cv::Size(-1, -1),
+                     cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 50, 1e-3));
+    const int index = map.indexOf(id);
+    const auto map_corners = map.cornersInMap(static_cast<std::size_t>(index));
+    obs.marker_ids.push_back(id);
+    for (int j = 0; j < 4; ++j) {
+      obs.map_p.push_back(map_corners[j]);
+      obs.q_px.emplace_back(c[j].x, c[j].y);
+    }
+  }
+  return obs;
+}
+
+Pose estimateCamTMap(const MapObservation& obs, const CameraModel& camera) {
+  if (obs.q_px.size() < 4) {
+    throw NotFoundError("estimateCamTMap: need at least one marker (4 corners), got " +
+                        std::to_string(obs.q_px.size()) + " corners");
+  }
+  const auto object = toCv(obs.map_p);
+  const auto image = toCv(obs.q_px);
+  cv::Mat rvec, tvec;
+  // IPPE: the map is planar (z = 0 in the map frame); exact for 4 or more coplanar corners.
+  cv::solvePnP(object, image, camera.cameraMatrix(), camera.distCoeffs(), rvec, tvec, false, cv::SOLVEPNP_IPPE);
+  cv::solvePnPRefineLM(object, image, camera.cameraMatrix(), camera.distCoeffs(), rvec, tvec);
+  return fromRvecTvec(cv::Vec3d(rvec.at<double>(0), rvec.at<double>(1), rvec.at<double>(2)),
+                      cv::Vec3d(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2)));
+}
+
+double observationRms(const MapObservation& obs, const CameraModel& camera, const Pose& cam_T_map) {
+  if (obs.q_px.empty()) return 0;
+  double sum = 0;
+  for (std::size_t i = 0; i < obs.q_px.size(); ++i) {
+    sum += (camera.project(cam_T_map * obs.map_p[i]) - obs.q_px[i]).squaredNorm();
+  }
+  return std::sqrt(sum / static_cast<double>(obs.q_px.size()));
+}
+
+MapObservation projectMap(const MarkerMap& map, const CameraModel& camera, const Pose& cam_T_map,
+                          double margin_px) {
+  MapObservation obs;
+  for (std::size_t m = 0; m < map.markers.size(); ++m) {
+    const auto corners = map.cornersInMap(m);
+    std::array<Eigen::Vector2d, 4> px;
+    bool inside = true;
+    for (int j = 0; j < 4 && inside; ++j) {
+      const Eigen::Vector3d cam_p = cam_T_map * corners[j];
+      // Stay well inside the field where the distortion polynomial is monotonic.
+      if (cam_p.z() <= 1e-6 || std::hypot(cam_p.x() / cam_p.z(), cam_p.y() / cam_p.z()) > 1.5) {
+        inside = false;
+        break;
+      }
+      px[j] = camera.project(cam_p);
+      inside = px[j].x() >= -0.5 + margin_px && px[j].x() <= camera.width - 0.5 - margin_px &&
+               px[j].y() >= -0.5 + margin_px && px[j].y() <= camera.height - 0.5 - margin_px;
+    }
+    if (!inside) continue;
+    obs.marker_ids.push_back(map.markers[m].id);
+    for (int j = 0; j < 4; ++j) {
+      obs.map_p.push_back(corners[j]);
+      obs.q_px.push_back(px[j]);
+    }
+  }
+  return obs;
+}
+
+MapView predictMapView(const MarkerMap& map, const CameraModel& camera, const Pose& cam_T_map,
+                       const ViewCriteria& criteria) {
+  MapView v;
+  const Pose map_T_cam = cam_T_map.inverse();
+  const Eigen::Vector3d map_p_cam = map_T_cam.translation();
+  v.distance = map_p_cam.norm();
+  v.view_angle = v.distance > 0 ? std::acos(std::clamp(map_p_cam.z() / v.distance, -1.0, 1.0)) : M_PI;
+  v.markers_inside = static_cast<int>(projectMap(map, camera, cam_T_map, criteria.margin_px).markers());
+  const double need = criteria.min_marker_fraction * static_cast<double>(map.markers.size());
+  v.usable = v.markers_inside >= std::max(1.0, std::ceil(need - 1e-9)) && v.distance >= criteria.min_distance &&
+             v.distance <= criteria.max_distance && v.view_angle <= criteria.max_view_angle;
+  return v;
+}
+
+}  // namespace armcal
