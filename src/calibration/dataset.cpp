@@ -190,6 +190,8 @@ Dataset loadDataset(const fs::path& dir_or_yaml) {
   if (root["description"]) ds.description = yamlString(root, "description", file);
   ds.joint_units = root["joint_units"] ? yamlString(root, "joint_units", file) : "rad";
   const double to_rad = jointUnitToRadians(ds.joint_units, file + ": field 'joint_units'");
+  ds.joint_resolution = yamlDoubleOr(root, "joint_resolution", 0.0, file) * to_rad;
+  if (ds.joint_resolution < 0) throw InputError(file + ": field 'joint_resolution': expected a value >= 0");
 
   if (root["joints_csv"]) {
     ds.joints_csv = yamlString(root, "joints_csv", file);
@@ -262,6 +264,7 @@ void saveDataset(const Dataset& ds, Overwrite policy) {
   out << YAML::Key << "map" << YAML::Value << ds.map_file.generic_string();
   if (!ds.truth_file.empty()) out << YAML::Key << "truth" << YAML::Value << ds.truth_file.generic_string();
   out << YAML::Key << "joint_units" << YAML::Value << ds.joint_units;
+  if (ds.joint_resolution > 0) out << YAML::Key << "joint_resolution" << YAML::Value << ds.joint_resolution / to_rad;
   out << YAML::Key << "samples" << YAML::Value << YAML::BeginSeq;
   for (const auto& s : ds.samples) {
     out << YAML::BeginMap;

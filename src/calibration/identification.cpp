@@ -2,6 +2,7 @@
 
 #include <ceres/ceres.h>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 #include <Eigen/SVD>
 #include <algorithm>
@@ -61,10 +62,13 @@ struct MarkerResidual {
   std::array<double, 5> dist;
   std::array<Eigen::Vector3d, 4> map_p;
   std::array<Eigen::Vector2d, 4> q_px;
+  double weight = 1;  // 1 / σ_px
 
   template <typename T>
   bool operator()(T const* const* p, T* r) const {
-    const Isometry3<T> base_T_ee = model->base_T_0.cast<T>() * dhChainTransform<T, double>(*model, p[0], q.data());
+    std::vector<T> q_t(static_cast<std::size_t>(q.size()));
+    for (Eigen::Index i = 0; i < q.size(); ++i) q_t[static_cast<std::size_t>(i)] = T(q(i)) + p[4][i];
+    const Isometry3<T> base_T_ee = model->base_T_0.cast<T>() * dhChainTransform<T, T>(*model, p[0], q_t.data());
     const Isometry3<T> ee_T_cam = poseFromIncrement(p[1], R0_ee);
     const Isometry3<T> base_T_map = poseFromIncrement(p[2], R0_map);
     const Isometry3<T> cam_T_map = (base_T_ee * ee_T_cam).inverse(Eigen::Isometry) * base_T_map;
@@ -75,11 +79,32 @@ struct MarkerResidual {
       if (!(cam_p(2) > T(1e-9))) return false;
       T px[2];
       projectToPixel(p[3], dist_t, cam_p.data(), px);
-      r[2 * j] = px[0] - T(q_px[j].x());
-      r[2 * j + 1] = px[1] - T(q_px[j].y());
+      r[2 * j] = (px[0] - T(q_px[j].x())) * weight;
+      r[2 * j + 1] = (px[1] - T(q_px[j].y())) * weight;
     }
     return true;
   }
+};
+
+/// Prior on one sample's joint corrections: r = δq / σ_q.
+class JointPrior : public ceres::CostFunction {
+ public:
+  JointPrior(int n, double weight) : weight_(weight) {
+    set_num_residuals(n);
+    mutable_parameter_block_sizes()->push_back(n);
+  }
+  bool Evaluate(double const* const* p, double* r, double** J) const override {
+    const int n = num_residuals();
+    for (int i = 0; i < n; ++i) r[i] = weight_ * p[0][i];
+    if (J && J[0]) {
+      for (int i = 0; i < n * n; ++i) J[0][i] = 0;
+      for (int i = 0; i < n; ++i) J[0][i * n + i] = weight_;
+    }
+    return true;
+  }
+
+ private:
+  double weight_;
 };
 
 /// The parameter vectors, the cost functions, and their evaluation.
@@ -90,16 +115,20 @@ struct ResidualModel {
   double map[kPoseSize] = {0};
   double intr[kIntrSize] = {0};
   Eigen::Matrix3d R0_ee = Eigen::Matrix3d::Identity(), R0_map = Eigen::Matrix3d::Identity();
+  std::vector<std::vector<double>> dq;   // per sample: joint corrections (rad)
+  double weight = 1;                      // 1 / σ_px
   std::vector<std::unique_ptr<ceres::CostFunction>> costs;
   std::vector<std::size_t> cost_sample;  // sample index of each cost
 
   std::size_t n_dh() const { return dh.size(); }
   std::size_t n_params() const { return dh.size() + 2 * kPoseSize + kIntrSize; }
-  std::vector<double*> blocks() { return {dh.data(), ee, map, intr}; }
+  std::vector<double*> blocks(std::size_t sample) { return {dh.data(), ee, map, intr, dq[sample].data()}; }
 
   void init(const RobotModel& m, const CameraModel& cam, const Pose& ee_T_cam, const Pose& base_T_map,
-            const std::vector<IdentificationSample>& samples) {
+            const std::vector<IdentificationSample>& samples, double w = 1.0) {
     model = &m;
+    weight = w;
+    dq.assign(samples.size(), std::vector<double>(static_cast<std::size_t>(m.dof()), 0.0));
     dh = m.dhParameters();
     R0_ee = ee_T_cam.linear();
     R0_map = base_T_map.linear();
@@ -113,7 +142,7 @@ struct ResidualModel {
     for (std::size_t s = 0; s < samples.size(); ++s) {
       const auto& obs = samples[s].observation;
       for (std::size_t m4 = 0; m4 + 3 < obs.q_px.size(); m4 += 4) {
-        auto* f = new MarkerResidual{&m, samples[s].q, R0_ee, R0_map, cam.dist, {}, {}};
+        auto* f = new MarkerResidual{&m, samples[s].q, R0_ee, R0_map, cam.dist, {}, {}, weight};
         for (int j = 0; j < 4; ++j) {
           f->map_p[j] = obs.map_p[m4 + j];
           f->q_px[j] = obs.q_px[m4 + j];
@@ -123,6 +152,7 @@ struct ResidualModel {
         cost->AddParameterBlock(kPoseSize);
         cost->AddParameterBlock(kPoseSize);
         cost->AddParameterBlock(kIntrSize);
+        cost->AddParameterBlock(m.dof());
         cost->SetNumResiduals(8);
         costs.emplace_back(cost);
         cost_sample.push_back(s);
@@ -130,26 +160,35 @@ struct ResidualModel {
     }
   }
 
-  /// Residuals (and optionally the full Jacobian, all columns, unscaled) at the current values.
-  bool evaluate(Eigen::VectorXd* r, Eigen::MatrixXd* J) {
+  /// Residuals (weighted) and optionally the Jacobians (weighted, unscaled): J over the model
+  /// parameters (all columns) and Jq over each row's own joint corrections (n columns).
+  bool evaluate(Eigen::VectorXd* r, Eigen::MatrixXd* J, Eigen::MatrixXd* Jq = nullptr) {
     const std::size_t m = costs.size() * 8;
+    const int n = model->dof();
     r->resize(static_cast<Eigen::Index>(m));
     if (J) J->setZero(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(n_params()));
-    std::vector<double*> b = blocks();
-    const int sizes[4] = {static_cast<int>(dh.size()), kPoseSize, kPoseSize, kIntrSize};
-    std::vector<std::vector<double>> jac(4);
-    for (int k = 0; k < 4; ++k) jac[k].resize(8 * sizes[k]);
-    double* jp[4] = {jac[0].data(), jac[1].data(), jac[2].data(), jac[3].data()};
+    if (Jq) Jq->setZero(static_cast<Eigen::Index>(m), n);
+    const int sizes[5] = {static_cast<int>(dh.size()), kPoseSize, kPoseSize, kIntrSize, n};
+    std::vector<std::vector<double>> jac(5);
+    for (int k = 0; k < 5; ++k) jac[k].resize(8 * sizes[k]);
+    double* jp[5] = {jac[0].data(), jac[1].data(), jac[2].data(), jac[3].data(), jac[4].data()};
     for (std::size_t c = 0; c < costs.size(); ++c) {
       double res[8];
-      if (!costs[c]->Evaluate(b.data(), res, J ? jp : nullptr)) return false;
+      std::vector<double*> b = blocks(cost_sample[c]);
+      if (!costs[c]->Evaluate(b.data(), res, (J || Jq) ? jp : nullptr)) return false;
       for (int i = 0; i < 8; ++i) (*r)(static_cast<Eigen::Index>(8 * c + i)) = res[i];
-      if (!J) continue;
-      int col0 = 0;
-      for (int k = 0; k < 4; ++k) {
+      const Eigen::Index row0 = static_cast<Eigen::Index>(8 * c);
+      if (J) {
+        int col0 = 0;
+        for (int k = 0; k < 4; ++k) {
+          for (int i = 0; i < 8; ++i)
+            for (int j = 0; j < sizes[k]; ++j) (*J)(row0 + i, col0 + j) = jac[k][i * sizes[k] + j];
+          col0 += sizes[k];
+        }
+      }
+      if (Jq) {
         for (int i = 0; i < 8; ++i)
-          for (int j = 0; j < sizes[k]; ++j) (*J)(static_cast<Eigen::Index>(8 * c + i), col0 + j) = jac[k][i * sizes[k] + j];
-        col0 += sizes[k];
+          for (int j = 0; j < n; ++j) (*Jq)(row0 + i, j) = jac[4][i * n + j];
       }
     }
     return true;
@@ -321,14 +360,55 @@ Observability observability(const Eigen::MatrixXd& J, const std::vector<std::str
   return o;
 }
 
+Eigen::MatrixXd sampleInformation(const Eigen::MatrixXd& Jm, const Eigen::MatrixXd& Jq, double pixel_sigma,
+                                  double joint_sigma) {
+  const double w2 = 1.0 / (pixel_sigma * pixel_sigma);
+  Eigen::MatrixXd A = Jm.transpose() * Jm * w2;
+  if (joint_sigma > 0 && Jq.cols() > 0) {
+    const Eigen::MatrixXd B = Jm.transpose() * Jq * w2;
+    Eigen::MatrixXd C = Jq.transpose() * Jq * w2;
+    C.diagonal().array() += 1.0 / (joint_sigma * joint_sigma);
+    A -= B * C.ldlt().solve(B.transpose());
+  }
+  return A;
+}
+
+Observability observabilityFromInformation(const Eigen::MatrixXd& I, const std::vector<std::string>& names,
+                                           std::size_t samples) {
+  Observability o;
+  if (I.cols() == 0) return o;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (I + I.transpose()));
+  const Eigen::Index L = I.cols();
+  o.singular_values.resize(L);
+  for (Eigen::Index i = 0; i < L; ++i) o.singular_values(i) = std::sqrt(std::max(0.0, eig.eigenvalues()(L - 1 - i)));
+  const double smin = o.singular_values(L - 1);
+  o.condition_number = smin > 0 ? o.singular_values(0) / smin : std::numeric_limits<double>::infinity();
+  double log_sum = 0;
+  for (Eigen::Index i = 0; i < L; ++i) log_sum += std::log(std::max(o.singular_values(i), 1e-300));
+  o.o1 = std::exp(log_sum / static_cast<double>(L)) / std::sqrt(static_cast<double>(std::max<std::size_t>(1, samples)));
+  const Eigen::VectorXd v = eig.eigenvectors().col(0);
+  std::vector<Eigen::Index> idx(static_cast<std::size_t>(v.size()));
+  std::iota(idx.begin(), idx.end(), 0);
+  std::sort(idx.begin(), idx.end(), [&](Eigen::Index a, Eigen::Index b) { return std::abs(v(a)) > std::abs(v(b)); });
+  std::ostringstream os;
+  os.precision(2);
+  for (std::size_t k = 0; k < std::min<std::size_t>(3, idx.size()); ++k) {
+    if (k) os << " ";
+    os << (v(idx[k]) >= 0 ? "+" : "") << v(idx[k]) << "·" << names[static_cast<std::size_t>(idx[k])];
+  }
+  o.weakest_direction = os.str();
+  return o;
+}
+
 Eigen::MatrixXd scaledJacobian(const RobotModel& model, const CameraModel& camera, const Pose& ee_T_cam,
                                const Pose& base_T_map, const std::vector<IdentificationSample>& samples,
-                               bool with_intrinsics, std::vector<std::string>* parameter_names) {
+                               bool with_intrinsics, std::vector<std::string>* parameter_names,
+                               Eigen::MatrixXd* J_joints) {
   ResidualModel rm;
   rm.init(model, camera, ee_T_cam, base_T_map, samples);
   Eigen::VectorXd r;
   Eigen::MatrixXd J;
-  if (!rm.evaluate(&r, &J)) throw InputError("scaledJacobian: a map corner is behind the camera");
+  if (!rm.evaluate(&r, &J, J_joints)) throw InputError("scaledJacobian: a map corner is behind the camera");
   J = scaleColumns(J, parameterScales(model));
   if (parameter_names) *parameter_names = parameterNames(model);
   if (!with_intrinsics) {
@@ -358,7 +438,9 @@ IdentificationResult identifyKinematics(const IdentificationProblem& problem, co
   }
 
   ResidualModel rm;
-  rm.init(problem.nominal, problem.camera, problem.ee_T_cam, problem.base_T_map, problem.samples);
+  rm.init(problem.nominal, problem.camera, problem.ee_T_cam, problem.base_T_map, problem.samples,
+          1.0 / options.pixel_sigma);
+  const bool eiv = options.joint_sigma > 0;
 
   // Which parameters are held fixed: intrinsics unless refined, user-fixed names, and the
   // structurally unidentifiable ones found at the starting point.
@@ -381,13 +463,13 @@ IdentificationResult identifyKinematics(const IdentificationProblem& problem, co
     reason[static_cast<std::size_t>(it - names.begin())] = "fixed by user";
   }
   Eigen::VectorXd r;
-  Eigen::MatrixXd J;
+  Eigen::MatrixXd J, Jq;
   if (!rm.evaluate(&r, &J)) {
     throw InputError("identification: at the starting point a map corner is behind the camera; check the "
                      "hand-eye initialisation (ee_T_cam, base_T_map)");
   }
   IdentificationResult result;
-  result.initial_rms_px = std::sqrt(r.squaredNorm() / static_cast<double>(r.size() / 2));
+  result.initial_rms_px = std::sqrt(r.squaredNorm() / static_cast<double>(r.size() / 2)) * options.pixel_sigma;
   const IdentifiabilityAnalysis ana = analyseIdentifiability(scaleColumns(J, scales), names, options.rank_tolerance,
                                                              excluded, identificationPriority(problem.nominal.dof()));
   std::vector<bool> estimated(names.size(), false);
@@ -398,34 +480,50 @@ IdentificationResult identifyKinematics(const IdentificationProblem& problem, co
   const std::vector<double> start_dh = rm.dh;
   const Pose start_ee = rm.eeTCam(), start_map = rm.baseTMap();
 
-  // The Ceres problem over the estimated parameters.
+  // The Ceres problem over the estimated parameters (+ the joint corrections when eiv).
   ceres::Problem::Options popt;
   popt.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   popt.loss_function_ownership = ceres::TAKE_OWNERSHIP;
   popt.manifold_ownership = ceres::TAKE_OWNERSHIP;
   ceres::Problem cp(popt);
-  const std::vector<double*> blocks = rm.blocks();
-  for (const auto& cost : rm.costs) {
+  const double loss_scale = options.loss_scale_px / options.pixel_sigma;  // residuals are in σ units
+  for (std::size_t c = 0; c < rm.costs.size(); ++c) {
     ceres::LossFunction* loss = nullptr;
-    const double s2 = options.loss_scale_px;
-    if (options.loss == RobustLoss::kHuber) loss = new ceres::HuberLoss(s2);
-    if (options.loss == RobustLoss::kCauchy) loss = new ceres::CauchyLoss(s2);
-    cp.AddResidualBlock(cost.get(), loss, blocks);
+    if (options.loss == RobustLoss::kHuber) loss = new ceres::HuberLoss(loss_scale);
+    if (options.loss == RobustLoss::kCauchy) loss = new ceres::CauchyLoss(loss_scale);
+    cp.AddResidualBlock(rm.costs[c].get(), loss, rm.blocks(rm.cost_sample[c]));
+  }
+  std::vector<std::unique_ptr<ceres::CostFunction>> priors;
+  for (auto& d : rm.dq) {
+    if (eiv) {
+      priors.emplace_back(new JointPrior(problem.nominal.dof(), 1.0 / options.joint_sigma));
+      cp.AddResidualBlock(priors.back().get(), nullptr, d.data());
+    } else {
+      cp.SetParameterBlockConstant(d.data());
+    }
   }
   const std::size_t offsets[4] = {0, n_dh, n_dh + kPoseSize, n_dh + 2 * kPoseSize};
   const int sizes[4] = {static_cast<int>(n_dh), kPoseSize, kPoseSize, kIntrSize};
+  double* model_blocks[4] = {rm.dh.data(), rm.ee, rm.map, rm.intr};
   for (int b = 0; b < 4; ++b) {
     std::vector<int> constant;
     for (int j = 0; j < sizes[b]; ++j)
       if (!estimated[offsets[b] + static_cast<std::size_t>(j)]) constant.push_back(j);
     if (static_cast<int>(constant.size()) == sizes[b]) {
-      cp.SetParameterBlockConstant(blocks[static_cast<std::size_t>(b)]);
+      cp.SetParameterBlockConstant(model_blocks[b]);
     } else if (!constant.empty()) {
-      cp.SetManifold(blocks[static_cast<std::size_t>(b)], new ceres::SubsetManifold(sizes[b], constant));
+      cp.SetManifold(model_blocks[b], new ceres::SubsetManifold(sizes[b], constant));
     }
   }
   ceres::Solver::Options sopt;
   sopt.linear_solver_type = ceres::DENSE_QR;
+  if (eiv) {
+    sopt.linear_solver_type = ceres::DENSE_SCHUR;
+    auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+    for (auto& d : rm.dq) ordering->AddElementToGroup(d.data(), 0);
+    for (double* b : model_blocks) ordering->AddElementToGroup(b, 1);
+    sopt.linear_solver_ordering = ordering;
+  }
   sopt.max_num_iterations = options.max_iterations;
   sopt.num_threads = options.threads;
   sopt.function_tolerance = 1e-12;
@@ -449,39 +547,59 @@ IdentificationResult identifyKinematics(const IdentificationProblem& problem, co
   result.camera.cx = rm.intr[2];
   result.camera.cy = rm.intr[3];
 
-  if (!rm.evaluate(&r, &J)) {
+  if (!rm.evaluate(&r, &J, &Jq)) {
     result.converged = false;
     result.message += " (a map corner ended behind the camera)";
     return result;
   }
+  // Pixel statistics with the joint corrections applied (what the fit explains).
   const std::size_t m = static_cast<std::size_t>(r.size());
   result.residual_count = m;
+  const Eigen::VectorXd r_px = r * options.pixel_sigma;
   double max_sq = 0;
-  for (Eigen::Index i = 0; i + 1 < r.size(); i += 2) max_sq = std::max(max_sq, r(i) * r(i) + r(i + 1) * r(i + 1));
-  result.rms_px = std::sqrt(r.squaredNorm() / static_cast<double>(m / 2));
+  for (Eigen::Index i = 0; i + 1 < r_px.size(); i += 2) max_sq = std::max(max_sq, r_px(i) * r_px(i) + r_px(i + 1) * r_px(i + 1));
+  result.rms_px = std::sqrt(r_px.squaredNorm() / static_cast<double>(m / 2));
   result.max_px = std::sqrt(max_sq);
-  for (Eigen::Index c = 0; c < r.size(); c += 8) {
-    if (std::sqrt(r.segment(c, 8).squaredNorm() / 4) > 3 * options.loss_scale_px) ++result.outlier_markers;
+  for (Eigen::Index c = 0; c < r_px.size(); c += 8) {
+    if (std::sqrt(r_px.segment(c, 8).squaredNorm() / 4) > 3 * options.loss_scale_px) ++result.outlier_markers;
   }
+  double prior_sq = 0;
+  for (const auto& d : rm.dq)
+    for (double v : d) prior_sq += eiv ? (v / options.joint_sigma) * (v / options.joint_sigma) : 0.0;
 
   std::vector<std::size_t> est_idx;
   for (std::size_t k = 0; k < names.size(); ++k)
     if (estimated[k]) est_idx.push_back(k);
   result.estimated_count = est_idx.size();
-  Eigen::MatrixXd Je(J.rows(), static_cast<Eigen::Index>(est_idx.size()));
+  const Eigen::Index L = static_cast<Eigen::Index>(est_idx.size());
+  Eigen::MatrixXd Je(J.rows(), L);
   std::vector<std::string> est_names;
   for (std::size_t k = 0; k < est_idx.size(); ++k) {
     Je.col(static_cast<Eigen::Index>(k)) = J.col(static_cast<Eigen::Index>(est_idx[k])) * scales[est_idx[k]];
     est_names.push_back(names[est_idx[k]]);
   }
-  result.observability = observability(Je, est_names, problem.samples.size());
-  // Covariance of the estimates: s²·(JᵀJ)⁻¹ in scaled units, then back to SI.
-  const double dof = static_cast<double>(m) - static_cast<double>(est_idx.size());
-  const double s2 = dof > 0 ? r.squaredNorm() / dof : 0;
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(Je, Eigen::ComputeThinU | Eigen::ComputeThinV);
-  Eigen::VectorXd inv_s2 = svd.singularValues();
-  for (Eigen::Index i = 0; i < inv_s2.size(); ++i) inv_s2(i) = inv_s2(i) > 0 ? 1.0 / (inv_s2(i) * inv_s2(i)) : 0;
-  const Eigen::MatrixXd cov = svd.matrixV() * inv_s2.asDiagonal() * svd.matrixV().transpose() * s2;
+  // Marginal information of the model parameters, sample by sample (Schur complement of the δq).
+  // J, Jq are already weighted by 1/σ_px, so sampleInformation gets σ_px = 1.
+  Eigen::MatrixXd info = Eigen::MatrixXd::Zero(L, L);
+  {
+    std::size_t c = 0;
+    while (c < rm.costs.size()) {
+      std::size_t e = c;
+      while (e < rm.costs.size() && rm.cost_sample[e] == rm.cost_sample[c]) ++e;
+      const Eigen::Index row0 = static_cast<Eigen::Index>(8 * c), rows = static_cast<Eigen::Index>(8 * (e - c));
+      info += sampleInformation(Je.middleRows(row0, rows), Jq.middleRows(row0, rows), 1.0,
+                                eiv ? options.joint_sigma : 0.0);
+      c = e;
+    }
+  }
+  result.observability = observabilityFromInformation(info, est_names, problem.samples.size());
+  // Covariance s²·info⁻¹ (scaled units), s² = χ²/(m − L) (the δq and their priors cancel out).
+  const double dof = static_cast<double>(m) - static_cast<double>(L);
+  const double s2 = dof > 0 ? (r.squaredNorm() + prior_sq) / dof : 0;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (info + info.transpose()));
+  Eigen::VectorXd inv = eig.eigenvalues();
+  for (Eigen::Index i = 0; i < inv.size(); ++i) inv(i) = inv(i) > 0 ? 1.0 / inv(i) : 0;
+  const Eigen::MatrixXd cov = eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose() * s2;
 
   // Parameter table: start/estimate in SI; pose rotations as increments about the frame axes.
   std::vector<double> start(names.size()), value(names.size());

@@ -1,6 +1,7 @@
 #include "armcal/calibration/pose_selection.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -39,7 +40,7 @@ PoseSelection selectPoses(const RobotModel& model, const CameraModel& camera, co
                      " requested");
   }
   // Predicted observations and per-candidate scaled Jacobians (all unknowns but intrinsics).
-  std::vector<Eigen::MatrixXd> J(M);
+  std::vector<Eigen::MatrixXd> J(M), Jq(M);
   std::vector<std::string> names;
   for (std::size_t c = 0; c < M; ++c) {
     IdentificationSample s;
@@ -48,7 +49,7 @@ PoseSelection selectPoses(const RobotModel& model, const CameraModel& camera, co
     const Pose cam_T_map = baseTCam(model, s.q, ee_T_cam).inverse() * base_T_map;
     s.observation = projectMap(map, camera, cam_T_map);
     if (s.observation.q_px.empty()) throw InputError("pose selection: " + s.name + " does not see the map");
-    J[c] = scaledJacobian(model, camera, ee_T_cam, base_T_map, {s}, false, &names);
+    J[c] = scaledJacobian(model, camera, ee_T_cam, base_T_map, {s}, false, &names, &Jq[c]);
   }
   // Identifiable columns: the analysis identifyKinematics runs, on all candidates stacked.
   Eigen::Index rows = 0;
@@ -77,7 +78,7 @@ PoseSelection selectPoses(const RobotModel& model, const CameraModel& camera, co
   for (std::size_t c = 0; c < M; ++c) {
     Eigen::MatrixXd Jk(J[c].rows(), static_cast<Eigen::Index>(L));
     for (std::size_t k = 0; k < L; ++k) Jk.col(static_cast<Eigen::Index>(k)) = J[c].col(keep[k]);
-    A[c] = Jk.transpose() * Jk;
+    A[c] = sampleInformation(Jk, Jq[c], options.pixel_sigma, options.joint_sigma);
     Amean += A[c] / static_cast<double>(M);
   }
   // A tiny ridge keeps det finite while fewer than L/6 samples are chosen.

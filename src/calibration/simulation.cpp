@@ -159,6 +159,7 @@ void writeSimulatedDataset(const fs::path& dir, const SimulationOptions& o, cons
   ds.map_file = "map.yaml";
   ds.truth_file = "truth.yaml";
   ds.joint_units = o.nominal.file_units.angle == "deg" ? "deg" : "rad";
+  ds.joint_resolution = o.joint_quantum;
   ds.description = "simulated by armcal simulate (seed " + std::to_string(o.seed) + ")";
 
   const MarkerMapTexture texture = sheetFor(o.map);

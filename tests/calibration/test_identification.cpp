@@ -86,9 +86,12 @@ TEST(Identification, RecoversTheTrueArmFromQuantisedReadings) {
   const auto cal = observe(w, false, 0.1, 11);
   const auto held = observe(w, true, 0.1, 12);
   const IdentificationProblem p = problemFor(w, cal);
-  const IdentificationResult r = identifyKinematics(p, {});
+  IdentificationOptions opt;
+  opt.pixel_sigma = 0.1;
+  opt.joint_sigma = w.options.joint_quantum / std::sqrt(12.0);
+  const IdentificationResult r = identifyKinematics(p, opt);
   ASSERT_TRUE(r.converged) << r.message;
-  EXPECT_LT(r.rms_px, 3.0);
+  EXPECT_LT(r.rms_px, 0.3);
 
   // Identifiability: exactly these are held fixed, each absorbed where the geometry says.
   std::map<std::string, std::string> fixed;
@@ -128,12 +131,22 @@ TEST(Identification, RecoversTheTrueArmFromQuantisedReadings) {
                    .toRotationMatrix();
   D.translation() = Eigen::Vector3d(0, 0, t.joints[0].b - nom.joints[0].b);
   const Pose map_eq = D.inverse() * w.options.base_T_map;
-  EXPECT_LT((r.base_T_map.translation() - map_eq.translation()).norm(), 0.2e-3);
-  EXPECT_LT(rotationAngleBetween(r.base_T_map.linear(), map_eq.linear()), 0.05 * kDeg);
+  // The two poses are the weakest-determined unknowns (σ ≈ 0.1–0.3 mm, 0.005–0.02° here: the
+  // map distance and the camera roll); they are checked at 0.5 mm / 0.1°, and against their σ.
+  EXPECT_LT((r.base_T_map.translation() - map_eq.translation()).norm(), 0.5e-3);
+  EXPECT_LT(rotationAngleBetween(r.base_T_map.linear(), map_eq.linear()), 0.1 * kDeg);
+  for (int k = 0; k < 3; ++k) {
+    const char* axis[] = {"x", "y", "z"};
+    const auto& pm = param(r, std::string("base_T_map.") + axis[k]);
+    EXPECT_LT(std::abs(pm.estimate - map_eq.translation()(k)), 4 * pm.sigma + 1e-5) << pm.name;
+    const auto& pe = param(r, std::string("ee_T_cam.") + axis[k]);
+    EXPECT_LT(std::abs(pe.estimate - (dhRow(nom.joints[4]).inverse() * dhRow(t.joints[4]) * w.options.ee_T_cam).translation()(k)),
+              4 * pe.sigma + 1e-5) << pe.name;
+  }
   // ee_T_cam absorbs joint 5's row: ee_T_cam_eq = row5(nominal)⁻¹ · row5(true) · ee_T_cam.
   const Pose ee_eq = dhRow(nom.joints[4]).inverse() * dhRow(t.joints[4]) * w.options.ee_T_cam;
-  EXPECT_LT((r.ee_T_cam.translation() - ee_eq.translation()).norm(), 0.2e-3);
-  EXPECT_LT(rotationAngleBetween(r.ee_T_cam.linear(), ee_eq.linear()), 0.05 * kDeg);
+  EXPECT_LT((r.ee_T_cam.translation() - ee_eq.translation()).norm(), 0.5e-3);
+  EXPECT_LT(rotationAngleBetween(r.ee_T_cam.linear(), ee_eq.linear()), 0.1 * kDeg);
 
   // Held-out camera positions: calibrated ≤ 1.25 × the quantisation floor, ≥ 4× better than nominal.
   std::vector<Eigen::VectorXd> q;
@@ -155,8 +168,11 @@ TEST(Identification, RecoversTheTrueArmFromQuantisedReadings) {
   // σ are meaningful: positive and small against the tolerances.
   EXPECT_GT(param(r, "q2.a").sigma, 0);
   EXPECT_LT(param(r, "q2.a").sigma, 0.2e-3);
-  // Held-out reprojection stays near the fit's.
-  EXPECT_LT(reprojectionRms(r.model, r.camera, r.ee_T_cam, r.base_T_map, held), 3 * r.rms_px + 0.5);
+  // Held-out reprojection at the readings: the readings' quantisation dominates (~17 px with this
+  // narrow lens); the calibrated model comes within 25 % of the true model there, nominal does not.
+  const double true_rms = reprojectionRms(t, w.options.camera, w.options.ee_T_cam, w.options.base_T_map, held);
+  EXPECT_LT(reprojectionRms(r.model, r.camera, r.ee_T_cam, r.base_T_map, held), 1.25 * true_rms);
+  EXPECT_GT(reprojectionRms(nom, w.options.camera, p.ee_T_cam, p.base_T_map, held), 2 * true_rms);
 }
 
 TEST(Identification, AutodiffJacobianMatchesFiniteDifferencesOfTheDoubleKinematics) {
@@ -235,15 +251,20 @@ TEST(Identification, IterationLimitReportsNoConvergence) {
 TEST(Identification, CrossValidationPredictsLeftOutSamples) {
   const World w = makeWorld(30, 0, 9);
   const IdentificationProblem p = problemFor(w, observe(w, false, 0.1, 2));
-  const CrossValidation cv = crossValidate(p, {}, 3);
+  IdentificationOptions opt;
+  opt.pixel_sigma = 0.1;
+  opt.joint_sigma = w.options.joint_quantum / std::sqrt(12.0);
+  const CrossValidation cv = crossValidate(p, opt, 3);
   EXPECT_EQ(cv.failed_folds, 0);
   ASSERT_EQ(cv.fold_rms_px.size(), 3u);
-  const IdentificationResult full = identifyKinematics(p, {});
-  // Left-out samples are predicted about as well as fitted ones (no over-fitting), and much better
-  // than the nominal model would.
-  EXPECT_LT(cv.rms_px, 2.0 * full.rms_px + 0.5);
-  EXPECT_GT(cv.rms_px, 0.5 * full.rms_px);
-  EXPECT_GT(full.initial_rms_px, 5 * cv.rms_px);
+  const IdentificationResult full = identifyKinematics(p, opt);
+  // Left-out samples are predicted nearly as well as the TRUE model predicts them from the same
+  // quantised readings (the floor), and far better than the nominal model.
+  const double true_rms = reprojectionRms(w.plan.truth, w.options.camera, w.options.ee_T_cam, w.options.base_T_map,
+                                          p.samples);
+  EXPECT_LT(cv.rms_px, 1.3 * true_rms);
+  EXPECT_GT(full.initial_rms_px, 2 * cv.rms_px);
+  EXPECT_LT(cv.mean_position_m, 2e-3);
 }
 
 TEST(HandEye, AllMethodsRecoverExactTransforms) {
@@ -277,6 +298,7 @@ TEST(PoseSelection, GreedyExchangeBeatsRandomSubsets) {
   ASSERT_EQ(cand.size(), 200u);
   PoseSelectionOptions so;
   so.count = 20;
+  so.pixel_sigma = 1.0;  // unit weights: O1 is then exactly the SVD form checked below
   const PoseSelection sel = selectPoses(o.nominal, o.camera, o.map, o.ee_T_cam, o.base_T_map, cand, so);
   ASSERT_EQ(sel.chosen.size(), 20u);
   EXPECT_EQ(std::set<std::size_t>(sel.chosen.begin(), sel.chosen.end()).size(), 20u);

@@ -43,6 +43,8 @@ struct Dataset {
   std::filesystem::path truth_file;   ///< Simulation truth file (empty for real captures).
   std::filesystem::path joints_csv;   ///< CSV the joint readings came from (empty: inline).
   std::string joint_units = "rad";    ///< Units of joint values in the files: "rad" or "deg".
+  double joint_resolution = 0;        ///< Step of the joint readings (encoder resolution), radians;
+                                      ///< 0 = not stated. File field `joint_resolution` (joint_units).
   std::string description;            ///< Free text (how it was captured / simulated).
   std::vector<DatasetSample> samples; ///< The samples, in capture order.
 

@@ -8,7 +8,19 @@
 //   cam_T_map(q) = (base_T_0 · 0_T_n(q; DH) · ee_T_cam)⁻¹ · base_T_map
 //
 // with the forward kinematics templated on the scalar (armcal/kinematics/forward_kinematics.hpp),
-// so Ceres differentiates through the DH chain exactly. Unknowns (named as in every report):
+// so Ceres differentiates through the DH chain exactly.
+//
+// **Joint readings are noisy too.** Servo encoders are coarse (the Reactor's AX-12: 0.29° steps,
+// σ = 0.29°/√12 = 0.085°), and a narrow-field camera (the paper's 12 mm lens, 18° field) turns a
+// 0.085° joint error into ~11 px while confusing camera rotation with lateral translation. Fitting
+// pixels alone then mistakes reading noise for geometry. With `joint_sigma` > 0 the solver treats
+// the true joint angles as unknowns too (errors in variables): per sample, q = q_read + δq with a
+// prior residual δq/σ_q, and pixel residuals weighted by 1/σ_px. The δq are eliminated by the Schur
+// complement (Ceres DENSE_SCHUR), so the cost stays linear in the number of samples; the
+// covariance, O1 and the condition number are those of the model parameters' marginal information
+// Σ_i (A_i − B_i C_i⁻¹ B_iᵀ). With `joint_sigma` = 0 the readings are taken as exact.
+//
+// Unknowns (named as in every report):
 //
 //   <joint>.theta_offset, <joint>.b, <joint>.a, <joint>.alpha   DH of every joint (corrections to nominal)
 //   ee_T_cam.x/y/z        camera position in the ee frame (m)
@@ -77,6 +89,9 @@ struct IdentificationOptions {
   RobustLoss loss = RobustLoss::kHuber;  ///< Robust loss. Default Huber.
   double loss_scale_px = 1.0;            ///< Scale of the robust loss, px. Default 1 px.
   bool refine_intrinsics = false;        ///< Also estimate fx, fy, cx, cy. Default false.
+  double pixel_sigma = 0.2;              ///< Corner detection noise σ, px (weights pixels). Default 0.2 px.
+  double joint_sigma = 0;                ///< Joint reading noise σ, rad; > 0 estimates the true joint
+                                         ///< angles too (errors in variables). Default 0 (exact readings).
   double rank_tolerance = 1e-6;          ///< Relative residual below which a column is dependent. Default 1e-6.
   std::vector<std::string> fixed;        ///< More parameter names to hold at their start values.
   int max_iterations = 100;              ///< Levenberg–Marquardt iterations. Default 100.
@@ -99,7 +114,9 @@ struct IdentifiedParameter {
 
 /// Summary of the scaled Jacobian at the solution.
 struct Observability {
-  Eigen::VectorXd singular_values;  ///< Of the scaled Jacobian (1 mm, 1 mrad, 1 px), descending.
+  /// √eigenvalues of the scaled marginal information (1 mm, 1 mrad, 1 px; residuals in σ units),
+  /// i.e. the singular values of the scaled Jacobian when readings are exact; descending.
+  Eigen::VectorXd singular_values;
   double condition_number = 0;      ///< σ_max / σ_min.
   double o1 = 0;                    ///< (σ1⋯σL)^(1/L) / √N.
   std::string weakest_direction;    ///< Largest components of the last right singular vector.
@@ -174,9 +191,23 @@ CrossValidation crossValidate(const IdentificationProblem& problem, const Identi
 /// Scaled Jacobian (rows: 2 per corner; columns: all unknowns in the documented order; scale
 /// 1 mm, 1 mrad, 1 px) of the residuals at the given model — used by pose planning.
 /// `parameter_names` (optional) receives the column names.
+/// `J_joints` (optional) receives the residuals' Jacobian with respect to the joint angles (rows
+/// as the result, n columns, per radian).
 Eigen::MatrixXd scaledJacobian(const RobotModel& model, const CameraModel& camera, const Pose& ee_T_cam,
                                const Pose& base_T_map, const std::vector<IdentificationSample>& samples,
-                               bool with_intrinsics, std::vector<std::string>* parameter_names = nullptr);
+                               bool with_intrinsics, std::vector<std::string>* parameter_names = nullptr,
+                               Eigen::MatrixXd* J_joints = nullptr);
+
+/// The information one sample carries about the model parameters once its joint errors are
+/// eliminated: Jmᵀ Jm − Jmᵀ Jq (Jqᵀ Jq + I/σ_q²)⁻¹ Jqᵀ Jm, residuals in units of σ_px
+/// (joint_sigma 0: Jmᵀ Jm). Jm, Jq in pixels as returned by scaledJacobian.
+Eigen::MatrixXd sampleInformation(const Eigen::MatrixXd& Jm, const Eigen::MatrixXd& Jq, double pixel_sigma,
+                                  double joint_sigma);
+
+/// O1 (√N-normalised geometric mean of √eigenvalues), condition number and weakest direction of an
+/// information matrix over `names`, N samples.
+Observability observabilityFromInformation(const Eigen::MatrixXd& information,
+                                           const std::vector<std::string>& names, std::size_t samples);
 
 /// Result of the prioritised Gram–Schmidt identifiability test on a scaled Jacobian.
 struct IdentifiabilityAnalysis {

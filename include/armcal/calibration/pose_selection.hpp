@@ -32,6 +32,8 @@ struct PoseSelectionOptions {
   double rank_tolerance = 1e-6;   ///< As IdentificationOptions::rank_tolerance.
   unsigned random_trials = 20;    ///< Random N-subsets drawn to compare against. Default 20.
   unsigned seed = 1;              ///< Seed of the random comparison. Default 1.
+  double pixel_sigma = 0.2;       ///< Corner noise σ, px (as IdentificationOptions). Default 0.2 px.
+  double joint_sigma = 0;         ///< Joint reading noise σ, rad (as IdentificationOptions). Default 0.
 };
 
 /// Chosen configurations and their quality.

@@ -1,0 +1,109 @@
+// `armcal simulate`: a simulated camera-on-arm dataset with ground truth (see calibration/simulation.hpp).
+#include <iostream>
+#include <memory>
+
+#include "arm_options.hpp"
+#include "armcal/calibration/simulation.hpp"
+#include "armcal/kinematics/robot_model.hpp"
+#include "command.hpp"
+
+namespace {
+
+struct Options {
+  std::string robot = "phantomx_reactor";
+  std::string camera, camera_preset, map, map_preset, output;
+  double camera_scale = 1.0;
+  int poses = 40, held_out = 0;
+  std::uint64_t seed = 1;
+  double length_dev_mm = 2.0, angle_dev_deg = 1.0;
+  double joint_step_deg = 300.0 / 1024.0;
+  std::string ee_T_cam, base_T_map;
+  double blur = 0.8, noise = 2.0;
+  bool force = false;
+};
+
+int run(const Options& o) {
+  using namespace armcal;
+  SimulationOptions s;
+  s.nominal = robotModelByName(o.robot);
+  s.camera = cli::cameraOption(o.camera, o.camera_preset, o.camera_scale);
+  s.map = cli::mapOption(o.map, o.map_preset);
+  s.poses = o.poses;
+  s.held_out = o.held_out;
+  s.seed = o.seed;
+  if (o.length_dev_mm < 0 || o.angle_dev_deg < 0 || o.joint_step_deg < 0) {
+    throw InputError("--length-deviation-mm, --angle-deviation-deg and --joint-step-deg must be >= 0");
+  }
+  s.length_deviation = o.length_dev_mm * 1e-3;
+  s.angle_deviation = o.angle_dev_deg * M_PI / 180;
+  s.joint_quantum = o.joint_step_deg * M_PI / 180;
+  if (!o.ee_T_cam.empty()) s.ee_T_cam = cli::parsePoseOption(o.ee_T_cam, "--ee-T-cam");
+  if (!o.base_T_map.empty()) s.base_T_map = cli::parsePoseOption(o.base_T_map, "--base-T-map");
+  s.render.blur_sigma_px = o.blur;
+  s.render.noise_sigma = o.noise;
+  const Overwrite policy = o.force ? Overwrite::kAllow : Overwrite::kRefuse;
+  std::error_code ec;
+  std::filesystem::create_directories(o.output, ec);
+  checkWritable(std::filesystem::path(o.output) / "dataset.yaml", policy);
+
+  const SimulationPlan plan = planSimulation(s);
+  std::cerr << "simulate: " << plan.samples.size() << " configurations see the map (" << plan.trials
+            << " drawn within the joint limits)\n";
+  writeSimulatedDataset(o.output, s, plan, policy, [](std::size_t done, std::size_t total, const std::string& what) {
+    cli::printProgress("render", done, total, what);
+  });
+  std::cout.precision(4);
+  std::cout << "wrote " << o.output << "/dataset.yaml (" << o.poses << " calibration + " << o.held_out
+            << " held-out samples), truth.yaml, robot_true.yaml, images/\n"
+            << "camera " << s.camera.width << "x" << s.camera.height << " px, map " << s.map.name
+            << ", base_T_map " << cli::poseOptionText(s.base_T_map) << ", ee_T_cam " << cli::poseOptionText(s.ee_T_cam)
+            << " (m, deg)\n"
+            << "quantisation floor (true model at the " << o.joint_step_deg << " deg readings vs true camera position): "
+            << (o.held_out > 0 ? "held-out" : "all") << " mean " << plan.floor_mean_m * 1e3 << " mm, max "
+            << plan.floor_max_m * 1e3 << " mm (all samples mean " << plan.floor_all_mean_m * 1e3 << " mm)\n";
+  return 0;
+}
+
+const bool registered = armcal::cli::registerCommand(
+    "simulate", "Simulate a camera-on-arm dataset (true arm, rendered map images, quantised joints)",
+    [](CLI::App& app) -> armcal::cli::Runner {
+      auto o = std::make_shared<Options>();
+      app.footer(
+          "Builds a 'true' arm (nominal DH ± deviations, seeded), a camera on its end-effector (ee_T_cam)\n"
+          "and a map fixed in the world (base_T_map); samples joint configurations within the limits that\n"
+          "see the map; renders the images (blur, noise) and quantises the joint readings like AX-12\n"
+          "servos (0.293 deg). Writes a dataset folder (docs/formats/dataset.md) + truth files, and reports\n"
+          "the quantisation floor: the TRUE model at the readings vs the true camera position.\n"
+          "Default layout: map on the floor 0.75 m below the base, 0.2 m in front, face up; the camera\n"
+          "looks along the wrist's approach axis (docs/identification.md).\n\n"
+          "Examples:\n"
+          "  armcal simulate --robot phantomx_reactor --camera-preset paper --map-preset paper_a \\\n"
+          "      --poses 40 --held-out 20 --seed 1 -o sim_reactor\n"
+          "  armcal identify sim_reactor -o sim_reactor/calibrated\n");
+      app.add_option("--robot", o->robot, "Nominal robot: preset name or robot YAML file")->capture_default_str();
+      app.add_option("--camera", o->camera, "Camera file (OpenCV YAML / ROS camera_info)");
+      app.add_option("--camera-preset", o->camera_preset, "Built-in camera: 'paper'");
+      app.add_option("--camera-scale", o->camera_scale,
+                     "Scale the camera (same field of view, fewer pixels; e.g. 0.5 for fast tests)")
+          ->capture_default_str();
+      app.add_option("--map", o->map, "Marker map file");
+      app.add_option("--map-preset", o->map_preset, "Built-in map: paper_a, paper_b, paper_c");
+      app.add_option("--poses", o->poses, "Calibration samples")->capture_default_str();
+      app.add_option("--held-out", o->held_out, "Extra held-out (validation) samples")->capture_default_str();
+      app.add_option("--seed", o->seed, "Random seed (true arm, configurations, noise)")->capture_default_str();
+      app.add_option("--length-deviation-mm", o->length_dev_mm, "True b, a = nominal ± U(this) mm")->capture_default_str();
+      app.add_option("--angle-deviation-deg", o->angle_dev_deg, "True theta offset, alpha = nominal ± U(this) deg")
+          ->capture_default_str();
+      app.add_option("--joint-step-deg", o->joint_step_deg, "Joint reading quantisation step (0 = exact)")
+          ->capture_default_str();
+      app.add_option("--ee-T-cam", o->ee_T_cam, "Camera mount 'x,y,z,roll,pitch,yaw' (m, deg)");
+      app.add_option("--base-T-map", o->base_T_map, "Map placement 'x,y,z,roll,pitch,yaw' (m, deg)");
+      app.add_option("--blur", o->blur, "Render blur sigma, px")->capture_default_str();
+      app.add_option("--noise", o->noise, "Render noise sigma, grey levels")->capture_default_str();
+      app.add_option("-o,--output", o->output, "Dataset folder to write")->required();
+      app.add_flag("--force", o->force, "Overwrite an existing dataset");
+      return [o]() { return run(*o); };
+    },
+    60);
+
+}  // namespace
