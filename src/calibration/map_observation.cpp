@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <opencv2/aruco.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "armcal/core/error.hpp"
+#include "armcal/markers/marker_detector.hpp"
 
 namespace armcal {
 
@@ -24,52 +24,17 @@ std::vector<cv::Point2d> toCv(const std::vector<Eigen::Vector2d>& p) {
 }  // namespace
 
 MapObservation observeMap(const cv::Mat& image, const MarkerMap& map, const CameraModel& camera) {
-  if (image.empty()) throw InputError("observeMap: empty image");
-  cv::Mat gray = image;
-  if (image.channels() == 3) cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
-  if (gray.type() != CV_8UC1) throw InputError("observeMap: expected an 8-bit image");
-  if (gray.cols != camera.width || gray.rows != camera.height) {
-    throw InputError("observeMap: image is " + std::to_string(gray.cols) + "x" + std::to_string(gray.rows) +
-                     " but the camera is " + std::to_string(camera.width) + "x" + std::to_string(camera.height));
-  }
-  // Candidate search on a downscaled copy (markers are hundreds of pixels wide in a 5 MP frame),
-  // then sub-pixel corners at full resolution.
-  int scale = 1;
-  while (gray.cols / (scale + 1) >= 640 && gray.cols / scale > 800) ++scale;
-  cv::Mat small = gray;
-  if (scale > 1) cv::resize(gray, small, cv::Size(gray.cols / scale, gray.rows / scale), 0, 0, cv::INTER_AREA);
-  std::vector<int> ids;
-  std::vector<std::vector<cv::Point2f>> corners;
-  cv::Ptr<cv::aruco::DetectorParameters> params = cv::aruco::DetectorParameters::create();
-  cv::aruco::detectMarkers(small, map.dictionary, corners, ids, params);
-
+  // The project's detector: downscaled candidate search, edge-line sub-pixel corners that honour
+  // the lens distortion, duplicate ids resolved (armcal/markers/marker_detector.hpp).
+  const MarkerDetections d = detectMapMarkers(image, map, camera);
   MapObservation obs;
-  std::vector<std::pair<int, std::size_t>> order;
-  for (std::size_t k = 0; k < ids.size(); ++k) {
-    if (map.indexOf(ids[k]) >= 0) order.emplace_back(ids[k], k);
-  }
-  std::sort(order.begin(), order.end());
-  for (std::size_t k = 0; k + 1 < order.size(); ++k) {
-    if (order[k].first == order[k + 1].first) {  // an id seen twice cannot be trusted: drop both
-      const int dup = order[k].first;
-      order.erase(std::remove_if(order.begin(), order.end(), [&](const auto& o) { return o.first == dup; }),
-                  order.end());
-      k = static_cast<std::size_t>(-1);
-    }
-  }
-  for (const auto& [id, k] : order) {
-    std::vector<cv::Point2f> c = corners[k];
-    for (auto& p : c) p = cv::Point2f((p.x + 0.5f) * scale - 0.5f, (p.y + 0.5f) * scale - 0.5f);
-    const double side = cv::norm(c[0] - c[1]);
-    const int win = std::max(3, std::min(25, static_cast<int>(side / 12)));
-    cv::cornerSubPix(gray, c, cv::Size(win, win), cv::Size(-1, -1),
-                     cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 50, 1e-3));
-    const int index = map.indexOf(id);
-    const auto map_corners = map.cornersInMap(static_cast<std::size_t>(index));
-    obs.marker_ids.push_back(id);
+  for (const auto& m : d.markers) {
+    if (m.map_index < 0) continue;
+    const auto map_corners = map.cornersInMap(static_cast<std::size_t>(m.map_index));
+    obs.marker_ids.push_back(m.id);
     for (int j = 0; j < 4; ++j) {
       obs.map_p.push_back(map_corners[j]);
-      obs.q_px.emplace_back(c[j].x, c[j].y);
+      obs.q_px.push_back(m.corners_px[j]);
     }
   }
   return obs;

@@ -31,8 +31,10 @@ struct MapObservation {
   std::size_t markers() const { return marker_ids.size(); }
 };
 
-/// Detects the markers of `map` in an 8-bit image of `camera` (sub-pixel corners) and pairs the
-/// corners with their map positions. An image without the map gives an empty observation.
+/// Detects the markers of `map` in an 8-bit image of `camera` with the project's detector
+/// (detectMapMarkers, default options: edge-line sub-pixel corners) and pairs the corners with their
+/// map positions. An image without the map gives an empty observation. Throws InputError when the
+/// image is empty, not 8-bit or not the camera's size.
 MapObservation observeMap(const cv::Mat& image, const MarkerMap& map, const CameraModel& camera);
 
 /// cam_T_map from all observed corners (planar PnP, then Levenberg–Marquardt refinement on every

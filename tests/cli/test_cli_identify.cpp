@@ -1,0 +1,210 @@
+// `armcal simulate` → `armcal identify` end to end (rendered images, the project's detector, the
+// solver) against the simulated truth, `armcal plan-poses`, and the bad-input paths.
+// The dataset is simulated once per run of this suite (SetUpTestSuite), never reused across runs.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <string>
+
+#include "armcal/calibration/dataset.hpp"
+#include "armcal/core/atomic_file.hpp"
+#include "armcal/kinematics/robot_model.hpp"
+#include "support/test_support.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int code = -1;
+  std::string output;
+};
+
+CliRun armcal(const std::string& args) {
+  const std::string cmd = std::string(ARMCAL_EXE) + " " + args + " 2>&1";
+  CliRun r;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
+  const int status = ::pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+
+/// A copy of a dataset folder (images included) to break without touching the original.
+fs::path copyDataset(const fs::path& from, const std::string& name) {
+  const fs::path to = fs::path(ARMCAL_BINARY_DIR) / "test-scratch" / ("CliIdentify." + name);
+  fs::remove_all(to);
+  fs::copy(from, to, fs::copy_options::recursive);
+  fs::remove_all(to / "out");
+  return to;
+}
+
+class CliIdentify : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(fs::path(ARMCAL_BINARY_DIR) / "test-scratch" / "CliIdentify.dataset");
+    fs::remove_all(*dir_);
+    // Half-size paper camera (same 18° x 15° field of view) keeps the renders test-sized.
+    simulate_ = new CliRun(armcal("simulate --robot phantomx_reactor --camera-preset paper --camera-scale 0.5 "
+                                  "--map-preset paper_a --poses 40 --held-out 20 --seed 3 -o " + q(*dir_)));
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    delete simulate_;
+  }
+  static fs::path* dir_;
+  static CliRun* simulate_;
+};
+fs::path* CliIdentify::dir_ = nullptr;
+CliRun* CliIdentify::simulate_ = nullptr;
+
+TEST_F(CliIdentify, SimulateThenIdentifyMeetsTheTargets) {
+  ASSERT_EQ(simulate_->code, 0) << simulate_->output;
+  EXPECT_NE(simulate_->output.find("quantisation floor"), std::string::npos);
+  const fs::path out = *dir_ / "out";
+  const CliRun r = armcal("identify " + q(*dir_) + " -o " + q(out));
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::cout << r.output.substr(r.output.find("Identified parameters")) << "\n";
+  const nlohmann::json j = nlohmann::json::parse(armcal::readTextFile(out / "identification.json"));
+  EXPECT_EQ(j["format"], "armcal.identification");
+  EXPECT_TRUE(j["converged"].get<bool>());
+  EXPECT_EQ(j["hand_eye"].size(), 7u);
+
+  // Held-out camera position: calibrated ≤ 1.25 × the quantisation floor and ≥ 4× below nominal.
+  const auto& v = j["validation"];
+  ASSERT_EQ(v["reference"], "truth");
+  const double floor = v["true_model"]["position_mean_m"];
+  const double cal = v["calibrated"]["position_mean_m"];
+  const double nom = v["nominal"]["position_mean_m"];
+  const armcal::SimulationTruth truth = armcal::loadSimulationTruth(*dir_ / "truth.yaml");
+  EXPECT_NEAR(floor, truth.floor_mean_m, 1e-9);  // the simulator's floor is the same quantity
+  EXPECT_LE(cal, 1.25 * floor) << "calibrated " << cal * 1e3 << " mm, floor " << floor * 1e3 << " mm";
+  EXPECT_GE(nom, 4 * cal) << "nominal " << nom * 1e3 << " mm";
+
+  // Identifiable DH parameters within 0.2 mm / 0.05°: against the truth expressed with the
+  // unidentifiable ones at nominal, and — for those no unidentifiable one is absorbed into —
+  // against the raw truth of robot_true.yaml directly.
+  const armcal::RobotModel true_arm = armcal::loadRobotModel(*dir_ / "robot_true.yaml");
+  std::map<std::string, double> raw;
+  for (int i = 0; i < true_arm.dof(); ++i) {
+    const auto& jt = true_arm.joints[i];
+    raw[jt.name + ".theta_offset"] = jt.theta_offset;
+    raw[jt.name + ".a"] = jt.a;
+    raw[jt.name + ".alpha"] = jt.alpha;
+  }
+  std::vector<std::string> unidentifiable;
+  int dh_checked = 0;
+  for (const auto& p : j["parameters"]) {
+    const std::string name = p["name"];
+    const bool is_pose = name.rfind("ee_T_cam", 0) == 0 || name.rfind("base_T_map", 0) == 0;
+    if (!p["estimated"].get<bool>()) {
+      unidentifiable.push_back(name);
+      EXPECT_FALSE(p["absorbed_into"].get<std::string>().empty()) << name;
+      continue;
+    }
+    if (is_pose) continue;
+    const double tol = p["unit"] == "m" ? 0.2e-3 : 0.05 * M_PI / 180;
+    ASSERT_TRUE(p.contains("truth_identifiable")) << name;
+    EXPECT_NEAR(p["estimate"].get<double>(), p["truth_identifiable"].get<double>(), tol) << name;
+    if (raw.count(name)) {
+      EXPECT_NEAR(p["estimate"].get<double>(), raw[name], tol) << name << " vs robot_true.yaml";
+    }
+    ++dh_checked;
+  }
+  EXPECT_EQ(dh_checked, 12);
+  const std::vector<std::string> expect = {"q1.theta_offset", "q1.b", "q3.b", "q4.b",
+                                           "q5.theta_offset", "q5.b", "q5.a", "q5.alpha"};
+  EXPECT_EQ(unidentifiable, expect);
+
+  // The calibrated robot is written in the input's format and units (the paper's cm / deg).
+  const std::string robot_text = armcal::readTextFile(out / "robot_calibrated.yaml");
+  EXPECT_NE(robot_text.find("cm"), std::string::npos);
+  const armcal::RobotModel calibrated = armcal::loadRobotModel(out / "robot_calibrated.yaml");
+  EXPECT_EQ(calibrated.file_units.length, "cm");
+  EXPECT_TRUE(fs::exists(out / "identification.yaml"));
+  EXPECT_TRUE(fs::exists(out / "parameters.csv"));
+  EXPECT_TRUE(fs::exists(out / "validation.csv"));
+
+  // Outputs are never overwritten without --force.
+  const CliRun again = armcal("identify " + q(*dir_) + " -o " + q(out) + " --folds 0");
+  EXPECT_EQ(again.code, 2) << again.output;
+  EXPECT_NE(again.output.find("exists"), std::string::npos) << again.output;
+}
+
+TEST_F(CliIdentify, NonConvergenceExitsFiveAndWritesNothing) {
+  ASSERT_EQ(simulate_->code, 0) << simulate_->output;
+  const fs::path out = *dir_ / "no_convergence";
+  fs::remove_all(out);
+  const CliRun r = armcal("identify " + q(*dir_) + " -o " + q(out) + " --max-iterations 1 --folds 0");
+  EXPECT_EQ(r.code, 5) << r.output;
+  EXPECT_NE(r.output.find("did not converge"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out / "identification.json"));
+  EXPECT_FALSE(fs::exists(out / "robot_calibrated.yaml"));
+}
+
+TEST_F(CliIdentify, ImageWithoutTheMapIsSkippedAndListed) {
+  ASSERT_EQ(simulate_->code, 0) << simulate_->output;
+  const fs::path ds = copyDataset(*dir_, "skip");
+  const cv::Mat blank(992, 1215, CV_8UC1, cv::Scalar(128));
+  ASSERT_TRUE(cv::imwrite((ds / "images/s005.png").string(), blank));
+  const CliRun r = armcal("identify " + q(ds) + " -o " + q(ds / "out") + " --folds 0");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("Skipped samples"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("s005"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("no map marker in view"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("39 calibration samples"), std::string::npos) << r.output;
+}
+
+TEST_F(CliIdentify, TooFewSamplesAndJointMismatchAreClearErrors) {
+  ASSERT_EQ(simulate_->code, 0) << simulate_->output;
+  {
+    const fs::path ds = copyDataset(*dir_, "few");
+    armcal::Dataset d = armcal::loadDataset(ds);
+    d.samples.resize(6);
+    armcal::saveDataset(d, armcal::Overwrite::kAllow);
+    const CliRun r = armcal("identify " + q(ds) + " -o " + q(ds / "out"));
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("too few samples: 6 given, at least 11 needed"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(ds / "out" / "identification.json"));
+  }
+  {
+    const fs::path ds = copyDataset(*dir_, "mismatch");
+    armcal::Dataset d = armcal::loadDataset(ds);
+    d.samples[3].q.pop_back();
+    armcal::saveDataset(d, armcal::Overwrite::kAllow);
+    const CliRun r = armcal("identify " + q(ds) + " -o " + q(ds / "out"));
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("dataset.yaml: sample 's003': expected 5 joint values"), std::string::npos) << r.output;
+  }
+}
+
+TEST(CliPlanPoses, ChoosesConfigurationsBetterThanRandom) {
+  const auto dir = armcal::test::scratchDir("plan");
+  const CliRun r = armcal("plan-poses --camera-preset paper --map-preset paper_a --poses 15 --candidates 150 -o " +
+                          q(dir / "plan.csv"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto samples = armcal::loadJointCsv(dir / "plan.csv", "deg");
+  EXPECT_EQ(samples.size(), 15u);
+  EXPECT_EQ(samples[0].q.size(), 5u);
+  for (const auto& s : samples)
+    for (double v : s.q) EXPECT_LE(std::abs(v), 150 * M_PI / 180 + 1e-9);
+  EXPECT_NE(r.output.find("chosen (greedy + exchange)"), std::string::npos) << r.output;
+  const CliRun again = armcal("plan-poses --camera-preset paper --map-preset paper_a --poses 15 --candidates 150 -o " +
+                              q(dir / "plan.csv"));
+  EXPECT_EQ(again.code, 2) << again.output;
+  const CliRun bad = armcal("plan-poses --camera-preset paper --map-preset paper_z -o " + q(dir / "x.csv"));
+  EXPECT_EQ(bad.code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("unknown map 'paper_z'"), std::string::npos) << bad.output;
+}
+
+}  // namespace
