@@ -123,7 +123,7 @@ TEST(Dataset, BadInputNamesFileAndSample) {
   EXPECT_NE(message(head + "samples:\n  - {name: a, image: a.png, q: [1, 2, 3, 4, 5]}\n  - {name: b, image: b.png, q: [1, 2, 3, 4]}\n", 5)
                 .find("dataset.yaml: sample 'b': expected 5 joint values"),
             std::string::npos);
-  EXPECT_NE(message(head + "samples:\n  - {name: a, image: a.png, q: [1, x]}\n").find("sample 'a': field 'q'"),
+  EXPECT_NE(message(head + "samples:\n  - {name: a, image: a.png, q: [1, x]}\n").find("sample 'a': field 'q[1]': expected a number, got 'x'"),
             std::string::npos);
   EXPECT_NE(message(head + "joint_units: grad\nsamples: []\n").find("joint units"), std::string::npos);
   EXPECT_NE(message("format: armcal.dataset\nformat_version: 7\n").find("format_version"), std::string::npos);
