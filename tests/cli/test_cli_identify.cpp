@@ -1,6 +1,6 @@
 // `armcal simulate` → `armcal identify` end to end (rendered images, the project's detector, the
 // solver) against the simulated truth, `armcal plan-poses`, and the bad-input paths.
-// The dataset is simulated once per run of this suite (SetUpTestSuite), never reused across runs.
+// The dataset is simulated once per run (inside one TEST), never reused across runs.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -49,26 +49,12 @@ fs::path copyDataset(const fs::path& from, const std::string& name) {
   return to;
 }
 
-class CliIdentify : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    dir_ = new fs::path(fs::path(ARMCAL_BINARY_DIR) / "test-scratch" / "CliIdentify.dataset");
-    fs::remove_all(*dir_);
-    // Half-size paper camera (same 18° x 15° field of view) keeps the renders test-sized.
-    simulate_ = new CliRun(armcal("simulate --robot phantomx_reactor --camera-preset paper --camera-scale 0.5 "
-                                  "--map-preset paper_a --poses 40 --held-out 20 --seed 3 -o " + q(*dir_)));
-  }
-  static void TearDownTestSuite() {
-    delete dir_;
-    delete simulate_;
-  }
-  static fs::path* dir_;
-  static CliRun* simulate_;
-};
-fs::path* CliIdentify::dir_ = nullptr;
-CliRun* CliIdentify::simulate_ = nullptr;
+// ctest runs every TEST in its own process, so the dataset is simulated once inside one TEST and
+// each check below is a step of it (a suite-level fixture would be rebuilt — or raced — per test).
+fs::path* dir_ = nullptr;
+CliRun* simulate_ = nullptr;
 
-TEST_F(CliIdentify, SimulateThenIdentifyMeetsTheTargets) {
+void simulateThenIdentifyMeetsTheTargets() {
   ASSERT_EQ(simulate_->code, 0) << simulate_->output;
   EXPECT_NE(simulate_->output.find("quantisation floor"), std::string::npos);
   const fs::path out = *dir_ / "out";
@@ -141,7 +127,7 @@ TEST_F(CliIdentify, SimulateThenIdentifyMeetsTheTargets) {
   EXPECT_NE(again.output.find("exists"), std::string::npos) << again.output;
 }
 
-TEST_F(CliIdentify, NonConvergenceExitsFiveAndWritesNothing) {
+void nonConvergenceExitsFiveAndWritesNothing() {
   ASSERT_EQ(simulate_->code, 0) << simulate_->output;
   const fs::path out = *dir_ / "no_convergence";
   fs::remove_all(out);
@@ -152,7 +138,7 @@ TEST_F(CliIdentify, NonConvergenceExitsFiveAndWritesNothing) {
   EXPECT_FALSE(fs::exists(out / "robot_calibrated.yaml"));
 }
 
-TEST_F(CliIdentify, ImageWithoutTheMapIsSkippedAndListed) {
+void imageWithoutTheMapIsSkippedAndListed() {
   ASSERT_EQ(simulate_->code, 0) << simulate_->output;
   const fs::path ds = copyDataset(*dir_, "skip");
   const cv::Mat blank(992, 1215, CV_8UC1, cv::Scalar(128));
@@ -165,7 +151,7 @@ TEST_F(CliIdentify, ImageWithoutTheMapIsSkippedAndListed) {
   EXPECT_NE(r.output.find("39 calibration samples"), std::string::npos) << r.output;
 }
 
-TEST_F(CliIdentify, TooFewSamplesAndJointMismatchAreClearErrors) {
+void tooFewSamplesAndJointMismatchAreClearErrors() {
   ASSERT_EQ(simulate_->code, 0) << simulate_->output;
   {
     const fs::path ds = copyDataset(*dir_, "few");
@@ -185,6 +171,33 @@ TEST_F(CliIdentify, TooFewSamplesAndJointMismatchAreClearErrors) {
     const CliRun r = armcal("identify " + q(ds) + " -o " + q(ds / "out"));
     EXPECT_EQ(r.code, 2) << r.output;
     EXPECT_NE(r.output.find("dataset.yaml: sample 's003': expected 5 joint values"), std::string::npos) << r.output;
+  }
+}
+
+TEST(CliIdentify, SimulateIdentifyAndBadInputs) {
+  fs::path dir = fs::path(ARMCAL_BINARY_DIR) / "test-scratch" / "CliIdentify.dataset";
+  fs::remove_all(dir);
+  // Half-size paper camera (same 18° x 15° field of view) keeps the renders test-sized.
+  CliRun sim = armcal("simulate --robot phantomx_reactor --camera-preset paper --camera-scale 0.5 "
+                      "--map-preset paper_a --poses 40 --held-out 20 --seed 3 -o " + q(dir));
+  dir_ = &dir;
+  simulate_ = &sim;
+  ASSERT_EQ(sim.code, 0) << sim.output;
+  {
+    SCOPED_TRACE("simulate -> identify meets the targets");
+    simulateThenIdentifyMeetsTheTargets();
+  }
+  {
+    SCOPED_TRACE("non-convergence exits 5 and writes nothing");
+    nonConvergenceExitsFiveAndWritesNothing();
+  }
+  {
+    SCOPED_TRACE("an image without the map is skipped and listed");
+    imageWithoutTheMapIsSkippedAndListed();
+  }
+  {
+    SCOPED_TRACE("too few samples, joint vector length mismatch");
+    tooFewSamplesAndJointMismatchAreClearErrors();
   }
 }
 
