@@ -14,6 +14,7 @@
 
 #include "armcal/camera/camera_model.hpp"
 #include "armcal/core/transform.hpp"
+#include "armcal/sim/planar_texture.hpp"
 
 namespace armcal {
 
@@ -29,15 +30,18 @@ struct ViewPoseOptions {
   double max_distance = 1.5;   ///< Farthest anchor distance, metres. Default 1.5.
   double max_tilt = 0.70;      ///< Largest tilt of the target away from fronto-parallel, radians. Default 0.70 (40°).
   double min_tilt = 0.25;      ///< Smallest tilt, radians (tilted views constrain the focal length). Default 0.25.
-  double field_fraction = 0.80;  ///< Anchors are spread over this fraction of the image width/height. Default 0.8.
+  double field_fraction = 0.95;  ///< Aims are spread over this fraction of the image width/height. Default 0.95.
   std::uint64_t seed = 1;      ///< Random seed. Default 1.
 };
 
-/// `count` poses: anchors on a grid covering the field (centre, edges, corners), distances spread
-/// over [min, max], each target tilted by a random angle in [min_tilt, max_tilt] about a random
-/// in-plane axis and turned by a random in-plane angle of up to ±30°. `target_anchor` is the
-/// target's centre; every pose faces the camera.
-std::vector<Pose> calibrationViewPoses(const CameraModel& camera, const Eigen::Vector3d& target_anchor,
-                                       int count, const ViewPoseOptions& options = {});
+/// `count` poses of a target whose printed sheet is `sheet` (target frame): the sheet's centre is
+/// aimed at the cells of a 3×3 grid over the field (centre, edge midpoints, corners) in turn, at
+/// distances spread evenly over [min, max], tilted by a random angle in [min_tilt, max_tilt] about
+/// a random in-plane axis and turned by up to ±30° in-plane; each aim is pulled towards the image
+/// centre until the whole sheet is inside the image (as a careful user keeps the board in view),
+/// so the corners reach as close to the image edges as the board's size allows. Every pose faces
+/// the camera. Deterministic for a given seed.
+std::vector<Pose> calibrationViewPoses(const CameraModel& camera, const PlaneBounds& sheet, int count,
+                                       const ViewPoseOptions& options = {});
 
 }  // namespace armcal

@@ -1,0 +1,114 @@
+// `armcal calibrate`: calibrate a camera from chessboard or ChArUco images.
+#include <iostream>
+#include <memory>
+
+#include "armcal/camera/calibration.hpp"
+#include "armcal/camera/camera_io.hpp"
+#include "armcal/core/error.hpp"
+#include "armcal/core/json_document.hpp"
+#include "armcal/markers/marker_map.hpp"
+#include "armcal/report/calibration_report.hpp"
+#include "command.hpp"
+
+namespace {
+
+struct Options {
+  std::string pattern = "chessboard";
+  int cols = 0, rows = 0;
+  int squares_x = 0, squares_y = 0;
+  double square = 0, marker = 0;
+  std::string dictionary = "DICT_6X6_250";
+  std::string output;
+  std::string json;
+  std::vector<std::string> images;
+  bool fix_aspect = false, fix_k3 = false, zero_tangent = false;
+  int search_side = 1280;
+  int threads = 0;
+  bool force = false;
+};
+
+int run(const Options& o) {
+  using namespace armcal;
+  CalibrationPattern pattern;
+  if (o.pattern == "chessboard") {
+    if (o.cols == 0 || o.rows == 0) throw InputError("--pattern chessboard needs --cols and --rows (inner corners)");
+    pattern = CalibrationPattern::chessboard(o.cols, o.rows, o.square);
+  } else if (o.pattern == "charuco") {
+    if (o.squares_x == 0 || o.squares_y == 0) throw InputError("--pattern charuco needs --squares-x and --squares-y");
+    pattern = CalibrationPattern::charuco(o.squares_x, o.squares_y, o.square, o.marker,
+                                          loadDictionary(o.dictionary), o.dictionary);
+  } else {
+    throw InputError("--pattern: expected 'chessboard' or 'charuco', got '" + o.pattern + "'");
+  }
+  pattern.validate();
+  const Overwrite policy = o.force ? Overwrite::kAllow : Overwrite::kRefuse;
+  checkWritable(o.output, policy);
+  if (!o.json.empty()) checkWritable(o.json, policy);
+
+  CameraCalibrationOptions opt;
+  if (o.fix_aspect) opt.flags |= cv::CALIB_FIX_ASPECT_RATIO;
+  if (o.fix_k3) opt.flags |= cv::CALIB_FIX_K3;
+  if (o.zero_tangent) opt.flags |= cv::CALIB_ZERO_TANGENT_DIST;
+  opt.detector.max_search_side = o.search_side;
+  opt.threads = o.threads;
+  std::vector<std::filesystem::path> files(o.images.begin(), o.images.end());
+  const auto views = detectPatternInFiles(files, pattern, opt, [](std::size_t done, std::size_t total, const std::string& what) {
+    armcal::cli::printProgress("detecting", done, total, what);
+  });
+  if (armcal::cli::interrupted()) throw Error("interrupted; nothing written", ExitCode::kInterrupted);
+  const CameraCalibrationResult r = calibrateCameraFromViews(views, pattern, opt);
+
+  std::cout << calibrationSummaryTable(r).toText() << "\n"
+            << intrinsicsTable(r).toText() << "\n"
+            << calibrationViewsTable(r).toText();
+  saveCamera(o.output, r.camera, r.fileInfo(), policy);
+  std::cout << "wrote " << o.output << "\n";
+  if (!o.json.empty()) {
+    writeJsonAtomically(o.json, calibrationReportJson(r), policy);
+    std::cout << "wrote " << o.json << "\n";
+  }
+  return 0;
+}
+
+const bool registered = armcal::cli::registerCommand(
+    "calibrate", "Calibrate a camera from chessboard or ChArUco images",
+    [](CLI::App& app) -> armcal::cli::Runner {
+      auto o = std::make_shared<Options>();
+      app.footer(
+          "Examples:\n"
+          "  armcal calibrate --pattern chessboard --cols 9 --rows 6 --square 0.025 -o camera.yaml left*.jpg\n"
+          "  armcal calibrate --pattern charuco --squares-x 5 --squares-y 7 --square 0.04 --marker 0.02 \\\n"
+          "                   --dictionary DICT_6X6_250 -o camera.yaml --json report.json img_*.jpg\n"
+          "--cols/--rows count INNER corners (a board of 10x7 squares has 9x6). Sizes are metres.\n"
+          "Prints RMS and worst residual, per-view RMS with outliers flagged, the standard deviation of every\n"
+          "intrinsic, rejected views with the reason, and how much of the image the corners covered.\n"
+          "Images without the pattern are skipped and listed; fewer than 3 usable views is an error (exit 3).\n"
+          "A missing, unreadable or truncated image, or one of a different size, is an error (exit 2).\n"
+          "Outputs are written only when the calibration succeeded; existing files need --force.\n"
+          "See docs/calibration.md and docs/formats/camera.md.");
+      app.add_option("images", o->images, "Calibration images (PNG, JPEG, ...)")->required();
+      app.add_option("--pattern", o->pattern, "chessboard or charuco")->capture_default_str();
+      app.add_option("--cols", o->cols, "Chessboard: inner corners per row");
+      app.add_option("--rows", o->rows, "Chessboard: inner corners per column");
+      app.add_option("--squares-x", o->squares_x, "ChArUco: squares along x");
+      app.add_option("--squares-y", o->squares_y, "ChArUco: squares along y");
+      app.add_option("--square", o->square, "Square side, metres")->required();
+      app.add_option("--marker", o->marker, "ChArUco: marker side, metres");
+      app.add_option("--dictionary", o->dictionary, "ChArUco: ArUco dictionary (OpenCV name or custom file)")
+          ->capture_default_str();
+      app.add_option("-o,--output", o->output, "Camera file to write (OpenCV YAML)")->required();
+      app.add_option("--json", o->json, "Also write the full report as JSON");
+      app.add_flag("--fix-aspect-ratio", o->fix_aspect, "Keep fx/fy fixed (CALIB_FIX_ASPECT_RATIO)");
+      app.add_flag("--fix-k3", o->fix_k3, "Keep k3 = 0 (CALIB_FIX_K3)");
+      app.add_flag("--zero-tangent", o->zero_tangent, "Keep p1 = p2 = 0 (CALIB_ZERO_TANGENT_DIST)");
+      app.add_option("--search-side", o->search_side,
+                     "Chessboard: find the board on a copy at most this many pixels wide/high, then refine at "
+                     "full resolution (0 = search at full resolution)")
+          ->capture_default_str();
+      app.add_option("--threads", o->threads, "Detection threads (0 = all cores)")->capture_default_str();
+      app.add_flag("--force", o->force, "Overwrite existing output files");
+      return [o]() { return run(*o); };
+    },
+    20);
+
+}  // namespace

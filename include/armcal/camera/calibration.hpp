@@ -1,0 +1,122 @@
+// armcal/camera/calibration.hpp — camera calibration from views of a chessboard or ChArUco board.
+//
+// Two stages, so that callers can feed images from files, from memory (renders) or from a camera:
+//
+//   1. detection: detectPattern() finds the target in one grey image (chessboard: detectChessboard,
+//      i.e. search on a shrunk copy + cornerSubPix at full resolution; ChArUco: detectMarkers +
+//      interpolateCornersCharuco). detectPatternInFiles() does it for many files in parallel and
+//      checks every file first (missing, unreadable, truncated, different image size → InputError
+//      naming the file). A view without the pattern is kept, marked unusable, with the reason.
+//   2. solve: calibrateCameraFromViews() runs OpenCV's calibrateCamera with standard deviations and per-view errors (calibrateCameraExtended; chessboard) or
+//      aruco::calibrateCameraCharuco (ChArUco) on the usable views and returns the camera and an
+//      honest report: RMS and the worst single residual, per-view RMS with outlier views flagged,
+//      the standard deviation of every intrinsic, how much of the image the corners cover, warnings
+//      (e.g. corners never near an image edge, so the distortion there is extrapolated).
+//
+//   auto pattern = armcal::CalibrationPattern::chessboard(9, 6, 0.025);
+//   auto views = armcal::detectPatternInFiles(files, pattern, {}, progress);
+//   armcal::CameraCalibrationResult r = armcal::calibrateCameraFromViews(views, pattern, {});
+//   armcal::saveCamera("camera.yaml", r.camera, r.fileInfo(), armcal::Overwrite::kRefuse);
+//
+// Fewer than `min_views` usable views → NotFoundError (nothing is solved, nothing written).
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "armcal/camera/calibration_pattern.hpp"
+#include "armcal/camera/camera_io.hpp"
+#include "armcal/camera/camera_model.hpp"
+#include "armcal/camera/chessboard_detector.hpp"
+#include "armcal/core/progress.hpp"
+#include "armcal/core/transform.hpp"
+
+namespace armcal {
+
+/// Options of detection and solve.
+struct CameraCalibrationOptions {
+  int flags = 0;  ///< OpenCV calibration flags (CALIB_FIX_ASPECT_RATIO, CALIB_FIX_K3, ...). Models with
+                  ///< more than 5 coefficients (RATIONAL, THIN_PRISM, TILTED) are refused. Default 0.
+  cv::TermCriteria criteria{cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-12};
+                  ///< Levenberg–Marquardt stopping rule. Default 100 iterations or 1e-12.
+  ChessboardDetectorOptions detector;  ///< Chessboard detector settings (cols/rows come from the pattern).
+  int min_charuco_corners = 6;  ///< A ChArUco view needs at least this many corners. Default 6.
+  int min_views = 3;            ///< Fewest usable views to solve. Default 3.
+  double outlier_factor = 2.0;  ///< A view is an outlier when its RMS > factor × median view RMS
+                                ///< and > median + 5·σ_MAD. Default 2.
+  double edge_band = 0.10;      ///< Width of the image border bands checked for corners, fraction. Default 0.1.
+  int threads = 0;              ///< Detection threads; 0 = armcal::defaultThreadCount(). Default 0.
+};
+
+/// The pattern found (or not) in one image.
+struct ViewObservation {
+  std::string name;                       ///< File name or label.
+  cv::Size image_size;                    ///< Image size, px.
+  bool usable = false;                    ///< Enough corners found.
+  std::string rejection;                  ///< Why not usable (empty when usable).
+  std::vector<cv::Point2f> image_points;  ///< Corners, px (pixel-centre convention).
+  std::vector<cv::Point3f> object_points; ///< The same corners in the target frame, metres.
+  std::vector<int> ids;                   ///< ChArUco corner ids (empty for a chessboard).
+};
+
+/// Finds the pattern in one 8-bit grey image.
+ViewObservation detectPattern(const cv::Mat& gray, const std::string& name, const CalibrationPattern& pattern,
+                              const CameraCalibrationOptions& options);
+
+/// Reads and detects every file (in parallel). Throws InputError naming the file when one is
+/// missing, unreadable, truncated or of a different size than the first; views without the pattern
+/// come back unusable with a reason.
+std::vector<ViewObservation> detectPatternInFiles(const std::vector<std::filesystem::path>& files,
+                                                  const CalibrationPattern& pattern,
+                                                  const CameraCalibrationOptions& options,
+                                                  const ProgressCallback& progress = {});
+
+/// One view in the calibration report.
+struct ViewReport {
+  std::string name;          ///< File name or label.
+  bool used = false;         ///< Part of the solve.
+  std::string rejection;     ///< Why it was not used.
+  int corners = 0;           ///< Corners found.
+  double rms_px = 0;         ///< RMS reprojection error of this view, px.
+  double worst_px = 0;       ///< Largest residual in this view, px.
+  bool outlier = false;      ///< RMS far above the other views' (see outlier_factor).
+  Pose cam_T_target = Pose::Identity();  ///< Estimated target pose.
+};
+
+/// How much of the image the corners of the used views reach.
+struct CoverageReport {
+  double fraction = 0;  ///< Share of the image inside the union of the views' corner hulls, 0–1.
+  bool left = false, right = false, top = false, bottom = false;  ///< A corner lies in that border band.
+};
+
+/// A calibration and its quality.
+struct CameraCalibrationResult {
+  CameraModel camera;                ///< The calibrated camera.
+  double rms_px = 0;                 ///< RMS reprojection error over every corner, px.
+  double worst_px = 0;               ///< Largest single residual, px.
+  std::string worst_view;            ///< View holding the largest residual.
+  /// Standard deviations of fx, fy, cx, cy (px) and k1, k2, p1, p2, k3, from OpenCV's covariance.
+  std::array<double, 9> std_dev{};
+  std::vector<ViewReport> views;     ///< Every view, in input order.
+  int views_used = 0;                ///< Views in the solve.
+  int corners_used = 0;              ///< Corners in the solve.
+  CoverageReport coverage;           ///< Image coverage.
+  std::vector<std::string> warnings; ///< Human-readable warnings (edges not covered, outliers, few views).
+  std::string pattern;               ///< CalibrationPattern::describe().
+
+  /// Metadata for saveCamera (avg_reprojection_error, views_used).
+  CameraFileInfo fileInfo() const;
+};
+
+/// Solves the calibration from detected views. Throws NotFoundError when fewer than
+/// options.min_views views are usable (the message lists the rejected views), InputError for
+/// inconsistent image sizes or unsupported flags, NotConvergedError when OpenCV returns a
+/// non-finite result.
+CameraCalibrationResult calibrateCameraFromViews(const std::vector<ViewObservation>& views,
+                                                 const CalibrationPattern& pattern,
+                                                 const CameraCalibrationOptions& options);
+
+}  // namespace armcal
