@@ -71,7 +71,7 @@ ViewObservation detectPattern(const cv::Mat& gray, const std::string& name, cons
     view.rejection = "no ArUco marker of " + pattern.dictionary_name + " found";
     return view;
   }
-  cv::aruco::refineDetectedMarkers(gray, board, marker_corners, marker_ids, rejected);
+  if (options.refine_markers) cv::aruco::refineDetectedMarkers(gray, board, marker_corners, marker_ids, rejected);
   std::vector<cv::Point2f> corners;
   std::vector<int> ids;
   cv::aruco::interpolateCornersCharuco(marker_corners, marker_ids, gray, board, corners, ids);

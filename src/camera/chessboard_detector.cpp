@@ -61,7 +61,9 @@ ChessboardDetection detectChessboard(const cv::Mat& gray, const ChessboardDetect
     return d;
   }
   const double spacing = minSpacing(d.corners, o.cols, o.rows);
-  d.half_window = std::max(2, std::min(o.subpix_half_window, static_cast<int>(std::floor(0.4 * spacing))));
+  d.half_window = o.adaptive_window
+                      ? std::max(2, std::min(o.subpix_half_window, static_cast<int>(std::floor(0.4 * spacing))))
+                      : o.subpix_half_window;
   cv::cornerSubPix(gray, d.corners, cv::Size(d.half_window, d.half_window), cv::Size(-1, -1), o.subpix_criteria);
   return d;
 }

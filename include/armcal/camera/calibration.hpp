@@ -43,10 +43,11 @@ struct CameraCalibrationOptions {
   cv::TermCriteria criteria{cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-12};
                   ///< Levenberg–Marquardt stopping rule. Default 100 iterations or 1e-12.
   ChessboardDetectorOptions detector;  ///< Chessboard detector settings (cols/rows come from the pattern).
+  bool refine_markers = false;  ///< ChArUco: recover missed markers with refineDetectedMarkers. Default false.
   int min_charuco_corners = 6;  ///< A ChArUco view needs at least this many corners. Default 6.
   int min_views = 3;            ///< Fewest usable views to solve. Default 3.
-  double outlier_factor = 2.0;  ///< A view is an outlier when its RMS > factor × median view RMS
-                                ///< and > median + 5·σ_MAD. Default 2.
+  double outlier_factor = 2.5;  ///< A view is an outlier when its RMS > factor × median view RMS
+                                ///< and > median + 5·σ_MAD. Default 2.5.
   double edge_band = 0.10;      ///< Width of the image border bands checked for corners, fraction. Default 0.1.
   int threads = 0;              ///< Detection threads; 0 = armcal::defaultThreadCount(). Default 0.
 };

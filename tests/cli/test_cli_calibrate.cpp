@@ -1,0 +1,203 @@
+// The calibrate / undistort / render commands run as a user runs them, including bad input: each
+// failure must exit non-zero with a message naming the file and the problem, and leave no output.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "armcal/camera/camera_io.hpp"
+#include "armcal/core/json_document.hpp"
+#include "support/test_support.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CliRun {
+  int code = -1;
+  std::string output;  // stdout + stderr
+};
+
+CliRun runArmcal(const std::string& args) {
+  const fs::path log = fs::path(ARMCAL_BINARY_DIR) / "test-scratch" / "cli_calibrate_last.log";
+  fs::create_directories(log.parent_path());
+  const std::string cmd = std::string(ARMCAL_EXE) + " " + args + " > " + log.string() + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  CliRun r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(log);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  r.output = ss.str();
+  return r;
+}
+
+bool contains(const std::string& s, const std::string& what) { return s.find(what) != std::string::npos; }
+
+// A small camera so that renders are quick: 640x480, mild barrel distortion.
+fs::path smallCamera(const fs::path& dir) {
+  armcal::CameraModel cam;
+  cam.width = 640;
+  cam.height = 480;
+  cam.fx = cam.fy = 600;
+  cam.cx = 319.5;
+  cam.cy = 239.5;
+  cam.dist = {-0.12, 0.05, 0.0005, -0.0003, 0};
+  const fs::path p = dir / "small_camera.yaml";
+  armcal::saveCamera(p, cam, {}, armcal::Overwrite::kAllow);
+  return p;
+}
+
+std::string views(const fs::path& dir, int n) {
+  std::string s;
+  for (int i = 0; i < n; ++i) {
+    char b[32];
+    std::snprintf(b, sizeof b, "view_%03d.png", i);
+    s += " " + (dir / b).string();
+  }
+  return s;
+}
+
+const char* kBoard = " --pattern chessboard --cols 9 --rows 6 --square 0.025";
+
+class CliCalibrate : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = armcal::test::scratchDir("cli");
+    camera_ = smallCamera(dir_);
+    const CliRun r = runArmcal("render --camera " + camera_.string() +
+                         " --cols 9 --rows 6 --square 0.025 --random 8 --distance 0.5 0.8 --blur 0.8 --noise 1 -o " +
+                         (dir_ / "views").string());
+    ASSERT_EQ(r.code, 0) << r.output;
+  }
+  fs::path dir_, camera_;
+};
+
+}  // namespace
+
+TEST_F(CliCalibrate, CalibratesRenderedViewsAndRefusesToOverwrite) {
+  const fs::path out = dir_ / "camera.yaml", json = dir_ / "report.json";
+  const std::string args = std::string("calibrate") + kBoard + " -o " + out.string() + " --json " + json.string() +
+                           views(dir_ / "views", 8);
+  CliRun r = runArmcal(args);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "RMS reprojection error")) << r.output;
+  EXPECT_TRUE(contains(r.output, "std_dev")) << r.output;
+  armcal::CameraFileInfo info;
+  const armcal::CameraModel cam = armcal::loadCamera(out, &info);
+  EXPECT_NEAR(cam.fx, 600, 3);
+  EXPECT_NEAR(cam.cx, 319.5, 3);
+  ASSERT_TRUE(info.avg_reprojection_error.has_value());
+  EXPECT_LT(*info.avg_reprojection_error, 0.1);
+  const auto doc = armcal::readJsonDocument(json, "armcal.calibration_report", 1);
+  EXPECT_EQ(doc["views"].size(), 8u);
+  EXPECT_TRUE(doc["std_dev"].contains("k3"));
+  // The truth files beside the renders agree with the pixel convention and the camera.
+  const auto truth = armcal::readJsonDocument(dir_ / "views" / "view_000.json", "armcal.render_truth", 1);
+  EXPECT_EQ(truth["points"].size(), 54u);
+
+  r = runArmcal(args);  // outputs exist now
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, out.string())) << r.output;
+  EXPECT_TRUE(contains(r.output, "--force")) << r.output;
+  r = runArmcal(args + " --force");
+  EXPECT_EQ(r.code, 0) << r.output;
+
+  // undistort the views with the result
+  r = runArmcal("undistort --camera " + out.string() + " -o " + (dir_ / "undist").string() + views(dir_ / "views", 2));
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(dir_ / "undist" / "view_001.png"));
+  r = runArmcal("undistort --camera " + out.string() + " -o " + (dir_ / "undist").string() + views(dir_ / "views", 2));
+  EXPECT_EQ(r.code, 2) << r.output;  // refuses to overwrite
+  r = runArmcal("undistort --camera " + out.string() + " --alpha 3 -o " + (dir_ / "undist2").string() +
+             views(dir_ / "views", 1));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "--alpha")) << r.output;
+}
+
+TEST_F(CliCalibrate, BadImagesNameTheFile) {
+  const fs::path out = dir_ / "camera.yaml";
+  const std::string base = std::string("calibrate") + kBoard + " -o " + out.string() + views(dir_ / "views", 6);
+  // missing
+  CliRun r = runArmcal(base + " " + (dir_ / "nope.png").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.output, (dir_ / "nope.png").string() + ": no such file")) << r.output;
+  // unreadable (not an image)
+  std::ofstream(dir_ / "text.png") << "hello";
+  r = runArmcal(base + " " + (dir_ / "text.png").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.output, (dir_ / "text.png").string() + ": not a readable image")) << r.output;
+  // truncated
+  {
+    std::ifstream in(dir_ / "views" / "view_007.png", std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ofstream(dir_ / "cut.png", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  }
+  r = runArmcal(base + " " + (dir_ / "cut.png").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.output, (dir_ / "cut.png").string() + ": truncated PNG")) << r.output;
+  // a different size
+  ASSERT_EQ(runArmcal("render --preset paper --random 1 -o " + (dir_ / "big").string()).code, 0);
+  r = runArmcal(base + " " + (dir_ / "big" / "view_000.png").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.output, (dir_ / "big" / "view_000.png").string() + ": image is 2430x1984")) << r.output;
+  EXPECT_FALSE(fs::exists(out)) << "no output may be written when the job fails";
+}
+
+TEST_F(CliCalibrate, PatternNotFoundIsSkippedAndTooFewViewsFail) {
+  const fs::path out = dir_ / "camera.yaml";
+  // A view of the wrong board: skipped and listed, the calibration still succeeds.
+  CliRun r = runArmcal("render --camera " + camera_.string() + " --cols 5 --rows 4 --square 0.03 --random 1 -o " +
+                 (dir_ / "other").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string other = (dir_ / "other" / "view_000.png").string();
+  r = runArmcal(std::string("calibrate") + kBoard + " -o " + out.string() + views(dir_ / "views", 5) + " " + other);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, other)) << r.output;
+  EXPECT_TRUE(contains(r.output, "not found")) << r.output;
+  fs::remove(out);
+  // Only 2 usable views: error (exit 3), listing the rejected one, nothing written.
+  r = runArmcal(std::string("calibrate") + kBoard + " -o " + out.string() + views(dir_ / "views", 2) + " " + other);
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_TRUE(contains(r.output, "only 2 usable view")) << r.output;
+  EXPECT_TRUE(contains(r.output, other)) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(CliCalibrate, BadSizesAndUnwritableOutput) {
+  const fs::path out = dir_ / "camera.yaml";
+  for (const char* sq : {"0", "-0.02"}) {
+    const CliRun r = runArmcal(std::string("calibrate --pattern chessboard --cols 9 --rows 6 --square ") + sq + " -o " +
+                         out.string() + views(dir_ / "views", 3));
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_TRUE(contains(r.output, "--square")) << r.output;
+  }
+  CliRun r = runArmcal(std::string("calibrate") + kBoard + " -o /nonexistent-dir/camera.yaml" + views(dir_ / "views", 3));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "/nonexistent-dir/camera.yaml")) << r.output;
+  r = runArmcal(std::string("calibrate --pattern charuco --squares-x 5 --squares-y 7 --square 0.04 --marker 0.05 -o ") +
+             out.string() + views(dir_ / "views", 3));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "--marker")) << r.output;
+  r = runArmcal("render --pose 1,2,3 -o " + (dir_ / "x").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "expected 6 numbers")) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(CliCalibrateReal, ChessboardPhotos) {
+  ARMCAL_REQUIRE_SHARED_DATA(data);
+  const fs::path dir = armcal::test::scratchDir("real");
+  std::string files;
+  for (const char* n : {"01", "02", "03", "04", "05", "06", "07", "08", "09", "11", "12", "13", "14"}) {
+    files += " " + (data / "chessboard-left" / (std::string("left") + n + ".jpg")).string();
+  }
+  const CliRun r = runArmcal(std::string("calibrate") + kBoard + " -o " + (dir / "left.yaml").string() + files);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const armcal::CameraModel cam = armcal::loadCamera(dir / "left.yaml");
+  EXPECT_NEAR(cam.fx, 536, 6);
+  EXPECT_NEAR(cam.cx, 342, 3);
+}
