@@ -35,7 +35,8 @@ const nlohmann::json& field(const nlohmann::json& j, const char* key, const std:
 }  // namespace
 
 RenderTruth computeRenderTruth(const CameraModel& camera, const Pose& cam_T_target,
-                               const std::vector<Eigen::Vector3d>& target_p, const std::vector<int>& ids) {
+                               const std::vector<Eigen::Vector3d>& target_p, const std::vector<int>& ids,
+                               PrintedFace face) {
   if (!ids.empty() && ids.size() != target_p.size()) {
     throw InputError("render truth: " + std::to_string(ids.size()) + " ids for " +
                      std::to_string(target_p.size()) + " points");
@@ -43,9 +44,9 @@ RenderTruth computeRenderTruth(const CameraModel& camera, const Pose& cam_T_targ
   RenderTruth truth;
   truth.camera = camera;
   truth.cam_T_target = cam_T_target;
-  // The printed face is seen when the camera centre is on the −z side of the plane.
+  // The printed face is seen when the camera centre is on the printed side of the plane.
   const Eigen::Vector3d target_cam = cam_T_target.inverse().translation();
-  const bool facing = target_cam.z() < 0;
+  const bool facing = face == PrintedFace::kNegativeZ ? target_cam.z() < 0 : target_cam.z() > 0;
   for (std::size_t i = 0; i < target_p.size(); ++i) {
     PointTruth p;
     p.id = ids.empty() ? static_cast<int>(i) : ids[i];

@@ -6,8 +6,9 @@
 // centres), and whether it is visible:
 //   in_front  — z > 0 in the camera frame;
 //   in_image  — q_px inside the image area [−0.5, width − 0.5] × [−0.5, height − 0.5];
-//   facing    — the camera sees the printed face (it is on the −z side of the target plane; the
-//               target's z axis points into the board, docs/conventions.md);
+//   facing    — the camera sees the printed face: it is on the −z side of the plane for a
+//               chessboard `target` frame (z into the board, docs/conventions.md), on the +z side
+//               for map/marker frames and OpenCV's ChArUco frame (PrintedFace::kPositiveZ);
 //   unfolded  — the distortion model is one-to-one there (unproject(q_px) gives the point back),
 //               so the renderer drew it where q_px says;
 //   visible   — all four.
@@ -33,6 +34,12 @@
 
 namespace armcal {
 
+/// Which side of its plane a target is printed on, in the target's own frame.
+enum class PrintedFace {
+  kNegativeZ,  ///< The printed face looks toward −z: chessboard `target` frame (z into the board).
+  kPositiveZ,  ///< The printed face looks toward +z: `map`/`marker` frames, OpenCV's ChArUco board frame.
+};
+
 /// Truth of one 3-D point in one rendered view.
 struct PointTruth {
   int id = 0;                        ///< Caller's id (corner index, marker id·4 + corner, ...).
@@ -57,10 +64,10 @@ struct RenderTruth {
 };
 
 /// Projects `target_p` (target frame, metres) through `camera` at `cam_T_target`; ids are the
-/// indices unless `ids` is given (same length).
+/// indices unless `ids` is given (same length). `face` tells which side is printed (for `facing`).
 RenderTruth computeRenderTruth(const CameraModel& camera, const Pose& cam_T_target,
                                const std::vector<Eigen::Vector3d>& target_p,
-                               const std::vector<int>& ids = {});
+                               const std::vector<int>& ids = {}, PrintedFace face = PrintedFace::kNegativeZ);
 
 /// The truth as a JSON document (format "armcal.render_truth", version 1).
 nlohmann::json renderTruthJson(const RenderTruth& truth);
