@@ -7,14 +7,15 @@
 // points returns cam_T_target for the pose the board was rendered at). The layout is not
 // re-derived: squares and markers are read from the CharucoBoard object, each marker's cells from
 // cv::aruco::drawMarker at one pixel per cell, so the texture matches what OpenCV prints and detects.
-// OpenCV's board frame has z out of the printed face (toward the viewer); pass
-// PrintedFace::kPositiveZ to computeRenderTruth.
+// In OpenCV 4.6 that frame has its origin at the board's outer corner beside marker 0, x along the
+// first row of squares, y down the columns and z = x × y into the board (like the chessboard
+// `target` frame, but offset by one square: corner id 0 is at (square, square, 0)); the printed
+// face looks toward −z, the default PrintedFace::kNegativeZ of computeRenderTruth.
 //
 //   auto dict = cv::aruco::getPredefinedDictionary(cv::aruco::DICT_6X6_250);
 //   armcal::CharucoTexture board(5, 7, 0.04, 0.02, dict, 0.01);
 //   cv::Mat img = armcal::renderPlanarTarget(cam, board, cam_T_target);
-//   auto truth = armcal::computeRenderTruth(cam, cam_T_target, board.corners(), {},
-//                                           armcal::PrintedFace::kPositiveZ);
+//   auto truth = armcal::computeRenderTruth(cam, cam_T_target, board.corners());
 #pragma once
 
 #include <Eigen/Core>

@@ -7,8 +7,8 @@
 //   in_front  — z > 0 in the camera frame;
 //   in_image  — q_px inside the image area [−0.5, width − 0.5] × [−0.5, height − 0.5];
 //   facing    — the camera sees the printed face: it is on the −z side of the plane for a
-//               chessboard `target` frame (z into the board, docs/conventions.md), on the +z side
-//               for map/marker frames and OpenCV's ChArUco frame (PrintedFace::kPositiveZ);
+//               chessboard `target` frame and OpenCV 4.6's ChArUco frame (z into the board,
+//               docs/conventions.md), on the +z side for map/marker frames (PrintedFace::kPositiveZ);
 //   unfolded  — the distortion model is one-to-one there (unproject(q_px) gives the point back),
 //               so the renderer drew it where q_px says;
 //   visible   — all four.
@@ -36,8 +36,8 @@ namespace armcal {
 
 /// Which side of its plane a target is printed on, in the target's own frame.
 enum class PrintedFace {
-  kNegativeZ,  ///< The printed face looks toward −z: chessboard `target` frame (z into the board).
-  kPositiveZ,  ///< The printed face looks toward +z: `map`/`marker` frames, OpenCV's ChArUco board frame.
+  kNegativeZ,  ///< The printed face looks toward −z: chessboard `target` frame, OpenCV 4.6 ChArUco frame.
+  kPositiveZ,  ///< The printed face looks toward +z: `map` and `marker` frames (z toward the viewer).
 };
 
 /// Truth of one 3-D point in one rendered view.
