@@ -67,45 +67,58 @@ bool fitLine(const std::vector<EdgePoint>& pts, const std::vector<char>& use, Li
   return true;
 }
 
-// Finds the white→black step along the inward normal of the edge a→b (pixels) at `samples`
-// points and returns the undistorted edge points.
+// Finds the white→black step along the inward normal of the edge a→b (undistorted normalised
+// end points) and returns the undistorted edge points. A `coarse` pass searches ±search_px for the
+// strongest step (1-px steps, fewer samples); a fine pass starts at the current line (the previous
+// pass put it within a fraction of a pixel) and only runs the area locator.
 bool sampleEdge(const cv::Mat& g, const CameraModel& cam, const Eigen::Vector2d& xa, const Eigen::Vector2d& xb,
-                const Eigen::Vector2d& inward_px, double search_px, const MarkerDetectorOptions& o,
+                const Eigen::Vector2d& inward_px, double search_px, bool coarse, const MarkerDetectorOptions& o,
                 std::vector<EdgePoint>* out) {
   out->clear();
-  const int n_samples = o.edge_samples;
-  const double step = 0.5;
-  const int half = std::max(2, static_cast<int>(std::ceil(search_px / step)));
+  const int n_samples = coarse ? std::max(12, o.edge_samples / 3) : o.edge_samples;
+  const double step = 0.5;        // area-locator sampling step, px
+  const double search_step = 1.0; // coarse search step, px
+  const int half = std::max(2, static_cast<int>(std::ceil(search_px / search_step)));
   const int m = 2 * half + 1;
   double prof[512];
-  double deriv[512];
   if (m + 2 > 512) return false;
   for (int k = 0; k < n_samples; ++k) {
     const double t = o.edge_margin + (1 - 2 * o.edge_margin) * (k + 0.5) / n_samples;
     const Eigen::Vector2d x0 = xa + t * (xb - xa);  // on the undistorted edge
     const Eigen::Vector2d p0 = cam.projectNormalized(x0);
-    const Eigen::Vector2d first = p0 - (half + 1) * step * inward_px;
-    const Eigen::Vector2d last = p0 + (half + 1) * step * inward_px;
-    if (!insideForSampling(g, first.x(), first.y()) || !insideForSampling(g, last.x(), last.y())) continue;
-    for (int j = 0; j < m + 2; ++j) {
-      const Eigen::Vector2d p = first + (j * step) * inward_px;
-      prof[j] = sampleBilinear(g, p.x(), p.y());
-    }
-    // deriv[j] at offset s_j = (j - half) * step, j = 0..m-1 (central difference).
-    int jmin = -1;
-    double dmin = 0;
-    for (int j = 0; j < m; ++j) {
-      deriv[j] = prof[j + 2] - prof[j];
-      if (deriv[j] < dmin) {
-        dmin = deriv[j];
-        jmin = j;
+    double s = 0;
+    if (coarse) {
+      // Near the image border the band is narrowed to what is inside the image.
+      int h = half;
+      while (h >= 3) {
+        const Eigen::Vector2d first = p0 - (h + 1) * search_step * inward_px;
+        const Eigen::Vector2d last = p0 + (h + 1) * search_step * inward_px;
+        if (insideForSampling(g, first.x(), first.y()) && insideForSampling(g, last.x(), last.y())) break;
+        --h;
       }
+      if (h < 3) continue;
+      const int mh = 2 * h + 1;
+      const Eigen::Vector2d first = p0 - (h + 1) * search_step * inward_px;
+      for (int j = 0; j < mh + 2; ++j) {
+        const Eigen::Vector2d p = first + (j * search_step) * inward_px;
+        prof[j] = sampleBilinear(g, p.x(), p.y());
+      }
+      // Derivative at offset (j − h)·search_step, j = 0..mh−1 (central difference).
+      int jmin = -1;
+      double dmin = 0;
+      for (int j = 0; j < mh; ++j) {
+        const double d = prof[j + 2] - prof[j];
+        if (d < dmin) {
+          dmin = d;
+          jmin = j;
+        }
+      }
+      if (jmin <= 0 || jmin >= mh - 1 || dmin > -8.0) continue;  // no step, or at the band's end
+      s = (jmin - h) * search_step;
     }
-    if (jmin <= 0 || jmin >= m - 1 || dmin > -4.0) continue;  // no step, or at the window's end
     // Area (first-moment) locator: within a window of ±w around the step, the edge is where a
     // perfect step between the window's end levels would have the same integral. It is exact for
     // any symmetric blur and for area-sampled pixels, unlike a peak fit of the derivative.
-    double s = (jmin - half) * step;
     const double w = o.edge_window_px;
     const int kw = static_cast<int>(std::ceil(w / step));
     bool ok = true;
@@ -113,13 +126,13 @@ bool sampleEdge(const cv::Mat& g, const CameraModel& cam, const Eigen::Vector2d&
     for (int it = 0; it < 2 && ok; ++it) {
       double vals[256];
       if (2 * kw + 1 > 256) return false;
-      for (int k = 0; k <= 2 * kw; ++k) {
-        const Eigen::Vector2d p = p0 + (s + (k - kw) * step) * inward_px;
+      for (int j = 0; j <= 2 * kw; ++j) {
+        const Eigen::Vector2d p = p0 + (s + (j - kw) * step) * inward_px;
         if (!insideForSampling(g, p.x(), p.y())) {
           ok = false;
           break;
         }
-        vals[k] = sampleBilinear(g, p.x(), p.y());
+        vals[j] = sampleBilinear(g, p.x(), p.y());
       }
       if (!ok) break;
       const double hi = 0.5 * (vals[0] + vals[1]);                // outside: white paper
@@ -130,7 +143,7 @@ bool sampleEdge(const cv::Mat& g, const CameraModel& cam, const Eigen::Vector2d&
         break;
       }
       double area = 0;  // ∫ (I − lo) ds over the window, trapezoid rule
-      for (int k = 0; k < 2 * kw; ++k) area += 0.5 * (vals[k] + vals[k + 1] - 2 * lo) * step;
+      for (int j = 0; j < 2 * kw; ++j) area += 0.5 * (vals[j] + vals[j + 1] - 2 * lo) * step;
       const double a = s - kw * step;
       const double e = a + area / contrast;
       if (std::abs(e - s) > w) {
@@ -335,7 +348,6 @@ bool MarkerDetectorOptions::IsValid(std::string* error) const {
   if (edge_samples < 8 || edge_samples > 4096) return fail("edge_samples must be in [8, 4096]");
   if (!(edge_margin >= 0 && edge_margin < 0.45)) return fail("edge_margin must be in [0, 0.45)");
   if (refine_iterations < 1 || refine_iterations > 10) return fail("refine_iterations must be in [1, 10]");
-  if (!(edge_search_px >= 1 && edge_search_px <= 100)) return fail("edge_search_px must be in [1, 100]");
   if (!(first_search_px >= 0 && first_search_px <= 100)) return fail("first_search_px must be in [0, 100]");
   if (!(hint_search_px >= 1 && hint_search_px <= 100)) return fail("hint_search_px must be in [1, 100]");
   if (!(edge_window_px >= 1 && edge_window_px <= 50)) return fail("edge_window_px must be in [1, 50]");
@@ -350,7 +362,7 @@ bool refineCornersByEdges(const cv::Mat& gray, const CameraModel& cam, MarkerCor
   if (signedArea(c) < 0) return false;  // not clockwise in the image: not a marker seen from the front
   double rms_px = 0;
   for (int pass = 0; pass < o.refine_iterations; ++pass) {
-    const double search = pass == 0 ? search_px : o.edge_search_px;
+    const double search = search_px;  // used by the first (coarse) pass only
     std::array<Eigen::Vector2d, 4> xy;
     for (int i = 0; i < 4; ++i) {
       const Unprojection u = cam.unproject(c[i]);
@@ -368,7 +380,7 @@ bool refineCornersByEdges(const cv::Mat& gray, const CameraModel& cam, MarkerCor
       if (len < 4) return false;
       dir /= len;
       const Eigen::Vector2d inward(-dir.y(), dir.x());  // clockwise corners in y-down pixels
-      if (!sampleEdge(gray, cam, xy[a], xy[b], inward, search, o, &pts)) return false;
+      if (!sampleEdge(gray, cam, xy[a], xy[b], inward, search, pass == 0, o, &pts)) return false;
       std::vector<char> use(pts.size(), 1);
       if (!fitLine(pts, use, &lines[e])) return false;
       // One round of outlier rejection at 3 robust sigmas (at least 0.1 px).
@@ -442,34 +454,66 @@ MarkerDetections detectMapMarkers(const cv::Mat& image, const MarkerMap& map, co
   MarkerDetections out;
 
   std::vector<MarkerDetection> found;
-  // Hinted path: refine at the predicted place, verify the bits.
+  // Hinted path: refine at the predicted place, verify the bits. A hint that fails is predicted
+  // again from a marker that succeeded (its IPPE pose re-anchors the map) and retried once.
   if (!hints.empty()) {
-    bool all_ok = true;
-    for (const MarkerHint& h : hints) {
-      const int idx = map.indexOf(h.id);
-      if (idx < 0) continue;
-      MarkerDetection d;
-      d.id = h.id;
-      d.map_index = idx;
-      d.corners_px = h.corners_px;
+    auto tryHint = [&](const MarkerHint& h, MarkerDetection* d) {
+      d->id = h.id;
+      d->map_index = map.indexOf(h.id);
       double rms = -1;
       MarkerCorners c = h.corners_px;
       if (!refineCornersByEdges(g, camera, c, o.hint_search_px, o, &rms) || rms > o.max_edge_rms_px ||
           !verifyMarkerId(g, c, *map.dictionary, h.id)) {
+        return false;
+      }
+      d->corners_px = c;
+      d->edge_rms_px = rms;
+      if (o.refinement != CornerRefinement::kEdgeLines) refine(g, camera, o, 0, d);
+      return true;
+    };
+    auto nearBorder = [&](const MarkerCorners& corners) {
+      for (const auto& q : corners) {
+        if (q.x() < o.hint_search_px || q.y() < o.hint_search_px || q.x() > g.cols - 1 - o.hint_search_px ||
+            q.y() > g.rows - 1 - o.hint_search_px) {
+          return true;
+        }
+      }
+      return false;
+    };
+    std::vector<MarkerHint> failed;
+    for (const MarkerHint& h : hints) {
+      if (map.indexOf(h.id) < 0) continue;
+      MarkerDetection d;
+      if (tryHint(h, &d)) {
+        found.push_back(d);
+      } else {
+        failed.push_back(h);
+      }
+    }
+    bool all_ok = !found.empty();
+    if (all_ok && !failed.empty()) {
+      // Re-anchor on the largest marker found (the most precise single-marker pose).
+      const MarkerDetection* anchor = &found[0];
+      for (const auto& d : found)
+        if (std::abs(signedArea(d.corners_px)) > std::abs(signedArea(anchor->corners_px))) anchor = &d;
+      const SingleMarkerPose ap = estimateSingleMarkerPose(anchor->corners_px, map.markers[anchor->map_index].size, camera, o.pose);
+      const Pose cam_T_map = ap.cam_T_marker[0] * map.mapTMarker(static_cast<std::size_t>(anchor->map_index)).inverse();
+      std::vector<MarkerHint> again = predictMarkerHints(map, camera, cam_T_map);
+      for (const MarkerHint& h : failed) {
+        auto it = std::find_if(again.begin(), again.end(), [&](const MarkerHint& x) { return x.id == h.id; });
+        MarkerDetection d;
+        if (it != again.end() && tryHint(*it, &d)) {
+          found.push_back(d);
+          continue;
+        }
+        // Predicted at the image border (or outside it now): it may have left the view. Anywhere
+        // else the prediction is wrong, so search the whole image.
+        if (it == again.end() || nearBorder(it->corners_px)) continue;
         all_ok = false;
         break;
       }
-      if (o.refinement == CornerRefinement::kEdgeLines) {
-        d.corners_px = c;
-        d.edge_rms_px = rms;
-      } else {
-        d.corners_px = c;
-        MarkerDetectorOptions other = o;
-        refine(g, camera, other, 0, &d);
-      }
-      found.push_back(d);
     }
-    if (all_ok && !found.empty()) {
+    if (all_ok) {
       out.used_hints = true;
     } else {
       found.clear();

@@ -7,9 +7,12 @@
 //     downscaled search finds the same markers at a fraction of the cost. Ids that are not in the map
 //     are counted as `foreign_markers` and otherwise ignored. With *hints* (predicted corners, e.g.
 //     from the previous frame's map pose, see `predictMarkerHints`) this stage is skipped: each
-//     hinted marker is refined at its predicted place and its id is verified by reading its bits;
-//     if any hinted marker fails verification the full candidate search runs instead, so hints never
-//     lose a marker.
+//     hinted marker is refined at its predicted place and its id is verified by reading its bits.
+//     A hint that fails is predicted again from the largest marker that succeeded (its pose
+//     re-anchors the map) and retried; one that still fails near the image border (within
+//     `hint_search_px`) is taken to have left the view; any other failure runs the full candidate
+//     search instead, so hints do not lose markers that are in view. Markers without a hint are
+//     not searched for on this path.
 //  2. **Corners at full resolution** (`CornerRefinement::kEdgeLines`, the default). Each of the four
 //     outer edges of the black border is sampled at `edge_samples` points; at each point the
 //     intensity profile along the edge normal is searched for the white→black step, located to
@@ -19,8 +22,9 @@
 //     undistorted normalised coordinates (total least squares, with one round of outlier rejection),
 //     neighbouring lines are intersected and the intersections are distorted back to pixels. This
 //     uses all of an edge's pixels instead of a corner's neighbourhood and it honours lens
-//     distortion, so corners are far more precise than a corner-window refinement. The stage is
-//     iterated (`refine_iterations`), each time with the narrower `edge_search_px` window.
+//     distortion, so corners are far more precise than a corner-window refinement. The first pass
+//     searches a band around the candidate's edges; later passes (`refine_iterations`) re-locate
+//     every edge sample at the current line.
 //  3. **Per-marker pose**: both IPPE candidates with their errors (armcal/markers/marker_pose.hpp).
 //
 // The same map id seen twice (a reprint of a marker, a reflection) is resolved by consistency with
@@ -78,10 +82,9 @@ struct MarkerDetectorOptions {
   int edge_samples = 48;
   /// Fraction of each edge skipped at both ends (near corners the neighbouring edge blurs in). Default 0.12.
   double edge_margin = 0.12;
-  /// Refinement passes for kEdgeLines. Default 2.
+  /// Refinement passes for kEdgeLines: the first searches each edge's step in a ±first_search_px
+  /// band (a third of the samples), the others re-locate every sample at the current line. Default 2.
   int refine_iterations = 2;
-  /// Half-width (px) of the normal search in the last passes. Default 2.5 px.
-  double edge_search_px = 2.5;
   /// Half-width (px) of the window over which an edge point is located (first-moment / area
   /// locator, exact for symmetric blur). Must exceed the blur's ~2σ and stay below a bit cell.
   /// Default 2.5 px.
@@ -91,8 +94,9 @@ struct MarkerDetectorOptions {
   /// A marker whose refined edges fit their lines worse than this RMS (px) keeps its unrefined
   /// corners (and is reported with edge_rms_px < 0). Default 1.0 px.
   double max_edge_rms_px = 1.0;
-  /// Half-width (px) of the first-pass normal search around hinted corners. Default 8 px.
-  double hint_search_px = 8;
+  /// Half-width (px) of the first-pass normal search around hinted corners (how far the marker may
+  /// have moved since the hint was predicted). Default 20 px.
+  double hint_search_px = 20;
   /// Duplicate resolution: a copy is consistent when its corners are within this many pixels
   /// (RMS) of where the other markers' poses put them. Default 3 px.
   double duplicate_tolerance_px = 3;
