@@ -204,6 +204,7 @@ void BM_OpenCV_Default(benchmark::State& s) { openCvPipeline(s, false); }
 void BM_OpenCV_Aruco3(benchmark::State& s) { openCvPipeline(s, true); }
 void BM_Armcal_Full(benchmark::State& s) { armcalPipeline(s, false); }
 void BM_Armcal_Hinted(benchmark::State& s) { armcalPipeline(s, true); }
+
 BENCHMARK(BM_OpenCV_Default)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_OpenCV_Aruco3)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_Armcal_Full)->Unit(benchmark::kMillisecond)->MinTime(1.0);

@@ -72,8 +72,8 @@ bool fitLine(const std::vector<EdgePoint>& pts, const std::vector<char>& use, Li
 // strongest step (1-px steps, fewer samples); a fine pass starts at the current line (the previous
 // pass put it within a fraction of a pixel) and only runs the area locator.
 bool sampleEdge(const cv::Mat& g, const CameraModel& cam, const Eigen::Vector2d& xa, const Eigen::Vector2d& xb,
-                const Eigen::Vector2d& inward_px, double search_px, bool coarse, const MarkerDetectorOptions& o,
-                std::vector<EdgePoint>* out) {
+                const Eigen::Vector2d& inward_px, double search_px, bool coarse, double window_px,
+                const MarkerDetectorOptions& o, std::vector<EdgePoint>* out) {
   out->clear();
   const int n_samples = coarse ? std::max(12, o.edge_samples / 3) : o.edge_samples;
   const double step = 0.5;        // area-locator sampling step, px
@@ -119,7 +119,7 @@ bool sampleEdge(const cv::Mat& g, const CameraModel& cam, const Eigen::Vector2d&
     // Area (first-moment) locator: within a window of ±w around the step, the edge is where a
     // perfect step between the window's end levels would have the same integral. It is exact for
     // any symmetric blur and for area-sampled pixels, unlike a peak fit of the derivative.
-    const double w = o.edge_window_px;
+    const double w = window_px;
     const int kw = static_cast<int>(std::ceil(w / step));
     bool ok = true;
     double contrast = 0;
@@ -296,7 +296,7 @@ void candidateSearch(const cv::Mat& g, const MarkerMap& map, const MarkerDetecto
 }
 
 void refine(const cv::Mat& g, const CameraModel& cam, const MarkerDetectorOptions& o, double first_search,
-            MarkerDetection* d) {
+            int cells, MarkerDetection* d) {
   switch (o.refinement) {
     case CornerRefinement::kNone:
       return;
@@ -311,7 +311,7 @@ void refine(const cv::Mat& g, const CameraModel& cam, const MarkerDetectorOption
     case CornerRefinement::kEdgeLines: {
       MarkerCorners c = d->corners_px;
       double rms = -1;
-      if (refineCornersByEdges(g, cam, c, first_search, o, &rms) && rms <= o.max_edge_rms_px) {
+      if (refineCornersByEdges(g, cam, c, first_search, o, &rms, cells) && rms <= o.max_edge_rms_px) {
         d->corners_px = c;
         d->edge_rms_px = rms;
       }
@@ -357,10 +357,17 @@ bool MarkerDetectorOptions::IsValid(std::string* error) const {
 }
 
 bool refineCornersByEdges(const cv::Mat& gray, const CameraModel& cam, MarkerCorners& corners_px,
-                          double search_px, const MarkerDetectorOptions& o, double* edge_rms_px) {
+                          double search_px, const MarkerDetectorOptions& o, double* edge_rms_px,
+                          int cells_per_side) {
   MarkerCorners c = corners_px;
   if (signedArea(c) < 0) return false;  // not clockwise in the image: not a marker seen from the front
   double rms_px = 0;
+  // The locator's window must stay inside the black border (one bit cell wide): on small markers
+  // it is narrowed to 0.4 cell, at least 1 px.
+  double perimeter = 0;
+  for (int i = 0; i < 4; ++i) perimeter += (c[(i + 1) % 4] - c[i]).norm();
+  const double cell_px = perimeter / 4 / (cells_per_side > 0 ? cells_per_side : 8);
+  const double window = std::max(1.0, std::min(o.edge_window_px, 0.4 * cell_px));
   for (int pass = 0; pass < o.refine_iterations; ++pass) {
     const double search = search_px;  // used by the first (coarse) pass only
     std::array<Eigen::Vector2d, 4> xy;
@@ -380,7 +387,7 @@ bool refineCornersByEdges(const cv::Mat& gray, const CameraModel& cam, MarkerCor
       if (len < 4) return false;
       dir /= len;
       const Eigen::Vector2d inward(-dir.y(), dir.x());  // clockwise corners in y-down pixels
-      if (!sampleEdge(gray, cam, xy[a], xy[b], inward, search, pass == 0, o, &pts)) return false;
+      if (!sampleEdge(gray, cam, xy[a], xy[b], inward, search, pass == 0, window, o, &pts)) return false;
       std::vector<char> use(pts.size(), 1);
       if (!fitLine(pts, use, &lines[e])) return false;
       // One round of outlier rejection at 3 robust sigmas (at least 0.1 px).
@@ -451,6 +458,7 @@ MarkerDetections detectMapMarkers(const cv::Mat& image, const MarkerMap& map, co
   }
   if (!map.dictionary) throw InputError("detectMapMarkers: map '" + map.name + "' has no dictionary");
   const cv::Mat g = toGray(image);
+  const int cells = map.dictionary->markerSize + 2;  // bit cells across a marker, border included
   MarkerDetections out;
 
   std::vector<MarkerDetection> found;
@@ -462,13 +470,13 @@ MarkerDetections detectMapMarkers(const cv::Mat& image, const MarkerMap& map, co
       d->map_index = map.indexOf(h.id);
       double rms = -1;
       MarkerCorners c = h.corners_px;
-      if (!refineCornersByEdges(g, camera, c, o.hint_search_px, o, &rms) || rms > o.max_edge_rms_px ||
+      if (!refineCornersByEdges(g, camera, c, o.hint_search_px, o, &rms, cells) || rms > o.max_edge_rms_px ||
           !verifyMarkerId(g, c, *map.dictionary, h.id)) {
         return false;
       }
       d->corners_px = c;
       d->edge_rms_px = rms;
-      if (o.refinement != CornerRefinement::kEdgeLines) refine(g, camera, o, 0, d);
+      if (o.refinement != CornerRefinement::kEdgeLines) refine(g, camera, o, 0, cells, d);
       return true;
     };
     auto nearBorder = [&](const MarkerCorners& corners) {
@@ -533,9 +541,9 @@ MarkerDetections detectMapMarkers(const cv::Mat& image, const MarkerMap& map, co
         // cannot bridge a downscale factor's error.
         MarkerCorners c = d.corners_px;
         double rms;
-        if (refineCornersByEdges(g, camera, c, first, o, &rms)) d.corners_px = c;
+        if (refineCornersByEdges(g, camera, c, first, o, &rms, cells)) d.corners_px = c;
       }
-      refine(g, camera, o, first, &d);
+      refine(g, camera, o, first, cells, &d);
       found.push_back(d);
     }
   }

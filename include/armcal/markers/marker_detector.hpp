@@ -78,8 +78,8 @@ struct MarkerDetectorOptions {
   /// minMarkerLengthRatioOriginalImg when aruco3_candidates; otherwise minMarkerPerimeterRate/4).
   /// Default 0.03 (≈ 20 px in a 640-px image).
   double min_marker_ratio = 0.03;
-  /// Edge samples per marker edge for kEdgeLines. Default 48.
-  int edge_samples = 48;
+  /// Edge samples per marker edge for kEdgeLines (the first pass uses a third). Default 32.
+  int edge_samples = 32;
   /// Fraction of each edge skipped at both ends (near corners the neighbouring edge blurs in). Default 0.12.
   double edge_margin = 0.12;
   /// Refinement passes for kEdgeLines: the first searches each edge's step in a ±first_search_px
@@ -153,9 +153,11 @@ std::vector<MarkerHint> predictMarkerHints(const MarkerMap& map, const CameraMod
                                            const Pose& cam_T_map);
 
 /// Refines the corners of one marker by edge fitting (stage 2 above) in an 8-bit grey image;
-/// `search_px` is the first pass's half-width. Returns false (corners untouched) when an edge cannot
-/// be found; on success writes the RMS line-fit residual (px) to *edge_rms_px.
+/// `search_px` is the first pass's half-width, `cells_per_side` the marker's bit cells across
+/// (markerSize + 2; it bounds the locator window to 0.4 cell). Returns false (corners untouched)
+/// when an edge cannot be found; on success writes the RMS line-fit residual (px) to *edge_rms_px.
 bool refineCornersByEdges(const cv::Mat& gray, const CameraModel& camera, MarkerCorners& corners_px,
-                          double search_px, const MarkerDetectorOptions& options, double* edge_rms_px);
+                          double search_px, const MarkerDetectorOptions& options, double* edge_rms_px,
+                          int cells_per_side = 8);
 
 }  // namespace armcal
