@@ -4,6 +4,7 @@
 
 #include <random>
 
+#include "armcal/core/error.hpp"
 #include "armcal/markers/map_pose.hpp"
 #include "armcal/markers/marker_detector.hpp"
 #include "armcal/markers/marker_map_texture.hpp"
