@@ -1,6 +1,7 @@
 // The calibrate / undistort / render commands run as a user runs them, including bad input: each
 // failure must exit non-zero with a message naming the file and the problem, and leave no output.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <sys/wait.h>
 
@@ -22,7 +23,9 @@ struct CliRun {
 };
 
 CliRun runArmcal(const std::string& args) {
-  const fs::path log = fs::path(ARMCAL_BINARY_DIR) / "test-scratch" / "cli_calibrate_last.log";
+  // One log per test process: ctest runs the TESTs of this file in parallel processes.
+  const fs::path log = fs::path(ARMCAL_BINARY_DIR) / "test-scratch" /
+                       ("cli_calibrate_" + std::to_string(::getpid()) + ".log");
   fs::create_directories(log.parent_path());
   const std::string cmd = std::string(ARMCAL_EXE) + " " + args + " > " + log.string() + " 2>&1";
   const int status = std::system(cmd.c_str());
