@@ -1,0 +1,267 @@
+// `armcal track`: joint angles over a sequence — an image folder, a video file or a live camera.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+#include <sstream>
+
+#include "armcal/core/error.hpp"
+#include "armcal/core/json_document.hpp"
+#include "armcal/estimation/arm_overlay.hpp"
+#include "armcal/estimation/arm_tracker.hpp"
+#include "armcal/estimation/estimate_report.hpp"
+#include "armcal/estimation/frame_source.hpp"
+#include "armcal/estimation/line_log.hpp"
+#include "armcal/estimation/tracking_run.hpp"
+#include "command.hpp"
+#include "estimation_args.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Options {
+  armcal::cli::SetupArgs setup;
+  std::string source;
+  std::string csv;
+  std::string overlay;
+  double overlay_scale = 0.5;
+  std::string json;
+  double fps = 23.0;
+  long max_frames = 0;
+  bool no_hints = false;
+  bool deg = false;
+  bool force = false;
+  bool quiet = false;
+};
+
+// The overlay video is written to a hidden partial file and renamed when the run ends (normally,
+// by Ctrl-C, or on a disconnect), so a finished name always holds a complete, playable file.
+class OverlayVideo {
+ public:
+  OverlayVideo(const fs::path& path, double fps, double scale, armcal::Overwrite policy)
+      : path_(path), fps_(fps), scale_(scale) {
+    armcal::checkWritable(path, policy);
+    const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
+    tmp_ = dir / ("." + path.filename().string() + ".partial" + path.extension().string());
+  }
+  ~OverlayVideo() {
+    if (!finished_) {
+      writer_.release();
+      std::error_code ec;
+      fs::remove(tmp_, ec);
+    }
+  }
+  void write(const cv::Mat& bgr) {
+    cv::Mat out;
+    if (scale_ != 1.0) {
+      cv::resize(bgr, out, cv::Size(), scale_, scale_, cv::INTER_AREA);
+    } else {
+      out = bgr;
+    }
+    if (!writer_.isOpened()) {
+      if (!writer_.open(tmp_.string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps_, out.size(), true))
+        throw armcal::InputError(path_.string() + ": cannot write an MJPG video (use an .avi file name)");
+    }
+    writer_.write(out);
+    ++frames_;
+  }
+  /// Closes the video and renames it into place; returns false when no frame was written.
+  bool finish() {
+    writer_.release();
+    finished_ = true;
+    if (frames_ == 0) return false;
+    fs::rename(tmp_, path_);
+    return true;
+  }
+
+ private:
+  fs::path path_, tmp_;
+  double fps_, scale_;
+  cv::VideoWriter writer_;
+  std::size_t frames_ = 0;
+  bool finished_ = false;
+};
+
+// First line of a Table's CSV is the header, the rest are rows.
+std::pair<std::string, std::string> splitCsv(const std::string& csv) {
+  const auto nl = csv.find('\n');
+  std::string header = csv.substr(0, nl);
+  std::string rows = nl == std::string::npos ? std::string() : csv.substr(nl + 1);
+  while (!rows.empty() && rows.back() == '\n') rows.pop_back();
+  return {header, rows};
+}
+
+double mean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return v.empty() ? 0 : s / v.size();
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(p * (v.size() - 1) + 0.5))];
+}
+
+int run(const Options& o) {
+  using namespace armcal;
+  const Overwrite policy = o.force ? Overwrite::kAllow : Overwrite::kRefuse;
+  CameraOnArm setup = loadCameraOnArm(o.setup.robot, o.setup.camera, o.setup.map, o.setup.hand_eye);
+  if (!o.json.empty()) checkWritable(o.json, policy);
+  if (!(o.overlay_scale > 0 && o.overlay_scale <= 1)) throw InputError("--overlay-scale: expected a value in (0, 1]");
+
+  FrameSourceOptions so;
+  so.folder_fps = o.fps;
+  so.camera_width = setup.camera.width;
+  so.camera_height = setup.camera.height;
+  std::unique_ptr<FrameSource> source = openFrameSource(o.source, so);
+  source->requireSize(setup.camera.width, setup.camera.height, o.setup.camera);  // before any output exists
+  std::cerr << "armcal track: reading " << source->description() << "\n";
+
+  TrackerOptions topt = cli::trackerOptions(o.setup);
+  topt.use_hints = !o.no_hints;
+  ArmTracker tracker(setup, topt);
+
+  LineLog csv(o.csv, policy);
+  std::unique_ptr<OverlayVideo> video;
+  if (!o.overlay.empty()) video = std::make_unique<OverlayVideo>(o.overlay, o.fps, o.overlay_scale, policy);
+
+  EstimateColumns columns;
+  columns.time = true;
+  columns.timing = true;
+  const AngleUnit unit = o.deg ? AngleUnit::kDeg : AngleUnit::kRad;
+  csv.writeLine(splitCsv(estimatesTable(setup.robot, {}, unit, columns).toCsv()).first);
+
+  std::vector<EstimateRecord> kept;  // for --json only
+  std::vector<double> t_detect, t_pose, t_ik, t_total;
+  const auto run_start = std::chrono::steady_clock::now();
+  const TrackingOutcome outcome = runTracking(
+      *source, tracker,
+      [&](const Frame& frame, const TrackedFrame& t) {
+        EstimateRecord rec = makeEstimateRecord(frame.name, t.estimate, t.detections.markers.size());
+        rec.timestamp_s = t.timestamp_s;
+        rec.detect_seconds = std::max(t.detect_seconds, 1e-9);
+        rec.pose_seconds = t.pose_seconds;
+        rec.ik_seconds = t.ik_seconds;
+        csv.writeLine(splitCsv(estimatesTable(setup.robot, {rec}, unit, columns).toCsv()).second);
+        t_detect.push_back(t.detect_seconds);
+        t_pose.push_back(t.pose_seconds);
+        t_ik.push_back(t.ik_seconds);
+        t_total.push_back(t.total_seconds);
+        if (video) video->write(drawTrackingOverlay(frame.image, setup, t));
+        if (t.estimate.status != EstimateStatus::kOk && !o.quiet)
+          std::cerr << "armcal track: " << frame.name << ": " << toString(t.estimate.status) << ": "
+                    << t.estimate.message << "\n";
+        if (!o.json.empty()) {
+          rec.estimate.map_pose.residuals.clear();
+          kept.push_back(std::move(rec));
+        }
+      },
+      [] { return cli::interrupted(); },
+      [&](const Frame& frame, const std::string& why) {
+        std::cerr << "armcal track: frame " << frame.index << " (" << frame.name << "): " << why << "; skipped\n";
+      },
+      o.max_frames, o.setup.camera);
+  int code = 0;
+  std::string stop_reason = toString(outcome.stop);
+  if (outcome.stop == TrackingStop::kEndOfStream && !outcome.message.empty())
+    std::cerr << "armcal track: warning: " << outcome.message << "\n";
+  if (outcome.stop == TrackingStop::kDisconnected) {
+    stop_reason = outcome.message;
+    std::cerr << "armcal track: error: " << outcome.message << "; " << o.csv << " keeps the " << outcome.processed
+              << " frames measured\n";
+    code = static_cast<int>(ExitCode::kFailure);
+  }
+  if (outcome.stop == TrackingStop::kRequested) {
+    stop_reason = "interrupted (Ctrl-C)";
+    code = static_cast<int>(ExitCode::kInterrupted);
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start).count();
+  if (video && video->finish()) std::cout << "wrote " << o.overlay << "\n";
+
+  const TrackerCounters& c = tracker.counters();
+  Table summary("Tracking summary");
+  summary.addColumn("quantity").addColumn("value");
+  auto add = [&](const std::string& k, const Cell& v) { summary.addRow({k, v}); };
+  add("source", source->description());
+  add("stopped by", stop_reason);
+  add("frames processed", static_cast<double>(c.frames));
+  add("estimated", static_cast<double>(c.estimated));
+  add("map not found", static_cast<double>(c.map_missing));
+  add("unreachable", static_cast<double>(c.unreachable));
+  add("not converged", static_cast<double>(c.failed));
+  add("dropped (unreadable)", static_cast<double>(c.dropped));
+  add("detection seeded by previous frame", static_cast<double>(c.hinted));
+  const double busy = mean(t_total) * t_total.size();
+  add("processing rate [frames/s]", busy > 0 ? Cell(t_total.size() / busy) : Cell());
+  add("throughput incl. decoding/output [frames/s]", wall > 0 ? Cell(t_total.size() / wall) : Cell());
+  add("mean latency detect / pose / IK [ms]", t_total.empty() ? Cell() : Cell([&] {
+    char b[96];
+    std::snprintf(b, sizeof b, "%.1f / %.1f / %.1f", 1e3 * mean(t_detect), 1e3 * mean(t_pose), 1e3 * mean(t_ik));
+    return std::string(b);
+  }()));
+  add("latency p50 / p95 [ms]", t_total.empty() ? Cell() : Cell([&] {
+    char b[64];
+    std::snprintf(b, sizeof b, "%.1f / %.1f", 1e3 * percentile(t_total, 0.5), 1e3 * percentile(t_total, 0.95));
+    return std::string(b);
+  }()));
+  add("joint CSV", o.csv + " (" + std::to_string(csv.lines() - 1) + " rows)");
+  std::cout << summary.toText();
+  if (!o.json.empty()) {
+    nlohmann::json inputs = {{"robot", o.setup.robot}, {"camera", o.setup.camera}, {"map", o.setup.map},
+                             {"hand_eye", o.setup.hand_eye}, {"source", o.source}};
+    nlohmann::json doc = estimatesJson(setup.robot, kept, inputs);
+    doc["summary"] = summary.toJson();
+    writeJsonAtomically(o.json, doc, policy);
+    std::cout << "wrote " << o.json << "\n";
+  }
+  if (code == 0 && c.estimated == 0) {
+    throw NotFoundError("no frame of " + source->description() + " could be estimated (" +
+                        std::to_string(c.map_missing) + " without the map, " + std::to_string(c.unreachable) +
+                        " unreachable); " + o.csv + " lists them");
+  }
+  return code;
+}
+
+const bool registered = armcal::cli::registerCommand(
+    "track", "Track the arm's joint angles in an image folder, a video file or a live camera",
+    [](CLI::App& app) -> armcal::cli::Runner {
+      auto o = std::make_shared<Options>();
+      app.footer(
+          "SOURCE is a folder of images (sorted by name; timestamps = index / --fps), a video file, a V4L2\n"
+          "camera index (0, 1, ...) or a device path (/dev/video0). Each frame: detection seeded by the\n"
+          "previous frame's map pose, the estimate of `armcal estimate`, the solution nearest to the\n"
+          "previous frame's. Frames without the map, unreachable poses and unreadable frames are counted\n"
+          "and reported; tracking goes on. The CSV gets one complete line per frame as it is processed,\n"
+          "so Ctrl-C, a disconnect or a crash leaves a complete CSV up to the last frame. Frames of\n"
+          "another size than the camera calibration are refused (both sizes named).\n"
+          "Exit codes: 0 end of stream; 1 camera disconnected (CSV kept); 2 bad input; 3 no frame could\n"
+          "be estimated; 130 Ctrl-C (CSV and overlay kept).\n\n"
+          "Examples:\n"
+          "  armcal track --robot calibrated.yaml --camera camera.yaml --map paper_a --hand-eye identified.yaml \\\n"
+          "               run.avi -o joints.csv --overlay overlay.avi\n"
+          "  armcal track ... 0 -o live.csv            # live camera /dev/video0, Ctrl-C to stop\n"
+          "CSV columns: docs/formats/estimates.md.");
+      armcal::cli::addSetupOptions(app, o->setup, true);
+      app.add_option("source", o->source, "Image folder, video file, camera index or /dev/videoN")->required();
+      app.add_option("-o,--csv", o->csv, "CSV of joint angles over time (must not exist unless --force)")->required();
+      app.add_option("--overlay", o->overlay, "Write an overlay video (MJPG .avi): markers, map axes, the estimated arm");
+      app.add_option("--overlay-scale", o->overlay_scale, "Scale of the overlay video frames, (0, 1] (default 0.5)");
+      app.add_option("--json", o->json, "Also write every frame's full estimate as JSON at the end");
+      app.add_option("--fps", o->fps, "Frame rate for image folders and the overlay video (default 23)")
+          ->check(CLI::PositiveNumber);
+      app.add_option("--max-frames", o->max_frames, "Stop after this many frames (0 = all)");
+      app.add_flag("--no-hints", o->no_hints, "Do not seed detection with the previous frame's pose");
+      app.add_flag("--deg", o->deg, "CSV joint columns in degrees (default radians)");
+      app.add_flag("--quiet", o->quiet, "Do not print a line for every failed frame");
+      app.add_flag("--force", o->force, "Overwrite existing output files");
+      return [o]() { return run(*o); };
+    },
+    61);
+
+}  // namespace

@@ -1,0 +1,129 @@
+// bench_track — `armcal track`'s per-frame cost on 2430×1984 frames of a moving arm (the paper's
+// Basler camera delivers 23 fps at 5 MP: the budget is 43 ms per frame on one core).
+//
+// Frames: the simulated study of the identification (true arm with DH deviations, camera mount,
+// map on the floor 0.75 m below the base), the arm moving smoothly (every joint on a sinusoid of a
+// few degrees), rendered with blur 0.8 px and noise σ 2 grey levels. Each benchmark processes the
+// frames in order, cyclically, single-threaded:
+//   BM_Track            ArmTracker: detection seeded by the previous frame, map pose, IK + refinement
+//   BM_TrackNoHints     the same with the full candidate search on every frame
+//   BM_OpenCvArucoPnP   reference: cv::aruco::detectMarkers (full resolution, CORNER_REFINE_SUBPIX)
+//                       + cv::solvePnP on all corners — OpenCV's own way to a camera pose
+// Counters: fps (frames per second of processing), detect_ms / pose_ms / ik_ms (mean latency of
+// each stage), estimated (share of frames with a joint estimate).
+#include <benchmark/benchmark.h>
+
+#include <opencv2/aruco.hpp>
+#include <opencv2/calib3d.hpp>
+#include <random>
+
+#include "armcal/calibration/simulation.hpp"
+#include "armcal/estimation/arm_tracker.hpp"
+#include "armcal/kinematics/forward_kinematics.hpp"
+#include "armcal/markers/marker_map_texture.hpp"
+#include "armcal/sim/renderer.hpp"
+
+namespace {
+
+using namespace armcal;
+
+struct Sequence {
+  CameraOnArm setup;
+  std::vector<cv::Mat> frames;
+};
+
+const Sequence& sequence() {
+  static const Sequence seq = [] {
+    cv::setNumThreads(0);
+    Sequence s;
+    SimulationOptions o;
+    o.nominal = phantomxReactor();
+    o.camera = paperBaslerCamera();
+    o.map = markerMapPreset("paper_a");
+    o.poses = 1;
+    o.seed = 7;
+    const SimulationPlan plan = planSimulation(o);
+    s.setup = {plan.truth, o.camera, o.map, o.ee_T_cam, o.base_T_map};
+    const MarkerMapTexture texture(o.map);
+    const Eigen::VectorXd q0 = plan.samples[0].q_true;
+    const int n = 24;
+    for (int k = 0; k < n; ++k) {
+      Eigen::VectorXd q = q0;
+      for (int j = 0; j < q.size(); ++j) q[j] += 2.0 * M_PI / 180.0 * std::sin(2 * M_PI * k / n + 0.9 * j);
+      RenderOptions r = o.render;
+      r.noise_seed = 1000 + k;
+      s.frames.push_back(renderPlanarTarget(o.camera, texture, camTMapAt(s.setup, q), r));
+    }
+    return s;
+  }();
+  return seq;
+}
+
+void runTracker(benchmark::State& state, bool hints) {
+  const Sequence& s = sequence();
+  TrackerOptions opt;
+  opt.use_hints = hints;
+  ArmTracker tracker(s.setup, opt);
+  double detect = 0, pose = 0, ik = 0;
+  std::size_t k = 0, frames = 0;
+  for (auto _ : state) {
+    const TrackedFrame t = tracker.process(s.frames[k % s.frames.size()], k, k / 23.0);
+    benchmark::DoNotOptimize(t.estimate.q.data());
+    detect += t.detect_seconds;
+    pose += t.pose_seconds;
+    ik += t.ik_seconds;
+    ++k;
+    ++frames;
+  }
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
+  state.counters["detect_ms"] = 1e3 * detect / frames;
+  state.counters["pose_ms"] = 1e3 * pose / frames;
+  state.counters["ik_ms"] = 1e3 * ik / frames;
+  state.counters["estimated"] = static_cast<double>(tracker.counters().estimated) / frames;
+  state.counters["hinted"] = static_cast<double>(tracker.counters().hinted) / frames;
+}
+
+void BM_Track(benchmark::State& state) { runTracker(state, true); }
+void BM_TrackNoHints(benchmark::State& state) { runTracker(state, false); }
+
+void BM_OpenCvArucoPnP(benchmark::State& state) {
+  const Sequence& s = sequence();
+  auto params = cv::aruco::DetectorParameters::create();
+  params->cornerRefinementMethod = cv::aruco::CORNER_REFINE_SUBPIX;
+  const cv::Mat K = s.setup.camera.cameraMatrix(), dist = s.setup.camera.distCoeffs();
+  std::size_t k = 0, frames = 0, found = 0;
+  for (auto _ : state) {
+    std::vector<std::vector<cv::Point2f>> corners;
+    std::vector<int> ids;
+    cv::aruco::detectMarkers(s.frames[k++ % s.frames.size()], s.setup.map.dictionary, corners, ids, params);
+    std::vector<cv::Point3f> obj;
+    std::vector<cv::Point2f> img;
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+      const int idx = s.setup.map.indexOf(ids[i]);
+      if (idx < 0) continue;
+      const auto c3 = s.setup.map.cornersInMap(static_cast<std::size_t>(idx));
+      for (int c = 0; c < 4; ++c) {
+        obj.emplace_back(static_cast<float>(c3[c].x()), static_cast<float>(c3[c].y()), static_cast<float>(c3[c].z()));
+        img.push_back(corners[i][c]);
+      }
+    }
+    if (obj.size() >= 4) {
+      cv::Vec3d rvec, tvec;
+      cv::solvePnP(obj, img, K, dist, rvec, tvec, false, cv::SOLVEPNP_IPPE);
+      cv::solvePnP(obj, img, K, dist, rvec, tvec, true, cv::SOLVEPNP_ITERATIVE);
+      benchmark::DoNotOptimize(tvec);
+      ++found;
+    }
+    ++frames;
+  }
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
+  state.counters["estimated"] = static_cast<double>(found) / frames;
+}
+
+BENCHMARK(BM_Track)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+BENCHMARK(BM_TrackNoHints)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+BENCHMARK(BM_OpenCvArucoPnP)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,63 @@
+#include "armcal/estimation/hand_eye_file.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include "armcal/core/error.hpp"
+#include "armcal/core/yaml_util.hpp"
+
+namespace armcal {
+
+namespace {
+
+Pose readPose(const YAML::Node& root, const std::string& key, const std::string& where) {
+  if (!root[key]) throw InputError(where + ": missing field '" + key + "' (a row-major 4x4 matrix, 16 numbers)");
+  YAML::Node node = root[key];
+  // Accept both `key: [16 numbers]` and `key: {matrix: [16 numbers], ...}`.
+  std::vector<double> m;
+  if (node.IsMap()) {
+    m = yamlDoubles(node, "matrix", 16, where + ": field '" + key + "'");
+  } else {
+    m = yamlDoubles(root, key, 16, where);
+  }
+  Eigen::Matrix4d M;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) M(r, c) = m[4 * r + c];
+  return poseFromMatrix(M, where + ": field '" + key + "'");
+}
+
+void emitPose(YAML::Emitter& out, const std::string& key, const Pose& T) {
+  out << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  const Eigen::Matrix4d M = T.matrix();
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) out << M(r, c);
+  out << YAML::EndSeq;
+}
+
+}  // namespace
+
+HandEye loadHandEye(const std::filesystem::path& path) {
+  const std::string where = path.string();
+  const YAML::Node root = loadYamlFile(path);
+  if (!root.IsMap()) throw InputError(where + ": expected a YAML mapping with fields ee_T_cam and base_T_map");
+  HandEye he;
+  if (root["format"]) he.source_format = yamlString(root, "format", where);
+  he.ee_T_cam = readPose(root, "ee_T_cam", where);
+  he.base_T_map = readPose(root, "base_T_map", where);
+  return he;
+}
+
+void saveHandEye(const std::filesystem::path& path, const HandEye& he, Overwrite policy) {
+  YAML::Emitter out;
+  out.SetDoublePrecision(17);
+  out << YAML::BeginMap;
+  out << YAML::Key << "format" << YAML::Value << "armcal.hand_eye";
+  out << YAML::Key << "format_version" << YAML::Value << 1;
+  out << YAML::Comment("row-major 4x4, metres: camera -> end-effector");
+  emitPose(out, "ee_T_cam", he.ee_T_cam);
+  out << YAML::Comment("row-major 4x4, metres: map -> robot base");
+  emitPose(out, "base_T_map", he.base_T_map);
+  out << YAML::EndMap;
+  writeTextAtomically(path, std::string(out.c_str()) + "\n", policy);
+}
+
+}  // namespace armcal

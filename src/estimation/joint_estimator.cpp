@@ -1,0 +1,352 @@
+#include "armcal/estimation/joint_estimator.hpp"
+
+#include <ceres/ceres.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+
+#include "armcal/core/error.hpp"
+#include "armcal/kinematics/forward_kinematics.hpp"
+#include "armcal/kinematics/numeric_ik.hpp"
+
+namespace armcal {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double wrapPi(double a) {
+  a = std::remainder(a, 2 * kPi);
+  return a <= -kPi ? a + 2 * kPi : a;
+}
+
+// Wraps revolute joints into (−π, π], then by ±2π into the limits where that helps.
+Eigen::VectorXd wrapIntoLimits(const RobotModel& model, Eigen::VectorXd q) {
+  for (int i = 0; i < model.dof(); ++i) {
+    if (model.joints[i].type != JointType::kRevolute) continue;
+    q[i] = wrapPi(q[i]);
+    const DhJoint& j = model.joints[i];
+    for (double shift : {2 * kPi, -2 * kPi}) {
+      if ((q[i] < j.q_min || q[i] > j.q_max) && q[i] + shift >= j.q_min && q[i] + shift <= j.q_max) q[i] += shift;
+    }
+  }
+  return q;
+}
+
+// Reprojection residuals of all used corners with the joint angles as the only unknowns.
+struct JointReprojection {
+  const RobotModel* model;
+  const CameraModel* camera;
+  Pose ee_T_cam;
+  std::vector<Eigen::Vector3d> base_p;  // corner positions in the base frame (via base_T_map)
+  std::vector<Eigen::Vector2d> q_px;    // detected corners
+
+  template <typename T>
+  bool operator()(T const* const* params, T* residuals) const {
+    const T* q = params[0];
+    const Isometry3<T> base_T_cam = forwardKinematicsT<T>(*model, q) * ee_T_cam.cast<T>();
+    const Eigen::Matrix<T, 3, 3> R = base_T_cam.linear();
+    const Eigen::Matrix<T, 3, 1> t = base_T_cam.translation();
+    const std::array<double, 4> k = camera->intrinsics();
+    const T intr[4] = {T(k[0]), T(k[1]), T(k[2]), T(k[3])};
+    T dist[5];
+    for (int i = 0; i < 5; ++i) dist[i] = T(camera->dist[i]);
+    for (std::size_t i = 0; i < base_p.size(); ++i) {
+      const Eigen::Matrix<T, 3, 1> cam_p = R.transpose() * (base_p[i].cast<T>() - t);
+      T px[2];
+      projectToPixel(intr, dist, cam_p.data(), px);
+      residuals[2 * i] = px[0] - T(q_px[i].x());
+      residuals[2 * i + 1] = px[1] - T(q_px[i].y());
+    }
+    return true;
+  }
+};
+
+struct Refined {
+  Eigen::VectorXd q;
+  bool converged = false;
+  Eigen::VectorXd residuals;
+  Eigen::MatrixXd jacobian;  // 2N × n
+};
+
+std::unique_ptr<ceres::DynamicAutoDiffCostFunction<JointReprojection, 8>> makeCost(const JointReprojection& functor,
+                                                                                   int n) {
+  auto cost = std::make_unique<ceres::DynamicAutoDiffCostFunction<JointReprojection, 8>>(new JointReprojection(functor));
+  cost->AddParameterBlock(n);
+  cost->SetNumResiduals(static_cast<int>(2 * functor.q_px.size()));
+  return cost;
+}
+
+// Residuals and Jacobian ∂r/∂q at q.
+bool evaluateAt(const ceres::CostFunction& cost, const Eigen::VectorXd& q, Refined& out) {
+  const int n = static_cast<int>(q.size());
+  const int m = cost.num_residuals();
+  out.residuals.resize(m);
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> J(m, n);
+  const double* params[1] = {q.data()};
+  double* jac[1] = {J.data()};
+  const bool ok = cost.Evaluate(params, out.residuals.data(), jac);
+  out.jacobian = J;
+  return ok;
+}
+
+Refined refineOnPixels(const JointReprojection& functor, const Eigen::VectorXd& seed, int max_iterations) {
+  const int n = static_cast<int>(seed.size());
+  Refined out;
+  out.q = seed;
+  std::unique_ptr<ceres::CostFunction> cost_owner = makeCost(functor, n);
+  ceres::CostFunction* cost = cost_owner.get();
+  ceres::Problem::Options popt;
+  popt.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(popt);
+  problem.AddResidualBlock(cost, nullptr, out.q.data());
+  ceres::Solver::Options opt;
+  opt.linear_solver_type = ceres::DENSE_QR;
+  opt.max_num_iterations = max_iterations;
+  opt.function_tolerance = 1e-14;
+  opt.parameter_tolerance = 1e-14;
+  opt.gradient_tolerance = 1e-16;
+  opt.logging_type = ceres::SILENT;
+  opt.minimizer_progress_to_stdout = false;
+  opt.num_threads = 1;
+  ceres::Solver::Summary summary;
+  ceres::Solve(opt, &problem, &summary);
+  out.converged = summary.IsSolutionUsable() && out.q.allFinite();
+  if (!evaluateAt(*cost, out.q, out)) out.converged = false;
+  return out;
+}
+
+double elbowHeight(const RobotModel& model, const Eigen::VectorXd& q) {
+  RobotData data(model);
+  forwardKinematics(model, data, q);
+  const std::size_t k = std::min<std::size_t>(2, data.base_T_frame.size() - 1);
+  return data.base_T_frame[k].translation().z();
+}
+
+std::string branchOf(const IkSolution& s) { return branchName(s); }
+
+}  // namespace
+
+bool JointEstimatorOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (!map_pose.IsValid(error)) return false;
+  if (max_iterations < 1) return fail("max_iterations must be ≥ 1");
+  if (!(equal_fit_px >= 0)) return fail("equal_fit_px must be ≥ 0");
+  if (!(unreachable_rms_px > 0)) return fail("unreachable_rms_px must be > 0");
+  if (!(unreachable_ratio >= 1)) return fail("unreachable_ratio must be ≥ 1");
+  if (!(min_sigma_px >= 0)) return fail("min_sigma_px must be ≥ 0");
+  return true;
+}
+
+std::string toString(EstimateStatus status) {
+  switch (status) {
+    case EstimateStatus::kOk: return "ok";
+    case EstimateStatus::kMapNotFound: return "map_not_found";
+    case EstimateStatus::kUnreachable: return "unreachable";
+    case EstimateStatus::kNotConverged: return "not_converged";
+  }
+  return "unknown";
+}
+
+RobotModel reactorIdealisation(const RobotModel& model) {
+  if (model.dof() != 5 || model.convention != DhConvention::kStandard) return RobotModel{};
+  RobotModel ideal = model;
+  for (int i = 0; i < 4; ++i) {
+    double& alpha = ideal.joints[i].alpha;
+    alpha = std::round(alpha / (kPi / 2)) * (kPi / 2);
+  }
+  ideal.joints[3].a = 0.0;
+  if (!reactorIkInapplicableReason(ideal).empty()) return RobotModel{};
+  return ideal;
+}
+
+double wrappedJointDistance(const RobotModel& model, const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  double s = 0;
+  for (int i = 0; i < model.dof(); ++i) {
+    double d = a[i] - b[i];
+    if (model.joints[i].type == JointType::kRevolute) d = wrapPi(d);
+    s += d * d;
+  }
+  return std::sqrt(s);
+}
+
+JointEstimate estimateJoints(const std::vector<MarkerDetection>& markers, const CameraOnArm& setup,
+                             const Eigen::VectorXd& q_reference, const JointEstimatorOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw InputError("joint estimator options: " + why);
+  const RobotModel& model = setup.robot;
+  const int n = model.dof();
+  if (q_reference.size() != 0) checkJointVector(model, q_reference, "reference joint configuration");
+
+  JointEstimate est;
+  if (markers.empty()) {
+    est.status = EstimateStatus::kMapNotFound;
+    est.message = "no marker of the map in the image";
+    return est;
+  }
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  try {
+    est.map_pose = estimateMapPose(markers, setup.map, setup.camera, options.map_pose);
+  } catch (const NotFoundError& e) {
+    est.status = EstimateStatus::kMapNotFound;
+    est.message = e.what();
+    return est;
+  } catch (const NotConvergedError& e) {
+    est.status = EstimateStatus::kNotConverged;
+    est.message = std::string("map pose: ") + e.what();
+    return est;
+  }
+  const auto t1 = Clock::now();
+  est.pose_seconds = std::chrono::duration<double>(t1 - t0).count();
+  struct IkTimer {
+    JointEstimate& e;
+    Clock::time_point start;
+    ~IkTimer() { e.ik_seconds = std::chrono::duration<double>(Clock::now() - start).count(); }
+  } ik_timer{est, t1};
+  const Pose base_T_cam_measured = setup.base_T_map * est.map_pose.cam_T_map.inverse();
+  est.base_T_ee_measured = base_T_cam_measured * setup.ee_T_cam.inverse();
+
+  // Corners of the markers the map pose rests on.
+  JointReprojection functor{&model, &setup.camera, setup.ee_T_cam, {}, {}};
+  for (const MarkerDetection& d : markers) {
+    if (!std::binary_search(est.map_pose.used_ids.begin(), est.map_pose.used_ids.end(), d.id)) continue;
+    const auto map_p = setup.map.cornersInMap(static_cast<std::size_t>(d.map_index));
+    for (int c = 0; c < 4; ++c) {
+      functor.base_p.push_back(setup.base_T_map * map_p[c]);
+      functor.q_px.push_back(d.corners_px[c]);
+    }
+  }
+  est.corners = static_cast<int>(functor.q_px.size());
+
+  // Seeds: closed form on the idealised model (all branches), numeric IK otherwise, and the
+  // reference configuration itself.
+  std::vector<std::pair<Eigen::VectorXd, std::string>> seeds;
+  const RobotModel ideal = reactorIdealisation(model);
+  if (ideal.dof() == n) {
+    const ReactorIkResult r = solveReactorIk(ideal, IkPoseTarget::fromPose(est.base_T_ee_measured), q_reference);
+    for (const IkSolution& s : r.solutions) seeds.emplace_back(s.q, branchOf(s));
+  }
+  if (seeds.empty()) {
+    NumericIkOptions nopt;
+    nopt.max_restarts = 20;
+    nopt.position_tolerance = 1e-7;
+    nopt.angle_tolerance = 1e-6;
+    const NumericIkResult r = solveNumericIk(model, NumericIkTarget::pose(est.base_T_ee_measured), q_reference, nopt);
+    seeds.emplace_back(r.q, "numeric");
+  }
+  if (q_reference.size() == n) seeds.emplace_back(q_reference, "from reference");
+
+  for (const auto& [seed, branch] : seeds) {
+    Refined ref = refineOnPixels(functor, seed, options.max_iterations);
+    if (!ref.q.allFinite()) continue;
+    JointSolution s;
+    s.q = wrapIntoLimits(model, ref.q);
+    s.branch = branch;
+    s.converged = ref.converged;
+    s.within_limits = jointsOutsideLimits(model, s.q).empty();
+    const int corners = est.corners;
+    double sum2 = 0, max2 = 0;
+    for (int i = 0; i < corners; ++i) {
+      const double e2 = ref.residuals.segment<2>(2 * i).squaredNorm();
+      sum2 += e2;
+      max2 = std::max(max2, e2);
+    }
+    s.rms_px = corners ? std::sqrt(sum2 / corners) : 0;
+    s.max_px = std::sqrt(max2);
+    const Pose base_T_cam = forwardKinematics(model, s.q) * setup.ee_T_cam;
+    s.position_residual_m = (base_T_cam.translation() - base_T_cam_measured.translation()).norm();
+    s.angle_residual_rad = rotationAngleBetween(base_T_cam.linear(), base_T_cam_measured.linear());
+    // Distinct solutions only (a reference seed usually lands on one of the branches).
+    bool duplicate = false;
+    for (JointSolution& other : est.solutions) {
+      if (wrappedJointDistance(model, other.q, s.q) < 1e-6) {
+        duplicate = true;
+        if (other.branch == "from reference") other.branch = s.branch;
+        break;
+      }
+    }
+    if (duplicate) continue;
+    est.solutions.push_back(s);
+    // Keep the Jacobian of this solution for the covariance (recomputed below for the chosen one).
+  }
+  if (est.solutions.empty()) {
+    est.status = EstimateStatus::kNotConverged;
+    est.message = "no IK seed could be refined";
+    return est;
+  }
+
+  double best_rms = std::numeric_limits<double>::infinity();
+  for (const JointSolution& s : est.solutions)
+    if (s.converged) best_rms = std::min(best_rms, s.rms_px);
+  if (!std::isfinite(best_rms)) {
+    est.status = EstimateStatus::kNotConverged;
+    est.message = "the refinement on the pixels did not converge from any IK seed";
+    return est;
+  }
+  if (best_rms > options.unreachable_rms_px && best_rms > options.unreachable_ratio * est.map_pose.rms_px) {
+    est.status = EstimateStatus::kUnreachable;
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  "the arm cannot put the camera where the map pose says: best arm fit %.3f px RMS vs %.3f px "
+                  "for the free camera pose",
+                  best_rms, est.map_pose.rms_px);
+    est.message = buf;
+    return est;
+  }
+
+  // Choose among the equally good explanations.
+  std::vector<int> candidates;
+  for (int i = 0; i < static_cast<int>(est.solutions.size()); ++i) {
+    const JointSolution& s = est.solutions[i];
+    if (s.converged && s.rms_px <= best_rms + options.equal_fit_px) candidates.push_back(i);
+  }
+  std::vector<int> inside;
+  for (int i : candidates)
+    if (est.solutions[i].within_limits) inside.push_back(i);
+  const std::vector<int>& pool = inside.empty() ? candidates : inside;
+  int chosen = pool.front();
+  if (q_reference.size() == n) {
+    double best = std::numeric_limits<double>::infinity();
+    for (int i : pool) {
+      const double d = wrappedJointDistance(model, est.solutions[i].q, q_reference);
+      if (d < best) best = d, chosen = i;
+    }
+  } else if (options.preference == IkPreference::kLowElbow) {
+    double best = std::numeric_limits<double>::infinity();
+    for (int i : pool) {
+      const double h = elbowHeight(model, est.solutions[i].q);
+      if (h < best - 1e-9) best = h, chosen = i;
+    }
+  }
+  est.chosen = chosen;
+  est.q = est.solutions[chosen].q;
+
+  // Covariance at the chosen solution: Σ = s²·(JᵀJ)⁻¹.
+  Refined at;
+  evaluateAt(*makeCost(functor, n), est.q, at);
+  const Eigen::MatrixXd& J = at.jacobian;
+  const int m = static_cast<int>(J.rows());
+  const double dof_left = std::max(1, m - n);
+  const double s2 = std::max(at.residuals.squaredNorm() / dof_left, options.min_sigma_px * options.min_sigma_px);
+  est.sigma_px = std::sqrt(s2);
+  const Eigen::MatrixXd JtJ = J.transpose() * J;
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(JtJ);
+  if (lu.isInvertible() && lu.rcond() > 1e-14) {
+    est.covariance = s2 * lu.inverse();
+  } else {
+    est.covariance = Eigen::MatrixXd::Constant(n, n, std::numeric_limits<double>::infinity());
+  }
+  est.sigma = est.covariance.diagonal().cwiseSqrt();
+  est.status = EstimateStatus::kOk;
+  est.message = "ok";
+  return est;
+}
+
+}  // namespace armcal

@@ -1,0 +1,211 @@
+// Hand-eye files, the append-only line log, frame sources (folders, MJPG videos, cameras that
+// cannot be opened, frames of the wrong size), and the estimate tables/JSON.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "armcal/calibration/dataset.hpp"
+#include "armcal/core/error.hpp"
+#include "armcal/estimation/estimate_report.hpp"
+#include "armcal/estimation/frame_source.hpp"
+#include "armcal/estimation/hand_eye_file.hpp"
+#include "armcal/estimation/line_log.hpp"
+#include "support/test_support.hpp"
+
+namespace armcal {
+namespace {
+
+namespace fs = std::filesystem;
+
+Pose somePose(double a, double b) {
+  Pose T = Pose::Identity();
+  T.linear() = fromRollPitchYaw(a, -0.3 * b, 0.7);
+  T.translation() = Eigen::Vector3d(a, b, -0.75);
+  return T;
+}
+
+std::string readAll(const fs::path& p) {
+  std::ifstream in(p);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+TEST(HandEyeFile, RoundTripAndSimulationTruth) {
+  const fs::path dir = test::scratchDir("he");
+  HandEye he;
+  he.ee_T_cam = somePose(0.03, 0.01);
+  he.base_T_map = somePose(0.2, -0.1);
+  saveHandEye(dir / "he.yaml", he, Overwrite::kRefuse);
+  EXPECT_THROW(saveHandEye(dir / "he.yaml", he, Overwrite::kRefuse), InputError);
+  const HandEye back = loadHandEye(dir / "he.yaml");
+  EXPECT_EQ(back.source_format, "armcal.hand_eye");
+  EXPECT_TRUE(back.ee_T_cam.isApprox(he.ee_T_cam, 1e-15));
+  EXPECT_TRUE(back.base_T_map.isApprox(he.base_T_map, 1e-15));
+
+  SimulationTruth truth;
+  truth.robot_file = "robot_true.yaml";
+  truth.ee_T_cam = he.ee_T_cam;
+  truth.base_T_map = he.base_T_map;
+  saveSimulationTruth(dir / "truth.yaml", truth, Overwrite::kRefuse);
+  const HandEye t = loadHandEye(dir / "truth.yaml");
+  EXPECT_EQ(t.source_format, "armcal.simulation_truth");
+  EXPECT_TRUE(t.ee_T_cam.isApprox(he.ee_T_cam, 1e-12));
+}
+
+TEST(HandEyeFile, ErrorsNameFileAndField) {
+  const fs::path dir = test::scratchDir("he_bad");
+  std::ofstream(dir / "a.yaml") << "format: x\nee_T_cam: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]\n";
+  try {
+    loadHandEye(dir / "a.yaml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("a.yaml"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("base_T_map"), std::string::npos);
+  }
+  std::ofstream(dir / "b.yaml") << "ee_T_cam: [2, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]\n"
+                                   "base_T_map: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]\n";
+  EXPECT_THROW(loadHandEye(dir / "b.yaml"), InputError);  // not a rotation
+}
+
+TEST(LineLog, RefusesExistingFilesAndKeepsCompleteLines) {
+  const fs::path dir = test::scratchDir("log");
+  {
+    LineLog log(dir / "t.csv", Overwrite::kRefuse);
+    log.writeLine("a,b");
+    log.writeLine("1,2");
+    // Complete after every line, before the log is closed.
+    EXPECT_EQ(readAll(dir / "t.csv"), "a,b\n1,2\n");
+  }
+  EXPECT_THROW(LineLog(dir / "t.csv", Overwrite::kRefuse), InputError);
+  EXPECT_EQ(readAll(dir / "t.csv"), "a,b\n1,2\n");
+  {
+    LineLog log(dir / "t.csv", Overwrite::kAllow);
+    log.writeLine("x");
+  }
+  EXPECT_EQ(readAll(dir / "t.csv"), "x\n");
+  EXPECT_THROW(LineLog(dir / "missing_dir" / "t.csv", Overwrite::kAllow), InputError);
+}
+
+cv::Mat numbered(int w, int h, int k) {
+  cv::Mat m(h, w, CV_8UC1, cv::Scalar(20 + 10 * k));
+  return m;
+}
+
+TEST(FrameSource, FolderSortedWithTimestampsAndDroppedFrames) {
+  const fs::path dir = test::scratchDir("folder");
+  for (int k : {2, 0, 1}) cv::imwrite((dir / ("f" + std::to_string(k) + ".png")).string(), numbered(64, 48, k));
+  std::ofstream(dir / "f3.png") << "not a png";
+  std::ofstream(dir / "notes.txt") << "ignored";
+  FrameSourceOptions o;
+  o.folder_fps = 10;
+  auto src = openFrameSource(dir.string(), o);
+  EXPECT_EQ(src->kind(), FrameSourceKind::kImageFolder);
+  EXPECT_EQ(src->frameSize(), cv::Size(64, 48));
+  Frame f;
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_EQ(src->next(f), FrameRead::kFrame);
+    EXPECT_EQ(f.name, "f" + std::to_string(k) + ".png");
+    EXPECT_DOUBLE_EQ(f.timestamp_s, k / 10.0);
+    EXPECT_EQ(f.image.at<unsigned char>(0, 0), 20 + 10 * k);
+  }
+  EXPECT_EQ(src->next(f), FrameRead::kDropped);
+  EXPECT_EQ(src->next(f), FrameRead::kEnd);
+  EXPECT_NO_THROW(src->requireSize(64, 48, "cam.yaml"));
+  try {
+    src->requireSize(2430, 1984, "cam.yaml");
+    FAIL();
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("64x48"), std::string::npos) << m;
+    EXPECT_NE(m.find("2430x1984"), std::string::npos) << m;
+    EXPECT_NE(m.find("cam.yaml"), std::string::npos) << m;
+  }
+}
+
+TEST(FrameSource, MjpgVideoFramesTimestampsAndTruncation) {
+  const fs::path dir = test::scratchDir("video");
+  const fs::path avi = dir / "v.avi";
+  {
+    cv::VideoWriter w(avi.string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 20, cv::Size(96, 64), false);
+    ASSERT_TRUE(w.isOpened());
+    for (int k = 0; k < 12; ++k) w.write(numbered(96, 64, k));
+  }
+  auto src = openFrameSource(avi.string());
+  EXPECT_EQ(src->kind(), FrameSourceKind::kVideoFile);
+  EXPECT_EQ(src->frameSize(), cv::Size(96, 64));
+  Frame f;
+  int frames = 0;
+  while (src->next(f) == FrameRead::kFrame) {
+    EXPECT_EQ(f.image.type(), CV_8UC1);
+    EXPECT_NEAR(f.timestamp_s, frames / 20.0, 1e-9);
+    EXPECT_NEAR(f.image.at<unsigned char>(10, 10), 20 + 10 * frames, 3);
+    ++frames;
+  }
+  EXPECT_EQ(frames, 12);
+  EXPECT_EQ(src->endMessage(), "");
+  EXPECT_THROW(src->requireSize(2430, 1984, "camera.yaml"), InputError);
+
+  // A truncated copy: the frames before the cut are delivered, then the end is reported.
+  const std::string bytes = readAll(avi);
+  std::ofstream(dir / "cut.avi", std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size() * 8 / 10));
+  auto cut = openFrameSource((dir / "cut.avi").string());
+  int got = 0;
+  while (cut->next(f) == FrameRead::kFrame) ++got;
+  EXPECT_GT(got, 0);
+  EXPECT_LT(got, 12);
+  EXPECT_NE(cut->endMessage().find("ended after " + std::to_string(got)), std::string::npos) << cut->endMessage();
+}
+
+TEST(FrameSource, MissingInputsAndCamerasThatCannotBeOpened) {
+  EXPECT_THROW(openFrameSource("/nonexistent/file.avi"), InputError);
+  EXPECT_THROW(openFrameSource("/dev/video97"), InputError);
+  try {
+    openFrameSource("97");
+    FAIL() << "camera 97 opened";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("camera '97'"), std::string::npos) << e.what();
+  }
+  const fs::path dir = test::scratchDir("junk");
+  std::ofstream(dir / "junk.avi") << "this is no video";
+  EXPECT_THROW(openFrameSource((dir / "junk.avi").string()), InputError);
+  EXPECT_THROW(openFrameSource(dir.string()), InputError) << "a folder without images";
+}
+
+TEST(EstimateReport, TableAndJsonCarryEveryField) {
+  RobotModel arm = phantomxReactor();
+  JointEstimate ok;
+  ok.status = EstimateStatus::kOk;
+  ok.q = Eigen::VectorXd::LinSpaced(5, 0.1, 0.5);
+  ok.sigma = Eigen::VectorXd::Constant(5, 1e-4);
+  ok.covariance = Eigen::MatrixXd::Identity(5, 5) * 1e-8;
+  JointSolution s;
+  s.q = ok.q;
+  s.branch = "shoulder front, elbow up";
+  s.rms_px = 0.07;
+  s.converged = true;
+  ok.solutions = {s};
+  ok.chosen = 0;
+  JointEstimate missing;
+  missing.status = EstimateStatus::kMapNotFound;
+  std::vector<EstimateRecord> recs{makeEstimateRecord("a.png", ok, 6), makeEstimateRecord("b.png", missing, 0)};
+  recs[0].reading = ok.q + Eigen::VectorXd::Constant(5, 0.001);
+  const Table t = estimatesTable(arm, recs, AngleUnit::kDeg);
+  const std::string csv = t.toCsv();
+  EXPECT_NE(csv.find("q1-reading [deg]"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("map_not_found"), std::string::npos);
+  EXPECT_NEAR(std::get<double>(t.rows()[0][3]), 0.1 * 180 / M_PI, 1e-12);
+  EXPECT_NEAR(std::get<double>(t.rows()[0][13]), -0.001 * 180 / M_PI, 1e-12);
+  const nlohmann::json j = estimatesJson(arm, recs, {{"robot", "r.yaml"}});
+  EXPECT_EQ(j["format"], "armcal.estimates");
+  EXPECT_EQ(j["format_version"], 1);
+  EXPECT_EQ(j["estimates"][0]["status"], "ok");
+  EXPECT_NEAR(j["estimates"][0]["minus_reading"][2].get<double>(), -0.001, 1e-15);
+  EXPECT_EQ(j["estimates"][1]["status"], "map_not_found");
+  EXPECT_FALSE(j["estimates"][1].contains("q"));
+  const Table sum = estimateSummaryTable(arm, recs, AngleUnit::kRad);
+  EXPECT_NEAR(std::get<double>(sum.rows()[0][2]), 0.001, 1e-12);
+}
+
+}  // namespace
+}  // namespace armcal

@@ -1,0 +1,188 @@
+// Joint estimation: Monte-Carlo honesty of the covariance on synthetic corners, the choice among
+// IK branches, unreachable poses and missing maps, and the accuracy target on rendered images of a
+// simulated study (true model known, readings quantised to the AX-12's 0.29° steps).
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "armcal/estimation/joint_estimator.hpp"
+#include "armcal/kinematics/forward_kinematics.hpp"
+#include "armcal/markers/marker_detector.hpp"
+#include "estimation/estimation_study.hpp"
+
+namespace armcal {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+// Exact projections of every map corner at the true configuration, plus Gaussian noise.
+std::vector<MarkerDetection> syntheticDetections(const CameraOnArm& s, const Eigen::VectorXd& q, double sigma_px,
+                                                 std::mt19937_64& rng) {
+  std::normal_distribution<double> noise(0.0, sigma_px);
+  const Pose cam_T_map = camTMapAt(s, q);
+  std::vector<MarkerDetection> out;
+  for (std::size_t i = 0; i < s.map.markers.size(); ++i) {
+    MarkerDetection d;
+    d.id = s.map.markers[i].id;
+    d.map_index = static_cast<int>(i);
+    const auto corners = s.map.cornersInMap(i);
+    bool inside = true;
+    for (int c = 0; c < 4; ++c) {
+      const Eigen::Vector3d cam_p = cam_T_map * corners[c];
+      d.corners_px[c] = s.camera.project(cam_p) + Eigen::Vector2d(noise(rng), noise(rng));
+      inside &= cam_p.z() > 0 && d.corners_px[c].x() > 0 && d.corners_px[c].y() > 0 &&
+                d.corners_px[c].x() < s.camera.width - 1 && d.corners_px[c].y() < s.camera.height - 1;
+    }
+    if (!inside) continue;
+    d.pose = estimateSingleMarkerPose(d.corners_px, s.map.markers[i].size, s.camera);
+    out.push_back(d);
+  }
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
+  return out;
+}
+
+TEST(JointEstimator, IdealisationOfACalibratedReactorIsInTheClosedFormClass) {
+  const test::Study s = test::makeStudy(1, 3, test::scaledPaperCamera(0.25));
+  EXPECT_FALSE(reactorIkInapplicableReason(s.plan.truth).empty()) << "perturbed twists leave the class";
+  const RobotModel ideal = reactorIdealisation(s.plan.truth);
+  ASSERT_EQ(ideal.dof(), 5);
+  EXPECT_TRUE(reactorIkInapplicableReason(ideal).empty());
+  EXPECT_DOUBLE_EQ(ideal.joints[1].a, s.plan.truth.joints[1].a);  // lengths kept
+}
+
+// Seeded Monte Carlo: the spread of the estimates over noise draws matches the reported σ.
+TEST(JointEstimator, ReportedSigmaMatchesMonteCarloSpread) {
+  const test::Study s = test::makeStudy(3, 5, paperBaslerCamera());
+  std::mt19937_64 rng(11);
+  const double sigma_px = 0.1;
+  for (const SimulatedSample& sample : s.plan.samples) {
+    const int runs = 150;
+    Eigen::MatrixXd errors(runs, 5);
+    Eigen::VectorXd mean_sigma = Eigen::VectorXd::Zero(5);
+    for (int k = 0; k < runs; ++k) {
+      const auto det = syntheticDetections(s.truth_setup, sample.q_true, sigma_px, rng);
+      ASSERT_GE(det.size(), 3u);
+      const JointEstimate e = estimateJoints(det, s.truth_setup, sample.q_read);
+      ASSERT_EQ(e.status, EstimateStatus::kOk) << e.message;
+      errors.row(k) = (e.q - sample.q_true).transpose();
+      mean_sigma += e.sigma / runs;
+    }
+    for (int j = 0; j < 5; ++j) {
+      const double empirical = std::sqrt(errors.col(j).squaredNorm() / runs);
+      // 150 draws: the empirical σ is within ±20 % of the true one with > 99 % probability.
+      EXPECT_NEAR(empirical / mean_sigma[j], 1.0, 0.2) << "joint " << j + 1 << " empirical " << empirical / kDeg
+                                                       << " deg, reported " << mean_sigma[j] / kDeg << " deg";
+      EXPECT_LT(std::abs(errors.col(j).mean()), 4 * mean_sigma[j] / std::sqrt(runs)) << "unbiased, joint " << j + 1;
+    }
+  }
+}
+
+TEST(JointEstimator, FindsEveryBranchAndChoosesTheOneNearestTheReference) {
+  CameraOnArm s;
+  s.robot = phantomxReactor();  // nominal: exactly in the closed-form class
+  s.camera = paperBaslerCamera();
+  s.map = markerMapPreset("paper_a");
+  s.ee_T_cam = defaultEeTCam();
+  s.base_T_map = defaultBaseTMap();
+  const test::Study st = test::makeStudy(4, 9, s.camera);
+  std::mt19937_64 rng(2);
+  int multi = 0;
+  for (const SimulatedSample& sample : st.plan.samples) {
+    // Put the nominal arm where the simulation's true arm was: same joints, nominal model.
+    const auto det = syntheticDetections(s, sample.q_true, 0.05, rng);
+    if (det.size() < 4) continue;  // the nominal arm may see less of the map than the true one
+    const JointEstimate first = estimateJoints(det, s, sample.q_true);
+    ASSERT_EQ(first.status, EstimateStatus::kOk) << first.message;
+    for (int j = 0; j < 5; ++j)
+      EXPECT_LT(std::abs(first.q[j] - sample.q_true[j]), 5 * first.sigma[j]) << "joint " << j + 1 << ", "
+                                                                             << det.size() << " markers";
+    if (first.solutions.size() < 2) continue;
+    ++multi;
+    for (std::size_t k = 0; k < first.solutions.size(); ++k) {
+      const JointSolution& sol = first.solutions[k];
+      if (!sol.converged || sol.rms_px > first.solutions[first.chosen].rms_px + 0.05) continue;
+      // Each equivalent branch is chosen when the reference is near it.
+      const JointEstimate again = estimateJoints(det, s, sol.q);
+      ASSERT_EQ(again.status, EstimateStatus::kOk);
+      EXPECT_LT(wrappedJointDistance(s.robot, again.q, sol.q), 1e-6) << sol.branch;
+    }
+  }
+  EXPECT_GT(multi, 0) << "no view had more than one IK branch";
+}
+
+TEST(JointEstimator, ReportsAMissingMapAndAnUnreachablePose) {
+  const test::Study s = test::makeStudy(2, 21, paperBaslerCamera());
+  EXPECT_EQ(estimateJoints({}, s.truth_setup).status, EstimateStatus::kMapNotFound);
+
+  // Tilt the camera's approach out of the arm's vertical plane by 4° about the wrist point: a
+  // 5-DOF arm cannot take that pose.
+  const SimulatedSample& sample = s.plan.samples[0];
+  RobotData data(s.plan.truth);
+  const Pose base_T_ee = forwardKinematics(s.plan.truth, data, sample.q_true);
+  const Eigen::Vector3d z1 = data.base_T_frame[1].linear().col(2);
+  const Eigen::Vector3d axis = base_T_ee.linear().col(2).cross(z1).normalized();
+  Pose tilted = base_T_ee;
+  tilted.linear() = Eigen::AngleAxisd(4 * kDeg, axis).toRotationMatrix() * base_T_ee.linear();
+  CameraOnArm fake = s.truth_setup;
+  std::mt19937_64 rng(4);
+  // Corners as the camera at the tilted pose sees them.
+  const Pose cam_T_map = (tilted * s.truth_setup.ee_T_cam).inverse() * s.truth_setup.base_T_map;
+  std::vector<MarkerDetection> det;
+  std::normal_distribution<double> noise(0, 0.05);
+  for (std::size_t i = 0; i < fake.map.markers.size(); ++i) {
+    MarkerDetection d;
+    d.id = fake.map.markers[i].id;
+    d.map_index = static_cast<int>(i);
+    const auto corners = fake.map.cornersInMap(i);
+    for (int c = 0; c < 4; ++c) d.corners_px[c] = fake.camera.project(cam_T_map * corners[c]) + Eigen::Vector2d(noise(rng), noise(rng));
+    d.pose = estimateSingleMarkerPose(d.corners_px, fake.map.markers[i].size, fake.camera);
+    det.push_back(d);
+  }
+  const JointEstimate e = estimateJoints(det, s.truth_setup, sample.q_read);
+  EXPECT_EQ(e.status, EstimateStatus::kUnreachable) << e.message;
+  EXPECT_EQ(e.chosen, -1);
+  EXPECT_EQ(e.q.size(), 0);
+  ASSERT_FALSE(e.solutions.empty());
+  EXPECT_GT(e.solutions[0].rms_px, 1.0);
+  EXPECT_LT(e.map_pose.rms_px, 0.2) << "the free camera pose explains the corners";
+  EXPECT_NE(e.message.find("px"), std::string::npos);
+}
+
+// The accuracy target of issue 6 on rendered images (blur 0.8 px, noise σ 2 grey levels) with the
+// TRUE model: joints within 0.05° RMS of the truth, ≥ 1.5× finer than the 0.29° readings, and the
+// truth within 3σ for ≥ 99 % of the joints.
+TEST(JointEstimator, AccuracyTargetOnRenderedStudy) {
+  const test::Study s = test::makeStudy(20, 1, paperBaslerCamera());
+  double se = 0, sr = 0;
+  int n = 0, inside = 0;
+  for (std::size_t k = 0; k < s.plan.samples.size(); ++k) {
+    const SimulatedSample& sample = s.plan.samples[k];
+    const cv::Mat img = test::renderAt(s, sample.q_true, 100 + k);
+    const MarkerDetections det = detectMapMarkers(img, s.truth_setup.map, s.truth_setup.camera);
+    const JointEstimate e = estimateJoints(det.markers, s.truth_setup, sample.q_read);
+    ASSERT_EQ(e.status, EstimateStatus::kOk) << "sample " << k << ": " << e.message;
+    for (int j = 0; j < 5; ++j) {
+      const double err = e.q[j] - sample.q_true[j];
+      const double rerr = sample.q_read[j] - sample.q_true[j];
+      se += err * err;
+      sr += rerr * rerr;
+      ++n;
+      if (std::abs(err) <= 3 * e.sigma[j]) {
+        ++inside;
+      } else {
+        std::printf("outside 3 sigma: sample %zu joint %d: error %.4f deg, sigma %.4f deg\n", k, j + 1, err / kDeg,
+                    e.sigma[j] / kDeg);
+      }
+    }
+  }
+  const double rms_est = std::sqrt(se / n) / kDeg, rms_read = std::sqrt(sr / n) / kDeg;
+  RecordProperty("rms_estimate_deg", std::to_string(rms_est));
+  RecordProperty("rms_reading_deg", std::to_string(rms_read));
+  std::printf("estimate RMS %.4f deg, reading RMS %.4f deg, within 3 sigma %d/%d\n", rms_est, rms_read, inside, n);
+  EXPECT_LT(rms_est, 0.05);
+  EXPECT_LT(rms_est * 1.5, 0.085) << "at least 1.5x finer than the servo's own reading error";
+  EXPECT_GE(inside, static_cast<int>(std::ceil(0.99 * n)));
+}
+
+}  // namespace
+}  // namespace armcal
