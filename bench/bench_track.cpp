@@ -7,14 +7,18 @@
 // frames in order, cyclically, single-threaded:
 //   BM_Track            ArmTracker: detection seeded by the previous frame, map pose, IK + refinement
 //   BM_TrackNoHints     the same with the full candidate search on every frame
+//   BM_DecodeJpeg5MP / BM_DecodePng5MP   decoding one frame (what reading a video or a folder adds)
 //   BM_OpenCvArucoPnP   reference: cv::aruco::detectMarkers (full resolution, CORNER_REFINE_SUBPIX)
 //                       + cv::solvePnP on all corners — OpenCV's own way to a camera pose
-// Counters: fps (frames per second of processing), detect_ms / pose_ms / ik_ms (mean latency of
-// each stage), estimated (share of frames with a joint estimate).
+// Counters: fps (frames per CPU second, Google Benchmark's rate), cpu_ms (thread CPU time per frame:
+// the one-core cost, also on a loaded machine), wall_ms, detect_ms / pose_ms / ik_ms (mean wall
+// latency of each stage), estimated (share of frames with a joint estimate), hinted (share whose
+// detection held at the predicted pose).
 #include <benchmark/benchmark.h>
 
 #include <opencv2/aruco.hpp>
 #include <opencv2/calib3d.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <random>
 
 #include "armcal/calibration/simulation.hpp"
@@ -64,7 +68,7 @@ void runTracker(benchmark::State& state, bool hints) {
   TrackerOptions opt;
   opt.use_hints = hints;
   ArmTracker tracker(s.setup, opt);
-  double detect = 0, pose = 0, ik = 0;
+  double detect = 0, pose = 0, ik = 0, cpu = 0, wall = 0;
   std::size_t k = 0, frames = 0;
   for (auto _ : state) {
     const TrackedFrame t = tracker.process(s.frames[k % s.frames.size()], k, k / 23.0);
@@ -72,6 +76,8 @@ void runTracker(benchmark::State& state, bool hints) {
     detect += t.detect_seconds;
     pose += t.pose_seconds;
     ik += t.ik_seconds;
+    cpu += t.cpu_seconds;
+    wall += t.total_seconds;
     ++k;
     ++frames;
   }
@@ -79,6 +85,8 @@ void runTracker(benchmark::State& state, bool hints) {
   state.counters["detect_ms"] = 1e3 * detect / frames;
   state.counters["pose_ms"] = 1e3 * pose / frames;
   state.counters["ik_ms"] = 1e3 * ik / frames;
+  state.counters["cpu_ms"] = 1e3 * cpu / frames;
+  state.counters["wall_ms"] = 1e3 * wall / frames;
   state.counters["estimated"] = static_cast<double>(tracker.counters().estimated) / frames;
   state.counters["hinted"] = static_cast<double>(tracker.counters().hinted) / frames;
 }
@@ -120,6 +128,22 @@ void BM_OpenCvArucoPnP(benchmark::State& state) {
   state.counters["estimated"] = static_cast<double>(found) / frames;
 }
 
+// What `armcal track` adds per frame before tracking: decoding a 5 MP frame (MJPG video frames and
+// JPEG files are JPEG; PNG files for comparison).
+void decode(benchmark::State& state, const std::string& ext) {
+  std::vector<uchar> bytes;
+  cv::imencode(ext, sequence().frames[0], bytes, {cv::IMWRITE_JPEG_QUALITY, 95});
+  for (auto _ : state) {
+    cv::Mat m = cv::imdecode(bytes, cv::IMREAD_GRAYSCALE);
+    benchmark::DoNotOptimize(m.data);
+  }
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+void BM_DecodeJpeg5MP(benchmark::State& state) { decode(state, ".jpg"); }
+void BM_DecodePng5MP(benchmark::State& state) { decode(state, ".png"); }
+
+BENCHMARK(BM_DecodeJpeg5MP)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_DecodePng5MP)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_Track)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK(BM_TrackNoHints)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK(BM_OpenCvArucoPnP)->Unit(benchmark::kMillisecond)->MinTime(3.0);

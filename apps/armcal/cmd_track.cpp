@@ -138,7 +138,7 @@ int run(const Options& o) {
   csv.writeLine(splitCsv(estimatesTable(setup.robot, {}, unit, columns).toCsv()).first);
 
   std::vector<EstimateRecord> kept;  // for --json only
-  std::vector<double> t_detect, t_pose, t_ik, t_total;
+  std::vector<double> t_detect, t_pose, t_ik, t_total, t_cpu;
   const auto run_start = std::chrono::steady_clock::now();
   const TrackingOutcome outcome = runTracking(
       *source, tracker,
@@ -153,6 +153,7 @@ int run(const Options& o) {
         t_pose.push_back(t.pose_seconds);
         t_ik.push_back(t.ik_seconds);
         t_total.push_back(t.total_seconds);
+        t_cpu.push_back(t.cpu_seconds);
         if (video) video->write(drawTrackingOverlay(frame.image, setup, t));
         if (t.estimate.status != EstimateStatus::kOk && !o.quiet)
           std::cerr << "armcal track: " << frame.name << ": " << toString(t.estimate.status) << ": "
@@ -199,6 +200,7 @@ int run(const Options& o) {
   add("detection seeded by previous frame", static_cast<double>(c.hinted));
   const double busy = mean(t_total) * t_total.size();
   add("processing rate [frames/s]", busy > 0 ? Cell(t_total.size() / busy) : Cell());
+  add("CPU per frame (one core) [ms]", t_cpu.empty() ? Cell() : Cell(1e3 * mean(t_cpu)));
   add("throughput incl. decoding/output [frames/s]", wall > 0 ? Cell(t_total.size() / wall) : Cell());
   add("mean latency detect / pose / IK [ms]", t_total.empty() ? Cell() : Cell([&] {
     char b[96];

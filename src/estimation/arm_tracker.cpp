@@ -1,10 +1,20 @@
 #include "armcal/estimation/arm_tracker.hpp"
 
+#include <time.h>
+
 #include <chrono>
 
 #include "armcal/core/error.hpp"
 
 namespace armcal {
+
+namespace {
+double threadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+}  // namespace
 
 ArmTracker::ArmTracker(CameraOnArm setup, TrackerOptions options) : setup_(std::move(setup)), options_(options) {
   setup_.validate("tracker setup");
@@ -32,6 +42,7 @@ TrackedFrame ArmTracker::process(const cv::Mat& image, std::size_t index, double
                                  const Eigen::VectorXd& q_reading) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
+  const double cpu0 = threadCpuSeconds();
   TrackedFrame out;
   out.index = index;
   out.timestamp_s = timestamp_s;
@@ -83,6 +94,7 @@ TrackedFrame ArmTracker::process(const cv::Mat& image, std::size_t index, double
       break;
   }
   out.total_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  out.cpu_seconds = threadCpuSeconds() - cpu0;
   return out;
 }
 

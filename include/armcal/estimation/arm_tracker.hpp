@@ -49,6 +49,9 @@ struct TrackedFrame {
   double pose_seconds = 0;        ///< Wall time of the map pose [s].
   double ik_seconds = 0;          ///< Wall time of IK, refinement and covariance [s].
   double total_seconds = 0;       ///< Wall time of process() [s].
+  /// CPU time of the calling thread in process() [s]: equals total_seconds on an idle core, and
+  /// stays the one-core cost when other processes compete for the CPU.
+  double cpu_seconds = 0;
 };
 
 /// Frame counts of a tracking run.
