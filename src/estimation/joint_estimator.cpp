@@ -231,7 +231,10 @@ JointEstimate estimateJoints(const std::vector<MarkerDetection>& markers, const 
   const RobotModel ideal = reactorIdealisation(model);
   if (ideal.dof() == n) {
     const ReactorIkResult r = solveReactorIk(ideal, IkPoseTarget::fromPose(est.base_T_ee_measured), q_reference);
+    // Both θ1 roots: on the idealised model the measured pose is slightly unreachable, and the
+    // root the closed form calls closest need not be the one the actual arm is on.
     for (const IkSolution& s : r.solutions) seeds.emplace_back(s.q, branchOf(s));
+    for (const IkSolution& s : r.other_branch) seeds.emplace_back(s.q, branchOf(s));
   }
   if (seeds.empty()) {
     NumericIkOptions nopt;

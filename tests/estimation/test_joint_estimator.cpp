@@ -110,6 +110,24 @@ TEST(JointEstimator, FindsEveryBranchAndChoosesTheOneNearestTheReference) {
   EXPECT_GT(multi, 0) << "no view had more than one IK branch";
 }
 
+// Without any reference the calibrated (perturbed) arm's own configuration is always among the
+// solutions, whichever θ1 root the idealised closed form finds closest (regression: only the other
+// root's branches were seeded, and frames were wrongly called unreachable).
+TEST(JointEstimator, WithoutReferenceTheTrueConfigurationIsAmongTheSolutions) {
+  const test::Study s = test::makeStudy(30, 8, paperBaslerCamera());
+  std::mt19937_64 rng(6);
+  for (std::size_t k = 0; k < s.plan.samples.size(); ++k) {
+    const Eigen::VectorXd& q = s.plan.samples[k].q_true;
+    const auto det = syntheticDetections(s.truth_setup, q, 0.05, rng);
+    if (det.size() < 3) continue;
+    const JointEstimate e = estimateJoints(det, s.truth_setup);
+    ASSERT_EQ(e.status, EstimateStatus::kOk) << "sample " << k << ": " << e.message;
+    double nearest = 1e9;
+    for (const JointSolution& sol : e.solutions) nearest = std::min(nearest, wrappedJointDistance(s.plan.truth, sol.q, q));
+    EXPECT_LT(nearest, 0.5 * kDeg) << "sample " << k << " (other branches are tens of degrees away)";
+  }
+}
+
 TEST(JointEstimator, ReportsAMissingMapAndAnUnreachablePose) {
   const test::Study s = test::makeStudy(2, 21, paperBaslerCamera());
   EXPECT_EQ(estimateJoints({}, s.truth_setup).status, EstimateStatus::kMapNotFound);

@@ -11,7 +11,8 @@
 //     form gives all branches (shoulder front/back × elbow up/down). A calibrated model is, strictly,
 //     no longer in the class (its twists are not exactly 0°/90°), so the closed form runs on the
 //     model's *idealisation* (twists snapped to the nearest multiple of 90°, a4 = 0) and only seeds
-//     the next step. Other arms are seeded by numeric IK (armcal/kinematics/numeric_ik.hpp) from the
+//     the next step — with the branches of *both* θ1 roots, since the measured pose is then slightly
+//     unreachable and the root the closed form finds closest need not be the arm's. Other arms are seeded by numeric IK (armcal/kinematics/numeric_ik.hpp) from the
 //     reference configuration.
 //  4. **Refinement on the pixels.** Each seed is refined by Levenberg–Marquardt (Ceres) with the
 //     joint angles q as the only unknowns, minimising the reprojection error of every used corner
