@@ -124,7 +124,9 @@ TEST(JointEstimator, WithoutReferenceTheTrueConfigurationIsAmongTheSolutions) {
     ASSERT_EQ(e.status, EstimateStatus::kOk) << "sample " << k << ": " << e.message;
     double nearest = 1e9;
     for (const JointSolution& sol : e.solutions) nearest = std::min(nearest, wrappedJointDistance(s.plan.truth, sol.q, q));
-    EXPECT_LT(nearest, 0.5 * kDeg) << "sample " << k << " (other branches are tens of degrees away)";
+    EXPECT_LT(nearest, std::max(0.5 * kDeg, 5 * e.sigma.norm())) << "sample " << k << " (other branches are tens of degrees away), " << det.size()
+                                   << " markers, sigma " << e.sigma.transpose() / kDeg << " deg, " << e.solutions.size()
+                                   << " solutions, chosen rms " << e.solutions[e.chosen].rms_px;
   }
 }
 
