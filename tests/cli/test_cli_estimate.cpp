@@ -2,6 +2,7 @@
 // dataset: true arm, quantised readings, rendered images, truth.yaml with ee_T_cam and base_T_map).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -67,13 +68,17 @@ std::string sampleImage(std::size_t k) {
 class CliEstimate : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    root_ = new fs::path(fs::path(ARMCAL_BINARY_DIR) / "test-scratch" / "CliEstimate.study");
+    // One folder per process: ctest runs every TEST in its own process, in parallel with -j.
+    root_ = new fs::path(fs::path(ARMCAL_BINARY_DIR) / "test-scratch" /
+                         ("CliEstimate.study." + std::to_string(::getpid())));
     fs::remove_all(*root_);
     fs::create_directories(*root_);
     study_ = new test::Study(test::makeStudy(6, 2, test::scaledPaperCamera(0.4)));
     writeSimulatedDataset(*root_ / "sim", study_->options, study_->plan, Overwrite::kRefuse, {});
   }
   static void TearDownTestSuite() {
+    std::error_code ec;
+    fs::remove_all(*root_, ec);
     delete study_;
     delete root_;
   }
