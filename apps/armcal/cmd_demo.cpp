@@ -1,73 +1,104 @@
-// `armcal demo`: the built-in study — a synthetic calibration of the paper's camera with known truth.
+// `armcal demo`: the built-in study — a simulated PhantomX Reactor at the paper's geometry, generated
+// on the fly (chessboard views, the camera-on-arm dataset), then the whole pipeline of `armcal run`.
+#include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
-#include "armcal/camera/camera_io.hpp"
 #include "armcal/core/error.hpp"
-#include "armcal/core/json_document.hpp"
+#include "armcal/pipeline/demo_study.hpp"
+#include "armcal/pipeline/pipeline.hpp"
+#include "armcal/pipeline/run_config.hpp"
 #include "armcal/report/calibration_report.hpp"
-#include "armcal/sim/chessboard_study.hpp"
 #include "command.hpp"
+#include "pipeline_cli.hpp"
 
 namespace {
 
+namespace fs = std::filesystem;
+
 struct Options {
   std::string output = "demo-out";
-  int views = 24;
+  armcal::DemoStudyOptions study;
   bool force = false;
+  bool quick = false;
+  std::string from;
 };
 
-int run(const Options& o) {
+int run(Options o) {
   using namespace armcal;
-  namespace fs = std::filesystem;
-  const Overwrite policy = o.force ? Overwrite::kAllow : Overwrite::kRefuse;
-  std::error_code ec;
-  fs::create_directories(o.output, ec);
-  if (!fs::is_directory(o.output)) throw InputError(o.output + ": cannot create output directory");
+  if (o.quick) {
+    o.study.image_scale = 0.5;
+    o.study.chessboard_views = std::min(o.study.chessboard_views, 8);
+    o.study.poses = std::min(o.study.poses, 12);
+    o.study.held_out = std::min(o.study.held_out, 3);
+  }
   const fs::path out(o.output);
-  for (const char* f : {"camera.yaml", "camera_truth.yaml", "calibration.json"}) checkWritable(out / f, policy);
-
-  ChessboardStudyOptions study;
-  study.views = o.views;
-  study.output_dir = out / "views";
-  study.overwrite = policy;
-  std::cout << "armcal demo: synthetic calibration of the paper's camera (Basler aCA2440-20gc, 12 mm, 2430x1984)\n"
-            << "  " << study.views << " views of a 7x9-square chessboard (6x8 inner corners, 20 mm) at "
-            << study.poses.min_distance << "-" << study.poses.max_distance << " m, tilted "
-            << study.poses.min_tilt * 180 / M_PI << "-" << study.poses.max_tilt * 180 / M_PI
-            << " deg, spread over the field;\n  blur sigma " << study.render.blur_sigma_px << " px, noise sigma "
-            << study.render.noise_sigma << " grey levels\n";
-  const ChessboardStudyResult r = runChessboardStudy(study, [](std::size_t done, std::size_t total, const std::string& what) {
-    armcal::cli::printProgress("rendering + detecting", done, total, what);
-  });
-  std::cout << "\ncorner detector vs exact projection: mean " << r.mean_corner_error_px << " px, max "
-            << r.max_corner_error_px << " px\n\n";
-  std::cout << calibrationSummaryTable(r.calibration).toText() << "\n"
-            << intrinsicsTable(r.calibration, &r.truth).toText() << "\n";
-  saveCamera(out / "camera.yaml", r.calibration.camera, r.calibration.fileInfo(), policy);
-  CameraFileInfo truth_info;
-  truth_info.camera_name = "paper_basler_truth";
-  saveCamera(out / "camera_truth.yaml", r.truth, truth_info, policy);
-  writeJsonAtomically(out / "calibration.json", calibrationReportJson(r.calibration, &r.truth), policy);
-  std::cout << "wrote " << (out / "camera.yaml").string() << ", " << (out / "camera_truth.yaml").string() << ", "
-            << (out / "calibration.json").string() << " and " << r.cam_T_target.size() << " views (PNG + truth JSON) in "
-            << study.output_dir.string() << "\n";
+  std::error_code ec;
+  if (fs::is_directory(out) && !fs::is_empty(out) && !fs::exists(out / "run.json") && !fs::exists(out / "inputs") &&
+      !o.force) {
+    throw InputError(o.output + ": the folder is not empty and holds no armcal demo; choose another --output or pass --force");
+  }
+  const bool fresh = !fs::exists(out / "run.json");
+  // Inputs of an earlier complete demo are only replaced with --force.
+  const Overwrite policy = o.force || fresh ? Overwrite::kAllow : Overwrite::kRefuse;
+  const CameraModel cam = demoCamera(o.study.image_scale);
+  std::cout << "armcal demo: a simulated PhantomX Reactor calibrated with the paper's camera and map\n"
+            << "  camera  Basler aCA2440-20gc + 12 mm lens (the paper's eqs. 9-10), " << cam.width << "x" << cam.height
+            << " px, fx " << cam.fx << " px\n"
+            << "  camera calibration: " << o.study.chessboard_views
+            << " views of a 7x9-square chessboard (6x8 inner corners, 20 mm) at 1.0-1.5 m\n"
+            << "  arm     PhantomX Reactor (Table 4 nominal; the simulated arm deviates by up to 2 mm / 1 deg per DH "
+               "parameter), AX-12 joint readings (0.29 deg steps)\n"
+            << "  map     paper_a (2x3 markers of 8 cm, DICT_6X6_250, ids 14-19) on the floor 0.75 m below the base\n"
+            << "  samples " << o.study.poses << " calibration + " << o.study.held_out << " held-out arm poses\n\n";
+  std::cerr << "[inputs] generating the study in " << (out / "inputs").string() << "\n";
+  const DemoStudyResult d = writeDemoStudy(out / "inputs", o.study, policy,
+                                           [](std::size_t done, std::size_t total, const std::string& what) {
+                                             armcal::cli::printProgress("  ", done, total, what);
+                                           });
+  if (d.reused) {
+    std::cerr << "[inputs] up to date, reused\n";
+  } else {
+    char t[32];
+    std::snprintf(t, sizeof t, "%.1f s", d.seconds);
+    std::cerr << "[inputs] done in " << t << "\n";
+    std::cout << "chessboard study (render -> detect -> calibrate, against the known camera):\n"
+              << "  corner detector vs exact projection: mean " << d.chessboard.mean_corner_error_px << " px, max "
+              << d.chessboard.max_corner_error_px << " px\n"
+              << intrinsicsTable(d.chessboard.calibration, &d.chessboard.truth).toText() << "\n";
+  }
+  const RunConfig cfg = loadRunConfig(d.config);
+  const std::string cmd = "armcal demo --output " + o.output + (o.force ? " --force" : "");
+  const PipelineResult r =
+      runPipeline(cfg, armcal::cli::terminalPipelineOptions(o.output, o.force || fresh, o.from, cmd));
+  armcal::cli::printPipelineResult(r);
+  std::cout << "\nThe same run on your own arm: armcal run CONFIG.yaml (docs/user_guide.md); this demo's config is "
+            << d.config.string() << "\n";
   return 0;
 }
 
 const bool registered = armcal::cli::registerCommand(
-    "demo", "Run the built-in study: render, detect and calibrate the paper's camera with known truth",
+    "demo", "Run the built-in study: a simulated PhantomX Reactor at the paper's geometry, end to end, with a report",
     [](CLI::App& app) -> armcal::cli::Runner {
       auto o = std::make_shared<Options>();
       app.footer(
-          "Example:\n"
-          "  armcal demo --output demo-out --force\n"
-          "Writes OUTPUT/views/view_NNN.png + .json (ground truth), OUTPUT/camera.yaml (recovered),\n"
-          "OUTPUT/camera_truth.yaml and OUTPUT/calibration.json, and prints the recovered intrinsics beside\n"
-          "the truth with their standard deviations.");
-      app.add_option("-o,--output", o->output, "Output directory")->capture_default_str();
-      app.add_option("--views", o->views, "Number of views")->capture_default_str();
-      app.add_flag("--force", o->force, "Overwrite existing output files");
+          "Generates (deterministically, nothing is downloaded) OUTPUT/inputs/: chessboard views rendered\n"
+          "through the paper's Basler camera, the camera truth, a simulated camera-on-arm dataset of a\n"
+          "PhantomX Reactor whose true DH parameters deviate from Table 4 (docs/formats/dataset.md), and\n"
+          "the run config inputs/run.yaml; then runs `armcal run inputs/run.yaml -o OUTPUT`.\n"
+          "The report is OUTPUT/report.html. A rerun with the same options reuses everything.\n\n"
+          "Examples:\n"
+          "  armcal demo --output demo-out --force      # what `make demo` runs\n"
+          "  armcal demo --output /tmp/d --quick        # half-size images, fewer samples (~1 min)");
+      app.add_option("-o,--output", o->output, "Output folder")->capture_default_str();
+      app.add_option("--views", o->study.chessboard_views, "Chessboard views for the camera calibration")->capture_default_str();
+      app.add_option("--poses", o->study.poses, "Calibration samples of the arm")->capture_default_str();
+      app.add_option("--held-out", o->study.held_out, "Held-out samples")->capture_default_str();
+      app.add_option("--seed", o->study.seed, "Seed of the simulated arm, poses and noise")->capture_default_str();
+      app.add_flag("--quick", o->quick, "Half-size images (1215x992, same field of view), 8 views, 12+3 samples");
+      app.add_option("--from", o->from, "Recompute the pipeline from this stage on");
+      app.add_flag("--force", o->force, "Overwrite an earlier demo whose inputs or stages differ");
       return [o]() { return run(*o); };
     },
     5);

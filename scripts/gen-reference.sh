@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Regenerates the command part of docs/reference.md from every command's --help.
+# Usage: scripts/gen-reference.sh [path/to/armcal]   (default: build/bin/armcal)
+set -euo pipefail
+exe=${1:-build/bin/armcal}
+here=$(cd "$(dirname "$0")/.." && pwd)
+out="$here/docs/reference.md"
+head_file="$here/docs/reference_head.md"
+cmds=$("$exe" --help | awk '/^SUBCOMMANDS:/{on=1;next} on && NF {print $1}')
+tmp=$(mktemp)
+{
+  cat "$head_file"
+  echo
+  echo "## Commands"
+  echo
+  echo "Generated from \`armcal <command> --help\` by \`scripts/gen-reference.sh\`; the text below is"
+  echo "exactly what each command prints."
+  echo
+  echo "| command | what it does |"
+  echo "|---|---|"
+  "$exe" --help | awk '/^SUBCOMMANDS:/{on=1;next} on && NF {c=$1; $1=""; sub(/^ +/, ""); printf "| [`%s`](#armcal-%s) | %s |\n", c, c, $0}'
+  echo
+  for c in $cmds; do
+    echo "### armcal $c"
+    echo
+    echo '```'
+    "$exe" "$c" --help
+    echo '```'
+    echo
+  done
+} > "$tmp"
+mv "$tmp" "$out"
+echo "wrote $out ($(echo "$cmds" | wc -w) commands)"

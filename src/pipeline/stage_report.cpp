@@ -1,0 +1,569 @@
+// Stage report: report.html, report.md, tables/*.csv and report.xlsx from the stages' results.
+#include <opencv2/imgcodecs.hpp>
+
+#include <cmath>
+#include <ctime>
+#include <map>
+
+#include "armcal/calibration/dataset.hpp"
+#include "armcal/core/error.hpp"
+#include "armcal/estimation/hand_eye_file.hpp"
+#include "armcal/kinematics/forward_kinematics.hpp"
+#include "armcal/report/html_report.hpp"
+#include "armcal/report/plot3d.hpp"
+#include "armcal/pipeline/stage_stamp.hpp"
+#include "stages.hpp"
+
+namespace armcal::pipeline_detail {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+constexpr double kDeg = 180.0 / M_PI;
+constexpr double kMm = 1000.0;
+constexpr double kCm = 100.0;
+
+std::string fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+Eigen::Vector3d vec3(const json& j) { return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()}; }
+
+void cameraSection(Report& rep, const json& cam) {
+  rep.section("Camera calibration");
+  const json& m = cam.at("camera");
+  if (cam.at("source") == "file") {
+    rep.paragraph("The camera was taken from " + cam.at("file").get<std::string>() + " (not calibrated in this run).");
+  } else {
+    rep.paragraph("Calibrated from chessboard images with OpenCV (Zhang's method; pinhole + k1 k2 p1 p2 k3, the paper's "
+                  "eqs. 2, 4–8). " + std::to_string(cam.at("views_used").get<int>()) + " of " +
+                  std::to_string(cam.at("views").size()) + " views used, " +
+                  std::to_string(cam.at("corners_used").get<int>()) + " corners; corners cover " +
+                  fmt("%.0f %%", 100 * cam.at("coverage").get<double>()) + " of the image.");
+    const double rms = cam.at("rms_px").get<double>();
+    rep.callout(rms < 0.5 ? Callout::kSuccess : Callout::kWarning,
+                "RMS reprojection error " + fmt("%.3f px", rms) + ", worst residual " +
+                    fmt("%.2f px", cam.at("worst_px").get<double>()) + " (" + cam.at("worst_view").get<std::string>() +
+                    "). The paper reports 0.38 px.");
+    for (const auto& w : cam.at("warnings")) rep.callout(Callout::kWarning, w.get<std::string>());
+  }
+  Table t("Camera intrinsics");
+  const bool has_sd = cam.contains("std_dev"), has_truth = cam.contains("truth");
+  t.addColumn("parameter").addColumn("estimate", "", 6);
+  if (has_sd) t.addColumn("σ", "", 6);
+  if (has_truth) t.addColumn("truth", "", 6).addColumn("error", "", 6);
+  const std::vector<std::string> names = {"fx [px]", "fy [px]", "cx [px]", "cy [px]", "k1", "k2", "p1", "p2", "k3"};
+  std::vector<double> est = {m.at("fx"), m.at("fy"), m.at("cx"), m.at("cy")};
+  for (const auto& d : m.at("dist")) est.push_back(d.get<double>());
+  std::vector<double> tru;
+  if (has_truth) {
+    const json& tj = cam.at("truth");
+    tru = {tj.at("fx"), tj.at("fy"), tj.at("cx"), tj.at("cy")};
+    for (const auto& d : tj.at("dist")) tru.push_back(d.get<double>());
+  }
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    std::vector<Cell> row = {names[i], est[i]};
+    if (has_sd) row.push_back(cam.at("std_dev")[i].get<double>());
+    if (has_truth) row.push_back(tru[i]), row.push_back(est[i] - tru[i]);
+    t.addRow(row);
+  }
+  t.addNote("Image " + std::to_string(m.at("width").get<int>()) + " x " + std::to_string(m.at("height").get<int>()) +
+            " px. σ from OpenCV's covariance of the solve.");
+  rep.table(t, "camera_intrinsics");
+  if (cam.at("source") == "file") return;
+
+  const json& views = cam.at("views");
+  std::vector<double> x, rms, worst;
+  std::vector<std::string> labels;
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    if (!views[i].at("used").get<bool>()) continue;
+    x.push_back(static_cast<double>(i));
+    rms.push_back(views[i].at("rms_px"));
+    worst.push_back(views[i].at("worst_px"));
+  }
+  plot::Figure f("Reprojection error per view");
+  f.xLabel("view (index in input order)").yLabel("reprojection error", "px").yFromZero();
+  f.line("RMS", x, rms, plot::Style().withMarker(plot::Marker::kCircle));
+  f.line("worst corner", x, worst, plot::Style().withDash(plot::Dash::kDashed).withMarker(plot::Marker::kSquare, 5));
+  rep.figure(f, "reprojection_per_view", "RMS (solid) and worst (dashed) corner reprojection error of every used view.");
+
+  std::vector<double> u, v, du, dv;
+  const json& res = cam.at("residuals");
+  const std::size_t step = std::max<std::size_t>(1, res.size() / 2500);
+  for (std::size_t i = 0; i < res.size(); i += step) {
+    u.push_back(res[i][0]), v.push_back(res[i][1]), du.push_back(res[i][2]), dv.push_back(res[i][3]);
+  }
+  plot::Figure q("Residuals over the image");
+  q.imageAxes(m.at("width").get<int>(), m.at("height").get<int>());
+  q.quiver("residual (observed − predicted)", u, v, du, dv);
+  rep.figure(q, "residuals_over_image",
+             "Each arrow is one chessboard corner's residual at its pixel, magnified (key, lower right). "
+             "Random directions mean the distortion model fits; a radial pattern would mean it does not." +
+                 std::string(step > 1 ? " Every " + std::to_string(step) + "th corner shown." : ""));
+  std::vector<double> comps;
+  for (std::size_t i = 0; i < res.size(); ++i) comps.push_back(res[i][2]), comps.push_back(res[i][3]);
+  plot::Figure h("Residual distribution");
+  h.xLabel("residual component (u and v)", "px").yLabel("corners");
+  h.histogram("residuals", comps);
+  rep.figure(h, "residual_histogram", "Histogram of the u and v residual components of all corners.");
+
+  Table vt("Chessboard views");
+  vt.addColumn("view").addColumn("used").addColumn("corners").addColumn("RMS", "px", 3).addColumn("worst", "px", 3).addColumn("note");
+  for (const auto& w : views) {
+    vt.addRow({w.at("name").get<std::string>(), std::string(w.at("used").get<bool>() ? "yes" : "no"),
+               static_cast<double>(w.at("corners").get<int>()), w.at("rms_px").get<double>(), w.at("worst_px").get<double>(),
+               w.at("outlier").get<bool>() ? std::string("outlier") : w.at("rejection").get<std::string>()});
+  }
+  rep.table(vt, "chessboard_views");
+}
+
+void validationSection(Report& rep, const json& val, const fs::path& vdir) {
+  rep.section("Map validation (paper Tables 1–3)");
+  rep.paragraph("Each marker's pose is estimated on its own (IPPE); the camera's position and orientation in each "
+                "marker's frame follow from eq. 14 (P_c = −Rᵀt, R_c = Rᵀ). Distances between neighbouring marker centres "
+                "measured that way are compared with the printed map. Images: " + val.at("source").get<std::string>() + ".");
+  // Table 1 as in the paper: the first image's markers (every image's rows are in
+  // stages/validate/result.json).
+  const json& markers = val.at("markers");
+  const std::string first_image = markers.empty() ? std::string() : markers.front().at("image").get<std::string>();
+  Table t1("Table 1: camera w.r.t. each marker in " + first_image);
+  t1.addColumn("id").addColumn("X_i", "cm", 2).addColumn("Y_i", "cm", 2).addColumn("Z_i", "cm", 2);
+  t1.addColumn("X_c", "cm", 2).addColumn("Y_c", "cm", 2).addColumn("Z_c", "cm", 2);
+  t1.addColumn("α_c", "deg", 2).addColumn("β_c", "deg", 2).addColumn("γ_c", "deg", 2);
+  for (const auto& m : markers) {
+    if (m.at("image") != first_image) continue;
+    const Eigen::Vector3d a = vec3(m.at("cam_p_marker")) * kCm, b = vec3(m.at("marker_p_cam")) * kCm,
+                          r = vec3(m.at("marker_rpy_cam")) * kDeg;
+    t1.addRow({static_cast<double>(m.at("id").get<int>()), a.x(), a.y(), a.z(), b.x(), b.y(), b.z(), r.x(), r.y(), r.z()});
+  }
+  t1.addNote("(X_i, Y_i, Z_i): marker centre in the camera frame; (X_c, Y_c, Z_c) = −Rᵀt: camera in the marker frame; "
+             "α, β, γ: roll, pitch, yaw of R_c = Rᵀ (eq. 14). All images: stages/validate/result.json.");
+  std::map<std::string, std::pair<double, int>> per_pair;
+  std::map<std::string, double> pair_truth, pair_sq;
+  std::map<std::string, bool> pair_horizontal;
+  std::vector<std::string> pair_order;
+  for (const auto& n : val.at("neighbours")) {
+    const std::string pair = std::to_string(n.at("id_a").get<int>()) + "-" + std::to_string(n.at("id_b").get<int>());
+    const double meas = n.at("measured_m");
+    if (!per_pair.count(pair)) pair_order.push_back(pair);
+    per_pair[pair].first += meas;
+    per_pair[pair].second += 1;
+    pair_sq[pair] += meas * meas;
+    pair_truth[pair] = n.at("true_m");
+    pair_horizontal[pair] = n.at("horizontal");
+  }
+  Table t2("Table 2: distances between neighbouring marker centres");
+  t2.addColumn("pair").addColumn("direction").addColumn("images").addColumn("measured (mean)", "cm", 3);
+  t2.addColumn("std. dev.", "cm", 3).addColumn("true", "cm", 3).addColumn("error", "cm", 3).addColumn("error", "%", 2);
+  for (const auto& p : pair_order) {
+    const double n = per_pair[p].second, mean = per_pair[p].first / n, tru = pair_truth[p];
+    const double sd = n > 1 ? std::sqrt(std::max(0.0, (pair_sq[p] - n * mean * mean) / (n - 1))) : 0.0;
+    t2.addRow({p, std::string(pair_horizontal[p] ? "horizontal" : "vertical"), n, mean * kCm, sd * kCm, tru * kCm,
+               (mean - tru) * kCm, 100 * (mean - tru) / tru});
+  }
+  t2.addNote("Each measurement is |t_a − t_b| of two single-marker poses in one image; every measurement: "
+             "stages/validate/result.json.");
+  Table t3("Table 3: summary");
+  t3.addColumn("reading").addColumn("horizontal", "cm", 4).addColumn("vertical", "cm", 4).addColumn("map distance", "cm", 3);
+  const json &h = val.at("horizontal"), &w = val.at("vertical"), &d = val.at("distance");
+  const bool td = !d.at("true_m").is_null();
+  t3.addRow({std::string("measured"), h.at("mean_measured_m").get<double>() * kCm, w.at("mean_measured_m").get<double>() * kCm,
+             d.at("mean_map_distance_m").get<double>() * kCm});
+  t3.addRow({std::string("true value"), h.at("mean_true_m").get<double>() * kCm, w.at("mean_true_m").get<double>() * kCm,
+             td ? Cell(d.at("true_m").get<double>() * kCm) : Cell()});
+  t3.addRow({std::string("error"), h.at("error_m").get<double>() * kCm, w.at("error_m").get<double>() * kCm,
+             td ? Cell(d.at("error_m").get<double>() * kCm) : Cell()});
+  t3.addRow({std::string("% error"), h.at("percent_error").get<double>(), w.at("percent_error").get<double>(),
+             td ? Cell(d.at("percent_error").get<double>()) : Cell()});
+  t3.addNote(std::to_string(h.at("pairs").get<int>()) + " horizontal and " + std::to_string(w.at("pairs").get<int>()) +
+             " vertical pair measurements. The paper: 1.64 % and 1.81 % (map a).");
+  const double worst_pct = std::max(h.at("percent_error").get<double>(), w.at("percent_error").get<double>());
+  rep.callout(worst_pct < 1.0 ? Callout::kSuccess : Callout::kWarning,
+              "Marker distances agree with the printed map to " + fmt("%.2f %%", worst_pct) +
+                  (worst_pct < 1.0 ? "." : ": check the print scale with the vernier and the calibration."));
+  rep.table(t3, "table3_summary");
+  std::vector<double> meas, tru;
+  for (const auto& p : pair_order) {
+    meas.push_back(per_pair[p].first / per_pair[p].second * kCm);
+    tru.push_back(pair_truth[p] * kCm);
+  }
+  plot::Figure f("Marker distances vs truth");
+  f.yLabel("centre-to-centre distance", "cm").yFromZero();
+  f.bars(pair_order, {{"measured (mean over images)", meas, std::nullopt}, {"printed map", tru, std::nullopt}}, true, 2);
+  rep.figure(f, "map_distances", "Mean measured distance of every neighbour pair against the map's truth (Table 2).");
+  rep.table(t2, "table2_neighbour_distances");
+  rep.table(t1, "table1_marker_poses");
+  bool first = true;
+  for (const auto& im : val.at("images")) {
+    if (!im.contains("overlay")) continue;
+    const cv::Mat img = cv::imread((vdir / im.at("overlay").get<std::string>()).string(), cv::IMREAD_COLOR);
+    if (img.empty()) continue;
+    if (first) rep.subsection("Detections"), first = false;
+    rep.image(img, "overlay_" + fs::path(im.at("image").get<std::string>()).stem().string(),
+              im.at("image").get<std::string>() + ": " + std::to_string(im.at("markers").get<int>()) +
+                  " markers; map axes x red, y green, z blue");
+  }
+}
+
+void posesSection(Report& rep, const json& poses, const json& fk) {
+  rep.section("Camera pose per sample and nominal forward kinematics");
+  rep.paragraph("Every dataset image gives the camera's pose in the map frame from all detected corners (robust "
+                "Levenberg–Marquardt). The hand-eye initialisation (AX = ZB, OpenCV's solvers side by side) then ties the "
+                "camera to the flange and the map to the base; with them, the nominal model's forward kinematics at the joint "
+                "readings predicts the camera position P, which the paper compares with the measured P_c.");
+  Table hm("Hand-eye initialisation methods");
+  hm.addColumn("method").addColumn("valid").addColumn("RMS position", "mm", 2).addColumn("RMS rotation", "deg", 3);
+  for (const auto& m : fk.at("methods")) {
+    hm.addRow({m.at("method").get<std::string>(), std::string(m.at("valid").get<bool>() ? "yes" : "no"),
+               m.at("rms_position_m").get<double>() * kMm, m.at("rms_rotation_rad").get<double>() * kDeg});
+  }
+  hm.addNote("Chosen: " + fk.at("best").get<std::string>() + ". Spread of ee_T_cam between methods " +
+             fmt("%.1f mm", fk.at("ee_T_cam_spread_m").get<double>() * kMm) + ", of base_T_map " +
+             fmt("%.1f mm", fk.at("base_T_map_spread_m").get<double>() * kMm) + ".");
+  rep.table(hm, "hand_eye_methods");
+  Table t("Nominal FK vs vision (P vs P_c, base frame)");
+  t.addColumn("sample").addColumn("role").addColumn("P_x", "cm", 2).addColumn("P_y", "cm", 2).addColumn("P_z", "cm", 2);
+  t.addColumn("P_c,x", "cm", 2).addColumn("P_c,y", "cm", 2).addColumn("P_c,z", "cm", 2).addColumn("|P − P_c|", "mm", 2);
+  std::map<std::string, json> by_name;
+  for (const auto& s : poses.at("samples")) by_name[s.at("name").get<std::string>()] = s;
+  for (const auto& s : fk.at("samples")) {
+    const Eigen::Vector3d P = vec3(s.at("P")) * kCm, Pc = vec3(s.at("P_c")) * kCm;
+    t.addRow({s.at("name").get<std::string>(), std::string(s.at("held_out").get<bool>() ? "held out" : "fit"), P.x(), P.y(),
+              P.z(), Pc.x(), Pc.y(), Pc.z(), s.at("error_m").get<double>() * kMm});
+  }
+  t.addNote("Mean " + fmt("%.2f mm", fk.at("mean_error_m").get<double>() * kMm) + ", max " +
+            fmt("%.2f mm", fk.at("max_error_m").get<double>() * kMm) + ". Samples without a map pose are not listed.");
+  rep.table(t, "fk_vs_vision");
+  int missing = 0;
+  for (const auto& s : poses.at("samples")) missing += s.at("status") != "ok";
+  if (missing) {
+    rep.callout(Callout::kWarning, std::to_string(missing) + " sample(s) without a map pose (map not found or pose failed); "
+                                   "they are left out of every later stage.");
+  }
+}
+
+// Joint origins of `model` at q, for drawing the arm.
+std::vector<Eigen::Vector3d> armPolyline(const RobotModel& model, const Eigen::VectorXd& q, const Pose& world_T_base) {
+  RobotData data(model);
+  forwardKinematics(model, data, q);
+  std::vector<Eigen::Vector3d> pts = {world_T_base * Eigen::Vector3d::Zero()};
+  for (const auto& T : data.base_T_frame) pts.push_back(world_T_base * T.translation());
+  return pts;
+}
+
+void identificationSection(Report& rep, const Context& c, const json& id, const json& fk, const json& poses) {
+  rep.section("Kinematic identification");
+  rep.paragraph("One least-squares problem over every corner of every fitted sample estimates the DH parameters, the camera "
+                "mount ee_T_cam and the map placement base_T_map (Ceres, " + c.cfg.identification.loss +
+                " loss; joint reading noise σ " + fmt("%.3f deg", id.at("joint_sigma").get<double>() * kDeg) +
+                "). Parameters that the camera cannot tell apart are held at their nominal values and named with the ones "
+                "that absorb them.");
+  const json& nv = id.at("nominal_vs_vision");
+  const json& cv_ = id.at("calibrated_vs_vision");
+  rep.callout(Callout::kSuccess,
+              "Camera position predicted by the model vs measured by vision: mean " +
+                  fmt("%.2f mm", cv_.at("mean_position_m").get<double>() * kMm) + " calibrated, " +
+                  fmt("%.2f mm", nv.at("mean_position_m").get<double>() * kMm) + " nominal. Reprojection RMS " +
+                  fmt("%.3f px", id.at("rms_px").get<double>()) + " (start " +
+                  fmt("%.2f px", id.at("initial_rms_px").get<double>()) + ").");
+  Table s("Identification summary");
+  s.addColumn("quantity").addColumn("nominal", "", 3).addColumn("calibrated", "", 3);
+  s.addRow({std::string("reprojection RMS [px]"), id.at("initial_rms_px").get<double>(), id.at("rms_px").get<double>()});
+  if (id.contains("held_out_rms_px")) {
+    s.addRow({std::string("held-out reprojection RMS [px]"), id.at("held_out_rms_px_nominal").get<double>(),
+              id.at("held_out_rms_px").get<double>()});
+  }
+  s.addRow({std::string("camera position vs vision, mean [mm]"), nv.at("mean_position_m").get<double>() * kMm,
+            cv_.at("mean_position_m").get<double>() * kMm});
+  s.addRow({std::string("camera position vs vision, max [mm]"), nv.at("max_position_m").get<double>() * kMm,
+            cv_.at("max_position_m").get<double>() * kMm});
+  s.addRow({std::string("camera rotation vs vision, mean [deg]"), nv.at("mean_rotation_rad").get<double>() * kDeg,
+            cv_.at("mean_rotation_rad").get<double>() * kDeg});
+  if (id.contains("calibrated_vs_truth")) {
+    s.addRow({std::string("camera position vs truth, mean [mm]"), id.at("nominal_vs_truth").at("mean_position_m").get<double>() * kMm,
+              id.at("calibrated_vs_truth").at("mean_position_m").get<double>() * kMm});
+    s.addNote("Truth from the simulation; the joint-reading quantisation alone leaves " +
+              fmt("%.2f mm", id.at("truth_floor_mean_m").get<double>() * kMm) + " (the floor no calibration can beat).");
+  }
+  if (id.contains("held_out_rms_px")) {
+    s.addNote("Held-out reprojection RMS evaluates each held-out image at its joint *readings*, so it includes the "
+              "reading quantisation (a 0.1° joint error moves a narrow-field image by many pixels); the fitted RMS does "
+              "not, since the fit estimates the true angles (errors in variables).");
+  }
+  s.addNote(std::to_string(id.at("estimated_count").get<int>()) + " parameters estimated from " +
+            std::to_string(id.at("samples_fitted").get<int>()) + " samples (" +
+            std::to_string(id.at("samples_held_out").get<int>()) + " held out); condition number " +
+            fmt("%.3g", id.at("observability").at("condition_number").get<double>()) + ", O1 " +
+            fmt("%.3g", id.at("observability").at("o1").get<double>()) + ".");
+  rep.table(s, "identification_summary");
+
+  Table p("Identified parameters");
+  p.addColumn("parameter").addColumn("unit").addColumn("nominal / start", "", 6).addColumn("estimate", "", 6).addColumn("σ", "", 6);
+  p.addColumn("truth", "", 6).addColumn("status");
+  std::vector<std::string> labels;
+  std::vector<double> est, sig, tru;
+  bool any_truth = false;
+  for (const auto& q : id.at("parameters")) {
+    const bool e = q.at("estimated").get<bool>();
+    const std::string unit = q.at("unit").get<std::string>();
+    p.addRow({q.at("name").get<std::string>(), unit, q.at("start").get<double>(), q.at("estimate").get<double>(),
+              e ? Cell(q.at("sigma").get<double>()) : Cell(), q.contains("truth") ? Cell(q.at("truth").get<double>()) : Cell(),
+              e ? std::string("estimated") : q.at("reason").get<std::string>() +
+                                                 (q.at("absorbed_into").get<std::string>().empty() ? "" : " → " + q.at("absorbed_into").get<std::string>())});
+    const std::string name = q.at("name").get<std::string>();
+    if (!e || name.rfind("ee_T_cam", 0) == 0 || name.rfind("base_T_map", 0) == 0 || unit == "px") continue;
+    const double k = unit == "rad" ? kDeg : kMm;
+    labels.push_back(name + (unit == "rad" ? " [deg]" : " [mm]"));
+    est.push_back((q.at("estimate").get<double>() - q.at("start").get<double>()) * k);
+    sig.push_back(q.at("sigma").get<double>() * k);
+    tru.push_back(q.contains("truth") ? (q.at("truth").get<double>() - q.at("start").get<double>()) * k : NAN);
+    any_truth = any_truth || q.contains("truth");
+  }
+  if (!labels.empty()) {
+    plot::Figure f("DH corrections: estimate − nominal", 760, std::max(300, 60 + 26 * static_cast<int>(labels.size())));
+    f.xLabel("correction (mm for lengths, deg for angles)");
+    f.estimates(labels, est, sig, any_truth ? tru : std::vector<double>{});
+    f.referenceLine("", 0, 0);
+    rep.figure(f, "parameter_estimates",
+               "Each estimated DH parameter's correction to the nominal model with ±1σ" +
+                   std::string(any_truth ? "; hollow diamonds: the simulation's true deviation." : "."));
+  }
+  rep.table(p, "identified_parameters");
+
+  // Per-sample camera position error, nominal vs calibrated.
+  std::vector<double> xs, en, ec;
+  const auto& pn = nv.at("position_m");
+  const auto& pc = cv_.at("position_m");
+  for (std::size_t i = 0; i < pn.size(); ++i) {
+    xs.push_back(static_cast<double>(i));
+    en.push_back(pn[i].get<double>() * kMm);
+    ec.push_back(pc[i].get<double>() * kMm);
+  }
+  plot::Figure e("Camera position: model vs vision, per sample");
+  e.xLabel("sample (index among posed samples)").yLabel("|model − vision|", "mm").yFromZero();
+  e.line("nominal model", xs, en, plot::Style().withMarker(plot::Marker::kCross));
+  e.line("calibrated model", xs, ec, plot::Style().withMarker(plot::Marker::kCircle));
+  rep.figure(e, "position_error_per_sample", "Distance between the camera position predicted by forward kinematics and "
+                                             "the one measured from the map, for the nominal and the calibrated model.");
+
+  // 3-D scene in the calibrated base frame.
+  const RobotModel cal = loadRobotModel(c.stageDir("identify") / "robot_calibrated.yaml");
+  const Pose ee_T_cam_c = poseFromJson(id.at("ee_T_cam"), "ee_T_cam"), base_T_map_c = poseFromJson(id.at("base_T_map"), "base_T_map");
+  const Pose ee_T_cam_n = poseFromJson(fk.at("ee_T_cam"), "ee_T_cam"), base_T_map_n = poseFromJson(fk.at("base_T_map"), "base_T_map");
+  const Pose cal_T_nom = base_T_map_c * base_T_map_n.inverse();  // nominal base frame → calibrated base frame (via the map)
+  std::vector<Eigen::Vector3d> meas, nomp, calp;
+  std::vector<Eigen::VectorXd> qs;
+  for (const auto& sj : poses.at("samples")) {
+    if (sj.at("status") != "ok") continue;
+    const Eigen::VectorXd q = vectorFromJson(sj.at("q"));
+    const Pose cam_T_map = poseFromJson(sj.at("cam_T_map"), "cam_T_map");
+    meas.push_back((base_T_map_c * cam_T_map.inverse()).translation());
+    calp.push_back((forwardKinematics(cal, q) * ee_T_cam_c).translation());
+    nomp.push_back((cal_T_nom * forwardKinematics(c.nominal, q) * ee_T_cam_n).translation());
+    qs.push_back(q);
+  }
+  plot::Scene3d sc;
+  for (std::size_t k = 0; k < qs.size() && k < 3; ++k) {
+    const std::size_t i = k * qs.size() / 3;
+    sc.polyline(k == 0 ? "arm (calibrated model)" : "", armPolyline(cal, qs[i], Pose::Identity()),
+                plot::Style().withColor(plot::Color::hex(0x555555)).withWidth(3).withMarker(plot::Marker::kCircle, 5));
+  }
+  std::vector<Eigen::Vector3d> outline;
+  if (!c.map.markers.empty()) {
+    double x0 = 1e9, x1 = -1e9, y0 = 1e9, y1 = -1e9;
+    for (const auto& m : c.map.markers) {
+      x0 = std::min(x0, m.x - m.size / 2), x1 = std::max(x1, m.x + m.size / 2);
+      y0 = std::min(y0, m.y - m.size / 2), y1 = std::max(y1, m.y + m.size / 2);
+    }
+    for (const auto& xy : {Eigen::Vector2d(x0, y0), Eigen::Vector2d(x1, y0), Eigen::Vector2d(x1, y1), Eigen::Vector2d(x0, y1),
+                           Eigen::Vector2d(x0, y0)}) {
+      outline.push_back(base_T_map_c * Eigen::Vector3d(xy.x(), xy.y(), 0));
+    }
+    sc.polyline("marker map", outline, plot::Style().withColor(plot::Color::hex(0x000000)).withWidth(2));
+  }
+  sc.points("camera, measured (vision)", meas, plot::Style().withMarker(plot::Marker::kCircle, 6).hollow());
+  sc.points("camera, nominal FK", nomp, plot::Style().withMarker(plot::Marker::kCross, 6));
+  sc.points("camera, calibrated FK", calp, plot::Style().withMarker(plot::Marker::kPlus, 6));
+  sc.segments("", meas, nomp, plot::Style().withColor(plot::paletteColor(1)).withWidth(0.8));
+  sc.frame(Pose::Identity(), 0.05);
+  sc.frame(base_T_map_c, 0.05);
+  rep.figure(sc.toFigure("Arm, map and camera positions (calibrated base frame)"), "arm_3d",
+             "Orthographic view: the calibrated arm at three of the sampled configurations, the map, and every sample's "
+             "camera position measured by vision (circles), predicted by the nominal model (crosses, joined to the "
+             "measurement) and by the calibrated model (plus signs).");
+}
+
+void ikSection(Report& rep, const json& ik) {
+  rep.section("Inverse kinematics of the calibrated model (paper Table 5)");
+  rep.paragraph("All closed-form solutions (shoulder front/back × elbow up/down) are computed on the Reactor-class "
+                "idealisation of the calibrated model and refined numerically on the calibrated model itself. Targets: the "
+                "paper's Table 5 end-effector position, and the end-effector poses measured by vision for the held-out samples.");
+  for (const auto& t : ik.at("targets")) {
+    const bool paper = t.at("kind") == "paper";
+    Table tb(paper ? "Table 5: all solutions for the paper's target (0.0334, −0.1908, 0.1834) m"
+                   : "All solutions for sample " + t.at("name").get<std::string>());
+    tb.addColumn("solution").addColumn("branch");
+    for (int j = 1; j <= 5; ++j) tb.addColumn("θ" + std::to_string(j), "deg", 2);
+    tb.addColumn("x", "m", 4).addColumn("y", "m", 4).addColumn("z", "m", 4).addColumn("error", "mm", 3);
+    tb.addColumn(paper ? "approach error" : "angle error", "deg", 3).addColumn("in limits");
+    if (!paper) tb.addColumn("to reading", "deg", 2);
+    int k = 1;
+    for (const auto& s : t.at("solutions")) {
+      std::string branch = s.at("branch").get<std::string>();
+      for (const char* w : {"shoulder ", "elbow "}) {
+        for (std::size_t at; (at = branch.find(w)) != std::string::npos;) branch.erase(at, std::string(w).size());
+      }
+      std::vector<Cell> row = {static_cast<double>(k++), branch};
+      const auto q = s.at("q").get<std::vector<double>>();
+      for (std::size_t j = 0; j < 5; ++j) row.push_back(j < q.size() ? Cell(q[j] * kDeg) : Cell());
+      const Eigen::Vector3d p = vec3(s.at("reached"));
+      row.push_back(p.x()), row.push_back(p.y()), row.push_back(p.z());
+      row.push_back(s.at("position_error_m").get<double>() * kMm);
+      row.push_back(s.at("angle_error_rad").get<double>() * kDeg);
+      row.push_back(std::string(s.at("within_limits").get<bool>() ? "yes" : "no"));
+      if (!paper) row.push_back(s.at("distance_to_reading_rad").get<double>() * kDeg);
+      tb.addRow(row);
+    }
+    if (!paper) {
+      const auto qr = t.at("q_reading").get<std::vector<double>>();
+      std::string r;
+      for (double v : qr) r += (r.empty() ? "" : ", ") + fmt("%.2f", v * kDeg);
+      tb.addNote("Joint reading: (" + r + ") deg. Target: the end-effector pose measured by vision, base_T_map · "
+                 "cam_T_map⁻¹ · ee_T_cam⁻¹ (6-D; the angle error is what a 5-DOF arm cannot follow). 'to reading': wrapped "
+                 "joint distance to the reading.");
+    } else {
+      tb.addNote("Target: the printed position with the approach axis of the paper's solution 3 (a 5-D target: a 5-DOF "
+                 "arm cannot take an arbitrary orientation). The paper's own rows 1, 2 and 4 do not reach its target under "
+                 "its Table 4 model (docs/kinematics.md); every solution above does, to the stated error.");
+    }
+    rep.table(tb, paper ? "table5_paper_target" : "ik_" + t.at("name").get<std::string>());
+  }
+}
+
+void estimationSection(Report& rep, const Context& c, const json& est) {
+  rep.section("Joint angles from images (calibrated model)");
+  rep.paragraph("For every image, the joint angles are estimated from the map corners alone with the calibrated model "
+                "(all IK branches refined on the pixels, the one nearest the reading chosen) and compared with the joint "
+                "readings" + std::string(c.dataset.samples.front().q_true ? " and the simulation's true angles." : "."));
+  const int n = c.nominal.dof();
+  Table t("Joint estimates: estimate − reading per image");
+  t.addColumn("sample").addColumn("role").addColumn("status");
+  for (int j = 1; j <= n; ++j) t.addColumn("Δq" + std::to_string(j), "deg", 3);
+  t.addColumn("RMS", "px", 3).addColumn("branch");
+  std::vector<std::vector<double>> diffs(n), sigmas(n), truth_diffs(n);
+  std::vector<double> rx, ry, dx;
+  std::vector<std::vector<double>> jx(n), jy(n), js(n);
+  int idx = 0;
+  for (const auto& s : est.at("samples")) {
+    std::vector<Cell> row = {s.at("name").get<std::string>(), std::string(s.at("held_out").get<bool>() ? "held out" : "fit"),
+                             s.at("status").get<std::string>()};
+    const bool ok = s.at("status") == "ok";
+    const auto qr = s.at("q_read").get<std::vector<double>>();
+    for (int j = 0; j < n; ++j) {
+      if (!ok) {
+        row.push_back(Cell());
+        continue;
+      }
+      const double q = s.at("q")[j].get<double>(), sg = s.at("sigma")[j].get<double>();
+      const double d = std::remainder(q - qr[j], 2 * M_PI);
+      row.push_back(d * kDeg);
+      diffs[j].push_back(d * kDeg);
+      sigmas[j].push_back(sg * kDeg);
+      if (s.contains("q_true")) truth_diffs[j].push_back(std::remainder(q - s.at("q_true")[j].get<double>(), 2 * M_PI) * kDeg);
+      rx.push_back(qr[j] * kDeg), ry.push_back(q * kDeg);
+      jx[j].push_back(idx + 0.12 * (j - (n - 1) / 2.0));
+      jy[j].push_back(d * kDeg);
+      js[j].push_back(sg * kDeg);
+    }
+    row.push_back(ok ? Cell(s.at("rms_px").get<double>()) : Cell());
+    row.push_back(ok ? Cell(s.at("branch").get<std::string>()) : Cell(s.at("message").get<std::string>()));
+    t.addRow(row);
+    ++idx;
+  }
+  Table sm("Joint estimation summary");
+  sm.addColumn("joint").addColumn("estimates").addColumn("RMS (estimate − reading)", "deg", 3).addColumn("mean σ", "deg", 3);
+  const bool has_truth = !truth_diffs[0].empty();
+  if (has_truth) sm.addColumn("RMS (estimate − truth)", "deg", 3);
+  for (int j = 0; j < n; ++j) {
+    double s2 = 0, ms = 0, t2 = 0;
+    for (double d : diffs[j]) s2 += d * d;
+    for (double v : sigmas[j]) ms += v;
+    for (double d : truth_diffs[j]) t2 += d * d;
+    const double m = std::max<std::size_t>(1, diffs[j].size());
+    std::vector<Cell> row = {c.nominal.joints[j].name, static_cast<double>(diffs[j].size()), std::sqrt(s2 / m), ms / m};
+    if (has_truth) row.push_back(std::sqrt(t2 / std::max<std::size_t>(1, truth_diffs[j].size())));
+    sm.addRow(row);
+  }
+  if (has_truth) {
+    sm.addNote("The readings are quantised (joint_resolution of the dataset); against the truth the estimate is judged "
+               "independently of that quantisation.");
+  }
+  rep.table(sm, "joint_estimation_summary");
+  plot::Figure f("Estimated vs read joint angles");
+  f.xLabel("joint reading", "deg").yLabel("estimated from the image", "deg").equalAspect();
+  // Per joint scatter (reading, estimate).
+  std::size_t pos = 0;
+  std::vector<std::vector<double>> sx(n), sy(n);
+  for (const auto& s : est.at("samples")) {
+    if (s.at("status") != "ok") continue;
+    for (int j = 0; j < n; ++j, ++pos) sx[j].push_back(rx[pos]), sy[j].push_back(ry[pos]);
+  }
+  for (int j = 0; j < n; ++j) f.scatter(c.nominal.joints[j].name, sx[j], sy[j]);
+  f.referenceLine("y = x", 0, 1);
+  rep.figure(f, "joints_estimated_vs_read", "Every joint of every image: estimate against reading; points on the line agree.");
+  plot::Figure g("Estimate − reading per image, ±1σ");
+  g.xLabel("image (index in the dataset)").yLabel("estimate − reading", "deg");
+  for (int j = 0; j < n; ++j) g.errorBars(c.nominal.joints[j].name, jx[j], jy[j], js[j]);
+  g.referenceLine("", 0, 0);
+  rep.figure(g, "joint_differences", "Difference between the estimated and the read joint angle with the estimate's 1σ.");
+  t.addNote("Every estimated angle and its σ: stages/estimate/result.json.");
+  rep.table(t, "joint_estimates");
+}
+
+}  // namespace
+
+StageRun runReportStage(const Context& c, const fs::path& dir) {
+  const json cam = readStageResult(c, "camera"), val = readStageResult(c, "validate"), poses = readStageResult(c, "poses"),
+             fk = readStageResult(c, "fk"), id = readStageResult(c, "identify"), ik = readStageResult(c, "ik"),
+             est = readStageResult(c, "estimate");
+  Report rep("armcal run — " + c.cfg.name);
+  const std::time_t now = std::time(nullptr);
+  char date[32];
+  std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
+  rep.meta("date", date).meta("config", c.cfg.file.string()).meta("dataset", c.dataset.folder.string());
+  rep.meta("samples", std::to_string(c.dataset.samples.size()) + " (" + std::to_string(c.dataset.heldOutIndices().size()) +
+                          " held out)");
+  rep.meta("robot", c.robot_source).meta("map", c.map.name + " (" + c.map.dictionary_name + ", " +
+                                            std::to_string(c.map.markers.size()) + " markers)");
+  if (!c.opt.command_line.empty()) rep.meta("command", c.opt.command_line);
+  if (!c.dataset.description.empty()) rep.paragraph(c.dataset.description);
+
+  rep.section("Summary");
+  Table st("Stages");
+  st.addColumn("stage").addColumn("result");
+  for (const std::string& name : pipelineStageNames()) {
+    if (name == "report") continue;
+    const auto stamp = readStageStamp(c.stageDir(name));
+    st.addRow({name, stamp ? stamp->summary : std::string("")});
+  }
+  st.addNote("Outputs of every stage are in stages/<stage>/ (result.json, camera.yaml, robot_calibrated.yaml, hand_eye.yaml).");
+  rep.table(st, "stages");
+
+  cameraSection(rep, cam);
+  validationSection(rep, val, c.stageDir("validate"));
+  posesSection(rep, poses, fk);
+  identificationSection(rep, c, id, fk, poses);
+  ikSection(rep, ik);
+  estimationSection(rep, c, est);
+
+  const auto written = rep.write(c.out, Overwrite::kAllow);
+  StageRun r;
+  for (const auto& p : written) r.outputs.push_back(fs::relative(p, dir).string());
+  r.summary = "report.html, report.md, report.xlsx and " + std::to_string(written.size()) + " files in " + c.out.string();
+  return r;
+}
+
+}  // namespace armcal::pipeline_detail

@@ -1,0 +1,73 @@
+// Internal to the pipeline module: the context the stages share and the stage bodies.
+#pragma once
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "armcal/calibration/dataset.hpp"
+#include "armcal/camera/camera_model.hpp"
+#include "armcal/core/transform.hpp"
+#include "armcal/kinematics/robot_model.hpp"
+#include "armcal/markers/marker_map.hpp"
+#include "armcal/pipeline/pipeline.hpp"
+
+namespace armcal::pipeline_detail {
+
+/// What every stage may read.
+struct Context {
+  const RunConfig& cfg;
+  const PipelineOptions& opt;
+  std::filesystem::path out;     ///< The run folder.
+  Dataset dataset;               ///< The camera-on-arm dataset.
+  MarkerMap map;                 ///< The marker map.
+  std::string map_source;        ///< File or preset name of the map.
+  RobotModel nominal;            ///< The nominal robot model.
+  std::string robot_source;      ///< File or preset name of the robot.
+  std::vector<std::filesystem::path> input_files;  ///< Dataset files (yaml, csv, images), map/robot files.
+
+  /// OUTPUT/stages/<name>.
+  std::filesystem::path stageDir(const std::string& name) const { return out / "stages" / name; }
+  /// Throws Error(kInterrupted) when the user asked to stop.
+  void checkCancelled() const;
+  /// Progress within a stage.
+  void progress(std::size_t done, std::size_t total, const std::string& what) const {
+    if (opt.progress) opt.progress(done, total, what);
+  }
+  void log(const std::string& line) const {
+    if (opt.log) opt.log(line);
+  }
+};
+
+/// A stage's body: computes, writes its outputs into `dir` (atomically, overwriting) and returns
+/// the output files (relative to `dir`) and a one-line summary.
+struct StageRun {
+  std::vector<std::string> outputs;
+  std::string summary;
+};
+
+StageRun runCameraStage(const Context& c, const std::filesystem::path& dir);
+StageRun runValidateStage(const Context& c, const std::filesystem::path& dir);
+StageRun runPosesStage(const Context& c, const std::filesystem::path& dir);
+StageRun runFkStage(const Context& c, const std::filesystem::path& dir);
+StageRun runIdentifyStage(const Context& c, const std::filesystem::path& dir);
+StageRun runIkStage(const Context& c, const std::filesystem::path& dir);
+StageRun runEstimateStage(const Context& c, const std::filesystem::path& dir);
+StageRun runReportStage(const Context& c, const std::filesystem::path& dir);
+
+/// Reads OUTPUT/stages/<stage>/result.json.
+nlohmann::json readStageResult(const Context& c, const std::string& stage);
+/// Writes `dir`/result.json (format armcal.stage_result v1, with the stage name).
+void writeStageResult(const std::filesystem::path& dir, const std::string& stage, nlohmann::json data);
+/// The calibrated (or given) camera of the camera stage.
+CameraModel stageCamera(const Context& c);
+
+/// JSON of a vector / pose and back.
+nlohmann::json toJson(const Eigen::VectorXd& v);
+nlohmann::json toJson(const Eigen::Vector3d& v);
+Eigen::VectorXd vectorFromJson(const nlohmann::json& j);
+Pose poseFromJson(const nlohmann::json& j, const std::string& what);
+
+}  // namespace armcal::pipeline_detail

@@ -1,0 +1,396 @@
+// Stages fk, identify, ik and estimate: everything that involves the arm's kinematics.
+#include <atomic>
+#include <cmath>
+#include <mutex>
+
+#include "armcal/calibration/hand_eye.hpp"
+#include "armcal/calibration/identification.hpp"
+#include "armcal/camera/image_file.hpp"
+#include "armcal/core/error.hpp"
+#include "armcal/core/parallel.hpp"
+#include "armcal/estimation/camera_on_arm.hpp"
+#include "armcal/estimation/hand_eye_file.hpp"
+#include "armcal/estimation/joint_estimator.hpp"
+#include "armcal/kinematics/forward_kinematics.hpp"
+#include "armcal/kinematics/numeric_ik.hpp"
+#include "armcal/kinematics/reactor_ik.hpp"
+#include "armcal/markers/marker_detector.hpp"
+#include "stages.hpp"
+
+namespace armcal::pipeline_detail {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+constexpr double kDeg = 180.0 / M_PI;
+
+// Samples of the poses stage that have a map pose.
+struct PosedSample {
+  std::size_t index = 0;  // into the dataset
+  std::string name;
+  bool held_out = false;
+  Eigen::VectorXd q;
+  Pose cam_T_map;
+  MapObservation observation;
+  json raw;
+};
+
+std::vector<PosedSample> posedSamples(const Context& c) {
+  const json poses = readStageResult(c, "poses");
+  std::vector<PosedSample> out;
+  const auto& arr = poses.at("samples");
+  for (std::size_t i = 0; i < arr.size(); ++i) {
+    const json& e = arr[i];
+    if (e.at("status") != "ok") continue;
+    PosedSample s;
+    s.index = i;
+    s.name = e.at("name").get<std::string>();
+    s.held_out = e.at("held_out").get<bool>();
+    s.q = vectorFromJson(e.at("q"));
+    s.cam_T_map = poseFromJson(e.at("cam_T_map"), "poses: " + s.name + ": cam_T_map");
+    for (const auto& m : e.at("markers")) {
+      const int id = m.at("id").get<int>();
+      const int idx = c.map.indexOf(id);
+      if (idx < 0) continue;
+      const auto corners = c.map.cornersInMap(static_cast<std::size_t>(idx));
+      s.observation.marker_ids.push_back(id);
+      for (int k = 0; k < 4; ++k) {
+        s.observation.map_p.push_back(corners[k]);
+        const auto& q = m.at("corners_px")[k];
+        s.observation.q_px.emplace_back(q[0].get<double>(), q[1].get<double>());
+      }
+    }
+    s.raw = e;
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+json poseErrorsJson(const PoseErrors& e) {
+  return {{"position_m", e.position_m}, {"rotation_rad", e.rotation_rad}, {"mean_position_m", e.mean_position_m()},
+          {"max_position_m", e.max_position_m()}, {"mean_rotation_rad", e.mean_rotation_rad()},
+          {"max_rotation_rad", e.max_rotation_rad()}};
+}
+
+std::string mm(double m) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.2f mm", m * 1000);
+  return b;
+}
+
+// Every IK configuration of `model` for base_T_ee (the full pose, or with `position_approach` only
+// its position and approach axis — a 5-D target): closed-form seeds on the Reactor-class
+// idealisation, each refined numerically on the model itself (which may not be in the class).
+json allIkSolutions(const RobotModel& model, const Pose& base_T_ee, const Eigen::VectorXd& q_reading,
+                    bool position_approach = false) {
+  const Eigen::Vector3d p = base_T_ee.translation(), approach = base_T_ee.linear().col(2);
+  std::vector<Eigen::VectorXd> seeds;
+  std::vector<std::string> branches;
+  const RobotModel ideal = reactorIdealisation(model);
+  if (ideal.dof() > 0) {
+    const ReactorIkResult r =
+        solveReactorIk(ideal, position_approach ? IkPoseTarget::fromPositionApproach(p, approach) : IkPoseTarget::fromPose(base_T_ee),
+                       q_reading);
+    for (const auto& s : r.solutions) {
+      seeds.push_back(s.q);
+      branches.push_back(branchName(s));
+    }
+  }
+  if (seeds.empty()) {
+    seeds.push_back(q_reading.size() ? q_reading : Eigen::VectorXd::Zero(model.dof()));
+    branches.push_back("numeric");
+  }
+  json out = json::array();
+  std::vector<Eigen::VectorXd> found;
+  NumericIkOptions o;
+  o.max_restarts = 0;
+  o.respect_limits = false;
+  for (std::size_t k = 0; k < seeds.size(); ++k) {
+    const NumericIkResult n = solveNumericIk(
+        model, position_approach ? NumericIkTarget::positionDirection(p, approach) : NumericIkTarget::pose(base_T_ee), seeds[k], o);
+    bool dup = false;
+    for (const auto& f : found) dup = dup || wrappedJointDistance(model, f, n.q) < 1e-6;
+    if (dup) continue;
+    found.push_back(n.q);
+    const Pose reached = forwardKinematics(model, n.q);
+    json s = {{"branch", branches[k]}, {"q", toJson(n.q)}, {"reached", toJson(Eigen::Vector3d(reached.translation()))},
+              {"position_error_m", n.position_error}, {"angle_error_rad", n.angle_error},
+              {"within_limits", jointsOutsideLimits(model, n.q).empty()}};
+    if (q_reading.size()) s["distance_to_reading_rad"] = wrappedJointDistance(model, n.q, q_reading);
+    out.push_back(s);
+  }
+  return out;
+}
+
+}  // namespace
+
+StageRun runFkStage(const Context& c, const fs::path& dir) {
+  const std::vector<PosedSample> samples = posedSamples(c);
+  std::vector<Pose> base_T_ee, cam_T_map;
+  for (const auto& s : samples) {
+    if (s.held_out) continue;
+    base_T_ee.push_back(forwardKinematics(c.nominal, s.q));
+    cam_T_map.push_back(s.cam_T_map);
+  }
+  if (base_T_ee.size() < 3) {
+    throw NotFoundError("only " + std::to_string(base_T_ee.size()) +
+                        " calibration samples have a map pose; the hand-eye initialisation needs at least 3");
+  }
+  const HandEyeResult he = solveHandEye(base_T_ee, cam_T_map);
+  const HandEyeSolution& best = he.best();
+  json methods = json::array();
+  for (const auto& s : he.solutions) {
+    methods.push_back({{"method", s.method}, {"valid", s.valid}, {"rms_position_m", s.rms_position},
+                       {"rms_rotation_rad", s.rms_rotation}, {"ee_T_cam", poseToRowMajor(s.ee_T_cam)},
+                       {"base_T_map", poseToRowMajor(s.base_T_map)}});
+  }
+  // The paper's check: P (FK at the readings, with the camera mount) against P_c (vision), base frame.
+  json rows = json::array();
+  double sum = 0, worst = 0;
+  for (const auto& s : samples) {
+    const Pose base_T_cam_fk = forwardKinematics(c.nominal, s.q) * best.ee_T_cam;
+    const Pose base_T_cam_vis = best.base_T_map * s.cam_T_map.inverse();
+    const double err = (base_T_cam_fk.translation() - base_T_cam_vis.translation()).norm();
+    const double ang = rotationAngleBetween(base_T_cam_fk.linear(), base_T_cam_vis.linear());
+    rows.push_back({{"name", s.name}, {"held_out", s.held_out}, {"P", toJson(Eigen::Vector3d(base_T_cam_fk.translation()))},
+                    {"P_c", toJson(Eigen::Vector3d(base_T_cam_vis.translation()))}, {"error_m", err}, {"angle_rad", ang}});
+    sum += err;
+    worst = std::max(worst, err);
+  }
+  json data = {{"methods", methods},
+               {"best", best.method},
+               {"ee_T_cam", poseToRowMajor(best.ee_T_cam)},
+               {"base_T_map", poseToRowMajor(best.base_T_map)},
+               {"ee_T_cam_spread_m", he.ee_T_cam_spread_m},
+               {"ee_T_cam_spread_rad", he.ee_T_cam_spread_rad},
+               {"base_T_map_spread_m", he.base_T_map_spread_m},
+               {"base_T_map_spread_rad", he.base_T_map_spread_rad},
+               {"samples", rows},
+               {"mean_error_m", sum / samples.size()},
+               {"max_error_m", worst}};
+  HandEye h;
+  h.ee_T_cam = best.ee_T_cam;
+  h.base_T_map = best.base_T_map;
+  saveHandEye(dir / "hand_eye_initial.yaml", h, Overwrite::kAllow);
+  writeStageResult(dir, "fk", data);
+  return {{"hand_eye_initial.yaml", "result.json"},
+          "hand-eye " + best.method + "; nominal FK vs vision |P - P_c| mean " + mm(sum / samples.size()) + ", max " + mm(worst)};
+}
+
+StageRun runIdentifyStage(const Context& c, const fs::path& dir) {
+  const CameraModel cam = stageCamera(c);
+  const std::vector<PosedSample> samples = posedSamples(c);
+  const json fk = readStageResult(c, "fk");
+  IdentificationProblem p;
+  p.nominal = c.nominal;
+  p.camera = cam;
+  p.ee_T_cam = poseFromJson(fk.at("ee_T_cam"), "fk: ee_T_cam");
+  p.base_T_map = poseFromJson(fk.at("base_T_map"), "fk: base_T_map");
+  std::vector<IdentificationSample> held;
+  for (const auto& s : samples) {
+    IdentificationSample is{s.name, s.q, s.observation};
+    (s.held_out ? held : p.samples).push_back(is);
+  }
+  const RunIdentificationConfig& ic = c.cfg.identification;
+  IdentificationOptions o;
+  o.loss = parseRobustLoss(ic.loss, c.cfg.file.string() + ": identification: loss");
+  o.loss_scale_px = ic.loss_scale_px;
+  o.pixel_sigma = ic.pixel_sigma;
+  o.joint_sigma = ic.joint_sigma >= 0 ? ic.joint_sigma : c.dataset.joint_resolution / std::sqrt(12.0);
+  o.refine_intrinsics = ic.refine_intrinsics;
+  o.fixed = ic.fixed;
+  o.max_iterations = ic.max_iterations;
+  c.checkCancelled();
+  const IdentificationResult r = identifyKinematics(p, o);
+  if (!r.converged) {
+    throw NotConvergedError("identification did not converge: " + r.message + " (nothing written to " + dir.string() + ")");
+  }
+  c.checkCancelled();
+
+  // Truth of a simulated dataset, for the report.
+  std::optional<RobotModel> true_model;
+  std::optional<SimulationTruth> truth;
+  if (!c.dataset.truth_file.empty()) {
+    truth = loadSimulationTruth(c.dataset.resolve(c.dataset.truth_file));
+    true_model = loadRobotModel(c.dataset.resolve(truth->robot_file));
+  }
+  json params = json::array();
+  for (const auto& ip : r.parameters) {
+    json e = {{"name", ip.name}, {"unit", ip.unit}, {"start", ip.start}, {"estimate", ip.estimate}, {"sigma", ip.sigma},
+              {"estimated", ip.estimated}, {"reason", ip.reason}, {"absorbed_into", ip.absorbed_into}};
+    const auto dot = ip.name.find('.');
+    if (true_model && dot != std::string::npos) {
+      const std::string joint = ip.name.substr(0, dot), field = ip.name.substr(dot + 1);
+      for (const auto& j : true_model->joints) {
+        if (j.name != joint) continue;
+        if (field == "theta_offset") e["truth"] = j.theta_offset;
+        if (field == "b") e["truth"] = j.b;
+        if (field == "a") e["truth"] = j.a;
+        if (field == "alpha") e["truth"] = j.alpha;
+      }
+    }
+    params.push_back(e);
+  }
+  // Camera poses predicted by the nominal (with the hand-eye start) and calibrated models vs vision.
+  std::vector<Eigen::VectorXd> qs;
+  std::vector<Pose> map_T_cam;
+  json names = json::array(), held_flags = json::array();
+  for (const auto& s : samples) {
+    qs.push_back(s.q);
+    map_T_cam.push_back(s.cam_T_map.inverse());
+    names.push_back(s.name);
+    held_flags.push_back(s.held_out);
+  }
+  const PoseErrors nominal_err = predictionErrors(c.nominal, p.ee_T_cam, p.base_T_map, qs, map_T_cam);
+  const PoseErrors calibrated_err = predictionErrors(r.model, r.ee_T_cam, r.base_T_map, qs, map_T_cam);
+  json data = {{"converged", r.converged}, {"message", r.message}, {"iterations", r.iterations},
+               {"parameters", params}, {"estimated_count", r.estimated_count}, {"residual_count", r.residual_count},
+               {"rms_px", r.rms_px}, {"max_px", r.max_px}, {"initial_rms_px", r.initial_rms_px},
+               {"outlier_markers", r.outlier_markers}, {"seconds", r.seconds}, {"joint_sigma", o.joint_sigma},
+               {"pixel_sigma", o.pixel_sigma}, {"samples_fitted", p.samples.size()}, {"samples_held_out", held.size()},
+               {"observability", {{"condition_number", r.observability.condition_number},
+                                  {"o1", r.observability.o1},
+                                  {"weakest_direction", r.observability.weakest_direction}}},
+               {"ee_T_cam", poseToRowMajor(r.ee_T_cam)}, {"base_T_map", poseToRowMajor(r.base_T_map)},
+               {"sample_names", names}, {"sample_held_out", held_flags},
+               {"nominal_vs_vision", poseErrorsJson(nominal_err)}, {"calibrated_vs_vision", poseErrorsJson(calibrated_err)}};
+  if (!held.empty()) {
+    data["held_out_rms_px"] = reprojectionRms(r.model, r.camera, r.ee_T_cam, r.base_T_map, held);
+    data["held_out_rms_px_nominal"] = reprojectionRms(c.nominal, cam, p.ee_T_cam, p.base_T_map, held);
+  }
+  if (truth) {
+    // The map frame is physical: compare predicted map_T_cam with the true one.
+    std::vector<Eigen::VectorXd> tq;
+    std::vector<Pose> t_map_T_cam;
+    for (const auto& s : samples) {
+      const auto& ds = c.dataset.samples[s.index];
+      if (!ds.base_T_cam_true) continue;
+      tq.push_back(s.q);
+      t_map_T_cam.push_back(truth->base_T_map.inverse() * *ds.base_T_cam_true);
+    }
+    if (!tq.empty()) {
+      data["nominal_vs_truth"] = poseErrorsJson(predictionErrors(c.nominal, p.ee_T_cam, p.base_T_map, tq, t_map_T_cam));
+      data["calibrated_vs_truth"] = poseErrorsJson(predictionErrors(r.model, r.ee_T_cam, r.base_T_map, tq, t_map_T_cam));
+      data["truth_floor_mean_m"] = truth->floor_mean_m;
+    }
+  }
+  saveRobotModel(dir / "robot_calibrated.yaml", r.model, Overwrite::kAllow);
+  HandEye h;
+  h.ee_T_cam = r.ee_T_cam;
+  h.base_T_map = r.base_T_map;
+  saveHandEye(dir / "hand_eye.yaml", h, Overwrite::kAllow);
+  writeStageResult(dir, "identify", data);
+  char buf[240];
+  std::snprintf(buf, sizeof buf, "%zu parameters from %zu samples, RMS %.3f px (start %.2f px); camera position vs vision mean %s (nominal %s)",
+                r.estimated_count, p.samples.size(), r.rms_px, r.initial_rms_px, mm(calibrated_err.mean_position_m()).c_str(),
+                mm(nominal_err.mean_position_m()).c_str());
+  return {{"robot_calibrated.yaml", "hand_eye.yaml", "result.json"}, buf};
+}
+
+StageRun runIkStage(const Context& c, const fs::path& dir) {
+  const RobotModel model = loadRobotModel(c.stageDir("identify") / "robot_calibrated.yaml");
+  const HandEye he = loadHandEye(c.stageDir("identify") / "hand_eye.yaml");
+  json targets = json::array();
+  if (c.cfg.paper_ik_target && !reactorIkInapplicableReason(reactorIdealisation(c.nominal)).size()) {
+    // The paper's Table 5: the printed position (0.0334, −0.1908, 0.1834) m with the orientation of
+    // its solution 3 (θ = −70.14°, 0.59°, 90°, −0.59°, −180°) under the nominal model.
+    Eigen::VectorXd q3(5);
+    q3 << -70.14, 0.59, 90.00, -0.59, -180.00;
+    q3 /= kDeg;
+    if (c.nominal.dof() == 5) {
+      Pose target = forwardKinematics(c.nominal, q3);
+      target.translation() = Eigen::Vector3d(0.0334, -0.1908, 0.1834);
+      targets.push_back({{"name", "paper Table 5 target"}, {"kind", "paper"}, {"base_T_ee", poseToRowMajor(target)},
+                         {"solutions", allIkSolutions(model, target, Eigen::VectorXd(), true)}});
+    }
+  }
+  // Held-out samples (or, without any, up to 5 calibration samples): the ee pose measured by vision.
+  std::vector<PosedSample> samples = posedSamples(c);
+  std::vector<PosedSample> chosen;
+  for (const auto& s : samples) {
+    if (s.held_out) chosen.push_back(s);
+  }
+  const bool have_held = !chosen.empty();
+  if (!have_held) {
+    for (std::size_t i = 0; i < samples.size() && chosen.size() < 5; i += std::max<std::size_t>(1, samples.size() / 5)) {
+      chosen.push_back(samples[i]);
+    }
+  }
+  int ok = 0;
+  for (const auto& s : chosen) {
+    c.checkCancelled();
+    const Pose base_T_ee = he.base_T_map * s.cam_T_map.inverse() * he.ee_T_cam.inverse();
+    json sol = allIkSolutions(model, base_T_ee, s.q);
+    double best = 1e300;
+    for (const auto& x : sol) best = std::min(best, x.at("distance_to_reading_rad").get<double>());
+    ok += best < 2.0 / kDeg;
+    targets.push_back({{"name", s.name}, {"kind", have_held ? "held_out" : "sample"}, {"base_T_ee", poseToRowMajor(base_T_ee)},
+                       {"q_reading", toJson(s.q)}, {"solutions", sol}, {"nearest_distance_rad", best}});
+  }
+  json data = {{"targets", targets}};
+  writeStageResult(dir, "ik", data);
+  std::string summary = std::to_string(targets.size()) + " targets; for " + std::to_string(ok) + " of " +
+                        std::to_string(chosen.size()) + (have_held ? " held-out" : "") +
+                        " measured poses one solution is within 2 deg of the reading";
+  return {{"result.json"}, summary};
+}
+
+StageRun runEstimateStage(const Context& c, const fs::path& dir) {
+  CameraOnArm setup;
+  setup.robot = loadRobotModel(c.stageDir("identify") / "robot_calibrated.yaml");
+  setup.camera = stageCamera(c);
+  setup.map = c.map;
+  const HandEye he = loadHandEye(c.stageDir("identify") / "hand_eye.yaml");
+  setup.ee_T_cam = he.ee_T_cam;
+  setup.base_T_map = he.base_T_map;
+  setup.validate("run");
+  const auto& samples = c.dataset.samples;
+  std::vector<json> out(samples.size());
+  std::atomic<std::size_t> done{0};
+  std::mutex mu;
+  parallelFor(samples.size(), [&](std::size_t i) {
+    c.checkCancelled();
+    const DatasetSample& s = samples[i];
+    const cv::Mat gray = readGrayImage(c.dataset.resolve(s.image));
+    const MarkerDetections d = detectMapMarkers(gray, setup.map, setup.camera);
+    const Eigen::VectorXd q_read = Eigen::Map<const Eigen::VectorXd>(s.q.data(), static_cast<Eigen::Index>(s.q.size()));
+    const JointEstimate e = estimateJoints(d.markers, setup, q_read);
+    json j = {{"name", s.name}, {"held_out", s.held_out}, {"status", toString(e.status)}, {"message", e.message},
+              {"q_read", s.q}, {"markers", d.markers.size()}, {"solutions", e.solutions.size()}};
+    if (s.q_true) j["q_true"] = *s.q_true;
+    if (e.status == EstimateStatus::kOk) {
+      j["q"] = toJson(e.q);
+      j["sigma"] = toJson(e.sigma);
+      j["rms_px"] = e.solutions[e.chosen].rms_px;
+      j["branch"] = e.solutions[e.chosen].branch;
+      j["seconds"] = e.pose_seconds + e.ik_seconds;
+    }
+    out[i] = j;
+    const std::size_t n = ++done;
+    std::lock_guard<std::mutex> lock(mu);
+    c.progress(n, samples.size(), s.name);
+  });
+  int ok = 0;
+  double sum2 = 0;
+  int n2 = 0;
+  for (const auto& j : out) {
+    if (j.at("status") != "ok") continue;
+    ++ok;
+    const auto q = j.at("q").get<std::vector<double>>();
+    const auto r = j.at("q_read").get<std::vector<double>>();
+    for (std::size_t k = 0; k < q.size(); ++k) {
+      const double dq = std::remainder(q[k] - r[k], 2 * M_PI);
+      sum2 += dq * dq;
+      ++n2;
+    }
+  }
+  json data = {{"samples", out}, {"ok", ok}};
+  writeStageResult(dir, "estimate", data);
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "%d of %zu images estimated; RMS (estimate - reading) %.3f deg over all joints", ok,
+                samples.size(), n2 ? std::sqrt(sum2 / n2) * kDeg : 0.0);
+  return {{"result.json"}, buf};
+}
+
+}  // namespace armcal::pipeline_detail

@@ -1,0 +1,387 @@
+// Stages camera, validate and poses: everything that looks at images.
+#include <opencv2/aruco.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <atomic>
+#include <cmath>
+#include <mutex>
+#include <optional>
+
+#include "armcal/camera/calibration.hpp"
+#include "armcal/camera/camera_io.hpp"
+#include "armcal/camera/image_file.hpp"
+#include "armcal/core/error.hpp"
+#include "armcal/core/parallel.hpp"
+#include "armcal/markers/map_pose.hpp"
+#include "armcal/markers/map_validation.hpp"
+#include "armcal/markers/marker_detector.hpp"
+#include "armcal/report/calibration_report.hpp"
+#include "stages.hpp"
+
+namespace armcal::pipeline_detail {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+std::string sizeText(int w, int h) { return std::to_string(w) + "x" + std::to_string(h); }
+
+// Throws InputError when an image does not have the camera's size.
+void checkImageSize(const cv::Mat& gray, const CameraModel& cam, const fs::path& file, const std::string& camera_what) {
+  if (gray.cols != cam.width || gray.rows != cam.height) {
+    throw InputError(file.string() + ": image is " + sizeText(gray.cols, gray.rows) + " px but the camera (" +
+                     camera_what + ") is " + sizeText(cam.width, cam.height) +
+                     " px; the camera must be calibrated at the resolution the arm's images are taken at");
+  }
+}
+
+std::string idList(const std::vector<int>& ids, std::size_t max = 8) {
+  std::string s;
+  for (std::size_t i = 0; i < ids.size() && i < max; ++i) s += (i ? "," : "") + std::to_string(ids[i]);
+  if (ids.size() > max) s += ",...";
+  return s;
+}
+
+// Which other predefined dictionary the image's markers decode in (for a helpful error).
+std::string guessDictionary(const cv::Mat& gray, const std::string& except) {
+  cv::Mat small = gray;
+  const int factor = std::max(1, gray.cols / 1000);
+  if (factor > 1) cv::resize(gray, small, cv::Size(gray.cols / factor, gray.rows / factor), 0, 0, cv::INTER_AREA);
+  for (const char* name : {"DICT_6X6_250", "DICT_4X4_50", "DICT_5X5_100", "DICT_7X7_250", "DICT_ARUCO_ORIGINAL",
+                           "DICT_APRILTAG_36h11"}) {
+    if (except == name) continue;
+    const auto dict = loadDictionary(name);
+    std::vector<std::vector<cv::Point2f>> corners;
+    std::vector<int> ids;
+    cv::aruco::detectMarkers(small, dict, corners, ids);
+    if (ids.size() >= 2) {
+      std::sort(ids.begin(), ids.end());
+      return std::string(name) + " (ids " + idList(ids) + ")";
+    }
+  }
+  return {};
+}
+
+// Explains why none of `images` shows the map.
+[[noreturn]] void throwMapNotSeen(const Context& c, const std::vector<fs::path>& images,
+                                  const std::vector<int>& foreign_ids, const std::string& what) {
+  std::vector<int> map_ids;
+  for (const auto& m : c.map.markers) map_ids.push_back(m.id);
+  const std::string map_desc = "map '" + c.map.name + "' (" + c.map_source + ": " + c.map.dictionary_name + ", ids " +
+                               idList(map_ids) + ")";
+  if (!foreign_ids.empty()) {
+    throw InputError("none of the " + std::to_string(images.size()) + " " + what + " shows a marker of the " +
+                     map_desc + ", but they show ids " + idList(foreign_ids) +
+                     " of the same dictionary: is it the map that was printed?");
+  }
+  const std::string other = images.empty() ? std::string() : guessDictionary(readGrayImage(images.front()), c.map.dictionary_name);
+  if (!other.empty()) {
+    throw InputError("none of the " + std::to_string(images.size()) + " " + what + " shows a marker of the " +
+                     map_desc + "; " + images.front().string() + " holds markers of " + other +
+                     ": the map file's dictionary does not match the printed markers");
+  }
+  throw NotFoundError("none of the " + std::to_string(images.size()) + " " + what + " shows a marker of the " +
+                      map_desc + " (check focus, exposure and that the map is in view)");
+}
+
+// A small BGR overlay: detected outlines and ids, the map's axes under the map pose.
+cv::Mat drawOverlay(const cv::Mat& gray, const MarkerDetections& d, const std::optional<MapPose>& mp,
+                    const MarkerMap& map, const CameraModel& cam) {
+  cv::Mat bgr;
+  cv::cvtColor(gray, bgr, cv::COLOR_GRAY2BGR);
+  const double s = std::max(1.0, gray.cols / 1200.0);
+  const int thick = std::max(2, static_cast<int>(std::lround(2 * s)));
+  auto pt = [](const Eigen::Vector2d& p) { return cv::Point(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y()))); };
+  for (const auto& m : d.markers) {
+    std::vector<cv::Point> poly;
+    for (const auto& q : m.corners_px) poly.push_back(pt(q));
+    cv::polylines(bgr, poly, true, cv::Scalar(0, 200, 0), thick, cv::LINE_AA);
+    cv::circle(bgr, poly[0], thick * 3, cv::Scalar(0, 0, 255), cv::FILLED, cv::LINE_AA);
+    Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+    for (const auto& q : m.corners_px) centre += q / 4;
+    cv::putText(bgr, std::to_string(m.id), pt(centre) + cv::Point(-20 * s, 10 * s), cv::FONT_HERSHEY_SIMPLEX, 1.2 * s,
+                cv::Scalar(255, 80, 0), thick, cv::LINE_AA);
+  }
+  if (mp) {
+    double len = 0.05;
+    if (!map.markers.empty()) len = map.markers.front().size;
+    const Eigen::Vector3d o = mp->cam_T_map * Eigen::Vector3d::Zero();
+    const cv::Scalar colors[3] = {cv::Scalar(0, 0, 255), cv::Scalar(0, 180, 0), cv::Scalar(255, 0, 0)};
+    for (int a = 0; a < 3; ++a) {
+      const Eigen::Vector3d e = mp->cam_T_map * (len * Eigen::Vector3d::Unit(a));
+      if (o.z() > 0 && e.z() > 0) cv::line(bgr, pt(cam.project(o)), pt(cam.project(e)), colors[a], thick * 2, cv::LINE_AA);
+    }
+  }
+  return bgr;
+}
+
+void writeOverlay(const fs::path& path, const cv::Mat& bgr) {
+  cv::Mat small = bgr;
+  if (bgr.cols > 960) {
+    const double f = 960.0 / bgr.cols;
+    cv::resize(bgr, small, cv::Size(), f, f, cv::INTER_AREA);
+  }
+  writeImage(path, small, Overwrite::kAllow);
+}
+
+std::vector<std::size_t> evenlySpread(std::size_t n, std::size_t k) {
+  std::vector<std::size_t> idx;
+  if (k >= n) {
+    for (std::size_t i = 0; i < n; ++i) idx.push_back(i);
+    return idx;
+  }
+  for (std::size_t i = 0; i < k; ++i) idx.push_back(i * n / k);
+  return idx;
+}
+
+json matrixJson(const Pose& T) { return poseToRowMajor(T); }
+
+}  // namespace
+
+CameraModel stageCamera(const Context& c) { return loadCamera(c.stageDir("camera") / "camera.yaml"); }
+
+StageRun runCameraStage(const Context& c, const fs::path& dir) {
+  const RunCameraConfig& cc = c.cfg.camera;
+  json data;
+  CameraModel cam;
+  CameraFileInfo info;
+  std::string summary, what;
+  if (cc.calibrate()) {
+    const CalibrationPattern pattern = CalibrationPattern::chessboard(cc.cols, cc.rows, cc.square);
+    pattern.validate();
+    CameraCalibrationOptions o;
+    const std::vector<ViewObservation> views =
+        detectPatternInFiles(cc.chessboard_images, pattern, o, [&](std::size_t d, std::size_t t, const std::string& w) {
+          c.checkCancelled();
+          c.progress(d, t, "chessboard " + w);
+        });
+    c.checkCancelled();
+    const CameraCalibrationResult r = calibrateCameraFromViews(views, pattern, o);
+    cam = r.camera;
+    info = r.fileInfo();
+    std::optional<CameraModel> truth;
+    if (!cc.truth_file.empty()) truth = loadCamera(cc.truth_file);
+    data["source"] = "chessboard";
+    data["calibration"] = calibrationReportJson(r, truth ? &*truth : nullptr);
+    if (truth) {
+      data["truth"] = {{"fx", truth->fx}, {"fy", truth->fy}, {"cx", truth->cx}, {"cy", truth->cy},
+                       {"dist", std::vector<double>(truth->dist.begin(), truth->dist.end())}};
+    }
+    data["std_dev"] = std::vector<double>(r.std_dev.begin(), r.std_dev.end());
+    data["rms_px"] = r.rms_px;
+    data["worst_px"] = r.worst_px;
+    data["worst_view"] = r.worst_view;
+    data["views_used"] = r.views_used;
+    data["corners_used"] = r.corners_used;
+    data["coverage"] = r.coverage.fraction;
+    data["warnings"] = r.warnings;
+    json vj = json::array(), res = json::array();
+    for (std::size_t i = 0; i < r.views.size(); ++i) {
+      const ViewReport& v = r.views[i];
+      vj.push_back({{"name", fs::path(v.name).filename().string()}, {"used", v.used}, {"rejection", v.rejection},
+                    {"corners", v.corners}, {"rms_px", v.rms_px}, {"worst_px", v.worst_px}, {"outlier", v.outlier}});
+      if (!v.used || i >= views.size()) continue;
+      const ViewObservation& ob = views[i];
+      for (std::size_t k = 0; k < ob.image_points.size(); ++k) {
+        const cv::Point3f& P = ob.object_points[k];
+        const Eigen::Vector2d q = cam.project(v.cam_T_target * Eigen::Vector3d(P.x, P.y, P.z));
+        res.push_back({ob.image_points[k].x, ob.image_points[k].y, ob.image_points[k].x - q.x(),
+                       ob.image_points[k].y - q.y()});
+      }
+    }
+    data["views"] = vj;
+    data["residuals"] = res;  // [u, v, du, dv] px
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "%d of %zu views, RMS %.3f px (worst %.2f px), fx %.1f px, fy %.1f px", r.views_used,
+                  views.size(), r.rms_px, r.worst_px, cam.fx, cam.fy);
+    summary = buf;
+    what = "calibrated from " + std::to_string(views.size()) + " chessboard images";
+  } else {
+    cam = loadCamera(cc.file, &info);
+    data["source"] = "file";
+    data["file"] = cc.file.string();
+    summary = "camera from " + cc.file.filename().string() + " (" + sizeText(cam.width, cam.height) + ")";
+    what = cc.file.string();
+  }
+  // The arm's images must come from this camera at this resolution.
+  const fs::path first = c.dataset.resolve(c.dataset.samples.front().image);
+  checkImageSize(readGrayImage(first), cam, first, what);
+  data["camera"] = {{"width", cam.width}, {"height", cam.height}, {"fx", cam.fx}, {"fy", cam.fy},
+                    {"cx", cam.cx},       {"cy", cam.cy},         {"dist", std::vector<double>(cam.dist.begin(), cam.dist.end())}};
+  saveCamera(dir / "camera.yaml", cam, info, Overwrite::kAllow);
+  writeStageResult(dir, "camera", data);
+  return {{"camera.yaml", "result.json"}, summary};
+}
+
+StageRun runValidateStage(const Context& c, const fs::path& dir) {
+  const CameraModel cam = stageCamera(c);
+  std::vector<fs::path> files = c.cfg.validation.images;
+  const bool from_dataset = files.empty();
+  if (from_dataset) {
+    for (std::size_t i : evenlySpread(c.dataset.samples.size(), static_cast<std::size_t>(c.cfg.validation.max_dataset_images))) {
+      files.push_back(c.dataset.resolve(c.dataset.samples[i].image));
+    }
+  }
+  std::vector<ValidationImage> imgs(files.size());
+  std::vector<cv::Mat> grays(files.size());
+  parallelFor(files.size(), [&](std::size_t i) {
+    c.checkCancelled();
+    cv::Mat gray = readGrayImage(files[i]);
+    checkImageSize(gray, cam, files[i], "stages/camera/camera.yaml");
+    imgs[i].name = files[i].filename().string();
+    imgs[i].detections = detectMapMarkers(gray, c.map, cam);
+    if (!imgs[i].detections.markers.empty()) {
+      try {
+        imgs[i].map_pose = estimateMapPose(imgs[i].detections.markers, c.map, cam);
+      } catch (const Error&) {
+      }
+    }
+    if (static_cast<int>(i) < c.cfg.report_thumbnails) grays[i] = gray;
+  });
+  for (std::size_t i = 0; i < files.size(); ++i) c.progress(i + 1, files.size(), files[i].filename().string());
+  std::vector<int> foreign;
+  bool any = false;
+  for (const auto& im : imgs) {
+    any = any || !im.detections.markers.empty();
+    foreign.insert(foreign.end(), im.detections.foreign_ids.begin(), im.detections.foreign_ids.end());
+  }
+  std::sort(foreign.begin(), foreign.end());
+  foreign.erase(std::unique(foreign.begin(), foreign.end()), foreign.end());
+  if (!any) throwMapNotSeen(c, files, foreign, from_dataset ? "dataset images" : "validation images");
+  const MapValidation v = validateMap(imgs, c.map, c.cfg.validation.true_distance);
+
+  json data;
+  data["source"] = from_dataset ? "dataset" : "validation images";
+  json rows = json::array();
+  for (const auto& m : v.markers) {
+    rows.push_back({{"image", m.image}, {"id", m.id}, {"cam_p_marker", toJson(m.cam_p_marker)},
+                    {"marker_p_cam", toJson(m.marker_p_cam)}, {"marker_rpy_cam", toJson(m.marker_rpy_cam)},
+                    {"rms_px", m.reprojection_rms_px}, {"ambiguous", m.ambiguous}});
+  }
+  data["markers"] = rows;
+  json nb = json::array();
+  for (const auto& n : v.neighbours) {
+    nb.push_back({{"image", n.image}, {"id_a", n.id_a}, {"id_b", n.id_b}, {"horizontal", n.horizontal},
+                  {"measured_m", n.measured_m}, {"true_m", n.true_m}, {"error_m", n.error_m}});
+  }
+  data["neighbours"] = nb;
+  auto sum = [](const DistanceSummary& s) {
+    return json{{"pairs", s.pairs}, {"mean_measured_m", s.mean_measured_m}, {"mean_true_m", s.mean_true_m},
+                {"error_m", s.error_m}, {"percent_error", s.percent_error}, {"mean_abs_error_m", s.mean_abs_error_m}};
+  };
+  data["horizontal"] = sum(v.horizontal);
+  data["vertical"] = sum(v.vertical);
+  data["distance"] = {{"images", v.distance.images},
+                      {"mean_marker_depth_m", v.distance.mean_marker_depth_m},
+                      {"mean_map_distance_m", v.distance.mean_map_distance_m},
+                      {"true_m", v.distance.true_m ? json(*v.distance.true_m) : json()},
+                      {"error_m", v.distance.error_m},
+                      {"percent_error", v.distance.percent_error}};
+  json per = json::array();
+  std::vector<std::string> outputs = {"result.json"};
+  std::error_code ec;
+  fs::create_directories(dir / "overlays", ec);
+  for (std::size_t i = 0; i < imgs.size(); ++i) {
+    const auto& im = imgs[i];
+    json e = {{"image", im.name}, {"markers", im.detections.markers.size()}, {"foreign_ids", im.detections.foreign_ids}};
+    if (im.map_pose) {
+      e["rms_px"] = im.map_pose->rms_px;
+      e["distance_m"] = im.map_pose->map_p_cam.norm();
+      e["cam_T_map"] = matrixJson(im.map_pose->cam_T_map);
+    }
+    if (!grays[i].empty() && !im.detections.markers.empty()) {
+      const std::string name = "overlays/" + fs::path(im.name).stem().string() + ".jpg";
+      writeOverlay(dir / name, drawOverlay(grays[i], im.detections, im.map_pose, c.map, cam));
+      e["overlay"] = name;
+      outputs.push_back(name);
+    }
+    per.push_back(e);
+  }
+  data["images"] = per;
+  writeStageResult(dir, "validate", data);
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "%zu images; horizontal %.2f cm (true %.2f, %.2f %%), vertical %.2f cm (true %.2f, %.2f %%)",
+                imgs.size(), v.horizontal.mean_measured_m * 100, v.horizontal.mean_true_m * 100, v.horizontal.percent_error,
+                v.vertical.mean_measured_m * 100, v.vertical.mean_true_m * 100, v.vertical.percent_error);
+  return {outputs, buf};
+}
+
+StageRun runPosesStage(const Context& c, const fs::path& dir) {
+  const CameraModel cam = stageCamera(c);
+  const auto& samples = c.dataset.samples;
+  std::vector<json> out(samples.size());
+  std::vector<std::vector<int>> foreign(samples.size());
+  std::atomic<std::size_t> done{0};
+  std::mutex mu;
+  parallelFor(samples.size(), [&](std::size_t i) {
+    c.checkCancelled();
+    const DatasetSample& s = samples[i];
+    const fs::path file = c.dataset.resolve(s.image);
+    const cv::Mat gray = readGrayImage(file);
+    checkImageSize(gray, cam, file, "stages/camera/camera.yaml");
+    const MarkerDetections d = detectMapMarkers(gray, c.map, cam);
+    foreign[i] = d.foreign_ids;
+    json e = {{"name", s.name}, {"image", s.image.string()}, {"held_out", s.held_out},
+              {"q", std::vector<double>(s.q.begin(), s.q.end())}, {"detected", d.markers.size()}};
+    if (s.q_true) e["q_true"] = *s.q_true;
+    if (s.base_T_cam_true) e["base_T_cam_true"] = poseToRowMajor(*s.base_T_cam_true);
+    if (d.markers.empty()) {
+      e["status"] = "map_not_found";
+    } else {
+      try {
+        const MapPose mp = estimateMapPose(d.markers, c.map, cam);
+        e["status"] = "ok";
+        e["cam_T_map"] = poseToRowMajor(mp.cam_T_map);
+        e["map_p_cam"] = toJson(mp.map_p_cam);
+        e["map_p_cam_sigma"] = toJson(Eigen::Vector3d(mp.map_p_cam_covariance.diagonal().cwiseSqrt()));
+        e["rms_px"] = mp.rms_px;
+        e["max_px"] = mp.max_px;
+        e["used_ids"] = mp.used_ids;
+        json markers = json::array();
+        for (const auto& m : d.markers) {
+          if (std::find(mp.used_ids.begin(), mp.used_ids.end(), m.id) == mp.used_ids.end()) continue;
+          json corners = json::array();
+          for (const auto& q : m.corners_px) corners.push_back({q.x(), q.y()});
+          markers.push_back({{"id", m.id}, {"corners_px", corners}});
+        }
+        e["markers"] = markers;
+        json res = json::array();
+        for (const auto& r : mp.residuals) {
+          if (r.used) res.push_back({r.residual_px.x(), r.residual_px.y()});
+        }
+        e["residuals_px"] = res;
+      } catch (const Error& err) {
+        e["status"] = "pose_failed";
+        e["message"] = err.what();
+      }
+    }
+    out[i] = e;
+    const std::size_t n = ++done;
+    std::lock_guard<std::mutex> lock(mu);
+    c.progress(n, samples.size(), s.name);
+  });
+  std::size_t ok = 0;
+  std::vector<int> all_foreign;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    ok += out[i]["status"] == "ok";
+    all_foreign.insert(all_foreign.end(), foreign[i].begin(), foreign[i].end());
+  }
+  if (ok == 0) {
+    std::vector<fs::path> files;
+    for (const auto& s : samples) files.push_back(c.dataset.resolve(s.image));
+    std::sort(all_foreign.begin(), all_foreign.end());
+    all_foreign.erase(std::unique(all_foreign.begin(), all_foreign.end()), all_foreign.end());
+    throwMapNotSeen(c, files, all_foreign, "dataset images");
+  }
+  if (ok < 3) {
+    throw NotFoundError("the map was found in only " + std::to_string(ok) + " of " + std::to_string(samples.size()) +
+                        " dataset images; the hand-eye initialisation needs at least 3");
+  }
+  json data;
+  data["samples"] = out;
+  data["ok"] = ok;
+  writeStageResult(dir, "poses", data);
+  return {{"result.json"}, std::to_string(ok) + " of " + std::to_string(samples.size()) + " samples with a map pose"};
+}
+
+}  // namespace armcal::pipeline_detail

@@ -1,0 +1,212 @@
+// `armcal demo --quick` and `armcal run` through the built executable: the demo-style report in
+// headless Chromium, bad input (missing files, camera size ≠ image size, wrong map dictionary,
+// foreign output folder) and a run killed mid-stage that resumes with intact outputs.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <string>
+#include <thread>
+
+#include "support/browser_check.hpp"
+#include "support/test_support.hpp"
+
+namespace {
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int code = -1;
+  std::string output;  // stdout + stderr
+};
+
+CliRun armcal(const std::string& args) {
+  const std::string cmd = std::string(ARMCAL_EXE) + " " + args + " 2>&1";
+  CliRun r;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
+  const int status = ::pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+
+std::string readFile(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// One quick demo for every test here (half-size images, 8 views, 12 + 3 samples).
+const fs::path& quickDemo() {
+  static const fs::path dir = [] {
+    const fs::path d = fs::path(ARMCAL_BINARY_DIR) / "test-scratch" / "cli_run_demo";
+    fs::remove_all(d);
+    const CliRun r = armcal("demo --quick --output " + q(d));
+    EXPECT_EQ(r.code, 0) << r.output;
+    return d;
+  }();
+  return dir;
+}
+
+// A copy of the demo's config with `replace` substituted for `what`, in the demo's inputs folder.
+fs::path variant(const std::string& name, const std::string& what, const std::string& replace) {
+  const fs::path in = quickDemo() / "inputs";
+  std::string text = readFile(in / "run.yaml");
+  const auto at = text.find(what);
+  EXPECT_NE(at, std::string::npos) << what;
+  if (at != std::string::npos) text.replace(at, what.size(), replace);
+  const fs::path out = in / (name + ".yaml");
+  std::ofstream(out) << text;
+  return out;
+}
+
+TEST(CliRun, QuickDemoPrintsTheReportAndEveryStage) {
+  const fs::path d = quickDemo();
+  ASSERT_TRUE(fs::exists(d / "report.html"));
+  // A second run reuses everything.
+  const CliRun r = armcal("demo --quick --output " + q(d));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("[inputs] up to date"), std::string::npos) << r.output;
+  for (const char* s : {"camera", "validate", "poses", "fk", "identify", "ik", "estimate", "report"}) {
+    EXPECT_NE(r.output.find(std::string("[") + s + "] up to date"), std::string::npos) << s << "\n" << r.output;
+  }
+  EXPECT_NE(r.output.find("report: " + (fs::absolute(d) / "report.html").lexically_normal().string()), std::string::npos)
+      << r.output;
+}
+
+TEST(CliRun, ReportRendersInHeadlessChromium) {
+  const std::string exe = armcal::test::findChromium();
+  if (exe.empty()) GTEST_SKIP() << "chromium not installed (scripts/install-deps.sh installs it)";
+  const fs::path html = fs::absolute(quickDemo() / "report.html");
+  const fs::path dir = armcal::test::scratchDir("browser");
+  const fs::path shot = dir / "report.png";
+  ASSERT_EQ(armcal::test::screenshot(exe, html, shot, 1280, 4000, dir / "profile1"), 0);
+  const cv::Mat img = cv::imread(shot.string(), cv::IMREAD_COLOR);
+  ASSERT_FALSE(img.empty());
+  EXPECT_EQ(img.cols, 1280);
+  EXPECT_EQ(img.rows, 4000);
+  cv::Mat grey, ink;
+  cv::cvtColor(img, grey, cv::COLOR_BGR2GRAY);
+  cv::threshold(grey, ink, 245, 255, cv::THRESH_BINARY_INV);
+  EXPECT_GT(cv::countNonZero(ink) / static_cast<double>(img.total()), 0.03) << "page looks blank";
+  EXPECT_GT(armcal::test::countColor(img, 0x0072B2), 400);  // palette blue: plots are drawn
+
+  const nlohmann::json check = armcal::test::probePage(exe, html, dir);
+  SCOPED_TRACE(check.dump());
+  EXPECT_GE(check.at("plots").get<int>(), 10);
+  EXPECT_EQ(check.at("plots_laid_out"), check.at("plots"));
+  EXPECT_GE(check.at("images").get<int>(), 1);  // detection overlays
+  EXPECT_EQ(check.at("images_decoded"), check.at("images"));
+  EXPECT_EQ(check.at("resources"), 0);
+  EXPECT_EQ(check.at("external"), 0);
+  EXPECT_TRUE(check.at("errors").empty());
+}
+
+TEST(CliRun, MissingFilesAreNamed) {
+  const fs::path cfg = variant("missing_dataset", "dataset: dataset", "dataset: no_such_dataset");
+  CliRun r = armcal("run " + q(cfg) + " -o " + q(armcal::test::scratchDir("missing")));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("missing_dataset.yaml: field 'dataset': file not found"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("no_such_dataset"), std::string::npos) << r.output;
+  r = armcal("run " + q(quickDemo() / "inputs" / "absent.yaml"));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("absent.yaml: config file not found"), std::string::npos) << r.output;
+}
+
+TEST(CliRun, CameraOfAnotherSizeIsRefused) {
+  const fs::path in = quickDemo() / "inputs";
+  // The full-size paper camera against half-size images.
+  std::ofstream(in / "camera_full.yaml") << "%YAML:1.0\n---\nimage_width: 2430\nimage_height: 1984\n"
+                                            "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n"
+                                            "   data: [7567., 0., 1239., 0., 7590., 1023., 0., 0., 1.]\n"
+                                            "distortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n"
+                                            "   data: [0., 0., 0., 0., 0.]\n";
+  const std::string body = readFile(in / "run.yaml");
+  const auto a = body.find("camera:"), b = body.find("map:");
+  std::ofstream(in / "wrong_camera.yaml") << body.substr(0, a) << "camera:\n  file: camera_full.yaml\n" << body.substr(b);
+  const fs::path out = armcal::test::scratchDir("wrong_camera");
+  const CliRun r = armcal("run " + q(in / "wrong_camera.yaml") + " -o " + q(out));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("image is 1215x992 px but the camera"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("2430x1984"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out / "stages" / "camera" / "stamp.json"));
+}
+
+TEST(CliRun, MapOfAnotherDictionaryIsRefused) {
+  const fs::path in = quickDemo() / "inputs";
+  std::ofstream(in / "map_4x4.yaml") << "format: armcal.marker_map\nformat_version: 1\nname: wrong_dictionary\n"
+                                        "dictionary: DICT_4X4_50\nmarker_size: 0.08\n"
+                                        "grid: {cols: 2, rows: 3, first_id: 14, pitch: [0.1135, 0.0945], order: column}\n";
+  const fs::path cfg = variant("wrong_map", "map: paper_a", "map: map_4x4.yaml");
+  const CliRun r = armcal("run " + q(cfg) + " -o " + q(armcal::test::scratchDir("wrong_map")));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("DICT_6X6_250"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("does not match"), std::string::npos) << r.output;
+}
+
+TEST(CliRun, ForeignFolderAndUnknownStageAreRefused) {
+  const fs::path out = armcal::test::scratchDir("foreign");
+  std::ofstream(out / "thesis.tex") << "precious";
+  CliRun r = armcal("run " + q(quickDemo() / "inputs" / "run.yaml") + " -o " + q(out));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("holds no armcal run"), std::string::npos) << r.output;
+  EXPECT_EQ(readFile(out / "thesis.tex"), "precious");
+  r = armcal("run " + q(quickDemo() / "inputs" / "run.yaml") + " -o " + q(out / "new") + " --from calibrate");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("unknown stage"), std::string::npos) << r.output;
+}
+
+TEST(CliRun, KilledMidStageResumesWithIntactOutputs) {
+  const fs::path cfg = quickDemo() / "inputs" / "run.yaml";
+  const fs::path out = armcal::test::scratchDir("killed");
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    ::dup2(devnull, 1);
+    ::dup2(devnull, 2);
+    ::execl(ARMCAL_EXE, ARMCAL_EXE, "run", cfg.c_str(), "-o", out.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Wait until the poses stage is running (the camera and validate stages are stamped), then kill -9.
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!fs::exists(out / "stages" / "poses") && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run finished before it could be killed";
+  ASSERT_TRUE(fs::exists(out / "stages" / "camera" / "stamp.json"));
+  EXPECT_FALSE(fs::exists(out / "report.html"));
+
+  const CliRun r = armcal("run " + q(cfg) + " -o " + q(out));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("[camera] up to date"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("[validate] up to date"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("[estimate] done"), std::string::npos) << r.output;
+  // Every output parses and no temporary file is left behind.
+  for (const auto& e : fs::recursive_directory_iterator(out)) {
+    const std::string name = e.path().filename().string();
+    EXPECT_EQ(name.find(".tmp-"), std::string::npos) << e.path();
+    if (e.path().extension() == ".json") {
+      EXPECT_NO_THROW((void)nlohmann::json::parse(readFile(e.path()))) << e.path();
+    }
+  }
+  // And the resumed run's results equal an uninterrupted run's.
+  EXPECT_EQ(readFile(out / "stages" / "identify" / "robot_calibrated.yaml"),
+            readFile(quickDemo() / "stages" / "identify" / "robot_calibrated.yaml"));
+}
+
+}  // namespace

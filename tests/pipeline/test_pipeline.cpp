@@ -1,0 +1,218 @@
+// The whole pipeline on a small simulated study (half-size images, few samples) against its
+// ground truth, plus stage reuse, --from and changed inputs. The study is generated once.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "armcal/camera/camera_io.hpp"
+#include "armcal/core/error.hpp"
+#include "armcal/core/json_document.hpp"
+#include "armcal/pipeline/demo_study.hpp"
+#include "armcal/pipeline/pipeline.hpp"
+#include "armcal/pipeline/run_config.hpp"
+#include "armcal/pipeline/stage_stamp.hpp"
+#include "support/test_support.hpp"
+
+namespace {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const fs::path& studyDir() {
+  static const fs::path dir = [] {
+    const fs::path d = fs::path(ARMCAL_BINARY_DIR) / "test-scratch" / "pipeline_study";
+    fs::remove_all(d);
+    armcal::DemoStudyOptions o;
+    o.chessboard_views = 8;
+    o.poses = 12;
+    o.held_out = 3;
+    o.image_scale = 0.5;
+    armcal::writeDemoStudy(d / "inputs", o, armcal::Overwrite::kRefuse);
+    return d;
+  }();
+  return dir;
+}
+
+armcal::PipelineOptions options(const fs::path& out) {
+  armcal::PipelineOptions o;
+  o.output_dir = out;
+  return o;
+}
+
+json stageData(const fs::path& out, const std::string& stage) {
+  return armcal::readJsonDocument(out / "stages" / stage / "result.json", armcal::kStageResultFormat, 1).at("data");
+}
+
+// One full run shared by the checks below.
+const fs::path& fullRun() {
+  static const fs::path out = [] {
+    const fs::path o = studyDir() / "run";
+    armcal::runPipeline(armcal::loadRunConfig(studyDir() / "inputs" / "run.yaml"), options(o));
+    return o;
+  }();
+  return out;
+}
+
+TEST(Pipeline, CameraCalibrationRecoversTheRenderedCamera) {
+  const fs::path out = fullRun();
+  const armcal::CameraModel truth = armcal::demoCamera(0.5);
+  const armcal::CameraModel cam = armcal::loadCamera(out / "stages" / "camera" / "camera.yaml");
+  EXPECT_NEAR(cam.fx, truth.fx, 0.01 * truth.fx);
+  EXPECT_NEAR(cam.fy, truth.fy, 0.01 * truth.fy);
+  EXPECT_NEAR(cam.cx, truth.cx, 25);
+  EXPECT_NEAR(cam.cy, truth.cy, 25);
+  EXPECT_LT(stageData(out, "camera").at("rms_px").get<double>(), 0.5);
+}
+
+TEST(Pipeline, MapValidationMeasuresThePrintedDistances) {
+  const json v = stageData(fullRun(), "validate");
+  // paper_a: 11.35 cm horizontal, 9.45 cm vertical pitch.
+  EXPECT_NEAR(v.at("horizontal").at("mean_true_m").get<double>(), 0.1135, 1e-9);
+  EXPECT_NEAR(v.at("vertical").at("mean_true_m").get<double>(), 0.0945, 1e-9);
+  EXPECT_LT(v.at("horizontal").at("percent_error").get<double>(), 1.5);
+  EXPECT_LT(v.at("vertical").at("percent_error").get<double>(), 1.5);
+  EXPECT_GT(v.at("markers").size(), 6u);
+}
+
+TEST(Pipeline, IdentificationBeatsTheNominalModelAgainstTruth) {
+  const json id = stageData(fullRun(), "identify");
+  ASSERT_TRUE(id.contains("calibrated_vs_truth"));
+  const double nominal = id.at("nominal_vs_truth").at("mean_position_m");
+  const double calibrated = id.at("calibrated_vs_truth").at("mean_position_m");
+  EXPECT_LT(calibrated, 0.5 * nominal) << "nominal " << nominal << " m, calibrated " << calibrated << " m";
+  EXPECT_LT(calibrated, 0.004);
+  // Every estimated DH parameter with a truth lies within 4σ + 1 mm / 0.3° of it.
+  int checked = 0;
+  for (const auto& p : id.at("parameters")) {
+    if (!p.at("estimated").get<bool>() || !p.contains("truth")) continue;
+    const double tol = 4 * p.at("sigma").get<double>() + (p.at("unit") == "rad" ? 0.3 * M_PI / 180 : 0.001);
+    EXPECT_NEAR(p.at("estimate").get<double>(), p.at("truth").get<double>(), tol) << p.at("name");
+    ++checked;
+  }
+  EXPECT_GT(checked, 4);
+}
+
+TEST(Pipeline, IkReachesThePapersTargetWithEverySolution) {
+  const json ik = stageData(fullRun(), "ik");
+  bool paper = false;
+  for (const auto& t : ik.at("targets")) {
+    if (t.at("kind") != "paper") continue;
+    paper = true;
+    EXPECT_GE(t.at("solutions").size(), 2u);
+    for (const auto& s : t.at("solutions")) EXPECT_LT(s.at("position_error_m").get<double>(), 1e-3);
+  }
+  EXPECT_TRUE(paper);
+}
+
+TEST(Pipeline, JointEstimatesMatchTheTruth) {
+  const json e = stageData(fullRun(), "estimate");
+  int ok = 0;
+  double sum2 = 0;
+  int n = 0;
+  for (const auto& s : e.at("samples")) {
+    if (s.at("status") != "ok") continue;
+    ++ok;
+    for (std::size_t j = 0; j < s.at("q").size(); ++j) {
+      const double d = std::remainder(s.at("q")[j].get<double>() - s.at("q_true")[j].get<double>(), 2 * M_PI);
+      sum2 += d * d;
+      ++n;
+    }
+  }
+  EXPECT_GE(ok, 13);  // of 15
+  EXPECT_LT(std::sqrt(sum2 / n) * 180 / M_PI, 0.5);
+}
+
+TEST(Pipeline, ReportHasEveryTableAndPlot) {
+  const fs::path out = fullRun();
+  for (const char* f : {"report.html", "report.md", "report.xlsx", "run.json"}) EXPECT_TRUE(fs::exists(out / f)) << f;
+  for (const char* t : {"table1_marker_poses", "table2_neighbour_distances", "table3_summary", "table5_paper_target",
+                        "camera_intrinsics", "identified_parameters", "joint_estimates", "fk_vs_vision"}) {
+    EXPECT_TRUE(fs::exists(out / "tables" / (std::string(t) + ".csv"))) << t;
+  }
+  for (const char* p : {"reprojection_per_view", "residuals_over_image", "map_distances", "arm_3d", "parameter_estimates",
+                        "joints_estimated_vs_read"}) {
+    EXPECT_TRUE(fs::exists(out / "plots" / (std::string(p) + ".svg"))) << p;
+  }
+  std::ifstream in(out / "report.html");
+  const std::string html((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(html.find("<svg"), std::string::npos);
+  EXPECT_NE(html.find("data:image/jpeg;base64,"), std::string::npos);  // detection overlays
+}
+
+TEST(Pipeline, RerunReusesEveryStageAndFromRecomputesTheTail) {
+  const fs::path out = studyDir() / "rerun";
+  const armcal::RunConfig cfg = armcal::loadRunConfig(studyDir() / "inputs" / "run.yaml");
+  armcal::runPipeline(cfg, options(out));
+  const std::string html_hash = armcal::hashFile(out / "report.html");
+  armcal::PipelineResult r = armcal::runPipeline(cfg, options(out));
+  for (const auto& s : r.stages) EXPECT_TRUE(s.skipped) << s.name;
+  EXPECT_EQ(armcal::hashFile(out / "report.html"), html_hash);
+
+  armcal::PipelineOptions from = options(out);
+  from.from = "ik";
+  r = armcal::runPipeline(cfg, from);
+  for (const auto& s : r.stages) {
+    const bool tail = s.name == "ik" || s.name == "estimate" || s.name == "report";
+    EXPECT_EQ(s.skipped, !tail) << s.name;
+  }
+
+  // Changed identification options: refused without force, recomputed from identify with it.
+  fs::path changed = studyDir() / "inputs" / "run_cauchy.yaml";
+  {
+    std::ifstream in(studyDir() / "inputs" / "run.yaml");
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ofstream(changed) << text << "identification:\n  loss: cauchy\n";
+  }
+  const armcal::RunConfig cfg2 = armcal::loadRunConfig(changed);
+  try {
+    armcal::runPipeline(cfg2, options(out));
+    ADD_FAILURE() << "a stage with changed inputs was replaced without force";
+  } catch (const armcal::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("stage 'identify'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("--force"), std::string::npos) << e.what();
+  }
+  armcal::PipelineOptions force = options(out);
+  force.force = true;
+  r = armcal::runPipeline(cfg2, force);
+  for (const auto& s : r.stages) {
+    const bool reused = s.name == "camera" || s.name == "validate" || s.name == "poses" || s.name == "fk";
+    EXPECT_EQ(s.skipped, reused) << s.name;
+  }
+}
+
+TEST(Pipeline, CancelStopsBetweenStagesAndKeepsFinishedOnes) {
+  const fs::path out = studyDir() / "cancel";
+  const armcal::RunConfig cfg = armcal::loadRunConfig(studyDir() / "inputs" / "run.yaml");
+  armcal::PipelineOptions o = options(out);
+  bool stop = false;
+  o.log = [&](const std::string& line) {
+    if (line.find("[validate] done") != std::string::npos) stop = true;
+  };
+  o.cancelled = [&] { return stop; };
+  try {
+    armcal::runPipeline(cfg, o);
+    ADD_FAILURE() << "not interrupted";
+  } catch (const armcal::Error& e) {
+    EXPECT_EQ(e.code(), armcal::ExitCode::kInterrupted);
+  }
+  EXPECT_TRUE(fs::exists(out / "stages" / "validate" / "stamp.json"));
+  EXPECT_FALSE(fs::exists(out / "stages" / "fk" / "stamp.json"));
+  const armcal::PipelineResult r = armcal::runPipeline(cfg, options(out));
+  EXPECT_TRUE(r.stages[0].skipped);
+  EXPECT_TRUE(r.stages[1].skipped);
+  EXPECT_FALSE(r.stages[3].skipped);
+  EXPECT_TRUE(fs::exists(out / "report.html"));
+}
+
+TEST(Pipeline, RefusesAFolderThatIsNotARun) {
+  const fs::path out = armcal::test::scratchDir("not_a_run");
+  std::ofstream(out / "precious.txt") << "keep me";
+  try {
+    armcal::runPipeline(armcal::loadRunConfig(studyDir() / "inputs" / "run.yaml"), options(out));
+    ADD_FAILURE() << "wrote into a foreign folder";
+  } catch (const armcal::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("holds no armcal run"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(out / "stages"));
+}
+
+}  // namespace
