@@ -6,7 +6,7 @@ exe=${1:-build/bin/armcal}
 here=$(cd "$(dirname "$0")/.." && pwd)
 out="$here/docs/reference.md"
 head_file="$here/docs/reference_head.md"
-cmds=$("$exe" --help | awk '/^SUBCOMMANDS:/{on=1;next} on && NF {print $1}')
+cmds=$("$exe" --help | awk '/^(SUBCOMMANDS|Subcommands):/{on=1;next} on && NF {print $1}')
 tmp=$(mktemp)
 {
   cat "$head_file"
@@ -18,13 +18,13 @@ tmp=$(mktemp)
   echo
   echo "| command | what it does |"
   echo "|---|---|"
-  "$exe" --help | awk '/^SUBCOMMANDS:/{on=1;next} on && NF {c=$1; $1=""; sub(/^ +/, ""); printf "| [`%s`](#armcal-%s) | %s |\n", c, c, $0}'
+  "$exe" --help | awk '/^(SUBCOMMANDS|Subcommands):/{on=1;next} on && NF {c=$1; $1=""; sub(/^ +/, ""); printf "| [`%s`](#armcal-%s) | %s |\n", c, c, $0}'
   echo
   for c in $cmds; do
     echo "### armcal $c"
     echo
     echo '```'
-    "$exe" "$c" --help
+    "$exe" "$c" --help | sed "s|$exe|armcal|g"
     echo '```'
     echo
   done

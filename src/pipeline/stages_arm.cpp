@@ -92,9 +92,13 @@ json allIkSolutions(const RobotModel& model, const Pose& base_T_ee, const Eigen:
     const ReactorIkResult r =
         solveReactorIk(ideal, position_approach ? IkPoseTarget::fromPositionApproach(p, approach) : IkPoseTarget::fromPose(base_T_ee),
                        q_reading);
-    for (const auto& s : r.solutions) {
-      seeds.push_back(s.q);
-      branches.push_back(branchName(s));
+    // For a target that is not exactly reachable the closed form keeps the θ1 root with the smaller
+    // residual; the other root's configurations seed too (after refinement on the model either may win).
+    for (const auto* list : {&r.solutions, &r.other_branch}) {
+      for (const auto& s : *list) {
+        seeds.push_back(s.q);
+        branches.push_back(branchName(s));
+      }
     }
   }
   if (seeds.empty()) {
@@ -106,9 +110,17 @@ json allIkSolutions(const RobotModel& model, const Pose& base_T_ee, const Eigen:
   NumericIkOptions o;
   o.max_restarts = 0;
   o.respect_limits = false;
+  // A 5-D target need not be exactly reachable by a calibrated arm (its approach must lie in the arm's
+  // plane): after the balanced fit, keep the position and give way on the approach from there, as the
+  // closed form's closest reachable pose does.
+  NumericIkOptions keep_position = o;
+  keep_position.angle_weight = 1e-4;
   for (std::size_t k = 0; k < seeds.size(); ++k) {
-    const NumericIkResult n = solveNumericIk(
-        model, position_approach ? NumericIkTarget::positionDirection(p, approach) : NumericIkTarget::pose(base_T_ee), seeds[k], o);
+    const NumericIkTarget target =
+        position_approach ? NumericIkTarget::positionDirection(p, approach) : NumericIkTarget::pose(base_T_ee);
+    NumericIkResult n = solveNumericIk(model, target, seeds[k], o);
+    if (position_approach) n = solveNumericIk(model, target, n.q, keep_position);
+    if (!(n.position_error < 0.005)) continue;  // the seed's branch cannot reach the target
     bool dup = false;
     for (const auto& f : found) dup = dup || wrappedJointDistance(model, f, n.q) < 1e-6;
     if (dup) continue;

@@ -2,6 +2,7 @@
 // headless Chromium, bad input (missing files, camera size ≠ image size, wrong map dictionary,
 // foreign output folder) and a run killed mid-stage that resumes with intact outputs.
 #include <gtest/gtest.h>
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -16,6 +17,7 @@
 #include <string>
 #include <thread>
 
+#include "armcal/kinematics/robot_model.hpp"
 #include "support/browser_check.hpp"
 #include "support/test_support.hpp"
 
@@ -71,7 +73,8 @@ fs::path variant(const std::string& name, const std::string& what, const std::st
   return out;
 }
 
-TEST(CliRun, QuickDemoPrintsTheReportAndEveryStage) {
+void quickDemoPrintsTheReportAndEveryStage() {
+  SCOPED_TRACE("QuickDemoPrintsTheReportAndEveryStage");
   const fs::path d = quickDemo();
   ASSERT_TRUE(fs::exists(d / "report.html"));
   // A second run reuses everything.
@@ -85,7 +88,8 @@ TEST(CliRun, QuickDemoPrintsTheReportAndEveryStage) {
       << r.output;
 }
 
-TEST(CliRun, ReportRendersInHeadlessChromium) {
+void reportRendersInHeadlessChromium() {
+  SCOPED_TRACE("ReportRendersInHeadlessChromium");
   const std::string exe = armcal::test::findChromium();
   if (exe.empty()) GTEST_SKIP() << "chromium not installed (scripts/install-deps.sh installs it)";
   const fs::path html = fs::absolute(quickDemo() / "report.html");
@@ -104,7 +108,9 @@ TEST(CliRun, ReportRendersInHeadlessChromium) {
 
   const nlohmann::json check = armcal::test::probePage(exe, html, dir);
   SCOPED_TRACE(check.dump());
-  EXPECT_GE(check.at("plots").get<int>(), 10);
+  // Reprojection per view, residuals over the image, residual histogram, map distances, DH corrections,
+  // position error per sample, the arm in 3-D, estimated vs read joints, joint differences.
+  EXPECT_EQ(check.at("plots").get<int>(), 9);
   EXPECT_EQ(check.at("plots_laid_out"), check.at("plots"));
   EXPECT_GE(check.at("images").get<int>(), 1);  // detection overlays
   EXPECT_EQ(check.at("images_decoded"), check.at("images"));
@@ -113,7 +119,8 @@ TEST(CliRun, ReportRendersInHeadlessChromium) {
   EXPECT_TRUE(check.at("errors").empty());
 }
 
-TEST(CliRun, MissingFilesAreNamed) {
+void missingFilesAreNamed() {
+  SCOPED_TRACE("MissingFilesAreNamed");
   const fs::path cfg = variant("missing_dataset", "dataset: dataset", "dataset: no_such_dataset");
   CliRun r = armcal("run " + q(cfg) + " -o " + q(armcal::test::scratchDir("missing")));
   EXPECT_EQ(r.code, 2) << r.output;
@@ -124,7 +131,8 @@ TEST(CliRun, MissingFilesAreNamed) {
   EXPECT_NE(r.output.find("absent.yaml: config file not found"), std::string::npos) << r.output;
 }
 
-TEST(CliRun, CameraOfAnotherSizeIsRefused) {
+void cameraOfAnotherSizeIsRefused() {
+  SCOPED_TRACE("CameraOfAnotherSizeIsRefused");
   const fs::path in = quickDemo() / "inputs";
   // The full-size paper camera against half-size images.
   std::ofstream(in / "camera_full.yaml") << "%YAML:1.0\n---\nimage_width: 2430\nimage_height: 1984\n"
@@ -143,7 +151,8 @@ TEST(CliRun, CameraOfAnotherSizeIsRefused) {
   EXPECT_FALSE(fs::exists(out / "stages" / "camera" / "stamp.json"));
 }
 
-TEST(CliRun, MapOfAnotherDictionaryIsRefused) {
+void mapOfAnotherDictionaryIsRefused() {
+  SCOPED_TRACE("MapOfAnotherDictionaryIsRefused");
   const fs::path in = quickDemo() / "inputs";
   std::ofstream(in / "map_4x4.yaml") << "format: armcal.marker_map\nformat_version: 1\nname: wrong_dictionary\n"
                                         "dictionary: DICT_4X4_50\nmarker_size: 0.08\n"
@@ -155,7 +164,8 @@ TEST(CliRun, MapOfAnotherDictionaryIsRefused) {
   EXPECT_NE(r.output.find("does not match"), std::string::npos) << r.output;
 }
 
-TEST(CliRun, ForeignFolderAndUnknownStageAreRefused) {
+void foreignFolderAndUnknownStageAreRefused() {
+  SCOPED_TRACE("ForeignFolderAndUnknownStageAreRefused");
   const fs::path out = armcal::test::scratchDir("foreign");
   std::ofstream(out / "thesis.tex") << "precious";
   CliRun r = armcal("run " + q(quickDemo() / "inputs" / "run.yaml") + " -o " + q(out));
@@ -167,7 +177,8 @@ TEST(CliRun, ForeignFolderAndUnknownStageAreRefused) {
   EXPECT_NE(r.output.find("unknown stage"), std::string::npos) << r.output;
 }
 
-TEST(CliRun, KilledMidStageResumesWithIntactOutputs) {
+void killedMidStageResumesWithIntactOutputs() {
+  SCOPED_TRACE("KilledMidStageResumesWithIntactOutputs");
   const fs::path cfg = quickDemo() / "inputs" / "run.yaml";
   const fs::path out = armcal::test::scratchDir("killed");
   const pid_t pid = ::fork();
@@ -204,9 +215,24 @@ TEST(CliRun, KilledMidStageResumesWithIntactOutputs) {
       EXPECT_NO_THROW((void)nlohmann::json::parse(readFile(e.path()))) << e.path();
     }
   }
-  // And the resumed run's results equal an uninterrupted run's.
-  EXPECT_EQ(readFile(out / "stages" / "identify" / "robot_calibrated.yaml"),
-            readFile(quickDemo() / "stages" / "identify" / "robot_calibrated.yaml"));
+  // And the resumed run's results equal an uninterrupted run's (to rounding: OpenCV's and Eigen's
+  // vectorised sums may differ in the last bits between processes).
+  const auto resumed = armcal::loadRobotModel(out / "stages" / "identify" / "robot_calibrated.yaml").dhParameters();
+  const auto whole = armcal::loadRobotModel(quickDemo() / "stages" / "identify" / "robot_calibrated.yaml").dhParameters();
+  ASSERT_EQ(resumed.size(), whole.size());
+  for (std::size_t i = 0; i < whole.size(); ++i) EXPECT_NEAR(resumed[i], whole[i], 1e-6) << "DH parameter " << i;
 }
 
 }  // namespace
+
+// ctest runs every TEST in its own process: the quick demo is made once, inside this one TEST, and
+// each check is a step of it.
+TEST(CliRun, DemoReportBadInputAndResume) {
+  quickDemoPrintsTheReportAndEveryStage();
+  missingFilesAreNamed();
+  cameraOfAnotherSizeIsRefused();
+  mapOfAnotherDictionaryIsRefused();
+  foreignFolderAndUnknownStageAreRefused();
+  killedMidStageResumesWithIntactOutputs();
+  reportRendersInHeadlessChromium();  // last: it skips the rest when there is no Chromium
+}

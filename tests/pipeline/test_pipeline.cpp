@@ -52,7 +52,8 @@ const fs::path& fullRun() {
   return out;
 }
 
-TEST(Pipeline, CameraCalibrationRecoversTheRenderedCamera) {
+void cameraCalibrationRecoversTheRenderedCamera() {
+  SCOPED_TRACE("CameraCalibrationRecoversTheRenderedCamera");
   const fs::path out = fullRun();
   const armcal::CameraModel truth = armcal::demoCamera(0.5);
   const armcal::CameraModel cam = armcal::loadCamera(out / "stages" / "camera" / "camera.yaml");
@@ -63,7 +64,8 @@ TEST(Pipeline, CameraCalibrationRecoversTheRenderedCamera) {
   EXPECT_LT(stageData(out, "camera").at("rms_px").get<double>(), 0.5);
 }
 
-TEST(Pipeline, MapValidationMeasuresThePrintedDistances) {
+void mapValidationMeasuresThePrintedDistances() {
+  SCOPED_TRACE("MapValidationMeasuresThePrintedDistances");
   const json v = stageData(fullRun(), "validate");
   // paper_a: 11.35 cm horizontal, 9.45 cm vertical pitch.
   EXPECT_NEAR(v.at("horizontal").at("mean_true_m").get<double>(), 0.1135, 1e-9);
@@ -73,7 +75,8 @@ TEST(Pipeline, MapValidationMeasuresThePrintedDistances) {
   EXPECT_GT(v.at("markers").size(), 6u);
 }
 
-TEST(Pipeline, IdentificationBeatsTheNominalModelAgainstTruth) {
+void identificationBeatsTheNominalModelAgainstTruth() {
+  SCOPED_TRACE("IdentificationBeatsTheNominalModelAgainstTruth");
   const json id = stageData(fullRun(), "identify");
   ASSERT_TRUE(id.contains("calibrated_vs_truth"));
   const double nominal = id.at("nominal_vs_truth").at("mean_position_m");
@@ -91,19 +94,28 @@ TEST(Pipeline, IdentificationBeatsTheNominalModelAgainstTruth) {
   EXPECT_GT(checked, 4);
 }
 
-TEST(Pipeline, IkReachesThePapersTargetWithEverySolution) {
+void ikReachesThePapersTargetWithEverySolution() {
+  SCOPED_TRACE("IkReachesThePapersTargetWithEverySolution");
   const json ik = stageData(fullRun(), "ik");
   bool paper = false;
   for (const auto& t : ik.at("targets")) {
     if (t.at("kind") != "paper") continue;
     paper = true;
-    EXPECT_GE(t.at("solutions").size(), 2u);
-    for (const auto& s : t.at("solutions")) EXPECT_LT(s.at("position_error_m").get<double>(), 1e-3);
+    // Every listed configuration puts the ee at the target; two of them (shoulder front, elbow up/down,
+    // as the paper's rows 3-4) also keep the approach axis, up to what the calibrated arm cannot follow;
+    // the other θ1 root reaches the point with another approach (the paper's rows 1-2).
+    int keep_approach = 0;
+    for (const auto& s : t.at("solutions")) {
+      EXPECT_LT(s.at("position_error_m").get<double>(), 1e-5);
+      keep_approach += s.at("angle_error_rad").get<double>() < 0.05;
+    }
+    EXPECT_EQ(keep_approach, 2);
   }
   EXPECT_TRUE(paper);
 }
 
-TEST(Pipeline, JointEstimatesMatchTheTruth) {
+void jointEstimatesMatchTheTruth() {
+  SCOPED_TRACE("JointEstimatesMatchTheTruth");
   const json e = stageData(fullRun(), "estimate");
   int ok = 0;
   double sum2 = 0;
@@ -121,15 +133,16 @@ TEST(Pipeline, JointEstimatesMatchTheTruth) {
   EXPECT_LT(std::sqrt(sum2 / n) * 180 / M_PI, 0.5);
 }
 
-TEST(Pipeline, ReportHasEveryTableAndPlot) {
+void reportHasEveryTableAndPlot() {
+  SCOPED_TRACE("ReportHasEveryTableAndPlot");
   const fs::path out = fullRun();
   for (const char* f : {"report.html", "report.md", "report.xlsx", "run.json"}) EXPECT_TRUE(fs::exists(out / f)) << f;
-  for (const char* t : {"table1_marker_poses", "table2_neighbour_distances", "table3_summary", "table5_paper_target",
-                        "camera_intrinsics", "identified_parameters", "joint_estimates", "fk_vs_vision"}) {
+  for (const char* t : {"table1-marker-poses", "table2-neighbour-distances", "table3-summary", "table5-paper-target",
+                        "camera-intrinsics", "identified-parameters", "joint-estimates", "fk-vs-vision"}) {
     EXPECT_TRUE(fs::exists(out / "tables" / (std::string(t) + ".csv"))) << t;
   }
-  for (const char* p : {"reprojection_per_view", "residuals_over_image", "map_distances", "arm_3d", "parameter_estimates",
-                        "joints_estimated_vs_read"}) {
+  for (const char* p : {"reprojection-per-view", "residuals-over-image", "map-distances", "arm-3d", "parameter-estimates",
+                        "joints-estimated-vs-read"}) {
     EXPECT_TRUE(fs::exists(out / "plots" / (std::string(p) + ".svg"))) << p;
   }
   std::ifstream in(out / "report.html");
@@ -138,7 +151,8 @@ TEST(Pipeline, ReportHasEveryTableAndPlot) {
   EXPECT_NE(html.find("data:image/jpeg;base64,"), std::string::npos);  // detection overlays
 }
 
-TEST(Pipeline, RerunReusesEveryStageAndFromRecomputesTheTail) {
+void rerunReusesEveryStageAndFromRecomputesTheTail() {
+  SCOPED_TRACE("RerunReusesEveryStageAndFromRecomputesTheTail");
   const fs::path out = studyDir() / "rerun";
   const armcal::RunConfig cfg = armcal::loadRunConfig(studyDir() / "inputs" / "run.yaml");
   armcal::runPipeline(cfg, options(out));
@@ -179,7 +193,8 @@ TEST(Pipeline, RerunReusesEveryStageAndFromRecomputesTheTail) {
   }
 }
 
-TEST(Pipeline, CancelStopsBetweenStagesAndKeepsFinishedOnes) {
+void cancelStopsBetweenStagesAndKeepsFinishedOnes() {
+  SCOPED_TRACE("CancelStopsBetweenStagesAndKeepsFinishedOnes");
   const fs::path out = studyDir() / "cancel";
   const armcal::RunConfig cfg = armcal::loadRunConfig(studyDir() / "inputs" / "run.yaml");
   armcal::PipelineOptions o = options(out);
@@ -203,7 +218,8 @@ TEST(Pipeline, CancelStopsBetweenStagesAndKeepsFinishedOnes) {
   EXPECT_TRUE(fs::exists(out / "report.html"));
 }
 
-TEST(Pipeline, RefusesAFolderThatIsNotARun) {
+void refusesAFolderThatIsNotARun() {
+  SCOPED_TRACE("RefusesAFolderThatIsNotARun");
   const fs::path out = armcal::test::scratchDir("not_a_run");
   std::ofstream(out / "precious.txt") << "keep me";
   try {
@@ -216,3 +232,17 @@ TEST(Pipeline, RefusesAFolderThatIsNotARun) {
 }
 
 }  // namespace
+
+// ctest runs every TEST in its own process: the study is generated once, inside this one TEST, and
+// each check is a step of it.
+TEST(Pipeline, SimulatedStudyEndToEnd) {
+  cameraCalibrationRecoversTheRenderedCamera();
+  mapValidationMeasuresThePrintedDistances();
+  identificationBeatsTheNominalModelAgainstTruth();
+  ikReachesThePapersTargetWithEverySolution();
+  jointEstimatesMatchTheTruth();
+  reportHasEveryTableAndPlot();
+  rerunReusesEveryStageAndFromRecomputesTheTail();
+  cancelStopsBetweenStagesAndKeepsFinishedOnes();
+  refusesAFolderThatIsNotARun();
+}
