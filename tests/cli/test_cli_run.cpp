@@ -19,28 +19,14 @@
 
 #include "armcal/kinematics/robot_model.hpp"
 #include "support/browser_check.hpp"
+#include "support/cli_run.hpp"
 #include "support/test_support.hpp"
 
 namespace {
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int code = -1;
-  std::string output;  // stdout + stderr
-};
-
-CliRun armcal(const std::string& args) {
-  const std::string cmd = std::string(ARMCAL_EXE) + " " + args + " 2>&1";
-  CliRun r;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-  const int status = ::pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using ::armcal::test::CliRun;
+CliRun armcal(const std::string& args) { return ::armcal::test::runArmcalCli(args); }
 
 std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
 
