@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Regenerates the command part of docs/reference.md from every command's --help.
-# Usage: scripts/gen-reference.sh [path/to/armcal]   (default: build/bin/armcal)
+# Usage: scripts/gen-reference.sh [path/to/armcal [OUT]]   (defaults: build/bin/armcal, docs/reference.md)
+# tests/cli (DocsReference.IsUpToDate) regenerates it into a scratch file and compares.
 set -euo pipefail
 exe=${1:-build/bin/armcal}
 here=$(cd "$(dirname "$0")/.." && pwd)
-out="$here/docs/reference.md"
+out=${2:-$here/docs/reference.md}
 head_file="$here/docs/reference_head.md"
 cmds=$("$exe" --help | awk '/^(SUBCOMMANDS|Subcommands):/{on=1;next} on && NF {print $1}')
 tmp=$(mktemp)

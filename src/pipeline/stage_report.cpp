@@ -396,8 +396,57 @@ void identificationSection(Report& rep, const Context& c, const json& id, const 
              "measurement) and by the calibrated model (plus signs).");
 }
 
+// The paper's Table 5 layout (rows θ1…θ5, X, Y, Z, error; one column per solution) for `cols`.
+Table table5Layout(const std::string& title, const json& cols, const char* head) {
+  Table tb(title);
+  tb.addColumn("solution");
+  for (std::size_t k = 0; k < cols.size(); ++k) tb.addColumn(std::string(head) + std::to_string(k + 1));
+  auto add = [&](const std::string& label, auto cell) {
+    std::vector<Cell> row = {label};
+    for (const auto& col : cols) row.push_back(cell(col));
+    tb.addRow(row);
+  };
+  for (int j = 0; j < 5; ++j) {
+    add("θ" + std::to_string(j + 1) + " [deg]", [&](const json& c) {
+      const double deg = c.at("q")[j].get<double>() * kDeg;
+      return Cell(fmt("%.2f", std::abs(deg) < 0.005 ? 0.0 : deg));  // no "-0.00"
+    });
+  }
+  const char* axis[3] = {"X [m]", "Y [m]", "Z [m]"};
+  for (int i = 0; i < 3; ++i) {
+    add(axis[i], [&](const json& c) { return Cell(fmt("%.4f", c.at("reached")[i].get<double>())); });
+  }
+  add("error between actual and calculated [m]",
+      [](const json& c) { return Cell(fmt("%.3g", c.at("position_error_m").get<double>())); });
+  add("approach error [deg]", [](const json& c) { return Cell(fmt("%.2f", c.at("approach_error_rad").get<double>() * kDeg)); });
+  return tb;
+}
+
+void paperTable5Section(Report& rep, const json& t5) {
+  const auto target = t5.at("target_m").get<std::vector<double>>();
+  const std::string where = "(" + fmt("%.4f", target[0]) + ", " + fmt("%.4f", target[1]) + ", " + fmt("%.4f", target[2]) + ") m";
+  Table printed = table5Layout("Table 5 as printed, checked by forward kinematics (nominal model, paper Table 4)",
+                               t5.at("printed"), "printed ");
+  printed.addNote("The paper's four columns evaluated by forward kinematics (eqs. 15–18) against its target " + where +
+                  ". The paper prints errors 0.2874, 0.2874, 2.082e-17 and 1.388e-17: only column 3 reaches the target "
+                  "(to the rounding of its printed angles); columns 1–2 reach the mirrored point (0.0334, 0.0966, 0.1834) "
+                  "and column 4 reaches neither.");
+  rep.table(printed, "table5_printed");
+  Table truth = table5Layout("Table 5 corrected: every closed-form solution for the same target (nominal model)",
+                             t5.at("true"), "");
+  std::string branches;
+  for (std::size_t k = 0; k < t5.at("true").size(); ++k) {
+    branches += (k ? "; " : "") + std::to_string(k + 1) + ": " + t5.at("true")[k].value("branch", std::string("?"));
+  }
+  truth.addNote("Columns in the paper's order — 1–2 of the θ1 = 90° root (they reach the position, but their approach "
+                "is turned, because a 5-DOF arm's approach must lie in its own plane), 3–4 of the θ1 = −70.14° root, which "
+                "reach the full target pose. Branches: " + branches + ". docs/kinematics.md derives them.");
+  rep.table(truth, "table5_corrected");
+}
+
 void ikSection(Report& rep, const json& ik) {
   rep.section("Inverse kinematics of the calibrated model (paper Table 5)");
+  if (ik.contains("paper_table5")) paperTable5Section(rep, ik.at("paper_table5"));
   rep.paragraph("All closed-form solutions (shoulder front/back × elbow up/down) are computed on the Reactor-class "
                 "idealisation of the calibrated model and refined numerically on the calibrated model itself. Targets: the "
                 "paper's Table 5 end-effector position, and the end-effector poses measured by vision for the held-out samples.");

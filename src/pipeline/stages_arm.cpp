@@ -1,4 +1,5 @@
 // Stages fk, identify, ik and estimate: everything that involves the arm's kinematics.
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <mutex>
@@ -13,6 +14,7 @@
 #include "armcal/estimation/joint_estimator.hpp"
 #include "armcal/kinematics/forward_kinematics.hpp"
 #include "armcal/kinematics/numeric_ik.hpp"
+#include "armcal/kinematics/paper_table5.hpp"
 #include "armcal/kinematics/reactor_ik.hpp"
 #include "armcal/markers/marker_detector.hpp"
 #include "stages.hpp"
@@ -133,6 +135,33 @@ json allIkSolutions(const RobotModel& model, const Pose& base_T_ee, const Eigen:
     out.push_back(s);
   }
   return out;
+}
+
+// The paper's Table 5 in its own layout, on the *nominal* model (the paper's Table 4): each printed
+// column evaluated by forward kinematics against the printed target, and the true closed-form
+// solutions in the same four columns — the two of row 3's θ1 root that reach the target pose, and
+// the two of the other root (θ1 = 90°, as in rows 1–2) that reach its position with the approach
+// they can take.
+json paperTable5Json(const RobotModel& nominal, const Pose& target) {
+  auto column = [&](const Eigen::VectorXd& q) {
+    const Pose reached = forwardKinematics(nominal, q);
+    const double cos_approach = std::clamp(reached.linear().col(2).dot(target.linear().col(2)), -1.0, 1.0);
+    return json{{"q", toJson(q)},
+                {"reached", toJson(Eigen::Vector3d(reached.translation()))},
+                {"position_error_m", (reached.translation() - target.translation()).norm()},
+                {"approach_error_rad", std::acos(cos_approach)}};
+  };
+  json printed = json::array(), truth = json::array();
+  for (int k = 0; k < 4; ++k) printed.push_back(column(paperTable5PrintedColumn(k)));
+  const ReactorIkResult r = solveReactorIk(nominal, IkPoseTarget::fromPose(target));
+  for (const auto* list : {&r.other_branch, &r.solutions}) {
+    for (const IkSolution& s : *list) {
+      json col = column(s.q);
+      col["branch"] = branchName(s);
+      truth.push_back(col);
+    }
+  }
+  return {{"target_m", toJson(Eigen::Vector3d(target.translation()))}, {"printed", printed}, {"true", truth}};
 }
 
 }  // namespace
@@ -304,17 +333,16 @@ StageRun runIkStage(const Context& c, const fs::path& dir) {
   const RobotModel model = loadRobotModel(c.stageDir("identify") / "robot_calibrated.yaml");
   const HandEye he = loadHandEye(c.stageDir("identify") / "hand_eye.yaml");
   json targets = json::array();
+  json paper_table5;
   if (c.cfg.paper_ik_target && !reactorIkInapplicableReason(reactorIdealisation(c.nominal)).size()) {
     // The paper's Table 5: the printed position (0.0334, −0.1908, 0.1834) m with the orientation of
     // its solution 3 (θ = −70.14°, 0.59°, 90°, −0.59°, −180°) under the nominal model.
-    Eigen::VectorXd q3(5);
-    q3 << -70.14, 0.59, 90.00, -0.59, -180.00;
-    q3 /= kDeg;
     if (c.nominal.dof() == 5) {
-      Pose target = forwardKinematics(c.nominal, q3);
-      target.translation() = Eigen::Vector3d(0.0334, -0.1908, 0.1834);
+      Pose target = forwardKinematics(c.nominal, paperTable5PrintedColumn(2));
+      target.translation() = paperTable5Target();
       targets.push_back({{"name", "paper Table 5 target"}, {"kind", "paper"}, {"base_T_ee", poseToRowMajor(target)},
                          {"solutions", allIkSolutions(model, target, Eigen::VectorXd(), true)}});
+      paper_table5 = paperTable5Json(c.nominal, target);
     }
   }
   // Held-out samples (or, without any, up to 5 calibration samples): the ee pose measured by vision.
@@ -341,6 +369,7 @@ StageRun runIkStage(const Context& c, const fs::path& dir) {
                        {"q_reading", toJson(s.q)}, {"solutions", sol}, {"nearest_distance_rad", best}});
   }
   json data = {{"targets", targets}};
+  if (!paper_table5.is_null()) data["paper_table5"] = paper_table5;
   writeStageResult(dir, "ik", data);
   std::string summary = std::to_string(targets.size()) + " targets; for " + std::to_string(ok) + " of " +
                         std::to_string(chosen.size()) + (have_held ? " held-out" : "") +

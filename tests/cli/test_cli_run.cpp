@@ -23,17 +23,14 @@
 #include "support/test_support.hpp"
 
 namespace {
+
+using ::armcal::test::readFile;
 namespace fs = std::filesystem;
 
 using ::armcal::test::CliRun;
 CliRun armcal(const std::string& args) { return ::armcal::test::runArmcalCli(args); }
 
 std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
-
-std::string readFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
 
 // One quick demo for every test here (half-size images, 8 views, 12 + 3 samples).
 const fs::path& quickDemo() {

@@ -9,20 +9,14 @@
 #include "armcal/kinematics/forward_kinematics.hpp"
 #include "armcal/kinematics/numeric_ik.hpp"
 #include "armcal/kinematics/reactor_ik.hpp"
+#include "support/random_joints.hpp"
 
 namespace armcal {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-Eigen::VectorXd randomInLimits(const RobotModel& m, std::mt19937& rng) {
-  Eigen::VectorXd q(m.dof());
-  for (int i = 0; i < m.dof(); ++i) {
-    std::uniform_real_distribution<double> u(std::max(m.joints[i].q_min, -kPi), std::min(m.joints[i].q_max, kPi));
-    q[i] = u(rng);
-  }
-  return q;
-}
+using test::randomInLimits;
 
 // A PUMA-like 6-DOF chain with limits ±170°.
 RobotModel puma() {

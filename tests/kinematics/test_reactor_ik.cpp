@@ -8,6 +8,8 @@
 #include "armcal/core/error.hpp"
 #include "armcal/kinematics/forward_kinematics.hpp"
 #include "armcal/kinematics/reactor_ik.hpp"
+#include "armcal/kinematics/paper_table5.hpp"
+#include "support/random_joints.hpp"
 
 namespace armcal {
 namespace {
@@ -15,14 +17,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 
-Eigen::VectorXd randomInLimits(const RobotModel& m, std::mt19937& rng) {
-  Eigen::VectorXd q(m.dof());
-  for (int i = 0; i < m.dof(); ++i) {
-    std::uniform_real_distribution<double> u(std::max(m.joints[i].q_min, -kPi), std::min(m.joints[i].q_max, kPi));
-    q[i] = u(rng);
-  }
-  return q;
-}
+using test::randomInLimits;
 
 double jointDistance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   double s = 0;
@@ -84,18 +79,9 @@ TEST(ReactorIk, VerticalApproachHasFourSolutions) {
   EXPECT_EQ(up, 2);
 }
 
-// The paper's Table 5 (degrees) and its target (0.0334, −0.1908, 0.1834) m.
-const double kTable5[4][5] = {{90.00, 0.59, 90.00, -180.59, 0.00},
-                              {90.00, 90.00, -90.00, -90.00, 0.00},
-                              {-70.14, 0.59, 90.00, -0.59, -180.00},
-                              {-70.14, -180.59, -90.00, 90.00, -180.00}};
-const Eigen::Vector3d kTable5Target(0.0334, -0.1908, 0.1834);
-
-Eigen::VectorXd table5Row(int i) {
-  Eigen::VectorXd q(5);
-  for (int j = 0; j < 5; ++j) q[j] = kTable5[i][j] * kDeg;
-  return q;
-}
+// The paper's Table 5 as printed and its target (armcal/kinematics/paper_table5.hpp).
+const Eigen::Vector3d kTable5Target = paperTable5Target();
+Eigen::VectorXd table5Row(int i) { return paperTable5PrintedColumn(i); }
 
 TEST(ReactorIk, Table5OnlyRow3SatisfiesThePapersOwnForwardKinematics) {
   const RobotModel arm = phantomxReactor();

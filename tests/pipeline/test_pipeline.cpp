@@ -112,6 +112,36 @@ void ikReachesThePapersTargetWithEverySolution() {
     EXPECT_EQ(keep_approach, 2);
   }
   EXPECT_TRUE(paper);
+
+  // The paper's Table 5 in its own layout, on the nominal model: of the printed columns only the third
+  // reaches the printed target (to the rounding of its angles); the corrected columns all reach it,
+  // 3-4 with the target's approach, 1-2 (θ1 = 90°) with the approach turned by 90° - 70.14°.
+  ASSERT_TRUE(ik.contains("paper_table5"));
+  const json& t5 = ik.at("paper_table5");
+  ASSERT_EQ(t5.at("printed").size(), 4u);
+  ASSERT_EQ(t5.at("true").size(), 4u);
+  for (int k = 0; k < 4; ++k) {
+    const double err = t5.at("printed")[k].at("position_error_m").get<double>();
+    if (k == 2) {
+      EXPECT_LT(err, 1e-4) << "printed column 3";
+    } else {
+      EXPECT_GT(err, 0.05) << "printed column " << k + 1 << " is an erratum";
+    }
+    const json& tc = t5.at("true")[k];
+    EXPECT_LT(tc.at("position_error_m").get<double>(), 1e-9) << "corrected column " << k + 1;
+    const double approach_deg = tc.at("approach_error_rad").get<double>() * 180 / M_PI;
+    const double theta1_deg = tc.at("q")[0].get<double>() * 180 / M_PI;
+    if (k < 2) {
+      EXPECT_NEAR(theta1_deg, 90.0, 0.01);
+      EXPECT_NEAR(approach_deg, 90.0 - 70.14, 0.01);
+    } else {
+      EXPECT_NEAR(theta1_deg, -70.14, 0.01);
+      EXPECT_LT(approach_deg, 0.01);
+    }
+  }
+  // Corrected column 3 is the printed column 3; corrected column 4 has θ2 = 90°, not the printed -180.59°.
+  EXPECT_NEAR(t5.at("true")[2].at("q")[1].get<double>() * 180 / M_PI, 0.59, 0.01);
+  EXPECT_NEAR(t5.at("true")[3].at("q")[1].get<double>() * 180 / M_PI, 90.0, 0.01);
 }
 
 void jointEstimatesMatchTheTruth() {
@@ -138,6 +168,7 @@ void reportHasEveryTableAndPlot() {
   const fs::path out = fullRun();
   for (const char* f : {"report.html", "report.md", "report.xlsx", "run.json"}) EXPECT_TRUE(fs::exists(out / f)) << f;
   for (const char* t : {"table1-marker-poses", "table2-neighbour-distances", "table3-summary", "table5-paper-target",
+                        "table5-printed", "table5-corrected",
                         "camera-intrinsics", "identified-parameters", "joint-estimates", "fk-vs-vision"}) {
     EXPECT_TRUE(fs::exists(out / "tables" / (std::string(t) + ".csv"))) << t;
   }

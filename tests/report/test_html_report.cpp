@@ -13,6 +13,8 @@
 
 namespace {
 
+using ::armcal::test::readFile;
+
 std::string base64Decode(const std::string& s) {
   std::string out;
   int val = 0, bits = -8;
@@ -50,11 +52,6 @@ std::size_t countOf(const std::string& s, const std::string& what) {
   std::size_t n = 0;
   for (std::size_t i = s.find(what); i != std::string::npos; i = s.find(what, i + 1)) ++n;
   return n;
-}
-
-std::string readFile(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
 }  // namespace

@@ -1,10 +1,12 @@
-// Helpers shared by the test suites: where the real-photo data lives, scratch directories.
+// Helpers shared by the test suites: where the real-photo data lives, scratch directories, file reading.
 #pragma once
 
 #include <gtest/gtest.h>
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <optional>
 #include <random>
 #include <string>
@@ -30,6 +32,12 @@ inline std::filesystem::path scratchDir(const std::string& name) {
   std::filesystem::remove_all(p);
   std::filesystem::create_directories(p);
   return p;
+}
+
+/// The whole content of file `p` ("" when it cannot be read).
+inline std::string readFile(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
 }  // namespace armcal::test
