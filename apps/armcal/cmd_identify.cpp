@@ -11,6 +11,7 @@
 #include "armcal/calibration/dataset.hpp"
 #include "armcal/calibration/hand_eye.hpp"
 #include "armcal/calibration/identification.hpp"
+#include "armcal/calibration/identification_truth.hpp"
 #include "armcal/camera/image_file.hpp"
 #include "armcal/core/json_document.hpp"
 #include "armcal/kinematics/forward_kinematics.hpp"
@@ -40,20 +41,6 @@ struct Truth {
 /// Display value: m → mm, rad → deg, px → px.
 double shown(double v, const std::string& unit) { return unit == "m" ? v * 1e3 : unit == "rad" ? v / kDeg : v; }
 std::string shownUnit(const std::string& unit) { return unit == "m" ? "mm" : unit == "rad" ? "deg" : unit; }
-
-/// Truth value of parameter k (DH from the true robot; poses as start-relative increments).
-std::vector<double> truthValues(const armcal::RobotModel& robot, const armcal::Pose& ee_T_cam, const armcal::Pose& base_T_map,
-                                const armcal::IdentificationResult& r, const armcal::Pose& ee0, const armcal::Pose& map0) {
-  std::vector<double> v = robot.dhParameters();
-  for (const auto* T : {&ee_T_cam, &base_T_map}) {
-    const armcal::Pose& R0 = T == &ee_T_cam ? ee0 : map0;
-    const Eigen::Vector3d inc = armcal::rollPitchYaw(T->linear() * R0.linear().transpose());
-    for (int k = 0; k < 3; ++k) v.push_back(T->translation()(k));
-    for (int k = 0; k < 3; ++k) v.push_back(inc(k));
-  }
-  for (std::size_t k = v.size(); k < r.parameters.size(); ++k) v.push_back(r.parameters[k].start);  // intrinsics
-  return v;
-}
 
 int run(const Options& o) {
   using namespace armcal;
@@ -176,30 +163,14 @@ int run(const Options& o) {
                             " iterations (" + r.message + "); nothing was written");
   }
 
-  // Truth in the identifiable parametrisation: the same solver on exact corners at the true angles.
+  // Truth as raw values and in the identifiable parametrisation.
   std::vector<double> raw_truth, eq_truth;
   if (truth.have) {
-    raw_truth = truthValues(truth.robot, truth.file.ee_T_cam, truth.file.base_T_map, r, problem.ee_T_cam, problem.base_T_map);
-    IdentificationProblem exact = problem;
-    exact.samples.clear();
-    for (const auto& s : cal) {
-      const auto& d = ds.samples[s.index];
-      if (!d.q_true || !d.base_T_cam_true) continue;
-      IdentificationSample e;
-      e.name = d.name;
-      e.q = Eigen::Map<const Eigen::VectorXd>(d.q_true->data(), static_cast<Eigen::Index>(d.q_true->size()));
-      e.observation = projectMap(map, camera, d.base_T_cam_true->inverse() * truth.file.base_T_map);
-      if (e.observation.markers() > 0) exact.samples.push_back(e);
-    }
-    IdentificationOptions eo = opt;
-    eo.joint_sigma = 0;
-    eo.loss = RobustLoss::kNone;
-    if (exact.samples.size() >= minimumSamples(r.parameters.size())) {
-      const IdentificationResult er = identifyKinematics(exact, eo);
-      if (er.converged) {
-        for (const auto& p : er.parameters) eq_truth.push_back(p.estimate);
-      }
-    }
+    std::vector<std::size_t> used;
+    for (const auto& s : cal) used.push_back(s.index);
+    const IdentificationTruth t = identificationTruth(problem, opt, r, ds, truth.file, truth.robot, map, used);
+    raw_truth = t.raw;
+    eq_truth = t.identifiable;
   }
 
   Table pt("Identified parameters");

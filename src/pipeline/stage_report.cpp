@@ -302,15 +302,21 @@ void identificationSection(Report& rep, const Context& c, const json& id, const 
 
   Table p("Identified parameters");
   p.addColumn("parameter").addColumn("unit").addColumn("nominal / start", "", 6).addColumn("estimate", "", 6).addColumn("σ", "", 6);
-  p.addColumn("truth", "", 6).addColumn("status");
+  p.addColumn("truth", "", 6).addColumn("truth, identifiable", "", 6).addColumn("error / σ", "", 2).addColumn("status");
   std::vector<std::string> labels;
   std::vector<double> est, sig, tru;
-  bool any_truth = false;
+  bool any_truth = false, any_identifiable = false;
   for (const auto& q : id.at("parameters")) {
     const bool e = q.at("estimated").get<bool>();
     const std::string unit = q.at("unit").get<std::string>();
+    // The truth a perfect identification returns (unidentifiable parameters absorbed as the fit absorbs them).
+    const bool has_eq = e && q.contains("truth_identifiable");
+    const double eq = has_eq ? q.at("truth_identifiable").get<double>() : NAN;
+    any_identifiable = any_identifiable || has_eq;
+    const double sigma = e ? q.at("sigma").get<double>() : NAN;
     p.addRow({q.at("name").get<std::string>(), unit, q.at("start").get<double>(), q.at("estimate").get<double>(),
-              e ? Cell(q.at("sigma").get<double>()) : Cell(), q.contains("truth") ? Cell(q.at("truth").get<double>()) : Cell(),
+              e ? Cell(sigma) : Cell(), q.contains("truth") ? Cell(q.at("truth").get<double>()) : Cell(),
+              has_eq ? Cell(eq) : Cell(), has_eq && sigma > 0 ? Cell((q.at("estimate").get<double>() - eq) / sigma) : Cell(),
               e ? std::string("estimated") : q.at("reason").get<std::string>() +
                                                  (q.at("absorbed_into").get<std::string>().empty() ? "" : " → " + q.at("absorbed_into").get<std::string>())});
     const std::string name = q.at("name").get<std::string>();
@@ -319,8 +325,15 @@ void identificationSection(Report& rep, const Context& c, const json& id, const 
     labels.push_back(name + (unit == "rad" ? " [deg]" : " [mm]"));
     est.push_back((q.at("estimate").get<double>() - q.at("start").get<double>()) * k);
     sig.push_back(q.at("sigma").get<double>() * k);
-    tru.push_back(q.contains("truth") ? (q.at("truth").get<double>() - q.at("start").get<double>()) * k : NAN);
-    any_truth = any_truth || q.contains("truth");
+    const double t = has_eq ? eq : q.contains("truth") ? q.at("truth").get<double>() : NAN;
+    tru.push_back((t - q.at("start").get<double>()) * k);
+    any_truth = any_truth || std::isfinite(t);
+  }
+  if (any_identifiable) {
+    p.addNote("truth, identifiable: what a perfect identification returns with the unidentifiable parameters held "
+              "at their nominal values (the same solver on exact corners at the true joint angles); the raw truth of "
+              "an estimated parameter differs from it by what that parameter absorbs. error / σ: (estimate − truth, "
+              "identifiable) / σ.");
   }
   if (!labels.empty()) {
     plot::Figure f("DH corrections: estimate − nominal", 760, std::max(300, 60 + 26 * static_cast<int>(labels.size())));

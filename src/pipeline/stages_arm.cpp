@@ -6,6 +6,7 @@
 
 #include "armcal/calibration/hand_eye.hpp"
 #include "armcal/calibration/identification.hpp"
+#include "armcal/calibration/identification_truth.hpp"
 #include "armcal/camera/image_file.hpp"
 #include "armcal/core/error.hpp"
 #include "armcal/core/parallel.hpp"
@@ -256,21 +257,21 @@ StageRun runIdentifyStage(const Context& c, const fs::path& dir) {
     truth = loadSimulationTruth(c.dataset.resolve(c.dataset.truth_file));
     true_model = loadRobotModel(c.dataset.resolve(truth->robot_file));
   }
+  IdentificationTruth t;
+  if (truth) {
+    std::vector<std::size_t> used;
+    for (const auto& s : samples) {
+      if (!s.held_out) used.push_back(s.index);
+    }
+    t = identificationTruth(p, o, r, c.dataset, *truth, *true_model, c.map, used);
+  }
   json params = json::array();
-  for (const auto& ip : r.parameters) {
+  for (std::size_t k = 0; k < r.parameters.size(); ++k) {
+    const auto& ip = r.parameters[k];
     json e = {{"name", ip.name}, {"unit", ip.unit}, {"start", ip.start}, {"estimate", ip.estimate}, {"sigma", ip.sigma},
               {"estimated", ip.estimated}, {"reason", ip.reason}, {"absorbed_into", ip.absorbed_into}};
-    const auto dot = ip.name.find('.');
-    if (true_model && dot != std::string::npos) {
-      const std::string joint = ip.name.substr(0, dot), field = ip.name.substr(dot + 1);
-      for (const auto& j : true_model->joints) {
-        if (j.name != joint) continue;
-        if (field == "theta_offset") e["truth"] = j.theta_offset;
-        if (field == "b") e["truth"] = j.b;
-        if (field == "a") e["truth"] = j.a;
-        if (field == "alpha") e["truth"] = j.alpha;
-      }
-    }
+    if (k < t.raw.size()) e["truth"] = t.raw[k];
+    if (k < t.identifiable.size()) e["truth_identifiable"] = t.identifiable[k];
     params.push_back(e);
   }
   // Camera poses predicted by the nominal (with the hand-eye start) and calibrated models vs vision.

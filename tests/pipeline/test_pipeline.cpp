@@ -2,6 +2,8 @@
 // ground truth, plus stage reuse, --from and changed inputs. The study is generated once.
 #include <gtest/gtest.h>
 
+#include <map>
+
 #include <fstream>
 
 #include "armcal/camera/camera_io.hpp"
@@ -83,15 +85,29 @@ void identificationBeatsTheNominalModelAgainstTruth() {
   const double calibrated = id.at("calibrated_vs_truth").at("mean_position_m");
   EXPECT_LT(calibrated, 0.5 * nominal) << "nominal " << nominal << " m, calibrated " << calibrated << " m";
   EXPECT_LT(calibrated, 0.004);
-  // Every estimated DH parameter with a truth lies within 4σ + 1 mm / 0.3° of it.
+  // Every estimated parameter lies within 4σ + 1 mm / 0.3° of its truth in the identifiable
+  // parametrisation (this quick study has 12 half-size samples).
   int checked = 0;
+  std::map<std::string, json> by_name;
   for (const auto& p : id.at("parameters")) {
-    if (!p.at("estimated").get<bool>() || !p.contains("truth")) continue;
+    by_name[p.at("name").get<std::string>()] = p;
+    if (!p.at("estimated").get<bool>()) continue;
+    ASSERT_TRUE(p.contains("truth_identifiable")) << p.at("name");
     const double tol = 4 * p.at("sigma").get<double>() + (p.at("unit") == "rad" ? 0.3 * M_PI / 180 : 0.001);
-    EXPECT_NEAR(p.at("estimate").get<double>(), p.at("truth").get<double>(), tol) << p.at("name");
+    EXPECT_NEAR(p.at("estimate").get<double>(), p.at("truth_identifiable").get<double>(), tol) << p.at("name");
     ++checked;
   }
-  EXPECT_GT(checked, 4);
+  EXPECT_GT(checked, 20);
+  // The identifiable truth absorbs what the analysis says: q1.b (held at nominal) moves into
+  // base_T_map.z with coefficient −1, q5.b into ee_T_cam.z with +1.
+  ASSERT_NE(by_name.at("q1.b").at("absorbed_into").get<std::string>().find("base_T_map.z"), std::string::npos);
+  const double q1b_shift = by_name.at("q1.b").at("truth").get<double>() - by_name.at("q1.b").at("start").get<double>();
+  EXPECT_NEAR(by_name.at("base_T_map.z").at("truth_identifiable").get<double>(),
+              by_name.at("base_T_map.z").at("truth").get<double>() - q1b_shift, 5e-5);
+  ASSERT_NE(by_name.at("q5.b").at("absorbed_into").get<std::string>().find("ee_T_cam.z"), std::string::npos);
+  const double q5b_shift = by_name.at("q5.b").at("truth").get<double>() - by_name.at("q5.b").at("start").get<double>();
+  EXPECT_NEAR(by_name.at("ee_T_cam.z").at("truth_identifiable").get<double>(),
+              by_name.at("ee_T_cam.z").at("truth").get<double>() + q5b_shift, 5e-5);
 }
 
 void ikReachesThePapersTargetWithEverySolution() {
