@@ -39,6 +39,8 @@ std::string formatNumber(double v, int precision) {
   char buf[64];
   if (precision >= 0) {
     std::snprintf(buf, sizeof buf, "%.*f", precision, v);
+    // A value that rounds to zero prints as "0.00", not "-0.00".
+    if (buf[0] == '-' && std::string(buf + 1).find_first_not_of("0.") == std::string::npos) return buf + 1;
   } else {
     std::snprintf(buf, sizeof buf, "%.6g", v);
   }

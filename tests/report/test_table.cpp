@@ -18,3 +18,16 @@ TEST(Table, RendersTextCsvMarkdownJson) {
   EXPECT_NE(t.toHtml().find("&quot;quoted&quot;"), std::string::npos);
   EXPECT_THROW(t.addRow({1.0}), std::invalid_argument);
 }
+
+TEST(Table, ValuesThatRoundToZeroHaveNoMinusSign) {
+  armcal::Table t;
+  t.addColumn("q", "deg", 2);
+  t.addRow({-1e-15});
+  t.addRow({-0.004});
+  t.addRow({-0.005001});
+  t.addRow({-0.0});
+  const std::string md = t.toMarkdown();
+  EXPECT_EQ(md.find("-0.00 "), std::string::npos) << md;
+  EXPECT_NE(md.find("| -0.01 |"), std::string::npos) << md;  // a real negative value keeps its sign
+  EXPECT_NE(md.find("| 0.00 |"), std::string::npos) << md;
+}
