@@ -8,12 +8,14 @@
 //   OpenCV/default  detectMarkers (default parameters + CORNER_REFINE_SUBPIX), solvePnP ITERATIVE
 //   OpenCV/aruco3   the same with useAruco3Detection and minMarkerLengthRatioOriginalImg set from
 //                   the smallest marker's expected size (OpenCV's fastest setting)
-//   armcal/full     detectMapMarkers (candidate search on the downscaled frame, edge-line corners at
-//                   full resolution) + estimateMapPose (robust LM, covariance)
+//   armcal/full     detectMapMarkers without hints (fast search: quadrilaterals on the 1/8 level,
+//                   bits read and edge-line corners refined at full resolution, the map's other
+//                   markers where the found ones predict them) + estimateMapPose (robust LM, covariance)
 //   armcal/hinted   the same with hints predicted from the previous frame's pose (the frame before
 //                   is up to 1.7 mm / 0.1° away, i.e. corners moved by up to ~15 px), which skips the candidate search
 // Counters: corner_px = mean corner error against the renderer's truth, pos_mm = mean camera
-// position error of the map pose, found = fraction of the in-view markers found.
+// position error of the map pose, found = fraction of the in-view markers found, coarse_ok /
+// hint_ok = fraction of frames the fast search / the hints accounted for (else the thorough search ran).
 #include <benchmark/benchmark.h>
 
 #include <iomanip>
@@ -100,7 +102,7 @@ struct Accuracy {
   double pos_sum = 0;
   int poses = 0;
   int found = 0, expected = 0;
-  int hinted = 0, frames = 0;
+  int hinted = 0, coarse = 0, frames = 0;
   void add(const Frame& f, const CameraModel& cam, const std::map<int, MarkerCorners>& c, const Pose& cam_T_map) {
     for (const auto& [id, q] : c) {
       const auto obj = f.map->cornersInMap(static_cast<std::size_t>(f.map->indexOf(id)));
@@ -118,7 +120,8 @@ struct Accuracy {
     state.counters["corner_px"] = corner_sum / std::max(1, corners);
     state.counters["pos_mm"] = pos_sum / std::max(1, poses);
     state.counters["found"] = static_cast<double>(found) / std::max(1, expected);
-    if (hinted) state.counters["hint_ok"] = static_cast<double>(hinted) / std::max(1, frames);
+    if (frames && hinted) state.counters["hint_ok"] = static_cast<double>(hinted) / frames;
+    if (frames && !hinted) state.counters["coarse_ok"] = static_cast<double>(coarse) / frames;
   }
 };
 
@@ -181,6 +184,7 @@ void armcalPipeline(benchmark::State& state, bool hinted) {
       for (const auto& m : d.markers) found[m.id] = m.corners_px;
       acc.add(f, s.cam, found, mp.cam_T_map);
       acc.hinted += d.used_hints;
+      acc.coarse += d.used_coarse_search;
       ++acc.frames;
     }
   }

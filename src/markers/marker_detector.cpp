@@ -154,12 +154,11 @@ bool sampleEdge(const cv::Mat& g, const CameraModel& cam, const Eigen::Vector2d&
     }
     if (!ok) continue;
     const double d0 = contrast;
-    // Undistort p0 + s·n by linearising the distortion at x0 (|s| is a few pixels).
-    const double e = 1e-6;
-    const Eigen::Vector2d jx = (cam.projectNormalized(x0 + Eigen::Vector2d(e, 0)) - p0) / e;
-    const Eigen::Vector2d jy = (cam.projectNormalized(x0 + Eigen::Vector2d(0, e)) - p0) / e;
-    Eigen::Matrix2d J;
-    J << jx, jy;
+    // Undistort p0 + s·n by linearising the projection at x0 (|s| is a few pixels): ∂q/∂xy is
+    // diag(fx, fy) times the distortion Jacobian.
+    Eigen::Matrix2d J = cam.distortionJacobian(x0);
+    J.row(0) *= cam.fx;
+    J.row(1) *= cam.fy;
     const Eigen::Vector2d dxy = J.inverse() * (s * inward_px);
     out->push_back({x0 + dxy, d0});
   }
@@ -192,15 +191,45 @@ cv::Mat toGray(const cv::Mat& image) {
   return g;
 }
 
-// Reads the marker's bits through the homography of its corners and checks it is `expected_id`
-// in rotation 0 (so the corner order is right).
-bool verifyMarkerId(const cv::Mat& g, const MarkerCorners& c, const cv::aruco::Dictionary& dict, int expected_id) {
+// The homography from the unit square to a quadrilateral, (0,0), (1,0), (1,1), (0,1) → c[0..3]
+// (closed form, Heckbert 1989).
+struct SquareToQuad {
+  double a = 0, b = 0, c = 0, d = 0, e = 0, f = 0, g = 0, h = 0;
+  bool set(const MarkerCorners& q) {
+    const double x0 = q[0].x(), y0 = q[0].y(), x1 = q[1].x(), y1 = q[1].y();
+    const double x2 = q[2].x(), y2 = q[2].y(), x3 = q[3].x(), y3 = q[3].y();
+    const double sx = x0 - x1 + x2 - x3, sy = y0 - y1 + y2 - y3;
+    const double dx1 = x1 - x2, dx2 = x3 - x2, dy1 = y1 - y2, dy2 = y3 - y2;
+    const double den = dx1 * dy2 - dx2 * dy1;
+    if (std::abs(den) < 1e-12) return false;
+    g = (sx * dy2 - dx2 * sy) / den;
+    h = (dx1 * sy - sx * dy1) / den;
+    a = x1 - x0 + g * x1;
+    b = x3 - x0 + h * x3;
+    c = x0;
+    d = y1 - y0 + g * y1;
+    e = y3 - y0 + h * y3;
+    f = y0;
+    return true;
+  }
+  void map(double u, double v, double* x, double* y) const {
+    const double w = 1.0 / (g * u + h * v + 1);
+    *x = (a * u + b * v + c) * w;
+    *y = (d * u + e * v + f) * w;
+  }
+};
+
+// Reads the marker's bits through the homography of its corners (3×3 samples per cell, or only
+// the cell centres when `centres_only`: each sample of a large marker is a cache miss; Otsu
+// threshold on the cell means) and identifies them in `dict`: *id and *rotation as OpenCV's
+// Dictionary::identify gives them. False when a sample falls outside the image, the cells have no
+// contrast, the border is not black or the bits are no dictionary marker.
+bool decodeMarker(const cv::Mat& g, const MarkerCorners& c, const cv::aruco::Dictionary& dict, int* id, int* rotation,
+                  bool centres_only = false) {
   const int bits = dict.markerSize;
   const int cells = bits + 2;
-  std::vector<cv::Point2f> src = {{0, 0}, {float(cells), 0}, {float(cells), float(cells)}, {0, float(cells)}};
-  std::vector<cv::Point2f> dst(4);
-  for (int i = 0; i < 4; ++i) dst[i] = {float(c[i].x()), float(c[i].y())};
-  const cv::Matx33d H = cv::getPerspectiveTransform(src, dst);
+  SquareToQuad H;
+  if (!H.set(c)) return false;
   std::vector<double> mean(cells * cells);
   for (int r = 0; r < cells; ++r)
     for (int col = 0; col < cells; ++col) {
@@ -208,8 +237,9 @@ bool verifyMarkerId(const cv::Mat& g, const MarkerCorners& c, const cv::aruco::D
       int n = 0;
       for (double dy : {0.3, 0.5, 0.7})
         for (double dx : {0.3, 0.5, 0.7}) {
-          const cv::Vec3d p = H * cv::Vec3d(col + dx, r + dy, 1);
-          const double x = p[0] / p[2], y = p[1] / p[2];
+          if (centres_only && (dx != 0.5 || dy != 0.5)) continue;
+          double x, y;
+          H.map((col + dx) / cells, (r + dy) / cells, &x, &y);
           if (!insideForSampling(g, x, y)) return false;
           s += sampleBilinear(g, x, y);
           ++n;
@@ -245,9 +275,13 @@ bool verifyMarkerId(const cv::Mat& g, const MarkerCorners& c, const cv::aruco::D
       }
     }
   if (border_white > cells / 2) return false;
+  return dict.identify(onlyBits, *id, *rotation, 0.6);
+}
+
+// True when the marker's bits read as `expected_id` in rotation 0 (so the corner order is right).
+bool verifyMarkerId(const cv::Mat& g, const MarkerCorners& c, const cv::aruco::Dictionary& dict, int expected_id) {
   int idx = -1, rotation = -1;
-  if (!dict.identify(onlyBits, idx, rotation, 0.6)) return false;
-  return idx == expected_id && rotation == 0;
+  return decodeMarker(g, c, dict, &idx, &rotation) && idx == expected_id && rotation == 0;
 }
 
 MarkerCorners cornersFromCv(const std::vector<cv::Point2f>& c, int factor) {
@@ -264,13 +298,18 @@ struct Candidate {
   MarkerCorners corners_px;
 };
 
-void candidateSearch(const cv::Mat& g, const MarkerMap& map, const MarkerDetectorOptions& o,
-                     std::vector<Candidate>* found, std::vector<int>* foreign, int* factor_out) {
+// OpenCV's detector on the image downscaled to a width ≤ max_width (0: full resolution).
+// `min_ratio` is the smallest marker side as a fraction of the searched image's larger side.
+void candidateSearch(const cv::Mat& g, const MarkerMap& map, const MarkerDetectorOptions& o, int max_width,
+                     double min_ratio, std::vector<Candidate>* found, std::vector<int>* foreign, int* factor_out) {
   int factor = 1;
-  if (o.max_candidate_width > 0) factor = std::max(1, (g.cols + o.max_candidate_width - 1) / o.max_candidate_width);
+  if (max_width > 0) factor = std::max(1, (g.cols + max_width - 1) / max_width);
   cv::Mat small;
   if (factor > 1) {
-    cv::resize(g, small, cv::Size(g.cols / factor, g.rows / factor), 0, 0, cv::INTER_AREA);
+    // Crop to a multiple of the factor: OpenCV's area resize then takes its fast integer path
+    // (about 4× faster than a fractional scale), and small pixel u still maps to (u + 0.5)·f − 0.5.
+    const cv::Mat roi = g(cv::Rect(0, 0, g.cols / factor * factor, g.rows / factor * factor));
+    cv::resize(roi, small, cv::Size(g.cols / factor, g.rows / factor), 0, 0, cv::INTER_AREA);
   } else {
     small = g;
   }
@@ -278,9 +317,9 @@ void candidateSearch(const cv::Mat& g, const MarkerMap& map, const MarkerDetecto
   params->cornerRefinementMethod = cv::aruco::CORNER_REFINE_NONE;
   if (o.aruco3_candidates) {
     params->useAruco3Detection = true;
-    params->minMarkerLengthRatioOriginalImg = static_cast<float>(o.min_marker_ratio);
+    params->minMarkerLengthRatioOriginalImg = static_cast<float>(min_ratio);
   } else {
-    params->minMarkerPerimeterRate = 4 * o.min_marker_ratio;
+    params->minMarkerPerimeterRate = 4 * min_ratio;
   }
   std::vector<std::vector<cv::Point2f>> corners;
   std::vector<int> ids;
@@ -320,6 +359,173 @@ void refine(const cv::Mat& g, const CameraModel& cam, const MarkerDetectorOption
   }
 }
 
+// The coarse level's downscale factor: the largest power of two ≥ 2 that keeps the image's larger
+// side ≥ o.coarse_size px; 0 (no coarse level) when that is off or the image is too small.
+int coarseFactor(const cv::Mat& g, const MarkerDetectorOptions& o) {
+  if (o.coarse_size <= 0) return 0;
+  const int side = std::max(g.cols, g.rows);
+  int f = 1;
+  while (side / (2 * f) >= o.coarse_size) f *= 2;
+  return f >= 2 ? f : 0;
+}
+
+// Coarse pixel u is the mean of the 2×2 full-resolution pixels at the centre of its f×f block, so
+// it sits at (u + 0.5)·f − 0.5 like an area downscale's, for 4 of the f² reads (noise σ is halved;
+// aliasing only jitters the coarse contours, which are refined at full resolution anyway).
+cv::Mat downsampleBlockCentres(const cv::Mat& g, int f) {
+  cv::Mat small(g.rows / f, g.cols / f, CV_8UC1);
+  const int o = f / 2 - 1;
+  for (int r = 0; r < small.rows; ++r) {
+    const uchar* a = g.ptr<uchar>(r * f + o);
+    const uchar* b = a + g.step[0];
+    uchar* d = small.ptr<uchar>(r);
+    for (int c = 0, x = o; c < small.cols; ++c, x += f) {
+      d[c] = static_cast<uchar>((a[x] + a[x + 1] + b[x] + b[x + 1] + 2) >> 2);
+    }
+  }
+  return small;
+}
+
+// Dark convex quadrilaterals of the coarse image (candidate marker borders): adaptive mean
+// threshold (window ≈ a tenth of the image), contours, polygon approximation. Corners in
+// full-resolution pixels, clockwise in the image (the conventions' order up to a rotation).
+std::vector<MarkerCorners> coarseQuads(const cv::Mat& small, int f, const MarkerDetectorOptions& o) {
+  const int window = 2 * std::max(3, std::max(small.cols, small.rows) / 20) + 1;
+  cv::Mat bin;
+  cv::adaptiveThreshold(small, bin, 255, cv::ADAPTIVE_THRESH_MEAN_C, cv::THRESH_BINARY_INV, window, 7);
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(bin, contours, cv::RETR_LIST, cv::CHAIN_APPROX_NONE);
+  std::vector<MarkerCorners> quads;
+  const double min_side = o.coarse_min_marker_px;
+  std::vector<cv::Point> poly;
+  for (const auto& contour : contours) {
+    if (static_cast<double>(contour.size()) < 4 * min_side) continue;
+    cv::approxPolyDP(contour, poly, 0.03 * static_cast<double>(contour.size()), true);
+    if (poly.size() != 4 || !cv::isContourConvex(poly)) continue;
+    bool ok = true;
+    for (int i = 0; i < 4 && ok; ++i) {
+      const cv::Point d = poly[(i + 1) % 4] - poly[i];
+      ok = std::hypot(d.x, d.y) >= min_side && poly[i].x >= 1 && poly[i].y >= 1 && poly[i].x < small.cols - 2 &&
+           poly[i].y < small.rows - 2;
+    }
+    if (!ok) continue;
+    MarkerCorners c;
+    for (int i = 0; i < 4; ++i) c[i] = {(poly[i].x + 0.5) * f - 0.5, (poly[i].y + 0.5) * f - 0.5};
+    if (signedArea(c) < 0) std::swap(c[1], c[3]);
+    quads.push_back(c);
+  }
+  return quads;
+}
+
+// Refines one map marker from approximate corners (first pass ±search_px) and, when `verify`,
+// checks that its bits read as `id` in rotation 0 (corners from a prediction; corners whose bits
+// were just decoded need no second reading); on success fills *d (then refined as o.refinement asks).
+bool detectAt(const cv::Mat& g, const MarkerMap& map, const CameraModel& cam, const MarkerDetectorOptions& o,
+              int cells, int id, const MarkerCorners& corners, double search_px, bool verify, MarkerDetection* d) {
+  double rms = -1;
+  MarkerCorners c = corners;
+  if (!refineCornersByEdges(g, cam, c, search_px, o, &rms, cells) || rms > o.max_edge_rms_px ||
+      (verify && !verifyMarkerId(g, c, *map.dictionary, id))) {
+    return false;
+  }
+  d->id = id;
+  d->map_index = map.indexOf(id);
+  d->corners_px = c;
+  d->edge_rms_px = rms;
+  if (o.refinement != CornerRefinement::kEdgeLines) refine(g, cam, o, 0, cells, d);
+  return true;
+}
+
+bool nearBorder(const cv::Mat& g, const MarkerCorners& corners, double margin) {
+  for (const auto& q : corners) {
+    if (q.x() < margin || q.y() < margin || q.x() > g.cols - 1 - margin || q.y() > g.rows - 1 - margin) return true;
+  }
+  return false;
+}
+
+// Looks for the map markers `missing` (ids) at the corners predicted from the largest found marker
+// (its first IPPE candidate re-anchors the map) and appends those verified to *found. False when one
+// predicted inside the image, away from its border, fails there (the prediction is wrong, or the
+// marker is occluded): the caller then searches the whole image. Markers predicted outside the
+// image or within hint_search_px of its border are taken to be out of view.
+bool recoverFromAnchor(const cv::Mat& g, const MarkerMap& map, const CameraModel& cam, const MarkerDetectorOptions& o,
+                       int cells, const std::vector<int>& missing, std::vector<MarkerDetection>* found) {
+  if (missing.empty()) return true;
+  if (found->empty()) return false;
+  const MarkerDetection* anchor = &(*found)[0];
+  for (const auto& d : *found)
+    if (std::abs(signedArea(d.corners_px)) > std::abs(signedArea(anchor->corners_px))) anchor = &d;
+  const SingleMarkerPose ap =
+      estimateSingleMarkerPose(anchor->corners_px, map.markers[anchor->map_index].size, cam, o.pose);
+  const Pose cam_T_map = ap.cam_T_marker[0] * map.mapTMarker(static_cast<std::size_t>(anchor->map_index)).inverse();
+  const std::vector<MarkerHint> again = predictMarkerHints(map, cam, cam_T_map);
+  for (const int id : missing) {
+    auto it = std::find_if(again.begin(), again.end(), [&](const MarkerHint& x) { return x.id == id; });
+    if (it == again.end()) continue;
+    MarkerDetection d;
+    if (detectAt(g, map, cam, o, cells, id, it->corners_px, o.hint_search_px, true, &d)) {
+      found->push_back(d);
+      continue;
+    }
+    if (nearBorder(g, it->corners_px, o.hint_search_px)) continue;
+    return false;
+  }
+  return true;
+}
+
+// The search without hints, fast path: quadrilaterals on the coarse level, bits read from the
+// full-resolution image through each quadrilateral, corners refined at full resolution, then the
+// map's other markers at the places the found ones predict. False (outputs untouched) when the
+// coarse level does not account for every map marker in view; the caller then runs the thorough
+// search.
+bool coarseSearch(const cv::Mat& g, const MarkerMap& map, const CameraModel& cam, const MarkerDetectorOptions& o,
+                  int cells, std::vector<MarkerDetection>* found, std::vector<int>* foreign, int* factor_out) {
+  const int f = coarseFactor(g, o);
+  if (f == 0 || o.refinement != CornerRefinement::kEdgeLines) return false;
+  const double search = o.first_search_px > 0 ? o.first_search_px : 1.5 * f + 1.5;
+  std::vector<MarkerDetection> got;
+  std::vector<int> foreign_here;
+  // Largest first, and quadrilaterals inside a decoded marker (clusters of its bits) are skipped.
+  std::vector<MarkerCorners> quads = coarseQuads(downsampleBlockCentres(g, f), f, o);
+  std::sort(quads.begin(), quads.end(),
+            [](const MarkerCorners& x, const MarkerCorners& y) { return signedArea(x) > signedArea(y); });
+  std::vector<MarkerCorners> decoded;
+  auto inside = [](const MarkerCorners& quad, const Eigen::Vector2d& p) {
+    for (int i = 0; i < 4; ++i) {
+      const Eigen::Vector2d e = quad[(i + 1) % 4] - quad[i], w = p - quad[i];
+      if (e.x() * w.y() - e.y() * w.x() < 0) return false;  // clockwise in y-down pixels
+    }
+    return true;
+  };
+  for (const MarkerCorners& q : quads) {
+    const Eigen::Vector2d centre = (q[0] + q[1] + q[2] + q[3]) / 4;
+    if (std::any_of(decoded.begin(), decoded.end(), [&](const MarkerCorners& m) { return inside(m, centre); })) continue;
+    int id = -1, rotation = 0;
+    if (!decodeMarker(g, q, *map.dictionary, &id, &rotation, true)) continue;
+    decoded.push_back(q);
+    if (map.indexOf(id) < 0) {
+      foreign_here.push_back(id);
+      continue;
+    }
+    MarkerCorners c;  // OpenCV's identify: the marker's first corner is quad corner (4 − rotation) mod 4
+    for (int i = 0; i < 4; ++i) c[i] = q[(i + 4 - rotation) % 4];
+    const bool seen = std::any_of(got.begin(), got.end(), [&](const MarkerDetection& d) {
+      return d.id == id && (d.corners_px[0] - c[0]).norm() < search;
+    });
+    MarkerDetection d;
+    if (!seen && detectAt(g, map, cam, o, cells, id, c, search, false, &d)) got.push_back(d);
+  }
+  std::vector<int> missing;
+  for (const auto& m : map.markers)
+    if (std::none_of(got.begin(), got.end(), [&](const MarkerDetection& d) { return d.id == m.id; }))
+      missing.push_back(m.id);
+  if (got.empty() || !recoverFromAnchor(g, map, cam, o, cells, missing, &got)) return false;
+  *found = std::move(got);
+  foreign->insert(foreign->end(), foreign_here.begin(), foreign_here.end());
+  *factor_out = f;
+  return true;
+}
+
 }  // namespace
 
 CornerRefinement parseCornerRefinement(const std::string& name, const std::string& what) {
@@ -344,6 +550,8 @@ bool MarkerDetectorOptions::IsValid(std::string* error) const {
     return false;
   };
   if (max_candidate_width < 0) return fail("max_candidate_width must be >= 0");
+  if (coarse_size < 0) return fail("coarse_size must be >= 0");
+  if (!(coarse_min_marker_px >= 8 && coarse_min_marker_px <= 1000)) return fail("coarse_min_marker_px must be in [8, 1000]");
   if (!(min_marker_ratio > 0 && min_marker_ratio < 1)) return fail("min_marker_ratio must be in (0, 1)");
   if (edge_samples < 8 || edge_samples > 4096) return fail("edge_samples must be in [8, 4096]");
   if (!(edge_margin >= 0 && edge_margin < 0.45)) return fail("edge_margin must be in [0, 0.45)");
@@ -465,71 +673,33 @@ MarkerDetections detectMapMarkers(const cv::Mat& image, const MarkerMap& map, co
   // Hinted path: refine at the predicted place, verify the bits. A hint that fails is predicted
   // again from a marker that succeeded (its IPPE pose re-anchors the map) and retried once.
   if (!hints.empty()) {
-    auto tryHint = [&](const MarkerHint& h, MarkerDetection* d) {
-      d->id = h.id;
-      d->map_index = map.indexOf(h.id);
-      double rms = -1;
-      MarkerCorners c = h.corners_px;
-      if (!refineCornersByEdges(g, camera, c, o.hint_search_px, o, &rms, cells) || rms > o.max_edge_rms_px ||
-          !verifyMarkerId(g, c, *map.dictionary, h.id)) {
-        return false;
-      }
-      d->corners_px = c;
-      d->edge_rms_px = rms;
-      if (o.refinement != CornerRefinement::kEdgeLines) refine(g, camera, o, 0, cells, d);
-      return true;
-    };
-    auto nearBorder = [&](const MarkerCorners& corners) {
-      for (const auto& q : corners) {
-        if (q.x() < o.hint_search_px || q.y() < o.hint_search_px || q.x() > g.cols - 1 - o.hint_search_px ||
-            q.y() > g.rows - 1 - o.hint_search_px) {
-          return true;
-        }
-      }
-      return false;
-    };
-    std::vector<MarkerHint> failed;
+    std::vector<int> failed;
     for (const MarkerHint& h : hints) {
       if (map.indexOf(h.id) < 0) continue;
       MarkerDetection d;
-      if (tryHint(h, &d)) {
+      if (detectAt(g, map, camera, o, cells, h.id, h.corners_px, o.hint_search_px, true, &d)) {
         found.push_back(d);
       } else {
-        failed.push_back(h);
+        failed.push_back(h.id);
       }
     }
-    bool all_ok = !found.empty();
-    if (all_ok && !failed.empty()) {
-      // Re-anchor on the largest marker found (the most precise single-marker pose).
-      const MarkerDetection* anchor = &found[0];
-      for (const auto& d : found)
-        if (std::abs(signedArea(d.corners_px)) > std::abs(signedArea(anchor->corners_px))) anchor = &d;
-      const SingleMarkerPose ap = estimateSingleMarkerPose(anchor->corners_px, map.markers[anchor->map_index].size, camera, o.pose);
-      const Pose cam_T_map = ap.cam_T_marker[0] * map.mapTMarker(static_cast<std::size_t>(anchor->map_index)).inverse();
-      std::vector<MarkerHint> again = predictMarkerHints(map, camera, cam_T_map);
-      for (const MarkerHint& h : failed) {
-        auto it = std::find_if(again.begin(), again.end(), [&](const MarkerHint& x) { return x.id == h.id; });
-        MarkerDetection d;
-        if (it != again.end() && tryHint(*it, &d)) {
-          found.push_back(d);
-          continue;
-        }
-        // Predicted at the image border (or outside it now): it may have left the view. Anywhere
-        // else the prediction is wrong, so search the whole image.
-        if (it == again.end() || nearBorder(it->corners_px)) continue;
-        all_ok = false;
-        break;
-      }
-    }
-    if (all_ok) {
+    if (!found.empty() && recoverFromAnchor(g, map, camera, o, cells, failed, &found)) {
       out.used_hints = true;
     } else {
       found.clear();
     }
   }
-  if (!out.used_hints) {
+  if (!out.used_hints) out.used_coarse_search = coarseSearch(g, map, camera, o, cells, &found, &out.foreign_ids, &out.downscale);
+  if (!out.used_hints && !out.used_coarse_search) {
     std::vector<Candidate> cands;
-    candidateSearch(g, map, o, &cands, &out.foreign_ids, &out.downscale);
+    candidateSearch(g, map, o, o.max_candidate_width, o.min_marker_ratio, &cands, &out.foreign_ids, &out.downscale);
+    if (cands.empty() && out.downscale > 1 && o.full_resolution_fallback) {
+      // Nothing at the downscaled level: the markers may be too small for it. The smallest side
+      // accepted at full resolution is the downscaled level's, in its pixels.
+      out.foreign_ids.clear();
+      const double ratio = o.min_marker_ratio / out.downscale;
+      candidateSearch(g, map, o, 0, ratio, &cands, &out.foreign_ids, &out.downscale);
+    }
     const double first = o.first_search_px > 0 ? o.first_search_px : 1.5 * out.downscale + 1.5;
     for (const Candidate& cand : cands) {
       MarkerDetection d;
@@ -597,6 +767,7 @@ MarkerDetections detectMapMarkers(const cv::Mat& image, const MarkerMap& map, co
   std::sort(out.markers.begin(), out.markers.end(),
             [](const MarkerDetection& a, const MarkerDetection& b) { return a.id < b.id; });
   std::sort(out.foreign_ids.begin(), out.foreign_ids.end());
+  out.foreign_ids.erase(std::unique(out.foreign_ids.begin(), out.foreign_ids.end()), out.foreign_ids.end());
   return out;
 }
 

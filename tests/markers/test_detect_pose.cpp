@@ -2,6 +2,7 @@
 // (exactly projected corners, seeded noise), and the hinted detection path on a rendered frame.
 #include <gtest/gtest.h>
 
+#include <opencv2/imgproc.hpp>
 #include <random>
 
 #include "armcal/core/error.hpp"
@@ -175,6 +176,81 @@ TEST(MarkerDetector, HintsGiveTheSameCornersAndFallBackWhenWrong) {
   bad.edge_samples = 2;
   EXPECT_THROW(detectMapMarkers(img, map, cam, bad), InputError);
   EXPECT_THROW(detectMapMarkers(cv::Mat(480, 640, CV_8UC1, cv::Scalar(0)), map, cam), InputError);
+}
+
+
+// The fast search (quadrilaterals on the 1/8 level, bits and corners at full resolution) against
+// the thorough one (OpenCV's detector on the 1/4 level), and its fall-backs: an occluded marker
+// that the map predicts in view, markers too small for the coarse level, and markers too small for
+// the 1/4 level (searched at full resolution).
+TEST(MarkerDetector, CoarseSearchMatchesTheThoroughSearchAndFallsBack) {
+  const CameraModel cam = paperBaslerCamera();
+  const MarkerMap map = markerMapPreset("paper_c");
+  // A sheet with a 5-cm white margin: on an A4 sheet map c's outer markers are 3 mm from the
+  // sheet's edge, which at 7 m (3 px) biases their outer edges by ~0.2 px.
+  const MarkerMapTexture texture(map, MarkerMapTexture::sheetBounds(0.31, 0.31));
+  RenderOptions ro;
+  ro.blur_sigma_px = 1.0;
+  ro.noise_sigma = 2;
+  auto render = [&](double distance, const Pose** truth_out = nullptr) {
+    static Pose truth;
+    truth = targetPoseAt(cam, Eigen::Vector3d::Zero(), {1100, 1050}, distance, fromRollPitchYaw(M_PI + 0.15, -0.1, 0.3));
+    if (truth_out) *truth_out = &truth;
+    return renderPlanarTarget(cam, texture, truth, ro);
+  };
+  auto cornerError = [&](const MarkerDetections& d, const Pose& truth) {
+    double worst = 0;
+    for (const auto& m : d.markers) {
+      const auto obj = map.cornersInMap(static_cast<std::size_t>(m.map_index));
+      for (int k = 0; k < 4; ++k) worst = std::max(worst, (m.corners_px[k] - cam.project(truth * obj[k])).norm());
+    }
+    return worst;
+  };
+  const Pose* truth = nullptr;
+  const cv::Mat img = render(1.1, &truth);
+  const MarkerDetections fast = detectMapMarkers(img, map, cam);
+  EXPECT_TRUE(fast.used_coarse_search);
+  EXPECT_EQ(fast.downscale, 8);
+  MarkerDetectorOptions thorough_options;
+  thorough_options.coarse_size = 0;
+  const MarkerDetections thorough = detectMapMarkers(img, map, cam, thorough_options);
+  EXPECT_FALSE(thorough.used_coarse_search);
+  ASSERT_EQ(fast.markers.size(), 9u);
+  ASSERT_EQ(thorough.markers.size(), 9u);
+  for (std::size_t i = 0; i < 9; ++i) {
+    EXPECT_EQ(fast.markers[i].id, thorough.markers[i].id);
+    for (int k = 0; k < 4; ++k) EXPECT_LT((fast.markers[i].corners_px[k] - thorough.markers[i].corners_px[k]).norm(), 0.02);
+  }
+  EXPECT_LT(cornerError(fast, *truth), 0.1);
+
+  // One marker covered by a grey patch: the map predicts it in view, it fails there, so the
+  // thorough search runs and reports the other eight.
+  cv::Mat occluded = img.clone();
+  {
+    const auto obj = map.cornersInMap(4);
+    std::vector<cv::Point> poly;
+    for (int k = 0; k < 4; ++k) {
+      const Eigen::Vector2d q = cam.project(*truth * obj[k]);
+      poly.emplace_back(static_cast<int>(q.x()), static_cast<int>(q.y()));
+    }
+    cv::fillConvexPoly(occluded, poly, cv::Scalar(128));
+  }
+  const MarkerDetections partial = detectMapMarkers(occluded, map, cam);
+  EXPECT_FALSE(partial.used_coarse_search);
+  EXPECT_EQ(partial.markers.size(), 8u);
+  for (const auto& m : partial.markers) EXPECT_NE(m.id, map.markers[4].id);
+
+  // At 3.5 m the 6-cm markers are ~125 px wide: too small for the 1/8 level, found at 1/4.
+  const MarkerDetections far = detectMapMarkers(render(3.5, &truth), map, cam);
+  EXPECT_FALSE(far.used_coarse_search);
+  EXPECT_EQ(far.downscale, 4);
+  EXPECT_EQ(far.markers.size(), 9u);
+  EXPECT_LT(cornerError(far, *truth), 0.1);
+  // At 7 m (~65 px) only the full-resolution search finds them.
+  const MarkerDetections very_far = detectMapMarkers(render(7.0, &truth), map, cam);
+  EXPECT_EQ(very_far.downscale, 1);
+  EXPECT_EQ(very_far.markers.size(), 9u);
+  EXPECT_LT(cornerError(very_far, *truth), 0.1);
 }
 
 }  // namespace

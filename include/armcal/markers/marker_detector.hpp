@@ -69,10 +69,22 @@ std::string toString(CornerRefinement refinement);
 struct MarkerDetectorOptions {
   /// Corner refinement method. Default kEdgeLines.
   CornerRefinement refinement = CornerRefinement::kEdgeLines;
-  /// The candidate search runs on the image downscaled by the smallest integer factor that makes
-  /// its width ≤ this (pixels); 0 searches at full resolution. Default 640.
+  /// Fast search without hints (kEdgeLines only): quadrilaterals are found on the image downscaled
+  /// by the largest power of two that keeps its larger side ≥ this (pixels), their bits are read
+  /// and their corners refined at full resolution. 0 disables it. Default 256 (a 2430×1984 frame is
+  /// searched at 1/8: 303×248 px; a 640×480 photo at 1/2).
+  int coarse_size = 256;
+  /// Smallest marker side (pixels of the coarse image) the fast search accepts. Smaller markers are
+  /// found by the map prediction or the thorough search. Default 20.
+  double coarse_min_marker_px = 20;
+  /// The thorough search (OpenCV's detector; used when the fast search does not account for every map
+  /// marker in view) runs on the image downscaled by the smallest integer factor that makes its width
+  /// ≤ this (pixels); 0 searches at full resolution. Default 640.
   int max_candidate_width = 640;
-  /// Use OpenCV's ArUco3 candidate search (faster thresholding) on the downscaled image. Default true.
+  /// When the thorough search finds no map marker on the downscaled image, search again at full
+  /// resolution (markers may be too small for the downscaled image). Default true.
+  bool full_resolution_fallback = true;
+  /// Use OpenCV's ArUco3 candidate search (faster thresholding) on the downscaled image. Default false.
   bool aruco3_candidates = false;
   /// Smallest marker side to find, as a fraction of the downscaled image's larger side (OpenCV's
   /// minMarkerLengthRatioOriginalImg when aruco3_candidates; otherwise minMarkerPerimeterRate/4).
@@ -137,6 +149,9 @@ struct MarkerDetections {
   std::vector<int> foreign_ids;             ///< Decoded ids of the dictionary that are not in the map.
   int downscale = 1;                        ///< Downscale factor of the candidate search (1 = none).
   bool used_hints = false;                  ///< True when the hints were verified and the search skipped.
+  /// True when the fast coarse-level search accounted for every map marker in view (then
+  /// `downscale` is the coarse factor).
+  bool used_coarse_search = false;
 };
 
 /// Finds the markers of `map` in `image` (8-bit grey or BGR, the camera's size). Throws InputError
