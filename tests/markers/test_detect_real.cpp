@@ -1,5 +1,8 @@
 // Golden real-photo tests of the marker detector (issue 3 item 9): OpenCV's tutorial photos with
 // the gold corners of OpenCV's own tests (tolerance 1 px), and the ids OpenCV finds in the same run.
+// The gold corners are OpenCV's unrefined contour corners; how armcal's sub-pixel corners are held
+// to them at 1 px (a measured convention inset, and the grid board's layout as the arbiter) is
+// explained at kContourInsetPx and GridboardCustomDictionary.
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
@@ -8,26 +11,39 @@
 #include <map>
 #include <numeric>
 #include <opencv2/aruco.hpp>
+#include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
 #include "armcal/core/atomic_file.hpp"
 #include "armcal/markers/map_pose.hpp"
 #include "armcal/markers/marker_detector.hpp"
+#include "armcal/markers/marker_map_texture.hpp"
+#include "armcal/sim/renderer.hpp"
 #include "support/test_support.hpp"
 
 namespace armcal {
 namespace {
 
-using GoldCorners = std::map<int, MarkerCorners>;
+
+using CornerMap = std::map<int, MarkerCorners>;
+
+// OpenCV 4.6's GridBoard frame in the 5×7 map of makeGridMap: origin at the board's top-left
+// corner, x right, y down the board, z into it: board = map·Trans(−0.12, 0.17, 0)·Rx(π).
+Pose gridboardMapTBoard() {
+  Pose map_T_board = Pose::Identity();
+  map_T_board.translate(Eigen::Vector3d(-0.12, 0.17, 0));  // 5x7 markers of 0.04 with 0.01 gaps
+  map_T_board.rotate(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()));
+  return map_T_board;
+}
 
 // Reads `markers: [{id, corners: [x0 y0 ... x3 y3]}]` under `section` (or the root).
-GoldCorners readGold(const std::filesystem::path& file, const std::string& section = {}) {
+CornerMap readGold(const std::filesystem::path& file, const std::string& section = {}) {
   std::string text = readTextFile(file);
   if (text.rfind("%YAML:1.0", 0) == 0) text = text.substr(text.find('\n') + 1);  // OpenCV's directive
   YAML::Node root = YAML::Load(text);
   YAML::Node node = section.empty() ? root : root[section];
-  GoldCorners gold;
+  CornerMap gold;
   for (const auto& m : node["markers"]) {
     MarkerCorners c;
     for (int i = 0; i < 4; ++i) c[i] = {m["corners"][2 * i].as<double>(), m["corners"][2 * i + 1].as<double>()};
@@ -68,77 +84,205 @@ std::vector<int> openCvIds(const cv::Mat& img, const cv::Ptr<cv::aruco::Dictiona
   return ids;
 }
 
-// The gold corners are OpenCV's own *unrefined* contour corners, rounded to integers (OpenCV's
-// test checks its own output against them at 1 px). Contour corners sit inside the true square:
-// the thresholded blob's boundary runs on dark pixels and blur rounds the corner off. armcal's
-// edge-line corners are the intersections of the edges' 50 % lines, so they lie systematically
-// ~0.5–1 px further out along the diagonal (measured with OpenCV 4.6: mean 0.57–0.72 px, max 1.46 px over the
-// 35+35+6+17+13 markers). Hence two checks:
-//  - refinement "none" must reproduce OpenCV's corners: every corner within OpenCV's 1.0 px;
-//  - refinement "edges" (default): every corner within 1.5 px, mean deviation within 0.8 px.
-struct GoldCheck {
-  double max_px, mean_px;
+// The gold corners are OpenCV's own *unrefined* corners (its test checks its own output against
+// them at 1 px): vertices of the thresholded contour, whose boundary runs on the centres of the
+// dark pixels, so every edge of a gold marker lies inside the marker's true (50 %) edge. The inset
+// is measured, not assumed: on a render of the grid board at the photo's pose OpenCV's corners'
+// edges lie 0.39–0.42 px inside the truth's, armcal's within 0.1 px of it
+// (ContourCornersSitInsideTheEdges); on the photos armcal's edges lie 0.35–0.45 px outside the
+// gold's. So armcal's default (edge-line) corners are compared with the gold corners whose two
+// edges are moved outward by this inset, at OpenCV's 1 px per coordinate.
+constexpr double kContourInsetPx = 0.4;
+
+CornerMap cornersOf(const MarkerDetections& d) {
+  CornerMap m;
+  for (const auto& x : d.markers) m[x.id] = x.corners_px;
+  return m;
+}
+
+// Outward unit normal of edge e (corner e → e + 1) of a marker whose corners run clockwise in the image.
+Eigen::Vector2d outwardNormal(const MarkerCorners& c, int e) {
+  const Eigen::Vector2d dir = (c[(e + 1) % 4] - c[e]).normalized();
+  return {dir.y(), -dir.x()};
+}
+
+// The corners of `c` after moving each of its edges outward by `inset_px`.
+MarkerCorners grownBy(const MarkerCorners& c, double inset_px) {
+  MarkerCorners out;
+  for (int k = 0; k < 4; ++k) {
+    Eigen::Matrix2d A;
+    A.row(0) = outwardNormal(c, (k + 3) % 4).transpose();
+    A.row(1) = outwardNormal(c, k).transpose();
+    out[k] = c[k] + A.inverse() * Eigen::Vector2d(inset_px, inset_px);
+  }
+  return out;
+}
+
+// Mean distance (px) by which the edges of `other` lie outside those of `ref` at the corners.
+double meanOutwardOffset(const CornerMap& ref, const CornerMap& other) {
+  double sum = 0;
+  int n = 0;
+  for (const auto& [id, r] : ref) {
+    auto it = other.find(id);
+    if (it == other.end()) continue;
+    for (int k = 0; k < 4; ++k)
+      for (int e : {(k + 3) % 4, k}) {
+        sum += (it->second[k] - r[k]).dot(outwardNormal(r, e));
+        ++n;
+      }
+  }
+  return sum / std::max(1, n);
+}
+
+struct CornerDeviation {
+  int id, corner;
+  double px;  // max(|dx|, |dy|): OpenCV's test measure
 };
 
-GoldCheck checkAgainstGold(const MarkerDetections& d, const GoldCorners& gold, const std::vector<int>& opencv_ids,
-                           CornerRefinement refinement) {
-  const double per_corner = refinement == CornerRefinement::kNone ? 1.0 : 1.5;
+// Checks the ids against OpenCV's (same run) and the gold's, and returns each corner's deviation
+// from `expected`.
+std::vector<CornerDeviation> deviations(const MarkerDetections& d, const CornerMap& expected,
+                                        const std::vector<int>& opencv_ids) {
   std::vector<int> ids;
   for (const auto& m : d.markers) ids.push_back(m.id);
   EXPECT_EQ(ids, opencv_ids) << "armcal and OpenCV found different markers";
-  EXPECT_EQ(d.markers.size(), gold.size());
-  GoldCheck c{0, 0};
-  int n = 0;
+  EXPECT_EQ(d.markers.size(), expected.size());
+  std::vector<CornerDeviation> out;
   for (const auto& m : d.markers) {
-    auto it = gold.find(m.id);
-    if (it == gold.end()) {
+    auto it = expected.find(m.id);
+    if (it == expected.end()) {
       ADD_FAILURE() << "unexpected id " << m.id;
       continue;
     }
-    for (int k = 0; k < 4; ++k) {
-      const double e = (m.corners_px[k] - it->second[k]).cwiseAbs().maxCoeff();
-      c.max_px = std::max(c.max_px, e);
-      c.mean_px += e;
-      ++n;
-      EXPECT_LE(e, per_corner) << "id " << m.id << " corner " << k << " at " << m.corners_px[k].transpose()
-                               << ", gold " << it->second[k].transpose();
-    }
-    if (refinement == CornerRefinement::kEdgeLines) {
-      EXPECT_GE(m.edge_rms_px, 0) << "id " << m.id << " was not refined by edge fitting";
-      EXPECT_LT(m.edge_rms_px, 0.3) << "id " << m.id;
-    }
+    for (int k = 0; k < 4; ++k) out.push_back({m.id, k, (m.corners_px[k] - it->second[k]).cwiseAbs().maxCoeff()});
   }
-  c.mean_px /= std::max(1, n);
-  if (refinement != CornerRefinement::kNone) EXPECT_LE(c.mean_px, 0.8);
-  return c;
+  return out;
 }
 
-// Runs both refinements against the gold corners.
-void checkImage(const cv::Mat& img, const MarkerMap& map, const CameraModel& cam, const GoldCorners& gold) {
+double meanPx(const std::vector<CornerDeviation>& v) {
+  double s = 0;
+  for (const auto& x : v) s += x.px;
+  return s / std::max<std::size_t>(1, v.size());
+}
+
+double maxPx(const std::vector<CornerDeviation>& v) {
+  double m = 0;
+  for (const auto& x : v) m = std::max(m, x.px);
+  return m;
+}
+
+// A grid board's corners predicted by the homography from board coordinates (pitch units; marker
+// side r pitches, r fitted too: the printed ratio is not documented) that fits `c` best.
+struct BoardFit {
+  double rms_px = 1e300;
+  double side_ratio = 0;
+  CornerMap predicted;
+};
+
+BoardFit fitGridBoard(const CornerMap& c, int columns) {
+  BoardFit best;
+  for (double r = 0.70; r <= 0.90; r += 0.001) {
+    std::vector<cv::Point2f> board, img;
+    for (const auto& [id, q] : c) {
+      const double x0 = id % columns + 0.5 - r / 2, y0 = id / columns + 0.5 - r / 2;
+      const double bx[4] = {x0, x0 + r, x0 + r, x0}, by[4] = {y0, y0, y0 + r, y0 + r};
+      for (int k = 0; k < 4; ++k) {
+        board.emplace_back(static_cast<float>(bx[k]), static_cast<float>(by[k]));
+        img.emplace_back(static_cast<float>(q[k].x()), static_cast<float>(q[k].y()));
+      }
+    }
+    const cv::Mat H = cv::findHomography(board, img, 0);
+    std::vector<cv::Point2f> pr;
+    cv::perspectiveTransform(board, pr, H);
+    double s = 0;
+    for (std::size_t i = 0; i < img.size(); ++i) s += std::pow(pr[i].x - img[i].x, 2) + std::pow(pr[i].y - img[i].y, 2);
+    s = std::sqrt(s / static_cast<double>(img.size()));
+    if (s < best.rms_px) {
+      best.rms_px = s;
+      best.side_ratio = r;
+      best.predicted.clear();
+      std::size_t i = 0;
+      for (const auto& [id, q] : c) {
+        MarkerCorners p;
+        for (int k = 0; k < 4; ++k, ++i) p[k] = {pr[i].x, pr[i].y};
+        best.predicted[id] = p;
+      }
+    }
+  }
+  return best;
+}
+
+// Refinement "none" (OpenCV's algorithm on the candidate search) reproduces OpenCV's own test:
+// every corner within 1 px of the gold. Returns the deviations of the default (edge-line) corners
+// from the inset-corrected gold; the caller asserts them.
+std::vector<CornerDeviation> checkImage(const cv::Mat& img, const MarkerMap& map, const CameraModel& cam,
+                                        const CornerMap& gold, CornerMap* refined = nullptr) {
   const std::vector<int> opencv_ids = openCvIds(img, map.dictionary);
-  for (CornerRefinement r : {CornerRefinement::kNone, CornerRefinement::kEdgeLines}) {
-    SCOPED_TRACE("refinement " + toString(r));
-    MarkerDetectorOptions o;
-    o.refinement = r;
-    const GoldCheck c = checkAgainstGold(detectMapMarkers(img, map, cam, o), gold, opencv_ids, r);
-    std::cout << "  [" << toString(r) << "] corner deviation from gold: mean " << c.mean_px << " px, max "
-              << c.max_px << " px\n";
+  MarkerDetectorOptions none;
+  none.refinement = CornerRefinement::kNone;
+  const auto raw = deviations(detectMapMarkers(img, map, cam, none), gold, opencv_ids);
+  for (const auto& x : raw) EXPECT_LE(x.px, 1.0) << "refinement none: id " << x.id << " corner " << x.corner;
+  std::cout << "  [none]  deviation from gold: mean " << meanPx(raw) << " px, max " << maxPx(raw) << " px\n";
+
+  const MarkerDetections d = detectMapMarkers(img, map, cam);
+  for (const auto& m : d.markers) {
+    EXPECT_GE(m.edge_rms_px, 0) << "id " << m.id << " was not refined by edge fitting";
+    EXPECT_LT(m.edge_rms_px, 0.3) << "id " << m.id;
   }
+  const CornerMap ours = cornersOf(d);
+  const double inset = meanOutwardOffset(gold, ours);
+  std::cout << "  [edges] edges lie " << inset << " px outside the gold's\n";
+  EXPECT_GT(inset, kContourInsetPx - 0.1);
+  EXPECT_LT(inset, kContourInsetPx + 0.1);
+  CornerMap expected;
+  for (const auto& [id, g] : gold) expected[id] = grownBy(g, kContourInsetPx);
+  const auto dev = deviations(d, expected, opencv_ids);
+  std::cout << "  [edges] deviation from the gold grown by " << kContourInsetPx << " px: mean " << meanPx(dev)
+            << " px, max " << maxPx(dev) << " px\n";
+  if (refined) *refined = ours;
+  return dev;
 }
 
+// The grid board's known layout arbitrates where the default corners and the gold disagree: a
+// corner may miss the inset-corrected gold by more than 1 px only where the gold corner is itself
+// more than 1 px off the board (the homography from board coordinates that fits the gold best)
+// and further off it than ours are off theirs. Measured (PNG / JPEG): 5 / 4 of 140 corners
+// (1.00–1.30 px), whose gold is 1.0–1.6 px off the board; the default corners fit the board at
+// 0.36 px RMS, the gold at 0.68 px. (On the render of ContourCornersSitInsideTheEdges OpenCV's
+// unrefined corners are up to 1.6–2.1 px from the truth, armcal's within 0.14–0.52 px.)
 TEST(DetectReal, GridboardCustomDictionary) {
   ARMCAL_REQUIRE_SHARED_DATA(data);
   const auto dir = data / "aruco-gridboard";
   const std::string dict_file = (dir / "tutorial_dict.yml").string();
   const MarkerMap map = makeGridMap("gridboard", dict_file, 5, 7, 0, 0.04, 0.05, 0.05, false);
   const CameraModel cam = readTutorialCamera(dir / "tutorial_camera_params.yml", 640, 480);
-  const GoldCorners gold = readGold(dir / "reference_marker_corners.yml");
+  const CornerMap gold = readGold(dir / "reference_marker_corners.yml");
   ASSERT_EQ(gold.size(), 35u);
+  CornerMap grown_gold;
+  for (const auto& [id, g] : gold) grown_gold[id] = grownBy(g, kContourInsetPx);
+  const BoardFit gold_fit = fitGridBoard(grown_gold, 5);
   for (const char* name : {"gboriginal.png", "gboriginal.jpg"}) {
     SCOPED_TRACE(name);
     const cv::Mat img = cv::imread((dir / name).string(), cv::IMREAD_COLOR);
     ASSERT_FALSE(img.empty());
-    checkImage(img, map, cam, gold);
+    CornerMap ours;
+    const auto dev = checkImage(img, map, cam, gold, &ours);
+    ASSERT_EQ(ours.size(), 35u);
+    const BoardFit our_fit = fitGridBoard(ours, 5);
+    std::cout << "  board fit: default corners " << our_fit.rms_px << " px RMS, gold " << gold_fit.rms_px << " px RMS\n";
+    EXPECT_LT(our_fit.rms_px, 0.6 * gold_fit.rms_px) << "the refined corners should fit the board better than the gold";
+    int off_board_gold = 0;
+    for (const auto& x : dev) {
+      if (x.px <= 1.0) continue;
+      const double gold_off = (grown_gold.at(x.id)[x.corner] - gold_fit.predicted.at(x.id)[x.corner]).norm();
+      const double ours_off = (ours.at(x.id)[x.corner] - our_fit.predicted.at(x.id)[x.corner]).norm();
+      EXPECT_GT(gold_off, 1.0) << "id " << x.id << " corner " << x.corner << " is " << x.px << " px from the gold";
+      EXPECT_GT(gold_off, ours_off) << "id " << x.id << " corner " << x.corner;
+      ++off_board_gold;
+    }
+    std::cout << "  corners > 1 px from the gold where the gold is off the board: " << off_board_gold << " of "
+              << dev.size() << "\n";
+    EXPECT_LE(off_board_gold, 7);  // at most 5 % of the corners
     // The board pose from all 35 markers agrees with OpenCV's. The printed board is not flat (or the
     // tutorial camera is not this camera): OpenCV's own corners fit the rigid board at 2.3 px RMS,
     // so the outlier threshold is opened here.
@@ -150,12 +294,53 @@ TEST(DetectReal, GridboardCustomDictionary) {
     // OpenCV's board pose for this photo (SOURCE.md). OpenCV 4.6's GridBoard frame has its origin at
     // the board's top-left corner, x right, y down the board, z into it: board = map·Trans(-0.12, 0.17, 0)·Rx(π).
     const Pose cv_pose = fromRvecTvec(cv::Vec3d(-0.7045, 0.0994, 0.2947), cv::Vec3d(-0.0799, -0.2111, 0.7216));
-    Pose map_T_board = Pose::Identity();
-    map_T_board.translate(Eigen::Vector3d(-0.12, 0.17, 0));  // 5x7 markers of 0.04 with 0.01 gaps
-    map_T_board.rotate(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()));
-    const Pose cam_T_board = mp.cam_T_map * map_T_board;
+    const Pose cam_T_board = mp.cam_T_map * gridboardMapTBoard();
     EXPECT_LT(rotationAngleBetween(cv_pose.rotation(), cam_T_board.rotation()), 0.02);
     EXPECT_LT((cam_T_board.translation() - cv_pose.translation()).norm(), 0.01);
+  }
+}
+
+// The measurement behind kContourInsetPx: the grid board rendered at the photo's pose (OpenCV's
+// board pose, the tutorial camera, blur σ 0.7–1.4 px, noise σ 2): OpenCV's unrefined corners'
+// edges lie 0.3–0.5 px inside the true edges, armcal's default corners' within 0.1 px of them.
+TEST(DetectReal, ContourCornersSitInsideTheEdges) {
+  ARMCAL_REQUIRE_SHARED_DATA(data);
+  const auto dir = data / "aruco-gridboard";
+  const MarkerMap map = makeGridMap("gridboard", (dir / "tutorial_dict.yml").string(), 5, 7, 0, 0.04, 0.05, 0.05, false);
+  const CameraModel cam = readTutorialCamera(dir / "tutorial_camera_params.yml", 640, 480);
+  const Pose cv_pose = fromRvecTvec(cv::Vec3d(-0.7045, 0.0994, 0.2947), cv::Vec3d(-0.0799, -0.2111, 0.7216));
+  const Pose cam_T_map = cv_pose * gridboardMapTBoard().inverse();
+  const MarkerMapTexture texture(map, 0.02);
+  CornerMap truth;
+  for (std::size_t i = 0; i < map.markers.size(); ++i) {
+    const auto obj = map.cornersInMap(i);
+    for (int k = 0; k < 4; ++k) truth[map.markers[i].id][k] = cam.project(cam_T_map * obj[k]);
+  }
+  for (double blur : {0.7, 1.0, 1.4}) {
+    SCOPED_TRACE("blur " + std::to_string(blur));
+    RenderOptions ro;
+    ro.blur_sigma_px = blur;
+    ro.noise_sigma = 2;
+    ro.black_level = 40;
+    ro.white_level = 190;
+    ro.background = 90;
+    const cv::Mat img = renderPlanarTarget(cam, texture, cam_T_map, ro);
+    std::vector<std::vector<cv::Point2f>> corners;
+    std::vector<int> ids;
+    cv::aruco::detectMarkers(img, map.dictionary, corners, ids, cv::aruco::DetectorParameters::create());
+    ASSERT_GE(ids.size(), 20u);
+    CornerMap opencv;
+    for (std::size_t m = 0; m < ids.size(); ++m)
+      for (int k = 0; k < 4; ++k) opencv[ids[m]][k] = {corners[m][k].x, corners[m][k].y};
+    const double opencv_inset = meanOutwardOffset(opencv, truth);
+    const CornerMap ours = cornersOf(detectMapMarkers(img, map, cam));
+    EXPECT_GE(ours.size(), ids.size());  // the blurrier renders lose some of the 35-px markers in both
+    const double our_offset = meanOutwardOffset(truth, ours);
+    std::cout << "  blur " << blur << ": OpenCV's edges " << opencv_inset << " px inside the truth, armcal's "
+              << our_offset << " px outside\n";
+    EXPECT_GT(opencv_inset, kContourInsetPx - 0.1);
+    EXPECT_LT(opencv_inset, kContourInsetPx + 0.1);
+    EXPECT_LT(std::abs(our_offset), 0.1);
   }
 }
 
@@ -164,10 +349,11 @@ TEST(DetectReal, SingleMarkers) {
   const auto dir = data / "aruco-single-markers";
   const MarkerMap map = mapOfIds("singles", "DICT_6X6_250", {23, 40, 62, 98, 124, 203}, 0.05);
   const CameraModel cam = readTutorialCamera(dir / "tutorial_camera_params.yml", 640, 480);
-  const GoldCorners gold = readGold(dir / "reference_marker_corners.yml");
+  const CornerMap gold = readGold(dir / "reference_marker_corners.yml");
   const cv::Mat img = cv::imread((dir / "singlemarkersoriginal.jpg").string(), cv::IMREAD_COLOR);
   ASSERT_FALSE(img.empty());
-  checkImage(img, map, cam, gold);
+  for (const auto& x : checkImage(img, map, cam, gold))
+    EXPECT_LE(x.px, 1.0) << "id " << x.id << " corner " << x.corner << " vs the inset-corrected gold";
   const MarkerDetections d = detectMapMarkers(img, map, cam);
   // OpenCV's pose of id 40 (SOURCE.md, markerLength 0.05): tvec (0.0642, 0.0744, 0.6825), from its
   // unrefined corners; 1 px on a 45-px marker is 1.5 cm at this distance, hence 2 cm.
@@ -204,10 +390,11 @@ TEST(DetectReal, CharucoBoardMarkers) {
   for (const auto& [section, file] : std::vector<std::pair<std::string, std::string>>{
            {"choriginal", "choriginal.jpg"}, {"chocclusion_original", "chocclusion_original.jpg"}}) {
     SCOPED_TRACE(file);
-    const GoldCorners gold = readGold(dir / "reference_marker_corners.yml", section);
+    const CornerMap gold = readGold(dir / "reference_marker_corners.yml", section);
     const cv::Mat img = cv::imread((dir / file).string(), cv::IMREAD_COLOR);
     ASSERT_FALSE(img.empty());
-    checkImage(img, map, cam, gold);
+    for (const auto& x : checkImage(img, map, cam, gold))
+      EXPECT_LE(x.px, 1.0) << "id " << x.id << " corner " << x.corner << " vs the inset-corrected gold";
   }
 }
 
