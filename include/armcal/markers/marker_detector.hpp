@@ -1,18 +1,23 @@
 // armcal/markers/marker_detector.hpp — find the markers of a map in an image, with sub-pixel corners.
 //
 // Detection runs in three stages:
-//  1. **Candidates.** OpenCV's ArUco detector (thresholding, contours, bit decoding) runs on an image
-//     downscaled by an integer factor so that its width is at most `max_candidate_width` pixels.
-//     Markers are large in a 2430×1984 frame (an 8 cm marker at 1.1 m is ~550 px wide), so the
-//     downscaled search finds the same markers at a fraction of the cost. Ids that are not in the map
-//     are counted as `foreign_markers` and otherwise ignored. With *hints* (predicted corners, e.g.
-//     from the previous frame's map pose, see `predictMarkerHints`) this stage is skipped: each
-//     hinted marker is refined at its predicted place and its id is verified by reading its bits.
-//     A hint that fails is predicted again from the largest marker that succeeded (its pose
-//     re-anchors the map) and retried; one that still fails near the image border (within
-//     `hint_search_px`) is taken to have left the view; any other failure runs the full candidate
-//     search instead, so hints do not lose markers that are in view. Markers without a hint are
-//     not searched for on this path.
+//  1. **Candidates.** With *hints* (predicted corners, e.g. from the previous frame's map pose, see
+//     `predictMarkerHints`) there is no search: each hinted marker is refined at its predicted place
+//     and its id is verified by reading its bits. A hint that fails is predicted again from the
+//     largest marker that succeeded (its pose re-anchors the map) and retried; one that still fails
+//     near the image border (within `hint_search_px`) is taken to have left the view; any other
+//     failure runs the search instead, so hints do not lose markers that are in view. Markers
+//     without a hint are not searched for on this path.
+//     Without hints the *fast search* runs first (edge-line refinement only): dark convex
+//     quadrilaterals are found on a coarse level (the largest power-of-two downscale that keeps the
+//     larger side ≥ `coarse_size`, 1/8 for a 2430×1984 frame), their bits are read from the
+//     full-resolution image through each quadrilateral and their corners refined at full
+//     resolution; the map's other markers are then looked for where the found ones predict them.
+//     When that does not account for every map marker in view (nothing at the coarse level,
+//     markers smaller than `coarse_min_marker_px` there, an occluded marker), the *thorough
+//     search* runs: OpenCV's ArUco detector on the image downscaled so that its width is at most
+//     `max_candidate_width` (and at full resolution when that finds nothing). Ids that are not in
+//     the map are counted as `foreign_ids` and otherwise ignored.
 //  2. **Corners at full resolution** (`CornerRefinement::kEdgeLines`, the default). Each of the four
 //     outer edges of the black border is sampled at `edge_samples` points; at each point the
 //     intensity profile along the edge normal is searched for the white→black step, located to
