@@ -13,7 +13,7 @@ struct Options {
   std::string robot = "phantomx_reactor";
   std::string camera, camera_preset, map, map_preset, output;
   double camera_scale = 1.0;
-  int poses = 40, held_out = 0;
+  int poses = 40, held_out = 0, candidates = 400;
   std::uint64_t seed = 1;
   double length_dev_mm = 2.0, angle_dev_deg = 1.0;
   double joint_step_deg = 300.0 / 1024.0;
@@ -31,6 +31,7 @@ int run(const Options& o) {
   s.poses = o.poses;
   s.held_out = o.held_out;
   s.seed = o.seed;
+  s.candidates = o.candidates;
   if (o.length_dev_mm < 0 || o.angle_dev_deg < 0 || o.joint_step_deg < 0) {
     throw InputError("--length-deviation-mm, --angle-deviation-deg and --joint-step-deg must be >= 0");
   }
@@ -48,7 +49,10 @@ int run(const Options& o) {
 
   const SimulationPlan plan = planSimulation(s);
   std::cerr << "simulate: " << plan.samples.size() << " configurations see the map (" << plan.trials
-            << " drawn within the joint limits)\n";
+            << " drawn within the joint limits)";
+  if (plan.planned_o1 > 0)
+    std::cerr << "; calibration samples chosen among " << o.candidates << " candidates by O1 (" << plan.planned_o1 << ")";
+  std::cerr << "\n";
   writeSimulatedDataset(o.output, s, plan, policy, [](std::size_t done, std::size_t total, const std::string& what) {
     cli::printProgress("render", done, total, what);
   });
@@ -90,6 +94,10 @@ const bool registered = armcal::cli::registerCommand(
       app.add_option("--map-preset", o->map_preset, "Built-in map: paper_a, paper_b, paper_c");
       app.add_option("--poses", o->poses, "Calibration samples")->capture_default_str();
       app.add_option("--held-out", o->held_out, "Extra held-out (validation) samples")->capture_default_str();
+      app.add_option("--candidates", o->candidates,
+                     "Plan the capture: choose the --poses calibration samples among this many visible random "
+                     "configurations by the observability index O1 (as plan-poses does; 0 = random samples)")
+          ->capture_default_str();
       app.add_option("--seed", o->seed, "Random seed (true arm, configurations, noise)")->capture_default_str();
       app.add_option("--length-deviation-mm", o->length_dev_mm, "True b, a = nominal ± U(this) mm")->capture_default_str();
       app.add_option("--angle-deviation-deg", o->angle_dev_deg, "True theta offset, alpha = nominal ± U(this) deg")

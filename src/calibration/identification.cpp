@@ -250,6 +250,21 @@ void checkSamples(const RobotModel& model, const std::vector<IdentificationSampl
   }
 }
 
+/// "+0.69·a −0.66·b +0.23·c": the components of a unit vector above 0.15 (at most 5).
+std::string describeDirection(const Eigen::VectorXd& v, const std::vector<std::string>& names) {
+  std::vector<Eigen::Index> idx(static_cast<std::size_t>(v.size()));
+  std::iota(idx.begin(), idx.end(), 0);
+  std::sort(idx.begin(), idx.end(), [&](Eigen::Index a, Eigen::Index b) { return std::abs(v(a)) > std::abs(v(b)); });
+  std::ostringstream os;
+  os.precision(2);
+  for (std::size_t k = 0; k < std::min<std::size_t>(5, idx.size()); ++k) {
+    if (k > 0 && std::abs(v(idx[k])) < 0.15) break;
+    if (k) os << " ";
+    os << (v(idx[k]) >= 0 ? "+" : "") << v(idx[k]) << "·" << names[static_cast<std::size_t>(idx[k])];
+  }
+  return os.str();
+}
+
 }  // namespace
 
 RobustLoss parseRobustLoss(const std::string& name, const std::string& what) {
@@ -266,6 +281,7 @@ bool IdentificationOptions::IsValid(std::string* error) const {
   };
   if (!(loss_scale_px > 0) || !std::isfinite(loss_scale_px)) return fail("loss_scale_px must be > 0");
   if (!(rank_tolerance > 0 && rank_tolerance < 1)) return fail("rank_tolerance must be in (0, 1)");
+  if (!(target_length_m > 0) || !(target_angle_rad > 0) || !(target_px > 0)) return fail("accuracy targets must be > 0");
   if (max_iterations < 1) return fail("max_iterations must be >= 1");
   if (threads < 1) return fail("threads must be >= 1");
   return true;
@@ -601,6 +617,66 @@ IdentificationResult identifyKinematics(const IdentificationProblem& problem, co
   for (Eigen::Index i = 0; i < inv.size(); ++i) inv(i) = inv(i) > 0 ? 1.0 / inv(i) : 0;
   const Eigen::MatrixXd cov = eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose() * s2;
 
+  // The covariance in SI units and the local parametrisation (rotation vectors on the left): the
+  // increments (a, b, c) of R = Rz(c)·Ry(b)·Rx(a)·R0 have the left angular rate
+  // ω = E·(ȧ, ḃ, ċ), E = [Rz(c)Ry(b)e_x, Rz(c)e_y, e_z].
+  {
+    Eigen::MatrixXd T = Eigen::MatrixXd::Zero(L, L);
+    for (Eigen::Index k = 0; k < L; ++k) T(k, k) = scales[est_idx[static_cast<std::size_t>(k)]];
+    for (int g = 0; g < 2; ++g) {
+      const double* inc = g == 0 ? rm.ee : rm.map;
+      const std::size_t first = n_dh + static_cast<std::size_t>(g * kPoseSize) + 3;
+      const Eigen::Matrix3d Rz = Eigen::AngleAxisd(inc[5], Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      const Eigen::Matrix3d Ry = Eigen::AngleAxisd(inc[4], Eigen::Vector3d::UnitY()).toRotationMatrix();
+      Eigen::Matrix3d E;
+      E.col(0) = Rz * Ry * Eigen::Vector3d::UnitX();
+      E.col(1) = Rz * Eigen::Vector3d::UnitY();
+      E.col(2) = Eigen::Vector3d::UnitZ();
+      // Rows/columns of the estimated rotation components of this pose (all or none in practice;
+      // a user-fixed component keeps its row of E only where its partners are estimated).
+      for (int i = 0; i < 3; ++i) {
+        const auto ri = std::find(est_idx.begin(), est_idx.end(), first + static_cast<std::size_t>(i));
+        if (ri == est_idx.end()) continue;
+        for (int j = 0; j < 3; ++j) {
+          const auto cj = std::find(est_idx.begin(), est_idx.end(), first + static_cast<std::size_t>(j));
+          if (cj == est_idx.end()) continue;
+          T(ri - est_idx.begin(), cj - est_idx.begin()) = E(i, j) * kAngleScale;
+        }
+      }
+    }
+    result.covariance = T * cov * T.transpose();
+    result.covariance_names = est_names;
+  }
+  // Statistical identifiability against the accuracy targets.
+  std::vector<double> targets(names.size());
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    targets[k] = units[k] == "m" ? options.target_length_m : units[k] == "rad" ? options.target_angle_rad : options.target_px;
+  }
+  Eigen::MatrixXd weak_v(L, 0);
+  {
+    Eigen::VectorXd d(L);
+    for (Eigen::Index k = 0; k < L; ++k) d(k) = 1.0 / targets[est_idx[static_cast<std::size_t>(k)]];
+    const Eigen::MatrixXd Ct = d.asDiagonal() * result.covariance * d.asDiagonal();
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (Ct + Ct.transpose()));
+    for (Eigen::Index k = L - 1; k >= 0; --k) {
+      const double sig = std::sqrt(std::max(0.0, es.eigenvalues()(k)));
+      if (3 * sig <= 1) break;
+      WeakDirection w;
+      w.sigma_target = sig;
+      w.direction = es.eigenvectors().col(k);
+      const Eigen::Index big = [&] {
+        Eigen::Index i;
+        w.direction.cwiseAbs().maxCoeff(&i);
+        return i;
+      }();
+      if (w.direction(big) < 0) w.direction = -w.direction;
+      w.description = describeDirection(w.direction, est_names);
+      result.weak_directions.push_back(w);
+      weak_v.conservativeResize(Eigen::NoChange, weak_v.cols() + 1);
+      weak_v.col(weak_v.cols() - 1) = w.direction * sig;
+    }
+  }
+
   // Parameter table: start/estimate in SI; pose rotations as increments about the frame axes.
   std::vector<double> start(names.size()), value(names.size());
   for (std::size_t k = 0; k < n_dh; ++k) {
@@ -628,8 +704,16 @@ IdentificationResult identifyKinematics(const IdentificationProblem& problem, co
     p.estimate = value[k];
     p.estimated = estimated[k];
     p.reason = reason[k];
+    p.target = targets[k];
     if (estimated[k]) {
       p.sigma = std::sqrt(std::max(0.0, cov(static_cast<Eigen::Index>(e), static_cast<Eigen::Index>(e)))) * scales[k];
+      p.within_target = 3 * p.sigma <= p.target;
+      if (!p.within_target && weak_v.cols() > 0) {
+        // The weak combination that carries most of this parameter's variance.
+        Eigen::Index w;
+        weak_v.row(static_cast<Eigen::Index>(e)).cwiseAbs().maxCoeff(&w);
+        p.weak_direction = static_cast<int>(w);
+      }
       ++e;
     } else {
       p.absorbed_into = ana.absorbed_into[k];

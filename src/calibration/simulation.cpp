@@ -1,5 +1,7 @@
 #include "armcal/calibration/simulation.hpp"
 
+#include "armcal/calibration/pose_selection.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -106,13 +108,32 @@ SimulationPlan planSimulation(const SimulationOptions& o) {
   std::mt19937_64 rng(o.seed);
   SimulationPlan plan;
   plan.truth = perturbRobotModel(o.nominal, o.length_deviation, o.angle_deviation, rng);
+  if (o.candidates < 0) throw InputError("--candidates: expected 0 or more, got " + std::to_string(o.candidates));
+  const bool planned = o.candidates > o.poses;
   const std::size_t total = static_cast<std::size_t>(o.poses + o.held_out);
-  const auto qs = sampleVisibleConfigurations(plan.truth, o.camera, o.map, o.ee_T_cam, o.base_T_map, o.view, total,
-                                              rng, o.max_trials, &plan.trials);
-  if (qs.size() < total) {
-    throw NotFoundError("simulation: only " + std::to_string(qs.size()) + " of " + std::to_string(total) +
+  const std::size_t drawn = planned ? static_cast<std::size_t>(o.candidates + o.held_out) : total;
+  auto qs = sampleVisibleConfigurations(plan.truth, o.camera, o.map, o.ee_T_cam, o.base_T_map, o.view, drawn, rng,
+                                        o.max_trials, &plan.trials);
+  if (qs.size() < drawn) {
+    throw NotFoundError("simulation: only " + std::to_string(qs.size()) + " of " + std::to_string(drawn) +
                         " joint configurations see the map after " + std::to_string(plan.trials) +
-                        " trials; move the map (base_T_map) or relax the view criteria");
+                        " trials; move the map (base_T_map) or relax the view criteria" +
+                        (planned ? " (or ask for fewer --candidates)" : ""));
+  }
+  if (planned) {
+    // The user plans with what they know: the nominal model and the readings' resolution.
+    std::vector<Eigen::VectorXd> cand(qs.begin(), qs.begin() + o.candidates);
+    for (auto& q : cand) q = quantiseJoints(q, o.joint_quantum);
+    PoseSelectionOptions so;
+    so.count = static_cast<std::size_t>(o.poses);
+    so.joint_sigma = o.joint_quantum / std::sqrt(12.0);
+    so.random_trials = 0;
+    const PoseSelection sel = selectPoses(o.nominal, o.camera, o.map, o.ee_T_cam, o.base_T_map, cand, so);
+    std::vector<Eigen::VectorXd> chosen;
+    for (std::size_t i : sel.chosen) chosen.push_back(qs[i]);
+    for (std::size_t i = static_cast<std::size_t>(o.candidates); i < qs.size(); ++i) chosen.push_back(qs[i]);
+    qs = std::move(chosen);
+    plan.planned_o1 = sel.o1;
   }
   RobotData data(plan.truth);
   double sum_all = 0, sum_ho = 0, max_ho = 0, max_all = 0;

@@ -22,7 +22,9 @@ struct World {
   SimulationPlan plan;
 };
 
-World makeWorld(int poses, int held_out, std::uint64_t seed) {
+/// candidates > poses: calibration samples planned by O1 among that many (the default);
+/// 0: random (the small worlds of the derivative and failure tests).
+World makeWorld(int poses, int held_out, std::uint64_t seed, int candidates = 400) {
   World w;
   w.options.nominal = phantomxReactor();
   w.options.camera = paperBaslerCamera();
@@ -30,6 +32,7 @@ World makeWorld(int poses, int held_out, std::uint64_t seed) {
   w.options.poses = poses;
   w.options.held_out = held_out;
   w.options.seed = seed;
+  w.options.candidates = candidates;
   w.plan = planSimulation(w.options);
   return w;
 }
@@ -81,8 +84,28 @@ Pose dhRow(const DhJoint& j) {
   return T;
 }
 
+/// The truth in the identifiable parametrisation: the same solver on exact corners at the TRUE
+/// joint angles, the unidentifiable parameters held at nominal (as `armcal identify` reports it).
+IdentificationResult identifiableTruth(const World& w, const IdentificationProblem& p) {
+  IdentificationProblem exact = p;
+  exact.samples.clear();
+  for (std::size_t i = 0; i < w.plan.samples.size(); ++i) {
+    const auto& s = w.plan.samples[i];
+    if (s.held_out) continue;
+    IdentificationSample is;
+    is.name = "s" + std::to_string(i);
+    is.q = s.q_true;
+    is.observation = projectMap(w.options.map, w.options.camera, s.base_T_cam.inverse() * w.options.base_T_map);
+    exact.samples.push_back(is);
+  }
+  IdentificationOptions o;
+  o.loss = RobustLoss::kNone;
+  return identifyKinematics(exact, o);
+}
+
 TEST(Identification, RecoversTheTrueArmFromQuantisedReadings) {
-  const World w = makeWorld(40, 20, 7);
+  const World w = makeWorld(40, 20, 7);  // calibration samples planned by O1 (the simulator's default)
+  ASSERT_GT(w.plan.planned_o1, 0);
   const auto cal = observe(w, false, 0.1, 11);
   const auto held = observe(w, true, 0.1, 12);
   const IdentificationProblem p = problemFor(w, cal);
@@ -110,43 +133,75 @@ TEST(Identification, RecoversTheTrueArmFromQuantisedReadings) {
   EXPECT_GT(r.observability.o1, 0);
   EXPECT_TRUE(std::isfinite(r.observability.condition_number));
 
-  // Identifiable DH parameters against the truth: directly, and b2 against b2+b3+b4 (parallel axes).
+  // The identifiable truth, itself checked against closed forms: a, α and θ2..θ4 are the raw truth,
+  // b2 carries b2+b3+b4 (parallel axes), base_T_map absorbs joint 1's θ offset and b
+  // ((Rz(Δθ1)·Tz(Δb1))⁻¹·base_T_map), ee_T_cam absorbs joint 5's row (row5(nominal)⁻¹·row5(true)·ee_T_cam).
+  const IdentificationResult tr = identifiableTruth(w, p);
+  ASSERT_TRUE(tr.converged) << tr.message;
+  EXPECT_LT(tr.rms_px, 0.01);  // the held parameters absorb the truth up to the axes' non-parallelism
   const RobotModel& t = w.plan.truth;
   const RobotModel& nom = w.options.nominal;
-  for (int i : {1, 2, 3}) {  // joints 2..4: theta offsets
+  // (Exact up to the true axes' slight non-parallelism: within 6 % of the targets.)
+  const double lt = 1e-5, at = 5e-5;
+  for (int i = 0; i < 4; ++i) {
     const std::string j = "q" + std::to_string(i + 1);
-    EXPECT_NEAR(param(r, j + ".theta_offset").estimate, t.joints[i].theta_offset, 0.05 * kDeg) << j;
+    EXPECT_NEAR(param(tr, j + ".a").estimate, t.joints[i].a, lt) << j;
+    EXPECT_NEAR(param(tr, j + ".alpha").estimate, t.joints[i].alpha, at) << j;
+    if (i > 0) EXPECT_NEAR(param(tr, j + ".theta_offset").estimate, t.joints[i].theta_offset, at) << j;
   }
-  for (int i : {0, 1, 2, 3}) {
-    const std::string j = "q" + std::to_string(i + 1);
-    EXPECT_NEAR(param(r, j + ".a").estimate, t.joints[i].a, 0.2e-3) << j;
-    EXPECT_NEAR(param(r, j + ".alpha").estimate, t.joints[i].alpha, 0.05 * kDeg) << j;
-  }
-  const double b_sum_true = t.joints[1].b + (t.joints[2].b - nom.joints[2].b) + (t.joints[3].b - nom.joints[3].b);
-  EXPECT_NEAR(param(r, "q2.b").estimate, b_sum_true, 0.2e-3);
-
-  // base_T_map absorbs joint 1's theta offset and b: base_T_map_eq = (Rz(Δθ1)·Tz(Δb1))⁻¹·base_T_map.
+  EXPECT_NEAR(param(tr, "q2.b").estimate,
+              t.joints[1].b + (t.joints[2].b - nom.joints[2].b) + (t.joints[3].b - nom.joints[3].b), lt);
   Pose D = Pose::Identity();
   D.linear() = Eigen::AngleAxisd(t.joints[0].theta_offset - nom.joints[0].theta_offset, Eigen::Vector3d::UnitZ())
                    .toRotationMatrix();
   D.translation() = Eigen::Vector3d(0, 0, t.joints[0].b - nom.joints[0].b);
   const Pose map_eq = D.inverse() * w.options.base_T_map;
-  // The two poses are the weakest-determined unknowns (σ ≈ 0.1–0.3 mm, 0.005–0.02° here: the
-  // map distance and the camera roll); they are checked at 0.5 mm / 0.1°, and against their σ.
-  EXPECT_LT((r.base_T_map.translation() - map_eq.translation()).norm(), 0.5e-3);
-  EXPECT_LT(rotationAngleBetween(r.base_T_map.linear(), map_eq.linear()), 0.1 * kDeg);
-  for (int k = 0; k < 3; ++k) {
-    const char* axis[] = {"x", "y", "z"};
-    const auto& pm = param(r, std::string("base_T_map.") + axis[k]);
-    EXPECT_LT(std::abs(pm.estimate - map_eq.translation()(k)), 4 * pm.sigma + 1e-5) << pm.name;
-    const auto& pe = param(r, std::string("ee_T_cam.") + axis[k]);
-    EXPECT_LT(std::abs(pe.estimate - (dhRow(nom.joints[4]).inverse() * dhRow(t.joints[4]) * w.options.ee_T_cam).translation()(k)),
-              4 * pe.sigma + 1e-5) << pe.name;
-  }
-  // ee_T_cam absorbs joint 5's row: ee_T_cam_eq = row5(nominal)⁻¹ · row5(true) · ee_T_cam.
   const Pose ee_eq = dhRow(nom.joints[4]).inverse() * dhRow(t.joints[4]) * w.options.ee_T_cam;
-  EXPECT_LT((r.ee_T_cam.translation() - ee_eq.translation()).norm(), 0.5e-3);
-  EXPECT_LT(rotationAngleBetween(r.ee_T_cam.linear(), ee_eq.linear()), 0.1 * kDeg);
+  EXPECT_LT((tr.base_T_map.translation() - map_eq.translation()).norm(), lt);
+  EXPECT_LT(rotationAngleBetween(tr.base_T_map.linear(), map_eq.linear()), at);
+  EXPECT_LT((tr.ee_T_cam.translation() - ee_eq.translation()).norm(), lt);
+  EXPECT_LT(rotationAngleBetween(tr.ee_T_cam.linear(), ee_eq.linear()), at);
+
+  // Every parameter the analysis calls identified to the target (3σ ≤ 0.2 mm / 0.05°) is within
+  // 0.2 mm / 0.05° of the truth; every estimate is within 4σ (σ honest); and in target units
+  // the error with its weakly identifiable components removed is within the target.
+  const std::vector<std::string>& names = r.covariance_names;
+  const Eigen::Index L = static_cast<Eigen::Index>(names.size());
+  ASSERT_EQ(L, 24);
+  ASSERT_EQ(r.covariance.rows(), L);
+  Eigen::VectorXd e_target(L);
+  int within = 0;
+  for (Eigen::Index k = 0; k < L; ++k) {
+    const IdentifiedParameter& pe = param(r, names[static_cast<std::size_t>(k)]);
+    const double err = pe.estimate - param(tr, pe.name).estimate;
+    e_target(k) = err / pe.target;
+    EXPECT_NEAR(std::sqrt(r.covariance(k, k)), pe.sigma, 0.02 * pe.sigma) << pe.name;
+    EXPECT_LT(std::abs(err), 4 * pe.sigma) << pe.name;
+    if (pe.within_target) {
+      ++within;
+      EXPECT_LE(std::abs(err), pe.target) << pe.name << ": error " << err << ", sigma " << pe.sigma;
+    } else {
+      ASSERT_GE(pe.weak_direction, 0) << pe.name;
+      EXPECT_LT(pe.weak_direction, static_cast<int>(r.weak_directions.size()));
+    }
+  }
+  EXPECT_GE(within, 12) << "most parameters are identified to the target";
+  Eigen::MatrixXd P = Eigen::MatrixXd::Identity(L, L);
+  for (const WeakDirection& wd : r.weak_directions) {
+    EXPECT_GT(3 * wd.sigma_target, 1.0);
+    EXPECT_NEAR(wd.direction.norm(), 1.0, 1e-9);
+    EXPECT_LT(std::abs(wd.direction.dot(e_target)), 4 * wd.sigma_target) << wd.description;
+    P -= wd.direction * wd.direction.transpose();
+  }
+  const Eigen::VectorXd e_good = P * e_target;
+  for (Eigen::Index k = 0; k < L; ++k) EXPECT_LE(std::abs(e_good(k)), 1.0) << names[static_cast<std::size_t>(k)];
+  // The weakest combination is the camera's stand-off against the map's height (both along the
+  // mostly vertical line of sight), named as such.
+  ASSERT_FALSE(r.weak_directions.empty());
+  const std::string& weakest = r.weak_directions[0].description;
+  EXPECT_NE(weakest.find("ee_T_cam.z"), std::string::npos) << weakest;
+  EXPECT_NE(weakest.find("base_T_map.z"), std::string::npos) << weakest;
+  EXPECT_FALSE(param(r, "ee_T_cam.z").within_target);
 
   // Held-out camera positions: calibrated ≤ 1.25 × the quantisation floor, ≥ 4× better than nominal.
   std::vector<Eigen::VectorXd> q;
@@ -165,9 +220,6 @@ TEST(Identification, RecoversTheTrueArmFromQuantisedReadings) {
       << "calibrated " << cal_err.mean_position_m() * 1e3 << " mm, floor " << w.plan.floor_mean_m * 1e3 << " mm";
   EXPECT_GE(nom_err.mean_position_m(), 4 * cal_err.mean_position_m())
       << "nominal " << nom_err.mean_position_m() * 1e3 << " mm";
-  // σ are meaningful: positive and small against the tolerances.
-  EXPECT_GT(param(r, "q2.a").sigma, 0);
-  EXPECT_LT(param(r, "q2.a").sigma, 0.2e-3);
   // Held-out reprojection at the readings: the readings' quantisation dominates (~17 px with this
   // narrow lens); the calibrated model comes within 25 % of the true model there, nominal does not.
   const double true_rms = reprojectionRms(t, w.options.camera, w.options.ee_T_cam, w.options.base_T_map, held);
@@ -176,7 +228,7 @@ TEST(Identification, RecoversTheTrueArmFromQuantisedReadings) {
 }
 
 TEST(Identification, AutodiffJacobianMatchesFiniteDifferencesOfTheDoubleKinematics) {
-  const World w = makeWorld(3, 0, 3);
+  const World w = makeWorld(3, 0, 3, 0);
   const auto samples = observe(w, false, 0.0, 1);
   const RobotModel& model = w.plan.truth;
   std::vector<std::string> names;
@@ -215,7 +267,7 @@ TEST(Identification, AutodiffJacobianMatchesFiniteDifferencesOfTheDoubleKinemati
 }
 
 TEST(Identification, TooFewSamplesSaysHowManyAreNeeded) {
-  const World w = makeWorld(5, 0, 5);
+  const World w = makeWorld(5, 0, 5, 0);
   const IdentificationProblem p = problemFor(w, observe(w, false, 0.1, 1));
   try {
     identifyKinematics(p, {});
@@ -227,7 +279,7 @@ TEST(Identification, TooFewSamplesSaysHowManyAreNeeded) {
 }
 
 TEST(Identification, JointVectorLengthMismatchNamesTheSample) {
-  const World w = makeWorld(12, 0, 5);
+  const World w = makeWorld(12, 0, 5, 0);
   IdentificationProblem p = problemFor(w, observe(w, false, 0.1, 1));
   p.samples[3].q.conservativeResize(4);
   try {
@@ -239,7 +291,7 @@ TEST(Identification, JointVectorLengthMismatchNamesTheSample) {
 }
 
 TEST(Identification, IterationLimitReportsNoConvergence) {
-  const World w = makeWorld(12, 0, 5);
+  const World w = makeWorld(12, 0, 5, 0);
   const IdentificationProblem p = problemFor(w, observe(w, false, 0.1, 1));
   IdentificationOptions o;
   o.max_iterations = 1;
@@ -268,7 +320,7 @@ TEST(Identification, CrossValidationPredictsLeftOutSamples) {
 }
 
 TEST(HandEye, AllMethodsRecoverExactTransforms) {
-  const World w = makeWorld(15, 0, 21);
+  const World w = makeWorld(15, 0, 21, 0);
   std::vector<Pose> base_T_ee, cam_T_map;
   for (const auto& s : w.plan.samples) {
     base_T_ee.push_back(forwardKinematics(w.plan.truth, s.q_true));
@@ -323,6 +375,102 @@ TEST(PoseSelection, GreedyExchangeBeatsRandomSubsets) {
     kept.push_back(names[k]);
   }
   EXPECT_NEAR(observability(Jk, kept, chosen.size()).o1 / sel.o1, 1.0, 1e-6);
+}
+
+}  // namespace
+}  // namespace armcal
+
+namespace armcal {
+namespace {
+
+double maxDeviationInSigma(const IdentificationResult& a, const IdentificationResult& ref) {
+  double worst = 0;
+  for (std::size_t k = 0; k < ref.parameters.size(); ++k) {
+    if (!ref.parameters[k].estimated) continue;
+    worst = std::max(worst, std::abs(a.parameters[k].estimate - ref.parameters[k].estimate) / ref.parameters[k].sigma);
+  }
+  return worst;
+}
+
+IdentificationOptions noisyReadings(const World& w, double pixel_sigma) {
+  IdentificationOptions o;
+  o.pixel_sigma = pixel_sigma;
+  o.joint_sigma = w.options.joint_quantum / std::sqrt(12.0);
+  return o;
+}
+
+TEST(Identification, FixedParameterStaysAtItsValue) {
+  const World w = makeWorld(24, 0, 13, 0);
+  const IdentificationProblem p = problemFor(w, observe(w, false, 0.1, 3));
+  IdentificationOptions o = noisyReadings(w, 0.1);
+  o.fixed = {"q2.a", "ee_T_cam.ry"};
+  const IdentificationResult r = identifyKinematics(p, o);
+  ASSERT_TRUE(r.converged) << r.message;
+  EXPECT_EQ(r.estimated_count, 22u);
+  const IdentifiedParameter& a2 = param(r, "q2.a");
+  EXPECT_FALSE(a2.estimated);
+  EXPECT_EQ(a2.reason, "fixed by user");
+  EXPECT_EQ(a2.estimate, w.options.nominal.joints[1].a);  // exactly the start value
+  EXPECT_EQ(r.model.joints[1].a, w.options.nominal.joints[1].a);
+  EXPECT_EQ(param(r, "ee_T_cam.ry").estimate, 0.0);       // the rotation increment stays 0
+  EXPECT_EQ(std::count(r.covariance_names.begin(), r.covariance_names.end(), "q2.a"), 0);
+  // Others still move: the true a3 differs from nominal by up to 2 mm.
+  EXPECT_NE(param(r, "q3.a").estimate, w.options.nominal.joints[2].a);
+  o.fixed = {"q2.length"};
+  EXPECT_THROW(identifyKinematics(p, o), InputError);
+}
+
+TEST(Identification, RefineIntrinsicsRecoversPerturbedIntrinsics) {
+  const World w = makeWorld(40, 0, 17);
+  IdentificationProblem p = problemFor(w, observe(w, false, 0.1, 5));
+  const CameraModel truth = w.options.camera;
+  p.camera.fx *= 1.004;
+  p.camera.fy *= 0.997;
+  p.camera.cx += 20;
+  p.camera.cy -= 20;
+  IdentificationOptions o = noisyReadings(w, 0.1);
+  const IdentificationResult off = identifyKinematics(p, o);
+  o.refine_intrinsics = true;
+  const IdentificationResult r = identifyKinematics(p, o);
+  ASSERT_TRUE(r.converged) << r.message;
+  EXPECT_EQ(r.estimated_count, 28u);
+  EXPECT_LT(r.rms_px, off.rms_px);
+  const double start[4] = {p.camera.fx, p.camera.fy, p.camera.cx, p.camera.cy};
+  const double want[4] = {truth.fx, truth.fy, truth.cx, truth.cy};
+  const double got[4] = {r.camera.fx, r.camera.fy, r.camera.cx, r.camera.cy};
+  const char* name[4] = {"fx", "fy", "cx", "cy"};
+  for (int k = 0; k < 4; ++k) {
+    const IdentifiedParameter& pk = param(r, name[k]);
+    EXPECT_TRUE(pk.estimated) << name[k];
+    EXPECT_EQ(pk.estimate, got[k]);
+    EXPECT_LT(std::abs(got[k] - want[k]), 4 * pk.sigma) << name[k] << " sigma " << pk.sigma;
+    EXPECT_LT(std::abs(got[k] - want[k]), 0.25 * std::abs(start[k] - want[k])) << name[k];
+  }
+}
+
+TEST(Identification, CauchyLossDownWeightsAGrosslyWrongSample) {
+  const World w = makeWorld(40, 0, 19);
+  std::vector<IdentificationSample> samples = observe(w, false, 0.1, 7);
+  const IdentificationOptions base = noisyReadings(w, 0.1);
+  IdentificationOptions none = base, cauchy = base;
+  none.loss = RobustLoss::kNone;
+  cauchy.loss = RobustLoss::kCauchy;
+  IdentificationProblem bad = problemFor(w, samples);  // same start (hand-eye) for every fit
+  const IdentificationResult clean = identifyKinematics(bad, none);
+  ASSERT_TRUE(clean.converged) << clean.message;
+  // Sample 11's detection is garbage: every corner off by ~8 px in random directions.
+  std::mt19937 rng(3);
+  std::normal_distribution<double> n(0.0, 8.0);
+  for (auto& q : bad.samples[11].observation.q_px) q += Eigen::Vector2d(n(rng), n(rng));
+  const IdentificationResult plain = identifyKinematics(bad, none);
+  const IdentificationResult robust = identifyKinematics(bad, cauchy);
+  ASSERT_TRUE(plain.converged && robust.converged);
+  const double plain_dev = maxDeviationInSigma(plain, clean), robust_dev = maxDeviationInSigma(robust, clean);
+  std::printf("largest deviation from the clean fit: no loss %.2f sigma, Cauchy %.2f sigma\n", plain_dev, robust_dev);
+  EXPECT_GT(plain_dev, 1.0);
+  EXPECT_LT(robust_dev, 0.5 * plain_dev);
+  EXPECT_GE(robust.outlier_markers, samples[11].observation.markers() - 1);
+  EXPECT_LT(robust.outlier_markers, samples[11].observation.markers() + 2);
 }
 
 }  // namespace

@@ -31,13 +31,16 @@ struct Study {
   CameraOnArm truth_setup;  ///< The TRUE arm, mount and map placement.
 };
 
-inline Study makeStudy(int poses, std::uint64_t seed, const CameraModel& camera) {
+/// `candidates` > poses: the samples are planned by O1 among that many (the simulator's default is
+/// 400); 0: random configurations (the estimation tests' studies).
+inline Study makeStudy(int poses, std::uint64_t seed, const CameraModel& camera, int candidates = 0) {
   Study s;
   s.options.nominal = phantomxReactor();
   s.options.camera = camera;
   s.options.map = markerMapPreset("paper_a");
   s.options.poses = poses;
   s.options.seed = seed;
+  s.options.candidates = candidates;
   s.plan = planSimulation(s.options);
   s.truth_setup.robot = s.plan.truth;
   s.truth_setup.camera = camera;

@@ -45,6 +45,15 @@
 // direction are reported, and the standard deviation of every estimate comes from
 // Σ = s²·(JᵀJ)⁻¹, s² = Σr²/(m − L).
 //
+// **Statistical identifiability.** A structurally identifiable parameter can still be pinned down
+// too loosely by the data at hand (few samples, coarse joint readings, a narrow field of view).
+// With accuracy targets (default 0.2 mm, 0.05°, 1 px) every estimate is marked *within target*
+// when 3σ ≤ target, and the covariance normalised by the targets, D⁻¹ΣD⁻¹, is decomposed: its
+// eigenvectors with 3σ > 1 are the weakly identifiable combinations, reported with their
+// components (for the simulated Reactor: the map's and the camera's rotation about the vertical,
+// ee_T_cam.z against base_T_map.z, differences of the θ offsets of the parallel joints). Any
+// combination orthogonal to them is fixed to its target.
+//
 //   armcal::IdentificationProblem p{nominal_model, camera, samples, ee_T_cam0, base_T_map0};
 //   armcal::IdentificationResult r = armcal::identifyKinematics(p, {});
 //   if (!r.converged) ...;                      // r.message says why
@@ -94,6 +103,12 @@ struct IdentificationOptions {
                                          ///< angles too (errors in variables). Default 0 (exact readings).
   double rank_tolerance = 1e-6;          ///< Relative residual below which a column is dependent. Default 1e-6.
   std::vector<std::string> fixed;        ///< More parameter names to hold at their start values.
+  /// Accuracy targets of the statistical identifiability test: an estimated parameter is
+  /// *identified to the target* when 3σ ≤ its target; directions of the target-normalised
+  /// covariance with 3σ > 1 are reported as weakly identifiable combinations.
+  double target_length_m = 0.2e-3;               ///< Lengths. Default 0.2 mm.
+  double target_angle_rad = 0.05 * M_PI / 180;   ///< Angles. Default 0.05°.
+  double target_px = 1.0;                        ///< Intrinsics. Default 1 px.
   int max_iterations = 100;              ///< Levenberg–Marquardt iterations. Default 100.
   int threads = 1;                       ///< Ceres threads. Default 1.
   /// False with the reason in *error for out-of-range values.
@@ -110,6 +125,21 @@ struct IdentifiedParameter {
   bool estimated = true;       ///< False when held fixed (unidentifiable or user-fixed).
   std::string reason;          ///< Why it was fixed: "unidentifiable", "fixed by user", "intrinsics not refined".
   std::string absorbed_into;   ///< For unidentifiable ones: "base_T_map.rz (-1), ..." (SI coefficients).
+  double target = 0;           ///< Accuracy target, same unit (IdentificationOptions::target_*).
+  /// Estimated and 3σ ≤ target: identified to the target. False for weakly identifiable ones.
+  bool within_target = false;
+  /// For weakly identifiable ones: index into IdentificationResult::weak_directions of the weak
+  /// combination carrying most of its variance (-1 otherwise).
+  int weak_direction = -1;
+};
+
+/// A weakly identifiable combination: an eigenvector of the target-normalised covariance
+/// D⁻¹ Σ D⁻¹ (D = diag(targets)) whose 3σ exceeds 1, i.e. a direction the data do not fix to the
+/// accuracy target although it is structurally identifiable.
+struct WeakDirection {
+  double sigma_target = 0;     ///< σ along the unit direction, in target units (> 1/3).
+  Eigen::VectorXd direction;   ///< Unit vector over covariance_names (target units).
+  std::string description;     ///< Largest components, e.g. "+0.69·ee_T_cam.rz −0.66·base_T_map.rz".
 };
 
 /// Summary of the scaled Jacobian at the solution.
@@ -139,6 +169,17 @@ struct IdentificationResult {
   double max_px = 0;               ///< Largest corner reprojection error, px.
   std::size_t outlier_markers = 0; ///< Markers whose RMS error exceeds 3 × loss scale.
   double initial_rms_px = 0;       ///< RMS at the start, px.
+  /// Names of the estimated parameters, in the order of `covariance` (a subset of `parameters`).
+  std::vector<std::string> covariance_names;
+  /// L×L covariance of the estimated parameters, SI units (m, rad, px), in the *local*
+  /// parametrisation about the estimate: DH values; pose translations (m, in the parent frame:
+  /// ee for ee_T_cam, base for base_T_map); pose rotations as a rotation vector δω applied on the
+  /// left, R = Exp(δω)·R_estimate (rad, about the parent frame's axes); intrinsics (px).
+  /// The diagonal's rotation entries equal the σ² of the increments rx, ry, rz to first order.
+  Eigen::MatrixXd covariance;
+  /// Weakly identifiable combinations, weakest first (empty when every estimated parameter and
+  /// combination is fixed to its target at 3σ).
+  std::vector<WeakDirection> weak_directions;
   double seconds = 0;              ///< Wall time of the solve.
 };
 

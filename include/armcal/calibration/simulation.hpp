@@ -4,7 +4,9 @@
 // seeded: ±2 mm on every b and a, ±1° on every θ offset and α by default), mounts a camera on its
 // end-effector (`ee_T_cam`), fixes a marker map in the world (`base_T_map`), and samples joint
 // configurations uniformly within the joint limits, keeping those from which the camera sees the map
-// well (map_observation.hpp, ViewCriteria). Joint *readings* are the true angles quantised like the
+// well (map_observation.hpp, ViewCriteria) — by default the calibration samples are the `poses`
+// of 400 such candidates that maximise the observability index O1 (pose_selection.hpp), the
+// held-out ones random. Joint *readings* are the true angles quantised like the
 // Dynamixel AX-12 servos of the PhantomX Reactor: 300° / 1024 steps = 0.293°. Images are rendered by
 // the project's renderer (module sim) with blur and noise; the dataset and its truth files are written
 // in the same format as a real capture (docs/formats/dataset.md).
@@ -70,6 +72,12 @@ struct SimulationOptions {
     return r;
   }();                             ///< Rendering (blur 0.8 px, noise σ 2 grey levels by default).
   long max_trials = 5000000;       ///< Give up after this many rejected configurations.
+  /// Planned capture (issue item 5): draw this many visible candidate configurations and choose the
+  /// `poses` calibration samples among them by O1 (selectPoses, with the *nominal* model, the
+  /// mount and map placement above, σ_px 0.2 and the readings' σ_q = joint_quantum/√12), as a user
+  /// planning the capture with `armcal plan-poses` would. Held-out samples are drawn at random.
+  /// 0 (or ≤ poses): the calibration samples are random too. Default 400.
+  int candidates = 400;
 };
 
 /// One simulated sample.
@@ -88,6 +96,7 @@ struct SimulationPlan {
   double floor_mean_m = 0;   ///< Held-out (or all, when none) mean |true model at readings − truth|, m.
   double floor_max_m = 0;    ///< ... max, m.
   double floor_all_mean_m = 0;  ///< Mean over all samples, m.
+  double planned_o1 = 0;     ///< O1 of the chosen calibration samples (0 when not planned).
 };
 
 /// A copy of `nominal` with every θ offset and α moved by U(−angle, angle) and every b and a by
