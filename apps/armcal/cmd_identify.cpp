@@ -31,6 +31,10 @@ struct Options {
 };
 
 constexpr double kDeg = M_PI / 180;
+constexpr int kIdentificationFormatVersion = 2;  // 2: model_covariance, weak directions, targets
+constexpr const char* kCovarianceParametrisation =
+    "SI units (m, rad, px); DH values; ee_T_cam / base_T_map translations in the ee / base frame; their rotations "
+    "as left rotation vectors, R = Exp(w) * R_estimate, about the ee / base axes";
 
 struct Truth {
   bool have = false;
@@ -188,7 +192,8 @@ int run(const Options& o) {
       row.push_back(eq ? Cell(shown(eq_truth[k], p.unit)) : Cell());
       row.push_back(eq ? Cell(shown(p.estimate - eq_truth[k], p.unit)) : Cell());
     }
-    row.push_back(p.estimated ? std::string("estimated")
+    row.push_back(p.estimated ? (p.within_target ? std::string("estimated, within target")
+                                                 : "estimated, weak (combination W" + std::to_string(p.weak_direction + 1) + ")")
                               : p.reason + (p.absorbed_into.empty() ? "" : " -> absorbed into " + p.absorbed_into));
     pt.addRow(row);
   }
@@ -198,7 +203,16 @@ int run(const Options& o) {
     pt.addNote("truth_identifiable: the truth expressed with the unidentifiable parameters held at their nominal "
                "values (the same solver on exact corners at the true joint angles).");
   }
+  pt.addNote("within target: 3 sigma <= target (0.2 mm, 0.05 deg, 1 px); weak: structurally identifiable but the data fix "
+             "it less well, along the combinations W listed below.");
   std::cout << pt.toText() << "\n";
+  Table wt("Weakly identifiable combinations (3 sigma > target; unit vectors in target units)");
+  wt.addColumn("combination").addColumn("3 sigma", "targets", 2).addColumn("direction");
+  for (std::size_t k = 0; k < r.weak_directions.size(); ++k) {
+    wt.addRow({"W" + std::to_string(k + 1), 3 * r.weak_directions[k].sigma_target, r.weak_directions[k].description});
+  }
+  wt.addNote("Every combination orthogonal to these is fixed within its target at 3 sigma.");
+  if (!r.weak_directions.empty()) std::cout << wt.toText() << "\n";
 
   char obs_line[512];
   std::snprintf(obs_line, sizeof(obs_line),
@@ -263,16 +277,24 @@ int run(const Options& o) {
     YAML::Emitter y;
     y.SetDoublePrecision(15);
     y << YAML::BeginMap << YAML::Key << "format" << YAML::Value << "armcal.identification" << YAML::Key
-      << "format_version" << YAML::Value << 1 << YAML::Key << "robot" << YAML::Value << robot_out.filename().string();
+      << "format_version" << YAML::Value << kIdentificationFormatVersion << YAML::Key << "robot" << YAML::Value
+      << robot_out.filename().string();
     for (const auto& [key, T] : {std::pair<const char*, const Pose*>{"ee_T_cam", &r.ee_T_cam}, {"base_T_map", &r.base_T_map}}) {
       y << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
       for (double v : poseToRowMajor(*T)) y << v;
       y << YAML::EndSeq;
     }
+    y << YAML::Key << "model_covariance" << YAML::Value << YAML::BeginMap;
+    y << YAML::Key << "parametrisation" << YAML::Value << kCovarianceParametrisation;
+    y << YAML::Key << "parameters" << YAML::Value << YAML::Flow << r.covariance_names;
+    y << YAML::Key << "matrix" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (Eigen::Index i = 0; i < r.covariance.rows(); ++i)
+      for (Eigen::Index k = 0; k < r.covariance.cols(); ++k) y << r.covariance(i, k);
+    y << YAML::EndSeq << YAML::EndMap;
     y << YAML::EndMap;
     writeTextAtomically(out / "identification.yaml", std::string(y.c_str()) + "\n", policy);
   }
-  nlohmann::json doc = jsonDocument("armcal.identification", 1);
+  nlohmann::json doc = jsonDocument("armcal.identification", kIdentificationFormatVersion);
   doc["dataset"] = fs::absolute(ds.folder).string();
   doc["robot_calibrated"] = robot_out.filename().string();
   doc["ee_T_cam"] = poseToRowMajor(r.ee_T_cam);
@@ -305,10 +327,23 @@ int run(const Options& o) {
     const auto& p = r.parameters[k];
     nlohmann::json j = {{"name", p.name}, {"unit", p.unit}, {"start", p.start}, {"estimate", p.estimate},
                         {"sigma", p.sigma}, {"estimated", p.estimated}, {"reason", p.reason},
-                        {"absorbed_into", p.absorbed_into}};
+                        {"absorbed_into", p.absorbed_into}, {"target", p.target},
+                        {"within_target", p.within_target}, {"weak_direction", p.weak_direction}};
     if (k < raw_truth.size()) j["truth"] = raw_truth[k];
     if (k < eq_truth.size()) j["truth_identifiable"] = eq_truth[k];
     doc["parameters"].push_back(j);
+  }
+  doc["weak_directions"] = nlohmann::json::array();
+  for (const auto& w : r.weak_directions) {
+    doc["weak_directions"].push_back({{"sigma_target", w.sigma_target}, {"description", w.description},
+                                      {"direction", std::vector<double>(w.direction.data(), w.direction.data() + w.direction.size())}});
+  }
+  {
+    std::vector<double> flat;
+    for (Eigen::Index i = 0; i < r.covariance.rows(); ++i)
+      for (Eigen::Index k = 0; k < r.covariance.cols(); ++k) flat.push_back(r.covariance(i, k));
+    doc["model_covariance"] = {{"parametrisation", kCovarianceParametrisation}, {"parameters", r.covariance_names},
+                               {"matrix", flat}};
   }
   doc["skipped"] = nlohmann::json::array();
   for (const auto& [n, why_s] : skipped) doc["skipped"].push_back({{"sample", n}, {"reason", why_s}});
@@ -322,7 +357,7 @@ int run(const Options& o) {
   doc["validation"] = {{"samples", held.empty() ? "calibration" : "held_out"}, {"reference", ref_name},
                        {"nominal", errJson(e_nom)}, {"calibrated", errJson(e_cal)}};
   if (use_truth) doc["validation"]["true_model"] = errJson(e_true);
-  doc["tables"] = {pt.toJson(), vt.toJson(), het.toJson()};
+  doc["tables"] = {pt.toJson(), vt.toJson(), het.toJson(), wt.toJson()};
   writeJsonAtomically(out / "identification.json", doc, policy);
   writeTextAtomically(out / "parameters.csv", pt.toCsv(), policy);
   writeTextAtomically(out / "validation.csv", vt.toCsv(), policy);
@@ -345,8 +380,12 @@ const bool registered = armcal::cli::registerCommand(
           "or --joint-sigma-deg). Prints estimates +- sigma (and the truth for simulated datasets), the\n"
           "condition number and O1, k-fold cross-validation, and the camera pose error of the nominal vs\n"
           "calibrated model on held-out samples.\n"
+          "Each estimate is marked 'within target' when 3 sigma <= 0.2 mm / 0.05 deg / 1 px; the weakly\n"
+          "identifiable combinations (covariance eigenvectors in target units with 3 sigma > 1) are listed.\n"
           "Writes OUT/robot_calibrated.yaml (the input robot's format and units), identification.yaml\n"
-          "(ee_T_cam, base_T_map), identification.json, parameters.csv, validation.csv.\n"
+          "(ee_T_cam, base_T_map and the parameter covariance, which `armcal estimate --hand-eye` reads to\n"
+          "propagate the model's uncertainty into the joint sigmas), identification.json, parameters.csv,\n"
+          "validation.csv.\n"
           "Exit 5 when the solver does not converge (nothing is written).\n\n"
           "Examples:\n"
           "  armcal identify sim_reactor -o sim_reactor/calibrated\n"

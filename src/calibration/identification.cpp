@@ -594,6 +594,22 @@ IdentificationResult identifyKinematics(const IdentificationProblem& problem, co
     Je.col(static_cast<Eigen::Index>(k)) = J.col(static_cast<Eigen::Index>(est_idx[k])) * scales[est_idx[k]];
     est_names.push_back(names[est_idx[k]]);
   }
+  // The robust loss's weights at the solution (IRLS: ρ'(s) of each marker's squared residual s):
+  // a marker the loss down-weights must not inflate s² nor add information (as Ceres' own
+  // covariance does with a loss function).
+  Eigen::VectorXd r_w = r;
+  for (std::size_t c = 0; c < rm.costs.size(); ++c) {
+    const Eigen::Index row0 = static_cast<Eigen::Index>(8 * c);
+    const double sq = r.segment(row0, 8).squaredNorm();
+    const double a2 = loss_scale * loss_scale;
+    double w = 1;
+    if (options.loss == RobustLoss::kHuber && sq > a2) w = loss_scale / std::sqrt(sq);
+    if (options.loss == RobustLoss::kCauchy) w = 1.0 / (1.0 + sq / a2);
+    const double sw = std::sqrt(w);
+    r_w.segment(row0, 8) *= sw;
+    Je.middleRows(row0, 8) *= sw;
+    Jq.middleRows(row0, 8) *= sw;
+  }
   // Marginal information of the model parameters, sample by sample (Schur complement of the δq).
   // J, Jq are already weighted by 1/σ_px, so sampleInformation gets σ_px = 1.
   Eigen::MatrixXd info = Eigen::MatrixXd::Zero(L, L);
@@ -611,7 +627,7 @@ IdentificationResult identifyKinematics(const IdentificationProblem& problem, co
   result.observability = observabilityFromInformation(info, est_names, problem.samples.size());
   // Covariance s²·info⁻¹ (scaled units), s² = χ²/(m − L) (the δq and their priors cancel out).
   const double dof = static_cast<double>(m) - static_cast<double>(L);
-  const double s2 = dof > 0 ? (r.squaredNorm() + prior_sq) / dof : 0;
+  const double s2 = dof > 0 ? (r_w.squaredNorm() + prior_sq) / dof : 0;
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (info + info.transpose()));
   Eigen::VectorXd inv = eig.eigenvalues();
   for (Eigen::Index i = 0; i < inv.size(); ++i) inv(i) = inv(i) > 0 ? 1.0 / inv(i) : 0;

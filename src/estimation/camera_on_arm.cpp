@@ -32,6 +32,7 @@ CameraOnArm loadCameraOnArm(const std::string& robot, const std::filesystem::pat
   const HandEye he = loadHandEye(hand_eye);
   s.ee_T_cam = he.ee_T_cam;
   s.base_T_map = he.base_T_map;
+  s.model_covariance = he.model_covariance;
   s.validate("camera-on-arm setup");
   return s;
 }

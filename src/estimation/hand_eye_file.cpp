@@ -43,6 +43,24 @@ HandEye loadHandEye(const std::filesystem::path& path) {
   if (root["format"]) he.source_format = yamlString(root, "format", where);
   he.ee_T_cam = readPose(root, "ee_T_cam", where);
   he.base_T_map = readPose(root, "base_T_map", where);
+  if (root["model_covariance"]) {
+    const YAML::Node c = root["model_covariance"];
+    const std::string field = where + ": field 'model_covariance'";
+    if (!c.IsMap() || !c["parameters"] || !c["parameters"].IsSequence()) {
+      throw InputError(field + ": expected a mapping with 'parameters' (names) and 'matrix' (row-major numbers)");
+    }
+    for (const auto& n : c["parameters"]) he.model_covariance.parameters.push_back(n.as<std::string>());
+    const std::size_t L = he.model_covariance.parameters.size();
+    const std::vector<double> m = yamlDoubles(c, "matrix", static_cast<int>(L * L), field);
+    Eigen::MatrixXd C(static_cast<Eigen::Index>(L), static_cast<Eigen::Index>(L));
+    for (std::size_t i = 0; i < L; ++i)
+      for (std::size_t j = 0; j < L; ++j) C(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = m[i * L + j];
+    if (!C.allFinite() || (C - C.transpose()).cwiseAbs().maxCoeff() > 1e-9 * std::max(1e-300, C.cwiseAbs().maxCoeff()) ||
+        (C.diagonal().array() < 0).any()) {
+      throw InputError(field + ": the matrix must be finite and symmetric with a non-negative diagonal");
+    }
+    he.model_covariance.covariance = C;
+  }
   return he;
 }
 

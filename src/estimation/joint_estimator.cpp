@@ -8,6 +8,7 @@
 #include <limits>
 #include <memory>
 
+#include "armcal/calibration/identification.hpp"
 #include "armcal/core/error.hpp"
 #include "armcal/kinematics/forward_kinematics.hpp"
 #include "armcal/kinematics/numeric_ik.hpp"
@@ -345,6 +346,42 @@ JointEstimate estimateJoints(const std::vector<MarkerDetection>& markers, const 
     est.covariance = s2 * lu.inverse();
   } else {
     est.covariance = Eigen::MatrixXd::Constant(n, n, std::numeric_limits<double>::infinity());
+  }
+  // The calibrated model's own uncertainty, to first order: the refined q moves by
+  // δq = −(JᵀJ)⁻¹Jᵀ·J_θ·δθ when the model parameters θ move by δθ, so Σ_q += G·Σ_θ·Gᵀ.
+  est.model_covariance = Eigen::MatrixXd::Zero(n, n);
+  if (!setup.model_covariance.empty() && est.covariance.allFinite()) {
+    const ModelCovariance& mc = setup.model_covariance;
+    IdentificationSample sample;
+    sample.q = est.q;
+    for (const MarkerDetection& d : markers) {
+      if (!std::binary_search(est.map_pose.used_ids.begin(), est.map_pose.used_ids.end(), d.id)) continue;
+      const auto map_p = setup.map.cornersInMap(static_cast<std::size_t>(d.map_index));
+      sample.observation.marker_ids.push_back(d.id);
+      for (int c = 0; c < 4; ++c) {
+        sample.observation.map_p.push_back(map_p[c]);
+        sample.observation.q_px.push_back(d.corners_px[c]);
+      }
+    }
+    std::vector<std::string> names;
+    Eigen::MatrixXd Jq;
+    // Columns scaled to 1 mm, 1 mrad, 1 px (scaledJacobian); the pose columns are rotation
+    // vectors on the left about the given poses — the covariance's parametrisation.
+    const Eigen::MatrixXd Jall = scaledJacobian(model, setup.camera, setup.ee_T_cam, setup.base_T_map, {sample}, true,
+                                                &names, &Jq);
+    Eigen::MatrixXd Jt(Jall.rows(), static_cast<Eigen::Index>(mc.parameters.size()));
+    for (std::size_t k = 0; k < mc.parameters.size(); ++k) {
+      const auto it = std::find(names.begin(), names.end(), mc.parameters[k]);
+      if (it == names.end()) {
+        throw InputError("model covariance: parameter '" + mc.parameters[k] + "' is not a parameter of robot '" +
+                         model.name + "' (a covariance from another model?)");
+      }
+      const bool pixel = *it == "fx" || *it == "fy" || *it == "cx" || *it == "cy";
+      Jt.col(static_cast<Eigen::Index>(k)) = Jall.col(it - names.begin()) / (pixel ? 1.0 : 1e-3);
+    }
+    const Eigen::MatrixXd G = (Jq.transpose() * Jq).ldlt().solve(Jq.transpose() * Jt);
+    est.model_covariance = G * mc.covariance * G.transpose();
+    est.covariance += est.model_covariance;
   }
   est.sigma = est.covariance.diagonal().cwiseSqrt();
   est.status = EstimateStatus::kOk;

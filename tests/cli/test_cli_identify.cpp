@@ -12,7 +12,9 @@
 #include <string>
 
 #include "armcal/calibration/dataset.hpp"
+#include "armcal/camera/camera_io.hpp"
 #include "armcal/core/atomic_file.hpp"
+#include "armcal/estimation/hand_eye_file.hpp"
 #include "armcal/kinematics/robot_model.hpp"
 #include "support/cli_run.hpp"
 #include "support/test_support.hpp"
@@ -63,9 +65,10 @@ void simulateThenIdentifyMeetsTheTargets() {
   EXPECT_LE(cal, 1.25 * floor) << "calibrated " << cal * 1e3 << " mm, floor " << floor * 1e3 << " mm";
   EXPECT_GE(nom, 4 * cal) << "nominal " << nom * 1e3 << " mm";
 
-  // Identifiable DH parameters within 0.2 mm / 0.05°: against the truth expressed with the
-  // unidentifiable ones at nominal, and — for those no unidentifiable one is absorbed into —
-  // against the raw truth of robot_true.yaml directly.
+  // Every parameter the identifiability analysis calls identified to the target (3σ ≤ 0.2 mm /
+  // 0.05°) within 0.2 mm / 0.05° of the truth expressed with the unidentifiable ones at nominal —
+  // and, for those no unidentifiable one is absorbed into, of the raw truth of robot_true.yaml;
+  // every estimate within 4σ of it (σ honest); the weak ones tied to a named weak combination.
   const armcal::RobotModel true_arm = armcal::loadRobotModel(*dir_ / "robot_true.yaml");
   std::map<std::string, double> raw;
   for (int i = 0; i < true_arm.dof(); ++i) {
@@ -75,28 +78,55 @@ void simulateThenIdentifyMeetsTheTargets() {
     raw[jt.name + ".alpha"] = jt.alpha;
   }
   std::vector<std::string> unidentifiable;
-  int dh_checked = 0;
+  int within = 0, estimated = 0;
+  const auto& weak = j["weak_directions"];
   for (const auto& p : j["parameters"]) {
     const std::string name = p["name"];
-    const bool is_pose = name.rfind("ee_T_cam", 0) == 0 || name.rfind("base_T_map", 0) == 0;
     if (!p["estimated"].get<bool>()) {
       unidentifiable.push_back(name);
       EXPECT_FALSE(p["absorbed_into"].get<std::string>().empty()) << name;
       continue;
     }
-    if (is_pose) continue;
-    const double tol = p["unit"] == "m" ? 0.2e-3 : 0.05 * M_PI / 180;
+    ++estimated;
     ASSERT_TRUE(p.contains("truth_identifiable")) << name;
-    EXPECT_NEAR(p["estimate"].get<double>(), p["truth_identifiable"].get<double>(), tol) << name;
-    if (raw.count(name)) {
-      EXPECT_NEAR(p["estimate"].get<double>(), raw[name], tol) << name << " vs robot_true.yaml";
+    const double err = p["estimate"].get<double>() - p["truth_identifiable"].get<double>();
+    const double sigma = p["sigma"], target = p["target"];
+    EXPECT_DOUBLE_EQ(target, p["unit"] == "m" ? 0.2e-3 : 0.05 * M_PI / 180) << name;
+    EXPECT_LT(std::abs(err), 4 * sigma) << name << " error " << err << " sigma " << sigma;
+    if (p["within_target"].get<bool>()) {
+      ++within;
+      EXPECT_LE(3 * sigma, target) << name;
+      EXPECT_LE(std::abs(err), target) << name << " error " << err << " sigma " << sigma;
+      const bool is_pose = name.rfind("ee_T_cam", 0) == 0 || name.rfind("base_T_map", 0) == 0;
+      if (raw.count(name) && !is_pose) {
+        EXPECT_NEAR(p["estimate"].get<double>(), raw[name], target) << name << " vs robot_true.yaml";
+      }
+    } else {
+      const int w = p["weak_direction"];
+      ASSERT_GE(w, 0) << name;
+      ASSERT_LT(w, static_cast<int>(weak.size())) << name;
     }
-    ++dh_checked;
   }
-  EXPECT_EQ(dh_checked, 12);
+  EXPECT_EQ(estimated, 24);
+  EXPECT_GE(within, 10);
+  ASSERT_FALSE(weak.empty());
+  const std::string weakest = weak[0]["description"];
+  EXPECT_NE(weakest.find("ee_T_cam.z"), std::string::npos) << weakest;
+  EXPECT_NE(weakest.find("base_T_map.z"), std::string::npos) << weakest;
   const std::vector<std::string> expect = {"q1.theta_offset", "q1.b", "q3.b", "q4.b",
                                            "q5.theta_offset", "q5.b", "q5.a", "q5.alpha"};
   EXPECT_EQ(unidentifiable, expect);
+  // The covariance estimate reads: identification.yaml (format version 2) carries it.
+  const armcal::HandEye he = armcal::loadHandEye(out / "identification.yaml");
+  ASSERT_EQ(he.model_covariance.parameters.size(), 24u);
+  EXPECT_EQ(he.model_covariance.covariance.rows(), 24);
+  for (std::size_t k = 0; k < 24; ++k) {
+    for (const auto& p : j["parameters"]) {
+      if (p["name"] != he.model_covariance.parameters[k]) continue;
+      EXPECT_NEAR(std::sqrt(he.model_covariance.covariance(k, k)), p["sigma"].get<double>(),
+                  0.02 * p["sigma"].get<double>()) << p["name"];
+    }
+  }
 
   // The calibrated robot is written in the input's format and units (the paper's cm / deg).
   const std::string robot_text = armcal::readTextFile(out / "robot_calibrated.yaml");
@@ -111,6 +141,43 @@ void simulateThenIdentifyMeetsTheTargets() {
   const CliRun again = armcal("identify " + q(*dir_) + " -o " + q(out) + " --folds 0");
   EXPECT_EQ(again.code, 2) << again.output;
   EXPECT_NE(again.output.find("exists"), std::string::npos) << again.output;
+}
+
+// --refine-intrinsics, --fix and --loss cauchy through the CLI: intrinsics perturbed in the
+// dataset's camera file come back near the truth, a fixed parameter keeps its value.
+void refineIntrinsicsFixAndCauchyLoss() {
+  ASSERT_EQ(simulate_->code, 0) << simulate_->output;
+  const fs::path ds = copyDataset(*dir_, "intrinsics");
+  const armcal::CameraModel truth = armcal::loadCamera(ds / "camera.yaml");
+  armcal::CameraModel off = truth;
+  off.fx *= 1.004;
+  off.fy *= 0.996;
+  off.cx += 15;
+  off.cy -= 15;
+  armcal::saveCamera(ds / "camera.yaml", off, {}, armcal::Overwrite::kAllow);
+  const CliRun r = armcal("identify " + q(ds) + " -o " + q(ds / "out") +
+                          " --refine-intrinsics --fix q2.alpha --loss cauchy --folds 0");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(armcal::readTextFile(ds / "out" / "identification.json"));
+  std::map<std::string, nlohmann::json> by;
+  for (const auto& p : j["parameters"]) by[p["name"]] = p;
+  const double want[4] = {truth.fx, truth.fy, truth.cx, truth.cy}, start[4] = {off.fx, off.fy, off.cx, off.cy};
+  const char* name[4] = {"fx", "fy", "cx", "cy"};
+  for (int k = 0; k < 4; ++k) {
+    const auto& p = by[name[k]];
+    ASSERT_TRUE(p["estimated"].get<bool>()) << name[k];
+    const double err = p["estimate"].get<double>() - want[k];
+    EXPECT_LT(std::abs(err), 4 * p["sigma"].get<double>()) << name[k];
+    EXPECT_LT(std::abs(err), 0.3 * std::abs(start[k] - want[k])) << name[k] << " error " << err;
+  }
+  EXPECT_FALSE(by["q2.alpha"]["estimated"].get<bool>());
+  EXPECT_EQ(by["q2.alpha"]["reason"], "fixed by user");
+  EXPECT_EQ(by["q2.alpha"]["estimate"].get<double>(), by["q2.alpha"]["start"].get<double>());
+  const armcal::RobotModel cal = armcal::loadRobotModel(ds / "out" / "robot_calibrated.yaml");
+  const armcal::RobotModel nom = armcal::loadRobotModel(ds / "robot.yaml");
+  EXPECT_NEAR(cal.joints[1].alpha, nom.joints[1].alpha, 1e-12);
+  // The covariance covers the intrinsics too (28 − 1 fixed = 27 parameters).
+  EXPECT_EQ(j["model_covariance"]["parameters"].size(), 27u);
 }
 
 void nonConvergenceExitsFiveAndWritesNothing() {
@@ -172,6 +239,10 @@ TEST(CliIdentify, SimulateIdentifyAndBadInputs) {
   {
     SCOPED_TRACE("simulate -> identify meets the targets");
     simulateThenIdentifyMeetsTheTargets();
+  }
+  {
+    SCOPED_TRACE("--refine-intrinsics, --fix, --loss cauchy");
+    refineIntrinsicsFixAndCauchyLoss();
   }
   {
     SCOPED_TRACE("non-convergence exits 5 and writes nothing");

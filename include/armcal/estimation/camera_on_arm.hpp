@@ -17,6 +17,7 @@
 
 #include "armcal/camera/camera_model.hpp"
 #include "armcal/core/transform.hpp"
+#include "armcal/estimation/hand_eye_file.hpp"
 #include "armcal/kinematics/robot_model.hpp"
 #include "armcal/markers/marker_map.hpp"
 
@@ -29,13 +30,16 @@ struct CameraOnArm {
   MarkerMap map;                       ///< The marker map fixed in the world.
   Pose ee_T_cam = Pose::Identity();    ///< Camera → end-effector (metres).
   Pose base_T_map = Pose::Identity();  ///< Map → base (metres).
+  /// The calibrated model's uncertainty (robot DH, ee_T_cam, base_T_map, intrinsics), propagated
+  /// into the joint estimates' covariance when not empty (joint_estimator.hpp).
+  ModelCovariance model_covariance;
   /// Throws InputError (naming `where`) when the robot, camera or map is unusable.
   void validate(const std::string& where) const;
 };
 
 /// Loads a setup: `robot` is a preset name or a robot YAML file, `camera` a camera file, `map` a
 /// map file or a preset name (paper_a, ...), `hand_eye` a file with ee_T_cam and base_T_map
-/// (loadHandEye). Errors name the file and the field.
+/// (loadHandEye; its model_covariance is kept). Errors name the file and the field.
 CameraOnArm loadCameraOnArm(const std::string& robot, const std::filesystem::path& camera, const std::string& map,
                             const std::filesystem::path& hand_eye);
 

@@ -24,6 +24,10 @@
 //     corners directly — no intermediate 6-D pose, no projection of an unreachable pose onto the
 //     5-D manifold of a 5-DOF arm — and its covariance is the honest one:
 //     Σ_q = s²·(JᵀJ)⁻¹, s² = Σr² / (2·corners − n), J = ∂r/∂q at the solution.
+//     A calibrated model is itself uncertain: when the setup carries the identification's
+//     parameter covariance Σ_θ (DH, ee_T_cam, base_T_map; CameraOnArm::model_covariance), its
+//     first-order share is added, Σ_q += G·Σ_θ·Gᵀ with G = (JᵀJ)⁻¹Jᵀ·∂r/∂θ — without it the σ
+//     of a calibrated model are too small (its parameter errors are systematic for every image).
 //  5. **Choice.** Branches that explain the image equally well (RMS within `equal_fit_px` of the
 //     best) are equivalent for the camera; among them the one nearest (wrapped joint distance) to
 //     the reference configuration — the joint reading when there is one, the previous frame when
@@ -105,7 +109,11 @@ struct JointEstimate {
   std::vector<JointSolution> solutions;        ///< Every refined IK solution, distinct.
   int chosen = -1;                 ///< Index into `solutions`; -1 unless kOk.
   Eigen::VectorXd q;               ///< The chosen solution's joints (empty unless kOk).
-  Eigen::MatrixXd covariance;      ///< n×n covariance of q [rad²] (empty unless kOk).
+  /// n×n covariance of q [rad²] (empty unless kOk): the pixel noise's s²·(JᵀJ)⁻¹ plus, when the
+  /// setup has a model covariance, the calibrated model's share `model_covariance`.
+  Eigen::MatrixXd covariance;
+  /// The model's share G·Σ_θ·Gᵀ, G = (JᵀJ)⁻¹Jᵀ·∂r/∂θ [rad²] (zero without a model covariance).
+  Eigen::MatrixXd model_covariance;
   Eigen::VectorXd sigma;           ///< √diag(covariance) [rad].
   double sigma_px = 0;             ///< Corner noise s used for the covariance [px].
   int corners = 0;                 ///< Corners used.
