@@ -174,6 +174,7 @@ nlohmann::json estimatesJson(const RobotModel& model, const std::vector<Estimate
       j["q"] = vec(e.q);
       j["sigma"] = vec(e.sigma);
       j["covariance"] = mat(e.covariance);
+      j["model_covariance"] = mat(e.model_covariance);
       j["sigma_px"] = e.sigma_px;
     }
     if (r.reading) {

@@ -32,8 +32,9 @@ struct Study {
 };
 
 /// `candidates` > poses: the samples are planned by O1 among that many (the simulator's default is
-/// 400); 0: random configurations (the estimation tests' studies).
-inline Study makeStudy(int poses, std::uint64_t seed, const CameraModel& camera, int candidates = 0) {
+/// 400); 0: random configurations (the estimation tests' studies). `held_out` extra random samples.
+inline Study makeStudy(int poses, std::uint64_t seed, const CameraModel& camera, int candidates = 0,
+                       int held_out = 0) {
   Study s;
   s.options.nominal = phantomxReactor();
   s.options.camera = camera;
@@ -41,6 +42,7 @@ inline Study makeStudy(int poses, std::uint64_t seed, const CameraModel& camera,
   s.options.poses = poses;
   s.options.seed = seed;
   s.options.candidates = candidates;
+  s.options.held_out = held_out;
   s.plan = planSimulation(s.options);
   s.truth_setup.robot = s.plan.truth;
   s.truth_setup.camera = camera;

@@ -68,6 +68,35 @@ TEST(HandEyeFile, ErrorsNameFileAndField) {
   EXPECT_THROW(loadHandEye(dir / "b.yaml"), InputError);  // not a rotation
 }
 
+TEST(HandEyeFile, ReadsTheIdentificationsModelCovariance) {
+  const fs::path dir = test::scratchDir("he_cov");
+  const std::string poses = "ee_T_cam: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]\n"
+                            "base_T_map: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]\n";
+  std::ofstream(dir / "ok.yaml") << "format: armcal.identification\nformat_version: 2\n" << poses
+                                 << "model_covariance:\n  parameters: [q2.a, ee_T_cam.rz]\n"
+                                    "  matrix: [4.0e-9, 1.0e-10, 1.0e-10, 9.0e-8]\n";
+  const HandEye he = loadHandEye(dir / "ok.yaml");
+  ASSERT_EQ(he.model_covariance.parameters, (std::vector<std::string>{"q2.a", "ee_T_cam.rz"}));
+  EXPECT_DOUBLE_EQ(he.model_covariance.covariance(0, 0), 4.0e-9);
+  EXPECT_DOUBLE_EQ(he.model_covariance.covariance(1, 0), 1.0e-10);
+  EXPECT_DOUBLE_EQ(he.model_covariance.covariance(1, 1), 9.0e-8);
+  EXPECT_TRUE(loadHandEye(dir / "ok.yaml").model_covariance.covariance.isApprox(he.model_covariance.covariance));
+  // A file without one (a simulation truth) gives an empty covariance.
+  std::ofstream(dir / "none.yaml") << poses;
+  EXPECT_TRUE(loadHandEye(dir / "none.yaml").model_covariance.empty());
+  // Wrong size and asymmetric matrices are refused, naming the field.
+  std::ofstream(dir / "size.yaml") << poses << "model_covariance:\n  parameters: [q2.a, q3.a]\n  matrix: [1, 0, 0]\n";
+  std::ofstream(dir / "asym.yaml") << poses << "model_covariance:\n  parameters: [q2.a, q3.a]\n  matrix: [1, 0.5, 0, 1]\n";
+  for (const char* f : {"size.yaml", "asym.yaml"}) {
+    try {
+      loadHandEye(dir / f);
+      FAIL() << f;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("model_covariance"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(LineLog, RefusesExistingFilesAndKeepsCompleteLines) {
   const fs::path dir = test::scratchDir("log");
   {

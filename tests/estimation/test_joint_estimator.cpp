@@ -5,6 +5,8 @@
 
 #include <random>
 
+#include "armcal/calibration/hand_eye.hpp"
+#include "armcal/calibration/identification.hpp"
 #include "armcal/estimation/joint_estimator.hpp"
 #include "armcal/kinematics/forward_kinematics.hpp"
 #include "armcal/markers/marker_detector.hpp"
@@ -168,13 +170,29 @@ TEST(JointEstimator, ReportsAMissingMapAndAnUnreachablePose) {
   EXPECT_NE(e.message.find("px"), std::string::npos);
 }
 
+/// Joint errors against the truth: RMS of the estimates and of the readings, share inside 3σ.
+struct JointErrorTally {
+  double se = 0, sr = 0;
+  int n = 0, inside = 0;
+  /// Adds one joint: estimate error, reading error, reported σ [rad]; true when inside 3σ.
+  bool add(double err, double reading_err, double sigma) {
+    se += err * err;
+    sr += reading_err * reading_err;
+    ++n;
+    const bool in = std::abs(err) <= 3 * sigma;
+    inside += in;
+    return in;
+  }
+  double rmsDeg() const { return std::sqrt(se / n) / kDeg; }
+  double readingRmsDeg() const { return std::sqrt(sr / n) / kDeg; }
+};
+
 // The accuracy target of issue 6 on rendered images (blur 0.8 px, noise σ 2 grey levels) with the
 // TRUE model: joints within 0.05° RMS of the truth, ≥ 1.5× finer than the 0.29° readings, and the
 // truth within 3σ for ≥ 99 % of the joints.
 TEST(JointEstimator, AccuracyTargetOnRenderedStudy) {
   const test::Study s = test::makeStudy(20, 1, paperBaslerCamera());
-  double se = 0, sr = 0;
-  int n = 0, inside = 0;
+  JointErrorTally tally;
   for (std::size_t k = 0; k < s.plan.samples.size(); ++k) {
     const SimulatedSample& sample = s.plan.samples[k];
     const cv::Mat img = test::renderAt(s, sample.q_true, 100 + k);
@@ -183,25 +201,116 @@ TEST(JointEstimator, AccuracyTargetOnRenderedStudy) {
     ASSERT_EQ(e.status, EstimateStatus::kOk) << "sample " << k << ": " << e.message;
     for (int j = 0; j < 5; ++j) {
       const double err = e.q[j] - sample.q_true[j];
-      const double rerr = sample.q_read[j] - sample.q_true[j];
-      se += err * err;
-      sr += rerr * rerr;
-      ++n;
-      if (std::abs(err) <= 3 * e.sigma[j]) {
-        ++inside;
-      } else {
+      if (!tally.add(err, sample.q_read[j] - sample.q_true[j], e.sigma[j])) {
         std::printf("outside 3 sigma: sample %zu joint %d: error %.4f deg, sigma %.4f deg\n", k, j + 1, err / kDeg,
                     e.sigma[j] / kDeg);
       }
     }
   }
-  const double rms_est = std::sqrt(se / n) / kDeg, rms_read = std::sqrt(sr / n) / kDeg;
+  const double rms_est = tally.rmsDeg(), rms_read = tally.readingRmsDeg();
+  const int n = tally.n, inside = tally.inside;
   RecordProperty("rms_estimate_deg", std::to_string(rms_est));
   RecordProperty("rms_reading_deg", std::to_string(rms_read));
   std::printf("estimate RMS %.4f deg, reading RMS %.4f deg, within 3 sigma %d/%d\n", rms_est, rms_read, inside, n);
   EXPECT_LT(rms_est, 0.05);
   EXPECT_LT(rms_est * 1.5, 0.085) << "at least 1.5x finer than the servo's own reading error";
   EXPECT_GE(inside, static_cast<int>(std::ceil(0.99 * n)));
+}
+
+}  // namespace
+}  // namespace armcal
+
+namespace armcal {
+namespace {
+
+// Issue 6's accuracy study with the CALIBRATED model: the arm identified (40 samples planned by
+// O1, corners with 0.17 px noise — the rendered detector's RMS — at 0.29° readings), then the 20
+// held-out configurations estimated from rendered images. The joint σ include the identification's
+// parameter covariance propagated to first order, and are honest (truth inside 3σ for ≥ 99 % of
+// the joints); without it they are not. The 0.05° RMS target is NOT met with a 40-sample
+// calibration (measured 0.087°, q3 0.15°: the weakly identifiable combinations of
+// docs/identification.md move q2–q4 systematically); it is printed and recorded, not asserted.
+TEST(JointEstimator, AccuracyTargetWithTheCalibratedModel) {
+  const test::Study view = test::makeStudy(40, 2, paperBaslerCamera(), 400, 20);  // the TRUE arm takes the pictures
+  const SimulationOptions& o = view.options;
+  const SimulationPlan& plan = view.plan;
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.17);
+  IdentificationProblem p;
+  p.nominal = o.nominal;
+  p.camera = o.camera;
+  std::vector<Pose> base_T_ee, cam_T_map;
+  for (const SimulatedSample& s : plan.samples) {
+    if (s.held_out) continue;
+    IdentificationSample is;
+    is.name = "s" + std::to_string(p.samples.size());
+    is.q = s.q_read;
+    is.observation = projectMap(o.map, o.camera, s.base_T_cam.inverse() * o.base_T_map);
+    for (auto& q : is.observation.q_px) q += Eigen::Vector2d(noise(rng), noise(rng));
+    base_T_ee.push_back(forwardKinematics(o.nominal, is.q));
+    cam_T_map.push_back(estimateCamTMap(is.observation, o.camera));
+    p.samples.push_back(is);
+  }
+  const HandEyeResult he = solveHandEye(base_T_ee, cam_T_map);
+  p.ee_T_cam = he.best().ee_T_cam;
+  p.base_T_map = he.best().base_T_map;
+  IdentificationOptions io;
+  io.pixel_sigma = 0.17;
+  io.joint_sigma = o.joint_quantum / std::sqrt(12.0);
+  const IdentificationResult r = identifyKinematics(p, io);
+  ASSERT_TRUE(r.converged) << r.message;
+
+  CameraOnArm calibrated;
+  calibrated.robot = r.model;
+  calibrated.camera = o.camera;
+  calibrated.map = o.map;
+  calibrated.ee_T_cam = r.ee_T_cam;
+  calibrated.base_T_map = r.base_T_map;
+  CameraOnArm without = calibrated;
+  calibrated.model_covariance = {r.covariance_names, r.covariance};
+
+  JointErrorTally tally, tally_without;
+  Eigen::VectorXd per = Eigen::VectorXd::Zero(5), per_true = per, msig = per, msig_model = per;
+  for (std::size_t k = 0; k < plan.samples.size(); ++k) {
+    const SimulatedSample& sample = plan.samples[k];
+    if (!sample.held_out) continue;
+    const cv::Mat img = test::renderAt(view, sample.q_true, 500 + k);
+    const MarkerDetections det = detectMapMarkers(img, o.map, o.camera);
+    const JointEstimate e = estimateJoints(det.markers, calibrated, sample.q_read);
+    ASSERT_EQ(e.status, EstimateStatus::kOk) << "sample " << k << ": " << e.message;
+    const JointEstimate e0 = estimateJoints(det.markers, without, sample.q_read);
+    const JointEstimate et = estimateJoints(det.markers, view.truth_setup, sample.q_read);
+    ASSERT_EQ(e0.status, EstimateStatus::kOk);
+    EXPECT_LT((e.q - e0.q).norm(), 1e-9) << "the covariance does not move the estimate";
+    EXPECT_GT(e.model_covariance.trace(), 0);
+    EXPECT_NEAR((e.covariance - e.model_covariance - e0.covariance).norm(), 0, 1e-6 * e0.covariance.norm());
+    for (int j = 0; j < 5; ++j) {
+      const double err = e.q[j] - sample.q_true[j], rerr = sample.q_read[j] - sample.q_true[j];
+      tally.add(err, rerr, e.sigma[j]);
+      tally_without.add(err, rerr, e0.sigma[j]);
+      per[j] += err * err;
+      per_true[j] += std::pow(et.q[j] - sample.q_true[j], 2);
+      msig[j] += e.covariance(j, j);
+      msig_model[j] += e.model_covariance(j, j);
+      if (std::abs(err) > 3 * e.sigma[j]) {
+        std::printf("outside 3 sigma: sample %zu joint %d: error %.4f deg, sigma %.4f deg\n", k, j + 1, err / kDeg,
+                    e.sigma[j] / kDeg);
+      }
+    }
+  }
+  const double rms_est = tally.rmsDeg(), rms_read = tally.readingRmsDeg();
+  const int n = tally.n, inside = tally.inside, inside_without = tally_without.inside;
+  std::printf("calibrated model: estimate RMS %.4f deg, reading RMS %.4f deg, within 3 sigma %d/%d "
+              "(%d/%d with the pixel noise alone)\n", rms_est, rms_read, inside, n, inside_without, n);
+  RecordProperty("rms_estimate_calibrated_deg", std::to_string(rms_est));
+  RecordProperty("within_3sigma_calibrated", std::to_string(inside) + "/" + std::to_string(n));
+  auto show = [&](const Eigen::VectorXd& v) { std::string t; for (int j = 0; j < 5; ++j) t += std::to_string(std::sqrt(v[j] / (n / 5)) / kDeg) + " "; return t; };
+  std::printf("per joint RMS [deg], calibrated model: %s\n  true model on the same images: %s\n"
+              "  reported sigma (RMS): %s\n  of it the model's share: %s\n",
+              show(per).c_str(), show(per_true).c_str(), show(msig).c_str(), show(msig_model).c_str());
+  EXPECT_GE(inside, static_cast<int>(std::ceil(0.99 * n))) << "sigma with the model's share are honest";
+  EXPECT_LT(inside_without, static_cast<int>(std::ceil(0.99 * n))) << "the pixel noise alone understates sigma";
+  EXPECT_LT(std::sqrt(per_true.sum() / n) / kDeg, 0.05) << "the true model meets the target on the same images";
 }
 
 }  // namespace
