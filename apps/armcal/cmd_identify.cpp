@@ -222,6 +222,11 @@ int run(const Options& o) {
                 r.iterations, r.seconds, r.observability.condition_number, r.observability.o1,
                 r.observability.weakest_direction.c_str());
   std::cout << obs_line;
+  std::cout << "corner noise sigma: " << r.pixel_sigma_used << " px"
+            << (r.pixel_sigma_used != opt.pixel_sigma ? " (estimated from the residuals; --pixel-sigma " +
+                                                            std::to_string(opt.pixel_sigma) + " was the guess)"
+                                                      : std::string())
+            << "\n";
   std::cout << "joint readings: " << (opt.joint_sigma > 0 ? "noisy, sigma " + std::to_string(opt.joint_sigma / kDeg) + " deg (errors in variables)"
                                                            : std::string("taken as exact"))
             << "\n\n";
@@ -307,7 +312,8 @@ int run(const Options& o) {
   doc["max_px"] = r.max_px;
   doc["outlier_markers"] = r.outlier_markers;
   doc["joint_sigma_rad"] = opt.joint_sigma;
-  doc["pixel_sigma_px"] = opt.pixel_sigma;
+  doc["pixel_sigma_px"] = r.pixel_sigma_used;
+  doc["pixel_sigma_guess_px"] = opt.pixel_sigma;
   doc["observability"] = {{"condition_number", r.observability.condition_number},
                           {"o1", r.observability.o1},
                           {"weakest_direction", r.observability.weakest_direction},
@@ -395,7 +401,9 @@ const bool registered = armcal::cli::registerCommand(
       app.add_option("--joints", o->joints_csv, "Joint readings CSV 'sample,image,q1..qn' (dataset joint units)");
       app.add_option("--loss", o->loss, "Robust loss: none, huber, cauchy")->capture_default_str();
       app.add_option("--loss-scale", o->loss_scale, "Robust loss scale, px")->capture_default_str();
-      app.add_option("--pixel-sigma", o->pixel_sigma, "Corner noise sigma, px")->capture_default_str();
+      app.add_option("--pixel-sigma", o->pixel_sigma,
+                     "Corner noise sigma, px (with noisy readings a first guess: re-estimated from the residuals)")
+          ->capture_default_str();
       app.add_option("--joint-sigma-deg", o->joint_sigma_deg,
                      "Joint reading noise sigma, deg (default: joint_resolution/sqrt(12); 0 = exact readings)");
       app.add_flag("--refine-intrinsics", o->refine_intrinsics, "Also estimate fx, fy, cx, cy");

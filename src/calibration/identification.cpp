@@ -736,6 +736,26 @@ IdentificationResult identifyKinematics(const IdentificationProblem& problem, co
     }
     result.parameters.push_back(p);
   }
+  result.pixel_sigma_used = options.pixel_sigma;
+  // With noisy readings the joint prior's σ_q is known but the pixels' σ is a guess; a wrong guess
+  // mis-weights pixels against readings, and no single scale s² can fix both. So the pixel σ is
+  // estimated from the (robust-weighted) pixel residuals, σ̂² = Σr² / (m − L − N·n), and the problem
+  // solved once more with it when it differs from the guess by more than 25 %.
+  if (eiv && options.estimate_pixel_sigma) {
+    const double pixel_dof = static_cast<double>(m) - static_cast<double>(L) -
+                             static_cast<double>(problem.samples.size() * static_cast<std::size_t>(problem.nominal.dof()));
+    const double sigma_hat = pixel_dof > 0 ? std::sqrt(r_w.squaredNorm() / pixel_dof) * options.pixel_sigma : 0;
+    if (sigma_hat > 0 && std::abs(sigma_hat / options.pixel_sigma - 1) > 0.25) {
+      IdentificationOptions again = options;
+      again.pixel_sigma = sigma_hat;
+      again.estimate_pixel_sigma = false;
+      IdentificationResult second = identifyKinematics(problem, again);
+      second.iterations += result.iterations;
+      second.initial_rms_px = result.initial_rms_px;
+      second.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      return second;
+    }
+  }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
 }

@@ -101,6 +101,11 @@ struct IdentificationOptions {
   double pixel_sigma = 0.2;              ///< Corner detection noise σ, px (weights pixels). Default 0.2 px.
   double joint_sigma = 0;                ///< Joint reading noise σ, rad; > 0 estimates the true joint
                                          ///< angles too (errors in variables). Default 0 (exact readings).
+  /// With joint_sigma > 0: estimate the pixel σ from the residuals (σ̂² = Σr²/(m − L − N·n)) and
+  /// solve once more with it when it differs from `pixel_sigma` by more than 25 % — the readings'
+  /// σ is known, the corners' is not, and a wrong guess mis-weights one against the other.
+  /// Default true.
+  bool estimate_pixel_sigma = true;
   double rank_tolerance = 1e-6;          ///< Relative residual below which a column is dependent. Default 1e-6.
   std::vector<std::string> fixed;        ///< More parameter names to hold at their start values.
   /// Accuracy targets of the statistical identifiability test: an estimated parameter is
@@ -169,6 +174,7 @@ struct IdentificationResult {
   double max_px = 0;               ///< Largest corner reprojection error, px.
   std::size_t outlier_markers = 0; ///< Markers whose RMS error exceeds 3 × loss scale.
   double initial_rms_px = 0;       ///< RMS at the start, px.
+  double pixel_sigma_used = 0;     ///< Pixel σ the final solve weighted with, px (see estimate_pixel_sigma).
   /// Names of the estimated parameters, in the order of `covariance` (a subset of `parameters`).
   std::vector<std::string> covariance_names;
   /// L×L covariance of the estimated parameters, SI units (m, rad, px), in the *local*
