@@ -7,6 +7,7 @@
 
 #include "armcal/calibration/hand_eye.hpp"
 #include "armcal/calibration/identification.hpp"
+#include "armcal/calibration/map_observation.hpp"
 #include "armcal/estimation/joint_estimator.hpp"
 #include "armcal/kinematics/forward_kinematics.hpp"
 #include "armcal/markers/marker_detector.hpp"
@@ -223,19 +224,16 @@ TEST(JointEstimator, AccuracyTargetOnRenderedStudy) {
 namespace armcal {
 namespace {
 
-// Issue 6's accuracy study with the CALIBRATED model: the arm identified (40 samples planned by
-// O1, corners with 0.17 px noise — the rendered detector's RMS — at 0.29° readings), then the 20
-// held-out configurations estimated from rendered images. The joint σ include the identification's
-// parameter covariance propagated to first order, and are honest (truth inside 3σ for ≥ 99 % of
-// the joints); without it they are not. The 0.05° RMS target is NOT met with a 40-sample
-// calibration (measured 0.087°, q3 0.15°: the weakly identifiable combinations of
-// docs/identification.md move q2–q4 systematically); it is printed and recorded, not asserted.
+// Issue 6's accuracy target with the CALIBRATED model: the arm identified from 40 rendered images
+// (calibration samples planned by O1, 0.29° readings, the project's detector, pixel σ estimated
+// from the residuals), then the 20 held-out configurations estimated from rendered images: joints
+// within 0.05° RMS of the truth, ≥ 1.5× finer than the readings, and the σ — which include the
+// identification's parameter covariance propagated to first order — honest (truth inside 3σ for
+// ≥ 99 % of the joints); without the model's share they are not.
 TEST(JointEstimator, AccuracyTargetWithTheCalibratedModel) {
   const test::Study view = test::makeStudy(40, 2, paperBaslerCamera(), 400, 20);  // the TRUE arm takes the pictures
   const SimulationOptions& o = view.options;
   const SimulationPlan& plan = view.plan;
-  std::mt19937_64 rng(5);
-  std::normal_distribution<double> noise(0.0, 0.17);
   IdentificationProblem p;
   p.nominal = o.nominal;
   p.camera = o.camera;
@@ -245,8 +243,8 @@ TEST(JointEstimator, AccuracyTargetWithTheCalibratedModel) {
     IdentificationSample is;
     is.name = "s" + std::to_string(p.samples.size());
     is.q = s.q_read;
-    is.observation = projectMap(o.map, o.camera, s.base_T_cam.inverse() * o.base_T_map);
-    for (auto& q : is.observation.q_px) q += Eigen::Vector2d(noise(rng), noise(rng));
+    is.observation = observeMap(test::renderAt(view, s.q_true, 900 + p.samples.size()), o.map, o.camera);
+    ASSERT_GE(is.observation.markers(), 3u);
     base_T_ee.push_back(forwardKinematics(o.nominal, is.q));
     cam_T_map.push_back(estimateCamTMap(is.observation, o.camera));
     p.samples.push_back(is);
@@ -254,8 +252,7 @@ TEST(JointEstimator, AccuracyTargetWithTheCalibratedModel) {
   const HandEyeResult he = solveHandEye(base_T_ee, cam_T_map);
   p.ee_T_cam = he.best().ee_T_cam;
   p.base_T_map = he.best().base_T_map;
-  IdentificationOptions io;
-  io.pixel_sigma = 0.17;
+  IdentificationOptions io;  // pixel σ: estimated from the residuals
   io.joint_sigma = o.joint_quantum / std::sqrt(12.0);
   const IdentificationResult r = identifyKinematics(p, io);
   ASSERT_TRUE(r.converged) << r.message;
@@ -308,6 +305,8 @@ TEST(JointEstimator, AccuracyTargetWithTheCalibratedModel) {
   std::printf("per joint RMS [deg], calibrated model: %s\n  true model on the same images: %s\n"
               "  reported sigma (RMS): %s\n  of it the model's share: %s\n",
               show(per).c_str(), show(per_true).c_str(), show(msig).c_str(), show(msig_model).c_str());
+  EXPECT_LT(rms_est, 0.05);
+  EXPECT_LT(rms_est * 1.5, 0.085) << "at least 1.5x finer than the servo's own reading error";
   EXPECT_GE(inside, static_cast<int>(std::ceil(0.99 * n))) << "sigma with the model's share are honest";
   EXPECT_LT(inside_without, static_cast<int>(std::ceil(0.99 * n))) << "the pixel noise alone understates sigma";
   EXPECT_LT(std::sqrt(per_true.sum() / n) / kDeg, 0.05) << "the true model meets the target on the same images";
