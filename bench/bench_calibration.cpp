@@ -1,9 +1,13 @@
 // Chessboard detection and whole calibrations on rendered 5 MP frames of the paper's camera:
-// armcal's pipeline (search on a shrunk copy, refine at full resolution) beside a plain OpenCV
-// pipeline (findChessboardCorners + cornerSubPix at full resolution), in the same binary, on the
-// same images. Counters: rms_px of each calibration, corner error against the exact truth.
+// armcal's pipeline (search on a power-of-two pyramid level, refine at full resolution; the OpenCV
+// solve with LU steps) beside a plain OpenCV pipeline (findChessboardCorners + cornerSubPix at full
+// resolution, calibrateCamera with its default SVD steps), in the same binary, on the same images.
+// BM_Calibrate24_PlainOpenCV_LU is the plain pipeline with CALIB_USE_LU (as OpenCV's calibration
+// samples call it), to show how much of the difference is the solver and how much the detection.
+// Counters: RMS and intrinsics of each calibration. OpenCV runs single-threaded (cv::setNumThreads(0),
+// as in the CLI) so that the one-thread figures mean one core.
 //
-//   build/bench/bench_calibration --benchmark_min_time=0.2
+//   taskset -c 1 build/bench/bench_calibration
 #include <benchmark/benchmark.h>
 
 #include <opencv2/calib3d.hpp>
@@ -31,6 +35,7 @@ struct Views {
 
 const Views& views() {
   static const Views v = [] {
+    cv::setNumThreads(0);  // OpenCV's own pool would spin on a pinned core and blur the figures
     Views out;
     const armcal::ChessboardTexture board(kCols, kRows, kSquare, 0.010);
     const auto poses = armcal::calibrationViewPoses(out.camera, board.bounds(), 24, {});
@@ -90,28 +95,41 @@ BENCHMARK(BM_DetectCorners_PlainOpenCV)->Unit(benchmark::kMillisecond);
 
 // Whole calibration of the 24 views, detection + solve, on one thread (threads = 1) for a fair
 // comparison; the CLI additionally detects images in parallel.
+void setCounters(benchmark::State& state, double rms, const cv::Mat& K, const cv::Mat& D) {
+  state.counters["rms_px"] = rms;
+  state.counters["fx_px"] = K.at<double>(0, 0);
+  state.counters["fy_px"] = K.at<double>(1, 1);
+  state.counters["cx_px"] = K.at<double>(0, 2);
+  state.counters["cy_px"] = K.at<double>(1, 2);
+  state.counters["k2"] = D.at<double>(1);
+  state.counters["k3"] = D.at<double>(4);
+}
+
+// Whole calibration of the 24 views, detection + solve; threads = 1 is the fair comparison, 2
+// detects the images on both cores as the CLI does.
 void BM_Calibrate24_Armcal(benchmark::State& state) {
   const auto& v = views();
   armcal::CameraCalibrationOptions opt;
   opt.threads = static_cast<int>(state.range(0));
-  double rms = 0, fx = 0;
+  armcal::CameraCalibrationResult r;
   for (auto _ : state) {
     std::vector<armcal::ViewObservation> obs(v.images.size());
     armcal::parallelFor(v.images.size(), [&](std::size_t i) {
       obs[i] = armcal::detectPattern(v.images[i], "view" + std::to_string(i), pattern(), opt);
     }, opt.threads);
-    const auto r = armcal::calibrateCameraFromViews(obs, pattern(), opt);
-    rms = r.rms_px;
-    fx = r.camera.fx;
+    r = armcal::calibrateCameraFromViews(obs, pattern(), opt);
   }
-  state.counters["rms_px"] = rms;
-  state.counters["fx_px"] = fx;
+  setCounters(state, r.rms_px, r.camera.cameraMatrix(), r.camera.distCoeffs());
 }
-BENCHMARK(BM_Calibrate24_Armcal)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_Calibrate24_Armcal)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
-void BM_Calibrate24_PlainOpenCV(benchmark::State& state) {
+// The plain pipeline: full-resolution detection, then calibrateCamera with standard deviations and
+// per-view errors (the same outputs armcal reports) and the same stopping rule; `flags` 0 is
+// OpenCV's default solver, CALIB_USE_LU the one its samples pass.
+void plainCalibrate24(benchmark::State& state, int flags) {
   const auto& v = views();
-  double rms = 0, fx = 0;
+  double rms = 0;
+  cv::Mat K, D;
   for (auto _ : state) {
     std::vector<std::vector<cv::Point2f>> image_points;
     std::vector<std::vector<cv::Point3f>> object_points;
@@ -121,16 +139,19 @@ void BM_Calibrate24_PlainOpenCV(benchmark::State& state) {
       image_points.push_back(corners);
       object_points.push_back(pattern().chessboardPoints());
     }
-    cv::Mat K, D;
+    cv::Mat std_intrinsics, std_extrinsics, per_view;
     std::vector<cv::Mat> rvecs, tvecs;
-    rms = cv::calibrateCamera(object_points, image_points, v.images[0].size(), K, D, rvecs, tvecs, 0,
-                              armcal::CameraCalibrationOptions().criteria);
-    fx = K.at<double>(0, 0);
+    K.release();
+    D.release();
+    rms = cv::calibrateCamera(object_points, image_points, v.images[0].size(), K, D, rvecs, tvecs, std_intrinsics,
+                              std_extrinsics, per_view, flags, armcal::CameraCalibrationOptions().criteria);
   }
-  state.counters["rms_px"] = rms;
-  state.counters["fx_px"] = fx;
+  setCounters(state, rms, K, D);
 }
+void BM_Calibrate24_PlainOpenCV(benchmark::State& state) { plainCalibrate24(state, 0); }
 BENCHMARK(BM_Calibrate24_PlainOpenCV)->Unit(benchmark::kMillisecond)->Iterations(2);
+void BM_Calibrate24_PlainOpenCV_LU(benchmark::State& state) { plainCalibrate24(state, cv::CALIB_USE_LU); }
+BENCHMARK(BM_Calibrate24_PlainOpenCV_LU)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
 // One 5 MP render (the board at 1.25 m, blur and noise), single thread and all threads.
 void BM_Render5MP(benchmark::State& state) {

@@ -22,7 +22,7 @@ struct Options {
   std::string json;
   std::vector<std::string> images;
   bool fix_aspect = false, fix_k3 = false, zero_tangent = false;
-  int search_side = 1280;
+  int search_side = armcal::ChessboardDetectorOptions{}.max_search_side;
   int threads = 0;
   bool force = false;
 };
@@ -102,8 +102,10 @@ const bool registered = armcal::cli::registerCommand(
       app.add_flag("--fix-k3", o->fix_k3, "Keep k3 = 0 (CALIB_FIX_K3)");
       app.add_flag("--zero-tangent", o->zero_tangent, "Keep p1 = p2 = 0 (CALIB_ZERO_TANGENT_DIST)");
       app.add_option("--search-side", o->search_side,
-                     "Chessboard: find the board on a copy at most this many pixels wide/high, then refine at "
+                     "Chessboard: halve the image until it is at most this many pixels wide/high, find the "
+                     "board there (or on each finer level when it is too small there), then refine the corners at "
                      "full resolution (0 = search at full resolution)")
+          ->check(CLI::NonNegativeNumber)
           ->capture_default_str();
       app.add_option("--threads", o->threads, "Detection threads (0 = all cores)")->capture_default_str();
       app.add_flag("--force", o->force, "Overwrite existing output files");

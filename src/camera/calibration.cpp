@@ -1,5 +1,7 @@
 #include "armcal/camera/calibration.hpp"
 
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <mutex>
@@ -31,6 +33,79 @@ double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// Standard deviations of fx fy cx cy k1 k2 p1 p2 k3 from the Gauss–Newton covariance at the
+// solution, σ²·(JᵀJ)⁻¹ with σ² = SSE / (2·corners − unknowns): the intrinsic block of the inverse
+// by the Schur complement over the per-view poses (6 unknowns each), inverted after scaling to a
+// unit diagonal. OpenCV 4.6's own figures are not used because they divide the SSE by
+// (corners − unknowns), which inflates every σ by about √2, and invert JᵀJ by an SVD
+// pseudo-inverse that gives the weakly determined k2–k3 direction of a long lens almost no
+// variance (σ(k3) 0.018 where the spread is ~5). Fixed parameters (flags) get 0; with a fixed
+// aspect ratio σ(fx) = (fx/fy)·σ(fy). Returns false when the problem has no spare degrees of
+// freedom or the matrix is not positive definite.
+bool gaussNewtonIntrinsicStdDev(const std::vector<std::vector<cv::Point3f>>& object_points,
+                                const std::vector<std::vector<cv::Point2f>>& image_points,
+                                const std::vector<cv::Mat>& rvecs, const std::vector<cv::Mat>& tvecs,
+                                const cv::Mat& K, const cv::Mat& D, int flags, std::array<double, 9>& std_dev) {
+  std::array<bool, 9> free;
+  free.fill(true);
+  if (flags & cv::CALIB_FIX_ASPECT_RATIO) free[0] = false;
+  if (flags & cv::CALIB_FIX_FOCAL_LENGTH) free[0] = free[1] = false;
+  if (flags & cv::CALIB_FIX_PRINCIPAL_POINT) free[2] = free[3] = false;
+  if (flags & (cv::CALIB_ZERO_TANGENT_DIST | cv::CALIB_FIX_TANGENT_DIST)) free[6] = free[7] = false;
+  if (flags & cv::CALIB_FIX_K1) free[4] = false;
+  if (flags & cv::CALIB_FIX_K2) free[5] = false;
+  if (flags & cv::CALIB_FIX_K3) free[8] = false;
+  std::vector<int> cols;  // intrinsic index (0..8) of each unknown
+  for (int k = 0; k < 9; ++k)
+    if (free[static_cast<std::size_t>(k)]) cols.push_back(k);
+  const int m = static_cast<int>(cols.size());
+  if (m == 0) return false;
+  const double aspect = (flags & cv::CALIB_FIX_ASPECT_RATIO) ? K.at<double>(0, 0) / K.at<double>(1, 1) : 0;
+  cv::Mat D5 = cv::Mat::zeros(1, 5, CV_64F);
+  for (int k = 0; k < 5 && k < static_cast<int>(D.total()); ++k) D5.at<double>(k) = D.at<double>(k);
+
+  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(m, m);
+  double sse = 0;
+  long residuals = 0;
+  for (std::size_t v = 0; v < object_points.size(); ++v) {
+    std::vector<cv::Point2f> projected;
+    cv::Mat J;  // 2n × 15: rvec, tvec, (fx, fy), (cx, cy), k1 k2 p1 p2 k3
+    cv::projectPoints(object_points[v], rvecs[v], tvecs[v], K, D5, projected, J, aspect);
+    const int rows = J.rows;
+    Eigen::MatrixXd Ji(rows, m), Je(rows, 6);
+    for (int r = 0; r < rows; ++r) {
+      const double* row = J.ptr<double>(r);
+      for (int c = 0; c < 6; ++c) Je(r, c) = row[c];
+      for (int j = 0; j < m; ++j) Ji(r, j) = row[6 + cols[static_cast<std::size_t>(j)]];
+    }
+    for (std::size_t k = 0; k < projected.size(); ++k) {
+      const double ex = projected[k].x - image_points[v][k].x, ey = projected[k].y - image_points[v][k].y;
+      sse += ex * ex + ey * ey;
+    }
+    residuals += rows;
+    const Eigen::MatrixXd W = Ji.transpose() * Je;  // m × 6
+    const Eigen::Matrix<double, 6, 6> V = Je.transpose() * Je;
+    S += Ji.transpose() * Ji - W * V.ldlt().solve(W.transpose());
+  }
+  const long dof = residuals - m - 6 * static_cast<long>(object_points.size());
+  if (dof <= 0) return false;
+  const Eigen::VectorXd d = S.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
+  const Eigen::MatrixXd Sn = d.asDiagonal() * S * d.asDiagonal();
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(Sn);
+  if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return false;
+  const Eigen::MatrixXd cov =
+      (sse / static_cast<double>(dof)) * d.asDiagonal() * ldlt.solve(Eigen::MatrixXd::Identity(m, m)) * d.asDiagonal();
+  std::array<double, 9> out{};
+  for (int j = 0; j < m; ++j) {
+    const double var = cov(j, j);
+    if (!std::isfinite(var) || var < 0) return false;
+    out[static_cast<std::size_t>(cols[static_cast<std::size_t>(j)])] = std::sqrt(var);
+  }
+  if (aspect != 0 && free[1]) out[0] = aspect * out[1];
+  std_dev = out;
+  return true;
 }
 
 }  // namespace
@@ -180,13 +255,13 @@ CameraCalibrationResult calibrateCameraFromViews(const std::vector<ViewObservati
   cv::Mat K, D, std_intrinsics, std_extrinsics, per_view;
   std::vector<cv::Mat> rvecs, tvecs;
   double rms = 0;
+  const int flags = options.flags | (options.lu_solver ? cv::CALIB_USE_LU : 0);
   if (pattern.kind == PatternKind::kChessboard) {
     rms = cv::calibrateCamera(object_points, image_points, size, K, D, rvecs, tvecs, std_intrinsics,
-                                      std_extrinsics, per_view, options.flags, options.criteria);
+                                      std_extrinsics, per_view, flags, options.criteria);
   } else {
     rms = cv::aruco::calibrateCameraCharuco(image_points, ids, pattern.charucoBoard(), size, K, D, rvecs, tvecs,
-                                            std_intrinsics, std_extrinsics, per_view, options.flags,
-                                            options.criteria);
+                                            std_intrinsics, std_extrinsics, per_view, flags, options.criteria);
   }
   if (!std::isfinite(rms) || !cv::checkRange(K) || !cv::checkRange(D)) {
     throw NotConvergedError("calibration did not converge (non-finite result); check the views and the pattern size");
@@ -194,8 +269,10 @@ CameraCalibrationResult calibrateCameraFromViews(const std::vector<ViewObservati
   result.camera = CameraModel::fromOpenCV(K, D, size.width, size.height, "calibration result");
   result.rms_px = rms;
   result.views_used = static_cast<int>(used.size());
-  for (int k = 0; k < 9 && k < std_intrinsics.rows * std_intrinsics.cols; ++k) {
-    result.std_dev[static_cast<std::size_t>(k)] = std_intrinsics.at<double>(k);
+  if (!gaussNewtonIntrinsicStdDev(object_points, image_points, rvecs, tvecs, K, D, flags, result.std_dev)) {
+    for (int k = 0; k < 9 && k < std_intrinsics.rows * std_intrinsics.cols; ++k) {
+      result.std_dev[static_cast<std::size_t>(k)] = std_intrinsics.at<double>(k);
+    }
   }
 
   // Residuals per view: per-view RMS, worst residual, coverage of the image.

@@ -23,7 +23,27 @@ double minSpacing(const std::vector<cv::Point2f>& c, int cols, int rows) {
   return best;
 }
 
+// Next pyramid level: every 2x2 block averaged (an odd last row/column is dropped), so that pixel
+// centre x of the half image lies at 2x + 0.5 of the finer one. cv::resize takes its exact-2x
+// area fast path here (~1 ms for 5 MP, against ~14 ms for INTER_AREA at a non-integer scale).
+cv::Mat halve(const cv::Mat& img) {
+  const cv::Mat even = img(cv::Rect(0, 0, img.cols & ~1, img.rows & ~1));
+  cv::Mat half;
+  cv::resize(even, half, cv::Size(even.cols / 2, even.rows / 2), 0, 0, cv::INTER_AREA);
+  return half;
+}
+
 }  // namespace
+
+int chessboardSearchLevel(cv::Size image_size, int max_search_side) {
+  int level = 0;
+  if (max_search_side <= 0) return 0;
+  for (int w = image_size.width, h = image_size.height; std::max(w, h) > max_search_side && std::min(w, h) / 2 >= 8;
+       w /= 2, h /= 2) {
+    ++level;
+  }
+  return level;
+}
 
 ChessboardDetection detectChessboard(const cv::Mat& gray, const ChessboardDetectorOptions& o) {
   if (gray.empty() || gray.type() != CV_8UC1) {
@@ -35,26 +55,18 @@ ChessboardDetection detectChessboard(const cv::Mat& gray, const ChessboardDetect
   }
   const cv::Size pattern(o.cols, o.rows);
   ChessboardDetection d;
-  const int longer = std::max(gray.cols, gray.rows);
-  if (o.max_search_side > 0 && longer > o.max_search_side) {
-    const double s = static_cast<double>(o.max_search_side) / longer;
-    cv::Mat small;
-    cv::resize(gray, small, cv::Size(), s, s, cv::INTER_AREA);
-    const double sx = static_cast<double>(small.cols) / gray.cols, sy = static_cast<double>(small.rows) / gray.rows;
+  const int first = chessboardSearchLevel(gray.size(), o.max_search_side);
+  std::vector<cv::Mat> pyramid{gray};
+  for (int k = 1; k <= first; ++k) pyramid.push_back(halve(pyramid.back()));
+  const int last = o.full_resolution_fallback ? 0 : first;
+  for (int k = first; k >= last && !d.found; --k) {
     std::vector<cv::Point2f> c;
-    if (cv::findChessboardCorners(small, pattern, c, o.find_flags)) {
-      for (auto& p : c) {
-        p.x = static_cast<float>((p.x + 0.5) / sx - 0.5);
-        p.y = static_cast<float>((p.y + 0.5) / sy - 0.5);
-      }
-      d.found = true;
-      d.corners = std::move(c);
-      d.search_scale = s;
-    }
-  }
-  if (!d.found && (o.full_resolution_fallback || o.max_search_side <= 0 || longer <= o.max_search_side)) {
-    d.found = cv::findChessboardCorners(gray, pattern, d.corners, o.find_flags);
-    d.search_scale = 1;
+    if (!cv::findChessboardCorners(pyramid[static_cast<std::size_t>(k)], pattern, c, o.find_flags)) continue;
+    const float s = static_cast<float>(1 << k);  // pixel centres: x_full = (x_k + 0.5)·2^k − 0.5
+    for (auto& p : c) p = cv::Point2f((p.x + 0.5f) * s - 0.5f, (p.y + 0.5f) * s - 0.5f);
+    d.found = true;
+    d.corners = std::move(c);
+    d.search_scale = 1.0 / s;
   }
   if (!d.found) {
     d.corners.clear();

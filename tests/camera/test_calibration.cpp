@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <random>
 #include <opencv2/aruco/charuco.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -15,6 +16,8 @@
 #include "armcal/core/error.hpp"
 #include "armcal/markers/marker_map.hpp"
 #include "armcal/sim/chessboard_study.hpp"
+#include "armcal/sim/chessboard_texture.hpp"
+#include "armcal/sim/view_poses.hpp"
 #include "support/test_support.hpp"
 
 using namespace armcal;
@@ -58,11 +61,85 @@ TEST(Calibration, SyntheticPaperCameraRecoversIntrinsics) {
       worst = std::max(worst, (c.camera.projectNormalized(un.xy) - Eigen::Vector2d(q.x, q.y)).norm());
     }
   }
+  // The solve reaches the least-squares minimum: with OpenCV's default SVD steps on the same corners
+  // LM stalls in the weak k2-k3 direction (k3 stays near 0, the RMS above the minimum); armcal's LU
+  // steps recover the lens's k2 = -4.48, k3 = 51.3 within their standard deviations, at a lower RMS.
+  CameraCalibrationOptions svd = opt.calibration;
+  svd.lu_solver = false;
+  const CameraCalibrationResult s = calibrateCameraFromViews(r.views, CalibrationPattern::chessboard(6, 8, 0.02), svd);
+  EXPECT_LT(c.rms_px, s.rms_px);
+  EXPECT_LT(std::abs(c.camera.dist[1] - r.truth.dist[1]), 3 * c.std_dev[5]);
+  EXPECT_LT(std::abs(c.camera.dist[4] - r.truth.dist[4]), 3 * c.std_dev[8]);
+  EXPECT_LT(std::abs(c.camera.dist[0] - r.truth.dist[0]), 3 * c.std_dev[4]);
+  EXPECT_GT(std::abs(s.camera.dist[4] - r.truth.dist[4]), 3 * c.std_dev[8]);  // the SVD solve does not get there
+  for (int k = 0; k < 4; ++k) {  // the two agree on fx, fy, cx, cy well within their sigma
+    const double a[4] = {c.camera.fx, c.camera.fy, c.camera.cx, c.camera.cy};
+    const double b[4] = {s.camera.fx, s.camera.fy, s.camera.cx, s.camera.cy};
+    EXPECT_LT(std::abs(a[k] - b[k]), 1.0 * c.std_dev[static_cast<std::size_t>(k)]) << k;
+  }
+  std::cout << "synthetic: k1 " << c.camera.dist[0] << " +- " << c.std_dev[4] << ", k2 " << c.camera.dist[1] << " +- "
+            << c.std_dev[5] << ", k3 " << c.camera.dist[4] << " +- " << c.std_dev[8] << " (truth " << r.truth.dist[0]
+            << ", " << r.truth.dist[1] << ", " << r.truth.dist[4] << "); OpenCV's default SVD steps: rms " << s.rms_px
+            << ", k2 " << s.camera.dist[1] << ", k3 " << s.camera.dist[4] << ", cx " << s.camera.cx << "\n";
   std::cout << "synthetic: fx " << c.camera.fx << " +- " << c.std_dev[0] << ", fy " << c.camera.fy << " +- "
             << c.std_dev[1] << ", cx " << c.camera.cx << " +- " << c.std_dev[2] << ", cy " << c.camera.cy
             << " +- " << c.std_dev[3] << ", rms " << c.rms_px << ", corner error " << r.mean_corner_error_px
             << ", model difference over seen corners " << worst << " px\n";
   EXPECT_LT(worst, 2.0);
+}
+
+TEST(Calibration, StandardDeviationsMatchTheMonteCarloSpread) {
+  // Exact projections of the paper's board through the paper's camera at 12 calibration poses, plus
+  // Gaussian noise of 0.05 px, calibrated 50 times with fresh noise: the reported sigma of each
+  // intrinsic (median over the trials) matches the spread of the estimates (sample standard
+  // deviation, ~10 % uncertain with 50 trials) -- including k2 and k3, whose sigma OpenCV 4.6
+  // itself under-reports by its SVD pseudo-inverse.
+  const CameraModel truth = paperBaslerCamera();
+  const ChessboardTexture board(6, 8, 0.020, 0.010);
+  const CalibrationPattern pattern = CalibrationPattern::chessboard(6, 8, 0.020);
+  const std::vector<Pose> poses = calibrationViewPoses(truth, board.bounds(), 12, {});
+  std::vector<cv::Point3f> target_p;
+  for (const Eigen::Vector3d& p : board.corners()) target_p.emplace_back(float(p.x()), float(p.y()), float(p.z()));
+  std::vector<std::vector<cv::Point2f>> exact;
+  for (const Pose& pose : poses) {
+    cv::Vec3d rvec, tvec;
+    toRvecTvec(pose, rvec, tvec);
+    std::vector<cv::Point2f> q;
+    cv::projectPoints(target_p, rvec, tvec, truth.cameraMatrix(), truth.distCoeffs(), q);
+    exact.push_back(q);
+  }
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  const int trials = 50;
+  std::vector<std::array<double, 9>> estimates, sigmas;
+  for (int t = 0; t < trials; ++t) {
+    std::vector<ViewObservation> views(poses.size());
+    for (std::size_t v = 0; v < poses.size(); ++v) {
+      views[v].name = "view" + std::to_string(v);
+      views[v].image_size = cv::Size(truth.width, truth.height);
+      views[v].usable = true;
+      views[v].object_points = target_p;
+      for (const auto& q : exact[v]) views[v].image_points.emplace_back(float(q.x + noise(rng)), float(q.y + noise(rng)));
+    }
+    const CameraCalibrationResult r = calibrateCameraFromViews(views, pattern, {});
+    const auto& d = r.camera.dist;
+    estimates.push_back({r.camera.fx, r.camera.fy, r.camera.cx, r.camera.cy, d[0], d[1], d[2], d[3], d[4]});
+    sigmas.push_back(r.std_dev);
+  }
+  const char* names[9] = {"fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2", "k3"};
+  for (std::size_t k = 0; k < 9; ++k) {
+    double mean = 0;
+    for (const auto& e : estimates) mean += e[k] / trials;
+    double var = 0;
+    for (const auto& e : estimates) var += (e[k] - mean) * (e[k] - mean) / (trials - 1);
+    std::vector<double> s;
+    for (const auto& sg : sigmas) s.push_back(sg[k]);
+    std::nth_element(s.begin(), s.begin() + trials / 2, s.end());
+    const double predicted = s[trials / 2], spread = std::sqrt(var);
+    std::cout << names[k] << ": reported sigma " << predicted << ", spread " << spread << "\n";
+    EXPECT_GT(spread / predicted, 0.7) << names[k];
+    EXPECT_LT(spread / predicted, 1.4) << names[k];
+  }
 }
 
 TEST(Calibration, RealChessboardMatchesPlainOpenCV) {

@@ -237,3 +237,84 @@ TEST(RenderTruth, JsonRoundTripAndVisibility) {
   EXPECT_EQ(back.camera.fx, cam.fx);
   EXPECT_EQ(back.target["kind"], "chessboard");
 }
+
+TEST(ChessboardDetector, SearchLevelHalvesUntilTheImageFits) {
+  EXPECT_EQ(chessboardSearchLevel({2430, 1984}, 640), 2);  // 2430 → 1215 → 607
+  EXPECT_EQ(chessboardSearchLevel({2430, 1984}, 1280), 1);
+  EXPECT_EQ(chessboardSearchLevel({640, 480}, 640), 0);
+  EXPECT_EQ(chessboardSearchLevel({641, 480}, 640), 1);
+  EXPECT_EQ(chessboardSearchLevel({480, 641}, 640), 1);
+  EXPECT_EQ(chessboardSearchLevel({4000, 3000}, 640), 3);  // 4000 → 2000 → 1000 → 500
+  EXPECT_EQ(chessboardSearchLevel({2430, 1984}, 0), 0);
+  EXPECT_EQ(chessboardSearchLevel({2430, 1984}, -5), 0);
+  EXPECT_EQ(chessboardSearchLevel({64000, 15}, 10), 0);  // never below 8 px
+  EXPECT_EQ(chessboardSearchLevel({64000, 16}, 10), 1);
+}
+
+namespace {
+
+// A demo-like frame of the paper's board (6x8 inner corners of 20 mm) through the paper's camera
+// (blur 1.2 px, noise 2 grey levels), its exact corner projections (all asserted visible) and
+// detector options for the board.
+struct DemoFrame {
+  cv::Mat image;
+  RenderTruth truth;
+  ChessboardDetectorOptions detector;
+};
+
+DemoFrame renderDemoFrame(const Eigen::Vector2d& centre_px, double distance, const Eigen::Matrix3d& cam_R_target) {
+  const CameraModel cam = paperBaslerCamera();
+  const ChessboardTexture board(6, 8, 0.020, 0.010);
+  const Pose pose = targetPoseAt(cam, {0.05, 0.07, 0}, centre_px, distance, cam_R_target);
+  RenderOptions opt;
+  opt.blur_sigma_px = 1.2;
+  opt.noise_sigma = 2;
+  DemoFrame f{renderPlanarTarget(cam, board, pose, opt), computeRenderTruth(cam, pose, board.corners()), {}};
+  for (const auto& pt : f.truth.points) EXPECT_TRUE(pt.visible) << pt.q_px.transpose();
+  f.detector.cols = board.cols();
+  f.detector.rows = board.rows();
+  return f;
+}
+
+}  // namespace
+
+TEST(ChessboardDetector, PyramidSearchGivesTheFullResolutionCorners) {
+  // The demo's kind of frame: the search runs on the 1/4 level and cornerSubPix at full resolution
+  // lands on the corners that a full-resolution search + the same refinement finds, and on the
+  // exact projections.
+  const std::vector<DemoFrame> frames = {
+      renderDemoFrame({1215, 992}, 1.25, fromRollPitchYaw(0.3, -0.2, 0.1)),
+      renderDemoFrame({900, 800}, 1.4, fromRollPitchYaw(-0.4, 0.3, 0.5)),
+      renderDemoFrame({1500, 1150}, 1.5, fromRollPitchYaw(0.2, 0.5, -0.3)),
+  };
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    ChessboardDetectorOptions full = frames[i].detector;
+    full.max_search_side = 0;
+    const ChessboardDetection a = detectChessboard(frames[i].image, frames[i].detector);
+    const ChessboardDetection b = detectChessboard(frames[i].image, full);
+    ASSERT_TRUE(a.found) << "pose " << i;
+    ASSERT_TRUE(b.found) << "pose " << i;
+    EXPECT_DOUBLE_EQ(a.search_scale, 0.25);
+    EXPECT_DOUBLE_EQ(b.search_scale, 1.0);
+    EXPECT_EQ(a.half_window, b.half_window);
+    ASSERT_EQ(a.corners.size(), b.corners.size());
+    double worst = 0;
+    for (std::size_t k = 0; k < a.corners.size(); ++k) worst = std::max(worst, cv::norm(a.corners[k] - b.corners[k]));
+    EXPECT_LT(worst, 0.01) << "pose " << i;
+    double w = 0;
+    EXPECT_LT(meanCornerError(a.corners, frames[i].truth, &w), 0.03) << "pose " << i;
+  }
+}
+
+TEST(ChessboardDetector, SmallDistantBoardIsFoundOnAFinerLevel) {
+  // Squares of ~19 px at 8 m: ~5 px on the 1/4 level, where the search fails; the finer levels
+  // are searched in turn and the corners still match the exact projections.
+  DemoFrame f = renderDemoFrame({1300, 900}, 8.0, fromRollPitchYaw(0.2, -0.3, 0.2));
+  const ChessboardDetection d = detectChessboard(f.image, f.detector);
+  ASSERT_TRUE(d.found);
+  EXPECT_GT(d.search_scale, 0.25);
+  double w = 0;
+  EXPECT_LT(meanCornerError(d.corners, f.truth, &w), 0.05);
+  f.detector.full_resolution_fallback = false;  // only the 1/4 level: not found there
+  EXPECT_FALSE(detectChessboard(f.image, f.detector).found);
+}

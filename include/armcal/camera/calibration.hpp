@@ -7,8 +7,10 @@
 //      interpolateCornersCharuco). detectPatternInFiles() does it for many files in parallel and
 //      checks every file first (missing, unreadable, truncated, different image size → InputError
 //      naming the file). A view without the pattern is kept, marked unusable, with the reason.
-//   2. solve: calibrateCameraFromViews() runs OpenCV's calibrateCamera with standard deviations and per-view errors (calibrateCameraExtended; chessboard) or
-//      aruco::calibrateCameraCharuco (ChArUco) on the usable views and returns the camera and an
+//   2. solve: calibrateCameraFromViews() runs OpenCV's calibrateCamera with standard deviations and
+//      per-view errors (calibrateCameraExtended; chessboard) or aruco::calibrateCameraCharuco
+//      (ChArUco), its Levenberg–Marquardt steps solved by LU (`lu_solver`, see there), on the
+//      usable views and returns the camera and an
 //      honest report: RMS and the worst single residual, per-view RMS with outlier views flagged,
 //      the standard deviation of every intrinsic, how much of the image the corners cover, warnings
 //      (e.g. corners never near an image edge, so the distortion there is extrapolated).
@@ -40,8 +42,15 @@ namespace armcal {
 struct CameraCalibrationOptions {
   int flags = 0;  ///< OpenCV calibration flags (CALIB_FIX_ASPECT_RATIO, CALIB_FIX_K3, ...). Models with
                   ///< more than 5 coefficients (RATIONAL, THIN_PRISM, TILTED) are refused. Default 0.
-  cv::TermCriteria criteria{cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-12};
-                  ///< Levenberg–Marquardt stopping rule. Default 100 iterations or 1e-12.
+  cv::TermCriteria criteria{cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-10};
+                  ///< Levenberg–Marquardt stopping rule: at most 100 iterations, or a step that changes the
+                  ///< parameter vector by less than 1e-10 of its norm (OpenCV's relative-L2 test). Default.
+  bool lu_solver = true;  ///< Solve each Levenberg–Marquardt step with LU (CALIB_USE_LU, as OpenCV's own
+                          ///< calibration samples do) instead of OpenCV's default SVD. The SVD drops the
+                          ///< weakly determined k2–k3 direction of a long lens (its step leaves ~99 % of the
+                          ///< gradient unsolved there), so the solve stalls away from the minimum and runs all
+                          ///< iterations at ~10 ms each for 24 views; LU takes the full Gauss–Newton step
+                          ///< (~0.5 ms) and converges. false = OpenCV's default. Default true.
   ChessboardDetectorOptions detector;  ///< Chessboard detector settings (cols/rows come from the pattern).
   bool refine_markers = false;  ///< ChArUco: recover missed markers with refineDetectedMarkers. Default false.
   int min_charuco_corners = 6;  ///< A ChArUco view needs at least this many corners. Default 6.
@@ -99,7 +108,10 @@ struct CameraCalibrationResult {
   double rms_px = 0;                 ///< RMS reprojection error over every corner, px.
   double worst_px = 0;               ///< Largest single residual, px.
   std::string worst_view;            ///< View holding the largest residual.
-  /// Standard deviations of fx, fy, cx, cy (px) and k1, k2, p1, p2, k3, from OpenCV's covariance.
+  /// Standard deviations of fx, fy, cx, cy (px) and k1, k2, p1, p2, k3 from the Gauss–Newton
+  /// covariance σ²(JᵀJ)⁻¹ at the solution, σ² = SSE / (2·corners − unknowns), computed by armcal
+  /// (OpenCV 4.6's own are ≈ √2 too large and truncate the weak k2–k3 direction); 0 for a parameter
+  /// fixed by the flags (with CALIB_FIX_ASPECT_RATIO, σ(fx) = (fx/fy)·σ(fy)).
   std::array<double, 9> std_dev{};
   std::vector<ViewReport> views;     ///< Every view, in input order.
   int views_used = 0;                ///< Views in the solve.
