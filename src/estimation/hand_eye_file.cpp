@@ -74,6 +74,15 @@ void saveHandEye(const std::filesystem::path& path, const HandEye& he, Overwrite
   emitPose(out, "ee_T_cam", he.ee_T_cam);
   out << YAML::Comment("row-major 4x4, metres: map -> robot base");
   emitPose(out, "base_T_map", he.base_T_map);
+  if (!he.model_covariance.empty()) {
+    const ModelCovariance& mc = he.model_covariance;
+    out << YAML::Key << "model_covariance" << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "parameters" << YAML::Value << YAML::Flow << mc.parameters;
+    out << YAML::Key << "matrix" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (Eigen::Index i = 0; i < mc.covariance.rows(); ++i)
+      for (Eigen::Index k = 0; k < mc.covariance.cols(); ++k) out << mc.covariance(i, k);
+    out << YAML::EndSeq << YAML::EndMap;
+  }
   out << YAML::EndMap;
   writeTextAtomically(path, std::string(out.c_str()) + "\n", policy);
 }

@@ -321,6 +321,8 @@ StageRun runIdentifyStage(const Context& c, const fs::path& dir) {
   HandEye h;
   h.ee_T_cam = r.ee_T_cam;
   h.base_T_map = r.base_T_map;
+  h.model_covariance.parameters = r.covariance_names;  // the estimate stage propagates it into the joint σ
+  h.model_covariance.covariance = r.covariance;
   saveHandEye(dir / "hand_eye.yaml", h, Overwrite::kAllow);
   writeStageResult(dir, "identify", data);
   char buf[240];
@@ -386,6 +388,7 @@ StageRun runEstimateStage(const Context& c, const fs::path& dir) {
   const HandEye he = loadHandEye(c.stageDir("identify") / "hand_eye.yaml");
   setup.ee_T_cam = he.ee_T_cam;
   setup.base_T_map = he.base_T_map;
+  setup.model_covariance = he.model_covariance;
   setup.validate("run");
   const auto& samples = c.dataset.samples;
   std::vector<json> out(samples.size());
@@ -404,6 +407,10 @@ StageRun runEstimateStage(const Context& c, const fs::path& dir) {
     if (e.status == EstimateStatus::kOk) {
       j["q"] = toJson(e.q);
       j["sigma"] = toJson(e.sigma);
+      if (e.model_covariance.size()) {
+        // The calibrated model's share of σ (identify's covariance propagated), radians.
+        j["sigma_model"] = toJson(Eigen::VectorXd(e.model_covariance.diagonal().cwiseMax(0.0).cwiseSqrt()));
+      }
       j["rms_px"] = e.solutions[e.chosen].rms_px;
       j["branch"] = e.solutions[e.chosen].branch;
       j["seconds"] = e.pose_seconds + e.ik_seconds;

@@ -42,6 +42,18 @@ TEST(HandEyeFile, RoundTripAndSimulationTruth) {
   EXPECT_EQ(back.source_format, "armcal.hand_eye");
   EXPECT_TRUE(back.ee_T_cam.isApprox(he.ee_T_cam, 1e-15));
   EXPECT_TRUE(back.base_T_map.isApprox(he.base_T_map, 1e-15));
+  EXPECT_TRUE(back.model_covariance.empty());
+
+  // With a model covariance: written, and read back exactly.
+  he.model_covariance.parameters = {"q2.a", "ee_T_cam.z", "base_T_map.rz"};
+  Eigen::Matrix3d C;
+  C << 4e-9, 1e-10, -2e-11, 1e-10, 9e-8, 3e-12, -2e-11, 3e-12, 2.5e-7;
+  he.model_covariance.covariance = C;
+  saveHandEye(dir / "he_cov.yaml", he, Overwrite::kRefuse);
+  const HandEye back_cov = loadHandEye(dir / "he_cov.yaml");
+  EXPECT_EQ(back_cov.model_covariance.parameters, he.model_covariance.parameters);
+  ASSERT_EQ(back_cov.model_covariance.covariance.rows(), 3);
+  EXPECT_TRUE(back_cov.model_covariance.covariance.isApprox(C, 1e-15));
 
   SimulationTruth truth;
   truth.robot_file = "robot_true.yaml";

@@ -163,18 +163,26 @@ void ikReachesThePapersTargetWithEverySolution() {
 void jointEstimatesMatchTheTruth() {
   SCOPED_TRACE("JointEstimatesMatchTheTruth");
   const json e = stageData(fullRun(), "estimate");
-  int ok = 0;
+  int ok = 0, inside = 0;
   double sum2 = 0;
   int n = 0;
   for (const auto& s : e.at("samples")) {
     if (s.at("status") != "ok") continue;
     ++ok;
+    // The identification's covariance reaches the estimate stage (identify -> hand_eye.yaml -> σ).
+    ASSERT_TRUE(s.contains("sigma_model")) << s.at("name");
     for (std::size_t j = 0; j < s.at("q").size(); ++j) {
       const double d = std::remainder(s.at("q")[j].get<double>() - s.at("q_true")[j].get<double>(), 2 * M_PI);
+      const double sigma = s.at("sigma")[j].get<double>(), sigma_model = s.at("sigma_model")[j].get<double>();
+      EXPECT_GT(sigma_model, 0) << s.at("name") << " q" << j + 1;
+      EXPECT_GE(sigma, sigma_model) << s.at("name") << " q" << j + 1;
+      inside += std::abs(d) <= 3 * sigma;
       sum2 += d * d;
       ++n;
     }
   }
+  // σ honest on this quick study too (its 15 samples; the 40 + 20 study of tests/estimation asserts 99 %).
+  EXPECT_GE(inside, 0.9 * n) << inside << " of " << n << " joints inside 3σ";
   EXPECT_GE(ok, 13);  // of 15
   EXPECT_LT(std::sqrt(sum2 / n) * 180 / M_PI, 0.5);
 }

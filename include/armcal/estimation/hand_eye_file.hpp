@@ -59,7 +59,8 @@ struct HandEye {
 /// is missing, has the wrong size, is not rigid, or the covariance is not square, symmetric and finite.
 HandEye loadHandEye(const std::filesystem::path& path);
 
-/// Writes a hand-eye file (format armcal.hand_eye, version 1) atomically.
+/// Writes a hand-eye file (format armcal.hand_eye, version 1) atomically, with `model_covariance`
+/// when the HandEye has one.
 void saveHandEye(const std::filesystem::path& path, const HandEye& hand_eye, Overwrite policy);
 
 }  // namespace armcal
