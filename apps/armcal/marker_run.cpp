@@ -129,6 +129,7 @@ nlohmann::json imageResultJson(const ImageResult& r) {
   j["file"] = r.file;
   j["status"] = r.detections.markers.empty() ? "map_not_found" : (r.map_pose ? "ok" : "no_map_pose");
   j["used_hints"] = r.detections.used_hints;
+  j["search"] = r.detections.used_hints ? "hints" : (r.detections.used_coarse_search ? "coarse" : "thorough");
   j["candidate_downscale"] = r.detections.downscale;
   nlohmann::json markers = nlohmann::json::array();
   for (const auto& m : r.detections.markers) {

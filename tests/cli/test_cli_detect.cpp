@@ -95,6 +95,8 @@ TEST_F(CliDetect, DetectsMapWritesJsonAndOverlay) {
   EXPECT_EQ(j["format_version"], 1);
   const auto& img = j["images"][0];
   EXPECT_EQ(img["status"], "ok");
+  EXPECT_EQ(img["search"], "coarse");  // the fast search found the whole map at 1/8
+  EXPECT_EQ(img["candidate_downscale"], 8);
   ASSERT_EQ(img["markers"].size(), 6u);
   EXPECT_EQ(img["markers"][0]["id"], 14);
   EXPECT_EQ(img["markers"][0]["cam_T_marker"].size(), 2u);
