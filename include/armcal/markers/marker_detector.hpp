@@ -17,7 +17,8 @@
 //     markers smaller than `coarse_min_marker_px` there, an occluded marker), the *thorough
 //     search* runs: OpenCV's ArUco detector on the image downscaled so that its width is at most
 //     `max_candidate_width` (and at full resolution when that finds nothing). Ids that are not in
-//     the map are counted as `foreign_ids` and otherwise ignored.
+//     the map are counted as `foreign_ids` (those the search that ran could see: the fast search
+//     only sees markers of ≥ `coarse_min_marker_px` coarse pixels) and otherwise ignored.
 //  2. **Corners at full resolution** (`CornerRefinement::kEdgeLines`, the default). Each of the four
 //     outer edges of the black border is sampled at `edge_samples` points; at each point the
 //     intensity profile along the edge normal is searched for the white→black step, located to
