@@ -421,8 +421,8 @@ StageRun runEstimateStage(const Context& c, const fs::path& dir) {
     c.progress(n, samples.size(), s.name);
   });
   int ok = 0;
-  double sum2 = 0;
-  int n2 = 0;
+  double sum2 = 0, sum2_true = 0, sum2_read_true = 0;
+  int n2 = 0, n_true = 0, inside = 0;
   for (const auto& j : out) {
     if (j.at("status") != "ok") continue;
     ++ok;
@@ -433,13 +433,30 @@ StageRun runEstimateStage(const Context& c, const fs::path& dir) {
       sum2 += dq * dq;
       ++n2;
     }
+    if (!j.contains("q_true")) continue;
+    const auto t = j.at("q_true").get<std::vector<double>>();
+    const auto sigma = j.at("sigma").get<std::vector<double>>();
+    for (std::size_t k = 0; k < q.size() && k < t.size(); ++k) {
+      const double dq = std::remainder(q[k] - t[k], 2 * M_PI), dr = std::remainder(r[k] - t[k], 2 * M_PI);
+      sum2_true += dq * dq;
+      sum2_read_true += dr * dr;
+      inside += std::abs(dq) <= 3 * sigma[k];
+      ++n_true;
+    }
+  }
+  std::string vs_truth;
+  if (n_true > 0) {
+    char t[160];
+    std::snprintf(t, sizeof t, "; vs truth %.3f deg (readings %.3f deg), %.0f %% inside 3 sigma",
+                  std::sqrt(sum2_true / n_true) * kDeg, std::sqrt(sum2_read_true / n_true) * kDeg, 100.0 * inside / n_true);
+    vs_truth = t;
   }
   json data = {{"samples", out}, {"ok", ok}};
   writeStageResult(dir, "estimate", data);
   char buf[200];
   std::snprintf(buf, sizeof buf, "%d of %zu images estimated; RMS (estimate - reading) %.3f deg over all joints", ok,
                 samples.size(), n2 ? std::sqrt(sum2 / n2) * kDeg : 0.0);
-  return {{"result.json"}, buf};
+  return {{"result.json"}, buf + vs_truth};
 }
 
 }  // namespace armcal::pipeline_detail
