@@ -78,6 +78,10 @@ int run(const Options& o) {
   const fs::path files[] = {robot_out, out / "identification.yaml", out / "identification.json", out / "parameters.csv",
                             out / "validation.csv"};
   for (const auto& f : files) checkWritable(f, policy);
+  // With --refine-intrinsics the model was fitted with the refined camera: it is written beside the
+  // model, and `armcal estimate` must use it (a model with the other intrinsics would be inconsistent).
+  const fs::path camera_out = out / "camera_refined.yaml";
+  if (o.refine_intrinsics) checkWritable(camera_out, policy);
 
   Truth truth;
   if (!ds.truth_file.empty()) {
@@ -367,8 +371,14 @@ int run(const Options& o) {
   writeJsonAtomically(out / "identification.json", doc, policy);
   writeTextAtomically(out / "parameters.csv", pt.toCsv(), policy);
   writeTextAtomically(out / "validation.csv", vt.toCsv(), policy);
+  if (o.refine_intrinsics) {
+    CameraFileInfo info;
+    info.avg_reprojection_error = r.rms_px;
+    saveCamera(camera_out, r.camera, info, policy);
+  }
   std::cout << "wrote " << robot_out.string() << ", identification.yaml, identification.json, parameters.csv, "
-            << "validation.csv in " << out.string() << "\n";
+            << "validation.csv" << (o.refine_intrinsics ? ", camera_refined.yaml (use it with this model)" : "")
+            << " in " << out.string() << "\n";
   return 0;
 }
 
@@ -380,7 +390,8 @@ const bool registered = armcal::cli::registerCommand(
           "Detects the map in every image (samples without it are skipped and listed), initialises\n"
           "ee_T_cam and base_T_map by robot-world/hand-eye calibration (OpenCV SHAH, LI, TSAI, PARK,\n"
           "HORAUD, ANDREFF, DANIILIDIS; their agreement is printed), then fits every map corner's pixel\n"
-          "with Ceres: DH corrections, ee_T_cam, base_T_map (and intrinsics with --refine-intrinsics).\n"
+          "with Ceres: DH corrections, ee_T_cam, base_T_map (and intrinsics with --refine-intrinsics, written as\n"
+          "OUT/camera_refined.yaml: estimate with that camera, since the model was fitted with it).\n"
           "Unidentifiable parameters are found from the Jacobian, held at nominal and named with what\n"
           "absorbs them. Joint readings are treated as noisy (sigma = dataset joint_resolution/sqrt(12),\n"
           "or --joint-sigma-deg). Prints estimates +- sigma (and the truth for simulated datasets), the\n"

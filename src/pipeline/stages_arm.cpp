@@ -7,6 +7,7 @@
 #include "armcal/calibration/hand_eye.hpp"
 #include "armcal/calibration/identification.hpp"
 #include "armcal/calibration/identification_truth.hpp"
+#include "armcal/camera/camera_io.hpp"
 #include "armcal/camera/image_file.hpp"
 #include "armcal/core/error.hpp"
 #include "armcal/core/parallel.hpp"
@@ -324,12 +325,20 @@ StageRun runIdentifyStage(const Context& c, const fs::path& dir) {
   h.model_covariance.parameters = r.covariance_names;  // the estimate stage propagates it into the joint σ
   h.model_covariance.covariance = r.covariance;
   saveHandEye(dir / "hand_eye.yaml", h, Overwrite::kAllow);
+  std::vector<std::string> outputs = {"robot_calibrated.yaml", "hand_eye.yaml", "result.json"};
+  if (o.refine_intrinsics) {
+    // The model was fitted with these intrinsics; the estimate stage uses them with it.
+    CameraFileInfo info;
+    info.avg_reprojection_error = r.rms_px;
+    saveCamera(dir / "camera_refined.yaml", r.camera, info, Overwrite::kAllow);
+    outputs.push_back("camera_refined.yaml");
+  }
   writeStageResult(dir, "identify", data);
   char buf[240];
   std::snprintf(buf, sizeof buf, "%zu parameters from %zu samples, RMS %.3f px (start %.2f px); camera position vs vision mean %s (nominal %s)",
                 r.estimated_count, p.samples.size(), r.rms_px, r.initial_rms_px, mm(calibrated_err.mean_position_m()).c_str(),
                 mm(nominal_err.mean_position_m()).c_str());
-  return {{"robot_calibrated.yaml", "hand_eye.yaml", "result.json"}, buf};
+  return {outputs, buf};
 }
 
 StageRun runIkStage(const Context& c, const fs::path& dir) {
@@ -383,7 +392,9 @@ StageRun runIkStage(const Context& c, const fs::path& dir) {
 StageRun runEstimateStage(const Context& c, const fs::path& dir) {
   CameraOnArm setup;
   setup.robot = loadRobotModel(c.stageDir("identify") / "robot_calibrated.yaml");
-  setup.camera = stageCamera(c);
+  // The camera the model was fitted with: the identification's refined one when it refined intrinsics.
+  const fs::path refined = c.stageDir("identify") / "camera_refined.yaml";
+  setup.camera = fs::exists(refined) ? loadCamera(refined) : stageCamera(c);
   setup.map = c.map;
   const HandEye he = loadHandEye(c.stageDir("identify") / "hand_eye.yaml");
   setup.ee_T_cam = he.ee_T_cam;

@@ -178,6 +178,12 @@ void refineIntrinsicsFixAndCauchyLoss() {
   EXPECT_NEAR(cal.joints[1].alpha, nom.joints[1].alpha, 1e-12);
   // The covariance covers the intrinsics too (28 − 1 fixed = 27 parameters).
   EXPECT_EQ(j["model_covariance"]["parameters"].size(), 27u);
+  // The refined camera is written beside the model (estimate must use it with this model).
+  ASSERT_TRUE(fs::exists(ds / "out" / "camera_refined.yaml")) << r.output;
+  const armcal::CameraModel refined = armcal::loadCamera(ds / "out" / "camera_refined.yaml");
+  EXPECT_NEAR(refined.fx, by["fx"]["estimate"].get<double>(), 1e-6);
+  EXPECT_NEAR(refined.cy, by["cy"]["estimate"].get<double>(), 1e-6);
+  EXPECT_EQ(refined.width, truth.width);
 }
 
 void nonConvergenceExitsFiveAndWritesNothing() {
