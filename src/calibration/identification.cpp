@@ -351,29 +351,40 @@ IdentifiabilityAnalysis analyseIdentifiability(const Eigen::MatrixXd& J, const s
   return a;
 }
 
-Observability observability(const Eigen::MatrixXd& J, const std::vector<std::string>& names, std::size_t samples) {
+namespace {
+
+// Condition number, O1 and the weakest direction from the singular values (descending) of the
+// scaled Jacobian and the unit vector of the smallest one.
+Observability observabilityFromSpectrum(const Eigen::VectorXd& singular_values, const Eigen::VectorXd& weakest,
+                                        const std::vector<std::string>& names, std::size_t samples) {
   Observability o;
-  if (J.cols() == 0) return o;
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeThinV);
-  o.singular_values = svd.singularValues();
-  const Eigen::Index L = o.singular_values.size();
-  const double smin = o.singular_values(L - 1);
-  o.condition_number = smin > 0 ? o.singular_values(0) / smin : std::numeric_limits<double>::infinity();
+  o.singular_values = singular_values;
+  const Eigen::Index L = singular_values.size();
+  const double smin = singular_values(L - 1);
+  o.condition_number = smin > 0 ? singular_values(0) / smin : std::numeric_limits<double>::infinity();
   double log_sum = 0;
-  for (Eigen::Index i = 0; i < L; ++i) log_sum += std::log(std::max(o.singular_values(i), 1e-300));
+  for (Eigen::Index i = 0; i < L; ++i) log_sum += std::log(std::max(singular_values(i), 1e-300));
   o.o1 = std::exp(log_sum / static_cast<double>(L)) / std::sqrt(static_cast<double>(std::max<std::size_t>(1, samples)));
-  const Eigen::VectorXd v = svd.matrixV().col(L - 1);
-  std::vector<Eigen::Index> idx(static_cast<std::size_t>(v.size()));
+  std::vector<Eigen::Index> idx(static_cast<std::size_t>(weakest.size()));
   std::iota(idx.begin(), idx.end(), 0);
-  std::sort(idx.begin(), idx.end(), [&](Eigen::Index a, Eigen::Index b) { return std::abs(v(a)) > std::abs(v(b)); });
+  std::sort(idx.begin(), idx.end(), [&](Eigen::Index a, Eigen::Index b) { return std::abs(weakest(a)) > std::abs(weakest(b)); });
   std::ostringstream os;
   os.precision(2);
   for (std::size_t k = 0; k < std::min<std::size_t>(3, idx.size()); ++k) {
     if (k) os << " ";
-    os << (v(idx[k]) >= 0 ? "+" : "") << v(idx[k]) << "·" << names[static_cast<std::size_t>(idx[k])];
+    os << (weakest(idx[k]) >= 0 ? "+" : "") << weakest(idx[k]) << "·" << names[static_cast<std::size_t>(idx[k])];
   }
   o.weakest_direction = os.str();
   return o;
+}
+
+}  // namespace
+
+Observability observability(const Eigen::MatrixXd& J, const std::vector<std::string>& names, std::size_t samples) {
+  if (J.cols() == 0) return {};
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeThinV);
+  const Eigen::Index L = svd.singularValues().size();
+  return observabilityFromSpectrum(svd.singularValues(), svd.matrixV().col(L - 1), names, samples);
 }
 
 Eigen::MatrixXd sampleInformation(const Eigen::MatrixXd& Jm, const Eigen::MatrixXd& Jq, double pixel_sigma,
@@ -391,29 +402,12 @@ Eigen::MatrixXd sampleInformation(const Eigen::MatrixXd& Jm, const Eigen::Matrix
 
 Observability observabilityFromInformation(const Eigen::MatrixXd& I, const std::vector<std::string>& names,
                                            std::size_t samples) {
-  Observability o;
-  if (I.cols() == 0) return o;
+  if (I.cols() == 0) return {};
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (I + I.transpose()));
   const Eigen::Index L = I.cols();
-  o.singular_values.resize(L);
-  for (Eigen::Index i = 0; i < L; ++i) o.singular_values(i) = std::sqrt(std::max(0.0, eig.eigenvalues()(L - 1 - i)));
-  const double smin = o.singular_values(L - 1);
-  o.condition_number = smin > 0 ? o.singular_values(0) / smin : std::numeric_limits<double>::infinity();
-  double log_sum = 0;
-  for (Eigen::Index i = 0; i < L; ++i) log_sum += std::log(std::max(o.singular_values(i), 1e-300));
-  o.o1 = std::exp(log_sum / static_cast<double>(L)) / std::sqrt(static_cast<double>(std::max<std::size_t>(1, samples)));
-  const Eigen::VectorXd v = eig.eigenvectors().col(0);
-  std::vector<Eigen::Index> idx(static_cast<std::size_t>(v.size()));
-  std::iota(idx.begin(), idx.end(), 0);
-  std::sort(idx.begin(), idx.end(), [&](Eigen::Index a, Eigen::Index b) { return std::abs(v(a)) > std::abs(v(b)); });
-  std::ostringstream os;
-  os.precision(2);
-  for (std::size_t k = 0; k < std::min<std::size_t>(3, idx.size()); ++k) {
-    if (k) os << " ";
-    os << (v(idx[k]) >= 0 ? "+" : "") << v(idx[k]) << "·" << names[static_cast<std::size_t>(idx[k])];
-  }
-  o.weakest_direction = os.str();
-  return o;
+  Eigen::VectorXd singular_values(L);
+  for (Eigen::Index i = 0; i < L; ++i) singular_values(i) = std::sqrt(std::max(0.0, eig.eigenvalues()(L - 1 - i)));
+  return observabilityFromSpectrum(singular_values, eig.eigenvectors().col(0), names, samples);
 }
 
 Eigen::MatrixXd scaledJacobian(const RobotModel& model, const CameraModel& camera, const Pose& ee_T_cam,
