@@ -31,12 +31,24 @@ struct Options {
   bool fix_aspect = false, fix_k3 = false, zero_tangent = false;
   std::string model = "brown";
   int search_side = armcal::ChessboardDetectorOptions{}.max_search_side;
+  int subpix_window = 0;  // --subpix-window H: cornerSubPix's fixed half window (0: adaptive)
   int threads = 0;
   bool force = false;
   std::string capture, capture_dir;
   double min_coverage = 0.8;
   int min_views = 15;
 };
+
+/// The chessboard detector of the options: search level and the corner window.
+armcal::ChessboardDetectorOptions detectorOptions(const Options& o) {
+  armcal::ChessboardDetectorOptions d;
+  d.max_search_side = o.search_side;
+  if (o.subpix_window > 0) {
+    d.subpix_half_window = o.subpix_window;
+    d.adaptive_window = false;
+  }
+  return d;
+}
 
 /// `--capture SPEC`: views of the chessboard from a live source until the image is covered.
 std::vector<std::filesystem::path> captureViews(const Options& o, const armcal::CalibrationPattern& pattern) {
@@ -45,7 +57,7 @@ std::vector<std::filesystem::path> captureViews(const Options& o, const armcal::
   if (o.capture_dir.empty()) throw InputError("--capture needs --capture-dir: the folder the views are saved in");
   ChessboardCaptureOptions co;
   co.stop_rule = {o.min_coverage, o.min_views};
-  co.detector.max_search_side = o.search_side;
+  co.detector = detectorOptions(o);
   co.validate();
   std::unique_ptr<FrameSource> source = openFrameSource(o.capture);
   std::cerr << "calibrate --capture: move the chessboard through the image and hold it still at each place; "
@@ -106,7 +118,7 @@ int run(const Options& o) {
   if (o.fix_aspect) opt.flags |= cv::CALIB_FIX_ASPECT_RATIO;
   if (o.fix_k3) opt.flags |= cv::CALIB_FIX_K3;
   if (o.zero_tangent) opt.flags |= cv::CALIB_ZERO_TANGENT_DIST;
-  opt.detector.max_search_side = o.search_side;
+  opt.detector = detectorOptions(o);
   opt.threads = o.threads;
   std::vector<std::filesystem::path> files(o.images.begin(), o.images.end());
   if (!o.capture.empty()) files = captureViews(o, pattern);
@@ -148,6 +160,9 @@ const bool registered = armcal::cli::registerCommand(
           "(equidistant k1..k4, cv::fisheye::calibrate) for fisheye lenses; the camera file records it\n"
           "(distortion_model) and every command reads it back.\n"
           "--cols/--rows count INNER corners (a board of 10x7 squares has 9x6). Sizes are metres.\n"
+          "The corners are refined by cornerSubPix in a window that by default shrinks with the corner spacing\n"
+          "(a fixed 11 px half window takes in neighbouring edges on small or tilted boards); --subpix-window 11\n"
+          "reproduces OpenCV's calibration sample (on OpenCV's left01-14: fx 536 as published, 533 adaptive).\n"
           "Prints RMS and worst residual, per-view RMS with outliers flagged, the standard deviation of every\n"
           "intrinsic, rejected views with the reason, and how much of the image the corners covered.\n"
           "Images without the pattern are skipped and listed; fewer than 3 usable views is an error (exit 3).\n"
@@ -167,8 +182,8 @@ const bool registered = armcal::cli::registerCommand(
       app.add_option("--rows", o->rows, "Chessboard: inner corners per column")->check(armcal::cli::inRange(armcal::NumberRange::count(2, 1000)));
       app.add_option("--squares-x", o->squares_x, "ChArUco: squares along x")->check(armcal::cli::inRange(armcal::NumberRange::count(2, 1000)));
       app.add_option("--squares-y", o->squares_y, "ChArUco: squares along y")->check(armcal::cli::inRange(armcal::NumberRange::count(2, 1000)));
-      app.add_option("--square", o->square, "Square side, metres")->required()->check(armcal::cli::inRange(armcal::NumberRange::positive("m").upTo(10)));
-      app.add_option("--marker", o->marker, "ChArUco: marker side, metres")->check(armcal::cli::inRange(armcal::NumberRange::positive("m").upTo(10)));
+      app.add_option("--square", o->square, "Square side, metres")->required()->check(armcal::cli::metresInRange("--square", armcal::NumberRange::positive("m").upTo(10), 0.5));
+      app.add_option("--marker", o->marker, "ChArUco: marker side, metres")->check(armcal::cli::metresInRange("--marker", armcal::NumberRange::positive("m").upTo(10), 0.5));
       app.add_option("--dictionary", o->dictionary, "ChArUco: ArUco dictionary (OpenCV name or custom file)")
           ->capture_default_str();
       app.add_option("-o,--output", o->output, "Camera file to write (OpenCV YAML)")->required();
@@ -183,6 +198,11 @@ const bool registered = armcal::cli::registerCommand(
                      "board there (or on each finer level when it is too small there), then refine the corners at "
                      "full resolution (0 = search at full resolution)")
           ->check(armcal::cli::inRange(armcal::NumberRange::count(0, 1e6)))
+          ->capture_default_str();
+      app.add_option("--subpix-window", o->subpix_window,
+                     "Chessboard: cornerSubPix half window H in px (window 2H+1, OpenCV's winSize), fixed for every "
+                     "view; 0 = adaptive: at most 11 px and 40 % of the corner spacing")
+          ->check(armcal::cli::inRange(armcal::NumberRange::count(0, 100)))
           ->capture_default_str();
       app.add_option("--threads", o->threads, "Detection threads (0 = all cores)")->check(armcal::cli::inRange(armcal::NumberRange::count(0, 1024)))->capture_default_str();
       app.add_flag("--force", o->force, "Overwrite existing output files");

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <opencv2/aruco.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
@@ -10,6 +11,11 @@
 #include "armcal/camera/image_file.hpp"
 #include "armcal/core/error.hpp"
 #include "armcal/core/json_document.hpp"
+#include "armcal/camera/camera_io.hpp"
+#include "armcal/markers/free_markers.hpp"
+#include "armcal/report/detection_report.hpp"
+#include "armcal/report/table.hpp"
+#include "option_checks.hpp"
 #include "command.hpp"
 #include "entry_checks.hpp"
 #include "marker_run.hpp"
@@ -22,7 +28,18 @@ struct Options {
   armcal::cli::MarkerRunOptions run;
   std::string json;
   std::string overlay_dir;
+  // Without a map:
+  std::string dictionary;
+  double marker_size = 0;
+  std::string marker_sizes;
 };
+
+// --marker-size and --marker-sizes ID=SIDE,... (metres).
+armcal::MarkerSizes parseSizes(const Options& o) {
+  if (o.marker_size == 0 && o.marker_sizes.empty())
+    throw armcal::InputError("without --map, give --marker-size SIDE (metres) and/or --marker-sizes ID=SIDE,...");
+  return armcal::MarkerSizes::parse(o.marker_size, o.marker_sizes, "--marker-size/--marker-sizes");
+}
 
 fs::path overlayPath(const std::string& overlay_dir, const std::string& image) {
   return fs::path(overlay_dir) / (fs::path(image).stem().string() + "_detect.png");
@@ -78,8 +95,90 @@ cv::Mat drawOverlay(const armcal::cli::ImageResult& r, const armcal::cli::Marker
   return img;
 }
 
+// Without a map: every marker of the dictionary, both IPPE poses, the camera in each marker's frame.
+int runWithoutMap(const Options& o) {
+  using namespace armcal;
+  const Overwrite policy = o.run.force ? Overwrite::kAllow : Overwrite::kRefuse;
+  if (!o.overlay_dir.empty()) throw InputError("--overlay needs --map (without a map there is no map pose to draw)");
+  cli::requireInputFiles(o.run.images);
+  if (!o.json.empty()) checkWritable(o.json, policy);
+  const MarkerSizes sizes = parseSizes(o);
+  const CameraModel camera = loadCamera(o.run.camera_file, nullptr, cli::parseImageSize(o.run.image_size));
+  const cv::Ptr<cv::aruco::Dictionary> dictionary = loadDictionary(o.dictionary);
+  MarkerDetectorOptions dopt;
+  dopt.refinement = parseCornerRefinement(o.run.refinement, "--refine");
+  nlohmann::json images = nlohmann::json::array();
+  std::vector<std::string> without;
+  for (std::size_t i = 0; i < o.run.images.size(); ++i) {
+    if (cli::interrupted()) break;
+    const std::string& file = o.run.images[i];
+    const cv::Mat gray = readGrayImage(file);
+    if (gray.cols != camera.width || gray.rows != camera.height) {
+      std::ostringstream m;
+      m << file << ": image is " << gray.cols << "x" << gray.rows << " px but camera " << o.run.camera_file
+        << " is calibrated for " << camera.width << "x" << camera.height
+        << " px; refusing to use a calibration made at another resolution";
+      throw InputError(m.str());
+    }
+    const FreeMarkerDetections d = detectFreeMarkers(gray, *dictionary, sizes, camera, dopt);
+    Table t(file + ": " + std::to_string(d.markers.size()) + " markers of " + o.dictionary +
+            " (camera position in each marker's frame, both IPPE candidates)");
+    t.addColumn("id").addColumn("side", "cm", 2).addColumn("candidate").addColumn("rms", "px", 3)
+        .addColumn("x", "cm", 2).addColumn("y", "cm", 2).addColumn("z", "cm", 2).addColumn("distance", "cm", 2)
+        .addColumn("ambiguous");
+    for (const FreeMarker& m : d.markers) {
+      if (!m.has_pose) {
+        t.addRow({std::to_string(m.id), "?", "-", "-", "-", "-", "-", "-", "side unknown"});
+        continue;
+      }
+      for (int k = 0; k < 2; ++k) {
+        const Eigen::Vector3d p = m.marker_p_cam[static_cast<std::size_t>(k)] * 100;
+        t.addRow({std::to_string(m.id), m.side * 100, k == 0 ? "best" : "second",
+                  m.pose.reprojection_rms_px[static_cast<std::size_t>(k)], p.x(), p.y(), p.z(), p.norm(),
+                  k == 0 ? (m.pose.ambiguous ? "yes" : "no") : ""});
+      }
+    }
+    for (const auto& r : d.rejected) t.addNote("dropped: " + r.reason);
+    std::cout << t.toText() << "\n";
+    if (d.markers.empty()) without.push_back(file);
+    nlohmann::json j = freeMarkerDetectionsJson(d);
+    j["file"] = file;
+    images.push_back(j);
+    cli::printProgress("detect", i + 1, o.run.images.size(), file);
+  }
+  if (!o.json.empty()) {
+    nlohmann::json doc = jsonDocument("armcal.markers", 1);
+    doc["camera_file"] = o.run.camera_file;
+    doc["dictionary"] = o.dictionary;
+    nlohmann::json per_id = nlohmann::json::object();
+    for (const auto& [id, side] : sizes.per_id) per_id[std::to_string(id)] = side;
+    doc["marker_size"] = sizes.default_side;
+    doc["marker_sizes"] = per_id;
+    doc["refinement"] = o.run.refinement;
+    doc["images"] = images;
+    doc["images_without_markers"] = without;
+    writeJsonAtomically(o.json, doc, policy);
+    std::cout << "wrote " << o.json << "\n";
+  }
+  for (const auto& f : without) std::cerr << "armcal detect: warning: no marker of " << o.dictionary << " found in " << f << "\n";
+  if (!o.run.images.empty() && without.size() == o.run.images.size()) {
+    throw NotFoundError("no marker of " + o.dictionary + " found in " +
+                        (without.size() == 1 ? without[0] : "any of the " + std::to_string(without.size()) + " images"));
+  }
+  return 0;
+}
+
 int run(const Options& o) {
   using namespace armcal;
+  if (o.run.map_file.empty()) {
+    if (o.dictionary.empty()) {
+      throw InputError("give --map FILE (a marker map), or --dictionary D with --marker-size S to detect markers without a map");
+    }
+    return runWithoutMap(o);
+  }
+  if (!o.dictionary.empty() || o.marker_size != 0 || !o.marker_sizes.empty()) {
+    throw InputError("--dictionary/--marker-size/--marker-sizes are for detection without a map; the map file gives them");
+  }
   const Overwrite policy = o.run.force ? Overwrite::kAllow : Overwrite::kRefuse;
   cli::requireInputFiles(o.run.images);
   if (!o.json.empty()) checkWritable(o.json, policy);
@@ -102,17 +201,9 @@ int run(const Options& o) {
     }
   }
   if (!o.json.empty()) {
-    nlohmann::json doc = jsonDocument("armcal.detections", 1);
-    doc["camera_file"] = o.run.camera_file;
-    doc["map"] = {{"name", run.map.name}, {"source", o.run.map_file}, {"dictionary", run.map.dictionary_name},
-                  {"markers", run.map.markers.size()}};
-    doc["refinement"] = o.run.refinement;
-    doc["outlier_px"] = o.run.outlier_px;
-    nlohmann::json images = nlohmann::json::array();
-    for (const auto& r : run.results) images.push_back(cli::imageResultJson(r));
-    doc["images"] = images;
-    doc["images_without_map"] = run.without_map;
-    writeJsonAtomically(o.json, doc, policy);
+    DetectionsDocument doc{o.run.camera_file, o.run.map_file, &run.map, o.run.refinement, o.run.outlier_px, {}, run.without_map};
+    for (const auto& r : run.results) doc.images.emplace_back(r.file, r);
+    writeJsonAtomically(o.json, detectionsJson(doc), policy);
     std::cout << "wrote " << o.json << "\n";
   }
   cli::reportImagesWithoutMap(run, "detect");
@@ -127,6 +218,7 @@ const bool registered = armcal::cli::registerCommand(
           "Examples:\n"
           "  armcal detect --camera cam.yaml --map a.yaml --json det.json img_*.png\n"
           "  armcal detect --camera cam.yaml --map paper_a --overlay overlays/ frame.png\n"
+          "  armcal detect --camera cam.yaml --dictionary DICT_6X6_250 --marker-size 0.08 --json m.json img.png\n"
           "Per image: every marker of the map (id, 4 corners in OpenCV's order, both IPPE poses\n"
           "cam_T_marker with their reprojection errors, an ambiguity flag) and the map pose cam_T_map\n"
           "from all corners (robust to a mis-detected marker, with covariance, the camera position and\n"
@@ -134,8 +226,17 @@ const bool registered = armcal::cli::registerCommand(
           "duplicated id keeps the copy consistent with the other markers (or neither).\n"
           "Images without any marker of the map are listed as warnings and the run goes on; the exit\n"
           "code is 3 only when no image had the map. An image whose size differs from the camera\n"
-          "calibration's is refused (exit 2). JSON format: docs/formats/detections.md.");
-      armcal::cli::addMarkerRunOptions(app, o->run);
+          "calibration's is refused (exit 2). JSON format: docs/formats/detections.md.\n"
+          "Without a map (--dictionary, --marker-size and/or --marker-sizes instead of --map): every marker\n"
+          "of the dictionary with its corners, both IPPE poses and the camera position in each marker's\n"
+          "frame (the paper's Table 1), as a table per image and as JSON (docs/formats/markers.md). An id\n"
+          "seen twice in one image is dropped (nothing tells the copies apart).");
+      armcal::cli::addMarkerRunOptions(app, o->run, false);
+      app.add_option("--dictionary", o->dictionary,
+                     "Without --map: the markers' dictionary (DICT_6X6_250, ... or a dictionary file)");
+      app.add_option("--marker-size", o->marker_size, "Without --map: the printed marker side, metres")
+          ->check(armcal::cli::inRange(armcal::NumberRange::positive("m").upTo(10)));
+      app.add_option("--marker-sizes", o->marker_sizes, "Without --map: sides of particular ids, ID=SIDE,... (metres)");
       app.add_option("--json", o->json, "Write the detections as JSON (armcal.detections v1)");
       app.add_option("--overlay", o->overlay_dir, "Write <image>_detect.png overlays (markers, ids, axes) into DIR");
       return [o]() { return run(*o); };

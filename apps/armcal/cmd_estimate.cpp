@@ -72,7 +72,8 @@ int run(const Options& o) {
       throw InputError("--robot, --camera and --map are required with IMAGES (or use --dataset)");
     for (const std::string& f : o.images) items.push_back({std::filesystem::path(f).filename().string(), f, {}, {}});
   }
-  CameraOnArm setup = loadCameraOnArm(robot, camera, map, o.setup.hand_eye, o.setup.base, o.setup.tip);
+  CameraOnArm setup = loadCameraOnArm(robot, camera, map, o.setup.hand_eye, o.setup.base, o.setup.tip,
+                                      cli::parseImageSize(o.setup.image_size));
   if (!o.dataset.empty()) validateJointCount(loadDataset(o.dataset), static_cast<std::size_t>(setup.robot.dof()));
   std::optional<Eigen::VectorXd> cli_reading;
   if (!o.reading.empty()) {

@@ -2,9 +2,8 @@
 #include <iostream>
 #include <memory>
 
-#include "armcal/core/json_document.hpp"
 #include "armcal/kinematics/forward_kinematics.hpp"
-#include "armcal/report/table.hpp"
+#include "armcal/report/kinematics_report.hpp"
 #include "command.hpp"
 #include "robot_args.hpp"
 
@@ -20,13 +19,6 @@ struct Options {
   bool allow_outside = false;
 };
 
-nlohmann::json matrixJson(const armcal::Pose& T) {
-  nlohmann::json m = nlohmann::json::array();
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) m.push_back(T.matrix()(r, c));
-  return m;
-}
-
 int run(const Options& o) {
   using namespace armcal;
   using namespace armcal::cli;
@@ -35,51 +27,13 @@ int run(const Options& o) {
   enforceLimits(arm, q, o.allow_outside, "fk", "joint values");
   RobotData data(arm);
   const Pose base_T_ee = forwardKinematics(arm, data, q);
-  const Pose base_T_tool = base_T_ee * arm.ee_T_tool;
-  const bool has_tool = !arm.ee_T_tool.isApprox(Pose::Identity(), 1e-15);
-  const double ak = o.deg ? 1.0 / kRadPerDeg : 1.0;
-  const std::string au = o.deg ? "deg" : "rad";
-
-  Table htm("base_T_ee (homogeneous transform, translation in m)");
-  for (int c = 0; c < 4; ++c) htm.addColumn(c < 3 ? std::string("r") + "xyz"[c] : "t", "", 6);
-  for (int r = 0; r < 4; ++r) htm.addRow({base_T_ee.matrix()(r, 0), base_T_ee.matrix()(r, 1), base_T_ee.matrix()(r, 2), base_T_ee.matrix()(r, 3)});
-
-  Table poses("Frames in the base frame");
-  poses.addColumn("frame").addColumn("x", "m", 6).addColumn("y", "m", 6).addColumn("z", "m", 6);
-  poses.addColumn("roll", au, o.deg ? 3 : 6).addColumn("pitch", au, o.deg ? 3 : 6).addColumn("yaw", au, o.deg ? 3 : 6);
-  auto addPose = [&](const std::string& name, const Pose& T) {
-    const Eigen::Vector3d rpy = rollPitchYaw(T.linear()) * ak;
-    poses.addRow({name, T.translation().x(), T.translation().y(), T.translation().z(), rpy[0], rpy[1], rpy[2]});
-  };
-  if (o.frames) {
-    for (int i = 0; i < arm.dof(); ++i) addPose("frame " + std::to_string(i), data.base_T_frame[i]);
-  }
-  addPose("ee (frame " + std::to_string(arm.dof()) + ")", base_T_ee);
-  if (has_tool) addPose("tool", base_T_tool);
-  poses.addNote("roll, pitch, yaw: R = Rz(yaw) Ry(pitch) Rx(roll) (docs/conventions.md)");
-
   if (o.json) {
-    nlohmann::json doc = jsonDocument("armcal.fk", 1);
-    doc["robot"] = arm.name;
-    doc["q"] = std::vector<double>(q.data(), q.data() + q.size());
-    doc["base_T_ee"] = matrixJson(base_T_ee);
-    doc["position_m"] = {base_T_ee.translation().x(), base_T_ee.translation().y(), base_T_ee.translation().z()};
-    const Eigen::Vector3d rpy = rollPitchYaw(base_T_ee.linear());
-    doc["rpy_rad"] = {rpy[0], rpy[1], rpy[2]};
-    if (has_tool) doc["base_T_tool"] = matrixJson(base_T_tool);
-    nlohmann::json frames = nlohmann::json::array();
-    for (const Pose& F : data.base_T_frame) frames.push_back(matrixJson(F));
-    doc["base_T_frames"] = frames;
-    doc["outside_limits"] = describeLimitViolations(arm, q);
-    std::cout << doc.dump(2) << "\n";
+    std::cout << fkJson(arm, q, data, base_T_ee).dump(2) << "\n";
     return 0;
   }
-  std::cout << "robot " << arm.name << " (" << arm.dof() << " joints, "
-            << (arm.convention == DhConvention::kStandard ? "standard DH"
-                : arm.isDh()                              ? "modified DH"
-                                                          : "joint origins (URDF)")
-            << ")\n\n";
-  std::cout << htm.toText() << "\n" << poses.toText();
+  std::cout << "robot " << robotDescription(arm) << "\n\n";
+  std::cout << fkTransformTable(base_T_ee).toText() << "\n"
+            << fkFramesTable(arm, data, base_T_ee, o.deg, o.frames).toText();
   return 0;
 }
 

@@ -26,6 +26,7 @@ namespace fs = std::filesystem;
 
 struct Options {
   std::string dataset, output, joints_csv, loss = "huber";
+  std::string image_size;  // --image-size WxH of a dataset camera file without one
   double loss_scale = 1.0, pixel_sigma = 0.2, joint_sigma_deg = -1;
   bool refine_intrinsics = false, force = false;
   std::vector<std::string> fix;
@@ -72,7 +73,7 @@ Inputs loadInputs(const Options& o) {
     armcal::cli::requireInputFiles(images);  // a missing image is found now, not after the others
   }
   in.nominal = loadRobotModel(in.ds.resolve(in.ds.robot_file));
-  in.camera = loadCamera(in.ds.resolve(in.ds.camera_file));
+  in.camera = loadCamera(in.ds.resolve(in.ds.camera_file), nullptr, armcal::cli::parseImageSize(o.image_size));
   in.map = loadMarkerMap(in.ds.resolve(in.ds.map_file));
   validateJointCount(in.ds, static_cast<std::size_t>(in.nominal.dof()));
   return in;
@@ -284,6 +285,7 @@ const bool registered = armcal::cli::registerCommand(
       app.add_option("--joint-sigma-deg", o->joint_sigma_deg,
                      "Joint reading noise sigma, deg (default: joint_resolution/sqrt(12); 0 = exact readings)")->check(armcal::cli::inRange(armcal::NumberRange::between(0, 90, "deg")));
       app.add_flag("--refine-intrinsics", o->refine_intrinsics, "Also estimate fx, fy, cx, cy");
+      armcal::cli::imageSizeOption(app, o->image_size);
       app.add_option("--fix", o->fix, "Hold a parameter at its start value (repeatable), e.g. q2.alpha");
       app.add_option("--folds", o->folds, "k of k-fold cross-validation (0 = none)")->check(armcal::cli::inRange(armcal::NumberRange::count(0, 1000)))->capture_default_str();
       app.add_option("--max-iterations", o->max_iterations, "Solver iterations")->check(armcal::cli::inRange(armcal::NumberRange::count(1, 100000)))->capture_default_str();

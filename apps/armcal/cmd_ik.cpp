@@ -5,11 +5,9 @@
 #include <memory>
 #include <sstream>
 
-#include "armcal/core/json_document.hpp"
 #include "armcal/kinematics/forward_kinematics.hpp"
-#include "armcal/kinematics/numeric_ik.hpp"
-#include "armcal/kinematics/reactor_ik.hpp"
-#include "armcal/report/table.hpp"
+#include "armcal/kinematics/inverse_kinematics.hpp"
+#include "armcal/report/kinematics_report.hpp"
 #include "command.hpp"
 #include "option_checks.hpp"
 #include "robot_args.hpp"
@@ -68,128 +66,40 @@ int run(const Options& o, bool roll_given) {
       target = IkPoseTarget::fromPositionApproach(p, a);
     }
   }
-  const bool six_d = target.base_v_x.has_value();
   Eigen::VectorXd q_current = Eigen::VectorXd::Zero(n);
   if (!o.current.empty()) q_current = jointVectorFromCli(arm, o.current, o.deg, "--current");
   IkPreference pref = IkPreference::kNearest;
   if (o.prefer == "low-elbow") pref = IkPreference::kLowElbow;
   else if (o.prefer != "nearest") throw InputError("--prefer: expected 'nearest' or 'low-elbow', got '" + o.prefer + "'");
 
-  const std::string why_not_closed = reactorIkInapplicableReason(arm);
-  const bool closed = !o.numeric && why_not_closed.empty();
-
-  std::vector<IkSolution> sols, others;
-  double pos_res = 0, ang_res = 0;
-  std::string method;
-  int iterations = 0;
-  bool numeric_converged = true;
-  if (closed) {
-    const ReactorIkResult r = solveReactorIk(arm, target, q_current);
-    sols = r.solutions;
-    if (o.all) others = r.other_branch;
-    pos_res = r.position_residual;
-    ang_res = r.angle_residual;
-    method = "closed form (Reactor class)";
-  } else {
-    NumericIkTarget t = six_d ? NumericIkTarget::pose(target.pose())
-                              : NumericIkTarget::positionDirection(target.base_p_ee, target.base_v_approach);
-    NumericIkOptions opt;
-    opt.seed = o.seed;
-    opt.respect_limits = !o.allow_outside;
-    const NumericIkResult r = solveNumericIk(arm, t, q_current, opt);
-    IkSolution s;
-    s.q = r.q;
-    s.position_error = r.position_error;
-    s.angle_error = r.angle_error;
-    s.within_limits = jointsOutsideLimits(arm, r.q).empty();
-    sols.push_back(s);
-    pos_res = r.position_error;
-    ang_res = r.angle_error;
-    iterations = r.iterations;
-    numeric_converged = r.converged;
-    method = "numeric (Levenberg-Marquardt, " + std::to_string(r.starts) + " starts)" +
-             (why_not_closed.empty() ? "" : "; closed form not applicable: " + why_not_closed);
-  }
+  IkOptions ik_options;
+  ik_options.force_numeric = o.numeric;
+  ik_options.seed = o.seed;
+  ik_options.respect_limits = !o.allow_outside;
+  const IkResult ik = solveIk(arm, target, q_current, ik_options);
+  const std::vector<IkSolution>& sols = ik.solutions;
+  const double pos_res = ik.position_residual, ang_res = ik.angle_residual;
+  const bool numeric_converged = ik.converged;
   ReactorIkResult pick;
   pick.solutions = sols;
-  const int preferred = preferredSolution(pick, q_current, pref);
-
-  Table table(std::string("Inverse kinematics of ") + arm.name + " — " + method);
-  table.addColumn("solution").addColumn("branch");
-  for (int i = 0; i < n; ++i) table.addColumn("q" + std::to_string(i + 1), jointUnit(arm, i, o.deg), o.deg ? 2 : 5);
-  table.addColumn("x", "m", 4).addColumn("y", "m", 4).addColumn("z", "m", 4);
-  table.addColumn("FK position error", "m", -1).addColumn(six_d ? "FK rotation error" : "FK approach error", "deg", -1);
-  table.addColumn("limits").addColumn("preferred");
-  auto addRows = [&](const std::vector<IkSolution>& list, const std::string& prefix, bool mark) {
-    for (std::size_t k = 0; k < list.size(); ++k) {
-      const IkSolution& s = list[k];
-      const Pose fk = forwardKinematics(arm, s.q);
-      std::vector<Cell> row{prefix + std::to_string(k + 1), closed ? branchName(s) : std::string("numeric")};
-      for (int i = 0; i < n; ++i) row.emplace_back(jointForDisplay(arm, i, s.q[i], o.deg));
-      row.emplace_back(fk.translation().x());
-      row.emplace_back(fk.translation().y());
-      row.emplace_back(fk.translation().z());
-      row.emplace_back(s.position_error);
-      row.emplace_back(s.angle_error / kRadPerDeg);
-      const std::string v = describeLimitViolations(arm, s.q);
-      row.emplace_back(v.empty() ? std::string("ok") : v);
-      row.emplace_back(mark && static_cast<int>(k) == preferred ? std::string("*") : std::string());
-      table.addRow(row);
-    }
-  };
-  addRows(sols, "", true);
-  addRows(others, "other ", false);
-  const bool reachable = pos_res <= o.tolerance && ang_res <= angle_tol && numeric_converged;
-  {
-    std::ostringstream note;
-    note << "target: position (" << target.base_p_ee.transpose() << ") m, approach (" << target.base_v_approach.transpose()
-         << ")" << (six_d ? ", x axis (" + fmtG(target.base_v_x->x(), 6) + " " + fmtG(target.base_v_x->y(), 6) + " " +
-                                fmtG(target.base_v_x->z(), 6) + ")"
-                          : std::string(", roll free (q5 from --current)"));
-    table.addNote(note.str());
-    std::ostringstream res;
-    res << "closest reachable pose: " << fmtG(pos_res) << " m and " << fmtG(ang_res / kRadPerDeg) << " deg from the target"
-        << (reachable ? " (within --tolerance " + fmtG(o.tolerance) + " m / --angle-tolerance " + fmtG(o.angle_tolerance_deg) + " deg)"
-                      : "");
-    table.addNote(res.str());
-    if (closed && !others.empty()) {
-      table.addNote("'other' rows: the other shoulder root of the position; they reach a different pose (cf. the paper's Table 5 rows 1-2)");
-    }
-    table.addNote(std::string("preferred: ") + (pref == IkPreference::kNearest ? "nearest to --current" : "lowest elbow (links closer to the base)") +
-                  ", among solutions within the joint limits");
-  }
-
-  int preferred_in_limits = -1;
-  if (preferred >= 0 && sols[preferred].within_limits) preferred_in_limits = preferred;
+  IkReport report;
+  report.arm = &arm;
+  report.target = target;
+  report.result = ik;
+  report.show_other_branch = o.all;
+  report.deg = o.deg;
+  report.preference = pref;
+  report.preferred = preferredSolution(pick, q_current, pref);
+  report.tolerance_m = o.tolerance;
+  report.angle_tolerance_deg = o.angle_tolerance_deg;
+  report.reachable = pos_res <= o.tolerance && ang_res <= angle_tol && numeric_converged;
+  const bool reachable = report.reachable;
+  const int preferred_in_limits =
+      report.preferred >= 0 && sols[report.preferred].within_limits ? report.preferred : -1;
   if (o.json) {
-    nlohmann::json doc = jsonDocument("armcal.ik", 1);
-    doc["robot"] = arm.name;
-    doc["method"] = method;
-    doc["target"] = {{"position_m", {target.base_p_ee.x(), target.base_p_ee.y(), target.base_p_ee.z()}},
-                     {"approach", {target.base_v_approach.x(), target.base_v_approach.y(), target.base_v_approach.z()}}};
-    if (six_d) doc["target"]["x_axis"] = {target.base_v_x->x(), target.base_v_x->y(), target.base_v_x->z()};
-    doc["reachable"] = reachable;
-    doc["position_residual_m"] = pos_res;
-    doc["angle_residual_rad"] = ang_res;
-    auto solJson = [&](const std::vector<IkSolution>& list) {
-      nlohmann::json a = nlohmann::json::array();
-      for (const IkSolution& s : list) {
-        a.push_back({{"q", std::vector<double>(s.q.data(), s.q.data() + s.q.size())},
-                     {"branch", closed ? branchName(s) : std::string("numeric")},
-                     {"position_error_m", s.position_error},
-                     {"angle_error_rad", s.angle_error},
-                     {"within_limits", s.within_limits},
-                     {"elbow_height_m", s.elbow_height}});
-      }
-      return a;
-    };
-    doc["solutions"] = solJson(sols);
-    if (!others.empty()) doc["other_branch"] = solJson(others);
-    doc["preferred"] = preferred;
-    if (!closed) doc["iterations"] = iterations;
-    std::cout << doc.dump(2) << "\n";
+    std::cout << ikJson(report).dump(2) << "\n";
   } else {
-    std::cout << table.toText();
+    std::cout << ikSolutionsTable(report).toText();
   }
   if (!numeric_converged) {
     throw NotConvergedError("numeric IK did not converge: closest pose found is " + fmtG(pos_res) + " m and " +

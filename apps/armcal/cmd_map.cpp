@@ -1,14 +1,24 @@
 // `armcal map`: define a marker map (make), print it at exact size (print), show its truth (show).
+#include <chrono>
 #include <cmath>
 #include <iostream>
 #include <memory>
 #include <sstream>
 
+#include "armcal/camera/camera_io.hpp"
+#include "armcal/camera/image_file.hpp"
 #include "armcal/core/error.hpp"
+#include "armcal/core/json_document.hpp"
+#include "armcal/core/transform.hpp"
+#include "armcal/markers/dictionary.hpp"
+#include "armcal/markers/free_markers.hpp"
+#include "armcal/markers/map_builder.hpp"
 #include "armcal/markers/map_printer.hpp"
 #include "armcal/markers/marker_map.hpp"
+#include "armcal/report/marker_map_plot.hpp"
 #include "armcal/report/table.hpp"
 #include "command.hpp"
+#include "entry_checks.hpp"
 #include "option_checks.hpp"
 
 namespace {
@@ -28,6 +38,11 @@ struct Options {
   bool no_decorations = false;
   // show
   std::string format = "text";
+  // build
+  std::string camera_file, image_size, marker_sizes, sheets, report, plot;
+  double marker_size = 0;
+  int reference = -1;
+  std::vector<std::string> images;
 };
 
 armcal::MarkerMap inputMap(const Options& o) {
@@ -86,20 +101,17 @@ int runMake(const Options& o) {
   return 0;
 }
 
-int runPrint(const Options& o) {
+// Prints one flat map (a whole flat map, or one sheet of a 3-D map) and says how to check it.
+void printOne(const armcal::MarkerMap& map, const std::string& output, const Options& o, armcal::Overwrite policy) {
   using namespace armcal;
-  const Overwrite policy = o.force ? Overwrite::kAllow : Overwrite::kRefuse;
-  if (o.output.empty()) throw InputError("-o/--output: required (a .pdf, .svg or .png file)");
-  checkWritable(o.output, policy);
-  const MarkerMap map = inputMap(o);
   PrintOptions opts;
   opts.paper = o.paper;
   opts.dpi = o.dpi;
   opts.decorations = !o.no_decorations;
-  const PrintLayout layout = printMarkerMap(map, o.output, opts, policy);
+  const PrintLayout layout = printMarkerMap(map, output, opts, policy);
   std::cout.setf(std::ios::fixed);
   std::cout.precision(1);
-  std::cout << "wrote " << o.output << ": map '" << map.name << "' on " << layout.paper << " ("
+  std::cout << "wrote " << output << ": map '" << map.name << "' on " << layout.paper << " ("
             << layout.page_width * 1000 << " x " << layout.page_height * 1000 << " mm), smallest margin "
             << layout.min_margin * 1000 << " mm\n";
   std::cout.precision(2);
@@ -114,6 +126,32 @@ int runPrint(const Options& o) {
   }
   std::cout << " (armcal map show lists every pair)\n";
   for (const auto& w : layout.warnings) std::cerr << "armcal map print: warning: " << w << "\n";
+}
+
+int runPrint(const Options& o) {
+  using namespace armcal;
+  const Overwrite policy = o.force ? Overwrite::kAllow : Overwrite::kRefuse;
+  if (o.output.empty()) throw InputError("-o/--output: required (a .pdf, .svg or .png file)");
+  const MarkerMap map = inputMap(o);
+  if (map.sheets.empty()) {
+    checkWritable(o.output, policy);
+    printOne(map, o.output, o, policy);
+    return 0;
+  }
+  // A 3-D map: every sheet (and the markers on the map's plane) on its own page at true scale,
+  // OUTPUT's stem + "_" + the sheet's name. All outputs are checked before any is written.
+  const std::filesystem::path out(o.output);
+  std::vector<std::pair<MarkerMap, std::string>> pages;
+  for (int k = -1; k < static_cast<int>(map.sheets.size()); ++k) {
+    MarkerMap sheet = map.sheetMap(k);
+    if (sheet.markers.empty()) continue;
+    const std::string suffix = sheet.name.size() > map.name.size() ? sheet.name.substr(map.name.size()) : "_plane";
+    const std::filesystem::path page = out.parent_path() / (out.stem().string() + suffix + out.extension().string());
+    checkWritable(page, policy);
+    pages.emplace_back(std::move(sheet), page.string());
+  }
+  std::cout << "map '" << map.name << "' has " << pages.size() << " flat sheets; one file each:\n";
+  for (const auto& [sheet, page] : pages) printOne(sheet, page, o, policy);
   return 0;
 }
 
@@ -128,16 +166,43 @@ std::string render(const armcal::Table& t, const std::string& format) {
 int runShow(const Options& o) {
   using namespace armcal;
   const MarkerMap map = inputMap(o);
-  Table markers("Marker map '" + map.name + "' (" + map.dictionary_name + ")");
-  markers.addColumn("id").addColumn("x", "cm", 3).addColumn("y", "cm", 3).addColumn("rotation", "deg", 2).addColumn("side", "cm", 3);
-  for (const auto& m : map.markers) {
-    markers.addRow({std::to_string(m.id), m.x * 100, m.y * 100, m.rotation * 180 / M_PI, m.size * 100});
+  if (!o.plot.empty()) {
+    const Overwrite policy = o.force ? Overwrite::kAllow : Overwrite::kRefuse;
+    checkWritable(o.plot, policy);
+    markerMapFigure(map, {}, "Marker map '" + map.name + "'").writeSvg(o.plot, policy);
+    std::cout << "wrote " << o.plot << "\n";
   }
-  const auto box = map.extent();
+  Table markers("Marker map '" + map.name + "' (" + map.dictionary_name + ")");
   std::ostringstream note;
-  note << "extent " << box.sizes().x() * 100 << " x " << box.sizes().y() * 100 << " cm; map frame x right, y up, origin as the file states";
+  if (map.sheets.empty()) {
+    markers.addColumn("id").addColumn("x", "cm", 3).addColumn("y", "cm", 3).addColumn("rotation", "deg", 2).addColumn("side", "cm", 3);
+    for (const auto& m : map.markers) {
+      markers.addRow({std::to_string(m.id), m.x * 100, m.y * 100, m.rotation * 180 / M_PI, m.size * 100});
+    }
+    const auto box = map.extent();
+    note << "extent " << box.sizes().x() * 100 << " x " << box.sizes().y() * 100 << " cm; map frame x right, y up, origin as the file states";
+  } else {
+    // A 3-D map: every marker's pose map_T_marker (centre and roll/pitch/yaw) in the map frame.
+    markers.addColumn("id").addColumn("sheet").addColumn("x", "cm", 3).addColumn("y", "cm", 3).addColumn("z", "cm", 3)
+        .addColumn("roll", "deg", 2).addColumn("pitch", "deg", 2).addColumn("yaw", "deg", 2).addColumn("side", "cm", 3);
+    for (std::size_t i = 0; i < map.markers.size(); ++i) {
+      const auto& m = map.markers[i];
+      const Pose T = map.mapTMarker(i);
+      const Eigen::Vector3d rpy = rollPitchYaw(T.linear()) * 180 / M_PI;
+      const std::string sheet = m.sheet < 0 ? "(map plane)"
+                                : map.sheets[static_cast<std::size_t>(m.sheet)].name.empty()
+                                    ? "(alone)"
+                                    : map.sheets[static_cast<std::size_t>(m.sheet)].name;
+      markers.addRow({std::to_string(m.id), sheet, T.translation().x() * 100, T.translation().y() * 100,
+                      T.translation().z() * 100, rpy.x(), rpy.y(), rpy.z(), m.size * 100});
+    }
+    const auto box = map.extent3d();
+    note << "3-D map, " << map.sheets.size() << " sheets; extent " << box.sizes().x() * 100 << " x " << box.sizes().y() * 100
+         << " x " << box.sizes().z() * 100 << " cm; marker poses map_T_marker in the map frame";
+  }
   markers.addNote(note.str());
-  Table neighbours("Neighbour distances, truth (cf. the paper's Table 2)");
+  Table neighbours(map.sheets.empty() ? "Neighbour distances, truth (cf. the paper's Table 2)"
+                                      : "Neighbour distances on each sheet, truth");
   neighbours.addColumn("pair").addColumn("direction").addColumn("dx", "cm", 3).addColumn("dy", "cm", 3).addColumn("distance", "cm", 3);
   for (const auto& n : markerNeighbours(map)) {
     neighbours.addRow({std::to_string(n.id_a) + "-" + std::to_string(n.id_b), n.horizontal ? "horizontal" : "vertical",
@@ -152,8 +217,84 @@ int runShow(const Options& o) {
   return 0;
 }
 
+int runBuild(const Options& o) {
+  using namespace armcal;
+  const Overwrite policy = o.force ? Overwrite::kAllow : Overwrite::kRefuse;
+  if (o.output.empty()) throw InputError("-o/--output: required (the map file to write)");
+  cli::requireInputFiles(o.images);
+  checkWritable(o.output, policy);
+  if (!o.report.empty()) checkWritable(o.report, policy);
+  if (!o.plot.empty()) checkWritable(o.plot, policy);
+  std::vector<std::filesystem::path> outputs{o.output};
+  for (const auto& extra : {o.report, o.plot})
+    if (!extra.empty()) outputs.push_back(extra);
+  cli::requireDistinctOutputs(outputs);
+  if (o.marker_size == 0 && o.marker_sizes.empty()) throw InputError("give --marker-size SIDE (metres) and/or --marker-sizes ID=SIDE,...");
+  const MarkerSizes sizes = MarkerSizes::parse(o.marker_size, o.marker_sizes, "--marker-size/--marker-sizes");
+  const CameraModel camera = loadCamera(o.camera_file, nullptr, cli::parseImageSize(o.image_size));
+  const auto dictionary = loadDictionary(o.dictionary);
+  MapBuildOptions bo;
+  bo.reference_id = o.reference;
+  if (!o.sheets.empty()) bo.rigid_sheets = loadMarkerMap(o.sheets);
+  // Detection.
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<MapBuildView> views;
+  for (std::size_t i = 0; i < o.images.size(); ++i) {
+    if (cli::interrupted()) throw InputError("interrupted: nothing written");
+    const cv::Mat gray = readGrayImage(o.images[i]);
+    if (gray.cols != camera.width || gray.rows != camera.height) {
+      std::ostringstream m;
+      m << o.images[i] << ": image is " << gray.cols << "x" << gray.rows << " px but camera " << o.camera_file
+        << " is calibrated for " << camera.width << "x" << camera.height << " px";
+      throw InputError(m.str());
+    }
+    views.push_back({o.images[i], detectFreeMarkers(gray, *dictionary, sizes, camera)});
+    cli::printProgress("map build: detect", i + 1, o.images.size(), o.images[i]);
+  }
+  const double detect_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::string name = o.name.empty() ? std::filesystem::path(o.output).stem().string() : o.name;
+  const MapBuildResult r = buildMarkerMap(views, camera, o.dictionary, name, bo);
+  Table t("Built map '" + name + "': " + std::to_string(r.markers.size()) + " markers, reference " +
+          std::to_string(r.reference_id));
+  t.addColumn("id").addColumn("sheet").addColumn("views").addColumn("rms", "px", 3).addColumn("x", "cm", 3)
+      .addColumn("y", "cm", 3).addColumn("z", "cm", 3).addColumn("sigma_pos", "mm", 3).addColumn("sigma_rot", "deg", 4);
+  for (const BuiltMarker& m : r.markers) {
+    const Eigen::Vector3d p = m.map_T_marker.translation() * 100;
+    t.addRow({std::to_string(m.id), m.reference ? "(reference)" : m.sheet, static_cast<double>(m.views), m.rms_px, p.x(),
+              p.y(), p.z(), m.position_sigma.norm() * 1e3, m.orientation_sigma * 180 / M_PI});
+  }
+  int used = 0;
+  for (const auto& v : r.views) used += v.used;
+  std::ostringstream note;
+  note << used << "/" << views.size() << " images used; corner RMS " << r.rms_px << " px (noise sigma " << r.sigma_px
+       << " px); detection " << detect_s << " s, initialisation " << r.init_seconds << " s, adjustment " << r.solve_seconds << " s";
+  t.addNote(note.str());
+  std::cout << t.toText();
+  for (const auto& w : r.warnings) std::cerr << "armcal map build: warning: " << w << "\n";
+  saveMarkerMap(o.output, r.map, policy);
+  std::cout << "wrote " << o.output << "\n";
+  if (!o.report.empty()) {
+    nlohmann::json doc = jsonDocument("armcal.map_build", 1);
+    doc["camera_file"] = o.camera_file;
+    doc["dictionary"] = o.dictionary;
+    doc["map_file"] = o.output;
+    doc["seconds_detection"] = detect_s;
+    doc.update(mapBuildReportJson(r));
+    writeJsonAtomically(o.report, doc, policy);
+    std::cout << "wrote " << o.report << "\n";
+  }
+  if (!o.plot.empty()) {
+    std::vector<Pose> map_T_cams;
+    for (const auto& v : r.views)
+      if (v.used) map_T_cams.push_back(v.cam_T_map.inverse());
+    markerMapFigure(r.map, map_T_cams, "Built map '" + name + "' and the camera poses").writeSvg(o.plot, policy);
+    std::cout << "wrote " << o.plot << "\n";
+  }
+  return 0;
+}
+
 const bool registered = armcal::cli::registerCommand(
-    "map", "Define a marker map, print it at exact size, show its true geometry",
+    "map", "Define a marker map, print it at exact size, show its true geometry, build one from photographs",
     [](CLI::App& app) -> armcal::cli::Runner {
       auto o = std::make_shared<Options>();
       app.require_subcommand(1);
@@ -164,6 +305,7 @@ const bool registered = armcal::cli::registerCommand(
           "  armcal map print a.yaml -o a.pdf                 # A4, vector, exact size\n"
           "  armcal map print --preset paper_c -o c.png --dpi 300 --paper fit\n"
           "  armcal map show a.yaml                           # markers and neighbour distances\n"
+          "  armcal map build --camera cam.yaml --marker-size 0.07 -o built.yaml --report r.json img_*.png\n"
           "Map files: docs/formats/marker_map.md. How to print and check a map: docs/markers_maps.md.");
 
       CLI::App* make = app.add_subcommand("make", "Write a map file from the grid shorthand or a preset");
@@ -202,12 +344,37 @@ const bool registered = armcal::cli::registerCommand(
       show->add_option("file", o->input, "Map file");
       show->add_option("--preset", o->preset, "Show a built-in map instead: paper_a, paper_b, paper_c");
       show->add_option("--format", o->format, "text, csv, md or json")->capture_default_str();
+      show->add_option("--plot", o->plot, "Also write an SVG drawing the map in 3-D");
+      show->add_flag("--force", o->force, "Overwrite an existing --plot");
 
-      return [o, make, print, show]() {
+      CLI::App* build = app.add_subcommand("build", "Build a 3-D map from photographs of markers placed by hand");
+      build->add_option("images", o->images, "Images of the markers")->required();
+      build->add_option("--camera", o->camera_file, "Camera calibration file (OpenCV YAML or ROS camera_info)")->required();
+      armcal::cli::imageSizeOption(*build, o->image_size);
+      build->add_option("--dictionary", o->dictionary, "The markers' dictionary")->capture_default_str();
+      build->add_option("--marker-size", o->marker_size, "Printed marker side, metres")
+          ->check(armcal::cli::inRange(armcal::NumberRange::positive("m").upTo(10)));
+      build->add_option("--marker-sizes", o->marker_sizes, "Sides of particular ids, ID=SIDE,... (metres)");
+      build->add_option("--reference", o->reference, "Marker that defines the map frame (default: the one seen most)");
+      build->add_option("--sheets", o->sheets, "Map file whose sheets are kept rigid (markers printed on one sheet)");
+      build->add_option("--name", o->name, "Map name (default: output file stem)");
+      build->add_option("-o,--output", o->output, "Map file to write (armcal.marker_map v2)")->required();
+      build->add_option("--report", o->report, "JSON report to write (armcal.map_build v1)");
+      build->add_option("--plot", o->plot, "SVG to write: the markers and camera poses in 3-D");
+      build->add_flag("--force", o->force, "Overwrite existing outputs");
+      build->footer(
+          "Detects every marker in each image, initialises each marker's pose from single-marker poses\n"
+          "(the IPPE ambiguity resolved across images), then bundle-adjusts all marker and camera poses\n"
+          "on every corner (docs/markers_maps.md, 'Build a map from photographs'). Prints per marker the\n"
+          "images, corner RMS and position/orientation sigma; warns about markers never connected to\n"
+          "the rest, seen in one image, or disagreeing (wrong size?). Nothing is written on failure.");
+
+      return [o, make, print, show, build]() {
+        if (build->parsed()) return runBuild(*o);
         if (make->parsed()) return runMake(*o);
         if (print->parsed()) return runPrint(*o);
         if (show->parsed()) return runShow(*o);
-        throw armcal::InputError("expected a subcommand: make, print or show");
+        throw armcal::InputError("expected a subcommand: make, print, show or build");
       };
     },
     20);

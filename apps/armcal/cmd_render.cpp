@@ -13,6 +13,7 @@
 #include "armcal/sim/renderer.hpp"
 #include "armcal/sim/view_poses.hpp"
 #include "command.hpp"
+#include "image_formation_args.hpp"
 #include "option_checks.hpp"
 
 namespace {
@@ -28,6 +29,7 @@ struct Options {
   std::vector<double> distance{1.0, 1.5};
   std::uint64_t seed = 1;
   armcal::RenderOptions render;
+  armcal::cli::ImageFormationArgs formation;
   std::string output_dir;
   bool force = false;
 };
@@ -71,8 +73,10 @@ int run(const Options& o) {
     throw InputError("--preset: unknown preset '" + o.preset + "' (known: paper)");
   }
   const ChessboardTexture board(o.cols, o.rows, o.square, o.margin);
+  RenderOptions render = o.render;
+  cli::applyImageFormationArgs(o.formation, &render);
   std::string why;
-  if (!o.render.isValid(&why)) throw InputError("render options: " + why);
+  if (!render.isValid(&why)) throw InputError("render options: " + why);
   std::vector<Pose> poses;
   for (const auto& p : o.poses) poses.push_back(parsePose(p, o.deg));
   if (o.random > 0) {
@@ -101,10 +105,10 @@ int run(const Options& o) {
   int visible_views = 0;
   for (std::size_t i = 0; i < poses.size(); ++i) {
     if (armcal::cli::interrupted()) throw Error("interrupted; completed views were kept", ExitCode::kInterrupted);
-    RenderOptions ro = o.render;
-    ro.noise_seed = o.render.noise_seed + i;
+    RenderOptions ro = render;
+    ro.noise_seed = render.noise_seed + i;
     const cv::Mat img = renderPlanarTarget(cam, board, poses[i], ro);
-    RenderTruth truth = computeRenderTruth(cam, poses[i], board.corners());
+    RenderTruth truth = computeRenderTruth(renderedCamera(cam, ro), poses[i], board.corners());
     truth.options = ro;
     truth.image_file = name(i) + ".png";
     truth.target = {{"kind", "chessboard"}, {"cols", o.cols}, {"rows", o.rows}, {"square", o.square},
@@ -135,12 +139,13 @@ const bool registered = armcal::cli::registerCommand(
           "and x,y,z (metres): the board's first inner corner in the camera frame. --random N draws N poses\n"
           "a careful user would take (tilted, spread over the field, the whole board in view).\n"
           "Each view_NNN.png comes with view_NNN.json (docs/formats/render_truth.md): camera, pose and every\n"
-          "corner's exact pixel (integer coordinates are pixel centres) and visibility.");
+          "corner's exact pixel (integer coordinates are pixel centres) and visibility.\n\n" +
+          armcal::cli::imageFormationHelp());
       app.add_option("--camera", o->camera, "Camera file (default: --preset paper)");
       app.add_option("--preset", o->preset, "Built-in camera: paper")->capture_default_str();
       app.add_option("--cols", o->cols, "Inner corners per row")->check(armcal::cli::inRange(armcal::NumberRange::count(2, 1000)))->capture_default_str();
       app.add_option("--rows", o->rows, "Inner corners per column")->check(armcal::cli::inRange(armcal::NumberRange::count(2, 1000)))->capture_default_str();
-      app.add_option("--square", o->square, "Square side, metres")->check(armcal::cli::inRange(armcal::NumberRange::positive("m").upTo(10)))->capture_default_str();
+      app.add_option("--square", o->square, "Square side, metres")->check(armcal::cli::metresInRange("--square", armcal::NumberRange::positive("m").upTo(10), 0.5))->capture_default_str();
       app.add_option("--margin", o->margin, "White margin, metres")->check(armcal::cli::inRange(armcal::NumberRange::between(0, 10, "m")))->capture_default_str();
       app.add_option("--pose", o->poses, "cam_T_target: roll,pitch,yaw,x,y,z (repeatable)");
       app.add_flag("--deg", o->deg, "--pose angles are in degrees");
@@ -154,6 +159,7 @@ const bool registered = armcal::cli::registerCommand(
       app.add_option("--white", o->render.white_level, "Grey level of white paper")->check(armcal::cli::inRange(armcal::NumberRange::between(0, 255, "grey levels")))->capture_default_str();
       app.add_option("--background", o->render.background, "Grey level outside the sheet")->check(armcal::cli::inRange(armcal::NumberRange::between(0, 255, "grey levels")))->capture_default_str();
       app.add_option("--edge-samples", o->render.edge_samples, "N of the NxN supersampling at edges")->check(armcal::cli::inRange(armcal::NumberRange::count(1, 64)))->capture_default_str();
+      armcal::cli::addImageFormationOptions(app, o->formation);
       app.add_option("-o,--output", o->output_dir, "Output directory (created when missing)")->required();
       app.add_flag("--force", o->force, "Overwrite existing output files");
       return [o]() { return run(*o); };

@@ -6,6 +6,7 @@
 #include "armcal/calibration/simulation.hpp"
 #include "armcal/kinematics/robot_model.hpp"
 #include "command.hpp"
+#include "image_formation_args.hpp"
 #include "option_checks.hpp"
 #include "robot_args.hpp"
 
@@ -22,6 +23,7 @@ struct Options {
   double joint_step_deg = 300.0 / 1024.0;
   std::string ee_T_cam, base_T_map;
   double blur = 0.8, noise = 2.0;
+  armcal::cli::ImageFormationArgs formation;
   bool force = false;
 };
 
@@ -45,6 +47,7 @@ int run(const Options& o) {
   if (!o.base_T_map.empty()) s.base_T_map = cli::parsePoseOption(o.base_T_map, "--base-T-map");
   s.render.blur_sigma_px = o.blur;
   s.render.noise_sigma = o.noise;
+  cli::applyImageFormationArgs(o.formation, &s.render);
   const Overwrite policy = o.force ? Overwrite::kAllow : Overwrite::kRefuse;
   std::error_code ec;
   std::filesystem::create_directories(o.output, ec);
@@ -86,7 +89,10 @@ const bool registered = armcal::cli::registerCommand(
           "Examples:\n"
           "  armcal simulate --robot phantomx_reactor --camera-preset paper --map-preset paper_a \\\n"
           "      --poses 40 --held-out 20 --seed 1 -o sim_reactor\n"
-          "  armcal identify sim_reactor -o sim_reactor/calibrated\n");
+          "  armcal identify sim_reactor -o sim_reactor/calibrated\n\n" +
+          armcal::cli::imageFormationHelp() +
+          "With --shift the images move but camera.yaml keeps the true principal point: the dataset's camera is then\n"
+          "off by the shift, as a mis-calibrated principal point would be.\n");
       app.add_option("--robot", o->robot, "Nominal robot: preset name, robot YAML file or URDF (--base, --tip)")->capture_default_str();
       armcal::cli::addChainOptions(app, o->base, o->tip);
       app.add_option("--camera", o->camera, "Camera file (OpenCV YAML / ROS camera_info)");
@@ -113,6 +119,7 @@ const bool registered = armcal::cli::registerCommand(
       app.add_option("--base-T-map", o->base_T_map, "Map placement 'x,y,z,roll,pitch,yaw' (m, deg)");
       app.add_option("--blur", o->blur, "Render blur sigma, px")->check(armcal::cli::inRange(armcal::NumberRange::between(0, 50, "px")))->capture_default_str();
       app.add_option("--noise", o->noise, "Render noise sigma, grey levels")->check(armcal::cli::inRange(armcal::NumberRange::between(0, 255, "grey levels")))->capture_default_str();
+      armcal::cli::addImageFormationOptions(app, o->formation);
       app.add_option("-o,--output", o->output, "Dataset folder to write")->required();
       app.add_flag("--force", o->force, "Overwrite an existing dataset");
       return [o]() { return run(*o); };

@@ -185,7 +185,8 @@ std::string differenceLine(const armcal::RobotModel& robot, const armcal::Tracke
 int run(const Options& o) {
   using namespace armcal;
   const Overwrite policy = o.force ? Overwrite::kAllow : Overwrite::kRefuse;
-  CameraOnArm setup = loadCameraOnArm(o.setup.robot, o.setup.camera, o.setup.map, o.setup.hand_eye, o.setup.base, o.setup.tip);
+  CameraOnArm setup = loadCameraOnArm(o.setup.robot, o.setup.camera, o.setup.map, o.setup.hand_eye, o.setup.base,
+                                      o.setup.tip, armcal::cli::parseImageSize(o.setup.image_size));
   if (fs::is_regular_file(o.source)) cli::requireInputFiles(std::vector<std::string>{o.source});  // a video
   cli::requireDistinctOutputs({o.csv, o.overlay, o.json});
   if (!o.json.empty()) checkWritable(o.json, policy);

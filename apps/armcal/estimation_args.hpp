@@ -18,6 +18,7 @@ struct SetupArgs {
   std::string robot;
   std::string base, tip;  // URDF robots: the chain's links
   std::string camera;
+  std::string image_size;  // --image-size WxH of a camera file without one
   std::string map;
   std::string hand_eye;
   std::string preference = "low-elbow";
@@ -25,7 +26,7 @@ struct SetupArgs {
   std::string refinement = "edges";
 };
 
-/// Adds --robot, --camera, --map, --hand-eye, --prefer, --unreachable-px, --refine. With
+/// Adds --robot, --camera, --image-size, --map, --hand-eye, --prefer, --unreachable-px, --refine. With
 /// `required` false the setup files may come from elsewhere (a dataset).
 inline void addSetupOptions(CLI::App& app, SetupArgs& a, bool required) {
   auto* r = app.add_option("--robot", a.robot,
@@ -33,6 +34,7 @@ inline void addSetupOptions(CLI::App& app, SetupArgs& a, bool required) {
                            "a URDF (--base, --tip)");
   addChainOptions(app, a.base, a.tip);
   auto* c = app.add_option("--camera", a.camera, "Camera file (OpenCV YAML, armcal calibrate)");
+  imageSizeOption(app, a.image_size);
   auto* m = app.add_option("--map", a.map, "Marker map file or preset (paper_a, paper_b, paper_c)");
   app.add_option("--hand-eye", a.hand_eye,
                  "File with ee_T_cam and base_T_map (armcal identify's output, a simulation truth.yaml, or "

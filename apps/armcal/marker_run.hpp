@@ -3,14 +3,12 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "armcal/camera/camera_model.hpp"
-#include "armcal/markers/map_pose.hpp"
-#include "armcal/markers/marker_detector.hpp"
+#include "armcal/markers/map_detection.hpp"
 #include "armcal/markers/marker_map.hpp"
 
 namespace armcal::cli {
@@ -26,16 +24,14 @@ struct MarkerRunOptions {
   bool force = false;
 };
 
-/// Adds --camera, --image-size, --map, IMAGES..., --refine, --outlier-px, --force to `app`.
-void addMarkerRunOptions(CLI::App& app, MarkerRunOptions& o);
+/// Adds --camera, --image-size, --map (required unless `map_required` is false), IMAGES...,
+/// --refine, --outlier-px, --force to `app`.
+void addMarkerRunOptions(CLI::App& app, MarkerRunOptions& o, bool map_required = true);
 
-/// One processed image.
-struct ImageResult {
+/// One processed image: its markers and map pose (markers/map_detection.hpp), its file and pixels.
+struct ImageResult : MapDetection {
   std::string file;
   cv::Mat gray;                       ///< Kept only when the caller asks for it (overlays).
-  MarkerDetections detections;
-  std::optional<MapPose> map_pose;
-  std::string map_pose_error;         ///< Why there is no map pose, if there is none.
 };
 
 /// Loaded inputs and per-image results.
@@ -55,11 +51,5 @@ MarkerRun runMarkerPipeline(const MarkerRunOptions& o, bool keep_images);
 /// Throws NotFoundError when no image had the map; otherwise prints a warning line per image
 /// without it on stderr.
 void reportImagesWithoutMap(const MarkerRun& run, const std::string& command);
-
-/// JSON of one image's result (docs/formats/detections.md).
-nlohmann::json imageResultJson(const ImageResult& r);
-
-/// JSON array of a pose as a row-major 4×4 matrix.
-nlohmann::json poseMatrixJson(const Pose& T);
 
 }  // namespace armcal::cli

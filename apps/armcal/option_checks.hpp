@@ -6,6 +6,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <iostream>
 #include <optional>
 #include <opencv2/core.hpp>
 #include <regex>
@@ -21,6 +22,22 @@ inline CLI::Validator inRange(const NumberRange& range) {
       [range](std::string& text) -> std::string {
         const auto why = checkNumberText(text, range);
         return why ? *why : std::string();
+      },
+      range.describe(), "");
+}
+
+/// As inRange for a length in metres, and a warning on stderr when the value is above
+/// `plausible_max_m`: "--square 25" is most likely 25 mm meant as metres (docs/cli.md, units).
+inline CLI::Validator metresInRange(const std::string& option, const NumberRange& range, double plausible_max_m) {
+  return CLI::Validator(
+      [range, option, plausible_max_m](std::string& text) -> std::string {
+        if (const auto why = checkNumberText(text, range)) return *why;
+        const double v = std::stod(text);
+        if (v > plausible_max_m) {
+          std::cerr << "armcal: warning: " << option << " " << text << " means " << text
+                    << " metres; lengths are in metres (" << text << " mm would be " << v / 1000 << ")\n";
+        }
+        return std::string();
       },
       range.describe(), "");
 }

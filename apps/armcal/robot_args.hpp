@@ -10,11 +10,13 @@
 #include <vector>
 
 #include "armcal/core/error.hpp"
+#include "armcal/core/units.hpp"
 #include "armcal/kinematics/robot_model.hpp"
+#include "armcal/report/kinematics_report.hpp"
 
 namespace armcal::cli {
 
-constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
+using armcal::units::kRadPerDeg;
 
 /// The --robot option text shared by the kinematics commands.
 inline const char* robotOptionHelp() {
@@ -82,15 +84,8 @@ inline void enforceLimits(const RobotModel& m, const Eigen::VectorXd& q, bool al
   std::cerr << "armcal " << cmd << ": warning: " << what << ": " << v << "\n";
 }
 
-/// A joint value for display: degrees (revolute, when deg) or as is.
-inline double jointForDisplay(const RobotModel& m, int i, double q, bool deg) {
-  return deg && m.joints[i].type == JointType::kRevolute ? q / kRadPerDeg : q;
-}
-
-/// Unit label of joint i for table headers.
-inline std::string jointUnit(const RobotModel& m, int i, bool deg) {
-  if (m.joints[i].type == JointType::kPrismatic) return "m";
-  return deg ? "deg" : "rad";
-}
+/// Joint values and units for display: the library's (report/kinematics_report.hpp).
+using armcal::jointForDisplay;
+using armcal::jointUnit;
 
 }  // namespace armcal::cli

@@ -47,6 +47,11 @@ class CalibrationOptions:
     @flags.setter
     def flags(self, value: int) -> None: ...
     @property
+    def model(self) -> str:
+        """Lens model to calibrate: "brown" (default), "rational", "rational+prism" or "fisheye" (cv2.fisheye.calibrate; takes no flags)."""
+    @model.setter
+    def model(self, value: str) -> None: ...
+    @property
     def lu_solver(self) -> bool:
         """Solve each Levenberg–Marquardt step with LU (CALIB_USE_LU). Default True."""
     @lu_solver.setter
@@ -139,7 +144,10 @@ class CalibrationResult:
         """View holding the largest residual."""
     @property
     def std_dev(self) -> List[float]:
-        """Standard deviations of fx, fy, cx, cy (px) and k1, k2, p1, p2, k3 (Gauss–Newton covariance at the solution); 0 for a parameter fixed by the flags."""
+        """Standard deviations of fx, fy, cx, cy (px) and dist[0..4] (brown: k1, k2, p1, p2, k3) (Gauss–Newton covariance at the solution); 0 for a parameter fixed by the flags."""
+    @property
+    def lens_std_dev(self) -> List[float]:
+        """Standard deviations of the lens model's coefficients, in `camera.dist` order (5 brown, 8 rational, 12 rational+prism, 4 fisheye), same covariance."""
     @property
     def views(self) -> List[ViewReport]:
         """Every view, in input order."""
@@ -182,7 +190,7 @@ class CameraFileInfo:
     def camera_name(self, value: str) -> None: ...
 
 class CameraModel:
-    """A calibrated camera: image size, intrinsics and Brown–Conrady distortion (OpenCV's 5-coefficient model k1, k2, p1, p2, k3). Pixel centres at integer coordinates; camera axes x right, y down, z forward (docs/conventions.md)."""
+    """A calibrated camera: image size, intrinsics and a lens model with its distortion coefficients — brown (OpenCV's default k1, k2, p1, p2, k3), rational (k1…k6, p1, p2), rational+prism (+ s1…s4) or fisheye (equidistant k1…k4, cv2.fisheye). Pixel centres at integer coordinates; camera axes x right, y down, z forward (docs/conventions.md)."""
     @property
     def width(self) -> int:
         """Image width, pixels."""
@@ -214,10 +222,18 @@ class CameraModel:
     @cy.setter
     def cy(self, value: float) -> None: ...
     @property
+    def lens(self) -> str:
+        """Lens model: "brown", "rational", "rational+prism" or "fisheye". Setting another model zeroes the coefficients."""
+    @lens.setter
+    def lens(self, value: str) -> None: ...
+    @property
     def dist(self) -> List[float]:
-        """Distortion coefficients k1, k2, p1, p2, k3 (OpenCV order)."""
+        """The lens model's distortion coefficients in OpenCV order (brown k1 k2 p1 p2 k3; rational + k4 k5 k6; rational+prism + s1 s2 s3 s4; fisheye k1 k2 k3 k4), as many as the model has."""
     @dist.setter
     def dist(self, value: List[float]) -> None: ...
+    @property
+    def dist_names(self) -> List[str]:
+        """Names of the coefficients in `dist`, e.g. ['k1', 'k2', 'p1', 'p2', 'k3']."""
     def camera_matrix(self: CameraModel) -> numpy.typing.NDArray[numpy.float64]:
         """3×3 camera matrix K, as OpenCV expects it."""
     def project(self: CameraModel, cam_p: numpy.typing.NDArray[numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
@@ -1630,13 +1646,13 @@ def identify_kinematics(problem: IdentificationProblem, options: Optional[Identi
 def joint_origin_model(robot: RobotModel) -> RobotModel:
     """The same arm in the joint-origin convention (what a URDF describes)."""
 
-def load_camera(path: os.PathLike) -> CameraModel:
-    """Loads a camera: OpenCV FileStorage YAML/XML/JSON or ROS camera_info YAML. InputError naming the file and the field that is missing or malformed."""
+def load_camera(path: os.PathLike, image_size: Optional[Tuple[int, int]] = ...) -> CameraModel:
+    """Loads a camera: OpenCV FileStorage YAML/XML/JSON (any lens model; its distortion_model key or, for files OpenCV wrote, the coefficient count) or ROS camera_info YAML (plumb_bob, rational_polynomial, equidistant). image_size=(width, height) px for a file without one (OpenCV's tutorial files). InputError naming the file and the field that is missing or malformed, or the unsupported model."""
 
 def load_camera_on_arm(robot: str, camera: os.PathLike, map: str, hand_eye: os.PathLike, base: str = ..., tip: str = ...) -> CameraOnArm:
     """Loads a setup: robot preset or file, camera file, map file or preset, and a hand-eye file (identification.yaml, truth.yaml; its model_covariance is kept)."""
 
-def load_camera_with_info(path: os.PathLike) -> Tuple[CameraModel, CameraFileInfo]:
+def load_camera_with_info(path: os.PathLike, image_size: Optional[Tuple[int, int]] = ...) -> Tuple[CameraModel, CameraFileInfo]:
     """As load_camera, and the file's metadata: (camera, info)."""
 
 def load_dataset(path: os.PathLike) -> Dataset:

@@ -8,6 +8,7 @@ and returns every intermediate result. Each step is one C++ call (the GIL is rel
 """
 from __future__ import annotations
 
+import copy
 import math
 import os
 from dataclasses import dataclass, field
@@ -27,15 +28,21 @@ def calibrate(
     *,
     object_points: Optional[Sequence[np.ndarray]] = None,
     image_size: Optional[Tuple[int, int]] = None,
+    model: Optional[str] = None,
 ) -> _core.CalibrationResult:
     """Calibrates a camera from views of ``pattern`` and returns the camera, the RMS, per-view errors and σ.
 
     ``inputs`` is a list of one kind: image files (str or path; read and detected in parallel, as
     ``armcal calibrate``), images (uint8 arrays), ``ViewObservation``s, or corner arrays (N×2 pixels
     each) — then ``object_points`` (N×3 metres each, the same corners in the target frame) and
-    ``image_size`` (width, height) are required.
+    ``image_size`` (width, height) are required. ``model`` chooses the lens model to calibrate
+    ("brown", the default, "rational", "rational+prism" or "fisheye", as ``armcal calibrate --model``);
+    it overrides ``options.model`` without changing the caller's options.
     """
     opts = options if options is not None else _core.CalibrationOptions()
+    if model is not None:
+        opts = copy.copy(opts)
+        opts.model = model
     items = list(inputs)
     if not items:
         raise _core.InputError("calibrate: no views given")

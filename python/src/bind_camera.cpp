@@ -44,28 +44,47 @@ Points2 unprojectPoints(const CameraModel& c, const Points2& q_px) {
   return out;
 }
 
-// The lens's coefficients: CameraModel::coefficients() where the camera model has lens models
-// (a fixed `dist` array of which the model uses the first entries), else all of `dist`.
-template <typename C>
-auto coefficientsOf(const C& c, int) -> decltype(c.coefficients()) {
-  return c.coefficients();
-}
-template <typename C>
-std::vector<double> coefficientsOf(const C& c, long) {
-  return std::vector<double>(c.dist.begin(), c.dist.end());
+std::vector<double> distOf(const CameraModel& c) { return c.coefficients(); }
+
+/// "k1, k2, p1, p2, k3": the names of the lens's coefficients, for messages.
+std::string coefficientList(LensModel lens) {
+  std::string s;
+  for (const std::string& n : lensCoefficientNames(lens)) s += (s.empty() ? "" : ", ") + n;
+  return s;
 }
 
-std::vector<double> distOf(const CameraModel& c) { return coefficientsOf(c, 0); }
-
-/// Sets the lens's coefficients (as many as distOf gives); the rest of `dist` becomes 0.
+/// Sets the lens's coefficients (lensCoefficientCount(c.lens) of them); the rest of `dist` becomes 0.
 void setDist(CameraModel& c, const std::vector<double>& d) {
-  const std::size_t n = distOf(c).size();
+  const std::size_t n = static_cast<std::size_t>(lensCoefficientCount(c.lens));
   if (d.size() != n) {
-    throw InputError("dist: expected " + std::to_string(n) + " coefficients (k1, k2, p1, p2, k3), got " +
-                     std::to_string(d.size()));
+    throw InputError("dist: the " + lensModelName(c.lens) + " lens has " + std::to_string(n) + " coefficients (" +
+                     coefficientList(c.lens) + "), got " + std::to_string(d.size()));
   }
   std::fill(c.dist.begin(), c.dist.end(), 0.0);
   std::copy(d.begin(), d.end(), c.dist.begin());
+}
+
+/// The model named `name` (armcal's or ROS's name); InputError listing the names otherwise.
+LensModel lensOf(const std::string& name) {
+  const std::optional<LensModel> m = lensModelFromName(name);
+  if (!m) {
+    throw InputError("lens: unknown lens model '" + name +
+                     "'; expected brown, rational, rational+prism or fisheye (or the ROS names plumb_bob, "
+                     "rational_polynomial, equidistant)");
+  }
+  return *m;
+}
+
+/// Changes the lens model; the coefficients become 0 (they mean something else in the new model).
+void setLens(CameraModel& c, const std::string& name) {
+  const LensModel m = lensOf(name);
+  if (m != c.lens) std::fill(c.dist.begin(), c.dist.end(), 0.0);
+  c.lens = m;
+}
+
+std::optional<cv::Size> sizeOf(const std::optional<std::pair<int, int>>& wh) {
+  if (!wh) return std::nullopt;
+  return cv::Size(wh->first, wh->second);
 }
 
 CameraFileInfo infoOr(const std::optional<CameraFileInfo>& info) { return info ? *info : CameraFileInfo{}; }
@@ -100,32 +119,43 @@ void bindCamera(pyb::module_& m) {
   using namespace pybind11::literals;
 
   pyb::class_<CameraModel>(m, "CameraModel",
-                           "A calibrated camera: image size, intrinsics and Brown–Conrady distortion (OpenCV's "
-                           "5-coefficient model k1, k2, p1, p2, k3). Pixel centres at integer coordinates; camera "
-                           "axes x right, y down, z forward (docs/conventions.md).")
+                           "A calibrated camera: image size, intrinsics and a lens model with its distortion "
+                           "coefficients — brown (OpenCV's default k1, k2, p1, p2, k3), rational (k1…k6, p1, p2), "
+                           "rational+prism (+ s1…s4) or fisheye (equidistant k1…k4, cv2.fisheye). Pixel centres at "
+                           "integer coordinates; camera axes x right, y down, z forward (docs/conventions.md).")
       .def(pyb::init<>())
       .def(pyb::init([](int width, int height, double fx, double fy, double cx, double cy,
-                        const std::vector<double>& dist) {
+                        const std::optional<std::vector<double>>& dist, const std::string& lens) {
              CameraModel c;
+             c.lens = lensOf(lens);
              c.width = width;
              c.height = height;
              c.fx = fx;
              c.fy = fy;
              c.cx = cx;
              c.cy = cy;
-             setDist(c, dist);
+             setDist(c, dist.value_or(std::vector<double>(static_cast<std::size_t>(lensCoefficientCount(c.lens)), 0.0)));
              c.validate("CameraModel");
              return c;
            }),
-           "width"_a, "height"_a, "fx"_a, "fy"_a, "cx"_a, "cy"_a, "dist"_a = std::vector<double>{0, 0, 0, 0, 0},
-           "A camera from its size (px), focal lengths and principal point (px) and distortion coefficients.")
+           "width"_a, "height"_a, "fx"_a, "fy"_a, "cx"_a, "cy"_a, "dist"_a = pyb::none(), "lens"_a = "brown",
+           "A camera from its size (px), focal lengths and principal point (px), lens model (\"brown\", "
+           "\"rational\", \"rational+prism\", \"fisheye\") and that model's distortion coefficients in OpenCV "
+           "order (None: all zero).")
       .def_readwrite("width", &CameraModel::width, "Image width, pixels.")
       .def_readwrite("height", &CameraModel::height, "Image height, pixels.")
       .def_readwrite("fx", &CameraModel::fx, "Focal length along x, pixels.")
       .def_readwrite("fy", &CameraModel::fy, "Focal length along y, pixels.")
       .def_readwrite("cx", &CameraModel::cx, "Principal point x, pixels (pixel-centre convention).")
       .def_readwrite("cy", &CameraModel::cy, "Principal point y, pixels (pixel-centre convention).")
-      .def_property("dist", &distOf, &setDist, "Distortion coefficients k1, k2, p1, p2, k3 (OpenCV order).")
+      .def_property("lens", [](const CameraModel& c) { return lensModelName(c.lens); }, &setLens,
+                    "Lens model: \"brown\", \"rational\", \"rational+prism\" or \"fisheye\". Setting another "
+                    "model zeroes the coefficients.")
+      .def_property("dist", &distOf, &setDist,
+                    "The lens model's distortion coefficients in OpenCV order (brown k1 k2 p1 p2 k3; rational + k4 "
+                    "k5 k6; rational+prism + s1 s2 s3 s4; fisheye k1 k2 k3 k4), as many as the model has.")
+      .def_property_readonly("dist_names", [](const CameraModel& c) { return lensCoefficientNames(c.lens); },
+                             "Names of the coefficients in `dist`, e.g. ['k1', 'k2', 'p1', 'p2', 'k3'].")
       .def("camera_matrix",
            [](const CameraModel& c) {
              Eigen::Matrix3d K;
@@ -163,8 +193,9 @@ void bindCamera(pyb::module_& m) {
         auto f = [](double x) { return pyb::repr(pyb::float_(x)).cast<std::string>(); };
         std::string s = "CameraModel(width=" + std::to_string(c.width) + ", height=" + std::to_string(c.height) +
                         ", fx=" + f(c.fx) + ", fy=" + f(c.fy) + ", cx=" + f(c.cx) + ", cy=" + f(c.cy) + ", dist=[";
-        for (std::size_t i = 0; i < c.dist.size(); ++i) s += (i ? ", " : "") + f(c.dist[i]);
-        return s + "])";
+        const std::vector<double> d = c.coefficients();
+        for (std::size_t i = 0; i < d.size(); ++i) s += (i ? ", " : "") + f(d[i]);
+        return s + "], lens='" + lensModelName(c.lens) + "')";
       });
 
   m.def("paper_camera", &paperBaslerCamera,
@@ -178,16 +209,22 @@ void bindCamera(pyb::module_& m) {
       .def_readwrite("views_used", &CameraFileInfo::views_used, "Number of views in the calibration (None when absent).")
       .def_readwrite("camera_name", &CameraFileInfo::camera_name, "Name written to ROS camera_info.");
 
-  m.def("load_camera", [](const std::filesystem::path& p) { return loadCamera(p); }, "path"_a,
-        "Loads a camera: OpenCV FileStorage YAML/XML/JSON or ROS camera_info YAML. InputError naming the file and "
-        "the field that is missing or malformed.");
+  m.def("load_camera",
+        [](const std::filesystem::path& p, const std::optional<std::pair<int, int>>& image_size) {
+          return loadCamera(p, nullptr, sizeOf(image_size));
+        },
+        "path"_a, "image_size"_a = pyb::none(),
+        "Loads a camera: OpenCV FileStorage YAML/XML/JSON (any lens model; its distortion_model key or, for "
+        "files OpenCV wrote, the coefficient count) or ROS camera_info YAML (plumb_bob, rational_polynomial, "
+        "equidistant). image_size=(width, height) px for a file without one (OpenCV's tutorial files). "
+        "InputError naming the file and the field that is missing or malformed, or the unsupported model.");
   m.def("load_camera_with_info",
-        [](const std::filesystem::path& p) {
+        [](const std::filesystem::path& p, const std::optional<std::pair<int, int>>& image_size) {
           CameraFileInfo info;
-          CameraModel c = loadCamera(p, &info);
+          CameraModel c = loadCamera(p, &info, sizeOf(image_size));
           return std::make_pair(c, info);
         },
-        "path"_a, "As load_camera, and the file's metadata: (camera, info).");
+        "path"_a, "image_size"_a = pyb::none(), "As load_camera, and the file's metadata: (camera, info).");
   m.def("save_camera",
         [](const std::filesystem::path& p, const CameraModel& c, const std::optional<CameraFileInfo>& info,
            bool overwrite) { saveCamera(p, c, infoOr(info), policyOf(overwrite)); },
@@ -266,8 +303,13 @@ void bindCamera(pyb::module_& m) {
 
   pyb::class_<CameraCalibrationOptions>(m, "CalibrationOptions", "Options of pattern detection and calibration.")
       .def(pyb::init<>())
+      .def("__copy__", [](const CameraCalibrationOptions& o) { return o; }, "A copy of these options.")
       .def_readwrite("flags", &CameraCalibrationOptions::flags,
                      "OpenCV calibration flags (cv2.CALIB_FIX_ASPECT_RATIO, ...). Default 0.")
+      .def_property("model", [](const CameraCalibrationOptions& o) { return lensModelName(o.model); },
+                    [](CameraCalibrationOptions& o, const std::string& name) { o.model = lensOf(name); },
+                    "Lens model to calibrate: \"brown\" (default), \"rational\", \"rational+prism\" or "
+                    "\"fisheye\" (cv2.fisheye.calibrate; takes no flags).")
       .def_readwrite("lu_solver", &CameraCalibrationOptions::lu_solver,
                      "Solve each Levenberg–Marquardt step with LU (CALIB_USE_LU). Default True.")
       .def_readwrite("refine_markers", &CameraCalibrationOptions::refine_markers,
@@ -344,8 +386,11 @@ void bindCamera(pyb::module_& m) {
       .def_property_readonly("std_dev", [](const CameraCalibrationResult& r) {
              return std::vector<double>(r.std_dev.begin(), r.std_dev.end());
            },
-           "Standard deviations of fx, fy, cx, cy (px) and k1, k2, p1, p2, k3 (Gauss–Newton covariance at the "
-           "solution); 0 for a parameter fixed by the flags.")
+           "Standard deviations of fx, fy, cx, cy (px) and dist[0..4] (brown: k1, k2, p1, p2, k3) (Gauss–Newton "
+           "covariance at the solution); 0 for a parameter fixed by the flags.")
+      .def_readonly("lens_std_dev", &CameraCalibrationResult::lens_std_dev,
+                    "Standard deviations of the lens model's coefficients, in `camera.dist` order (5 brown, 8 "
+                    "rational, 12 rational+prism, 4 fisheye), same covariance.")
       .def_readonly("views", &CameraCalibrationResult::views, "Every view, in input order.")
       .def_readonly("views_used", &CameraCalibrationResult::views_used, "Views in the solve.")
       .def_readonly("corners_used", &CameraCalibrationResult::corners_used, "Corners in the solve.")

@@ -4,8 +4,7 @@
 
 #include "armcal/core/error.hpp"
 #include "armcal/kinematics/forward_kinematics.hpp"
-#include "armcal/kinematics/numeric_ik.hpp"
-#include "armcal/kinematics/reactor_ik.hpp"
+#include "armcal/kinematics/inverse_kinematics.hpp"
 #include "armcal/kinematics/robot_model.hpp"
 #include "armcal/kinematics/urdf_robot.hpp"
 #include "convert.hpp"
@@ -13,17 +12,6 @@
 namespace armcal::py {
 
 namespace {
-
-/// What armcal.ik returns: every configuration and how it was found (as `armcal ik`).
-struct IkResult {
-  std::string method;                    ///< "closed form" or "numeric".
-  std::vector<IkSolution> solutions;     ///< Configurations reaching the (closest reachable) target.
-  std::vector<IkSolution> other_branch;  ///< Closed form: the other θ1 root's (a different pose).
-  Pose reached = Pose::Identity();       ///< The pose the solutions reach.
-  double position_residual = 0;          ///< |reached − requested| position, m.
-  double angle_residual = 0;             ///< Rotation (or approach) angle reached vs requested, rad.
-  bool converged = true;                 ///< Numeric IK converged (always True for the closed form).
-};
 
 IkPoseTarget targetOf(const std::optional<Pose>& pose, const std::optional<Eigen::Vector3d>& position,
                       const std::optional<Eigen::Vector3d>& approach, const std::optional<double>& roll) {
@@ -36,39 +24,16 @@ IkPoseTarget targetOf(const std::optional<Pose>& pose, const std::optional<Eigen
               : IkPoseTarget::fromPositionApproach(*position, *approach);
 }
 
-IkResult solveIk(const RobotModel& arm, const IkPoseTarget& target, const Eigen::VectorXd& q_reference,
-                 bool numeric, std::uint64_t seed, bool respect_limits) {
-  Eigen::VectorXd q_ref = q_reference.size() ? q_reference : Eigen::VectorXd::Zero(arm.dof());
+// armcal.ik: the library's one closed-form-or-numeric choice (inverse_kinematics.hpp), as `armcal ik`.
+IkResult solveIkFromPython(const RobotModel& arm, const IkPoseTarget& target, const Eigen::VectorXd& q_reference,
+                           bool numeric, std::uint64_t seed, bool respect_limits) {
+  const Eigen::VectorXd q_ref = q_reference.size() ? q_reference : Eigen::VectorXd::Zero(arm.dof());
   checkJointVector(arm, q_ref, "q_reference");
-  IkResult out;
-  if (!numeric && reactorIkInapplicableReason(arm).empty()) {
-    const ReactorIkResult r = solveReactorIk(arm, target, q_ref);
-    out.method = "closed form";
-    out.solutions = r.solutions;
-    out.other_branch = r.other_branch;
-    out.reached = r.reached;
-    out.position_residual = r.position_residual;
-    out.angle_residual = r.angle_residual;
-    return out;
-  }
-  const NumericIkTarget t = target.base_v_x ? NumericIkTarget::pose(target.pose())
-                                            : NumericIkTarget::positionDirection(target.base_p_ee, target.base_v_approach);
-  NumericIkOptions opt;
-  opt.seed = seed;
-  opt.respect_limits = respect_limits;
-  const NumericIkResult r = solveNumericIk(arm, t, q_ref, opt);
-  IkSolution s;
-  s.q = r.q;
-  s.position_error = r.position_error;
-  s.angle_error = r.angle_error;
-  s.within_limits = jointsOutsideLimits(arm, r.q).empty();
-  out.method = "numeric";
-  out.solutions.push_back(s);
-  out.reached = forwardKinematics(arm, r.q);
-  out.position_residual = r.position_error;
-  out.angle_residual = r.angle_error;
-  out.converged = r.converged;
-  return out;
+  IkOptions options;
+  options.force_numeric = numeric;
+  options.seed = seed;
+  options.respect_limits = respect_limits;
+  return solveIk(arm, target, q_ref, options);
 }
 
 }  // namespace
@@ -108,7 +73,8 @@ void bindKinematics(pyb::module_& m) {
       .def_readonly("elbow_height", &IkSolution::elbow_height, "z of the elbow in the base frame, m.")
       .def_property_readonly("branch", [](const IkSolution& s) { return branchName(s); }, "\"shoulder front, elbow up\" etc.");
   pyb::class_<IkResult>(m, "IkResult", "Every inverse-kinematics configuration of one target.")
-      .def_readonly("method", &IkResult::method, "\"closed form\" (Reactor-class arms) or \"numeric\".")
+      .def_property_readonly("method", [](const IkResult& r) { return std::string(r.method == IkMethod::kClosedForm ? "closed form" : "numeric"); },
+                             "\"closed form\" (Reactor-class arms) or \"numeric\".")
       .def_readonly("solutions", &IkResult::solutions, "Configurations reaching the closest reachable target (up to 4 in closed form).")
       .def_readonly("other_branch", &IkResult::other_branch, "Closed form: the other θ1 root's configurations, which reach a different pose.")
       .def_readonly("reached", &IkResult::reached, "The pose the solutions reach (4×4).")
@@ -154,7 +120,7 @@ void bindKinematics(pyb::module_& m) {
       .def("ik", [](const RobotModel& r, const std::optional<Pose>& target, const std::optional<Eigen::Vector3d>& position,
                     const std::optional<Eigen::Vector3d>& approach, const std::optional<double>& roll,
                     const std::optional<Eigen::VectorXd>& q_reference, bool numeric, std::uint64_t seed, bool respect_limits) {
-             return solveIk(r, targetOf(target, position, approach, roll), q_reference.value_or(Eigen::VectorXd()), numeric, seed, respect_limits);
+             return solveIkFromPython(r, targetOf(target, position, approach, roll), q_reference.value_or(Eigen::VectorXd()), numeric, seed, respect_limits);
            },
            "target"_a = pyb::none(), pyb::kw_only(), "position"_a = pyb::none(), "approach"_a = pyb::none(), "roll"_a = pyb::none(),
            "q_reference"_a = pyb::none(), "numeric"_a = false, "seed"_a = 1, "respect_limits"_a = true,

@@ -3,12 +3,12 @@
 #include <optional>
 
 #include "armcal/core/error.hpp"
+#include "armcal/markers/map_detection.hpp"
 #include "armcal/markers/map_pose.hpp"
 #include "armcal/markers/marker_detector.hpp"
 #include "armcal/markers/marker_map.hpp"
 #include "armcal/markers/marker_pose.hpp"
 #include "convert.hpp"
-#include "detection_result.hpp"
 
 namespace armcal::py {
 
@@ -34,20 +34,6 @@ MarkerDetectorOptions checked(const std::optional<MarkerDetectorOptions>& o) {
 }
 
 }  // namespace
-
-DetectionResult detectWithPose(const cv::Mat& image, const MarkerMap& map, const CameraModel& camera,
-                               const MarkerDetectorOptions& detector, const MapPoseOptions& pose,
-                               const std::vector<MarkerHint>& hints) {
-  DetectionResult r;
-  r.detections = detectMapMarkers(image, map, camera, detector, hints);
-  if (r.detections.markers.empty()) return r;
-  try {
-    r.map_pose = estimateMapPose(r.detections.markers, map, camera, pose);
-  } catch (const NotConvergedError& e) {
-    r.map_pose_error = e.what();
-  }
-  return r;
-}
 
 void bindMarkers(pyb::module_& m) {
   using namespace pybind11::literals;
@@ -214,16 +200,16 @@ void bindMarkers(pyb::module_& m) {
         "cam_T_map from the detected markers: robust seed over markers, Levenberg–Marquardt on every inlier corner, "
         "6×6 covariance. NotFoundError when markers is empty, NotConvergedError when the refinement fails.");
 
-  pyb::class_<DetectionResult>(m, "Detections", "The markers of one map found in one image, and the map pose.")
-      .def_property_readonly("markers", [](const DetectionResult& r) { return r.detections.markers; }, "Found map markers, sorted by id.")
-      .def_property_readonly("rejected", [](const DetectionResult& r) { return r.detections.rejected; }, "Dropped detections (duplicated ids).")
-      .def_property_readonly("foreign_ids", [](const DetectionResult& r) { return r.detections.foreign_ids; }, "Decoded ids not in the map.")
-      .def_property_readonly("downscale", [](const DetectionResult& r) { return r.detections.downscale; }, "Downscale factor of the candidate search.")
-      .def_property_readonly("used_hints", [](const DetectionResult& r) { return r.detections.used_hints; }, "The hints were verified and the search skipped.")
-      .def_property_readonly("used_coarse_search", [](const DetectionResult& r) { return r.detections.used_coarse_search; }, "The fast coarse search accounted for every marker in view.")
-      .def_readonly("map_pose", &DetectionResult::map_pose, "The map pose (None without markers, or when it did not converge).")
-      .def_readonly("map_pose_error", &DetectionResult::map_pose_error, "Why there is no map pose although markers were found (else \"\").")
-      .def("__len__", [](const DetectionResult& r) { return r.detections.markers.size(); });
+  pyb::class_<MapDetection>(m, "Detections", "The markers of one map found in one image, and the map pose.")
+      .def_property_readonly("markers", [](const MapDetection& r) { return r.detections.markers; }, "Found map markers, sorted by id.")
+      .def_property_readonly("rejected", [](const MapDetection& r) { return r.detections.rejected; }, "Dropped detections (duplicated ids).")
+      .def_property_readonly("foreign_ids", [](const MapDetection& r) { return r.detections.foreign_ids; }, "Decoded ids not in the map.")
+      .def_property_readonly("downscale", [](const MapDetection& r) { return r.detections.downscale; }, "Downscale factor of the candidate search.")
+      .def_property_readonly("used_hints", [](const MapDetection& r) { return r.detections.used_hints; }, "The hints were verified and the search skipped.")
+      .def_property_readonly("used_coarse_search", [](const MapDetection& r) { return r.detections.used_coarse_search; }, "The fast coarse search accounted for every marker in view.")
+      .def_readonly("map_pose", &MapDetection::map_pose, "The map pose (None without markers, or when it did not converge).")
+      .def_readonly("map_pose_error", &MapDetection::map_pose_error, "Why there is no map pose although markers were found (else \"\").")
+      .def("__len__", [](const MapDetection& r) { return r.detections.markers.size(); });
 
   m.def("detect",
         [](const pyb::array& image, const CameraModel& camera, const MarkerMap& map,
@@ -235,7 +221,7 @@ void bindMarkers(pyb::module_& m) {
           std::string why;
           if (!popt.IsValid(&why)) throw InputError("map pose options: " + why);
           pyb::gil_scoped_release release;
-          return detectWithPose(view, map, camera, dopt, popt, hints);
+          return detectMapWithPose(view, map, camera, dopt, popt, hints);
         },
         "image"_a, "camera"_a, "map"_a, "detector"_a = pyb::none(), "pose"_a = pyb::none(),
         "hints"_a = std::vector<MarkerHint>{},

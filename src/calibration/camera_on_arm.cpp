@@ -17,10 +17,10 @@ void CameraOnArm::validate(const std::string& where) const {
 
 CameraOnArm loadCameraOnArm(const std::string& robot, const std::filesystem::path& camera, const std::string& map,
                             const std::filesystem::path& hand_eye, const std::string& base,
-                            const std::string& tip) {
+                            const std::string& tip, const std::optional<cv::Size>& image_size) {
   CameraOnArm s;
   s.robot = robotModelByName(robot, base, tip);
-  s.camera = loadCamera(camera);
+  s.camera = loadCamera(camera, nullptr, image_size);
   s.map = markerMapFileOrPreset(map);
   const HandEye he = loadHandEye(hand_eye);
   s.ee_T_cam = he.ee_T_cam;

@@ -441,39 +441,13 @@ Eigen::MatrixXd scaledJacobian(const RobotModel& model, const CameraModel& camer
   return J;
 }
 
-IdentificationResult identifyKinematics(const IdentificationProblem& problem, const IdentificationOptions& options) {
-  std::string err;
-  if (!options.IsValid(&err)) throw InputError("identification options: " + err);
-  problem.nominal.validate("robot model");
-  const RobotModel& model = problem.nominal;
-  if (!model.isDh()) {
-    throw InputError("identification: '" + model.name +
-                     "' is a joint-origin (URDF) chain; identification takes a DH robot (robot YAML or preset) for now");
-  }
-  checkSamples(problem.nominal, problem.samples);
-  const auto t0 = std::chrono::steady_clock::now();
+namespace {
 
-  const std::vector<std::string> names = parameterNames(problem.nominal);
-  const std::vector<double> scales = parameterScales(problem.nominal);
-  const std::vector<std::string> units = parameterUnits(problem.nominal);
-  const std::size_t n_dh = 4 * static_cast<std::size_t>(problem.nominal.dof());
-  const std::size_t P = names.size() - (options.refine_intrinsics ? 0 : kIntrSize);
-  const std::size_t needed = minimumSamples(P);
-  if (problem.samples.size() < needed) {
-    throw InputError("too few samples: " + std::to_string(problem.samples.size()) + " given, at least " +
-                     std::to_string(needed) + " needed for " + std::to_string(P) +
-                     " unknowns (each image fixes at most 6 pose degrees of freedom; armcal asks for twice the unknowns)");
-  }
-
-  ResidualModel rm;
-  rm.init(problem.nominal, problem.camera, problem.ee_T_cam, problem.base_T_map, problem.samples,
-          1.0 / options.pixel_sigma);
-  const bool eiv = options.joint_sigma > 0;
-
-  // Which parameters are held fixed: intrinsics unless refined, user-fixed names, and the
-  // structurally unidentifiable ones found at the starting point.
+// Parameters held at their start before the fit: the intrinsics unless refined and the user's
+// fixed names (InputError listing the parameters for an unknown one); `reason` says why.
+std::vector<bool> heldParameters(const std::vector<std::string>& names, const IdentificationOptions& options,
+                                 std::vector<std::string>& reason) {
   std::vector<bool> excluded(names.size(), false);
-  std::vector<std::string> reason(names.size());
   if (!options.refine_intrinsics) {
     for (std::size_t k = names.size() - kIntrSize; k < names.size(); ++k) {
       excluded[k] = true;
@@ -490,31 +464,22 @@ IdentificationResult identifyKinematics(const IdentificationProblem& problem, co
     excluded[static_cast<std::size_t>(it - names.begin())] = true;
     reason[static_cast<std::size_t>(it - names.begin())] = "fixed by user";
   }
-  Eigen::VectorXd r;
-  Eigen::MatrixXd J, Jq;
-  if (!rm.evaluate(&r, &J)) {
-    throw InputError("identification: at the starting point a map corner is behind the camera; check the "
-                     "hand-eye initialisation (ee_T_cam, base_T_map)");
-  }
-  IdentificationResult result;
-  result.initial_rms_px = std::sqrt(r.squaredNorm() / static_cast<double>(r.size() / 2)) * options.pixel_sigma;
-  const IdentifiabilityAnalysis ana = analyseIdentifiability(scaleColumns(J, scales), names, options.rank_tolerance,
-                                                             excluded, identificationPriority(problem.nominal.dof()));
-  std::vector<bool> estimated(names.size(), false);
-  for (std::size_t k = 0; k < names.size(); ++k) {
-    estimated[k] = !excluded[k] && ana.identifiable[k];
-    if (!excluded[k] && !ana.identifiable[k]) reason[k] = "unidentifiable";
-  }
-  const std::vector<double> start_dh = rm.dh;
-  const Pose start_ee = rm.eeTCam(), start_map = rm.baseTMap();
+  return excluded;
+}
 
-  // The Ceres problem over the estimated parameters (+ the joint corrections when eiv).
+// The fit, solved in place on rm's parameter blocks: Ceres over the estimated parameters (a subset
+// manifold where a block is partly estimated) with the robust loss, and with noisy readings the
+// per-sample joint corrections under their prior, eliminated first (DENSE_SCHUR).
+ceres::Solver::Summary solveFit(ResidualModel& rm, const std::vector<bool>& estimated, const IdentificationOptions& options,
+                                double loss_scale) {
+  const bool eiv = options.joint_sigma > 0;
+  const std::size_t n_dh = rm.n_dh();
+  const int dof = static_cast<int>(rm.dof);
   ceres::Problem::Options popt;
   popt.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   popt.loss_function_ownership = ceres::TAKE_OWNERSHIP;
   popt.manifold_ownership = ceres::TAKE_OWNERSHIP;
   ceres::Problem cp(popt);
-  const double loss_scale = options.loss_scale_px / options.pixel_sigma;  // residuals are in σ units
   for (std::size_t c = 0; c < rm.costs.size(); ++c) {
     ceres::LossFunction* loss = nullptr;
     if (options.loss == RobustLoss::kHuber) loss = new ceres::HuberLoss(loss_scale);
@@ -524,7 +489,7 @@ IdentificationResult identifyKinematics(const IdentificationProblem& problem, co
   std::vector<std::unique_ptr<ceres::CostFunction>> priors;
   for (std::size_t s = 0; s < rm.sampleCount(); ++s) {
     if (eiv) {
-      priors.emplace_back(new JointPrior(problem.nominal.dof(), 1.0 / options.joint_sigma));
+      priors.emplace_back(new JointPrior(dof, 1.0 / options.joint_sigma));
       cp.AddResidualBlock(priors.back().get(), nullptr, rm.dqBlock(s));
     } else {
       cp.SetParameterBlockConstant(rm.dqBlock(s));
@@ -560,6 +525,179 @@ IdentificationResult identifyKinematics(const IdentificationProblem& problem, co
   sopt.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
   ceres::Solve(sopt, &cp, &summary);
+  return summary;
+}
+
+// Residual count, pixel RMS and maximum, and the markers beyond 3 loss scales, of the residuals `r`
+// (σ units, 8 per marker).
+void pixelStatistics(const Eigen::VectorXd& r, const IdentificationOptions& options, IdentificationResult& result) {
+  const std::size_t m = static_cast<std::size_t>(r.size());
+  result.residual_count = m;
+  const Eigen::VectorXd r_px = r * options.pixel_sigma;
+  double max_sq = 0;
+  for (Eigen::Index i = 0; i + 1 < r_px.size(); i += 2) max_sq = std::max(max_sq, r_px(i) * r_px(i) + r_px(i + 1) * r_px(i + 1));
+  result.rms_px = std::sqrt(r_px.squaredNorm() / static_cast<double>(m / 2));
+  result.max_px = std::sqrt(max_sq);
+  for (Eigen::Index c = 0; c < r_px.size(); c += 8) {
+    if (std::sqrt(r_px.segment(c, 8).squaredNorm() / 4) > 3 * options.loss_scale_px) ++result.outlier_markers;
+  }
+}
+
+// The robust loss's weights at the solution (IRLS: ρ'(s) of each marker's squared residual s) applied
+// to the residuals and both Jacobians: a marker the loss down-weights must not inflate s² nor add
+// information (as Ceres' own covariance does with a loss function).
+void applyRobustWeights(const ResidualModel& rm, const Eigen::VectorXd& r, const IdentificationOptions& options,
+                        double loss_scale, Eigen::VectorXd& r_w, Eigen::MatrixXd& Je, Eigen::MatrixXd& Jq) {
+  for (std::size_t c = 0; c < rm.costs.size(); ++c) {
+    const Eigen::Index row0 = static_cast<Eigen::Index>(8 * c);
+    const double sq = r.segment(row0, 8).squaredNorm();
+    const double a2 = loss_scale * loss_scale;
+    double w = 1;
+    if (options.loss == RobustLoss::kHuber && sq > a2) w = loss_scale / std::sqrt(sq);
+    if (options.loss == RobustLoss::kCauchy) w = 1.0 / (1.0 + sq / a2);
+    const double sw = std::sqrt(w);
+    r_w.segment(row0, 8) *= sw;
+    Je.middleRows(row0, 8) *= sw;
+    Jq.middleRows(row0, 8) *= sw;
+  }
+}
+
+// Marginal information of the model parameters, sample by sample (Schur complement of the joint
+// corrections; joint_sigma 0 = exact readings). Je, Jq are already weighted by 1/σ_px.
+Eigen::MatrixXd marginalInformation(const ResidualModel& rm, const Eigen::MatrixXd& Je, const Eigen::MatrixXd& Jq,
+                                    double joint_sigma) {
+  Eigen::MatrixXd info = Eigen::MatrixXd::Zero(Je.cols(), Je.cols());
+  std::size_t c = 0;
+  while (c < rm.costs.size()) {
+    std::size_t e = c;
+    while (e < rm.costs.size() && rm.cost_sample[e] == rm.cost_sample[c]) ++e;
+    const Eigen::Index row0 = static_cast<Eigen::Index>(8 * c), rows = static_cast<Eigen::Index>(8 * (e - c));
+    info += sampleInformation(Je.middleRows(row0, rows), Jq.middleRows(row0, rows), 1.0, joint_sigma);
+    c = e;
+  }
+  return info;
+}
+
+// The covariance in SI units and the local parametrisation (rotation vectors on the left): the
+// increments (a, b, c) of R = Rz(c)·Ry(b)·Rx(a)·R0 have the left angular rate
+// ω = E·(ȧ, ḃ, ċ), E = [Rz(c)Ry(b)e_x, Rz(c)e_y, e_z].
+Eigen::MatrixXd covarianceInSiUnits(const Eigen::MatrixXd& cov, const ResidualModel& rm,
+                                    const std::vector<std::size_t>& est_idx, const std::vector<double>& scales) {
+  const Eigen::Index L = static_cast<Eigen::Index>(est_idx.size());
+  const std::size_t n_dh = rm.n_dh();
+  Eigen::MatrixXd T = Eigen::MatrixXd::Zero(L, L);
+  for (Eigen::Index k = 0; k < L; ++k) T(k, k) = scales[est_idx[static_cast<std::size_t>(k)]];
+  for (int g = 0; g < 2; ++g) {
+    const double* inc = g == 0 ? rm.ee : rm.map;
+    const std::size_t first = n_dh + static_cast<std::size_t>(g * kPoseSize) + 3;
+    const Eigen::Matrix3d Rz = Eigen::AngleAxisd(inc[5], Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Matrix3d Ry = Eigen::AngleAxisd(inc[4], Eigen::Vector3d::UnitY()).toRotationMatrix();
+    Eigen::Matrix3d E;
+    E.col(0) = Rz * Ry * Eigen::Vector3d::UnitX();
+    E.col(1) = Rz * Eigen::Vector3d::UnitY();
+    E.col(2) = Eigen::Vector3d::UnitZ();
+    // Rows/columns of the estimated rotation components of this pose (all or none in practice;
+    // a user-fixed component keeps its row of E only where its partners are estimated).
+    for (int i = 0; i < 3; ++i) {
+      const auto ri = std::find(est_idx.begin(), est_idx.end(), first + static_cast<std::size_t>(i));
+      if (ri == est_idx.end()) continue;
+      for (int j = 0; j < 3; ++j) {
+        const auto cj = std::find(est_idx.begin(), est_idx.end(), first + static_cast<std::size_t>(j));
+        if (cj == est_idx.end()) continue;
+        T(ri - est_idx.begin(), cj - est_idx.begin()) = E(i, j) * kAngleScale;
+      }
+    }
+  }
+  return T * cov * T.transpose();
+}
+
+// The weakly identifiable combinations: eigenvectors of the covariance in target units with 3σ > 1,
+// weakest first, appended to `out`; returns them as columns scaled by their σ (for the parameter
+// that each weak combination carries most).
+Eigen::MatrixXd weakDirections(const Eigen::MatrixXd& covariance, const std::vector<std::size_t>& est_idx,
+                               const std::vector<double>& targets, const std::vector<std::string>& est_names,
+                               std::vector<WeakDirection>& out) {
+  const Eigen::Index L = static_cast<Eigen::Index>(est_idx.size());
+  Eigen::MatrixXd weak_v(L, 0);
+  Eigen::VectorXd d(L);
+  for (Eigen::Index k = 0; k < L; ++k) d(k) = 1.0 / targets[est_idx[static_cast<std::size_t>(k)]];
+  const Eigen::MatrixXd Ct = d.asDiagonal() * covariance * d.asDiagonal();
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (Ct + Ct.transpose()));
+  for (Eigen::Index k = L - 1; k >= 0; --k) {
+    const double sig = std::sqrt(std::max(0.0, es.eigenvalues()(k)));
+    if (3 * sig <= 1) break;
+    WeakDirection w;
+    w.sigma_target = sig;
+    w.direction = es.eigenvectors().col(k);
+    const Eigen::Index big = [&] {
+      Eigen::Index i;
+      w.direction.cwiseAbs().maxCoeff(&i);
+      return i;
+    }();
+    if (w.direction(big) < 0) w.direction = -w.direction;
+    w.description = describeDirection(w.direction, est_names);
+    out.push_back(w);
+    weak_v.conservativeResize(Eigen::NoChange, weak_v.cols() + 1);
+    weak_v.col(weak_v.cols() - 1) = w.direction * sig;
+  }
+  return weak_v;
+}
+
+}  // namespace
+
+IdentificationResult identifyKinematics(const IdentificationProblem& problem, const IdentificationOptions& options) {
+  std::string err;
+  if (!options.IsValid(&err)) throw InputError("identification options: " + err);
+  problem.nominal.validate("robot model");
+  const RobotModel& model = problem.nominal;
+  if (!model.isDh()) {
+    throw InputError("identification: '" + model.name +
+                     "' is a joint-origin (URDF) chain; identification takes a DH robot (robot YAML or preset) for now");
+  }
+  checkSamples(problem.nominal, problem.samples);
+  const auto t0 = std::chrono::steady_clock::now();
+
+  const std::vector<std::string> names = parameterNames(problem.nominal);
+  const std::vector<double> scales = parameterScales(problem.nominal);
+  const std::vector<std::string> units = parameterUnits(problem.nominal);
+  const std::size_t n_dh = 4 * static_cast<std::size_t>(problem.nominal.dof());
+  const std::size_t P = names.size() - (options.refine_intrinsics ? 0 : kIntrSize);
+  const std::size_t needed = minimumSamples(P);
+  if (problem.samples.size() < needed) {
+    throw InputError("too few samples: " + std::to_string(problem.samples.size()) + " given, at least " +
+                     std::to_string(needed) + " needed for " + std::to_string(P) +
+                     " unknowns (each image fixes at most 6 pose degrees of freedom; armcal asks for twice the unknowns)");
+  }
+
+  ResidualModel rm;
+  rm.init(problem.nominal, problem.camera, problem.ee_T_cam, problem.base_T_map, problem.samples,
+          1.0 / options.pixel_sigma);
+  const bool eiv = options.joint_sigma > 0;
+
+  // Which parameters are held fixed: intrinsics unless refined, user-fixed names, and the
+  // structurally unidentifiable ones found at the starting point.
+  std::vector<std::string> reason(names.size());
+  const std::vector<bool> excluded = heldParameters(names, options, reason);
+  Eigen::VectorXd r;
+  Eigen::MatrixXd J, Jq;
+  if (!rm.evaluate(&r, &J)) {
+    throw InputError("identification: at the starting point a map corner is behind the camera; check the "
+                     "hand-eye initialisation (ee_T_cam, base_T_map)");
+  }
+  IdentificationResult result;
+  result.initial_rms_px = std::sqrt(r.squaredNorm() / static_cast<double>(r.size() / 2)) * options.pixel_sigma;
+  const IdentifiabilityAnalysis ana = analyseIdentifiability(scaleColumns(J, scales), names, options.rank_tolerance,
+                                                             excluded, identificationPriority(problem.nominal.dof()));
+  std::vector<bool> estimated(names.size(), false);
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    estimated[k] = !excluded[k] && ana.identifiable[k];
+    if (!excluded[k] && !ana.identifiable[k]) reason[k] = "unidentifiable";
+  }
+  const std::vector<double> start_dh = rm.dh;
+  const Pose start_ee = rm.eeTCam(), start_map = rm.baseTMap();
+
+  const double loss_scale = options.loss_scale_px / options.pixel_sigma;  // residuals are in σ units
+  const ceres::Solver::Summary summary = solveFit(rm, estimated, options, loss_scale);
   result.converged = summary.termination_type == ceres::CONVERGENCE && summary.IsSolutionUsable();
   result.message = summary.message;
   result.iterations = static_cast<int>(summary.iterations.size()) - 1;
@@ -581,16 +719,8 @@ IdentificationResult identifyKinematics(const IdentificationProblem& problem, co
     return result;
   }
   // Pixel statistics with the joint corrections applied (what the fit explains).
-  const std::size_t m = static_cast<std::size_t>(r.size());
-  result.residual_count = m;
-  const Eigen::VectorXd r_px = r * options.pixel_sigma;
-  double max_sq = 0;
-  for (Eigen::Index i = 0; i + 1 < r_px.size(); i += 2) max_sq = std::max(max_sq, r_px(i) * r_px(i) + r_px(i + 1) * r_px(i + 1));
-  result.rms_px = std::sqrt(r_px.squaredNorm() / static_cast<double>(m / 2));
-  result.max_px = std::sqrt(max_sq);
-  for (Eigen::Index c = 0; c < r_px.size(); c += 8) {
-    if (std::sqrt(r_px.segment(c, 8).squaredNorm() / 4) > 3 * options.loss_scale_px) ++result.outlier_markers;
-  }
+  pixelStatistics(r, options, result);
+  const std::size_t m = result.residual_count;
   double prior_sq = 0;
   for (double v : rm.dq) prior_sq += eiv ? (v / options.joint_sigma) * (v / options.joint_sigma) : 0.0;
 
@@ -605,36 +735,9 @@ IdentificationResult identifyKinematics(const IdentificationProblem& problem, co
     Je.col(static_cast<Eigen::Index>(k)) = J.col(static_cast<Eigen::Index>(est_idx[k])) * scales[est_idx[k]];
     est_names.push_back(names[est_idx[k]]);
   }
-  // The robust loss's weights at the solution (IRLS: ρ'(s) of each marker's squared residual s):
-  // a marker the loss down-weights must not inflate s² nor add information (as Ceres' own
-  // covariance does with a loss function).
   Eigen::VectorXd r_w = r;
-  for (std::size_t c = 0; c < rm.costs.size(); ++c) {
-    const Eigen::Index row0 = static_cast<Eigen::Index>(8 * c);
-    const double sq = r.segment(row0, 8).squaredNorm();
-    const double a2 = loss_scale * loss_scale;
-    double w = 1;
-    if (options.loss == RobustLoss::kHuber && sq > a2) w = loss_scale / std::sqrt(sq);
-    if (options.loss == RobustLoss::kCauchy) w = 1.0 / (1.0 + sq / a2);
-    const double sw = std::sqrt(w);
-    r_w.segment(row0, 8) *= sw;
-    Je.middleRows(row0, 8) *= sw;
-    Jq.middleRows(row0, 8) *= sw;
-  }
-  // Marginal information of the model parameters, sample by sample (Schur complement of the δq).
-  // J, Jq are already weighted by 1/σ_px, so sampleInformation gets σ_px = 1.
-  Eigen::MatrixXd info = Eigen::MatrixXd::Zero(L, L);
-  {
-    std::size_t c = 0;
-    while (c < rm.costs.size()) {
-      std::size_t e = c;
-      while (e < rm.costs.size() && rm.cost_sample[e] == rm.cost_sample[c]) ++e;
-      const Eigen::Index row0 = static_cast<Eigen::Index>(8 * c), rows = static_cast<Eigen::Index>(8 * (e - c));
-      info += sampleInformation(Je.middleRows(row0, rows), Jq.middleRows(row0, rows), 1.0,
-                                eiv ? options.joint_sigma : 0.0);
-      c = e;
-    }
-  }
+  applyRobustWeights(rm, r, options, loss_scale, r_w, Je, Jq);
+  const Eigen::MatrixXd info = marginalInformation(rm, Je, Jq, eiv ? options.joint_sigma : 0.0);
   result.observability = observabilityFromInformation(info, est_names, problem.samples.size());
   // Covariance s²·info⁻¹ (scaled units), s² = χ²/(m − L) (the δq and their priors cancel out).
   const double dof = static_cast<double>(m) - static_cast<double>(L);
@@ -644,65 +747,15 @@ IdentificationResult identifyKinematics(const IdentificationProblem& problem, co
   for (Eigen::Index i = 0; i < inv.size(); ++i) inv(i) = inv(i) > 0 ? 1.0 / inv(i) : 0;
   const Eigen::MatrixXd cov = eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose() * s2;
 
-  // The covariance in SI units and the local parametrisation (rotation vectors on the left): the
-  // increments (a, b, c) of R = Rz(c)·Ry(b)·Rx(a)·R0 have the left angular rate
-  // ω = E·(ȧ, ḃ, ċ), E = [Rz(c)Ry(b)e_x, Rz(c)e_y, e_z].
-  {
-    Eigen::MatrixXd T = Eigen::MatrixXd::Zero(L, L);
-    for (Eigen::Index k = 0; k < L; ++k) T(k, k) = scales[est_idx[static_cast<std::size_t>(k)]];
-    for (int g = 0; g < 2; ++g) {
-      const double* inc = g == 0 ? rm.ee : rm.map;
-      const std::size_t first = n_dh + static_cast<std::size_t>(g * kPoseSize) + 3;
-      const Eigen::Matrix3d Rz = Eigen::AngleAxisd(inc[5], Eigen::Vector3d::UnitZ()).toRotationMatrix();
-      const Eigen::Matrix3d Ry = Eigen::AngleAxisd(inc[4], Eigen::Vector3d::UnitY()).toRotationMatrix();
-      Eigen::Matrix3d E;
-      E.col(0) = Rz * Ry * Eigen::Vector3d::UnitX();
-      E.col(1) = Rz * Eigen::Vector3d::UnitY();
-      E.col(2) = Eigen::Vector3d::UnitZ();
-      // Rows/columns of the estimated rotation components of this pose (all or none in practice;
-      // a user-fixed component keeps its row of E only where its partners are estimated).
-      for (int i = 0; i < 3; ++i) {
-        const auto ri = std::find(est_idx.begin(), est_idx.end(), first + static_cast<std::size_t>(i));
-        if (ri == est_idx.end()) continue;
-        for (int j = 0; j < 3; ++j) {
-          const auto cj = std::find(est_idx.begin(), est_idx.end(), first + static_cast<std::size_t>(j));
-          if (cj == est_idx.end()) continue;
-          T(ri - est_idx.begin(), cj - est_idx.begin()) = E(i, j) * kAngleScale;
-        }
-      }
-    }
-    result.covariance = T * cov * T.transpose();
-    result.covariance_names = est_names;
-  }
+  // The covariance in SI units and the local parametrisation (rotation vectors on the left).
+  result.covariance = covarianceInSiUnits(cov, rm, est_idx, scales);
+  result.covariance_names = est_names;
   // Statistical identifiability against the accuracy targets.
   std::vector<double> targets(names.size());
   for (std::size_t k = 0; k < names.size(); ++k) {
     targets[k] = units[k] == "m" ? options.target_length_m : units[k] == "rad" ? options.target_angle_rad : options.target_px;
   }
-  Eigen::MatrixXd weak_v(L, 0);
-  {
-    Eigen::VectorXd d(L);
-    for (Eigen::Index k = 0; k < L; ++k) d(k) = 1.0 / targets[est_idx[static_cast<std::size_t>(k)]];
-    const Eigen::MatrixXd Ct = d.asDiagonal() * result.covariance * d.asDiagonal();
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (Ct + Ct.transpose()));
-    for (Eigen::Index k = L - 1; k >= 0; --k) {
-      const double sig = std::sqrt(std::max(0.0, es.eigenvalues()(k)));
-      if (3 * sig <= 1) break;
-      WeakDirection w;
-      w.sigma_target = sig;
-      w.direction = es.eigenvectors().col(k);
-      const Eigen::Index big = [&] {
-        Eigen::Index i;
-        w.direction.cwiseAbs().maxCoeff(&i);
-        return i;
-      }();
-      if (w.direction(big) < 0) w.direction = -w.direction;
-      w.description = describeDirection(w.direction, est_names);
-      result.weak_directions.push_back(w);
-      weak_v.conservativeResize(Eigen::NoChange, weak_v.cols() + 1);
-      weak_v.col(weak_v.cols() - 1) = w.direction * sig;
-    }
-  }
+  const Eigen::MatrixXd weak_v = weakDirections(result.covariance, est_idx, targets, est_names, result.weak_directions);
 
   // Parameter table: start/estimate in SI; pose rotations as increments about the frame axes.
   std::vector<double> start(names.size()), value(names.size());

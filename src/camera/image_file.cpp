@@ -70,7 +70,9 @@ std::pair<long long, long long> headerSize(const std::vector<uchar>& b) {
 
 }  // namespace
 
-cv::Mat readGrayImage(const fs::path& path) {
+cv::Mat readGrayImage(const fs::path& path) { return readImage(path, ImageChannels::kGray); }
+
+cv::Mat readImage(const fs::path& path, ImageChannels channels) {
   const std::string where = path.string();
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(where + ": no such file");
@@ -87,13 +89,14 @@ cv::Mat readGrayImage(const fs::path& path) {
   if (w > 0 || h > 0) checkImagePixels(where, w, h);
   cv::Mat img;
   try {
-    img = cv::imdecode(bytes, cv::IMREAD_GRAYSCALE);
+    const int flags = channels == ImageChannels::kGray ? cv::IMREAD_GRAYSCALE : (cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
+    img = cv::imdecode(bytes, flags);
   } catch (const cv::Exception& e) {
     throw InputError(where + ": cannot decode image (" + e.err + ")");
   }
   if (img.empty()) throw InputError(where + ": not a readable image (unknown format or corrupt data)");
   checkImagePixels(where, img.cols, img.rows);
-  if (img.depth() != CV_8U) img.convertTo(img, CV_8U);
+  if (channels == ImageChannels::kGray && img.depth() != CV_8U) img.convertTo(img, CV_8U);
   return img;
 }
 

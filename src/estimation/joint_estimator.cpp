@@ -197,61 +197,28 @@ std::string undeterminedJoints(const RobotModel& model, const Eigen::VectorXd& s
   return out;
 }
 
-}  // namespace
-
-JointEstimate estimateJoints(const std::vector<MarkerDetection>& markers, const CameraOnArm& setup,
-                             const Eigen::VectorXd& q_reference, const JointEstimatorOptions& options) {
-  std::string why;
-  if (!options.IsValid(&why)) throw InputError("joint estimator options: " + why);
-  const RobotModel& model = setup.robot;
-  const int n = model.dof();
-  if (q_reference.size() != 0) checkJointVector(model, q_reference, "reference joint configuration");
-
-  JointEstimate est;
-  if (markers.empty()) {
-    est.status = EstimateStatus::kMapNotFound;
-    est.message = "no marker of the map in the image";
-    return est;
-  }
-  using Clock = std::chrono::steady_clock;
-  const auto t0 = Clock::now();
-  try {
-    est.map_pose = estimateMapPose(markers, setup.map, setup.camera, options.map_pose);
-  } catch (const NotFoundError& e) {
-    est.status = EstimateStatus::kMapNotFound;
-    est.message = e.what();
-    return est;
-  } catch (const NotConvergedError& e) {
-    est.status = EstimateStatus::kNotConverged;
-    est.message = std::string("map pose: ") + e.what();
-    return est;
-  }
-  const auto t1 = Clock::now();
-  est.pose_seconds = std::chrono::duration<double>(t1 - t0).count();
-  struct IkTimer {
-    JointEstimate& e;
-    Clock::time_point start;
-    ~IkTimer() { e.ik_seconds = std::chrono::duration<double>(Clock::now() - start).count(); }
-  } ik_timer{est, t1};
-  const Pose base_T_cam_measured = setup.base_T_map * est.map_pose.cam_T_map.inverse();
-  est.base_T_ee_measured = base_T_cam_measured * setup.ee_T_cam.inverse();
-
-  // Corners of the markers the map pose rests on.
-  JointReprojection functor{&model, &setup.camera, setup.ee_T_cam, {}, {}};
+// The corners of the markers the map pose rests on, in the base frame (through base_T_map), as
+// the residuals of the joint refinement.
+JointReprojection usedCorners(const std::vector<MarkerDetection>& markers, const CameraOnArm& setup,
+                              const MapPose& map_pose) {
+  JointReprojection functor{&setup.robot, &setup.camera, setup.ee_T_cam, {}, {}};
   for (const MarkerDetection& d : markers) {
-    if (!std::binary_search(est.map_pose.used_ids.begin(), est.map_pose.used_ids.end(), d.id)) continue;
+    if (!std::binary_search(map_pose.used_ids.begin(), map_pose.used_ids.end(), d.id)) continue;
     const auto map_p = setup.map.cornersInMap(static_cast<std::size_t>(d.map_index));
     for (int c = 0; c < 4; ++c) {
       functor.base_p.push_back(setup.base_T_map * map_p[c]);
       functor.q_px.push_back(d.corners_px[c]);
     }
   }
-  est.corners = static_cast<int>(functor.q_px.size());
+  return functor;
+}
 
-  // Seeds: closed form on the idealised model (all branches), numeric IK otherwise, and the
-  // reference configuration itself.
+// Seeds of the refinement: closed form on the idealised model (all branches), numeric IK
+// otherwise, and the reference configuration itself.
+std::vector<std::pair<Eigen::VectorXd, std::string>> refinementSeeds(const RobotModel& model, const Pose& base_T_ee,
+                                                                     const Eigen::VectorXd& q_reference) {
   std::vector<std::pair<Eigen::VectorXd, std::string>> seeds;
-  for (IkSeed& s : closedFormSeeds(model, IkPoseTarget::fromPose(est.base_T_ee_measured), q_reference)) {
+  for (IkSeed& s : closedFormSeeds(model, IkPoseTarget::fromPose(base_T_ee), q_reference)) {
     seeds.emplace_back(std::move(s.q), std::move(s.branch));
   }
   if (seeds.empty()) {
@@ -259,70 +226,54 @@ JointEstimate estimateJoints(const std::vector<MarkerDetection>& markers, const 
     nopt.max_restarts = 20;
     nopt.position_tolerance = 1e-7;
     nopt.angle_tolerance = 1e-6;
-    const NumericIkResult r = solveNumericIk(model, NumericIkTarget::pose(est.base_T_ee_measured), q_reference, nopt);
+    const NumericIkResult r = solveNumericIk(model, NumericIkTarget::pose(base_T_ee), q_reference, nopt);
     seeds.emplace_back(r.q, "numeric");
   }
-  if (q_reference.size() == n) seeds.emplace_back(q_reference, "from reference");
+  if (q_reference.size() == model.dof()) seeds.emplace_back(q_reference, "from reference");
+  return seeds;
+}
 
-  for (const auto& [seed, branch] : seeds) {
-    Refined ref = refineOnPixels(functor, seed, options.max_iterations);
-    if (!ref.q.allFinite()) continue;
-    JointSolution s;
-    s.q = wrapIntoLimits(model, ref.q, q_reference);
-    s.branch = branch;
-    s.converged = ref.converged;
-    s.within_limits = jointsOutsideLimits(model, s.q).empty();
-    const int corners = est.corners;
-    double sum2 = 0, max2 = 0;
-    for (int i = 0; i < corners; ++i) {
-      const double e2 = ref.residuals.segment<2>(2 * i).squaredNorm();
-      sum2 += e2;
-      max2 = std::max(max2, e2);
+// A refined seed as a solution: joints wrapped into the limits, pixel RMS/max over the corners,
+// and how far its camera pose is from the measured one.
+JointSolution solutionOf(const Refined& ref, const std::string& branch, const CameraOnArm& setup, int corners,
+                         const Pose& base_T_cam_measured, const Eigen::VectorXd& q_reference) {
+  const RobotModel& model = setup.robot;
+  JointSolution s;
+  s.q = wrapIntoLimits(model, ref.q, q_reference);
+  s.branch = branch;
+  s.converged = ref.converged;
+  s.within_limits = jointsOutsideLimits(model, s.q).empty();
+  double sum2 = 0, max2 = 0;
+  for (int i = 0; i < corners; ++i) {
+    const double e2 = ref.residuals.segment<2>(2 * i).squaredNorm();
+    sum2 += e2;
+    max2 = std::max(max2, e2);
+  }
+  s.rms_px = corners ? std::sqrt(sum2 / corners) : 0;
+  s.max_px = std::sqrt(max2);
+  const Pose base_T_cam = forwardKinematics(model, s.q) * setup.ee_T_cam;
+  s.position_residual_m = (base_T_cam.translation() - base_T_cam_measured.translation()).norm();
+  s.angle_residual_rad = rotationAngleBetween(base_T_cam.linear(), base_T_cam_measured.linear());
+  return s;
+}
+
+// Adds `s` unless it repeats a solution already found (a reference seed usually lands on one of
+// the branches: the repeat then names the branch).
+void addDistinct(const RobotModel& model, JointSolution s, std::vector<JointSolution>& solutions) {
+  for (JointSolution& other : solutions) {
+    if (wrappedJointDistance(model, other.q, s.q) < 1e-6) {
+      if (other.branch == "from reference") other.branch = s.branch;
+      return;
     }
-    s.rms_px = corners ? std::sqrt(sum2 / corners) : 0;
-    s.max_px = std::sqrt(max2);
-    const Pose base_T_cam = forwardKinematics(model, s.q) * setup.ee_T_cam;
-    s.position_residual_m = (base_T_cam.translation() - base_T_cam_measured.translation()).norm();
-    s.angle_residual_rad = rotationAngleBetween(base_T_cam.linear(), base_T_cam_measured.linear());
-    // Distinct solutions only (a reference seed usually lands on one of the branches).
-    bool duplicate = false;
-    for (JointSolution& other : est.solutions) {
-      if (wrappedJointDistance(model, other.q, s.q) < 1e-6) {
-        duplicate = true;
-        if (other.branch == "from reference") other.branch = s.branch;
-        break;
-      }
-    }
-    if (duplicate) continue;
-    est.solutions.push_back(s);
-    // Keep the Jacobian of this solution for the covariance (recomputed below for the chosen one).
   }
-  if (est.solutions.empty()) {
-    est.status = EstimateStatus::kNotConverged;
-    est.message = "no IK seed could be refined";
-    return est;
-  }
+  solutions.push_back(std::move(s));
+}
 
-  double best_rms = std::numeric_limits<double>::infinity();
-  for (const JointSolution& s : est.solutions)
-    if (s.converged) best_rms = std::min(best_rms, s.rms_px);
-  if (!std::isfinite(best_rms)) {
-    est.status = EstimateStatus::kNotConverged;
-    est.message = "the refinement on the pixels did not converge from any IK seed";
-    return est;
-  }
-  if (best_rms > options.unreachable_rms_px && best_rms > options.unreachable_ratio * est.map_pose.rms_px) {
-    est.status = EstimateStatus::kUnreachable;
-    char buf[256];
-    std::snprintf(buf, sizeof buf,
-                  "the arm cannot put the camera where the map pose says: best arm fit %.3f px RMS vs %.3f px "
-                  "for the free camera pose",
-                  best_rms, est.map_pose.rms_px);
-    est.message = buf;
-    return est;
-  }
-
-  // Choose among the equally good explanations.
+// Among the converged solutions that fit as well as the best (within equal_fit_px), those inside
+// the limits if any; then the one nearest to the reference, else (kLowElbow) the lowest elbow,
+// else the first.
+int chooseSolution(const JointEstimate& est, const RobotModel& model, const Eigen::VectorXd& q_reference,
+                   double best_rms, const JointEstimatorOptions& options) {
   std::vector<int> candidates;
   for (int i = 0; i < static_cast<int>(est.solutions.size()); ++i) {
     const JointSolution& s = est.solutions[i];
@@ -333,7 +284,7 @@ JointEstimate estimateJoints(const std::vector<MarkerDetection>& markers, const 
     if (est.solutions[i].within_limits) inside.push_back(i);
   const std::vector<int>& pool = inside.empty() ? candidates : inside;
   int chosen = pool.front();
-  if (q_reference.size() == n) {
+  if (q_reference.size() == model.dof()) {
     double best = std::numeric_limits<double>::infinity();
     for (int i : pool) {
       const double d = wrappedJointDistance(model, est.solutions[i].q, q_reference);
@@ -346,10 +297,53 @@ JointEstimate estimateJoints(const std::vector<MarkerDetection>& markers, const 
       if (h < best - 1e-9) best = h, chosen = i;
     }
   }
-  est.chosen = chosen;
-  est.q = est.solutions[chosen].q;
+  return chosen;
+}
 
-  // Covariance at the chosen solution: Σ = s²·(JᵀJ)⁻¹.
+// The calibrated model's own uncertainty propagated into q, to first order: the refined q moves by
+// δq = −(JᵀJ)⁻¹Jᵀ·J_θ·δθ when the model parameters θ move by δθ, so Σ_q += G·Σ_θ·Gᵀ.
+Eigen::MatrixXd modelCovarianceOfJoints(const std::vector<MarkerDetection>& markers, const CameraOnArm& setup,
+                                        const JointEstimate& est) {
+  const RobotModel& model = setup.robot;
+  const ModelCovariance& mc = setup.model_covariance;
+  IdentificationSample sample;
+  sample.q = est.q;
+  for (const MarkerDetection& d : markers) {
+    if (!std::binary_search(est.map_pose.used_ids.begin(), est.map_pose.used_ids.end(), d.id)) continue;
+    const auto map_p = setup.map.cornersInMap(static_cast<std::size_t>(d.map_index));
+    sample.observation.marker_ids.push_back(d.id);
+    for (int c = 0; c < 4; ++c) {
+      sample.observation.map_p.push_back(map_p[c]);
+      sample.observation.q_px.push_back(d.corners_px[c]);
+    }
+  }
+  std::vector<std::string> names;
+  Eigen::MatrixXd Jq;
+  // Columns scaled to 1 mm, 1 mrad, 1 px (scaledJacobian); the pose columns are rotation
+  // vectors on the left about the given poses — the covariance's parametrisation.
+  const Eigen::MatrixXd Jall =
+      scaledJacobian(model, setup.camera, setup.ee_T_cam, setup.base_T_map, {sample}, true, &names, &Jq);
+  Eigen::MatrixXd Jt(Jall.rows(), static_cast<Eigen::Index>(mc.parameters.size()));
+  for (std::size_t k = 0; k < mc.parameters.size(); ++k) {
+    const auto it = std::find(names.begin(), names.end(), mc.parameters[k]);
+    if (it == names.end()) {
+      throw InputError("model covariance: parameter '" + mc.parameters[k] + "' is not a parameter of robot '" +
+                       model.name + "' (a covariance from another model?)");
+    }
+    const bool pixel = *it == "fx" || *it == "fy" || *it == "cx" || *it == "cy";
+    Jt.col(static_cast<Eigen::Index>(k)) = Jall.col(it - names.begin()) / (pixel ? 1.0 : 1e-3);
+  }
+  const Eigen::MatrixXd G = (Jq.transpose() * Jq).ldlt().solve(Jq.transpose() * Jt);
+  return G * mc.covariance * G.transpose();
+}
+
+// Covariance at the chosen solution: Σ = s²·(JᵀJ)⁻¹ (s the residuals' RMS, at least min_sigma_px),
+// plus the model's share when the setup carries a model covariance; sets est.sigma_px,
+// covariance, model_covariance and sigma, and returns J (for the undetermined joints).
+Eigen::MatrixXd estimateCovariance(const std::vector<MarkerDetection>& markers, const CameraOnArm& setup,
+                                   const JointReprojection& functor, const JointEstimatorOptions& options,
+                                   JointEstimate& est) {
+  const int n = setup.robot.dof();
   Refined at;
   evaluateAt(*makeCost(functor, n), est.q, at);
   const Eigen::MatrixXd& J = at.jacobian;
@@ -364,52 +358,97 @@ JointEstimate estimateJoints(const std::vector<MarkerDetection>& markers, const 
   } else {
     est.covariance = Eigen::MatrixXd::Constant(n, n, std::numeric_limits<double>::infinity());
   }
-  // The calibrated model's own uncertainty, to first order: the refined q moves by
-  // δq = −(JᵀJ)⁻¹Jᵀ·J_θ·δθ when the model parameters θ move by δθ, so Σ_q += G·Σ_θ·Gᵀ.
   est.model_covariance = Eigen::MatrixXd::Zero(n, n);
   if (!setup.model_covariance.empty() && est.covariance.allFinite()) {
-    const ModelCovariance& mc = setup.model_covariance;
-    IdentificationSample sample;
-    sample.q = est.q;
-    for (const MarkerDetection& d : markers) {
-      if (!std::binary_search(est.map_pose.used_ids.begin(), est.map_pose.used_ids.end(), d.id)) continue;
-      const auto map_p = setup.map.cornersInMap(static_cast<std::size_t>(d.map_index));
-      sample.observation.marker_ids.push_back(d.id);
-      for (int c = 0; c < 4; ++c) {
-        sample.observation.map_p.push_back(map_p[c]);
-        sample.observation.q_px.push_back(d.corners_px[c]);
-      }
-    }
-    std::vector<std::string> names;
-    Eigen::MatrixXd Jq;
-    // Columns scaled to 1 mm, 1 mrad, 1 px (scaledJacobian); the pose columns are rotation
-    // vectors on the left about the given poses — the covariance's parametrisation.
-    const Eigen::MatrixXd Jall = scaledJacobian(model, setup.camera, setup.ee_T_cam, setup.base_T_map, {sample}, true,
-                                                &names, &Jq);
-    Eigen::MatrixXd Jt(Jall.rows(), static_cast<Eigen::Index>(mc.parameters.size()));
-    for (std::size_t k = 0; k < mc.parameters.size(); ++k) {
-      const auto it = std::find(names.begin(), names.end(), mc.parameters[k]);
-      if (it == names.end()) {
-        throw InputError("model covariance: parameter '" + mc.parameters[k] + "' is not a parameter of robot '" +
-                         model.name + "' (a covariance from another model?)");
-      }
-      const bool pixel = *it == "fx" || *it == "fy" || *it == "cx" || *it == "cy";
-      Jt.col(static_cast<Eigen::Index>(k)) = Jall.col(it - names.begin()) / (pixel ? 1.0 : 1e-3);
-    }
-    const Eigen::MatrixXd G = (Jq.transpose() * Jq).ldlt().solve(Jq.transpose() * Jt);
-    est.model_covariance = G * mc.covariance * G.transpose();
+    est.model_covariance = modelCovarianceOfJoints(markers, setup, est);
     est.covariance += est.model_covariance;
   }
   est.sigma = est.covariance.diagonal().cwiseSqrt();
-  const std::string undetermined = undeterminedJoints(model, est.sigma, J);
-  if (!undetermined.empty()) {
-    est.status = EstimateStatus::kSingular;
-    est.message = "the arm is at or near a singular configuration: the camera pose does not determine " +
-                  undetermined + "; q is one of the configurations that fit the image";
+  return at.jacobian;
+}
+
+// Sets the estimate's status and message (the callers then return `est` itself: the IK timer
+// writes into it on the way out).
+void setStatus(JointEstimate& est, EstimateStatus status, std::string message) {
+  est.status = status;
+  est.message = std::move(message);
+}
+
+}  // namespace
+
+JointEstimate estimateJoints(const std::vector<MarkerDetection>& markers, const CameraOnArm& setup,
+                             const Eigen::VectorXd& q_reference, const JointEstimatorOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw InputError("joint estimator options: " + why);
+  const RobotModel& model = setup.robot;
+  if (q_reference.size() != 0) checkJointVector(model, q_reference, "reference joint configuration");
+
+  JointEstimate est;
+  if (markers.empty()) {
+    setStatus(est, EstimateStatus::kMapNotFound, "no marker of the map in the image");
     return est;
   }
-  est.status = EstimateStatus::kOk;
-  est.message = "ok";
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  try {
+    est.map_pose = estimateMapPose(markers, setup.map, setup.camera, options.map_pose);
+  } catch (const NotFoundError& e) {
+    setStatus(est, EstimateStatus::kMapNotFound, e.what());
+    return est;
+  } catch (const NotConvergedError& e) {
+    setStatus(est, EstimateStatus::kNotConverged, std::string("map pose: ") + e.what());
+    return est;
+  }
+  const auto t1 = Clock::now();
+  est.pose_seconds = std::chrono::duration<double>(t1 - t0).count();
+  struct IkTimer {
+    JointEstimate& e;
+    Clock::time_point start;
+    ~IkTimer() { e.ik_seconds = std::chrono::duration<double>(Clock::now() - start).count(); }
+  } ik_timer{est, t1};
+  const Pose base_T_cam_measured = setup.base_T_map * est.map_pose.cam_T_map.inverse();
+  est.base_T_ee_measured = base_T_cam_measured * setup.ee_T_cam.inverse();
+
+  const JointReprojection functor = usedCorners(markers, setup, est.map_pose);
+  est.corners = static_cast<int>(functor.q_px.size());
+  for (const auto& [seed, branch] : refinementSeeds(model, est.base_T_ee_measured, q_reference)) {
+    const Refined ref = refineOnPixels(functor, seed, options.max_iterations);
+    if (!ref.q.allFinite()) continue;
+    addDistinct(model, solutionOf(ref, branch, setup, est.corners, base_T_cam_measured, q_reference), est.solutions);
+  }
+  if (est.solutions.empty()) {
+    setStatus(est, EstimateStatus::kNotConverged, "no IK seed could be refined");
+    return est;
+  }
+
+  double best_rms = std::numeric_limits<double>::infinity();
+  for (const JointSolution& s : est.solutions)
+    if (s.converged) best_rms = std::min(best_rms, s.rms_px);
+  if (!std::isfinite(best_rms)) {
+    setStatus(est, EstimateStatus::kNotConverged, "the refinement on the pixels did not converge from any IK seed");
+    return est;
+  }
+  if (best_rms > options.unreachable_rms_px && best_rms > options.unreachable_ratio * est.map_pose.rms_px) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  "the arm cannot put the camera where the map pose says: best arm fit %.3f px RMS vs %.3f px "
+                  "for the free camera pose",
+                  best_rms, est.map_pose.rms_px);
+    setStatus(est, EstimateStatus::kUnreachable, buf);
+    return est;
+  }
+
+  est.chosen = chooseSolution(est, model, q_reference, best_rms, options);
+  est.q = est.solutions[est.chosen].q;
+  const Eigen::MatrixXd J = estimateCovariance(markers, setup, functor, options, est);
+  const std::string undetermined = undeterminedJoints(model, est.sigma, J);
+  if (!undetermined.empty()) {
+    setStatus(est, EstimateStatus::kSingular,
+              "the arm is at or near a singular configuration: the camera pose does not determine " + undetermined +
+                  "; q is one of the configurations that fit the image");
+    return est;
+  }
+  setStatus(est, EstimateStatus::kOk, "ok");
   return est;
 }
 

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "armcal/camera/pixel_residual.hpp"
 #include "armcal/core/error.hpp"
 #include "armcal/core/plausibility.hpp"
 
@@ -18,7 +19,7 @@ namespace {
 // (rvec[3], tvec[3]) of cam_T_map.
 struct CornerReprojectionCost {
   CornerReprojectionCost(const Eigen::Vector2d& q_px, const Eigen::Vector3d& map_p, const CameraModel& cam)
-      : q_px_(q_px), map_p_(map_p), K_(cam.intrinsics()), lens_(cam.lens), dist_(cam.dist) {}
+      : q_px_(q_px), map_p_(map_p), cam_(cam) {}
 
   template <typename T>
   bool operator()(const T* pose, T* residual) const {
@@ -28,13 +29,7 @@ struct CornerReprojectionCost {
     cam_p[0] += pose[3];
     cam_p[1] += pose[4];
     cam_p[2] += pose[5];
-    const T K[4] = {T(K_[0]), T(K_[1]), T(K_[2]), T(K_[3])};
-    T D[kMaxLensCoefficients];
-    for (int i = 0; i < kMaxLensCoefficients; ++i) D[i] = T(dist_[static_cast<std::size_t>(i)]);
-    T q[2];
-    projectToPixel(lens_, K, D, cam_p, q);
-    residual[0] = T(q_px_.x()) - q[0];
-    residual[1] = T(q_px_.y()) - q[1];
+    pixelResidual(cam_, cam_p, q_px_, residual);
     return true;
   }
 
@@ -46,9 +41,7 @@ struct CornerReprojectionCost {
 
   Eigen::Vector2d q_px_;
   Eigen::Vector3d map_p_;
-  std::array<double, 4> K_;
-  LensModel lens_;
-  std::array<double, kMaxLensCoefficients> dist_;
+  CameraModel cam_;
 };
 
 std::array<double, 6> toParams(const Pose& T) {
@@ -235,6 +228,16 @@ MapPose estimateMapPose(const std::vector<MarkerDetection>& markers, const Marke
     inlier = next;
   }
 
+  if (std::none_of(inlier.begin(), inlier.end(), [](char c) { return c != 0; })) {
+    // No marker fits any pose its neighbours suggest: a wrong camera or lens model, markers of
+    // another size, or detections that are not this map. A pose resting on nothing is no pose.
+    std::ostringstream m;
+    m.precision(3);
+    m << "map '" << map.name << "': none of the " << markers.size()
+      << " detected markers is consistent with one map pose (best single-marker pose: corner RMS above "
+      << o.outlier_threshold_px * 4 << " px for every marker); check the camera's lens model, the marker size and the map";
+    throw NotFoundError(m.str());
+  }
   MapPose out;
   out.cam_T_map = cam_T_map;
   out.iterations = ref.iterations;

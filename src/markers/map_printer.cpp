@@ -291,6 +291,12 @@ Layout computeLayout(const MarkerMap& map, const PrintOptions& options) {
   const std::string bad = options.validate();
   if (!bad.empty()) throw InputError(bad);
   map.validate("marker map '" + map.name + "'");
+  for (const auto& m : map.markers) {
+    if (m.sheet >= 0) {
+      throw InputError("marker map '" + map.name + "' has sheets (a 3-D map): print each sheet on its own (marker " +
+                       std::to_string(m.id) + " is on one; armcal map print prints every sheet)");
+    }
+  }
   const Eigen::AlignedBox2d ext = map.extent();
   const double map_w = ext.sizes().x(), map_h = ext.sizes().y();
   Layout L;

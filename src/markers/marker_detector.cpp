@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "armcal/core/error.hpp"
+#include "armcal/markers/free_markers.hpp"
 
 namespace armcal {
 namespace {
@@ -526,6 +527,21 @@ bool coarseSearch(const cv::Mat& g, const MarkerMap& map, const CameraModel& cam
   return true;
 }
 
+// The checks every detection entry point makes on its input (throws InputError).
+void checkDetectionInput(const cv::Mat& image, const CameraModel& camera, const MarkerDetectorOptions& o,
+                         const char* who) {
+  std::string why;
+  if (!o.IsValid(&why)) throw InputError("marker detector options: " + why);
+  if (image.empty()) throw InputError(std::string(who) + ": empty image");
+  if (image.depth() != CV_8U) throw InputError(std::string(who) + ": expected an 8-bit image");
+  if (image.cols != camera.width || image.rows != camera.height) {
+    std::ostringstream m;
+    m << "image is " << image.cols << "x" << image.rows << " px but the camera calibration is for "
+      << camera.width << "x" << camera.height << " px";
+    throw InputError(m.str());
+  }
+}
+
 }  // namespace
 
 CornerRefinement parseCornerRefinement(const std::string& name, const std::string& what) {
@@ -633,6 +649,9 @@ bool refineCornersByEdges(const cv::Mat& gray, const CameraModel& cam, MarkerCor
 std::vector<MarkerHint> predictMarkerHints(const MarkerMap& map, const CameraModel& cam, const Pose& cam_T_map) {
   std::vector<MarkerHint> hints;
   for (std::size_t i = 0; i < map.markers.size(); ++i) {
+    // A marker whose printed face looks away from the camera (the back of a box face, a 3-D map)
+    // is not in view: the camera must be on the marker's +z side.
+    if ((cam_T_map * map.mapTMarker(i)).inverse().translation().z() <= 0) continue;
     const auto corners = map.cornersInMap(i);
     MarkerHint h;
     h.id = map.markers[i].id;
@@ -654,16 +673,7 @@ std::vector<MarkerHint> predictMarkerHints(const MarkerMap& map, const CameraMod
 
 MarkerDetections detectMapMarkers(const cv::Mat& image, const MarkerMap& map, const CameraModel& camera,
                                   const MarkerDetectorOptions& o, const std::vector<MarkerHint>& hints) {
-  std::string why;
-  if (!o.IsValid(&why)) throw InputError("marker detector options: " + why);
-  if (image.empty()) throw InputError("detectMapMarkers: empty image");
-  if (image.depth() != CV_8U) throw InputError("detectMapMarkers: expected an 8-bit image");
-  if (image.cols != camera.width || image.rows != camera.height) {
-    std::ostringstream m;
-    m << "image is " << image.cols << "x" << image.rows << " px but the camera calibration is for "
-      << camera.width << "x" << camera.height << " px";
-    throw InputError(m.str());
-  }
+  checkDetectionInput(image, camera, o, "detectMapMarkers");
   if (!map.dictionary) throw InputError("detectMapMarkers: map '" + map.name + "' has no dictionary");
   const cv::Mat g = toGray(image);
   const int cells = map.dictionary->markerSize + 2;  // bit cells across a marker, border included
@@ -768,6 +778,76 @@ MarkerDetections detectMapMarkers(const cv::Mat& image, const MarkerMap& map, co
             [](const MarkerDetection& a, const MarkerDetection& b) { return a.id < b.id; });
   std::sort(out.foreign_ids.begin(), out.foreign_ids.end());
   out.foreign_ids.erase(std::unique(out.foreign_ids.begin(), out.foreign_ids.end()), out.foreign_ids.end());
+  return out;
+}
+
+}  // namespace armcal
+
+namespace armcal {
+
+FreeMarkerDetections detectFreeMarkers(const cv::Mat& image, const cv::aruco::Dictionary& dictionary,
+                                       const MarkerSizes& sizes, const CameraModel& camera,
+                                       const MarkerDetectorOptions& o) {
+  checkDetectionInput(image, camera, o, "detectFreeMarkers");
+  std::string why;
+  if (!sizes.IsValid(&why)) throw InputError("marker sizes: " + why);
+  // The search machinery looks ids up in a map: one holding every id of the dictionary (placements
+  // unused: without a layout nothing is predicted, so only the thorough search runs).
+  MarkerMap all;
+  all.name = "(dictionary)";
+  all.dictionary = cv::makePtr<cv::aruco::Dictionary>(dictionary);
+  for (int id = 0; id < dictionary.bytesList.rows; ++id) {
+    MarkerPlacement m;
+    m.id = id;
+    m.size = sizes.sideOf(id);
+    all.markers.push_back(m);
+  }
+  const cv::Mat g = toGray(image);
+  const int cells = dictionary.markerSize + 2;
+  FreeMarkerDetections out;
+  std::vector<Candidate> cands;
+  std::vector<int> foreign;
+  candidateSearch(g, all, o, o.max_candidate_width, o.min_marker_ratio, &cands, &foreign, &out.downscale);
+  if (cands.empty() && out.downscale > 1 && o.full_resolution_fallback) {
+    candidateSearch(g, all, o, 0, o.min_marker_ratio / out.downscale, &cands, &foreign, &out.downscale);
+  }
+  const double first = o.first_search_px > 0 ? o.first_search_px : 1.5 * out.downscale + 1.5;
+  std::map<int, std::vector<FreeMarker>> by_id;
+  for (const Candidate& cand : cands) {
+    MarkerDetection d;
+    d.id = cand.id;
+    d.map_index = cand.id;
+    d.corners_px = cand.corners_px;
+    if (o.refinement == CornerRefinement::kOpenCvSubpix && out.downscale > 1) {
+      MarkerCorners c = d.corners_px;
+      double rms;
+      if (refineCornersByEdges(g, camera, c, first, o, &rms, cells)) d.corners_px = c;
+    }
+    refine(g, camera, o, first, cells, &d);
+    FreeMarker f;
+    f.id = d.id;
+    f.corners_px = d.corners_px;
+    f.edge_rms_px = d.edge_rms_px;
+    f.side = sizes.sideOf(d.id);
+    if (f.side > 0) {
+      f.has_pose = true;
+      f.pose = estimateSingleMarkerPose(f.corners_px, f.side, camera, o.pose);
+      for (int k = 0; k < 2; ++k) f.marker_p_cam[k] = f.pose.cam_T_marker[k].inverse().translation();
+    }
+    by_id[f.id].push_back(f);
+  }
+  for (auto& [id, copies] : by_id) {
+    if (copies.size() == 1) {
+      out.markers.push_back(copies[0]);
+      continue;
+    }
+    for (const FreeMarker& f : copies) {
+      out.rejected.push_back({id, f.corners_px,
+                              "id " + std::to_string(id) + " seen " + std::to_string(copies.size()) +
+                                  " times in the image; without a map nothing tells the copies apart, so all "
+                                  "were dropped (each id must be printed once)"});
+    }
+  }
   return out;
 }
 

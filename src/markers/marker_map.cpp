@@ -12,10 +12,13 @@
 namespace armcal {
 namespace {
 
-/// Corners of markers[index] projected to 2-D (map x, y).
+/// Corners of markers[index] in its sheet's plane (sheet x, y).
 std::array<Eigen::Vector2d, 4> corners2d(const MarkerMap& map, std::size_t index) {
   const auto c3 = map.cornersInMap(index);
-  return {c3[0].head<2>(), c3[1].head<2>(), c3[2].head<2>(), c3[3].head<2>()};
+  const Pose sheet_T_map = map.mapTSheet(map.markers[index].sheet).inverse();
+  std::array<Eigen::Vector2d, 4> out;
+  for (int k = 0; k < 4; ++k) out[k] = (sheet_T_map * c3[k]).head<2>();
+  return out;
 }
 
 /// Penetration depth of two convex quadrilaterals along their separating axes (separating axis
@@ -51,9 +54,45 @@ int MarkerMap::indexOf(int id) const {
   return -1;
 }
 
+Pose MarkerMap::mapTSheet(int sheet) const {
+  if (sheet < 0) return Pose::Identity();
+  return sheets.at(static_cast<std::size_t>(sheet)).map_T_sheet;
+}
+
+bool MarkerMap::isFlat() const {
+  for (const auto& m : markers) {
+    if (m.sheet < 0) continue;
+    const Pose& T = mapTSheet(m.sheet);
+    if (std::abs(T.translation().z()) > 1e-12 || (T.linear().col(2) - Eigen::Vector3d::UnitZ()).norm() > 1e-12)
+      return false;
+  }
+  return true;
+}
+
+MarkerMap MarkerMap::sheetMap(int sheet) const {
+  MarkerMap out;
+  out.name = sheet < 0 || sheets.at(static_cast<std::size_t>(sheet)).name.empty()
+                 ? name
+                 : name + "_" + sheets[static_cast<std::size_t>(sheet)].name;
+  if (sheet >= 0 && sheets.at(static_cast<std::size_t>(sheet)).name.empty()) {
+    for (const auto& m : markers)
+      if (m.sheet == sheet) out.name = name + "_marker_" + std::to_string(m.id);
+  }
+  out.dictionary_name = dictionary_name;
+  out.dictionary = dictionary;
+  out.dictionary_file = dictionary_file;
+  for (const auto& m : markers) {
+    if (m.sheet != sheet) continue;
+    MarkerPlacement p = m;
+    p.sheet = -1;
+    out.markers.push_back(p);
+  }
+  return out;
+}
+
 Pose MarkerMap::mapTMarker(std::size_t index) const {
   const MarkerPlacement& m = markers.at(index);
-  Pose map_T_marker = Pose::Identity();
+  Pose map_T_marker = mapTSheet(m.sheet);
   map_T_marker.translate(Eigen::Vector3d(m.x, m.y, 0.0));
   map_T_marker.rotate(Eigen::AngleAxisd(m.rotation, Eigen::Vector3d::UnitZ()));
   return map_T_marker;
@@ -71,10 +110,20 @@ double MarkerMap::cellSize(std::size_t index) const {
   return markers.at(index).size / (dictionary->markerSize + 2);
 }
 
-Eigen::AlignedBox2d MarkerMap::extent() const {
+Eigen::AlignedBox2d MarkerMap::extent(int sheet) const {
   Eigen::AlignedBox2d box;
+  const Pose sheet_T_map = mapTSheet(sheet).inverse();
   for (std::size_t i = 0; i < markers.size(); ++i) {
-    for (const auto& c : cornersInMap(i)) box.extend(c.head<2>());
+    if (markers[i].sheet != sheet) continue;
+    for (const auto& c : cornersInMap(i)) box.extend((sheet_T_map * c).head<2>());
+  }
+  return box;
+}
+
+Eigen::AlignedBox3d MarkerMap::extent3d() const {
+  Eigen::AlignedBox3d box;
+  for (std::size_t i = 0; i < markers.size(); ++i) {
+    for (const auto& c : cornersInMap(i)) box.extend(c);
   }
   return box;
 }
@@ -82,6 +131,22 @@ Eigen::AlignedBox2d MarkerMap::extent() const {
 void MarkerMap::validate(const std::string& where) const {
   if (!dictionary) throw InputError(where + ": field 'dictionary': no dictionary loaded");
   if (markers.empty()) throw InputError(where + ": field 'markers': the map has no markers");
+  for (std::size_t s = 0; s < sheets.size(); ++s) {
+    const std::string sw = where + ": sheets[" + std::to_string(s) + "]" +
+                           (sheets[s].name.empty() ? std::string() : " ('" + sheets[s].name + "')");
+    const Pose& T = sheets[s].map_T_sheet;
+    if (!T.matrix().allFinite()) throw InputError(sw + ": pose is not finite");
+    if ((T.linear().transpose() * T.linear() - Eigen::Matrix3d::Identity()).norm() > 1e-9 ||
+        T.linear().determinant() < 0) {
+      throw InputError(sw + ": pose is not a rotation and a translation");
+    }
+    if (T.translation().norm() > 1000) throw InputError(sw + ": position is more than 1 km from the map origin");
+    for (std::size_t t = 0; t < s; ++t) {
+      if (!sheets[s].name.empty() && sheets[s].name == sheets[t].name) {
+        throw InputError(sw + ": field 'name': duplicate sheet name (also sheets[" + std::to_string(t) + "])");
+      }
+    }
+  }
   const int n = dictionarySize(*dictionary);
   for (std::size_t i = 0; i < markers.size(); ++i) {
     const MarkerPlacement& m = markers[i];
@@ -97,6 +162,10 @@ void MarkerMap::validate(const std::string& where) const {
     if (!std::isfinite(m.x) || !std::isfinite(m.y) || !std::isfinite(m.rotation)) {
       throw InputError(field + ": placement is not finite");
     }
+    if (m.sheet < -1 || m.sheet >= static_cast<int>(sheets.size())) {
+      throw InputError(field + ": sheet index " + std::to_string(m.sheet) + " out of range (the map has " +
+                       std::to_string(sheets.size()) + " sheets)");
+    }
     for (std::size_t j = 0; j < i; ++j) {
       if (markers[j].id == m.id) {
         throw InputError(field + ": field 'id': duplicate id " + std::to_string(m.id) + " (also markers[" +
@@ -107,7 +176,19 @@ void MarkerMap::validate(const std::string& where) const {
   constexpr double kTouchTolerance = 1e-7;  // 0.1 µm: markers may touch but not overlap.
   for (std::size_t i = 0; i < markers.size(); ++i) {
     const auto ci = corners2d(*this, i);
+    const Eigen::Vector3d centre_i = mapTMarker(i).translation();
     for (std::size_t j = 0; j < i; ++j) {
+      if (markers[j].sheet != markers[i].sheet) {
+        // Different sheets: only a coincidence of centres is certainly wrong (a 3-D overlap test
+        // would refuse markers on the two faces of a box edge that only touch).
+        const double d = (mapTMarker(j).translation() - centre_i).norm();
+        if (d < 0.5 * std::min(markers[i].size, markers[j].size)) {
+          throw InputError(where + ": markers[" + std::to_string(i) + "] (id " + std::to_string(markers[i].id) +
+                           ") and markers[" + std::to_string(j) + "] (id " + std::to_string(markers[j].id) +
+                           ") are on different sheets but their centres are only " + cm(d) + " apart");
+        }
+        continue;
+      }
       const double d = overlapDepth(ci, corners2d(*this, j));
       if (d > kTouchTolerance) {
         throw InputError(where + ": markers[" + std::to_string(i) + "] (id " + std::to_string(markers[i].id) +
@@ -128,7 +209,7 @@ std::vector<MarkerNeighbour> markerNeighbours(const MarkerMap& map) {
       int best = -1;
       double best_d = 0;
       for (std::size_t b = 0; b < ms.size(); ++b) {
-        if (a == b) continue;
+        if (a == b || ms[a].sheet != ms[b].sheet) continue;
         const double dx = ms[b].x - ms[a].x, dy = ms[b].y - ms[a].y;
         const double half = 0.5 * std::min(ms[a].size, ms[b].size);
         const double along = horizontal ? dx : -dy;     // right, or down the page

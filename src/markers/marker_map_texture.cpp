@@ -32,6 +32,12 @@ PlaneBounds MarkerMapTexture::sheetBounds(double width, double height) {
 
 void MarkerMapTexture::build(const MarkerMap& map) {
   map.validate("marker map '" + map.name + "'");
+  for (const auto& m : map.markers) {
+    if (m.sheet >= 0) {
+      throw InputError("marker map '" + map.name + "': marker " + std::to_string(m.id) +
+                       " is on a sheet of a 3-D map; a texture is one flat sheet (use MarkerMap::sheetMap)");
+    }
+  }
   const int n = map.dictionary->markerSize;
   for (std::size_t i = 0; i < map.markers.size(); ++i) {
     const MarkerPlacement& m = map.markers[i];

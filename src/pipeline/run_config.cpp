@@ -61,6 +61,35 @@ bool wildcardMatch(const std::string& pattern, const std::string& name) {
   return p == pattern.size();
 }
 
+/// `image_size: [W, H]` (1 to 100000 px each).
+cv::Size imageSizeField(const YAML::Node& node, const std::string& where) {
+  const std::string fw = where + ": field 'image_size'";
+  const YAML::Node n = node["image_size"];
+  if (!n.IsSequence() || n.size() != 2) throw InputError(fw + ": expected [width, height] in pixels");
+  int wh[2] = {0, 0};
+  for (std::size_t i = 0; i < 2; ++i) {
+    const std::string text = n[i].IsScalar() ? n[i].Scalar() : std::string("a non-scalar");
+    try {
+      wh[i] = n[i].as<int>();
+    } catch (const YAML::Exception&) {
+      throw InputError(fw + ": expected [width, height] as integers, got '" + text + "'");
+    }
+    if (wh[i] < 1 || wh[i] > 100000) throw InputError(fw + ": expected 1 to 100000 px each, got " + text);
+  }
+  return cv::Size(wh[0], wh[1]);
+}
+
+/// `model: NAME`, a lens model armcal knows (lensModelFromName).
+LensModel lensModelField(const YAML::Node& node, const std::string& where) {
+  const std::string name = yamlString(node, "model", where);
+  const std::optional<LensModel> m = lensModelFromName(name);
+  if (!m) {
+    throw InputError(where + ": field 'model': unknown lens model '" + name +
+                     "'; expected brown, rational, rational+prism or fisheye");
+  }
+  return *m;
+}
+
 std::vector<std::string> stringList(const YAML::Node& node, const std::string& key, const std::string& where) {
   const YAML::Node v = node[key];
   std::vector<std::string> out;
@@ -159,15 +188,20 @@ static RunConfig loadRunConfigBody(const fs::path& path) {
   // camera
   const YAML::Node cam = yamlRequire(root, "camera", where);
   const std::string cw = where + ": camera";
-  checkKeys(cam, {"file", "chessboard", "truth"}, cw);
+  checkKeys(cam, {"file", "chessboard", "truth", "image_size"}, cw);
+  if (cam["image_size"] && !cam["file"]) throw InputError(cw + ": field 'image_size' is for a camera 'file' without one");
   if (cam["file"] && cam["chessboard"]) throw InputError(cw + ": give either 'file' or 'chessboard', not both");
   if (cam["file"]) {
     cfg.camera.file = existingPath(cfg.folder, yamlString(cam, "file", cw), cw + ": field 'file'");
     resolved["camera"]["file"] = cfg.camera.file.string();
+    if (cam["image_size"]) {
+      cfg.camera.image_size = imageSizeField(cam, cw);
+      resolved["camera"]["image_size"] = {cfg.camera.image_size->width, cfg.camera.image_size->height};
+    }
   } else if (cam["chessboard"]) {
     const YAML::Node cb = cam["chessboard"];
     const std::string bw = cw + ": chessboard";
-    checkKeys(cb, {"images", "cols", "rows", "square"}, bw);
+    checkKeys(cb, {"images", "cols", "rows", "square", "model"}, bw);
     const auto entries = stringList(cb, "images", bw);
     if (entries.empty()) throw InputError(bw + ": missing field 'images' (files, folders or patterns)");
     cfg.camera.chessboard_images = expandImageList(entries, cfg.folder, bw + ": field 'images'");
@@ -182,8 +216,10 @@ static RunConfig loadRunConfigBody(const fs::path& path) {
       throw InputError(bw + ": field 'images': need at least 3 chessboard images, found " +
                        std::to_string(cfg.camera.chessboard_images.size()));
     }
+    if (cb["model"]) cfg.camera.model = lensModelField(cb, bw);
     auto& j = resolved["camera"]["chessboard"];
     j["cols"] = cfg.camera.cols, j["rows"] = cfg.camera.rows, j["square"] = cfg.camera.square;
+    if (cb["model"]) j["model"] = lensModelName(cfg.camera.model);
     for (const auto& f : cfg.camera.chessboard_images) j["images"].push_back(f.string());
   } else {
     throw InputError(cw + ": give 'file' (an existing camera file) or 'chessboard' (images to calibrate from)");

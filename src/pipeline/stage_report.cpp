@@ -11,6 +11,7 @@
 #include "armcal/kinematics/forward_kinematics.hpp"
 #include "armcal/report/html_report.hpp"
 #include "armcal/report/plot3d.hpp"
+#include "armcal/report/verdict.hpp"
 #include "armcal/pipeline/stage_stamp.hpp"
 #include "armcal/core/units.hpp"
 #include "stages.hpp"
@@ -32,6 +33,89 @@ std::string fmt(const char* f, double v) {
 }
 
 Eigen::Vector3d vec3(const json& j) { return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()}; }
+
+/// One graded part of the run: the number, its grade and what it says.
+struct PartVerdict {
+  std::string part;
+  Grade grade = Grade::kNotChecked;
+  std::string measured;
+  std::string threshold;
+};
+
+Callout calloutOf(Grade g) {
+  switch (g) {
+    case Grade::kGood: return Callout::kSuccess;
+    case Grade::kCheck: return Callout::kWarning;
+    case Grade::kPoor: return Callout::kError;
+    case Grade::kNotChecked: break;
+  }
+  return Callout::kInfo;
+}
+
+PartVerdict graded(const std::string& part, double value, const GradeThresholds& t, const std::string& measured) {
+  return {part, gradeOf(value, t), measured, thresholdText(t)};
+}
+
+/// RMS of estimate − reading over every joint of every `ok` estimate [deg]; NaN when none.
+double jointsVsReadingRmsDeg(const json& est) {
+  double sum2 = 0;
+  int n = 0;
+  for (const auto& s : est.at("samples")) {
+    if (s.at("status") != "ok") continue;
+    const auto q = s.at("q").get<std::vector<double>>(), qr = s.at("q_read").get<std::vector<double>>();
+    for (std::size_t j = 0; j < q.size() && j < qr.size(); ++j) {
+      const double d = std::remainder(q[j] - qr[j], 2 * M_PI) * kDegPerRad;
+      sum2 += d * d;
+      ++n;
+    }
+  }
+  return n ? std::sqrt(sum2 / n) : std::nan("");
+}
+
+std::vector<PartVerdict> verdicts(const json& cam, const json& val, const json& id, const json& est) {
+  std::vector<PartVerdict> v;
+  if (cam.at("source") == "file") {
+    v.push_back({"camera", Grade::kNotChecked, "taken from " + fs::path(cam.at("file").get<std::string>()).filename().string() +
+                 " (not calibrated in this run)", thresholdText(kCameraRmsPx)});
+  } else {
+    const double rms = cam.at("rms_px").get<double>();
+    v.push_back(graded("camera", rms, kCameraRmsPx, "calibration RMS " + fmt("%.3f px", rms)));
+  }
+  const double worst = std::max(val.at("horizontal").at("percent_error").get<double>(),
+                                val.at("vertical").at("percent_error").get<double>());
+  v.push_back(graded("map", std::abs(worst), kMapDistancePercent, "marker distances off by " + fmt("%.2f %%", worst)));
+  const double cal_mm = id.at("calibrated_vs_vision").at("mean_position_m").get<double>() * kMmPerM;
+  const double nom_mm = id.at("nominal_vs_vision").at("mean_position_m").get<double>() * kMmPerM;
+  v.push_back(graded("kinematics", id.at("converged").get<bool>() ? cal_mm : std::nan(""), kKinematicsPositionMm,
+                     "camera position model vs vision " + fmt("%.2f mm", cal_mm) + " mean (nominal model " +
+                         fmt("%.2f mm", nom_mm) + ")"));
+  const double jr = jointsVsReadingRmsDeg(est);
+  const int ok = est.at("ok").get<int>(), all = static_cast<int>(est.at("samples").size());
+  v.push_back(graded("joints", jr, kJointsVsReadingDeg,
+                     "estimate − reading " + fmt("%.3f deg", jr) + " RMS, " + std::to_string(ok) + " of " +
+                         std::to_string(all) + " images estimated"));
+  return v;
+}
+
+/// The headline: one coloured box per part and the same as a table (report.md, xlsx).
+void verdictSection(Report& rep, const std::vector<PartVerdict>& parts) {
+  rep.section("Verdict");
+  Grade worst = Grade::kGood;
+  for (const PartVerdict& p : parts) {
+    if (p.grade == Grade::kPoor || (p.grade == Grade::kCheck && worst != Grade::kPoor)) worst = p.grade;
+  }
+  rep.paragraph(worst == Grade::kGood ? "Every graded part is good: the calibration can be used."
+                : worst == Grade::kCheck ? "Usable, but check the parts marked 'check' in their sections below."
+                                         : "Do not use this calibration before fixing the parts marked 'poor'.");
+  Table t("Verdict");
+  t.addColumn("part").addColumn("verdict").addColumn("measured").addColumn("thresholds");
+  for (const PartVerdict& p : parts) {
+    rep.callout(calloutOf(p.grade), p.part + ": " + gradeName(p.grade) + " — " + p.measured + " (" + p.threshold + ")");
+    t.addRow({p.part, gradeName(p.grade), p.measured, p.threshold});
+  }
+  t.addNote("Thresholds and where they come from: docs/report.md (verdict).");
+  rep.table(t, "verdict");
+}
 
 void cameraSection(Report& rep, const json& cam) {
   rep.section("Camera calibration");
@@ -133,7 +217,7 @@ void validationSection(Report& rep, const json& val, const fs::path& vdir) {
   // stages/validate/result.json).
   const json& markers = val.at("markers");
   const std::string first_image = markers.empty() ? std::string() : markers.front().at("image").get<std::string>();
-  Table t1("Table 1: camera w.r.t. each marker in " + first_image);
+  Table t1("Camera w.r.t. each marker in " + first_image + " (the paper's Table 1)");
   t1.addColumn("id").addColumn("X_i", "cm", 2).addColumn("Y_i", "cm", 2).addColumn("Z_i", "cm", 2);
   t1.addColumn("X_c", "cm", 2).addColumn("Y_c", "cm", 2).addColumn("Z_c", "cm", 2);
   t1.addColumn("α_c", "deg", 2).addColumn("β_c", "deg", 2).addColumn("γ_c", "deg", 2);
@@ -159,7 +243,7 @@ void validationSection(Report& rep, const json& val, const fs::path& vdir) {
     pair_truth[pair] = n.at("true_m");
     pair_horizontal[pair] = n.at("horizontal");
   }
-  Table t2("Table 2: distances between neighbouring marker centres");
+  Table t2("Distances between neighbouring marker centres (the paper's Table 2)");
   t2.addColumn("pair").addColumn("direction").addColumn("images").addColumn("measured (mean)", "cm", 3);
   t2.addColumn("std. dev.", "cm", 3).addColumn("true", "cm", 3).addColumn("error", "cm", 3).addColumn("error", "%", 2);
   for (const auto& p : pair_order) {
@@ -170,7 +254,7 @@ void validationSection(Report& rep, const json& val, const fs::path& vdir) {
   }
   t2.addNote("Each measurement is |t_a − t_b| of two single-marker poses in one image; every measurement: "
              "stages/validate/result.json.");
-  Table t3("Table 3: summary");
+  Table t3("Marker distances against the printed map (the paper's Table 3)");
   t3.addColumn("reading").addColumn("horizontal", "cm", 4).addColumn("vertical", "cm", 4).addColumn("map distance", "cm", 3);
   const json &h = val.at("horizontal"), &w = val.at("vertical"), &d = val.at("distance");
   const bool td = !d.at("true_m").is_null();
@@ -388,18 +472,19 @@ void identificationSection(Report& rep, const Context& c, const json& id, const 
     sc.polyline(k == 0 ? "arm (calibrated model)" : "", armPolyline(cal, qs[i], Pose::Identity()),
                 plot::Style().withColor(plot::Color::hex(0x555555)).withWidth(3).withMarker(plot::Marker::kCircle, 5));
   }
-  std::vector<Eigen::Vector3d> outline;
-  if (!c.map.markers.empty()) {
-    double x0 = 1e9, x1 = -1e9, y0 = 1e9, y1 = -1e9;
-    for (const auto& m : c.map.markers) {
-      x0 = std::min(x0, m.x - m.size / 2), x1 = std::max(x1, m.x + m.size / 2);
-      y0 = std::min(y0, m.y - m.size / 2), y1 = std::max(y1, m.y + m.size / 2);
+  // The map's outline: the bounding rectangle of each flat sheet (a flat map: one), in its plane.
+  for (int k = -1; k < static_cast<int>(c.map.sheets.size()); ++k) {
+    const Eigen::AlignedBox2d box = c.map.extent(k);
+    if (box.isEmpty()) continue;
+    const Pose base_T_sheet = base_T_map_c * c.map.mapTSheet(k);
+    std::vector<Eigen::Vector3d> outline;
+    for (const auto& xy : {box.corner(Eigen::AlignedBox2d::BottomLeft), box.corner(Eigen::AlignedBox2d::BottomRight),
+                           box.corner(Eigen::AlignedBox2d::TopRight), box.corner(Eigen::AlignedBox2d::TopLeft),
+                           box.corner(Eigen::AlignedBox2d::BottomLeft)}) {
+      outline.push_back(base_T_sheet * Eigen::Vector3d(xy.x(), xy.y(), 0));
     }
-    for (const auto& xy : {Eigen::Vector2d(x0, y0), Eigen::Vector2d(x1, y0), Eigen::Vector2d(x1, y1), Eigen::Vector2d(x0, y1),
-                           Eigen::Vector2d(x0, y0)}) {
-      outline.push_back(base_T_map_c * Eigen::Vector3d(xy.x(), xy.y(), 0));
-    }
-    sc.polyline("marker map", outline, plot::Style().withColor(plot::Color::hex(0x000000)).withWidth(2));
+    sc.polyline(k == -1 || (k == 0 && c.map.extent(-1).isEmpty()) ? "marker map" : "", outline,
+                plot::Style().withColor(plot::Color::hex(0x000000)).withWidth(2));
   }
   sc.points("camera, measured (vision)", meas, plot::Style().withMarker(plot::Marker::kCircle, 6).hollow());
   sc.points("camera, nominal FK", nomp, plot::Style().withMarker(plot::Marker::kCross, 6));
@@ -442,14 +527,14 @@ Table table5Layout(const std::string& title, const json& cols, const char* head)
 void paperTable5Section(Report& rep, const json& t5) {
   const auto target = t5.at("target_m").get<std::vector<double>>();
   const std::string where = "(" + fmt("%.4f", target[0]) + ", " + fmt("%.4f", target[1]) + ", " + fmt("%.4f", target[2]) + ") m";
-  Table printed = table5Layout("Table 5 as printed, checked by forward kinematics (nominal model, paper Table 4)",
+  Table printed = table5Layout("The paper's Table 5 as printed, checked by forward kinematics (nominal model, paper Table 4)",
                                t5.at("printed"), "printed ");
   printed.addNote("The paper's four columns evaluated by forward kinematics (eqs. 15–18) against its target " + where +
                   ". The paper prints errors 0.2874, 0.2874, 2.082e-17 and 1.388e-17: only column 3 reaches the target "
                   "(to the rounding of its printed angles); columns 1–2 reach the mirrored point (0.0334, 0.0966, 0.1834) "
                   "and column 4 reaches neither.");
   rep.table(printed, "table5_printed");
-  Table truth = table5Layout("Table 5 corrected: every closed-form solution for the same target (nominal model)",
+  Table truth = table5Layout("The paper's Table 5 corrected: every closed-form solution for the same target (nominal model)",
                              t5.at("true"), "");
   std::string branches;
   for (std::size_t k = 0; k < t5.at("true").size(); ++k) {
@@ -474,7 +559,7 @@ void ikSection(Report& rep, const json& ik) {
                 "paper's Table 5 end-effector position, and the end-effector poses measured by vision for the held-out samples.");
   for (const auto& t : ik.at("targets")) {
     const bool paper = t.at("kind") == "paper";
-    Table tb(paper ? "Table 5: all solutions for the paper's target (0.0334, −0.1908, 0.1834) m"
+    Table tb(paper ? "All solutions for the paper's target (0.0334, −0.1908, 0.1834) m (the paper's Table 5)"
                    : "All solutions for sample " + t.at("name").get<std::string>());
     tb.addColumn("solution").addColumn("branch");
     for (int j = 1; j <= 5; ++j) tb.addColumn("θ" + std::to_string(j), "deg", 2);
@@ -611,6 +696,7 @@ StageRun runReportStage(const Context& c, const fs::path& dir) {
   if (!c.opt.command_line.empty()) rep.meta("command", c.opt.command_line);
   if (!c.dataset.description.empty()) rep.paragraph(c.dataset.description);
 
+  verdictSection(rep, verdicts(cam, val, id, est));
   rep.section("Summary");
   Table st("Stages");
   st.addColumn("stage").addColumn("result");

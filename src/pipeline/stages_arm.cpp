@@ -183,12 +183,7 @@ StageRun runFkStage(const Context& c, const fs::path& dir) {
   }
   const HandEyeResult he = solveHandEye(base_T_ee, cam_T_map);
   const HandEyeSolution& best = he.best();
-  json methods = json::array();
-  for (const auto& s : he.solutions) {
-    methods.push_back({{"method", s.method}, {"valid", s.valid}, {"rms_position_m", s.rms_position},
-                       {"rms_rotation_rad", s.rms_rotation}, {"ee_T_cam", poseToRowMajor(s.ee_T_cam)},
-                       {"base_T_map", poseToRowMajor(s.base_T_map)}});
-  }
+  const json methods = handEyeMethodsJson(he);
   // The paper's check: P (FK at the readings, with the camera mount) against P_c (vision), base frame.
   json rows = json::array();
   double sum = 0, worst = 0;
@@ -443,35 +438,13 @@ StageRun runEstimateStage(const Context& c, const fs::path& dir) {
     std::lock_guard<std::mutex> lock(mu);
     c.progress(n, samples.size(), s.name);
   });
-  int ok = 0;
-  double sum2 = 0, sum2_true = 0, sum2_read_true = 0;
-  int n2 = 0, n_true = 0, inside = 0;
-  for (const auto& j : out) {
-    if (j.at("status") != "ok") continue;
-    ++ok;
-    const auto q = j.at("q").get<std::vector<double>>();
-    const auto r = j.at("q_read").get<std::vector<double>>();
-    for (std::size_t k = 0; k < q.size(); ++k) {
-      const double dq = std::remainder(q[k] - r[k], 2 * M_PI);
-      sum2 += dq * dq;
-      ++n2;
-    }
-    if (!j.contains("q_true")) continue;
-    const auto t = j.at("q_true").get<std::vector<double>>();
-    const auto sigma = j.at("sigma").get<std::vector<double>>();
-    for (std::size_t k = 0; k < q.size() && k < t.size(); ++k) {
-      const double dq = std::remainder(q[k] - t[k], 2 * M_PI), dr = std::remainder(r[k] - t[k], 2 * M_PI);
-      sum2_true += dq * dq;
-      sum2_read_true += dr * dr;
-      inside += std::abs(dq) <= 3 * sigma[k];
-      ++n_true;
-    }
-  }
+  const EstimateAccuracy acc = estimateAccuracy(setup.robot, records);
+  const std::size_t ok = acc.ok;
   std::string vs_truth;
-  if (n_true > 0) {
+  if (acc.truth_values > 0) {
     char t[160];
     std::snprintf(t, sizeof t, "; vs truth %.3f deg (readings %.3f deg), %.0f %% inside 3 sigma",
-                  std::sqrt(sum2_true / n_true) * kDegPerRad, std::sqrt(sum2_read_true / n_true) * kDegPerRad, 100.0 * inside / n_true);
+                  acc.rms_vs_truth * kDegPerRad, acc.rms_reading_vs_truth * kDegPerRad, acc.percent_within_3sigma);
     vs_truth = t;
   }
   json data = {{"samples", out}, {"ok", ok}};
@@ -487,8 +460,8 @@ StageRun runEstimateStage(const Context& c, const fs::path& dir) {
                       Overwrite::kAllow);
   writeStageResult(dir, "estimate", data);
   char buf[200];
-  std::snprintf(buf, sizeof buf, "%d of %zu images estimated; RMS (estimate - reading) %.3f deg over all joints", ok,
-                samples.size(), n2 ? std::sqrt(sum2 / n2) * kDegPerRad : 0.0);
+  std::snprintf(buf, sizeof buf, "%zu of %zu images estimated; RMS (estimate - reading) %.3f deg over all joints", ok,
+                samples.size(), acc.rms_vs_reading * kDegPerRad);
   return {{"estimates.json", "estimates.csv", "result.json"}, buf + vs_truth};
 }
 

@@ -151,6 +151,7 @@ StageRun runCameraStage(const Context& c, const fs::path& dir) {
     const CalibrationPattern pattern = CalibrationPattern::chessboard(cc.cols, cc.rows, cc.square);
     pattern.validate();
     CameraCalibrationOptions o;
+    o.model = cc.model;
     const std::vector<ViewObservation> views =
         detectPatternInFiles(cc.chessboard_images, pattern, o, [&](std::size_t d, std::size_t t, const std::string& w) {
           c.checkCancelled();
@@ -203,7 +204,7 @@ StageRun runCameraStage(const Context& c, const fs::path& dir) {
     summary = buf;
     what = "calibrated from " + std::to_string(views.size()) + " chessboard images";
   } else {
-    cam = loadCamera(cc.file, &info);
+    cam = loadCamera(cc.file, &info, cc.image_size);
     data["source"] = "file";
     data["file"] = cc.file.string();
     summary = "camera from " + cc.file.filename().string() + " (" + sizeText(cam.width, cam.height) + ")";

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "armcal/core/json_document.hpp"
+#include "armcal/core/transform.hpp"
 #include "armcal/core/units.hpp"
 
 namespace armcal {
@@ -24,7 +25,7 @@ std::string jointName(const RobotModel& model, int i) {
 // Scale and unit of joint i's column.
 std::pair<double, std::string> jointScale(const RobotModel& model, int i, AngleUnit unit) {
   if (model.joints[i].type == JointType::kPrismatic) return {1.0, "m"};
-  return unit == AngleUnit::kDeg ? std::make_pair(180.0 / kPi, std::string("deg")) : std::make_pair(1.0, std::string("rad"));
+  return unit == AngleUnit::kDeg ? std::make_pair(units::kDegPerRad, std::string("deg")) : std::make_pair(1.0, std::string("rad"));
 }
 
 nlohmann::json vec(const Eigen::VectorXd& v) {
@@ -40,14 +41,6 @@ nlohmann::json mat(const Eigen::MatrixXd& m) {
     for (int c = 0; c < m.cols(); ++c) row.push_back(m(r, c));
     a.push_back(row);
   }
-  return a;
-}
-
-nlohmann::json pose(const Pose& T) {
-  nlohmann::json a = nlohmann::json::array();
-  const Eigen::Matrix4d M = T.matrix();
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) a.push_back(M(r, c));
   return a;
 }
 
@@ -158,10 +151,10 @@ nlohmann::json estimatesJson(const RobotModel& model, const std::vector<Estimate
     j["markers"] = r.markers;
     j["corners"] = e.corners;
     if (e.status != EstimateStatus::kMapNotFound) {
-      j["map_pose"] = {{"cam_T_map", pose(e.map_pose.cam_T_map)},
+      j["map_pose"] = {{"cam_T_map", poseToRowMajor(e.map_pose.cam_T_map)},
                        {"rms_px", e.map_pose.rms_px},
                        {"used_ids", e.map_pose.used_ids}};
-      j["base_T_ee_measured"] = pose(e.base_T_ee_measured);
+      j["base_T_ee_measured"] = poseToRowMajor(e.base_T_ee_measured);
     }
     nlohmann::json sols = nlohmann::json::array();
     for (const JointSolution& s : e.solutions) {
@@ -243,6 +236,44 @@ Table estimateSummaryTable(const RobotModel& model, const std::vector<EstimateRe
     t.addRow(std::move(row));
   }
   return t;
+}
+
+EstimateAccuracy estimateAccuracy(const RobotModel& model, const std::vector<EstimateRecord>& records) {
+  EstimateAccuracy a;
+  double sum2_reading = 0, sum2_truth = 0, sum2_reading_truth = 0;
+  std::size_t inside = 0, reading_truth = 0;
+  for (const EstimateRecord& r : records) {
+    if (r.estimate.status != EstimateStatus::kOk) continue;
+    ++a.ok;
+    const Eigen::VectorXd& q = r.estimate.q;
+    if (r.reading) {
+      for (int i = 0; i < q.size(); ++i) {
+        const double d = wrap(model, i, q[i] - (*r.reading)[i]);
+        sum2_reading += d * d;
+        ++a.reading_values;
+      }
+    }
+    if (!r.truth) continue;
+    const Eigen::VectorXd& t = *r.truth;
+    for (int i = 0; i < q.size() && i < t.size(); ++i) {
+      const double d = wrap(model, i, q[i] - t[i]);
+      sum2_truth += d * d;
+      if (r.reading) {
+        const double dr = wrap(model, i, (*r.reading)[i] - t[i]);
+        sum2_reading_truth += dr * dr;
+        ++reading_truth;
+      }
+      inside += std::abs(d) <= 3 * r.estimate.sigma[i];
+      ++a.truth_values;
+    }
+  }
+  if (a.reading_values) a.rms_vs_reading = std::sqrt(sum2_reading / a.reading_values);
+  if (a.truth_values) {
+    a.rms_vs_truth = std::sqrt(sum2_truth / a.truth_values);
+    a.percent_within_3sigma = 100.0 * inside / a.truth_values;
+  }
+  if (reading_truth) a.rms_reading_vs_truth = std::sqrt(sum2_reading_truth / reading_truth);
+  return a;
 }
 
 }  // namespace armcal

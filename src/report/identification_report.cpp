@@ -51,16 +51,6 @@ nlohmann::json poseErrorsJson(const PoseErrors& e) {
                         {"position_m", e.position_m}, {"rotation_rad", e.rotation_rad}};
 }
 
-nlohmann::json handEyeJson(const HandEyeResult& he) {
-  nlohmann::json a = nlohmann::json::array();
-  for (const auto& s : he.solutions) {
-    a.push_back({{"method", s.method}, {"valid", s.valid}, {"rms_position_m", s.rms_position},
-                 {"rms_rotation_rad", s.rms_rotation}, {"ee_T_cam", poseToRowMajor(s.ee_T_cam)},
-                 {"base_T_map", poseToRowMajor(s.base_T_map)}});
-  }
-  return a;
-}
-
 nlohmann::json parametersJson(const IdentificationReport& rep) {
   nlohmann::json a = nlohmann::json::array();
   const IdentificationResult& r = rep.result;
@@ -78,6 +68,16 @@ nlohmann::json parametersJson(const IdentificationReport& rep) {
 }
 
 }  // namespace
+
+nlohmann::json handEyeMethodsJson(const HandEyeResult& he) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& s : he.solutions) {
+    a.push_back({{"method", s.method}, {"valid", s.valid}, {"rms_position_m", s.rms_position},
+                 {"rms_rotation_rad", s.rms_rotation}, {"ee_T_cam", poseToRowMajor(s.ee_T_cam)},
+                 {"base_T_map", poseToRowMajor(s.base_T_map)}});
+  }
+  return a;
+}
 
 Table handEyeTable(const HandEyeResult& he) {
   Table het("Hand-eye initialisation (AX = ZB, nominal model)");
@@ -249,7 +249,7 @@ nlohmann::json identificationJson(const IdentificationReport& rep) {
                           {"o1", r.observability.o1},
                           {"weakest_direction", r.observability.weakest_direction},
                           {"singular_values", std::vector<double>(sv.data(), sv.data() + sv.size())}};
-  doc["hand_eye"] = handEyeJson(he);
+  doc["hand_eye"] = handEyeMethodsJson(he);
   doc["hand_eye_spread"] = {{"ee_T_cam_m", he.ee_T_cam_spread_m}, {"ee_T_cam_rad", he.ee_T_cam_spread_rad},
                             {"base_T_map_m", he.base_T_map_spread_m}, {"base_T_map_rad", he.base_T_map_spread_rad}};
   doc["parameters"] = parametersJson(rep);

@@ -167,6 +167,14 @@ struct Figure::Impl {
 
   Layout layout(cairo_t* cr) const;
   void render(cairo_t* cr) const;
+  // The parts render draws, in its order (plot_render.cpp).
+  void drawGrid(cairo_t* cr, const Layout& L) const;
+  void drawAxes(cairo_t* cr, const Layout& L) const;      // frame, ticks, tick and axis labels
+  void drawTitleAndNote(cairo_t* cr) const;
+  void drawQuiverKey(cairo_t* cr, const Layout& L) const;  // the first quiver's scale arrow
+  void drawColourBar(cairo_t* cr, const Layout& L) const;  // the first heat map's colour bar
+  void drawTriad(cairo_t* cr, const Layout& L) const;
+  void drawScaleBar(cairo_t* cr, const Layout& L) const;
   void drawSeries(cairo_t* cr, const Layout& L) const;
   void drawLegend(cairo_t* cr, const Layout& L) const;
   struct LegendEntry {

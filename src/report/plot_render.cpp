@@ -9,21 +9,20 @@
 
 namespace armcal::plot {
 
-void Figure::Impl::render(cairo_t* cr) const {
-  const Layout L = layout(cr);
-  cairo_save(cr);
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
+namespace {
 
-  auto tickLabel = [](const AxisSpec& a, const NiceTicks& t, double v, bool categorical) {
-    if (categorical) {
-      const long i = std::lround(v);
-      return (i >= 0 && i < static_cast<long>(a.categories.size())) ? a.categories[i] : std::string();
-    }
-    return t.format(v);
-  };
+std::string tickLabel(const AxisSpec& a, const NiceTicks& t, double v, bool categorical) {
+  if (categorical) {
+    const long i = std::lround(v);
+    return (i >= 0 && i < static_cast<long>(a.categories.size())) ? a.categories[i] : std::string();
+  }
+  return t.format(v);
+}
 
-  // Grid.
+}  // namespace
+
+// The grid at the ticks and the zero lines inside a value axis (not with hidden axes).
+void Figure::Impl::drawGrid(cairo_t* cr, const Layout& L) const {
   if (grid && !hide_axes) {
     setColor(cr, kGrid);
     cairo_set_line_width(cr, 0.8);
@@ -46,15 +45,10 @@ void Figure::Impl::render(cairo_t* cr) const {
     }
     cairo_stroke(cr);
   }
+}
 
-  // Series, clipped to the plot area.
-  cairo_save(cr);
-  cairo_rectangle(cr, L.x0, L.y0, L.x1 - L.x0, L.y1 - L.y0);
-  cairo_clip(cr);
-  drawSeries(cr, L);
-  cairo_restore(cr);
-
-  // Frame, ticks, labels.
+// The plot frame, the ticks with their labels and the axis labels (not with hidden axes).
+void Figure::Impl::drawAxes(cairo_t* cr, const Layout& L) const {
   if (!hide_axes) {
     setColor(cr, kFrame);
     cairo_set_line_width(cr, 1.0);
@@ -103,6 +97,10 @@ void Figure::Impl::render(cairo_t* cr) const {
       cairo_restore(cr);
     }
   }
+}
+
+// The title (top centre) and the note (bottom left).
+void Figure::Impl::drawTitleAndNote(cairo_t* cr) const {
   if (!title.empty()) {
     setFont(cr, kTitleSize, true);
     setColor(cr, kInk);
@@ -113,8 +111,10 @@ void Figure::Impl::render(cairo_t* cr) const {
     setColor(cr, kMuted);
     drawText(cr, note, 12.0, height - 10.0, 0.0, 1.0);
   }
+}
 
-  // Quiver scale arrow (lower right, inside the plot).
+// Quiver scale arrow (lower right, inside the plot).
+void Figure::Impl::drawQuiverKey(cairo_t* cr, const Layout& L) const {
   for (const Series& s : series) {
     if (const auto* q = std::get_if<QuiverSeries>(&s)) {
       const double len_px = std::abs(L.X(L.quiver_ref * L.quiver_scale) - L.X(0.0));
@@ -139,8 +139,10 @@ void Figure::Impl::render(cairo_t* cr) const {
       break;
     }
   }
+}
 
-  // Colour bar of the (first) heat map.
+// Colour bar of the (first) heat map.
+void Figure::Impl::drawColourBar(cairo_t* cr, const Layout& L) const {
   for (const Series& s : series) {
     if (const auto* hm = std::get_if<HeatSeries>(&s)) {
       const double bx = L.x1 + 18.0, bw = 14.0;
@@ -178,8 +180,10 @@ void Figure::Impl::render(cairo_t* cr) const {
       break;
     }
   }
+}
 
-  // Axes triad (lower left).
+// Axes triad (lower left).
+void Figure::Impl::drawTriad(cairo_t* cr, const Layout& L) const {
   if (triad) {
     const double ox = L.x0 + 34.0, oy = L.y1 - 34.0, len = 24.0;
     const Color colors[3] = {Color::hex(0xCC3311), Color::hex(0x228833), Color::hex(0x0055CC)};
@@ -194,7 +198,10 @@ void Figure::Impl::render(cairo_t* cr) const {
       drawText(cr, triad_labels[k], lx, ly, 0.5, 0.5);
     }
   }
-  // Scale bar (lower right).
+}
+
+// Scale bar (lower right).
+void Figure::Impl::drawScaleBar(cairo_t* cr, const Layout& L) const {
   if (scale_bar_unit) {
     const double target = 0.2 * (L.xhi - L.xlo);
     const double len = niceNumber(target, true);
@@ -210,7 +217,27 @@ void Figure::Impl::render(cairo_t* cr) const {
     const NiceTicks fmt = niceTicks(0.0, len, 2);
     drawText(cr, fmt.format(len) + (scale_bar_unit->empty() ? "" : " " + *scale_bar_unit), xr - 0.5 * len_px, y - 7.0, 0.5, 1.0);
   }
+}
 
+void Figure::Impl::render(cairo_t* cr) const {
+  const Layout L = layout(cr);
+  cairo_save(cr);
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  drawGrid(cr, L);
+  // Series, clipped to the plot area.
+  cairo_save(cr);
+  cairo_rectangle(cr, L.x0, L.y0, L.x1 - L.x0, L.y1 - L.y0);
+  cairo_clip(cr);
+  drawSeries(cr, L);
+  cairo_restore(cr);
+
+  drawAxes(cr, L);
+  drawTitleAndNote(cr);
+  drawQuiverKey(cr, L);
+  drawColourBar(cr, L);
+  drawTriad(cr, L);
+  drawScaleBar(cr, L);
   drawLegend(cr, L);
   cairo_restore(cr);
 }

@@ -100,9 +100,46 @@ std::string Table::toText() const {
   return o.str();
 }
 
+namespace {
+
+// The symbols armcal's own headers and messages use, spelt in ASCII for CSV readers that assume a
+// legacy code page (Excel on Windows opens a UTF-8 CSV without a BOM as cp1252).
+constexpr std::pair<const char*, const char*> kAsciiSpelling[] = {
+    {"σ", "sigma"}, {"Δ", "d"},    {"θ", "theta"}, {"α", "alpha"}, {"β", "beta"}, {"γ", "gamma"}, {"−", "-"},
+    {"–", "-"},     {"—", "-"},    {"→", "->"},    {"≥", ">="},    {"≤", "<="},   {"±", "+/-"},   {"×", "x"},
+    {"·", "*"},     {"°", " deg"}, {"²", "^2"},    {"³", "^3"},    {"µ", "u"},    {"μ", "u"},     {"≈", "~"},
+    {"…", "..."}};
+
+std::string asciiSpelling(const std::string& s) {
+  std::string out;
+  out.reserve(s.size());
+  for (std::size_t i = 0; i < s.size();) {
+    bool replaced = false;
+    if (static_cast<unsigned char>(s[i]) >= 0x80) {
+      for (const auto& [u, a] : kAsciiSpelling) {
+        const std::size_t n = std::char_traits<char>::length(u);
+        if (s.compare(i, n, u) == 0) {
+          out += a;
+          i += n;
+          replaced = true;
+          break;
+        }
+      }
+    }
+    if (!replaced) out += s[i++];
+  }
+  return out;
+}
+
+bool isAscii(const std::string& s) {
+  return std::all_of(s.begin(), s.end(), [](char c) { return static_cast<unsigned char>(c) < 0x80; });
+}
+
+}  // namespace
+
 std::string Table::toCsv() const {
   std::ostringstream o;
-  for (std::size_t c = 0; c < columns_.size(); ++c) o << (c ? "," : "") << csvQuote(headerText(c));
+  for (std::size_t c = 0; c < columns_.size(); ++c) o << (c ? "," : "") << csvQuote(asciiSpelling(headerText(c)));
   o << "\n";
   for (const auto& row : rows_) {
     for (std::size_t c = 0; c < row.size(); ++c) {
@@ -110,12 +147,15 @@ std::string Table::toCsv() const {
       if (std::holds_alternative<double>(row[c])) {
         o << fullNumber(std::get<double>(row[c]));
       } else if (std::holds_alternative<std::string>(row[c])) {
-        o << csvQuote(std::get<std::string>(row[c]));
+        o << csvQuote(asciiSpelling(std::get<std::string>(row[c])));
       }
     }
     o << "\n";
   }
-  return o.str();
+  // What is still not ASCII is the user's own text (file names, sample names): then a UTF-8 BOM,
+  // which Excel needs to read it and other CSV readers skip (pandas, LibreOffice, utf-8-sig).
+  const std::string text = o.str();
+  return isAscii(text) ? text : "\xEF\xBB\xBF" + text;
 }
 
 std::string Table::toMarkdown() const {

@@ -53,6 +53,19 @@ std::string numberFormat(int precision) {
 
 }  // namespace
 
+namespace {
+// At most `n` code points of `s`, ending at a word boundary when one lies in the second half (so a
+// sheet name is not cut mid-word), else cut hard.
+std::string wordPrefix(const std::string& s, std::size_t n) {
+  std::string p = utf8Prefix(s, n);
+  if (p.size() < s.size() && s[p.size()] != ' ') {
+    const std::size_t space = p.rfind(' ');
+    if (space != std::string::npos && space >= p.size() / 2) p.resize(space);
+  }
+  return trim(p);
+}
+}  // namespace
+
 std::string excelSheetName(const std::string& wanted, const std::vector<std::string>& taken) {
   std::string s;
   for (char c : wanted) {
@@ -76,10 +89,10 @@ std::string excelSheetName(const std::string& wanted, const std::vector<std::str
     const std::string l = lower(name);
     return std::any_of(taken.begin(), taken.end(), [&](const std::string& t) { return lower(t) == l; });
   };
-  std::string name = trim(utf8Prefix(base, 31));
+  std::string name = wordPrefix(base, 31);
   for (int k = 2; isTaken(name); ++k) {
     const std::string suffix = " (" + std::to_string(k) + ")";
-    name = trim(utf8Prefix(base, 31 - suffix.size())) + suffix;
+    name = wordPrefix(base, 31 - suffix.size()) + suffix;
   }
   return name;
 }

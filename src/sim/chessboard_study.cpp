@@ -25,7 +25,7 @@ ChessboardStudyResult runChessboardStudy(const ChessboardStudyOptions& o, const 
   const ChessboardTexture board(o.cols, o.rows, o.square, o.margin);
   const CalibrationPattern pattern = CalibrationPattern::chessboard(o.cols, o.rows, o.square);
   ChessboardStudyResult result;
-  result.truth = o.camera;
+  result.truth = renderedCamera(o.camera, o.render);  // a whole-image shift moves the principal point
   result.cam_T_target = calibrationViewPoses(o.camera, board.bounds(), o.views, o.poses);
   if (!o.output_dir.empty()) {
     std::error_code ec;
@@ -47,7 +47,7 @@ ChessboardStudyResult runChessboardStudy(const ChessboardStudyOptions& o, const 
     const cv::Mat img = renderPlanarTarget(o.camera, board, pose, ro);
     char name[32];
     std::snprintf(name, sizeof name, "view_%03zu", i);
-    truths[i] = computeRenderTruth(o.camera, pose, board.corners());
+    truths[i] = computeRenderTruth(result.truth, pose, board.corners());
     truths[i].options = ro;
     truths[i].image_file = std::string(name) + ".png";
     truths[i].target = {{"kind", "chessboard"}, {"cols", o.cols}, {"rows", o.rows}, {"square", o.square},

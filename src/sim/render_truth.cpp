@@ -7,7 +7,7 @@ namespace armcal {
 
 namespace {
 constexpr const char* kFormat = "armcal.render_truth";
-constexpr int kVersion = 1;
+constexpr int kVersion = 2;  // 2 added "image_formation"; version 1 files read as before
 
 nlohmann::json vec(const Eigen::VectorXd& v) {
   nlohmann::json a = nlohmann::json::array();
@@ -87,6 +87,19 @@ nlohmann::json renderTruthJson(const RenderTruth& t) {
                    {"background", o.background},       {"blur_sigma_px", o.blur_sigma_px},
                    {"noise_sigma", o.noise_sigma},     {"noise_seed", o.noise_seed},
                    {"edge_samples", o.edge_samples}};
+  doc["image_formation"] = {
+      {"sampling", toString(o.sampling)},
+      {"raster_texel_m", o.raster_texel_m},
+      {"psf", {{"kind", toString(o.psf.kind)}, {"sigma_px", o.psf.sigma_px}, {"radius_px", o.psf.radius_px},
+               {"length_px", o.psf.length_px}, {"angle_rad", o.psf.angle_rad}}},
+      {"vignetting", o.vignetting.strength},
+      {"bayer", {{"pattern", toString(o.bayer.pattern)}, {"demosaic", toString(o.bayer.demosaic)},
+                 {"gains", {o.bayer.gains[0], o.bayer.gains[1], o.bayer.gains[2]}}}},
+      {"shot_noise", {{"gain", o.shot_noise.gain}, {"read_noise_e", o.shot_noise.read_noise_e}}},
+      {"response", {{"gain", o.response.gain}, {"offset", o.response.offset}, {"gamma", o.response.gamma},
+                    {"saturation", o.response.saturation}}},
+      {"jpeg_quality", o.jpeg.quality},
+      {"shift_px", {o.shift_u_px, o.shift_v_px}}};
   doc["target"] = t.target;
   nlohmann::json pts = nlohmann::json::array();
   for (const PointTruth& p : t.points) {
@@ -108,6 +121,61 @@ nlohmann::json renderTruthJson(const RenderTruth& t) {
 void writeRenderTruth(const std::filesystem::path& path, const RenderTruth& truth, Overwrite policy) {
   writeJsonAtomically(path, renderTruthJson(truth), policy);
 }
+
+namespace {
+
+std::string readName(const nlohmann::json& j, const char* key, const std::string& where, const std::string& fallback) {
+  if (!j.contains(key)) return fallback;
+  if (!j[key].is_string()) throw InputError(where + ": field '" + key + "': expected a name");
+  return j[key].get<std::string>();
+}
+
+// The models of version 2 (absent fields keep their defaults; names and ranges are checked).
+void readImageFormation(const nlohmann::json& f, const std::string& where, RenderOptions* o) {
+  if (!f.is_object()) throw InputError(where + ": expected an object");
+  o->sampling = parseTextureSampling(readName(f, "sampling", where, "area"), where + ": field 'sampling'");
+  o->raster_texel_m = f.value("raster_texel_m", 0.0);
+  if (f.contains("psf")) {
+    const auto& p = f["psf"];
+    if (!p.is_object()) throw InputError(where + ": field 'psf': expected an object");
+    o->psf.kind = parsePsfKind(readName(p, "kind", where + ".psf", "none"), where + ": psf: field 'kind'");
+    o->psf.sigma_px = p.value("sigma_px", 0.0);
+    o->psf.radius_px = p.value("radius_px", 0.0);
+    o->psf.length_px = p.value("length_px", 0.0);
+    o->psf.angle_rad = p.value("angle_rad", 0.0);
+  }
+  o->vignetting.strength = f.value("vignetting", 0.0);
+  if (f.contains("bayer")) {
+    const auto& b = f["bayer"];
+    if (!b.is_object()) throw InputError(where + ": field 'bayer': expected an object");
+    o->bayer.pattern = parseBayerPattern(readName(b, "pattern", where + ".bayer", "none"), where + ": bayer: field 'pattern'");
+    o->bayer.demosaic = parseDemosaic(readName(b, "demosaic", where + ".bayer", "bilinear"), where + ": bayer: field 'demosaic'");
+    if (b.contains("gains")) {
+      const auto g = readVec<3>(b["gains"], where + ": bayer.gains");
+      o->bayer.gains = {g[0], g[1], g[2]};
+    }
+  }
+  if (f.contains("shot_noise")) {
+    const auto& n = f["shot_noise"];
+    o->shot_noise.gain = n.value("gain", 0.0);
+    o->shot_noise.read_noise_e = n.value("read_noise_e", 0.0);
+  }
+  if (f.contains("response")) {
+    const auto& r = f["response"];
+    o->response.gain = r.value("gain", 1.0);
+    o->response.offset = r.value("offset", 0.0);
+    o->response.gamma = r.value("gamma", 1.0);
+    o->response.saturation = r.value("saturation", 255.0);
+  }
+  if (f.contains("jpeg_quality")) o->jpeg.quality = jsonInt(f["jpeg_quality"], where + ": field 'jpeg_quality'", 0, 100);
+  if (f.contains("shift_px")) {
+    const auto s = readVec<2>(f["shift_px"], where + ": shift_px");
+    o->shift_u_px = s[0];
+    o->shift_v_px = s[1];
+  }
+}
+
+}  // namespace
 
 RenderTruth readRenderTruth(const std::filesystem::path& path) {
   const std::string where = path.string();
@@ -160,6 +228,9 @@ RenderTruth readRenderTruth(const std::filesystem::path& path) {
       }
       if (r.contains("edge_samples")) t.options.edge_samples = jsonInt(r["edge_samples"], where + ": render: field 'edge_samples'");
     }
+    if (doc.contains("image_formation")) readImageFormation(doc["image_formation"], where + ": image_formation", &t.options);
+    std::string why;
+    if (!t.options.isValid(&why)) throw InputError(where + ": render settings: " + why);
     if (doc.contains("target")) t.target = doc["target"];
     const auto& pts = field(doc, "points", where);
     if (!pts.is_array()) throw InputError(where + ": field 'points': expected an array");

@@ -3,6 +3,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
@@ -24,7 +25,25 @@ bool RenderOptions::isValid(std::string* error) const {
   if (!(noise_sigma >= 0) || !std::isfinite(noise_sigma)) return fail("noise_sigma must be >= 0");
   if (edge_samples < 1 || edge_samples > 64) return fail("edge_samples must be in 1..64");
   if (threads < 0) return fail("threads must be >= 0");
-  return true;
+  if (!std::isfinite(raster_texel_m) || raster_texel_m < 0 || raster_texel_m > 1)
+    return fail("raster_texel_m must be in 0..1 m (0 = the exact texture)");
+  for (double s : {shift_u_px, shift_v_px})
+    if (!std::isfinite(s) || std::abs(s) > 10) return fail("shift_u_px and shift_v_px must be in -10..10 px");
+  return psf.isValid(error) && vignetting.isValid(error) && bayer.isValid(error) && shot_noise.isValid(error) &&
+         response.isValid(error) && jpeg.isValid(error);
+}
+
+bool RenderOptions::isPlain() const {
+  return sampling == TextureSampling::kAdaptiveArea && raster_texel_m == 0 && psf.kind == PsfKind::kNone &&
+         vignetting.strength == 0 && !bayer.enabled() && !shot_noise.enabled() && response.isIdentity() &&
+         !jpeg.enabled() && shift_u_px == 0 && shift_v_px == 0;
+}
+
+CameraModel renderedCamera(const CameraModel& camera, const RenderOptions& options) {
+  CameraModel c = camera;
+  c.cx += options.shift_u_px;
+  c.cy += options.shift_v_px;
+  return c;
 }
 
 namespace {
@@ -100,11 +119,51 @@ cv::Rect renderRegion(const CameraModel& cam, const PlanarTexture& texture, cons
   return box & full;
 }
 
-cv::Mat renderPlanarTarget(const CameraModel& cam, const PlanarTexture& texture, const Pose& cam_T_target,
+namespace {
+
+// The optics and sensor after the geometry (shared by renderPlanarTarget and renderPlanarScene):
+// blur, PSF, vignetting, mosaic, noise, response, 8 bits, demosaic, JPEG.
+cv::Mat finishImage(cv::Mat1f& img, const cv::Rect& region, const CameraModel& cam, const RenderOptions& opt) {
+  // Outside `region` the image is uniform background, so blurring the region plus the kernel's
+  // radius (replicated at the image edge, like a sensor that continues past its border) equals a
+  // full blur.
+  if (opt.blur_sigma_px > 0) {
+    PointSpreadFunction gaussian;
+    gaussian.kind = PsfKind::kGaussian;
+    gaussian.sigma_px = opt.blur_sigma_px;
+    applyPsf(img, gaussian, region);
+  }
+  applyPsf(img, opt.psf, region);
+  applyVignetting(img, opt.vignetting, cam.cx, cam.cy);
+  applyBayerMosaic(img, opt.bayer);
+  addShotNoise(img, opt.shot_noise, opt.noise_seed, opt.threads);
+  if (opt.noise_sigma > 0) {
+    cv::Mat1f noise(img.size());
+    cv::RNG rng(opt.noise_seed);
+    rng.fill(noise, cv::RNG::NORMAL, 0.0, opt.noise_sigma);
+    img += noise;
+  }
+  applySensorResponse(img, opt.response);
+  cv::Mat out;
+  img.convertTo(out, CV_8U);  // rounds to nearest and saturates to 0..255
+  if (opt.bayer.enabled()) out = demosaicToGrey(out, opt.bayer);
+  if (opt.jpeg.enabled()) out = jpegRoundTrip(out, opt.jpeg);
+  return out;
+}
+
+}  // namespace
+
+cv::Mat renderPlanarTarget(const CameraModel& camera, const PlanarTexture& source, const Pose& cam_T_target,
                            const RenderOptions& opt) {
   std::string why;
   if (!opt.isValid(&why)) throw InputError("render options: " + why);
-  cam.validate("render camera");
+  camera.validate("render camera");
+  const CameraModel cam = renderedCamera(camera, opt);
+  std::unique_ptr<RasterTexture> raster;
+  if (opt.raster_texel_m > 0) raster = std::make_unique<RasterTexture>(source, opt.raster_texel_m, opt.threads);
+  const PlanarTexture& texture = raster ? static_cast<const PlanarTexture&>(*raster) : source;
+  const bool point = opt.sampling == TextureSampling::kPoint;
+  const bool sheared = opt.sampling == TextureSampling::kAdaptiveArea;
 
   cv::Mat1f img(cam.height, cam.width, static_cast<float>(opt.background));
   const cv::Rect region = renderRegion(cam, texture, cam_T_target);
@@ -161,11 +220,176 @@ cv::Mat renderPlanarTarget(const CameraModel& cam, const PlanarTexture& texture,
             M.col(0) *= inv_fx;
             M.col(1) *= inv_fy;
             const double gc = grey(X, Y);
+            if (point) {
+              out[u] = static_cast<float>(gc);
+              continue;
+            }
             const Eigen::Vector2d h0 = 0.5 * M.col(0), h1 = 0.5 * M.col(1);
             const double g00 = grey(X - h0.x() - h1.x(), Y - h0.y() - h1.y());
             const double g10 = grey(X + h0.x() - h1.x(), Y + h0.y() - h1.y());
             const double g01 = grey(X - h0.x() + h1.x(), Y - h0.y() + h1.y());
             const double g11 = grey(X + h0.x() + h1.x(), Y + h0.y() + h1.y());
+            const double lo = std::min({gc, g00, g10, g01, g11}), hi = std::max({gc, g00, g10, g01, g11});
+            if (hi - lo < 1e-9 || N == 1) {
+              out[u] = static_cast<float>(gc);
+              continue;
+            }
+            // Sheared N×N grid (the canonical multi-jittered arrangement): N² distinct x and N²
+            // distinct y positions, so edges along either pixel axis are resolved to 1/N² of a
+            // pixel instead of 1/N with a plain grid (kGridArea).
+            double sum = 0;
+            const double inv_n = 1.0 / N, inv_n2 = 1.0 / (N * N);
+            for (int j = 0; j < N; ++j) {
+              for (int i = 0; i < N; ++i) {
+                const double du = sheared ? i * inv_n + (j + 0.5) * inv_n2 - 0.5 : (i + 0.5) * inv_n - 0.5;
+                const double dv = sheared ? j * inv_n + (i + 0.5) * inv_n2 - 0.5 : (j + 0.5) * inv_n - 0.5;
+                sum += grey(X + M(0, 0) * du + M(0, 1) * dv, Y + M(1, 0) * du + M(1, 1) * dv);
+              }
+            }
+            out[u] = static_cast<float>(sum / (N * N));
+          }
+        },
+        opt.threads);
+  }
+
+  return finishImage(img, region, cam, opt);
+}
+
+namespace {
+
+// One plane of a scene as the tracer sees it.
+struct TracedPlane {
+  const PlanarTexture* texture;
+  PlaneBounds b;
+  cv::Rect region;
+  Eigen::Matrix3d Hinv;  // (X, Y, 1)·w = Hinv·(x, y, 1), w = 1/z_cam
+  bool usable;
+  bool blank;            // one-sided and seen from behind: background grey, still opaque
+};
+
+// A plane point hit by a pixel's ray: plane coordinates, w = 1/z_cam (larger is nearer) and the
+// Jacobian M of pixel → plane (distortion + perspective, exact at the pixel centre).
+struct Hit {
+  double X, Y, w;
+  Eigen::Matrix2d M;
+};
+
+}  // namespace
+
+cv::Mat renderPlanarScene(const CameraModel& camera, const std::vector<ScenePlane>& planes, const RenderOptions& opt) {
+  std::string why;
+  if (!opt.isValid(&why)) throw InputError("render options: " + why);
+  camera.validate("render camera");
+  if (opt.sampling != TextureSampling::kAdaptiveArea || opt.raster_texel_m > 0) {
+    throw InputError("render scene: only the default texture sampling (adaptive area, exact texture) is supported");
+  }
+  const CameraModel cam = renderedCamera(camera, opt);
+
+  cv::Mat1f img(cam.height, cam.width, static_cast<float>(opt.background));
+  cv::Rect region;  // union of the planes' regions
+  std::vector<TracedPlane> traced;
+  for (std::size_t k = 0; k < planes.size(); ++k) {
+    if (!planes[k].texture) throw InputError("render scene: plane " + std::to_string(k) + " has no texture");
+    const Pose& cam_T_target = planes[k].cam_T_plane;
+    TracedPlane t;
+    t.texture = planes[k].texture;
+    t.b = t.texture->bounds();
+    t.region = renderRegion(cam, *t.texture, cam_T_target);
+    // Normalised image coordinates (x, y, 1) ∝ [r1 r2 t]·(X, Y, 1) for plane points (X, Y, 0), so
+    // (X, Y, 1)·w = Hinv·(x, y, 1) with w = 1/z_cam: positive when the plane point is in front.
+    Eigen::Matrix3d H;
+    H.col(0) = cam_T_target.linear().col(0);
+    H.col(1) = cam_T_target.linear().col(1);
+    H.col(2) = cam_T_target.translation();
+    const double detH = H.determinant();  // zero when the camera centre lies in the plane
+    t.usable = std::abs(detH) > 1e-15 && !t.region.empty();
+    t.blank = !planes[k].double_sided && cam_T_target.inverse().translation().z() < 0;
+    t.Hinv = t.usable ? Eigen::Matrix3d(H.inverse()) : Eigen::Matrix3d::Zero();
+    if (t.usable) region = region.empty() ? t.region : (region | t.region);
+    traced.push_back(t);
+  }
+  const double contrast = opt.white_level - opt.black_level;
+  const int N = opt.edge_samples;
+  const double inv_fx = 1.0 / cam.fx, inv_fy = 1.0 / cam.fy;
+
+  auto grey = [&](const TracedPlane& t, double X, double Y) -> double {
+    const PlaneBounds& b = t.b;
+    if (t.blank || X < b.min_x || X > b.max_x || Y < b.min_y || Y > b.max_y) return opt.background;
+    return opt.black_level + contrast * t.texture->reflectance(X, Y);
+  };
+  auto inside = [](const PlaneBounds& b, double X, double Y) {
+    return X >= b.min_x && X <= b.max_x && Y >= b.min_y && Y <= b.max_y;
+  };
+
+  if (!region.empty()) {
+    parallelFor(
+        static_cast<std::size_t>(region.height),
+        [&](std::size_t row) {
+          const int v = region.y + static_cast<int>(row);
+          float* out = img.ptr<float>(v);
+          bool have_guess = false;
+          Eigen::Vector2d guess(0, 0);
+          std::vector<std::pair<const TracedPlane*, Hit>> hits;
+          for (int u = region.x; u < region.x + region.width; ++u) {
+            const Eigen::Vector2d q(u, v);
+            // Warm start: the previous pixel's solution plus one pixel step through its Jacobian,
+            // so Newton typically needs a single iteration.
+            const Unprojection un = have_guess ? cam.unproject(q, guess, 20) : cam.unproject(q);
+            if (!un.converged) {
+              have_guess = false;
+              continue;
+            }
+            const Eigen::Matrix2d Dinv = un.jacobian.inverse();
+            guess = un.xy + Dinv.col(0) * inv_fx;
+            have_guess = true;
+            const double x = un.xy.x(), y = un.xy.y();
+            hits.clear();
+            for (const TracedPlane& t : traced) {
+              if (!t.usable || !t.region.contains(cv::Point(u, v))) continue;
+              const Eigen::Matrix3d& Hinv = t.Hinv;
+              const double w = Hinv(2, 0) * x + Hinv(2, 1) * y + Hinv(2, 2);
+              if (!(w > 0)) continue;  // the ray meets the plane behind the camera, or never
+              const double X = (Hinv(0, 0) * x + Hinv(0, 1) * y + Hinv(0, 2)) / w;
+              const double Y = (Hinv(1, 0) * x + Hinv(1, 1) * y + Hinv(1, 2)) / w;
+              // Jacobian pixel → plane: ∂(X, Y)/∂(x, y) of the homography times the inverse distortion
+              // Jacobian times diag(1/fx, 1/fy).
+              Eigen::Matrix2d A;
+              A << (Hinv(0, 0) - X * Hinv(2, 0)) / w, (Hinv(0, 1) - X * Hinv(2, 1)) / w,
+                  (Hinv(1, 0) - Y * Hinv(2, 0)) / w, (Hinv(1, 1) - Y * Hinv(2, 1)) / w;
+              Eigen::Matrix2d M = A * Dinv;
+              M.col(0) *= inv_fx;
+              M.col(1) *= inv_fy;
+              hits.push_back({&t, Hit{X, Y, w, M}});
+            }
+            if (hits.empty()) continue;
+            // Several planes along this pixel's rays (an occlusion, or sheets side by side): each
+            // sample shows the nearest plane that contains it. Depth varies across a pixel, so each
+            // plane's w is carried to the sample linearly (dw = ∂w/∂(plane point) · M · offset).
+            auto sample = [&](double du, double dv) -> double {
+              if (hits.size() == 1) {
+                const Hit& h = hits[0].second;
+                return grey(*hits[0].first, h.X + h.M(0, 0) * du + h.M(0, 1) * dv, h.Y + h.M(1, 0) * du + h.M(1, 1) * dv);
+              }
+              const TracedPlane* best = nullptr;
+              double best_w = 0, bx = 0, by = 0;
+              for (const auto& [t, h] : hits) {
+                const double X = h.X + h.M(0, 0) * du + h.M(0, 1) * dv, Y = h.Y + h.M(1, 0) * du + h.M(1, 1) * dv;
+                if (!inside(t->b, X, Y)) continue;
+                // w is affine in (x, y): w = Hinv.row(2)·(x, y, 1); (x, y) moves by Dinv·diag(1/f)·offset.
+                const Eigen::Vector2d dxy = Dinv * Eigen::Vector2d(du * inv_fx, dv * inv_fy);
+                const double w = h.w + t->Hinv(2, 0) * dxy.x() + t->Hinv(2, 1) * dxy.y();
+                if (!best || w > best_w) {
+                  best = t;
+                  best_w = w;
+                  bx = X;
+                  by = Y;
+                }
+              }
+              return best ? grey(*best, bx, by) : opt.background;
+            };
+            const double gc = sample(0, 0);
+            const double g00 = sample(-0.5, -0.5), g10 = sample(0.5, -0.5);
+            const double g01 = sample(-0.5, 0.5), g11 = sample(0.5, 0.5);
             const double lo = std::min({gc, g00, g10, g01, g11}), hi = std::max({gc, g00, g10, g01, g11});
             if (hi - lo < 1e-9 || N == 1) {
               out[u] = static_cast<float>(gc);
@@ -180,7 +404,7 @@ cv::Mat renderPlanarTarget(const CameraModel& cam, const PlanarTexture& texture,
               for (int i = 0; i < N; ++i) {
                 const double du = i * inv_n + (j + 0.5) * inv_n2 - 0.5;
                 const double dv = j * inv_n + (i + 0.5) * inv_n2 - 0.5;
-                sum += grey(X + M(0, 0) * du + M(0, 1) * dv, Y + M(1, 0) * du + M(1, 1) * dv);
+                sum += sample(du, dv);
               }
             }
             out[u] = static_cast<float>(sum / (N * N));
@@ -189,27 +413,7 @@ cv::Mat renderPlanarTarget(const CameraModel& cam, const PlanarTexture& texture,
         opt.threads);
   }
 
-  if (opt.blur_sigma_px > 0 && !region.empty()) {
-    // Outside `region` the image is uniform background, so blurring the region plus a 4σ border
-    // (replicated at the image edge, like a sensor that continues past its border) equals a full blur.
-    const int pad = static_cast<int>(std::ceil(4 * opt.blur_sigma_px)) + 1;
-    const cv::Rect grown = cv::Rect(region.x - pad, region.y - pad, region.width + 2 * pad,
-                                    region.height + 2 * pad) &
-                           cv::Rect(0, 0, cam.width, cam.height);
-    cv::Mat1f roi = img(grown);
-    cv::Mat1f blurred;
-    cv::GaussianBlur(roi, blurred, cv::Size(0, 0), opt.blur_sigma_px, opt.blur_sigma_px, cv::BORDER_REPLICATE);
-    blurred.copyTo(roi);
-  }
-  if (opt.noise_sigma > 0) {
-    cv::Mat1f noise(img.size());
-    cv::RNG rng(opt.noise_seed);
-    rng.fill(noise, cv::RNG::NORMAL, 0.0, opt.noise_sigma);
-    img += noise;
-  }
-  cv::Mat out;
-  img.convertTo(out, CV_8U);  // rounds to nearest and saturates to 0..255
-  return out;
+  return finishImage(img, region, cam, opt);
 }
 
 }  // namespace armcal

@@ -12,6 +12,7 @@
 #include "armcal/core/error.hpp"
 #include "armcal/kinematics/forward_kinematics.hpp"
 #include "armcal/core/units.hpp"
+#include "support/lens_cameras.hpp"
 
 namespace armcal {
 namespace {
@@ -25,10 +26,11 @@ struct World {
 
 /// candidates > poses: calibration samples planned by O1 among that many (the default);
 /// 0: random (the small worlds of the derivative and failure tests).
-World makeWorld(int poses, int held_out, std::uint64_t seed, int candidates = 400) {
+World makeWorld(int poses, int held_out, std::uint64_t seed, int candidates = 400,
+                const CameraModel& camera = paperBaslerCamera()) {
   World w;
   w.options.nominal = phantomxReactor();
-  w.options.camera = paperBaslerCamera();
+  w.options.camera = camera;
   w.options.map = markerMapPreset("paper_a");
   w.options.poses = poses;
   w.options.held_out = held_out;
@@ -423,19 +425,22 @@ TEST(Identification, FixedParameterStaysAtItsValue) {
   EXPECT_THROW(identifyKinematics(p, o), InputError);
 }
 
-TEST(Identification, RefineIntrinsicsRecoversPerturbedIntrinsics) {
-  const World w = makeWorld(40, 0, 17);
-  IdentificationProblem p = problemFor(w, observe(w, false, 0.1, 5));
+/// Identifies the study of `camera` from intrinsics off by (+0.4 %, −0.3 %, +shift, −shift), with
+/// and without --refine-intrinsics; expects fx, fy, cx, cy back within 4σ and 4× closer than the
+/// start. Returns the refined result.
+IdentificationResult expectIntrinsicsRecovered(const CameraModel& camera, std::uint64_t seed, double shift_px) {
+  const World w = makeWorld(40, 0, seed, 400, camera);
+  IdentificationProblem p = problemFor(w, observe(w, false, 0.1, static_cast<unsigned>(seed)));
   const CameraModel truth = w.options.camera;
   p.camera.fx *= 1.004;
   p.camera.fy *= 0.997;
-  p.camera.cx += 20;
-  p.camera.cy -= 20;
+  p.camera.cx += shift_px;
+  p.camera.cy -= shift_px;
   IdentificationOptions o = noisyReadings(w, 0.1);
   const IdentificationResult off = identifyKinematics(p, o);
   o.refine_intrinsics = true;
   const IdentificationResult r = identifyKinematics(p, o);
-  ASSERT_TRUE(r.converged) << r.message;
+  EXPECT_TRUE(r.converged) << r.message;
   EXPECT_EQ(r.estimated_count, 28u);
   EXPECT_LT(r.rms_px, off.rms_px);
   const double start[4] = {p.camera.fx, p.camera.fy, p.camera.cx, p.camera.cy};
@@ -449,6 +454,21 @@ TEST(Identification, RefineIntrinsicsRecoversPerturbedIntrinsics) {
     EXPECT_LT(std::abs(got[k] - want[k]), 4 * pk.sigma) << name[k] << " sigma " << pk.sigma;
     EXPECT_LT(std::abs(got[k] - want[k]), 0.25 * std::abs(start[k] - want[k])) << name[k];
   }
+  return r;
+}
+
+TEST(Identification, RefineIntrinsicsRecoversPerturbedIntrinsics) {
+  expectIntrinsicsRecovered(paperBaslerCamera(), 17, 20);
+}
+
+// The same through a 120° fisheye (equidistant) lens: the intrinsics enter the cost through the
+// fisheye projection, so refining them recovers the truth just as with the Brown lens; a cost that
+// ignored the lens model would leave residuals of tens of pixels.
+TEST(Identification, RefineIntrinsicsThroughAFisheyeLens) {
+  const IdentificationResult r = expectIntrinsicsRecovered(test::fisheyeCamera(), 23, 6);
+  EXPECT_EQ(r.camera.lens, LensModel::kFisheye);
+  EXPECT_EQ(r.camera.coefficients(), test::fisheyeCamera().coefficients()) << "only fx, fy, cx, cy are refined";
+  EXPECT_LT(r.rms_px, 0.2) << "0.1 px of noise";
 }
 
 TEST(Identification, CauchyLossDownWeightsAGrosslyWrongSample) {

@@ -15,12 +15,13 @@
 #include "armcal/kinematics/forward_kinematics.hpp"
 #include "armcal/markers/marker_map_texture.hpp"
 #include "armcal/sim/renderer.hpp"
+#include "armcal/core/units.hpp"
 #include "estimation/estimation_study.hpp"
 
 namespace armcal {
 namespace {
 
-constexpr double kDeg = M_PI / 180;
+using armcal::units::kRadPerDeg;
 
 Eigen::VectorXd joints(double a, double b) {
   Eigen::VectorXd q(2);
@@ -29,37 +30,37 @@ Eigen::VectorXd joints(double a, double b) {
 }
 
 TEST(SettleDetector, SettlesAfterTheStableTimeWithoutMovingFlag) {
-  SettleDetector s({0.2 * kDeg, 0.5, 10.0});
+  SettleDetector s({0.2 * kRadPerDeg, 0.5, 10.0});
   s.start(0.0);
   // Moving flag set: never settles while it is.
   EXPECT_EQ(s.update(joints(0, 0), 0.0, true), SettleState::kMoving);
   EXPECT_EQ(s.update(joints(0, 0), 0.6, true), SettleState::kMoving);
   // Flag clear, readings within tolerance: settling until 0.5 s have passed.
   EXPECT_EQ(s.update(joints(0, 0), 0.7, false), SettleState::kSettling);  // the window starts here
-  EXPECT_EQ(s.update(joints(0.1 * kDeg, 0), 0.9, false), SettleState::kSettling);
-  EXPECT_EQ(s.update(joints(0.05 * kDeg, 0.1 * kDeg), 1.1, false), SettleState::kSettling);
+  EXPECT_EQ(s.update(joints(0.1 * kRadPerDeg, 0), 0.9, false), SettleState::kSettling);
+  EXPECT_EQ(s.update(joints(0.05 * kRadPerDeg, 0.1 * kRadPerDeg), 1.1, false), SettleState::kSettling);
   EXPECT_NEAR(s.stillFor(), 0.4, 1e-12);
-  EXPECT_EQ(s.update(joints(0.0, 0.1 * kDeg), 1.2, false), SettleState::kSettled);
+  EXPECT_EQ(s.update(joints(0.0, 0.1 * kRadPerDeg), 1.2, false), SettleState::kSettled);
   EXPECT_NE(s.describe().find("settled"), std::string::npos) << s.describe();
 }
 
 TEST(SettleDetector, ADriftBeyondTheToleranceRestartsTheWindow) {
-  SettleDetector s({0.2 * kDeg, 0.5, 10.0});
+  SettleDetector s({0.2 * kRadPerDeg, 0.5, 10.0});
   s.start(0.0);
   s.update(joints(0, 0), 0.0, false);
   // A slow drift: each step is small, but the spread over the window exceeds the tolerance.
-  EXPECT_EQ(s.update(joints(0, 0.15 * kDeg), 0.2, false), SettleState::kSettling);
-  EXPECT_EQ(s.update(joints(0, 0.3 * kDeg), 0.4, false), SettleState::kMoving);
+  EXPECT_EQ(s.update(joints(0, 0.15 * kRadPerDeg), 0.2, false), SettleState::kSettling);
+  EXPECT_EQ(s.update(joints(0, 0.3 * kRadPerDeg), 0.4, false), SettleState::kMoving);
   EXPECT_NE(s.describe().find("joint 2"), std::string::npos) << s.describe();
-  EXPECT_EQ(s.update(joints(0, 0.3 * kDeg), 0.8, false), SettleState::kSettling);
-  EXPECT_EQ(s.update(joints(0, 0.3 * kDeg), 0.9, false), SettleState::kSettled);
+  EXPECT_EQ(s.update(joints(0, 0.3 * kRadPerDeg), 0.8, false), SettleState::kSettling);
+  EXPECT_EQ(s.update(joints(0, 0.3 * kRadPerDeg), 0.9, false), SettleState::kSettled);
 }
 
 TEST(SettleDetector, TimesOutAndSaysWhy) {
-  SettleDetector s({0.1 * kDeg, 0.5, 2.0});
+  SettleDetector s({0.1 * kRadPerDeg, 0.5, 2.0});
   s.start(10.0);
   SettleState st = SettleState::kMoving;
-  for (int k = 0; k <= 30; ++k) st = s.update(joints(0.3 * kDeg * (k % 2), 0), 10.0 + 0.1 * k, false);
+  for (int k = 0; k <= 30; ++k) st = s.update(joints(0.3 * kRadPerDeg * (k % 2), 0), 10.0 + 0.1 * k, false);
   EXPECT_EQ(st, SettleState::kTimedOut);
   EXPECT_NE(s.describe().find("not settled after 3.0 s"), std::string::npos) << s.describe();
   EXPECT_NE(s.describe().find("joint 1"), std::string::npos) << s.describe();
@@ -109,8 +110,8 @@ TEST(Sharpness, TheLeastBlurredFrameOfAViewIsChosen) {
 }
 
 TEST(SampleChecks, JointsMovedDuringTheExposureAreRejected) {
-  EXPECT_TRUE(jointsUnchanged(joints(0.1, 0.2), joints(0.1, 0.2 + 0.05 * kDeg), 0.1 * kDeg).ok);
-  const CheckVerdict v = jointsUnchanged(joints(0.1, 0.2), joints(0.1, 0.2 + 0.3 * kDeg), 0.1 * kDeg);
+  EXPECT_TRUE(jointsUnchanged(joints(0.1, 0.2), joints(0.1, 0.2 + 0.05 * kRadPerDeg), 0.1 * kRadPerDeg).ok);
+  const CheckVerdict v = jointsUnchanged(joints(0.1, 0.2), joints(0.1, 0.2 + 0.3 * kRadPerDeg), 0.1 * kRadPerDeg);
   EXPECT_FALSE(v.ok);
   EXPECT_NE(v.reason.find("joint 2 moved 0.300 deg"), std::string::npos) << v.reason;
   EXPECT_FALSE(jointsUnchanged(joints(0, 0), Eigen::VectorXd::Zero(3), 1).ok);

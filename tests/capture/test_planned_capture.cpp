@@ -8,13 +8,14 @@
 #include "armcal/capture/manual_capture.hpp"
 #include "armcal/capture/planned_capture.hpp"
 #include "armcal/core/error.hpp"
+#include "armcal/core/units.hpp"
 #include "estimation/estimation_study.hpp"
 #include "support/test_support.hpp"
 
 namespace armcal {
 namespace {
 
-constexpr double kDeg = M_PI / 180;
+using armcal::units::kRadPerDeg;
 
 /// An arm that reaches its goal after `steps_to_settle` reads, with the moving flag up until then.
 /// `jitter_at_read` makes one read report a joint off by 0.5° (a knock during the exposure).
@@ -28,7 +29,7 @@ class FakeArm : public JointDriver {
     if (remaining_ > 0 && --remaining_ == 0) q_ = goal_ + offset_;
     JointReading r;
     r.q = q_;
-    if (reads_ == jitter_at_read_) r.q[1] += 0.5 * kDeg;
+    if (reads_ == jitter_at_read_) r.q[1] += 0.5 * kRadPerDeg;
     r.timestamp_s = t_;
     r.moving = remaining_ > 0;
     return r;
@@ -137,7 +138,7 @@ TEST(PlannedCapture, RejectsAMissedGoalAndAKnockDuringTheExposure) {
   CaptureDataset ds = s.dataset(dir);
   std::vector<CapturePose> one(s.poses.begin(), s.poses.begin() + 1);
   // The arm stops 3° short on joint 3: blocked.
-  arm.offset_[2] = -3 * kDeg;
+  arm.offset_[2] = -3 * kRadPerDeg;
   PlannedCaptureOptions o = fastOptions();
   PlannedCaptureSummary sum = runPlannedCapture(arm, cam, ds, one, o);
   EXPECT_EQ(sum.rejected, 1u);

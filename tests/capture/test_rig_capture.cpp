@@ -18,6 +18,7 @@
 #include "armcal/calibration/dataset.hpp"
 #include "armcal/capture/simulated_rig.hpp"
 #include "armcal/core/atomic_file.hpp"
+#include "armcal/core/units.hpp"
 #include "estimation/estimation_study.hpp"
 #include "support/cli_run.hpp"
 #include "support/test_support.hpp"
@@ -27,7 +28,7 @@ namespace {
 namespace fs = std::filesystem;
 using ::armcal::test::CliRun;
 
-constexpr double kDeg = M_PI / 180;
+using armcal::units::kRadPerDeg;
 
 CliRun armcal(const std::string& args) { return ::armcal::test::runArmcalCli(args); }
 std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
@@ -75,7 +76,7 @@ Accuracy identifyAndEstimate(const fs::path& ds) {
     }
     ++a.held_out;
   }
-  a.joints_rms_deg = n ? std::sqrt(se / static_cast<double>(n)) / kDeg : 1e9;
+  a.joints_rms_deg = n ? std::sqrt(se / static_cast<double>(n)) / kRadPerDeg : 1e9;
   a.z_rms = n ? std::sqrt(sz / static_cast<double>(n)) : 1e9;
   a.joints = n;
   return a;
@@ -133,7 +134,11 @@ TEST(CliCapture, PlannedCaptureOnTheSimulatedRigMatchesSimulate) {
   const fs::path rigdir = root / "rig";
   rig.writeFolder(rigdir, armcal::Overwrite::kRefuse);
   const fs::path cap = root / "cap";
-  const std::string capture = "capture --source " + q(rig.cameraSpec()) + " --joints " + q(rig.jointSpec()) +
+  // The simulated bus answers from a thread of this test process, which a loaded CI machine may not
+  // schedule within the 50 ms a real servo gets (it failed once: "servo 3 did not answer" after 50
+  // samples at load 10); the test gives the bus 400 ms per try, as a user would on a slow USB hub.
+  const std::string joints = rig.jointSpec() + "&timeout_ms=400";
+  const std::string capture = "capture --source " + q(rig.cameraSpec()) + " --joints " + q(joints) +
                               " --joint-map " + q(rigdir / "joint_map.yaml") + " --poses " + q(root / "plan.csv") +
                               " --held-out-poses " + q(root / "held.csv") +
                               " --speed-deg 150 --settle-time 0.25 -o " + q(cap);
@@ -187,7 +192,7 @@ TEST(CliCapture, PlannedCaptureOnTheSimulatedRigMatchesSimulate) {
   ASSERT_EQ(got.samples.size(), 60u) << resumed.output;
   EXPECT_EQ(got.heldOutIndices().size(), 20u);
   EXPECT_EQ(got.camera_source, rig.cameraSpec());
-  EXPECT_EQ(got.joint_source, rig.jointSpec());
+  EXPECT_EQ(got.joint_source, joints);
   for (const auto& smp : got.samples) {
     ASSERT_TRUE(smp.device_timestamp_ns.has_value()) << smp.name;
     EXPECT_GT(*smp.device_timestamp_ns, 0) << smp.name;

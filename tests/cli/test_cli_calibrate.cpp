@@ -9,6 +9,9 @@
 #include <fstream>
 #include <sstream>
 
+#include <opencv2/imgcodecs.hpp>
+
+#include "armcal/camera/calibration.hpp"
 #include "armcal/camera/camera_io.hpp"
 #include "armcal/core/json_document.hpp"
 #include "support/test_support.hpp"
@@ -99,7 +102,7 @@ TEST_F(CliCalibrate, CalibratesRenderedViewsAndRefusesToOverwrite) {
   EXPECT_EQ(doc["views"].size(), 8u);
   EXPECT_TRUE(doc["std_dev"].contains("k3"));
   // The truth files beside the renders agree with the pixel convention and the camera.
-  const auto truth = armcal::readJsonDocument(dir_ / "views" / "view_000.json", "armcal.render_truth", 1);
+  const auto truth = armcal::readJsonDocument(dir_ / "views" / "view_000.json", "armcal.render_truth", 2);
   EXPECT_EQ(truth["points"].size(), 54u);
 
   r = runArmcal(args);  // outputs exist now
@@ -119,6 +122,113 @@ TEST_F(CliCalibrate, CalibratesRenderedViewsAndRefusesToOverwrite) {
              views(dir_ / "views", 1));
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_TRUE(contains(r.output, "--alpha")) << r.output;
+}
+
+// undistort keeps the channels and depth: a colour image comes out in colour, each channel exactly
+// what undistorting that channel alone as a grey image gives; a 16-bit image stays 16-bit; and
+// --output-camera writes the distortion-free camera of the outputs (the K it prints).
+TEST_F(CliCalibrate, UndistortKeepsChannelsAndWritesTheOutputCamera) {
+  const cv::Mat grey = cv::imread((dir_ / "views" / "view_000.png").string(), cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(grey.empty());
+  cv::Mat ramp(grey.size(), CV_8UC1);
+  for (int y = 0; y < ramp.rows; ++y)
+    for (int x = 0; x < ramp.cols; ++x) ramp.at<uchar>(y, x) = static_cast<uchar>((x + 2 * y) % 256);
+  cv::Mat colour, deep;
+  cv::merge(std::vector<cv::Mat>{grey, ramp, 255 - grey}, colour);
+  grey.convertTo(deep, CV_16U, 257.0);
+  fs::create_directories(dir_ / "in");
+  ASSERT_TRUE(cv::imwrite((dir_ / "in" / "colour.png").string(), colour));
+  ASSERT_TRUE(cv::imwrite((dir_ / "in" / "deep.png").string(), deep));
+  std::vector<std::string> channel_files;
+  for (int c = 0; c < 3; ++c) {
+    cv::Mat ch;
+    cv::extractChannel(colour, ch, c);
+    channel_files.push_back((dir_ / "in" / ("ch" + std::to_string(c) + ".png")).string());
+    ASSERT_TRUE(cv::imwrite(channel_files.back(), ch));
+  }
+  const std::string cam = camera_.string(), out = (dir_ / "und").string();
+  CliRun r = runArmcal("undistort --camera " + cam + " --alpha 0.5 --output-camera " + (dir_ / "pinhole.yaml").string() +
+                       " -o " + out + " " + (dir_ / "in" / "colour.png").string() + " " +
+                       (dir_ / "in" / "deep.png").string() + " " + channel_files[0] + " " + channel_files[1] + " " +
+                       channel_files[2]);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const cv::Mat uc = cv::imread(out + "/colour.png", cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(uc.type(), CV_8UC3);
+  for (int c = 0; c < 3; ++c) {
+    cv::Mat got, want = cv::imread(out + "/ch" + std::to_string(c) + ".png", cv::IMREAD_UNCHANGED);
+    cv::extractChannel(uc, got, c);
+    ASSERT_EQ(want.type(), CV_8UC1);
+    EXPECT_EQ(cv::norm(got, want, cv::NORM_INF), 0) << "channel " << c;
+  }
+  EXPECT_EQ(cv::imread(out + "/deep.png", cv::IMREAD_UNCHANGED).type(), CV_16UC1);
+  const armcal::CameraModel pin = armcal::loadCamera(dir_ / "pinhole.yaml");
+  for (double d : pin.dist) EXPECT_EQ(d, 0.0);
+  std::ostringstream k;
+  k << "fx " << pin.fx << "  fy " << pin.fy;
+  EXPECT_TRUE(contains(r.output, k.str())) << r.output << " vs " << k.str();
+  EXPECT_NE(pin.fx, 600.0) << "--alpha 0.5 gives a new K";
+  // The camera output is checked with the others: an existing one is refused before any image.
+  r = runArmcal("undistort --camera " + cam + " --output-camera " + (dir_ / "pinhole.yaml").string() + " -o " +
+                (dir_ / "und2").string() + " " + (dir_ / "in" / "colour.png").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "und2" / "colour.png"));
+  r = runArmcal("undistort --camera " + cam + " --output-camera " + cam + " --force -o " + (dir_ / "und3").string() +
+                " " + (dir_ / "in" / "colour.png").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_EQ(armcal::loadCamera(camera_).fx, 600.0) << "the input camera is never replaced";
+}
+
+// OpenCV's left01-14 (left10 has no full board): `--subpix-window 11` refines as OpenCV's sample
+// does (a fixed 11 px half window) and gives exactly the library's calibration with that window;
+// the default adaptive window gives the library's default one, and the two differ visibly (the
+// figure the user wants to reproduce is OpenCV's published fx ≈ 536).
+TEST(CliCalibrateRealData, SubpixWindowReproducesOpenCVsSample) {
+  ARMCAL_REQUIRE_SHARED_DATA(data);
+  std::vector<fs::path> files;
+  std::string list;
+  for (const char* n : {"01", "02", "03", "04", "05", "06", "07", "08", "09", "11", "12", "13", "14"}) {
+    files.push_back(data / "chessboard-left" / (std::string("left") + n + ".jpg"));
+    list += " " + files.back().string();
+  }
+  const fs::path dir = armcal::test::scratchDir("cli_subpix");
+  const std::string base = " --pattern chessboard --cols 9 --rows 6 --square 0.025 --force";
+  CliRun r = runArmcal("calibrate" + base + " --subpix-window 11 -o " + (dir / "fixed.yaml").string() + list);
+  ASSERT_EQ(r.code, 0) << r.output;
+  r = runArmcal("calibrate" + base + " -o " + (dir / "adaptive.yaml").string() + list);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const armcal::CalibrationPattern pattern = armcal::CalibrationPattern::chessboard(9, 6, 0.025);
+  armcal::CameraCalibrationOptions opt;
+  opt.detector.adaptive_window = false;
+  opt.detector.subpix_half_window = 11;
+  const auto fixed = armcal::calibrateCameraFromViews(armcal::detectPatternInFiles(files, pattern, opt), pattern, opt);
+  opt.detector = armcal::ChessboardDetectorOptions{};
+  const auto adaptive = armcal::calibrateCameraFromViews(armcal::detectPatternInFiles(files, pattern, opt), pattern, opt);
+  const armcal::CameraModel cf = armcal::loadCamera(dir / "fixed.yaml"), ca = armcal::loadCamera(dir / "adaptive.yaml");
+  EXPECT_EQ(cf.fx, fixed.camera.fx);
+  EXPECT_EQ(cf.fy, fixed.camera.fy);
+  EXPECT_EQ(ca.fx, adaptive.camera.fx);
+  EXPECT_NEAR(cf.fx, 536.1, 2.0) << "OpenCV's sample on these images";
+  EXPECT_GT(std::abs(cf.fx - ca.fx), 1.0) << "the window matters on these images";
+  r = runArmcal("calibrate" + base + " --subpix-window -3 -o " + (dir / "bad.yaml").string() + list);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.output, "--subpix-window")) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "bad.yaml"));
+}
+
+// A square of "5" is 5 mm typed as metres: it still calibrates (the intrinsics do not depend on the
+// scale), but says so (above 10 m it is refused outright); 0.025 says nothing.
+TEST_F(CliCalibrate, SquareThatLooksLikeMillimetresIsWarnedAbout) {
+  const std::string rest = " --pattern chessboard --cols 9 --rows 6 -o " + (dir_ / "mm.yaml").string() + " --force" +
+                           views(dir_ / "views", 4);
+  CliRun r = runArmcal("calibrate --square 5" + rest);
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "warning: --square 5 means 5 metres")) << r.output;
+  EXPECT_TRUE(contains(r.output, "5 mm would be 0.005")) << r.output;
+  r = runArmcal("calibrate --square 25" + rest);
+  EXPECT_EQ(r.code, 2) << r.output;
+  r = runArmcal("calibrate --square 0.025" + rest);
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_FALSE(contains(r.output, "warning: --square")) << r.output;
 }
 
 TEST_F(CliCalibrate, BadImagesNameTheFile) {

@@ -175,6 +175,38 @@ TEST_F(CliEstimate, ImagesWithAReadingAndBadInputs) {
   EXPECT_NE(r.err.find("320x240"), std::string::npos) << r.err;
 }
 
+// A camera file without an image size (OpenCV's tutorial files) is refused with the hint, and with
+// --image-size it gives exactly the estimate of the complete file.
+TEST_F(CliEstimate, CameraFileWithoutImageSizeTakesImageSize) {
+  const fs::path dir = test::scratchDir("run");
+  const fs::path sim = *root_ / "sim";
+  std::string text;
+  for (const std::string& l : lines(sim / "camera.yaml")) {
+    if (l.rfind("image_width:", 0) != 0 && l.rfind("image_height:", 0) != 0) text += l + "\n";
+  }
+  ASSERT_EQ(text.find("image_width"), std::string::npos);
+  writeTextAtomically(dir / "nosize.yaml", text, Overwrite::kAllow);
+  const std::string img = "'" + (sim / "images" / sampleImage(1)).string() + "'";
+  const std::string rest = " --robot '" + (sim / "robot_true.yaml").string() + "' --map '" + (sim / "map.yaml").string() +
+                           "' --hand-eye '" + (sim / "truth.yaml").string() + "' " + img;
+  CliRun r = armcal("estimate --camera nosize.yaml" + rest + " --json a.json", dir);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("--image-size WxH"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "a.json"));
+  const std::string size =
+      std::to_string(study_->options.camera.width) + "x" + std::to_string(study_->options.camera.height);
+  r = armcal("estimate --camera nosize.yaml --image-size " + size + rest + " --json a.json", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = armcal("estimate --camera '" + (sim / "camera.yaml").string() + "'" + rest + " --json b.json", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json a = nlohmann::json::parse(readTextFile(dir / "a.json"));
+  const nlohmann::json b = nlohmann::json::parse(readTextFile(dir / "b.json"));
+  EXPECT_EQ(a["estimates"], b["estimates"]);
+  r = armcal("estimate --camera nosize.yaml --image-size 972" + rest, dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--image-size: expected WxH"), std::string::npos) << r.err;
+}
+
 TEST_F(CliEstimate, UnreachablePoseIsReportedWithItsResidual) {
   const fs::path dir = test::scratchDir("run");
   const test::Study& s = *study_;

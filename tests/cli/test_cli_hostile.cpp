@@ -125,6 +125,36 @@ TEST(Hostile, RenderPoseNanAndHugeBlurAreRefused) {
   expectNoInternals(b.out);
 }
 
+TEST(Hostile, ImageFormationOptionsAreCheckedBeforeAnythingIsWritten) {
+  const fs::path dir = test::scratchDir("h");
+  const Result both = armcal("render --random 1 --defocus 2 --motion 3 10 -o v1", dir);
+  EXPECT_EQ(both.code, 2) << both.out;
+  EXPECT_TRUE(has(both.out, "--defocus and --motion: give one of them")) << both.out;
+  EXPECT_FALSE(fs::exists(dir / "v1" / "view_000.png"));
+  const Result gamma = armcal("render --random 1 --gamma 0 -o v2", dir);
+  EXPECT_EQ(gamma.code, 2) << gamma.out;
+  EXPECT_TRUE(has(gamma.out, "--gamma: expected a finite number >= 0.1 and <= 10")) << gamma.out;
+  const Result read = armcal("render --random 1 --read-noise 5 -o v3", dir);
+  EXPECT_EQ(read.code, 2) << read.out;
+  EXPECT_TRUE(has(read.out, "--read-noise: needs --shot-gain")) << read.out;
+  const Result bayer = armcal("render --random 1 --bayer rgbg -o v4", dir);
+  EXPECT_EQ(bayer.code, 2) << bayer.out;
+  EXPECT_TRUE(has(bayer.out, "--bayer")) << bayer.out;
+  const Result jpeg = armcal("simulate --camera-preset paper --map-preset paper_a --poses 3 --jpeg 101 -o sim", dir);
+  EXPECT_EQ(jpeg.code, 2) << jpeg.out;
+  EXPECT_TRUE(has(jpeg.out, "--jpeg: expected a whole number >= 0 and <= 100")) << jpeg.out;
+  EXPECT_FALSE(fs::exists(dir / "sim" / "dataset.yaml"));
+  for (const Result* r : {&both, &gamma, &read, &bayer, &jpeg}) expectNoInternals(r->out);
+  // Accepted: the truth file records the models and the shifted camera.
+  const Result ok = armcal("render --pose 0,0,0,-0.05,-0.07,1.2 --blur 1 --motion 2 30 --bayer rggb --shot-gain 0.05 "
+                           "--gamma 2.2 --jpeg 90 --shift 0.25 -0.5 -o v5", dir);
+  ASSERT_EQ(ok.code, 0) << ok.out;
+  const std::string truth = test::readFile(dir / "v5" / "view_000.json");
+  EXPECT_TRUE(has(truth, "\"format_version\": 2")) << truth.substr(0, 200);
+  EXPECT_TRUE(has(truth, "\"jpeg_quality\": 90"));
+  EXPECT_TRUE(has(truth, "\"cx\": 1239.25")) << truth.substr(0, 600);
+}
+
 TEST(Hostile, PlotArmAzimuthNanIsRefused) {
   const fs::path dir = test::scratchDir("h");
   const Result r = armcal("plot-arm --q \"0 0 0 0 0\" --azimuth nan -o arm.svg", dir);

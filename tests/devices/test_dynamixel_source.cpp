@@ -12,11 +12,12 @@
 #include "armcal/devices/joint_map.hpp"
 #include "armcal/devices/joint_source.hpp"
 #include "armcal/devices/simulated_dynamixel_bus.hpp"
+#include "armcal/core/units.hpp"
 
 namespace {
 
 using namespace armcal;
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+using armcal::units::kRadPerDeg;
 
 // n AX-12A joints, ids 1..n, zero 512, alternating directions, ±150° limits.
 JointMap axMap(int n, const std::string& extra = "") {
@@ -79,7 +80,7 @@ TEST(DynamixelSource, ReadsPositionsInModelUnitsSequentiallyOnAx) {
   ASSERT_EQ(r.q.size(), 5);
   for (int j = 0; j < 5; ++j) {
     const double dir = j % 2 ? -1 : 1;
-    EXPECT_NEAR(r.q[j], dir * (ticks[j] - 512) * 300.0 / 1024 * kDeg, 1e-12) << j;
+    EXPECT_NEAR(r.q[j], dir * (ticks[j] - 512) * 300.0 / 1024 * kRadPerDeg, 1e-12) << j;
     EXPECT_EQ(r.ticks[j], static_cast<std::int64_t>(ticks[j]));
   }
   EXPECT_FALSE(r.moving);
@@ -95,8 +96,8 @@ TEST(DynamixelSource, MovesToGoalsAtTheSetSpeedAndReportsMoving) {
   EXPECT_TRUE(bus.torque(1));
   EXPECT_TRUE(bus.torque(2));
   Eigen::VectorXd goal(2);
-  goal << 30 * kDeg, -20 * kDeg;
-  const double speed = 20 * kDeg;  // rad/s at the joint
+  goal << 30 * kRadPerDeg, -20 * kRadPerDeg;
+  const double speed = 20 * kRadPerDeg;  // rad/s at the joint
   drv->moveTo(goal, speed);
   // Goals in ticks: the inverse of the map (joint 2 turns the other way).
   EXPECT_EQ(bus.goal(1), std::lround(512 + 30.0 * 1024 / 300));
@@ -107,8 +108,8 @@ TEST(DynamixelSource, MovesToGoalsAtTheSetSpeedAndReportsMoving) {
   while (r.moving && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(5)) r = drv->read();
   const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_FALSE(r.moving);
-  EXPECT_NEAR(r.q[0], goal[0], 0.5 * 300.0 / 1024 * kDeg);
-  EXPECT_NEAR(r.q[1], goal[1], 0.5 * 300.0 / 1024 * kDeg);
+  EXPECT_NEAR(r.q[0], goal[0], 0.5 * 300.0 / 1024 * kRadPerDeg);
+  EXPECT_NEAR(r.q[1], goal[1], 0.5 * 300.0 / 1024 * kRadPerDeg);
   // 30° at the speed register's value round(20°/s in rpm / 0.111) × 0.111 rpm × 4 (scale).
   const double rpm = std::round(20.0 / 6.0 / 0.111) * 0.111 * 4.0;
   const double expected_s = (std::lround(512 + 30.0 * 1024 / 300) - 512) / (rpm / 60.0 * 1024 * 360 / 300);
@@ -131,8 +132,8 @@ TEST(DynamixelSource, Protocol2UsesOneSyncReadPerReading) {
   const JointReading r = src->read();
   EXPECT_EQ(bus.instructionCount(dxl::kSyncRead) - before, 1u);
   EXPECT_NEAR(r.q[0], 0.0, 1e-12);
-  EXPECT_NEAR(r.q[1], (1000.0 - 2048) * 360 / 4096 * kDeg, 1e-12);
-  EXPECT_NEAR(r.q[2], -(3000.0 - 2048) * 360 / 4096 * kDeg / 2, 1e-12);
+  EXPECT_NEAR(r.q[1], (1000.0 - 2048) * 360 / 4096 * kRadPerDeg, 1e-12);
+  EXPECT_NEAR(r.q[2], -(3000.0 - 2048) * 360 / 4096 * kRadPerDeg / 2, 1e-12);
 }
 
 TEST(DynamixelSource, XSeriesMovesWithProfileVelocity) {
@@ -142,8 +143,8 @@ TEST(DynamixelSource, XSeriesMovesWithProfileVelocity) {
   auto drv = openJointDriver(spec(bus), xMap(2));
   drv->setTorque(true);
   Eigen::VectorXd goal(2);
-  goal << -45 * kDeg, 20 * kDeg;
-  drv->moveTo(goal, 60 * kDeg);
+  goal << -45 * kRadPerDeg, 20 * kRadPerDeg;
+  drv->moveTo(goal, 60 * kRadPerDeg);
   EXPECT_EQ(bus.goal(1), std::lround(2048 - 45 * 4096 / 360.0));
   EXPECT_EQ(bus.goal(2), std::lround(2048 + 20 * 4096 / 360.0));
   JointReading r = drv->read();
@@ -151,8 +152,8 @@ TEST(DynamixelSource, XSeriesMovesWithProfileVelocity) {
   const auto t0 = std::chrono::steady_clock::now();
   while (r.moving && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(5)) r = drv->read();
   EXPECT_FALSE(r.moving);
-  EXPECT_NEAR(r.q[0], goal[0], 0.5 * 360.0 / 4096 * kDeg);
-  EXPECT_NEAR(r.q[1], goal[1], 0.5 * 360.0 / 4096 * kDeg);
+  EXPECT_NEAR(r.q[0], goal[0], 0.5 * 360.0 / 4096 * kRadPerDeg);
+  EXPECT_NEAR(r.q[1], goal[1], 0.5 * 360.0 / 4096 * kRadPerDeg);
 }
 
 TEST(DynamixelSource, StatusReturnLevels) {
@@ -164,7 +165,7 @@ TEST(DynamixelSource, StatusReturnLevels) {
     auto drv = openJointDriver(spec(bus, "&timeout_ms=40"), axMap(2));
     drv->setTorque(true);
     Eigen::VectorXd q(2);
-    q << 5 * kDeg, 5 * kDeg;
+    q << 5 * kRadPerDeg, 5 * kRadPerDeg;
     for (int i = 0; i < 400 && !bus.torque(2); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
     ASSERT_TRUE(bus.torque(2));  // the unacknowledged torque write has arrived
     const std::size_t writes_before = bus.instructionCount(dxl::kWrite, 2);
@@ -192,7 +193,7 @@ TEST(DynamixelSource, MxInProtocol1UsesOneBulkRead) {
   const std::size_t before = bus.instructionCount(dxl::kBulkRead);
   const JointReading r = src->read();
   EXPECT_EQ(bus.instructionCount(dxl::kBulkRead) - before, 1u);
-  EXPECT_NEAR(r.q[1], (100.0 - 2048) * 360 / 4096 * kDeg, 1e-12);
+  EXPECT_NEAR(r.q[1], (100.0 - 2048) * 360 / 4096 * kRadPerDeg, 1e-12);
   // A bulk read on AX servos is refused up front (they do not answer it).
   SimulatedDynamixelBus ax(axServos({512}));
   EXPECT_NE(errorOf([&] { openJointSource(spec(ax, "&read=bulk"), axMap(1)); }).find("AX servos do not answer"),
@@ -307,7 +308,7 @@ TEST(DynamixelSource, ErrorBitsAreFaults) {
 TEST(DynamixelSource, ReadingsOutsideTheLimitsAreFaults) {
   SimulatedDynamixelBus bus(axServos({512}));
   JointMap map = axMap(1);
-  map.setLimits({-10 * kDeg}, {10 * kDeg}, "robot model");
+  map.setLimits({-10 * kRadPerDeg}, {10 * kRadPerDeg}, "robot model");
   auto src = openJointSource(spec(bus), map);
   EXPECT_TRUE(src->read().faults.empty());
   bus.setPosition(1, 512 + 20 * 1024 / 300.0);
@@ -318,7 +319,7 @@ TEST(DynamixelSource, ReadingsOutsideTheLimitsAreFaults) {
   src.reset();
   auto drv = openJointDriver(spec(bus), map);
   Eigen::VectorXd q(1);
-  q << 15 * kDeg;
+  q << 15 * kRadPerDeg;
   EXPECT_THROW(drv->moveTo(q, 0.5), InputError);
 }
 
@@ -332,7 +333,7 @@ TEST(DynamixelSource, MirroredServosGetMirroredGoalsAndAreCompared) {
   auto drv = openJointDriver(spec(bus), map);
   drv->setTorque(true);
   Eigen::VectorXd q(1);
-  q << 10 * kDeg;
+  q << 10 * kRadPerDeg;
   drv->moveTo(q, 1.0);
   EXPECT_EQ(bus.goal(1), std::lround(512 + 10 * 1024 / 300.0));
   EXPECT_EQ(bus.goal(2), std::lround(512 - 10 * 1024 / 300.0));
@@ -345,16 +346,16 @@ TEST(DynamixelSource, MirroredServosGetMirroredGoalsAndAreCompared) {
 TEST(DynamixelSource, RigHelpersPutTheMapsServosOnTheBus) {
   const JointMap map = loadJointMap(std::string(ARMCAL_SOURCE_DIR) + "/examples/joint_map_reactor.yaml");
   Eigen::VectorXd q(5);
-  q << 10 * kDeg, -35 * kDeg, 80 * kDeg, 0.3, -1.0;
+  q << 10 * kRadPerDeg, -35 * kRadPerDeg, 80 * kRadPerDeg, 0.3, -1.0;
   const auto servos = simulatedServos(map, q);
   ASSERT_EQ(servos.size(), 7u);  // 5 joints, 2 mirrored pairs
   SimulatedDynamixelBus bus(servos);
   EXPECT_LT((simulatedJointAngles(bus, map) - q).cwiseAbs().maxCoeff(), 1e-12);
   auto src = openJointSource(spec(bus), map);
   const JointReading r = src->read();  // quantised to whole ticks: within half a tick
-  EXPECT_LT((r.q - q).cwiseAbs().maxCoeff(), 0.5 * 300.0 / 1024 * kDeg + 1e-12);
+  EXPECT_LT((r.q - q).cwiseAbs().maxCoeff(), 0.5 * 300.0 / 1024 * kRadPerDeg + 1e-12);
   EXPECT_TRUE(r.faults.empty());
-  q[0] = 200 * kDeg;
+  q[0] = 200 * kRadPerDeg;
   EXPECT_THROW(simulatedServos(map, q), InputError);
 }
 

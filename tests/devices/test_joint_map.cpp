@@ -6,11 +6,12 @@
 
 #include "armcal/core/error.hpp"
 #include "armcal/devices/joint_map.hpp"
+#include "armcal/core/units.hpp"
 
 namespace {
 
 using namespace armcal;
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+using armcal::units::kRadPerDeg;
 
 const std::string kHead = "format: armcal.joint_map\nformat_version: 1\n";
 
@@ -35,10 +36,10 @@ TEST(JointMap, Ax12ConversionBothWays) {
   EXPECT_EQ(s.table, DynamixelTable::kClassic);
   // 300/1024 degrees per tick; 512 is zero; 1023 is +149.707°, 0 is −150°.
   EXPECT_DOUBLE_EQ(m.toRadians(0, 512), 0.0);
-  EXPECT_NEAR(m.toRadians(0, 1023), 511.0 * 300.0 / 1024.0 * kDeg, 1e-15);
-  EXPECT_NEAR(m.toRadians(0, 0), -150.0 * kDeg, 1e-15);
+  EXPECT_NEAR(m.toRadians(0, 1023), 511.0 * 300.0 / 1024.0 * kRadPerDeg, 1e-15);
+  EXPECT_NEAR(m.toRadians(0, 0), -150.0 * kRadPerDeg, 1e-15);
   // Direction −1, gear 2: q = −(t − 500.5)·(300/1024)°/2.
-  EXPECT_NEAR(m.toRadians(1, 600), -(600 - 500.5) * 300.0 / 1024.0 / 2.0 * kDeg, 1e-15);
+  EXPECT_NEAR(m.toRadians(1, 600), -(600 - 500.5) * 300.0 / 1024.0 / 2.0 * kRadPerDeg, 1e-15);
   for (double q : {-1.2, -0.3, 0.0, 0.01, 0.9}) {
     for (std::size_t j = 0; j < 2; ++j) EXPECT_NEAR(m.toRadians(j, m.toTicks(j, q)), q, 1e-12) << j << " " << q;
   }
@@ -53,7 +54,7 @@ TEST(JointMap, ReactorExampleLoads) {
   EXPECT_EQ(m.joints[1].servo->mirror_id, 3);
   EXPECT_EQ(m.joints[2].servo->mirror_id, 5);
   EXPECT_EQ(m.joints[4].servo->id, 7);
-  EXPECT_DOUBLE_EQ(m.joints[0].q_min, -150 * kDeg);
+  EXPECT_DOUBLE_EQ(m.joints[0].q_min, -150 * kRadPerDeg);
   EXPECT_DOUBLE_EQ(m.joints[0].servo->mirror_zero_tick, 512);
 }
 
@@ -69,7 +70,7 @@ TEST(JointMap, XSeriesAndMxDefaults) {
   const JointMap m1 = parseJointMap(kHead + "joints:\n  - {id: 1, model: MX-28, zero_tick: 2048, direction: 1}\n", "map.yaml");
   EXPECT_EQ(m1.joints[0].servo->table, DynamixelTable::kClassic);
   EXPECT_EQ(m1.joints[0].servo->ticks, 4096);
-  EXPECT_NEAR(m1.toRadians(0, 3072), 90 * kDeg, 1e-15);
+  EXPECT_NEAR(m1.toRadians(0, 3072), 90 * kRadPerDeg, 1e-15);
 }
 
 TEST(JointMap, FormatRoundTrip) {
@@ -90,7 +91,7 @@ TEST(JointMap, LineFeedMapsNeedNoServo) {
   const JointMap m = parseJointMap(kHead + "joints:\n  - {name: a, limits_deg: [-90, 90]}\n  - {name: b}\n", "map.yaml");
   EXPECT_FALSE(m.allServos());
   EXPECT_FALSE(m.joints[0].servo);
-  EXPECT_DOUBLE_EQ(m.joints[0].q_max, 90 * kDeg);
+  EXPECT_DOUBLE_EQ(m.joints[0].q_max, 90 * kRadPerDeg);
   EXPECT_EQ(plainJointMap(3).size(), 3u);
 }
 

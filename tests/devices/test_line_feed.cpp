@@ -15,12 +15,13 @@
 #include "armcal/devices/joint_map.hpp"
 #include "armcal/devices/joint_source.hpp"
 #include "armcal/devices/line_feed.hpp"
+#include "armcal/core/units.hpp"
 #include "support/test_support.hpp"
 
 namespace {
 
 using namespace armcal;
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+using armcal::units::kRadPerDeg;
 
 std::string writeFeed(const std::string& name, const std::string& text) {
   const auto dir = test::scratchDir(name);
@@ -44,12 +45,12 @@ TEST(LineFeed, FileInDegreesLineByLine) {
   EXPECT_NE(src->description().find("every line"), std::string::npos);
   const JointReading a = src->read();
   EXPECT_DOUBLE_EQ(a.timestamp_s, 0.0);
-  EXPECT_NEAR(a.q[1], -20 * kDeg, 1e-15);
+  EXPECT_NEAR(a.q[1], -20 * kRadPerDeg, 1e-15);
   EXPECT_FALSE(a.moving);
-  EXPECT_NEAR(src->read().q[2], 31 * kDeg, 1e-15);
+  EXPECT_NEAR(src->read().q[2], 31 * kRadPerDeg, 1e-15);
   const JointReading c = src->read();
   EXPECT_DOUBLE_EQ(c.timestamp_s, 0.1);
-  EXPECT_NEAR(c.q[0], 12 * kDeg, 1e-15);
+  EXPECT_NEAR(c.q[0], 12 * kRadPerDeg, 1e-15);
   EXPECT_THROW(src->read(), JointFeedEnded);
 }
 
@@ -88,7 +89,7 @@ TEST(LineFeed, MalformedLinesNameTheLine) {
 
 TEST(LineFeed, LimitsAreFaults) {
   JointMap m = plainJointMap(1);
-  m.setLimits({-10 * kDeg}, {10 * kDeg}, "robot");
+  m.setLimits({-10 * kRadPerDeg}, {10 * kRadPerDeg}, "robot");
   const std::string p = writeFeed("lim.txt", "0 5\n1 20\n");
   auto src = openJointSource("lines:" + p + "?units=deg", m);
   EXPECT_TRUE(src->read().faults.empty());
@@ -212,10 +213,10 @@ TEST(LineFeed, TcpClientOnLoopback) {
   LocalServer server("# units: deg\n0 1 2\n0.5 3 4\n");
   auto src = openJointSource("lines:tcp://127.0.0.1:" + std::to_string(server.port()) + "?mode=next", plainJointMap(2));
   EXPECT_NE(src->description().find("TCP 127.0.0.1:"), std::string::npos);
-  EXPECT_NEAR(src->read().q[1], 2 * kDeg, 1e-15);
+  EXPECT_NEAR(src->read().q[1], 2 * kRadPerDeg, 1e-15);
   const JointReading r = src->read();
   EXPECT_DOUBLE_EQ(r.timestamp_s, 0.5);
-  EXPECT_NEAR(r.q[0], 3 * kDeg, 1e-15);
+  EXPECT_NEAR(r.q[0], 3 * kRadPerDeg, 1e-15);
   EXPECT_THROW(src->read(), JointFeedEnded);
 }
 

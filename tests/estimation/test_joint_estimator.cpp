@@ -13,6 +13,7 @@
 #include "armcal/markers/marker_detector.hpp"
 #include "armcal/core/units.hpp"
 #include "estimation/estimation_study.hpp"
+#include "support/lens_cameras.hpp"
 
 namespace armcal {
 namespace {
@@ -276,6 +277,36 @@ TEST(JointEstimator, AccuracyTargetOnRenderedStudy) {
   EXPECT_LT(rms_est, 0.05);
   EXPECT_LT(rms_est * 1.5, 0.085) << "at least 1.5x finer than the servo's own reading error";
   EXPECT_GE(inside, static_cast<int>(std::ceil(0.99 * n)));
+}
+
+// Through a 120° fisheye (equidistant) lens, rendered by the renderer's fisheye projection: every
+// image gives an `ok` estimate and the truth lies inside 3σ. Treating the lens as a Brown–Conrady
+// lens with the same coefficients (what armcal did before lens models) fails the same images.
+TEST(JointEstimator, RenderedStudyThroughAFisheyeLens) {
+  const test::Study s = test::makeStudy(12, 5, test::fisheyeCamera());
+  CameraOnArm brown = s.truth_setup;
+  brown.camera.lens = LensModel::kBrown;
+  JointErrorTally tally;
+  std::vector<double> brown_best_px;  // per image: the best fit's RMS when the lens is taken as brown
+  for (std::size_t k = 0; k < s.plan.samples.size(); ++k) {
+    const SimulatedSample& sample = s.plan.samples[k];
+    const cv::Mat img = test::renderAt(s, sample.q_true, 300 + k);
+    const MarkerDetections det = detectMapMarkers(img, s.truth_setup.map, s.truth_setup.camera);
+    const JointEstimate e = estimateJoints(det.markers, s.truth_setup, sample.q_read);
+    ASSERT_EQ(e.status, EstimateStatus::kOk) << "sample " << k << ": " << e.message;
+    EXPECT_LT(e.solutions[e.chosen].rms_px, 0.5) << "sample " << k;
+    for (int j = 0; j < 5; ++j) tally.add(e.q[j] - sample.q_true[j], sample.q_read[j] - sample.q_true[j], e.sigma[j]);
+    const JointEstimate b = estimateJoints(det.markers, brown, sample.q_read);
+    double best = 1e3;  // no solution at all: a failure as well
+    for (const JointSolution& sol : b.solutions) best = std::min(best, sol.rms_px);
+    brown_best_px.push_back(best);
+  }
+  std::sort(brown_best_px.begin(), brown_best_px.end());
+  const double brown_median_px = brown_best_px[brown_best_px.size() / 2];
+  std::printf("fisheye: estimate RMS %.4f deg, reading RMS %.4f deg, within 3 sigma %d/%d; as brown: median %.2f px\n",
+              tally.rmsDeg(), tally.readingRmsDeg(), tally.inside, tally.n, brown_median_px);
+  EXPECT_GE(tally.inside, static_cast<int>(std::ceil(0.99 * tally.n)));
+  EXPECT_GT(brown_median_px, 10.0) << "the lens model matters on these images";
 }
 
 }  // namespace

@@ -122,6 +122,32 @@ TEST(MapPose, RejectsOneMisdetectedMarkerAndSurvivesMissingOnes) {
   EXPECT_THROW(estimateMapPose({}, map, cam), NotFoundError);
 }
 
+// Corners seen through a fisheye lens but posed with a pinhole camera that is not that lens: no
+// marker fits any candidate pose, and that is an error, not a map pose resting on no marker (it
+// made the joint estimator run Ceres on zero residuals).
+TEST(MapPose, NoConsistentMarkerIsNotFoundNotAnEmptyPose) {
+  CameraModel fish = paperBaslerCamera();
+  fish.lens = LensModel::kFisheye;
+  fish.fx = fish.fy = 900;
+  fish.dist = {0.02, -0.01, 0.003, -0.0005};
+  CameraModel wrong = fish;
+  wrong.lens = LensModel::kBrown;
+  wrong.dist = {1.5, 0, 0, 0, 0};
+  const MarkerMap map = markerMapPreset("paper_a");
+  std::mt19937_64 rng(8);
+  const Pose truth = randomView(rng, 0.3);
+  auto dets = exactDetections(map, fish, truth, 0, rng);
+  ASSERT_FALSE(dets.empty());
+  EXPECT_NO_THROW(estimateMapPose(dets, map, fish));
+  try {
+    const MapPose mp = estimateMapPose(dets, map, wrong);
+    ADD_FAILURE() << "a map pose resting on " << mp.used_ids.size() << " markers";
+  } catch (const NotFoundError& e) {
+    EXPECT_NE(std::string(e.what()).find("consistent with one map pose"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("lens model"), std::string::npos) << e.what();
+  }
+}
+
 TEST(MapPose, CovarianceMatchesMonteCarlo) {
   const CameraModel cam = paperBaslerCamera();
   const MarkerMap map = markerMapPreset("paper_a");

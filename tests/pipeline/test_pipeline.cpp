@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "armcal/camera/camera_io.hpp"
+#include "armcal/core/atomic_file.hpp"
 #include "armcal/core/error.hpp"
 #include "armcal/core/json_document.hpp"
 #include "armcal/pipeline/demo_study.hpp"
@@ -204,6 +205,18 @@ void reportHasEveryTableAndPlot() {
   const std::string html((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(html.find("<svg"), std::string::npos);
   EXPECT_NE(html.find("data:image/jpeg;base64,"), std::string::npos);  // detection overlays
+  // The verdict comes first, each part graded with its number and thresholds; on this clean
+  // simulated study every part is good.
+  const std::string md = armcal::readTextFile(out / "report.md");
+  const auto verdict = md.find("## 1 Verdict"), summary = md.find("## 2 Summary");
+  ASSERT_NE(verdict, std::string::npos) << md.substr(0, 2000);
+  ASSERT_NE(summary, std::string::npos);
+  const std::string box = md.substr(verdict, summary - verdict);
+  for (const char* part : {"camera: good", "map: good", "kinematics: good", "joints: good"}) {
+    EXPECT_NE(box.find(part), std::string::npos) << part << " in\n" << box;
+  }
+  EXPECT_NE(box.find("good < 0.5 px, poor ≥ 1 px"), std::string::npos) << box;
+  EXPECT_TRUE(fs::exists(out / "tables" / "verdict.csv"));
 }
 
 void rerunReusesEveryStageAndFromRecomputesTheTail() {

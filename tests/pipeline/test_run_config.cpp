@@ -53,6 +53,29 @@ TEST(RunConfig, ResolvesPathsRelativeToTheConfig) {
   EXPECT_LT(c.identification.joint_sigma, 0);  // derived from the dataset
 }
 
+TEST(RunConfig, LensModelAndImageSizeOfTheCamera) {
+  const fs::path d = layout("lens");
+  touch(d / "run.yaml", kHead + "camera:\n  chessboard: {images: [calib/], model: fisheye}\n"
+                                "map: paper_a\nrobot: phantomx_reactor\ndataset: dataset\n");
+  const armcal::RunConfig c = armcal::loadRunConfig(d / "run.yaml");
+  EXPECT_EQ(c.camera.model, armcal::LensModel::kFisheye);
+  EXPECT_FALSE(c.camera.image_size);
+  EXPECT_EQ(c.resolved["camera"]["chessboard"]["model"], "fisheye");
+  touch(d / "run2.yaml", kHead + "camera: {file: camera.yaml, image_size: [640, 480]}\n"
+                                 "map: paper_a\nrobot: phantomx_reactor\ndataset: dataset\n");
+  const armcal::RunConfig f = armcal::loadRunConfig(d / "run2.yaml");
+  ASSERT_TRUE(f.camera.image_size);
+  EXPECT_EQ(*f.camera.image_size, cv::Size(640, 480));
+  EXPECT_EQ(f.camera.model, armcal::LensModel::kBrown);
+  EXPECT_EQ(f.resolved["camera"]["image_size"], nlohmann::json::array({640, 480}));
+  // A config without the new keys resolves as before (the camera stage's hash does not move).
+  touch(d / "run3.yaml", kHead + "camera: {file: camera.yaml}\nmap: paper_a\nrobot: phantomx_reactor\ndataset: dataset\n");
+  const nlohmann::json plain = armcal::loadRunConfig(d / "run3.yaml").resolved["camera"];
+  EXPECT_EQ(plain.size(), 1u) << plain.dump();
+  EXPECT_TRUE(plain.contains("file"));
+  EXPECT_FALSE(armcal::loadRunConfig(d / "run.yaml").resolved["camera"].contains("image_size"));
+}
+
 TEST(RunConfig, ExpandsPatterns) {
   const fs::path d = layout("patterns");
   const auto files = armcal::expandImageList({"calib/a*.png", "calib/b.png"}, d, "here");
@@ -80,6 +103,14 @@ TEST(RunConfig, ErrorsNameTheFileAndTheField) {
   check(kHead + "camera: {chessboard: {images: [calib/b.png]}}\ndataset: dataset\n", "at least 3 chessboard images");
   check(kHead + "camera: {file: camera.yaml}\ndataset: dataset\nidentification: {loss: l2}\n", "field 'loss'");
   check(kHead + "camera: {file: camera.yaml}\ndataset: calib\n", "has no dataset.yaml");
+  check(kHead + "camera: {chessboard: {images: [calib/], model: kannala}}\ndataset: dataset\n",
+        "field 'model': unknown lens model 'kannala'");
+  check(kHead + "camera: {file: camera.yaml, image_size: [640]}\ndataset: dataset\n",
+        "field 'image_size': expected [width, height]");
+  check(kHead + "camera: {file: camera.yaml, image_size: [640, 0]}\ndataset: dataset\n", "1 to 100000 px");
+  check(kHead + "camera: {file: camera.yaml, image_size: [640, wide]}\ndataset: dataset\n", "got 'wide'");
+  check(kHead + "camera: {chessboard: {images: [calib/]}, image_size: [640, 480]}\ndataset: dataset\n",
+        "'image_size' is for a camera 'file'");
   EXPECT_NE(errorOf(d / "absent.yaml").find("not found"), std::string::npos);
 }
 

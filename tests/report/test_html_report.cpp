@@ -1,6 +1,8 @@
 // The HTML/Markdown report: self-contained page, unique ids, TOC anchors, thumbnails, files written.
 #include <gtest/gtest.h>
 
+#include <cstdint>
+
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -17,16 +19,17 @@ using ::armcal::test::readFile;
 
 std::string base64Decode(const std::string& s) {
   std::string out;
-  int val = 0, bits = -8;
+  std::uint32_t val = 0;  // only the low bits matter; unsigned, so the shifts are defined
+  int bits = -8;
   for (char c : s) {
-    int d;
-    if (c >= 'A' && c <= 'Z') d = c - 'A';
-    else if (c >= 'a' && c <= 'z') d = c - 'a' + 26;
-    else if (c >= '0' && c <= '9') d = c - '0' + 52;
+    std::uint32_t d;
+    if (c >= 'A' && c <= 'Z') d = static_cast<std::uint32_t>(c - 'A');
+    else if (c >= 'a' && c <= 'z') d = static_cast<std::uint32_t>(c - 'a' + 26);
+    else if (c >= '0' && c <= '9') d = static_cast<std::uint32_t>(c - '0' + 52);
     else if (c == '+') d = 62;
     else if (c == '/') d = 63;
     else break;  // '=' padding
-    val = (val << 6) | d;
+    val = ((val << 6) | d) & 0xFFFFFFu;
     bits += 6;
     if (bits >= 0) {
       out += static_cast<char>((val >> bits) & 0xFF);
@@ -100,7 +103,7 @@ TEST(HtmlReport, PageIsSelfContainedWithUniqueIds) {
   // The CSV download link carries exactly the table's CSV.
   const auto csv_links = attrValues(html, "href=\"data:text/csv;charset=utf-8;base64,");
   ASSERT_EQ(csv_links.size(), 3u);
-  EXPECT_EQ(base64Decode(csv_links[0]).substr(0, 48), "parameter,estimate [px],\u03c3 [px],truth [px]\nfx,75");
+  EXPECT_EQ(base64Decode(csv_links[0]).substr(0, 53), "parameter,estimate [px],sigma [px],truth [px]\nfx,7566");
 }
 
 TEST(HtmlReport, ThumbnailIsADownscaledJpegOfTheImage) {
@@ -138,7 +141,7 @@ TEST(HtmlReport, WritesTheFolderAndRefusesToOverwrite) {
   // html, md, xlsx, 3 csv, 7 × (svg + png), 3 jpg.
   EXPECT_EQ(written.size(), 2u + 1u + 3u + 14u + 3u);
   for (const auto& p : written) EXPECT_GT(std::filesystem::file_size(p), 0u) << p;
-  EXPECT_EQ(readFile(dir / "tables" / "intrinsics.csv").substr(0, 46), "parameter,estimate [px],\u03c3 [px],truth [px]\nfx,");
+  EXPECT_EQ(readFile(dir / "tables" / "intrinsics.csv").substr(0, 49), "parameter,estimate [px],sigma [px],truth [px]\nfx,");
   EXPECT_EQ(readFile(dir / "tables" / "dh.csv").substr(0, 5), "joint");
   EXPECT_TRUE(std::filesystem::exists(dir / "tables" / "summary.csv"));  // stem from the title
   const cv::Mat png = cv::imread((dir / "plots" / "reprojection.png").string());

@@ -117,6 +117,9 @@ TEST(Workbook, SheetNamesFollowExcelRules) {
   EXPECT_NE(n1, n2);
   EXPECT_EQ(n2.substr(n2.size() - 4), " (2)");
   EXPECT_EQ(armcal::excelSheetName("intrinsics", {"Intrinsics"}), "intrinsics (2)");  // case-insensitive
+  // Cut at a word boundary, not mid-word.
+  EXPECT_EQ(armcal::excelSheetName("Distances between neighbouring marker centres", {}), "Distances between neighbouring");
+  EXPECT_EQ(armcal::excelSheetName("Supercalifragilisticexpialidocious words", {}), "Supercalifragilisticexpialidoci");
   // UTF-8 is cut on code points: 40 × "σ" (2 bytes each) → 31 code points, 62 bytes.
   std::string sigmas;
   for (int i = 0; i < 40; ++i) sigmas += "\u03c3";

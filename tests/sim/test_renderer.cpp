@@ -11,6 +11,7 @@
 #include "armcal/sim/render_truth.hpp"
 #include "armcal/sim/renderer.hpp"
 #include "armcal/sim/view_poses.hpp"
+#include "support/pinhole_camera.hpp"
 #include "support/test_support.hpp"
 
 using namespace armcal;
@@ -28,15 +29,7 @@ class HalfPlane : public PlanarTexture {
   double edge_x_, slope_;
 };
 
-CameraModel pinhole(int w, int h, double f) {
-  CameraModel c;
-  c.width = w;
-  c.height = h;
-  c.fx = c.fy = f;
-  c.cx = (w - 1) / 2.0;
-  c.cy = (h - 1) / 2.0;
-  return c;
-}
+CameraModel pinhole(int w, int h, double f) { return test::pinholeCamera(w, h, f); }
 
 Pose poseAt(double roll, double pitch, double yaw, const Eigen::Vector3d& t) {
   Pose p = Pose::Identity();

@@ -13,6 +13,8 @@
 
 #include <Eigen/Core>
 #include <filesystem>
+#include <opencv2/core/types.hpp>
+#include <optional>
 #include <string>
 
 #include "armcal/camera/camera_model.hpp"
@@ -40,10 +42,11 @@ struct CameraOnArm {
 /// Loads a setup: `robot` is a preset name, a robot YAML file or a URDF (chain from link `base`
 /// to link `tip`, see robotModelByName), `camera` a camera file, `map` a map file or a preset name
 /// (paper_a, ...), `hand_eye` a file with ee_T_cam and base_T_map (loadHandEye; its
-/// model_covariance is kept). Errors name the file and the field.
+/// model_covariance is kept), `image_size` the image size (px) of a camera file without one
+/// (loadCamera). Errors name the file and the field.
 CameraOnArm loadCameraOnArm(const std::string& robot, const std::filesystem::path& camera, const std::string& map,
                             const std::filesystem::path& hand_eye, const std::string& base = "",
-                            const std::string& tip = "");
+                            const std::string& tip = "", const std::optional<cv::Size>& image_size = std::nullopt);
 
 /// cam_T_map(q) = (base_T_ee(q) · ee_T_cam)⁻¹ · base_T_map.
 Pose camTMapAt(const CameraOnArm& setup, const Eigen::VectorXd& q);

@@ -7,6 +7,7 @@
 // writeAtomically, so a failed write never leaves a partial image.
 //
 //   cv::Mat gray = armcal::readGrayImage("left01.jpg");                 // CV_8UC1
+//   cv::Mat bgr = armcal::readImage("left01.jpg", armcal::ImageChannels::kAsStored);
 //   armcal::writeImage("out/view_000.png", gray, armcal::Overwrite::kRefuse);
 #pragma once
 
@@ -16,6 +17,16 @@
 #include "armcal/core/atomic_file.hpp"
 
 namespace armcal {
+
+/// How readImage decodes the pixels.
+enum class ImageChannels {
+  kGray,      ///< 8-bit grey: colour images are converted (what detection and calibration use).
+  kAsStored,  ///< Grey or BGR as stored, 8 or 16 bits (alpha dropped): what `undistort` keeps.
+};
+
+/// Reads an image, checked as readGrayImage checks it, decoded as `channels` says. EXIF
+/// orientation is applied in both modes, so both give the same geometry.
+cv::Mat readImage(const std::filesystem::path& path, ImageChannels channels);
 
 /// Reads an image as 8-bit grey (colour images are converted). Throws InputError
 /// "<file>: <problem>" when the file is missing, not a regular file, unreadable, empty, truncated

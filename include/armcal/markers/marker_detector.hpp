@@ -169,7 +169,8 @@ MarkerDetections detectMapMarkers(const cv::Mat& image, const MarkerMap& map, co
                                   const std::vector<MarkerHint>& hints = {});
 
 /// Predicted corners of every map marker that projects inside the image at `cam_T_map` (the
-/// previous frame's pose, or a pose predicted from the arm's kinematics).
+/// previous frame's pose, or a pose predicted from the arm's kinematics) with its printed face
+/// toward the camera (markers of a 3-D map facing away are left out; occlusion is not modelled).
 std::vector<MarkerHint> predictMarkerHints(const MarkerMap& map, const CameraModel& camera,
                                            const Pose& cam_T_map);
 

@@ -1,10 +1,14 @@
 // armcal/markers/marker_map.hpp — a marker map: which ArUco markers are printed where.
 //
-// A map is a set of square ArUco markers of one dictionary placed on a flat sheet. Each marker is
-// placed by its centre (x, y) in the map frame and an in-plane rotation ψ about the map's z axis:
-// map_T_marker = Trans(x, y, 0)·Rz(ψ) (docs/conventions.md, "Markers"). The map file format is
-// docs/formats/marker_map.md; the paper's three maps are presets. Everything is in metres and
-// radians once loaded, whatever `units:` the file declared.
+// A map is a set of square ArUco markers of one dictionary. In the simplest map they are printed on
+// one flat sheet: each marker is placed by its centre (x, y) in the map frame and an in-plane
+// rotation ψ about the map's z axis, map_T_marker = Trans(x, y, 0)·Rz(ψ) (docs/conventions.md,
+// "Markers"). A 3-D map (format version 2) also has *sheets*: flat layouts of markers, each with
+// its own pose map_T_sheet (the faces of a box, a sheet on a wall), and markers placed alone by a
+// full pose (a sheet of one marker at its origin). Then map_T_marker = map_T_sheet·Trans(x, y, 0)·
+// Rz(ψ) with (x, y, ψ) in the sheet's frame. The map file format is docs/formats/marker_map.md; the
+// paper's three maps are presets. Everything is in metres and radians once loaded, whatever
+// `units:` the file declared.
 //
 // A marker of side s drawn from a dictionary of n×n data bits is an (n+2)×(n+2) grid of square
 // cells of side s/(n+2): the outer ring of cells is black (the border), the inner n×n cells are
@@ -32,9 +36,19 @@ namespace armcal {
 /// One marker of a map.
 struct MarkerPlacement {
   int id = 0;            ///< Marker id in the map's dictionary.
-  double x = 0, y = 0;   ///< Centre in the map frame, metres.
-  double rotation = 0;   ///< In-plane rotation ψ about map z, radians (counter-clockwise).
+  double x = 0, y = 0;   ///< Centre in its sheet's frame (the map frame when sheet = -1), metres.
+  double rotation = 0;   ///< In-plane rotation ψ about the sheet's z, radians (counter-clockwise).
   double size = 0;       ///< Side length of the black square, metres.
+  int sheet = -1;        ///< Index into MarkerMap::sheets; -1: the map's own plane (z = 0 of `map`).
+};
+
+/// A flat sheet of a 3-D map: its markers' (x, y, rotation) are in the sheet's frame (x right, y up,
+/// z out of the printed face, like the map frame of a flat map).
+struct MarkerSheet {
+  /// Sheet name, unique in the map; empty for a marker placed alone by its full pose (a sheet of
+  /// that one marker at the sheet's origin, written back as the marker's pose).
+  std::string name;
+  Pose map_T_sheet = Pose::Identity();  ///< The sheet's pose in the map frame (metres).
 };
 
 /// A printed ArUco marker map.
@@ -43,23 +57,38 @@ struct MarkerMap {
   std::string dictionary_name;                 ///< "DICT_6X6_250" or the custom dictionary file.
   cv::Ptr<cv::aruco::Dictionary> dictionary;   ///< The dictionary's bit patterns.
   std::vector<MarkerPlacement> markers;        ///< The markers, in file order.
+  /// The sheets of a 3-D map (empty for a flat map: every marker on the map's plane).
+  std::vector<MarkerSheet> sheets;
   /// Absolute path of a custom dictionary file; empty for an OpenCV predefined dictionary.
   std::filesystem::path dictionary_file;
 
   /// Index of marker `id` in `markers`, or -1 when the map has no such marker.
   int indexOf(int id) const;
-  /// map_T_marker of markers[index].
+  /// map_T_marker of markers[index] (through its sheet's pose).
   Pose mapTMarker(std::size_t index) const;
+  /// map_T_sheet of sheet `sheet` (index into `sheets`); identity for -1 (the map's plane).
+  Pose mapTSheet(int sheet) const;
+  /// True when every marker lies in the map's plane z = 0 facing +z (a flat map: every sheet, if
+  /// any, is a pose in that plane), so the map can be printed as one sheet.
+  bool isFlat() const;
+  /// The flat layout of one sheet as a map of its own (frame = the sheet's frame; -1: the markers
+  /// on the map's plane). Same name suffixed by the sheet's, same dictionary; not validated.
+  MarkerMap sheetMap(int sheet) const;
   /// The 4 corners of markers[index] in the map frame (conventions' corner order), metres.
   std::array<Eigen::Vector3d, 4> cornersInMap(std::size_t index) const;
   /// Throws InputError naming `where` for: no markers, duplicate ids, ids outside the dictionary,
-  /// non-positive sizes, overlapping markers.
+  /// non-positive sizes, overlapping markers on one sheet, markers of different sheets whose
+  /// centres coincide, sheet indices out of range, duplicate sheet names, non-rigid sheet poses.
   void validate(const std::string& where) const;
 
   /// Side of one bit cell of markers[index] (size / (markerSize + 2)), metres.
   double cellSize(std::size_t index) const;
-  /// Axis-aligned bounding box of all marker squares in the map frame, metres (empty map: empty box).
-  Eigen::AlignedBox2d extent() const;
+  /// Axis-aligned bounding box of the marker squares of one sheet in that sheet's frame (-1: the
+  /// markers on the map's plane; a flat map without sheets: all of them), metres; empty box when
+  /// the sheet has no markers.
+  Eigen::AlignedBox2d extent(int sheet = -1) const;
+  /// Axis-aligned bounding box of every marker corner in the map frame, metres.
+  Eigen::AlignedBox3d extent3d() const;
 };
 
 /// Two neighbouring markers of a map and the true distance between their centres — the truth the
@@ -72,8 +101,9 @@ struct MarkerNeighbour {
 };
 
 /// For every marker, its nearest neighbour to the right in the same row and its nearest neighbour
-/// below in the same column (a row/column is "same" when the centres differ by less than half a
-/// marker side across it). Sorted horizontal first, then by id_a.
+/// below in the same column of the same sheet (a row/column is "same" when the centres differ by
+/// less than half a marker side across it; distances in the sheet's frame). Sorted horizontal
+/// first, then by id_a.
 std::vector<MarkerNeighbour> markerNeighbours(const MarkerMap& map);
 
 /// Loads a map file (YAML, docs/formats/marker_map.md); errors name the file and the field.
@@ -86,8 +116,9 @@ MarkerMap loadMarkerMap(const std::filesystem::path& path);
 MarkerMap parseMarkerMap(const std::string& yaml_text, const std::string& where,
                          const std::filesystem::path& base_dir);
 
-/// The map file text (format armcal.marker_map, version 1, metres/radians) that saveMarkerMap
-/// writes; a custom dictionary is referenced relative to `out_dir` when possible.
+/// The map file text (format armcal.marker_map, metres/radians) that saveMarkerMap writes: version
+/// 1 for a flat map without sheets (readable by older armcal), version 2 otherwise; a custom
+/// dictionary is referenced relative to `out_dir` when possible.
 std::string markerMapYaml(const MarkerMap& map, const std::filesystem::path& out_dir);
 
 /// Writes a map file atomically (same format as loadMarkerMap reads).

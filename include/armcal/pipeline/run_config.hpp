@@ -24,9 +24,12 @@
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <opencv2/core/types.hpp>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "armcal/camera/camera_model.hpp"
 
 namespace armcal {
 
@@ -43,6 +46,10 @@ struct RunCameraConfig {
   int cols = 6;           ///< Inner corners along a row. Default 6 (the paper's 7 × 9 squares).
   int rows = 8;           ///< Inner corners along a column. Default 8.
   double square = 0.020;  ///< Square side, metres. Default 0.020.
+  /// Lens model to calibrate (`chessboard.model`: brown, rational, rational+prism, fisheye). Default brown.
+  LensModel model = LensModel::kBrown;
+  /// Image size (px) of a camera `file` without one (`image_size: [W, H]`, OpenCV's tutorial files).
+  std::optional<cv::Size> image_size;
   /// A known camera to compare the calibration with (simulation truth); empty when none.
   std::filesystem::path truth_file;
   /// True when the camera is calibrated from chessboard images.

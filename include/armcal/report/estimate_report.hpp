@@ -75,4 +75,19 @@ nlohmann::json estimatesJson(const RobotModel& model, const std::vector<Estimate
 /// (estimate − truth) when known, mean σ, and the share within 3σ of the truth.
 Table estimateSummaryTable(const RobotModel& model, const std::vector<EstimateRecord>& records, AngleUnit unit);
 
+/// The records' accuracy pooled over all joints (the one-line summaries of `armcal run`'s estimate
+/// stage; estimateSummaryTable gives it per joint). Revolute differences wrapped into (−π, π].
+struct EstimateAccuracy {
+  std::size_t ok = 0;               ///< Records with status ok.
+  std::size_t reading_values = 0;   ///< Joint values of ok records compared with a reading.
+  double rms_vs_reading = 0;        ///< RMS of (estimate − reading) [rad; m prismatic], 0 without.
+  std::size_t truth_values = 0;     ///< Joint values of ok records compared with the truth.
+  double rms_vs_truth = 0;          ///< RMS of (estimate − truth), 0 without a truth.
+  double rms_reading_vs_truth = 0;  ///< RMS of (reading − truth): the readings' own error, 0 without.
+  double percent_within_3sigma = 0; ///< Share of joint values with |estimate − truth| ≤ 3σ [%].
+};
+
+/// EstimateAccuracy of `records`.
+EstimateAccuracy estimateAccuracy(const RobotModel& model, const std::vector<EstimateRecord>& records);
+
 }  // namespace armcal

@@ -76,6 +76,10 @@ std::string identificationSummaryText(const IdentificationReport& report);
 /// The cross-validation line ("5-fold cross-validation: …"), empty when none ran.
 std::string crossValidationText(const CrossValidation& cv);
 
+/// The hand-eye starts as JSON: per method its validity, consistency (rms_position_m,
+/// rms_rotation_rad) and ee_T_cam, base_T_map (row-major 4×4) — identification.json's "hand_eye"
+/// and the `fk` stage's "methods" of `armcal run`.
+nlohmann::json handEyeMethodsJson(const HandEyeResult& hand_eye);
 /// identification.yaml: format, robot file, ee_T_cam, base_T_map, model_covariance.
 std::string identificationYaml(const IdentificationReport& report);
 /// identification.json (format armcal.identification, version kIdentificationFormatVersion).

@@ -52,7 +52,10 @@ class Table {
 
   /// Aligned plain text for a terminal (title, header, rule, rows, notes).
   std::string toText() const;
-  /// RFC 4180 CSV: one header line, numbers at full precision (17 significant digits).
+  /// RFC 4180 CSV: one header line, numbers at full precision (17 significant digits). armcal's
+  /// symbols are spelt in ASCII (σ → sigma, Δ → d, θ → theta, − → -, → → ->, ≥ → >=, ...) so that
+  /// Excel on Windows reads the file; text that is still not ASCII (the user's file names) makes the
+  /// file start with a UTF-8 byte-order mark.
   std::string toCsv() const;
   /// GitHub-flavoured Markdown table with the title as a heading.
   std::string toMarkdown() const;

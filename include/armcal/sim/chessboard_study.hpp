@@ -46,7 +46,7 @@ struct ChessboardStudyOptions {
 
 /// Outcome of a study.
 struct ChessboardStudyResult {
-  CameraModel truth;                       ///< The camera the views were rendered with.
+  CameraModel truth;                       ///< The camera the views follow (renderedCamera: with a shift, its principal point moved).
   CameraCalibrationResult calibration;     ///< What calibration recovered, with its report.
   std::vector<Pose> cam_T_target;          ///< True pose of every view.
   std::vector<std::string> image_files;    ///< Written images (empty without output_dir).

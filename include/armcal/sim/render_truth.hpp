@@ -12,7 +12,7 @@
 //   unfolded  — the distortion model is one-to-one there (unproject(q_px) gives the point back),
 //               so the renderer drew it where q_px says;
 //   visible   — all four.
-// The JSON file (docs/formats/render_truth.md, format "armcal.render_truth", version 1) carries the
+// The JSON file (docs/formats/render_truth.md, format "armcal.render_truth", version 2) carries the
 // camera, the pose, the render options and every point.
 //
 //   armcal::RenderTruth truth = armcal::computeRenderTruth(cam, cam_T_target, board.corners());
@@ -69,7 +69,7 @@ RenderTruth computeRenderTruth(const CameraModel& camera, const Pose& cam_T_targ
                                const std::vector<Eigen::Vector3d>& target_p,
                                const std::vector<int>& ids = {}, PrintedFace face = PrintedFace::kNegativeZ);
 
-/// The truth as a JSON document (format "armcal.render_truth", version 1).
+/// The truth as a JSON document (format "armcal.render_truth", version 2).
 nlohmann::json renderTruthJson(const RenderTruth& truth);
 
 /// Writes renderTruthJson(truth) atomically.

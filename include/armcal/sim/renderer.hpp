@@ -14,11 +14,18 @@
 //      axis-aligned edge is placed to 1/N² px) and averaged; uniform pixels take the centre value. A straight
 //      edge that crosses a pixel always separates its corners, so no edge is missed; features much
 //      smaller than a pixel may be.
-//   3. photometry: grey = black_level + (white_level − black_level)·reflectance; `background` grey
-//      outside the sheet and where rays miss the plane.
-//   4. optics and sensor: Gaussian blur of σ = blur_sigma_px, then additive Gaussian noise of
-//      σ = noise_sigma grey levels from a seeded generator (same seed → same image), rounded and
-//      clipped to 8 bits.
+//   3. photometry: linear grey = black_level + (white_level − black_level)·reflectance;
+//      `background` grey outside the sheet and where rays miss the plane.
+//   4. image formation (each model in its own header, all off by default; in this order):
+//      Gaussian blur of σ = blur_sigma_px, then a further PSF `psf` (defocus disk, linear motion;
+//      psf.hpp); vignetting (vignetting.hpp); the Bayer mosaic's channel gains (color_filter.hpp);
+//      Poisson shot + read noise in electrons (shot_noise.hpp); additive Gaussian noise of
+//      σ = noise_sigma grey levels from a seeded generator (same seed → same image); the sensor's
+//      transfer curve (gain, offset, gamma, saturation; sensor_response.hpp); rounding and clipping
+//      to 8 bits; demosaicing to grey (color_filter.hpp); JPEG at a quality (jpeg_compression.hpp).
+//      `sampling` and `raster_texel_m` choose how step 2 reads the texture (texture_sampling.hpp);
+//      `shift_u_px`, `shift_v_px` move the whole image (renderedCamera()).
+//   With the defaults the output is bit-identical to the renderer before these models existed.
 //
 // Rows are traced on all cores (armcal::parallelFor). A 2430×1984 frame of the paper's camera
 // renders in well under a second on one core. The ground truth for a render (every requested 3-D
@@ -40,10 +47,18 @@
 #include <cstdint>
 #include <opencv2/core.hpp>
 #include <string>
+#include <vector>
 
 #include "armcal/camera/camera_model.hpp"
 #include "armcal/core/transform.hpp"
+#include "armcal/sim/color_filter.hpp"
+#include "armcal/sim/jpeg_compression.hpp"
 #include "armcal/sim/planar_texture.hpp"
+#include "armcal/sim/psf.hpp"
+#include "armcal/sim/sensor_response.hpp"
+#include "armcal/sim/shot_noise.hpp"
+#include "armcal/sim/texture_sampling.hpp"
+#include "armcal/sim/vignetting.hpp"
 
 namespace armcal {
 
@@ -57,17 +72,54 @@ struct RenderOptions {
   std::uint64_t noise_seed = 1;  ///< Seed of the noise generator. Default 1.
   int edge_samples = 16;       ///< N of the N×N (sheared) supersampling grid in edge pixels (1–64). Default 16.
   int threads = 0;             ///< Worker threads; 0 = armcal::defaultThreadCount(). Default 0.
+  TextureSampling sampling = TextureSampling::kAdaptiveArea;  ///< Rays per pixel (texture_sampling.hpp). Default area.
+  double raster_texel_m = 0;   ///< > 0: read the texture from a raster of this texel size, metres (bilinear); 0 = exact. Default 0.
+  PointSpreadFunction psf;     ///< A PSF applied after the Gaussian blur (disk, motion, another Gaussian). Default none.
+  Vignetting vignetting;       ///< Radial fall-off of the irradiance. Default none.
+  ColorFilter bayer;           ///< Bayer mosaic + demosaic to grey. Default none (monochrome).
+  ShotNoise shot_noise;        ///< Poisson shot noise + read noise, electrons. Default none.
+  SensorResponse response;     ///< Gain, offset, gamma, saturation. Default identity.
+  JpegCompression jpeg;        ///< JPEG round trip at a quality. Default none.
+  double shift_u_px = 0;       ///< Whole-image shift along +u, px (|shift| ≤ 10): content at q appears at q + shift. Default 0.
+  double shift_v_px = 0;       ///< Whole-image shift along +v, px. Default 0.
 
   /// False with a reason in `*error` when a value is out of range (levels outside 0–255, negative
-  /// σ, edge_samples outside 1–64).
+  /// σ, edge_samples outside 1–64, a model's own range).
   bool isValid(std::string* error) const;
+  /// True when every image-formation model beyond blur and noise is at its default (the render is
+  /// the renderer's original one).
+  bool isPlain() const;
 };
 
+/// The camera whose projection a render with `options` follows: `camera` with its principal point
+/// moved by the whole-image shift (cx + shift_u_px, cy + shift_v_px). Use it for the render's ground
+/// truth (computeRenderTruth); without a shift it is `camera`.
+CameraModel renderedCamera(const CameraModel& camera, const RenderOptions& options);
+
 /// Renders `texture` seen by `camera` at `cam_T_target` (maps target-frame points to the camera
-/// frame, metres). Returns a camera.height × camera.width CV_8UC1 image. Throws InputError when
-/// the options or the camera are invalid.
+/// frame, metres). Returns a camera.height × camera.width CV_8UC1 image (a Bayer render is
+/// demosaiced and converted to grey). Throws InputError when the options or the camera are invalid.
 cv::Mat renderPlanarTarget(const CameraModel& camera, const PlanarTexture& texture,
                            const Pose& cam_T_target, const RenderOptions& options = {});
+
+/// One flat textured sheet of a scene and its pose.
+struct ScenePlane {
+  const PlanarTexture* texture = nullptr;  ///< The sheet's texture (not owned; must outlive the call).
+  Pose cam_T_plane = Pose::Identity();     ///< Maps the texture's frame (its z = 0 plane) to the camera frame.
+  /// True: the texture shows from both sides (a sheet hanging free). False: it is printed on the
+  /// +z face of an opaque body; seen from −z it is a blank sheet of `background` grey that still
+  /// hides what lies behind it.
+  bool double_sided = true;
+};
+
+/// Renders several flat sheets at once (a box's faces, sheets on a wall): as renderPlanarTarget,
+/// but each sample of a pixel shows the nearest sheet whose rectangle its ray meets, so sheets
+/// occlude each other correctly (depth carried across a pixel to first order); the optics and sensor
+/// models of `options` apply as for one sheet, texture sampling must be the default. A double-sided sheet
+/// is drawn from both sides. With one sheet the image equals renderPlanarTarget's bit for bit. Throws
+/// InputError for invalid options or camera, or a plane without a texture.
+cv::Mat renderPlanarScene(const CameraModel& camera, const std::vector<ScenePlane>& planes,
+                          const RenderOptions& options = {});
 
 /// Pixel rectangle [x0, x1) × [y0, y1) the renderer traces for this view (the sheet's projected
 /// bounding box plus a margin, clipped to the image; the whole image when the sheet crosses the

@@ -1,0 +1,51 @@
+// armcal/report/detection_report.hpp — the armcal.detections file and console lines of map
+// detections.
+//
+// One writer for what `armcal detect` (and `armcal validate`, which prints the same line per
+// image) reports about each image: the console line (markers found, camera position and distance
+// in the map frame, reprojection RMS, markers dropped or rejected, foreign ids) and the JSON of
+// docs/formats/detections.md (format armcal.detections, version kDetectionsFormatVersion).
+//
+//   const armcal::MapDetection d = armcal::detectMapWithPose(gray, map, camera);
+//   std::cout << armcal::mapDetectionText("img.png", d, map) << "\n";
+//   armcal::DetectionsDocument doc{"cam.yaml", "paper_a", &map, "edges", 2.0, {{"img.png", d}}, {}};
+//   armcal::writeJsonAtomically("det.json", armcal::detectionsJson(doc), armcal::Overwrite::kRefuse);
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "armcal/markers/map_detection.hpp"
+#include "armcal/markers/marker_map.hpp"
+
+namespace armcal {
+
+/// Version of the armcal.detections format written here.
+inline constexpr int kDetectionsFormatVersion = 1;
+
+/// Everything an armcal.detections file holds.
+struct DetectionsDocument {
+  std::string camera_file;     ///< The camera file as given.
+  std::string map_source;      ///< The map file or preset name as given.
+  const MarkerMap* map = nullptr;  ///< The map (name, dictionary, marker count); required.
+  std::string refinement;      ///< Corner refinement used ("edges", "subpix", "none").
+  double outlier_px = 0;       ///< The map pose's outlier threshold, px.
+  std::vector<std::pair<std::string, MapDetection>> images;  ///< (file, result) in input order.
+  std::vector<std::string> images_without_map;               ///< Files without a marker of the map.
+};
+
+/// The console text of one image: "FILE: n/N markers of map NAME, camera at (x, y, z) cm in the
+/// map frame, distance d cm, reprojection RMS r px, max m px", then one indented line per marker
+/// rejected from the map pose, dropped detection and the ignored foreign ids. No final newline.
+std::string mapDetectionText(const std::string& file, const MapDetection& d, const MarkerMap& map);
+
+/// One entry of "images" (docs/formats/detections.md): status, search, markers with both IPPE
+/// poses, dropped detections, foreign ids and cam_T_map (null without a pose).
+nlohmann::json mapDetectionJson(const std::string& file, const MapDetection& d);
+
+/// The whole armcal.detections document.
+nlohmann::json detectionsJson(const DetectionsDocument& doc);
+
+}  // namespace armcal

@@ -1,0 +1,68 @@
+// The armcal.detections writer: statuses, the map pose block and the console line, from
+// hand-made detections (every expected value is stated here, not taken from the writer).
+#include <gtest/gtest.h>
+
+#include "armcal/report/detection_report.hpp"
+
+namespace armcal {
+namespace {
+
+MarkerDetection oneMarker(int id) {
+  MarkerDetection m;
+  m.id = id;
+  m.corners_px = {Eigen::Vector2d(10, 20), Eigen::Vector2d(30, 20), Eigen::Vector2d(30, 40), Eigen::Vector2d(10, 40)};
+  m.pose.cam_T_marker[0] = m.pose.cam_T_marker[1] = Pose::Identity();
+  m.pose.cam_T_marker[0].translation() = Eigen::Vector3d(0, 0, 2);
+  m.pose.cam_T_marker[1].translation() = Eigen::Vector3d(0, 0, 2);
+  return m;
+}
+
+TEST(DetectionReport, StatusesPoseBlockAndConsoleLine) {
+  const MarkerMap map = markerMapPreset("paper_a");
+  MapDetection none;
+  const nlohmann::json jn = mapDetectionJson("a.png", none);
+  EXPECT_EQ(jn.at("status"), "map_not_found");
+  EXPECT_TRUE(jn.at("cam_T_map").is_null());
+  EXPECT_FALSE(jn.contains("map_pose_error"));
+  EXPECT_EQ(mapDetectionText("a.png", none, map), "a.png: 0/" + std::to_string(map.markers.size()) +
+                                                        " markers of map " + map.name);
+
+  MapDetection failed;
+  failed.detections.markers.push_back(oneMarker(map.markers[0].id));
+  failed.map_pose_error = "did not converge";
+  const nlohmann::json jf = mapDetectionJson("b.png", failed);
+  EXPECT_EQ(jf.at("status"), "no_map_pose");
+  EXPECT_EQ(jf.at("map_pose_error"), "did not converge");
+  EXPECT_EQ(jf.at("markers").size(), 1u);
+  EXPECT_EQ(jf.at("markers")[0].at("corners_px")[2], nlohmann::json({30.0, 40.0}));
+  // The camera 2 m in front of the marker: the marker sees it at (0, 0, −2).
+  EXPECT_EQ(jf.at("markers")[0].at("marker_p_cam"), nlohmann::json({0.0, 0.0, -2.0}));
+  EXPECT_NE(mapDetectionText("b.png", failed, map).find(", no map pose: did not converge"), std::string::npos);
+
+  MapDetection ok = failed;
+  ok.map_pose_error.clear();
+  MapPose mp;
+  mp.cam_T_map = Pose::Identity();
+  mp.cam_T_map.translation() = Eigen::Vector3d(0.1, -0.2, 1.5);
+  mp.map_p_cam = Eigen::Vector3d(0.3, 0.4, 1.2);  // distance 1.3 m
+  mp.rms_px = 0.25;
+  ok.map_pose = mp;
+  const nlohmann::json jo = mapDetectionJson("c.png", ok);
+  EXPECT_EQ(jo.at("status"), "ok");
+  const nlohmann::json& p = jo.at("cam_T_map");
+  EXPECT_EQ(p.at("matrix"), nlohmann::json({1.0, 0.0, 0.0, 0.1, 0.0, 1.0, 0.0, -0.2, 0.0, 0.0, 1.0, 1.5, 0.0, 0.0, 0.0, 1.0}));
+  EXPECT_DOUBLE_EQ(p.at("distance_m").get<double>(), 1.3);
+  EXPECT_NE(mapDetectionText("c.png", ok, map).find("camera at (30.00, 40.00, 120.00) cm in the map frame, distance 130.00 cm"),
+            std::string::npos);
+
+  DetectionsDocument doc{"cam.yaml", "paper_a", &map, "edges", 2.0, {{"a.png", none}, {"c.png", ok}}, {"a.png"}};
+  const nlohmann::json all = detectionsJson(doc);
+  EXPECT_EQ(all.at("format"), "armcal.detections");
+  EXPECT_EQ(all.at("format_version"), kDetectionsFormatVersion);
+  EXPECT_EQ(all.at("map").at("dictionary"), map.dictionary_name);
+  EXPECT_EQ(all.at("images").size(), 2u);
+  EXPECT_EQ(all.at("images_without_map"), nlohmann::json({"a.png"}));
+}
+
+}  // namespace
+}  // namespace armcal
