@@ -13,6 +13,9 @@
 #include "armcal/core/plausibility.hpp"
 #include "armcal/calibration/identification_truth.hpp"
 #include "armcal/camera/image_file.hpp"
+#include "armcal/calibration/map_observation.hpp"
+#include "armcal/markers/map_pose.hpp"
+#include "armcal/markers/marker_detector.hpp"
 #include "armcal/kinematics/forward_kinematics.hpp"
 #include "armcal/report/identification_report.hpp"
 #include "armcal/core/units.hpp"
@@ -101,7 +104,8 @@ armcal::IdentificationOptions identificationOptions(const Options& o, const armc
   return opt;
 }
 
-// 1. Detect the map in every image.
+// 1. Detect the map in every image: the corners of the markers its robust map pose rests on, as the
+// run's poses and identify stages take them.
 SeenSamples detectSamples(const Inputs& in) {
   using namespace armcal;
   SeenSamples out;
@@ -109,14 +113,25 @@ SeenSamples detectSamples(const Inputs& in) {
     const auto& s = in.ds.samples[i];
     if (cli::interrupted()) throw Error("interrupted", ExitCode::kInterrupted);
     const cv::Mat img = readGrayImage(in.ds.resolve(s.image));
-    MapObservation obs = observeMap(img, in.map, in.camera);
+    const MarkerDetections d = detectMapMarkers(img, in.map, in.camera);
+    std::optional<MapPose> pose;
+    std::string pose_error;
+    if (!d.markers.empty()) {
+      try {
+        pose = estimateMapPose(d.markers, in.map, in.camera);
+      } catch (const Error& e) {
+        pose_error = e.what();
+      }
+    }
     cli::printProgress("detect", i + 1, in.ds.samples.size(), s.image.string());
-    if (obs.markers() < 2) {
-      out.skipped.emplace_back(s.name, obs.markers() == 0 ? "no map marker in view" : "only 1 marker in view (need 2)");
+    const std::string skip = identificationSkipReason(d.markers.size(), pose_error, pose ? pose->used_ids.size() : 0);
+    if (!skip.empty()) {
+      out.skipped.emplace_back(s.name, skip);
       continue;
     }
-    Seen seen{i, {s.name, Eigen::Map<const Eigen::VectorXd>(s.q.data(), static_cast<Eigen::Index>(s.q.size())), obs},
-              estimateCamTMap(obs, in.camera)};
+    Seen seen{i, {s.name, Eigen::Map<const Eigen::VectorXd>(s.q.data(), static_cast<Eigen::Index>(s.q.size())),
+                  observationOfUsedMarkers(d.markers, in.map, pose->used_ids)},
+              pose->cam_T_map};
     (s.held_out ? out.held : out.cal).push_back(std::move(seen));
   }
   return out;
@@ -132,30 +147,21 @@ armcal::HandEyeResult initialHandEye(const armcal::RobotModel& nominal, const st
   return armcal::solveHandEye(base_T_ee, cam_T_map);
 }
 
-// 5. Validation: camera pose of the nominal vs calibrated model at the readings.
-armcal::IdentificationValidation validate(const Inputs& in, const SeenSamples& seen,
-                                          const armcal::IdentificationProblem& problem,
-                                          const armcal::IdentificationResult& r) {
-  using namespace armcal;
-  const auto& held = seen.held;
-  const bool use_truth = in.have_truth && !held.empty() && std::all_of(held.begin(), held.end(), [&](const Seen& s) {
-                           return in.ds.samples[s.index].base_T_cam_true.has_value();
-                         });
-  const std::vector<Seen>& val = held.empty() ? seen.cal : held;
-  std::vector<Eigen::VectorXd> qv;
-  std::vector<Pose> ref;
-  for (const auto& s : val) {
-    qv.push_back(s.sample.q);
-    ref.push_back(use_truth ? in.truth.base_T_map.inverse() * *in.ds.samples[s.index].base_T_cam_true
-                            : s.cam_T_map.inverse());
+// 5. Every sample that shows the map, in dataset order, for the validation (identification_report.hpp).
+std::vector<armcal::ComparedSample> comparedSamples(const Inputs& in, const SeenSamples& seen) {
+  std::vector<const Seen*> all;
+  for (const auto* list : {&seen.cal, &seen.held}) {
+    for (const Seen& s : *list) all.push_back(&s);
   }
-  IdentificationValidation v;
-  v.held_out = !held.empty();
-  v.reference = use_truth ? "truth" : "vision (PnP map_T_cam)";
-  v.nominal = predictionErrors(in.nominal, problem.ee_T_cam, problem.base_T_map, qv, ref);
-  v.calibrated = predictionErrors(r.model, r.ee_T_cam, r.base_T_map, qv, ref);
-  if (use_truth) v.true_model = predictionErrors(in.truth_robot, in.truth.ee_T_cam, in.truth.base_T_map, qv, ref);
-  return v;
+  std::sort(all.begin(), all.end(), [](const Seen* a, const Seen* b) { return a->index < b->index; });
+  std::vector<armcal::ComparedSample> out;
+  for (const Seen* s : all) {
+    armcal::ComparedSample c{s->sample, in.ds.samples[s->index].held_out, s->cam_T_map.inverse(), std::nullopt};
+    const auto& truth_pose = in.ds.samples[s->index].base_T_cam_true;
+    if (in.have_truth && truth_pose) c.map_T_cam_true = in.truth.base_T_map.inverse() * *truth_pose;
+    out.push_back(std::move(c));
+  }
+  return out;
 }
 
 int run(const Options& o) {
@@ -232,7 +238,9 @@ int run(const Options& o) {
     std::cout << crossValidationText(rep.cross_validation);
   }
 
-  rep.validation = validate(in, seen, problem, r);
+  std::optional<IdentificationTrueSetup> true_setup;
+  if (in.have_truth) true_setup = IdentificationTrueSetup{in.truth, in.truth_robot};
+  compareIdentification(rep, problem, comparedSamples(in, seen), true_setup);
   std::cout << identificationValidationTable(rep.validation).toText() << "\n";
 
   // 6. Outputs.

@@ -53,15 +53,7 @@ int run(const Options& o) {
     }
   }
   if (!o.json.empty()) {
-    nlohmann::json doc = jsonDocument("armcal.validation", 1);
-    doc["camera_file"] = o.run.camera_file;
-    doc["map"] = {{"name", run.map.name}, {"source", o.run.map_file}};
-    doc["images"] = o.run.images;
-    doc["images_without_map"] = run.without_map;
-    doc.update(validationSummaryJson(v));
-    nlohmann::json tj = nlohmann::json::array();
-    for (const auto& t : tables) tj.push_back(t.toJson());
-    doc["tables"] = tj;
+    const nlohmann::json doc = validationJson(v, imgs, run.map.name, {o.run.camera_file, o.run.map_file});
     writeJsonAtomically(o.json, doc, policy);
     std::cout << "wrote " << o.json << "\n";
   }
@@ -84,7 +76,7 @@ const bool registered = armcal::cli::registerCommand(
           "Formats: docs/formats/validation.md.");
       armcal::cli::addMarkerRunOptions(app, o->run);
       app.add_option("--csv", o->csv_dir, "Write the three tables as CSV into DIR");
-      app.add_option("--json", o->json, "Write the validation as JSON (armcal.validation v1)");
+      app.add_option("--json", o->json, "Write the validation as JSON (armcal.validation v2)");
       app.add_option("--true-distance", o->true_distance,
                      "Measured distance from the camera to the map origin, metres (for the distance error)");
       return [o]() { return run(*o); };

@@ -1640,6 +1640,9 @@ def estimate_marker_pose(corners_px: numpy.typing.NDArray[numpy.float64], side: 
 def identification_reprojection_rms(robot: RobotModel, camera: CameraModel, ee_T_cam: numpy.typing.NDArray[numpy.float64], base_T_map: numpy.typing.NDArray[numpy.float64], samples: List[IdentificationSample]) -> float:
     """RMS reprojection error (px) of samples under a model (e.g. held-out samples)."""
 
+def identification_skip_reason(markers_detected: int, pose_error: str, markers_used: int) -> str:
+    """Why `armcal identify` leaves a sample out ("" when it fits it): no marker, no map pose, fewer than 2 markers used."""
+
 def identify_kinematics(problem: IdentificationProblem, options: Optional[IdentificationOptions] = ...) -> IdentificationResult:
     """Solves the identification (DH corrections, ee_T_cam, base_T_map[, intrinsics]) on every corner's pixel. InputError on inconsistent input; a solver that does not converge is reported in `converged`."""
 
@@ -1693,6 +1696,9 @@ def marker_map_yaml(map: MarkerMap, out_dir: os.PathLike = ...) -> str:
 
 def marker_neighbours(map: MarkerMap) -> List[MarkerNeighbour]:
     """For every marker its nearest neighbour to the right and below, with the true distances (paper Table 2)."""
+
+def observation_of_used_markers(markers: List[MarkerDetection], map: MarkerMap, used_ids: List[int]) -> MapObservation:
+    """The corners of the markers a map pose rests on (MapPose.used_ids), paired with their map positions: what `armcal identify` fits."""
 
 def observe_map(image: numpy.typing.NDArray[Any], map: MarkerMap, camera: CameraModel) -> MapObservation:
     """Detects the map's markers (default detector) and pairs each corner with its map position."""

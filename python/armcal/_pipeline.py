@@ -159,12 +159,16 @@ def identify(dataset: Union[PathLike, _core.Dataset],
     skipped: List[Tuple[str, str]] = []
     for i, s in enumerate(ds.samples):
         gray = _core.read_gray_image(os.fspath(ds.resolve(s.image)))
-        obs = _core.observe_map(gray, map_, camera)
-        if obs.markers() < 2:
-            skipped.append((s.name, "no map marker in view" if obs.markers() == 0 else "only 1 marker in view (need 2)"))
+        # The corners of the markers the robust map pose rests on, as `armcal identify` takes them.
+        det = _core.detect(gray, camera, map_)
+        pose = det.map_pose
+        skip = _core.identification_skip_reason(len(det.markers), det.map_pose_error if pose is None else "",
+                                                len(pose.used_ids) if pose is not None else 0)
+        if skip:
+            skipped.append((s.name, skip))
             continue
-        seen = (i, _core.IdentificationSample(s.name, np.asarray(s.q, dtype=np.float64), obs),
-                _core.estimate_cam_T_map(obs, camera))
+        obs = _core.observation_of_used_markers(det.markers, map_, pose.used_ids)
+        seen = (i, _core.IdentificationSample(s.name, np.asarray(s.q, dtype=np.float64), obs), pose.cam_T_map)
         (held if s.held_out else cal).append(seen)
     if len(cal) < 3:
         raise _core.InputError(f"{ds.folder}: only {len(cal)} calibration samples show the map; at least 3 are needed")

@@ -125,6 +125,11 @@ void bindCalibration(pyb::module_& m) {
         "Detects the map's markers (default detector) and pairs each corner with its map position.");
   m.def("estimate_cam_T_map", &estimateCamTMap, "observation"_a, "camera"_a,
         "cam_T_map from all observed corners (planar PnP + LM). NotFoundError below 4 corners.");
+  m.def("observation_of_used_markers", &observationOfUsedMarkers, "markers"_a, "map"_a, "used_ids"_a,
+        "The corners of the markers a map pose rests on (MapPose.used_ids), paired with their map positions: "
+        "what `armcal identify` fits.");
+  m.def("identification_skip_reason", &identificationSkipReason, "markers_detected"_a, "pose_error"_a, "markers_used"_a,
+        "Why `armcal identify` leaves a sample out (\"\" when it fits it): no marker, no map pose, fewer than 2 markers used.");
 
   pyb::class_<HandEyeSolution>(m, "HandEyeSolution", "One method's solution of AX = ZB.")
       .def_readonly("method", &HandEyeSolution::method, "\"SHAH\", \"LI\", \"TSAI\", \"PARK\", \"HORAUD\", \"ANDREFF\", \"DANIILIDIS\".")

@@ -40,6 +40,30 @@ MapObservation observeMap(const cv::Mat& image, const MarkerMap& map, const Came
   return obs;
 }
 
+MapObservation observationOfUsedMarkers(const std::vector<MarkerDetection>& markers, const MarkerMap& map,
+                                        const std::vector<int>& used_ids) {
+  MapObservation obs;
+  for (const auto& m : markers) {
+    const int idx = map.indexOf(m.id);
+    if (idx < 0 || std::find(used_ids.begin(), used_ids.end(), m.id) == used_ids.end()) continue;
+    const auto map_corners = map.cornersInMap(static_cast<std::size_t>(idx));
+    obs.marker_ids.push_back(m.id);
+    for (int j = 0; j < 4; ++j) {
+      obs.map_p.push_back(map_corners[j]);
+      obs.q_px.push_back(m.corners_px[j]);
+    }
+  }
+  return obs;
+}
+
+std::string identificationSkipReason(std::size_t markers_detected, const std::string& pose_error,
+                                     std::size_t markers_used) {
+  if (markers_detected == 0) return "no map marker in view";
+  if (!pose_error.empty()) return "no map pose: " + pose_error;
+  if (markers_used < 2) return "only 1 marker in view (need 2)";
+  return {};
+}
+
 Pose estimateCamTMap(const MapObservation& obs, const CameraModel& camera) {
   if (obs.q_px.size() < 4) {
     throw NotFoundError("estimateCamTMap: need at least one marker (4 corners), got " +

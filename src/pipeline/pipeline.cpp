@@ -54,7 +54,13 @@ Eigen::VectorXd vectorFromJson(const nlohmann::json& j) {
   return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
 Pose poseFromJson(const nlohmann::json& j, const std::string& what) {
-  return poseFromRowMajor(j.get<std::vector<double>>(), what);
+  // Checked as a rigid transform, then taken bit for bit: the stage wrote it from a Pose, and the
+  // later stages compute with exactly the pose the command line's path would (no re-orthonormalising).
+  const Eigen::Matrix4d M = matrixFromRowMajor(j.get<std::vector<double>>(), what);
+  (void)poseFromMatrix(M, what);
+  Pose T = Pose::Identity();
+  T.matrix() = M;
+  return T;
 }
 
 }  // namespace pipeline_detail
@@ -284,6 +290,13 @@ PipelineResult runPipeline(const RunConfig& config, const PipelineOptions& optio
     const std::string input_hash = stageInputHash(c, def, outputs, dataset_hash);
     StageOutcome outcome;
     outcome.name = def.name;
+    if (const int v = storedStampVersion(dir); v != 0 && v != kStageStampVersion && !forced && !options.force) {
+      throw InputError("stage '" + def.name + "': " + (dir / "stamp.json").string() + " is a stage record of version " +
+                       std::to_string(v) + ", made by another armcal (this one reads version " +
+                       std::to_string(kStageStampVersion) +
+                       ": the validate and identify stages write validation.json and identification.json instead of "
+                       "result.json); its results are not read. Pass --force to recompute them, or choose another -o folder");
+    }
     if (!forced && stampIsFresh(dir, input_hash)) {
       const auto stamp = readStageStamp(dir);
       outputs[def.name] = stamp->outputHash();

@@ -7,10 +7,13 @@
 
 #include "armcal/calibration/dataset.hpp"
 #include "armcal/core/error.hpp"
+#include "armcal/core/json_document.hpp"
 #include "armcal/calibration/hand_eye_file.hpp"
 #include "armcal/kinematics/forward_kinematics.hpp"
 #include "armcal/report/html_report.hpp"
+#include "armcal/report/identification_report.hpp"
 #include "armcal/report/plot3d.hpp"
+#include "armcal/report/validation_report.hpp"
 #include "armcal/report/verdict.hpp"
 #include "armcal/pipeline/stage_stamp.hpp"
 #include "armcal/core/units.hpp"
@@ -84,8 +87,9 @@ std::vector<PartVerdict> verdicts(const json& cam, const json& val, const json& 
   const double worst = std::max(val.at("horizontal").at("percent_error").get<double>(),
                                 val.at("vertical").at("percent_error").get<double>());
   v.push_back(graded("map", std::abs(worst), kMapDistancePercent, "marker distances off by " + fmt("%.2f %%", worst)));
-  const double cal_mm = id.at("calibrated_vs_vision").at("mean_position_m").get<double>() * kMmPerM;
-  const double nom_mm = id.at("nominal_vs_vision").at("mean_position_m").get<double>() * kMmPerM;
+  const json& vision = id.at("sample_errors").at("vision");
+  const double cal_mm = vision.at("calibrated").at("position_mean_m").get<double>() * kMmPerM;
+  const double nom_mm = vision.at("nominal").at("position_mean_m").get<double>() * kMmPerM;
   v.push_back(graded("kinematics", id.at("converged").get<bool>() ? cal_mm : std::nan(""), kKinematicsPositionMm,
                      "camera position model vs vision " + fmt("%.2f mm", cal_mm) + " mean (nominal model " +
                          fmt("%.2f mm", nom_mm) + ")"));
@@ -208,16 +212,17 @@ void cameraSection(Report& rep, const json& cam) {
   rep.table(vt, "chessboard_views");
 }
 
-void validationSection(Report& rep, const json& val, const fs::path& vdir) {
+void validationSection(Report& rep, const Context& c, const json& val, const fs::path& vdir) {
   rep.section("Map validation (paper Tables 1–3)");
   rep.paragraph("Each marker's pose is estimated on its own (IPPE); the camera's position and orientation in each "
                 "marker's frame follow from eq. 14 (P_c = −Rᵀt, R_c = Rᵀ). Distances between neighbouring marker centres "
-                "measured that way are compared with the printed map. Images: " + val.at("source").get<std::string>() + ".");
+                "measured that way are compared with the printed map. Images: " +
+                std::string(c.cfg.validation.images.empty() ? "dataset" : "validation images") + ".");
   // Table 1 as in the paper: the first image's markers (every image's rows are in
-  // stages/validate/result.json).
+  // stages/validate/validation.json).
   const json& markers = val.at("markers");
   const std::string first_image = markers.empty() ? std::string() : markers.front().at("image").get<std::string>();
-  Table t1("Camera w.r.t. each marker in " + first_image + " (the paper's Table 1)");
+  Table t1("Camera w.r.t. each marker in " + fs::path(first_image).filename().string() + " (the paper's Table 1)");
   t1.addColumn("id").addColumn("X_i", "cm", 2).addColumn("Y_i", "cm", 2).addColumn("Z_i", "cm", 2);
   t1.addColumn("X_c", "cm", 2).addColumn("Y_c", "cm", 2).addColumn("Z_c", "cm", 2);
   t1.addColumn("α_c", "deg", 2).addColumn("β_c", "deg", 2).addColumn("γ_c", "deg", 2);
@@ -228,7 +233,7 @@ void validationSection(Report& rep, const json& val, const fs::path& vdir) {
     t1.addRow({static_cast<double>(m.at("id").get<int>()), a.x(), a.y(), a.z(), b.x(), b.y(), b.z(), r.x(), r.y(), r.z()});
   }
   t1.addNote("(X_i, Y_i, Z_i): marker centre in the camera frame; (X_c, Y_c, Z_c) = −Rᵀt: camera in the marker frame; "
-             "α, β, γ: roll, pitch, yaw of R_c = Rᵀ (eq. 14). All images: stages/validate/result.json.");
+             "α, β, γ: roll, pitch, yaw of R_c = Rᵀ (eq. 14). All images: stages/validate/validation.json.");
   std::map<std::string, std::pair<double, int>> per_pair;
   std::map<std::string, double> pair_truth, pair_sq;
   std::map<std::string, bool> pair_horizontal;
@@ -253,7 +258,7 @@ void validationSection(Report& rep, const json& val, const fs::path& vdir) {
                (mean - tru) * kCm, 100 * (mean - tru) / tru});
   }
   t2.addNote("Each measurement is |t_a − t_b| of two single-marker poses in one image; every measurement: "
-             "stages/validate/result.json.");
+             "stages/validate/validation.json.");
   Table t3("Marker distances against the printed map (the paper's Table 3)");
   t3.addColumn("reading").addColumn("horizontal", "cm", 4).addColumn("vertical", "cm", 4).addColumn("map distance", "cm", 3);
   const json &h = val.at("horizontal"), &w = val.at("vertical"), &d = val.at("distance");
@@ -285,13 +290,15 @@ void validationSection(Report& rep, const json& val, const fs::path& vdir) {
   rep.table(t2, "table2_neighbour_distances");
   rep.table(t1, "table1_marker_poses");
   bool first = true;
-  for (const auto& im : val.at("images")) {
-    if (!im.contains("overlay")) continue;
-    const cv::Mat img = cv::imread((vdir / im.at("overlay").get<std::string>()).string(), cv::IMREAD_COLOR);
+  for (const auto& im : val.at("image_results")) {
+    const fs::path image = im.at("image").get<std::string>();
+    const fs::path overlay = vdir / validationOverlayName(image.string());
+    if (!fs::exists(overlay)) continue;  // the stage draws the first report_thumbnails images with markers
+    const cv::Mat img = cv::imread(overlay.string(), cv::IMREAD_COLOR);
     if (img.empty()) continue;
     if (first) rep.subsection("Detections"), first = false;
-    rep.image(img, "overlay_" + fs::path(im.at("image").get<std::string>()).stem().string(),
-              im.at("image").get<std::string>() + ": " + std::to_string(im.at("markers").get<int>()) +
+    rep.image(img, "overlay_" + image.stem().string(),
+              image.filename().string() + ": " + std::to_string(im.at("markers").get<int>()) +
                   " markers; map axes x red, y green, z blue");
   }
 }
@@ -346,37 +353,39 @@ void identificationSection(Report& rep, const Context& c, const json& id, const 
   rep.section("Kinematic identification");
   rep.paragraph("One least-squares problem over every corner of every fitted sample estimates the DH parameters, the camera "
                 "mount ee_T_cam and the map placement base_T_map (Ceres, " + c.cfg.identification.loss +
-                " loss; joint reading noise σ " + fmt("%.3f deg", id.at("joint_sigma").get<double>() * kDegPerRad) +
+                " loss; joint reading noise σ " + fmt("%.3f deg", id.at("joint_sigma_rad").get<double>() * kDegPerRad) +
                 "). Parameters that the camera cannot tell apart are held at their nominal values and named with the ones "
                 "that absorb them.");
-  const json& nv = id.at("nominal_vs_vision");
-  const json& cv_ = id.at("calibrated_vs_vision");
+  const json& nv = id.at("sample_errors").at("vision").at("nominal");
+  const json& cv_ = id.at("sample_errors").at("vision").at("calibrated");
   rep.callout(Callout::kSuccess,
               "Camera position predicted by the model vs measured by vision: mean " +
-                  fmt("%.2f mm", cv_.at("mean_position_m").get<double>() * kMmPerM) + " calibrated, " +
-                  fmt("%.2f mm", nv.at("mean_position_m").get<double>() * kMmPerM) + " nominal. Reprojection RMS " +
+                  fmt("%.2f mm", cv_.at("position_mean_m").get<double>() * kMmPerM) + " calibrated, " +
+                  fmt("%.2f mm", nv.at("position_mean_m").get<double>() * kMmPerM) + " nominal. Reprojection RMS " +
                   fmt("%.3f px", id.at("rms_px").get<double>()) + " (start " +
                   fmt("%.2f px", id.at("initial_rms_px").get<double>()) + ").");
   Table s("Identification summary");
   s.addColumn("quantity").addColumn("nominal", "", 3).addColumn("calibrated", "", 3);
   s.addRow({std::string("reprojection RMS [px]"), id.at("initial_rms_px").get<double>(), id.at("rms_px").get<double>()});
-  if (id.contains("held_out_rms_px")) {
-    s.addRow({std::string("held-out reprojection RMS [px]"), id.at("held_out_rms_px_nominal").get<double>(),
-              id.at("held_out_rms_px").get<double>()});
+  if (id.contains("held_out_reprojection")) {
+    const json& h = id.at("held_out_reprojection");
+    s.addRow({std::string("held-out reprojection RMS [px]"), h.at("nominal_px").get<double>(),
+              h.at("calibrated_px").get<double>()});
   }
-  s.addRow({std::string("camera position vs vision, mean [mm]"), nv.at("mean_position_m").get<double>() * kMmPerM,
-            cv_.at("mean_position_m").get<double>() * kMmPerM});
-  s.addRow({std::string("camera position vs vision, max [mm]"), nv.at("max_position_m").get<double>() * kMmPerM,
-            cv_.at("max_position_m").get<double>() * kMmPerM});
-  s.addRow({std::string("camera rotation vs vision, mean [deg]"), nv.at("mean_rotation_rad").get<double>() * kDegPerRad,
-            cv_.at("mean_rotation_rad").get<double>() * kDegPerRad});
-  if (id.contains("calibrated_vs_truth")) {
-    s.addRow({std::string("camera position vs truth, mean [mm]"), id.at("nominal_vs_truth").at("mean_position_m").get<double>() * kMmPerM,
-              id.at("calibrated_vs_truth").at("mean_position_m").get<double>() * kMmPerM});
+  s.addRow({std::string("camera position vs vision, mean [mm]"), nv.at("position_mean_m").get<double>() * kMmPerM,
+            cv_.at("position_mean_m").get<double>() * kMmPerM});
+  s.addRow({std::string("camera position vs vision, max [mm]"), nv.at("position_max_m").get<double>() * kMmPerM,
+            cv_.at("position_max_m").get<double>() * kMmPerM});
+  s.addRow({std::string("camera rotation vs vision, mean [deg]"), nv.at("rotation_mean_rad").get<double>() * kDegPerRad,
+            cv_.at("rotation_mean_rad").get<double>() * kDegPerRad});
+  if (id.at("sample_errors").contains("truth")) {
+    const json& tr = id.at("sample_errors").at("truth");
+    s.addRow({std::string("camera position vs truth, mean [mm]"), tr.at("nominal").at("position_mean_m").get<double>() * kMmPerM,
+              tr.at("calibrated").at("position_mean_m").get<double>() * kMmPerM});
     s.addNote("Truth from the simulation; the joint-reading quantisation alone leaves " +
-              fmt("%.2f mm", id.at("truth_floor_mean_m").get<double>() * kMmPerM) + " (the floor no calibration can beat).");
+              fmt("%.2f mm", tr.at("floor_mean_m").get<double>() * kMmPerM) + " (the floor no calibration can beat).");
   }
-  if (id.contains("held_out_rms_px")) {
+  if (id.contains("held_out_reprojection")) {
     s.addNote("Held-out reprojection RMS evaluates each held-out image at its joint *readings*, so it includes the "
               "reading quantisation (a 0.1° joint error moves a narrow-field image by many pixels); the fitted RMS does "
               "not, since the fit estimates the true angles (errors in variables).");
@@ -683,9 +692,12 @@ void estimationSection(Report& rep, const Context& c, const json& est) {
 }  // namespace
 
 StageRun runReportStage(const Context& c, const fs::path& dir) {
-  const json cam = readStageResult(c, "camera"), val = readStageResult(c, "validate"), poses = readStageResult(c, "poses"),
-             fk = readStageResult(c, "fk"), id = readStageResult(c, "identify"), ik = readStageResult(c, "ik"),
-             est = readStageResult(c, "estimate");
+  const json cam = readStageResult(c, "camera"), poses = readStageResult(c, "poses"), fk = readStageResult(c, "fk"),
+             ik = readStageResult(c, "ik"), est = readStageResult(c, "estimate");
+  // The validate and identify stages write the documents of `armcal validate` and `armcal identify`.
+  const json val = readJsonDocument(c.stageDir("validate") / "validation.json", "armcal.validation", kValidationFormatVersion);
+  const json id = readJsonDocument(c.stageDir("identify") / "identification.json", "armcal.identification",
+                                   kIdentificationFormatVersion);
   Report rep("armcal run — " + c.cfg.name);
   // No date: the same inputs give the same report, byte for byte (run.json records when it ran).
   rep.meta("config", c.cfg.file.string()).meta("dataset", c.dataset.folder.string());
@@ -705,11 +717,12 @@ StageRun runReportStage(const Context& c, const fs::path& dir) {
     const auto stamp = readStageStamp(c.stageDir(name));
     st.addRow({name, stamp ? stamp->summary : std::string("")});
   }
-  st.addNote("Outputs of every stage are in stages/<stage>/ (result.json, camera.yaml, robot_calibrated.yaml, identification.yaml).");
+  st.addNote("Outputs of every stage are in stages/<stage>/ (validation.json, identification.json, result.json, camera.yaml, "
+             "robot_calibrated.yaml, identification.yaml).");
   rep.table(st, "stages");
 
   cameraSection(rep, cam);
-  validationSection(rep, val, c.stageDir("validate"));
+  validationSection(rep, c, val, c.stageDir("validate"));
   posesSection(rep, poses, fk);
   identificationSection(rep, c, id, fk, poses);
   ikSection(rep, ik);

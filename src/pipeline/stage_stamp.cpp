@@ -61,9 +61,21 @@ std::string StageStamp::outputHash() const {
   return h.hex();
 }
 
+int storedStampVersion(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::exists(dir / "stamp.json", ec)) return 0;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(readTextFile(dir / "stamp.json"));
+    if (!j.is_object() || j.value("format", "") != "armcal.stage_stamp") return 0;
+    return j.value("format_version", 0);
+  } catch (const std::exception&) {
+    return 0;
+  }
+}
+
 std::optional<StageStamp> readStageStamp(const fs::path& dir) {
   try {
-    const nlohmann::json j = readJsonDocument(dir / "stamp.json", "armcal.stage_stamp", 1);
+    const nlohmann::json j = readJsonDocument(dir / "stamp.json", "armcal.stage_stamp", kStageStampVersion);
     StageStamp s;
     s.stage = j.at("stage").get<std::string>();
     s.input_hash = j.at("input_hash").get<std::string>();
@@ -76,7 +88,7 @@ std::optional<StageStamp> readStageStamp(const fs::path& dir) {
 }
 
 void writeStageStamp(const fs::path& dir, const StageStamp& stamp) {
-  nlohmann::json j = jsonDocument("armcal.stage_stamp", 1);
+  nlohmann::json j = jsonDocument("armcal.stage_stamp", kStageStampVersion);
   j["stage"] = stamp.stage;
   j["input_hash"] = stamp.input_hash;
   j["outputs"] = nlohmann::json::object();

@@ -61,6 +61,8 @@ StageRun runReportStage(const Context& c, const std::filesystem::path& dir);
 nlohmann::json readStageResult(const Context& c, const std::string& stage);
 /// Writes `dir`/result.json (format armcal.stage_result v1, with the stage name).
 void writeStageResult(const std::filesystem::path& dir, const std::string& stage, nlohmann::json data);
+/// The validate stage's overlay of `image`: "overlays/<stem>.jpg" (relative to its folder).
+std::string validationOverlayName(const std::string& image);
 /// The calibrated (or given) camera of the camera stage.
 CameraModel stageCamera(const Context& c);
 

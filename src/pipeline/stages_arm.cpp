@@ -16,6 +16,7 @@
 #include "armcal/core/parallel.hpp"
 #include "armcal/calibration/camera_on_arm.hpp"
 #include "armcal/calibration/hand_eye_file.hpp"
+#include "armcal/calibration/map_observation.hpp"
 #include "armcal/estimation/joint_estimator.hpp"
 #include "armcal/kinematics/forward_kinematics.hpp"
 #include "armcal/kinematics/numeric_ik.hpp"
@@ -45,14 +46,27 @@ struct PosedSample {
   Pose cam_T_map;
   MapObservation observation;
   json raw;
+  /// Why the identification leaves it out ("" when it fits it): identificationSkipReason.
+  std::string skip_reason;
 };
 
-std::vector<PosedSample> posedSamples(const Context& c) {
+// Why the identification leaves a sample of the poses stage out, "" when it does not.
+std::string skipReason(const json& e) {
+  const bool ok = e.at("status") == "ok";
+  const std::string pose_error = e.at("status") == "pose_failed" ? e.at("message").get<std::string>() : std::string();
+  return identificationSkipReason(e.at("detected").get<std::size_t>(), pose_error, ok ? e.at("used_ids").size() : 0);
+}
+
+// Samples of the poses stage with a map pose; `skipped` (when given) gets every sample the
+// identification leaves out, with the reason `armcal identify` gives.
+std::vector<PosedSample> posedSamples(const Context& c, std::vector<std::pair<std::string, std::string>>* skipped = nullptr) {
   const json poses = readStageResult(c, "poses");
   std::vector<PosedSample> out;
   const auto& arr = poses.at("samples");
   for (std::size_t i = 0; i < arr.size(); ++i) {
     const json& e = arr[i];
+    const std::string skip = skipReason(e);
+    if (skipped && !skip.empty()) skipped->emplace_back(e.at("name").get<std::string>(), skip);
     if (e.at("status") != "ok") continue;
     PosedSample s;
     s.index = i;
@@ -73,15 +87,10 @@ std::vector<PosedSample> posedSamples(const Context& c) {
       }
     }
     s.raw = e;
+    s.skip_reason = skip;
     out.push_back(std::move(s));
   }
   return out;
-}
-
-json poseErrorsJson(const PoseErrors& e) {
-  return {{"position_m", e.position_m}, {"rotation_rad", e.rotation_rad}, {"mean_position_m", e.mean_position_m()},
-          {"max_position_m", e.max_position_m()}, {"mean_rotation_rad", e.mean_rotation_rad()},
-          {"max_rotation_rad", e.max_rotation_rad()}};
 }
 
 std::string mm(double m) {
@@ -167,21 +176,37 @@ json paperTable5Json(const RobotModel& nominal, const Pose& target) {
   return {{"target_m", toJson(Eigen::Vector3d(target.translation()))}, {"printed", printed}, {"true", truth}};
 }
 
-}  // namespace
-
-StageRun runFkStage(const Context& c, const fs::path& dir) {
-  const std::vector<PosedSample> samples = posedSamples(c);
+// The hand-eye initialisation on the nominal model from the calibration samples the identification
+// fits (as `armcal identify` makes it); the fk and identify stages both start from it.
+HandEyeResult initialHandEye(const Context& c, const std::vector<PosedSample>& samples) {
   std::vector<Pose> base_T_ee, cam_T_map;
   for (const auto& s : samples) {
-    if (s.held_out) continue;
+    if (s.held_out || !s.skip_reason.empty()) continue;
     base_T_ee.push_back(forwardKinematics(c.nominal, s.q));
     cam_T_map.push_back(s.cam_T_map);
   }
   if (base_T_ee.size() < 3) {
     throw NotFoundError("only " + std::to_string(base_T_ee.size()) +
-                        " calibration samples have a map pose; the hand-eye initialisation needs at least 3");
+                        " calibration samples have a map pose on at least 2 markers; the hand-eye initialisation needs "
+                        "at least 3");
   }
-  const HandEyeResult he = solveHandEye(base_T_ee, cam_T_map);
+  return solveHandEye(base_T_ee, cam_T_map);
+}
+
+// The truth of a simulated dataset, when it has one.
+std::optional<IdentificationTrueSetup> trueSetup(const Context& c) {
+  if (c.dataset.truth_file.empty()) return std::nullopt;
+  IdentificationTrueSetup t;
+  t.truth = loadSimulationTruth(c.dataset.resolve(c.dataset.truth_file));
+  t.robot = loadRobotModel(c.dataset.resolve(t.truth.robot_file));
+  return t;
+}
+
+}  // namespace
+
+StageRun runFkStage(const Context& c, const fs::path& dir) {
+  const std::vector<PosedSample> samples = posedSamples(c);
+  const HandEyeResult he = initialHandEye(c, samples);
   const HandEyeSolution& best = he.best();
   const json methods = handEyeMethodsJson(he);
   // The paper's check: P (FK at the readings, with the camera mount) against P_c (vision), base frame.
@@ -219,20 +244,24 @@ StageRun runFkStage(const Context& c, const fs::path& dir) {
 
 StageRun runIdentifyStage(const Context& c, const fs::path& dir) {
   const CameraModel cam = stageCamera(c);
-  const std::vector<PosedSample> samples = posedSamples(c);
-  const json fk = readStageResult(c, "fk");
+  IdentificationReport rep;
+  const std::vector<PosedSample> posed = posedSamples(c, &rep.skipped);
+  rep.dataset = fs::absolute(c.dataset.folder).string();
+  rep.robot_calibrated = "robot_calibrated.yaml";
+  rep.hand_eye = initialHandEye(c, posed);
   IdentificationProblem p;
   p.nominal = c.nominal;
   p.camera = cam;
-  p.ee_T_cam = poseFromJson(fk.at("ee_T_cam"), "fk: ee_T_cam");
-  p.base_T_map = poseFromJson(fk.at("base_T_map"), "fk: base_T_map");
-  std::vector<IdentificationSample> held;
-  for (const auto& s : samples) {
-    IdentificationSample is{s.name, s.q, s.observation};
-    (s.held_out ? held : p.samples).push_back(is);
+  p.ee_T_cam = rep.hand_eye.best().ee_T_cam;
+  p.base_T_map = rep.hand_eye.best().base_T_map;
+  std::vector<PosedSample> samples;  // the ones the identification uses
+  for (const auto& s : posed) {
+    if (!s.skip_reason.empty()) continue;
+    samples.push_back(s);
+    if (!s.held_out) p.samples.push_back({s.name, s.q, s.observation});
   }
   const RunIdentificationConfig& ic = c.cfg.identification;
-  IdentificationOptions o;
+  IdentificationOptions& o = rep.options;
   o.loss = parseRobustLoss(ic.loss, c.cfg.file.string() + ": identification: loss");
   o.loss_scale_px = ic.loss_scale_px;
   o.pixel_sigma = ic.pixel_sigma;
@@ -241,7 +270,9 @@ StageRun runIdentifyStage(const Context& c, const fs::path& dir) {
   o.fixed = ic.fixed;
   o.max_iterations = ic.max_iterations;
   c.checkCancelled();
-  const IdentificationResult r = identifyKinematics(p, o);
+  rep.samples_fitted = p.samples.size();
+  rep.result = identifyKinematics(p, o);
+  const IdentificationResult& r = rep.result;
   if (!r.converged) {
     throw NotConvergedError("identification did not converge: " + r.message + " (nothing written to " + dir.string() + ")");
   }
@@ -251,80 +282,31 @@ StageRun runIdentifyStage(const Context& c, const fs::path& dir) {
   c.checkCancelled();
 
   // Truth of a simulated dataset, for the report.
-  std::optional<RobotModel> true_model;
-  std::optional<SimulationTruth> truth;
-  if (!c.dataset.truth_file.empty()) {
-    truth = loadSimulationTruth(c.dataset.resolve(c.dataset.truth_file));
-    true_model = loadRobotModel(c.dataset.resolve(truth->robot_file));
-  }
-  IdentificationTruth t;
+  const std::optional<IdentificationTrueSetup> truth = trueSetup(c);
   if (truth) {
     std::vector<std::size_t> used;
     for (const auto& s : samples) {
       if (!s.held_out) used.push_back(s.index);
     }
-    t = identificationTruth(p, o, r, c.dataset, *truth, *true_model, c.map, used);
+    const IdentificationTruth t = identificationTruth(p, o, r, c.dataset, truth->truth, truth->robot, c.map, used);
+    rep.truth_raw = t.raw;
+    rep.truth_identifiable = t.identifiable;
   }
-  json params = json::array();
-  for (std::size_t k = 0; k < r.parameters.size(); ++k) {
-    const auto& ip = r.parameters[k];
-    json e = {{"name", ip.name}, {"unit", ip.unit}, {"start", ip.start}, {"estimate", ip.estimate}, {"sigma", ip.sigma},
-              {"estimated", ip.estimated}, {"reason", ip.reason}, {"absorbed_into", ip.absorbed_into}};
-    if (k < t.raw.size()) e["truth"] = t.raw[k];
-    if (k < t.identifiable.size()) e["truth_identifiable"] = t.identifiable[k];
-    params.push_back(e);
-  }
-  // Camera poses predicted by the nominal (with the hand-eye start) and calibrated models vs vision.
-  std::vector<Eigen::VectorXd> qs;
-  std::vector<Pose> map_T_cam;
-  json names = json::array(), held_flags = json::array();
+  std::vector<ComparedSample> compared;
   for (const auto& s : samples) {
-    qs.push_back(s.q);
-    map_T_cam.push_back(s.cam_T_map.inverse());
-    names.push_back(s.name);
-    held_flags.push_back(s.held_out);
+    ComparedSample cs{{s.name, s.q, s.observation}, s.held_out, s.cam_T_map.inverse(), std::nullopt};
+    const auto& true_pose = c.dataset.samples[s.index].base_T_cam_true;
+    if (truth && true_pose) cs.map_T_cam_true = truth->truth.base_T_map.inverse() * *true_pose;
+    compared.push_back(std::move(cs));
   }
-  const PoseErrors nominal_err = predictionErrors(c.nominal, p.ee_T_cam, p.base_T_map, qs, map_T_cam);
-  const PoseErrors calibrated_err = predictionErrors(r.model, r.ee_T_cam, r.base_T_map, qs, map_T_cam);
-  json data = {{"converged", r.converged}, {"message", r.message}, {"iterations", r.iterations},
-               {"parameters", params}, {"estimated_count", r.estimated_count}, {"residual_count", r.residual_count},
-               {"rms_px", r.rms_px}, {"max_px", r.max_px}, {"initial_rms_px", r.initial_rms_px},
-               {"outlier_markers", r.outlier_markers}, {"joint_sigma", o.joint_sigma},
-               {"pixel_sigma", o.pixel_sigma}, {"samples_fitted", p.samples.size()}, {"samples_held_out", held.size()},
-               {"observability", {{"condition_number", r.observability.condition_number},
-                                  {"o1", r.observability.o1},
-                                  {"weakest_direction", r.observability.weakest_direction}}},
-               {"ee_T_cam", poseToRowMajor(r.ee_T_cam)}, {"base_T_map", poseToRowMajor(r.base_T_map)},
-               {"sample_names", names}, {"sample_held_out", held_flags},
-               {"nominal_vs_vision", poseErrorsJson(nominal_err)}, {"calibrated_vs_vision", poseErrorsJson(calibrated_err)}};
-  if (!held.empty()) {
-    data["held_out_rms_px"] = reprojectionRms(r.model, r.camera, r.ee_T_cam, r.base_T_map, held);
-    data["held_out_rms_px_nominal"] = reprojectionRms(c.nominal, cam, p.ee_T_cam, p.base_T_map, held);
-  }
-  if (truth) {
-    // The map frame is physical: compare predicted map_T_cam with the true one.
-    std::vector<Eigen::VectorXd> tq;
-    std::vector<Pose> t_map_T_cam;
-    for (const auto& s : samples) {
-      const auto& ds = c.dataset.samples[s.index];
-      if (!ds.base_T_cam_true) continue;
-      tq.push_back(s.q);
-      t_map_T_cam.push_back(truth->base_T_map.inverse() * *ds.base_T_cam_true);
-    }
-    if (!tq.empty()) {
-      data["nominal_vs_truth"] = poseErrorsJson(predictionErrors(c.nominal, p.ee_T_cam, p.base_T_map, tq, t_map_T_cam));
-      data["calibrated_vs_truth"] = poseErrorsJson(predictionErrors(r.model, r.ee_T_cam, r.base_T_map, tq, t_map_T_cam));
-      data["truth_floor_mean_m"] = truth->floor_mean_m;
-    }
-  }
-  saveRobotModel(dir / "robot_calibrated.yaml", r.model, Overwrite::kAllow);
-  // identification.yaml as `armcal identify` writes it (one writer): ee_T_cam, base_T_map and the
-  // covariance the estimate stage propagates into the joint σ.
-  IdentificationReport id_file;
-  id_file.robot_calibrated = "robot_calibrated.yaml";
-  id_file.result = r;
-  writeTextAtomically(dir / "identification.yaml", identificationYaml(id_file), Overwrite::kAllow);
-  std::vector<std::string> outputs = {"robot_calibrated.yaml", "identification.yaml", "result.json"};
+  compareIdentification(rep, p, compared, truth);
+  // The files `armcal identify` writes (one writer, identification_report.hpp): identification.yaml
+  // (ee_T_cam, base_T_map and the covariance the estimate stage propagates into the joint σ),
+  // identification.json, parameters.csv, validation.csv.
+  saveRobotModel(dir / rep.robot_calibrated, r.model, Overwrite::kAllow);
+  writeIdentificationFiles(dir, rep, Overwrite::kAllow);
+  std::vector<std::string> outputs = {rep.robot_calibrated};
+  for (const auto& f : identificationFileNames()) outputs.push_back(f);
   if (o.refine_intrinsics) {
     // The model was fitted with these intrinsics; the estimate stage uses them with it.
     CameraFileInfo info;
@@ -332,11 +314,11 @@ StageRun runIdentifyStage(const Context& c, const fs::path& dir) {
     saveCamera(dir / "camera_refined.yaml", r.camera, info, Overwrite::kAllow);
     outputs.push_back("camera_refined.yaml");
   }
-  writeStageResult(dir, "identify", data);
   char buf[240];
   std::snprintf(buf, sizeof buf, "%zu parameters from %zu samples, RMS %.3f px (start %.2f px); camera position vs vision mean %s (nominal %s)",
-                r.estimated_count, p.samples.size(), r.rms_px, r.initial_rms_px, mm(calibrated_err.mean_position_m()).c_str(),
-                mm(nominal_err.mean_position_m()).c_str());
+                r.estimated_count, p.samples.size(), r.rms_px, r.initial_rms_px,
+                mm(rep.sample_errors.calibrated_vs_vision.mean_position_m()).c_str(),
+                mm(rep.sample_errors.nominal_vs_vision.mean_position_m()).c_str());
   return {outputs, buf};
 }
 

@@ -11,6 +11,7 @@
 #include "armcal/camera/camera_io.hpp"
 #include "armcal/camera/image_file.hpp"
 #include "armcal/core/error.hpp"
+#include "armcal/core/json_document.hpp"
 #include "armcal/core/parallel.hpp"
 #include "armcal/markers/map_pose.hpp"
 #include "armcal/markers/map_validation.hpp"
@@ -135,9 +136,11 @@ std::vector<std::size_t> evenlySpread(std::size_t n, std::size_t k) {
   return idx;
 }
 
-json matrixJson(const Pose& T) { return poseToRowMajor(T); }
-
 }  // namespace
+
+std::string validationOverlayName(const std::string& image) {
+  return "overlays/" + fs::path(image).stem().string() + ".jpg";
+}
 
 CameraModel stageCamera(const Context& c) { return loadCamera(c.stageDir("camera") / "camera.yaml"); }
 
@@ -236,7 +239,7 @@ StageRun runValidateStage(const Context& c, const fs::path& dir) {
     c.checkCancelled();
     cv::Mat gray = readGrayImage(files[i]);
     checkImageSize(gray, cam, files[i], "stages/camera/camera.yaml");
-    imgs[i].name = files[i].filename().string();
+    imgs[i].name = files[i].string();  // as `armcal validate` names the images it is given
     imgs[i].detections = detectMapMarkers(gray, c.map, cam);
     if (!imgs[i].detections.markers.empty()) {
       try {
@@ -258,44 +261,20 @@ StageRun runValidateStage(const Context& c, const fs::path& dir) {
   if (!any) throwMapNotSeen(c, files, foreign, from_dataset ? "dataset images" : "validation images");
   const MapValidation v = validateMap(imgs, c.map, c.cfg.validation.true_distance);
 
-  json data;
-  data["source"] = from_dataset ? "dataset" : "validation images";
-  json rows = json::array();
-  for (const auto& m : v.markers) {
-    rows.push_back({{"image", m.image}, {"id", m.id}, {"cam_p_marker", toJson(m.cam_p_marker)},
-                    {"marker_p_cam", toJson(m.marker_p_cam)}, {"marker_rpy_cam", toJson(m.marker_rpy_cam)},
-                    {"rms_px", m.reprojection_rms_px}, {"ambiguous", m.ambiguous}});
-  }
-  data["markers"] = rows;
-  json nb = json::array();
-  for (const auto& n : v.neighbours) {
-    nb.push_back({{"image", n.image}, {"id_a", n.id_a}, {"id_b", n.id_b}, {"horizontal", n.horizontal},
-                  {"measured_m", n.measured_m}, {"true_m", n.true_m}, {"error_m", n.error_m}});
-  }
-  data["neighbours"] = nb;
-  data.update(validationSummaryJson(v));
-  json per = json::array();
-  std::vector<std::string> outputs = {"result.json"};
+  // validation.json as `armcal validate --camera stages/camera/camera.yaml --map M IMAGES --json` writes
+  // it (one writer, validation_report.hpp); the overlays are the stage's own.
+  writeJsonAtomically(dir / "validation.json",
+                      validationJson(v, imgs, c.map.name, {(c.stageDir("camera") / "camera.yaml").string(), c.map_source}),
+                      Overwrite::kAllow);
+  std::vector<std::string> outputs = {"validation.json"};
   std::error_code ec;
   fs::create_directories(dir / "overlays", ec);
   for (std::size_t i = 0; i < imgs.size(); ++i) {
-    const auto& im = imgs[i];
-    json e = {{"image", im.name}, {"markers", im.detections.markers.size()}, {"foreign_ids", im.detections.foreign_ids}};
-    if (im.map_pose) {
-      e["rms_px"] = im.map_pose->rms_px;
-      e["distance_m"] = im.map_pose->map_p_cam.norm();
-      e["cam_T_map"] = matrixJson(im.map_pose->cam_T_map);
-    }
-    if (!grays[i].empty() && !im.detections.markers.empty()) {
-      const std::string name = "overlays/" + fs::path(im.name).stem().string() + ".jpg";
-      writeOverlay(dir / name, drawOverlay(grays[i], im.detections, im.map_pose, c.map, cam));
-      e["overlay"] = name;
-      outputs.push_back(name);
-    }
-    per.push_back(e);
+    if (grays[i].empty() || imgs[i].detections.markers.empty()) continue;
+    const std::string name = validationOverlayName(imgs[i].name);
+    writeOverlay(dir / name, drawOverlay(grays[i], imgs[i].detections, imgs[i].map_pose, c.map, cam));
+    outputs.push_back(name);
   }
-  data["images"] = per;
-  writeStageResult(dir, "validate", data);
   char buf[200];
   std::snprintf(buf, sizeof buf, "%zu images; horizontal %.2f cm (true %.2f, %.2f %%), vertical %.2f cm (true %.2f, %.2f %%)",
                 imgs.size(), v.horizontal.mean_measured_m * 100, v.horizontal.mean_true_m * 100, v.horizontal.percent_error,

@@ -67,7 +67,78 @@ nlohmann::json parametersJson(const IdentificationReport& rep) {
   return a;
 }
 
+nlohmann::json sampleErrorsJson(const SampleErrors& e) {
+  std::vector<bool> held(e.held_out.begin(), e.held_out.end());
+  nlohmann::json j = {{"samples", e.samples}, {"held_out", held},
+                      {"vision", {{"nominal", poseErrorsJson(e.nominal_vs_vision)},
+                                  {"calibrated", poseErrorsJson(e.calibrated_vs_vision)}}}};
+  if (e.nominal_vs_truth && e.calibrated_vs_truth) {
+    j["truth"] = {{"nominal", poseErrorsJson(*e.nominal_vs_truth)},
+                  {"calibrated", poseErrorsJson(*e.calibrated_vs_truth)},
+                  {"floor_mean_m", e.truth_floor_mean_m}};
+  }
+  return j;
+}
+
+// The validation of `armcal identify`: held-out samples (else the calibration ones) against the
+// truth when each has a true pose, else against vision.
+IdentificationValidation validationOf(const IdentificationProblem& problem, const IdentificationResult& r,
+                                      const std::vector<ComparedSample>& samples,
+                                      const std::optional<IdentificationTrueSetup>& truth) {
+  std::vector<const ComparedSample*> held, cal;
+  for (const auto& s : samples) (s.held_out ? held : cal).push_back(&s);
+  const bool use_truth = truth && !held.empty() &&
+                         std::all_of(held.begin(), held.end(), [](const ComparedSample* s) { return s->map_T_cam_true.has_value(); });
+  std::vector<Eigen::VectorXd> qv;
+  std::vector<Pose> ref;
+  for (const ComparedSample* s : held.empty() ? cal : held) {
+    qv.push_back(s->sample.q);
+    ref.push_back(use_truth ? *s->map_T_cam_true : s->map_T_cam);
+  }
+  IdentificationValidation v;
+  v.held_out = !held.empty();
+  v.reference = use_truth ? "truth" : "vision (PnP map_T_cam)";
+  v.nominal = predictionErrors(problem.nominal, problem.ee_T_cam, problem.base_T_map, qv, ref);
+  v.calibrated = predictionErrors(r.model, r.ee_T_cam, r.base_T_map, qv, ref);
+  if (use_truth) v.true_model = predictionErrors(truth->robot, truth->truth.ee_T_cam, truth->truth.base_T_map, qv, ref);
+  return v;
+}
+
 }  // namespace
+
+void compareIdentification(IdentificationReport& rep, const IdentificationProblem& problem,
+                           const std::vector<ComparedSample>& samples,
+                           const std::optional<IdentificationTrueSetup>& truth) {
+  const IdentificationResult& r = rep.result;
+  rep.validation = validationOf(problem, r, samples, truth);
+  SampleErrors& e = rep.sample_errors;
+  e = SampleErrors();
+  std::vector<Eigen::VectorXd> qs, tq;
+  std::vector<Pose> vision, truth_poses;
+  std::vector<IdentificationSample> held;
+  for (const auto& s : samples) {
+    e.samples.push_back(s.sample.name);
+    e.held_out.push_back(s.held_out);
+    qs.push_back(s.sample.q);
+    vision.push_back(s.map_T_cam);
+    if (s.held_out) held.push_back(s.sample);
+    if (s.map_T_cam_true) tq.push_back(s.sample.q), truth_poses.push_back(*s.map_T_cam_true);
+  }
+  e.nominal_vs_vision = predictionErrors(problem.nominal, problem.ee_T_cam, problem.base_T_map, qs, vision);
+  e.calibrated_vs_vision = predictionErrors(r.model, r.ee_T_cam, r.base_T_map, qs, vision);
+  if (truth && !tq.empty()) {
+    e.nominal_vs_truth = predictionErrors(problem.nominal, problem.ee_T_cam, problem.base_T_map, tq, truth_poses);
+    e.calibrated_vs_truth = predictionErrors(r.model, r.ee_T_cam, r.base_T_map, tq, truth_poses);
+    e.truth_floor_mean_m = truth->truth.floor_mean_m;
+  }
+  rep.samples_held_out = held.size();
+  rep.held_out_reprojection.reset();
+  if (!held.empty()) {
+    rep.held_out_reprojection = HeldOutReprojection{
+        reprojectionRms(problem.nominal, problem.camera, problem.ee_T_cam, problem.base_T_map, held),
+        reprojectionRms(r.model, r.camera, r.ee_T_cam, r.base_T_map, held)};
+  }
+}
 
 nlohmann::json handEyeMethodsJson(const HandEyeResult& he) {
   nlohmann::json a = nlohmann::json::array();
@@ -264,6 +335,16 @@ nlohmann::json identificationJson(const IdentificationReport& rep) {
   for (const auto& [n, why] : rep.skipped) doc["skipped"].push_back({{"sample", n}, {"reason", why}});
   doc["cross_validation"] = {{"folds", cv.folds}, {"rms_px", cv.rms_px}, {"mean_position_m", cv.mean_position_m},
                              {"failed_folds", cv.failed_folds}, {"fold_rms_px", cv.fold_rms_px}};
+  doc["initial_rms_px"] = r.initial_rms_px;
+  doc["estimated_count"] = r.estimated_count;
+  doc["residual_count"] = r.residual_count;
+  doc["samples_fitted"] = rep.samples_fitted;
+  doc["samples_held_out"] = rep.samples_held_out;
+  if (rep.held_out_reprojection) {
+    doc["held_out_reprojection"] = {{"nominal_px", rep.held_out_reprojection->nominal_px},
+                                    {"calibrated_px", rep.held_out_reprojection->calibrated_px}};
+  }
+  doc["sample_errors"] = sampleErrorsJson(rep.sample_errors);
   const IdentificationValidation& v = rep.validation;
   doc["validation"] = {{"samples", v.held_out ? "held_out" : "calibration"}, {"reference", v.reference},
                        {"nominal", poseErrorsJson(v.nominal)}, {"calibrated", poseErrorsJson(v.calibrated)}};

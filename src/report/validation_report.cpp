@@ -1,5 +1,6 @@
 #include "armcal/report/validation_report.hpp"
 
+#include "armcal/core/json_document.hpp"
 #include "armcal/core/units.hpp"
 
 namespace armcal {
@@ -7,6 +8,8 @@ namespace armcal {
 namespace {
 constexpr double kCm = 100.0;
 using units::kDegPerRad;
+
+std::vector<double> xyz(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 }  // namespace
 
 Table validationMarkerTable(const MapValidation& v) {
@@ -82,6 +85,53 @@ nlohmann::json validationSummaryJson(const MapValidation& v) {
                    {"error_m", v.distance.error_m},
                    {"percent_error", v.distance.percent_error}};
   return j;
+}
+
+nlohmann::json validationImagesJson(const std::vector<ValidationImage>& images) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& im : images) {
+    nlohmann::json e = {{"image", im.name}, {"markers", im.detections.markers.size()},
+                        {"foreign_ids", im.detections.foreign_ids}};
+    if (im.map_pose) {
+      e["rms_px"] = im.map_pose->rms_px;
+      e["distance_m"] = im.map_pose->map_p_cam.norm();
+      e["cam_T_map"] = poseToRowMajor(im.map_pose->cam_T_map);
+    }
+    a.push_back(e);
+  }
+  return a;
+}
+
+nlohmann::json validationJson(const MapValidation& v, const std::vector<ValidationImage>& images,
+                              const std::string& map_name, const ValidationSources& sources) {
+  nlohmann::json doc = jsonDocument("armcal.validation", kValidationFormatVersion);
+  doc["camera_file"] = sources.camera_file;
+  doc["map"] = {{"name", map_name}, {"source", sources.map_source}};
+  std::vector<std::string> names, without;
+  for (const auto& im : images) {
+    names.push_back(im.name);
+    if (im.detections.markers.empty()) without.push_back(im.name);
+  }
+  doc["images"] = names;
+  doc["images_without_map"] = without;
+  nlohmann::json rows = nlohmann::json::array();
+  for (const auto& m : v.markers) {
+    rows.push_back({{"image", m.image}, {"id", m.id}, {"cam_p_marker", xyz(m.cam_p_marker)},
+                    {"marker_p_cam", xyz(m.marker_p_cam)}, {"marker_rpy_cam", xyz(m.marker_rpy_cam)},
+                    {"rms_px", m.reprojection_rms_px}, {"ambiguous", m.ambiguous}});
+  }
+  doc["markers"] = rows;
+  nlohmann::json nb = nlohmann::json::array();
+  for (const auto& n : v.neighbours) {
+    nb.push_back({{"image", n.image}, {"id_a", n.id_a}, {"id_b", n.id_b}, {"horizontal", n.horizontal},
+                  {"measured_m", n.measured_m}, {"true_m", n.true_m}, {"error_m", n.error_m}});
+  }
+  doc["neighbours"] = nb;
+  doc["image_results"] = validationImagesJson(images);
+  doc.update(validationSummaryJson(v));
+  doc["tables"] = {validationMarkerTable(v).toJson(), validationNeighbourTable(v).toJson(),
+                   validationSummaryTable(v).toJson()};
+  return doc;
 }
 
 }  // namespace armcal

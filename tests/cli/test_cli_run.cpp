@@ -258,12 +258,88 @@ void estimateStageFilesAreTheEstimateCommandsFiles() {
   EXPECT_EQ(readFile(out / "estimates.json"), readFile(stage / "estimates.json"));
 }
 
+// The difference of two JSON documents, for a failure message (empty when they are equal).
+std::string jsonDiff(const nlohmann::json& a, const nlohmann::json& b) {
+  const nlohmann::json d = nlohmann::json::diff(a, b);
+  return d.empty() ? std::string() : d.dump(1).substr(0, 4000);
+}
+
+// The run's validate stage writes validation.json through the writer `armcal validate --json` uses:
+// for the camera, map and images the document records, the command's document is the stage's.
+void validateStageDocumentIsTheValidateCommandsDocument() {
+  SCOPED_TRACE("ValidateStageDocumentIsTheValidateCommandsDocument");
+  const fs::path stage = quickDemo() / "stages" / "validate";
+  ASSERT_TRUE(fs::exists(stage / "validation.json")) << "the validate stage writes no validation.json";
+  const nlohmann::json doc = nlohmann::json::parse(readFile(stage / "validation.json"));
+  const fs::path out = armcal::test::scratchDir("validate-command") / "validation.json";
+  std::string args = "validate --camera " + q(doc.at("camera_file").get<std::string>()) + " --map " +
+                     q(doc.at("map").at("source").get<std::string>()) + " --json " + q(out);
+  if (!doc.at("distance").at("true_m").is_null()) {
+    char t[64];
+    std::snprintf(t, sizeof t, " --true-distance %.17g", doc.at("distance").at("true_m").get<double>());
+    args += t;
+  }
+  ASSERT_GE(doc.at("images").size(), 3u);
+  for (const auto& im : doc.at("images")) args += " " + q(im.get<std::string>());
+  const CliRun r = ::armcal::test::runArmcalCli(args);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const nlohmann::json cli = nlohmann::json::parse(readFile(out));
+  EXPECT_EQ(cli, doc) << jsonDiff(cli, doc);
+  EXPECT_GT(doc.at("markers").size(), 6u);
+}
+
+// The run's identify stage writes its files through the writer `armcal identify` uses: for the same
+// dataset, camera, map and robot the command's identification.json (with every other file) is the
+// stage's. The demo names its map and robot by preset; this run uses the dataset's files, which the
+// command reads, and the dataset is given the stage's calibrated camera.
+void identifyStageFilesAreTheIdentifyCommandsFiles() {
+  SCOPED_TRACE("IdentifyStageFilesAreTheIdentifyCommandsFiles");
+  const fs::path in = quickDemo() / "inputs";
+  std::string cfg_text = readFile(in / "run.yaml");
+  for (const auto& [what, by] : {std::pair<std::string, std::string>{"map: paper_a", "map: dataset/map.yaml"},
+                                 {"robot: phantomx_reactor", "robot: dataset/robot.yaml"}}) {
+    const auto at = cfg_text.find(what);
+    ASSERT_NE(at, std::string::npos) << what;
+    cfg_text.replace(at, what.size(), by);
+  }
+  std::ofstream(in / "dataset_files.yaml") << cfg_text;
+  // The demo's camera stage is reused (same chessboard images and options); the rest is recomputed.
+  const fs::path run = armcal::test::scratchDir("identify-run");
+  fs::create_directories(run / "stages");
+  fs::copy_file(quickDemo() / "run.json", run / "run.json");
+  fs::copy(quickDemo() / "stages" / "camera", run / "stages" / "camera", fs::copy_options::recursive);
+  CliRun r = ::armcal::test::runArmcalCli("run " + q(in / "dataset_files.yaml") + " -o " + q(run) + " --force");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("[camera] up to date"), std::string::npos) << r.output;
+  const fs::path stage = run / "stages" / "identify";
+  ASSERT_TRUE(fs::exists(stage / "identification.json")) << "the identify stage writes no identification.json";
+
+  std::string ds_text = readFile(in / "dataset" / "dataset.yaml");
+  const auto at = ds_text.find("camera: camera.yaml");
+  ASSERT_NE(at, std::string::npos);
+  ds_text.replace(at, std::string("camera: camera.yaml").size(),
+                  "camera: " + fs::absolute(run / "stages" / "camera" / "camera.yaml").lexically_normal().string());
+  const fs::path ds = in / "dataset" / "dataset_stage_camera.yaml";
+  std::ofstream(ds) << ds_text;
+  const fs::path out = armcal::test::scratchDir("identify-command");
+  r = ::armcal::test::runArmcalCli("identify " + q(fs::absolute(ds).lexically_normal()) + " --folds 0 -o " + q(out));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const nlohmann::json cli = nlohmann::json::parse(readFile(out / "identification.json"));
+  const nlohmann::json doc = nlohmann::json::parse(readFile(stage / "identification.json"));
+  EXPECT_EQ(cli, doc) << jsonDiff(cli, doc);
+  for (const char* f : {"identification.yaml", "parameters.csv", "validation.csv", "robot_calibrated.yaml"}) {
+    EXPECT_EQ(readFile(out / f), readFile(stage / f)) << f;
+  }
+}
+
 // ctest runs every TEST in its own process: the quick demo is made once, inside this one TEST, and
 // each check is a step of it.
 TEST(CliRun, DemoReportBadInputAndResume) {
   quickDemoPrintsTheReportAndEveryStage();
   cameraStageFileIsTheCalibrateCommandsFile();
   estimateStageFilesAreTheEstimateCommandsFiles();
+  validateStageDocumentIsTheValidateCommandsDocument();
+  identifyStageFilesAreTheIdentifyCommandsFiles();
   missingFilesAreNamed();
   cameraOfAnotherSizeIsRefused();
   mapOfAnotherDictionaryIsRefused();

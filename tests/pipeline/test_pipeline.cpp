@@ -45,6 +45,14 @@ json stageData(const fs::path& out, const std::string& stage) {
   return armcal::readJsonDocument(out / "stages" / stage / "result.json", armcal::kStageResultFormat, 1).at("data");
 }
 
+// The validate and identify stages write the documents of `armcal validate` / `armcal identify`.
+json validationDoc(const fs::path& out) {
+  return armcal::readJsonDocument(out / "stages" / "validate" / "validation.json", "armcal.validation", 2);
+}
+json identificationDoc(const fs::path& out) {
+  return armcal::readJsonDocument(out / "stages" / "identify" / "identification.json", "armcal.identification", 4);
+}
+
 // One full run shared by the checks below.
 const fs::path& fullRun() {
   static const fs::path out = [] {
@@ -69,7 +77,7 @@ void cameraCalibrationRecoversTheRenderedCamera() {
 
 void mapValidationMeasuresThePrintedDistances() {
   SCOPED_TRACE("MapValidationMeasuresThePrintedDistances");
-  const json v = stageData(fullRun(), "validate");
+  const json v = validationDoc(fullRun());
   // paper_a: 11.35 cm horizontal, 9.45 cm vertical pitch.
   EXPECT_NEAR(v.at("horizontal").at("mean_true_m").get<double>(), 0.1135, 1e-9);
   EXPECT_NEAR(v.at("vertical").at("mean_true_m").get<double>(), 0.0945, 1e-9);
@@ -80,10 +88,10 @@ void mapValidationMeasuresThePrintedDistances() {
 
 void identificationBeatsTheNominalModelAgainstTruth() {
   SCOPED_TRACE("IdentificationBeatsTheNominalModelAgainstTruth");
-  const json id = stageData(fullRun(), "identify");
-  ASSERT_TRUE(id.contains("calibrated_vs_truth"));
-  const double nominal = id.at("nominal_vs_truth").at("mean_position_m");
-  const double calibrated = id.at("calibrated_vs_truth").at("mean_position_m");
+  const json id = identificationDoc(fullRun());
+  ASSERT_TRUE(id.at("sample_errors").contains("truth"));
+  const double nominal = id.at("sample_errors").at("truth").at("nominal").at("position_mean_m");
+  const double calibrated = id.at("sample_errors").at("truth").at("calibrated").at("position_mean_m");
   EXPECT_LT(calibrated, 0.5 * nominal) << "nominal " << nominal << " m, calibrated " << calibrated << " m";
   EXPECT_LT(calibrated, 0.004);
   // Every estimated parameter lies within 4σ + 1 mm / 0.3° of its truth in the identifiable
@@ -286,6 +294,32 @@ void cancelStopsBetweenStagesAndKeepsFinishedOnes() {
   EXPECT_TRUE(fs::exists(out / "report.html"));
 }
 
+// A run folder whose stage records are of another layout version (v1: every stage wrote a private
+// result.json) is refused with a message naming the record, not misread; --force recomputes it.
+void refusesStagesOfAnOlderLayout() {
+  SCOPED_TRACE("RefusesStagesOfAnOlderLayout");
+  const fs::path out = studyDir() / "old_layout";
+  fs::remove_all(out);
+  fs::create_directories(out / "stages");
+  fs::copy_file(fullRun() / "run.json", out / "run.json");
+  fs::copy(fullRun() / "stages" / "camera", out / "stages" / "camera", fs::copy_options::recursive);
+  json stamp = json::parse(armcal::readTextFile(out / "stages" / "camera" / "stamp.json"));
+  ASSERT_EQ(stamp.at("format_version").get<int>(), armcal::kStageStampVersion);
+  stamp["format_version"] = 1;
+  std::ofstream(out / "stages" / "camera" / "stamp.json") << stamp.dump();
+  const armcal::RunConfig cfg = armcal::loadRunConfig(studyDir() / "inputs" / "run.yaml");
+  try {
+    armcal::runPipeline(cfg, options(out));
+    ADD_FAILURE() << "an old stage record was read";
+  } catch (const armcal::InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("stage 'camera'"), std::string::npos) << m;
+    EXPECT_NE(m.find("stage record of version 1"), std::string::npos) << m;
+    EXPECT_NE(m.find("--force"), std::string::npos) << m;
+  }
+  EXPECT_FALSE(fs::exists(out / "stages" / "validate"));
+}
+
 void refusesAFolderThatIsNotARun() {
   SCOPED_TRACE("RefusesAFolderThatIsNotARun");
   const fs::path out = armcal::test::scratchDir("not_a_run");
@@ -312,5 +346,6 @@ TEST(Pipeline, SimulatedStudyEndToEnd) {
   reportHasEveryTableAndPlot();
   rerunReusesEveryStageAndFromRecomputesTheTail();
   cancelStopsBetweenStagesAndKeepsFinishedOnes();
+  refusesStagesOfAnOlderLayout();
   refusesAFolderThatIsNotARun();
 }

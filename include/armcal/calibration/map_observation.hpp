@@ -3,7 +3,9 @@
 // Identification fits pixels, not poses: every detected map corner is one 2-D observation q_px of
 // a known map point map_p. `observeMap` runs the project's marker detector on an image and pairs
 // each detected corner with its map position; `estimateCamTMap` gives the camera pose from all of
-// them (the input of the hand-eye initialisation). `predictMapView` answers the planning question
+// them. `observationOfUsedMarkers` keeps only the markers a robust map pose (markers/map_pose.hpp)
+// rests on — what `armcal identify` and the run's identify stage fit, with that pose as the
+// input of the hand-eye initialisation. `predictMapView` answers the planning question
 // "would the camera see the map from here?" without an image: how many markers project completely
 // inside the image, at what distance and viewing angle.
 //
@@ -14,10 +16,12 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "armcal/camera/camera_model.hpp"
 #include "armcal/core/transform.hpp"
+#include "armcal/markers/marker_detector.hpp"
 #include "armcal/markers/marker_map.hpp"
 
 namespace armcal {
@@ -40,6 +44,18 @@ MapObservation observeMap(const cv::Mat& image, const MarkerMap& map, const Came
 /// cam_T_map from all observed corners (planar PnP, then Levenberg–Marquardt refinement on every
 /// corner). Throws NotFoundError when fewer than 4 corners are given.
 Pose estimateCamTMap(const MapObservation& obs, const CameraModel& camera);
+
+/// The observation of the markers a map pose rests on (MapPose::used_ids): each marker of `map`
+/// among `markers` whose id is used, in the order of `markers`, with its four corners in the map
+/// frame and in the image. Markers the pose rejected as outliers are left out.
+MapObservation observationOfUsedMarkers(const std::vector<MarkerDetection>& markers, const MarkerMap& map,
+                                        const std::vector<int>& used_ids);
+
+/// Why a sample cannot enter the identification, "" when it can: "no map marker in view" (none of
+/// `markers_detected`), "no map pose: <pose_error>" (a non-empty `pose_error`), or "only 1 marker
+/// in view (need 2)" (fewer than 2 markers used by the map pose).
+std::string identificationSkipReason(std::size_t markers_detected, const std::string& pose_error,
+                                     std::size_t markers_used);
 
 /// RMS reprojection error (px) of the observation at cam_T_map.
 double observationRms(const MapObservation& obs, const CameraModel& camera, const Pose& cam_T_map);

@@ -1,6 +1,6 @@
 // armcal/pipeline/stage_stamp.hpp — "is this stage's output still the output of these inputs?"
 //
-// Every stage of `armcal run` ends by writing a stamp file (stamp.json, format armcal.stage_stamp v1)
+// Every stage of `armcal run` ends by writing a stamp file (stamp.json, format armcal.stage_stamp v2)
 // into its folder, after all of its outputs: the 64-bit FNV-1a hash of its inputs (the stage's
 // options, the contents of every input file, the output hashes of the stages it reads) and the
 // hash of every output file it wrote. A rerun recomputes the input hash; the stage is skipped when
@@ -22,6 +22,13 @@
 #include <string>
 
 namespace armcal {
+
+/// Version of the stage stamp, which is also the version of the stage folders' layout (1: every
+/// stage wrote a private result.json; 2: the validate and identify stages write the documents of
+/// `armcal validate` and `armcal identify`, validation.json and identification.json). A stamp of
+/// another version is not read: runPipeline refuses such a folder (unless forced) instead of
+/// misreading it.
+inline constexpr int kStageStampVersion = 2;
 
 /// Incremental FNV-1a (64 bit) over labelled strings and file contents.
 class StampHasher {
@@ -51,7 +58,11 @@ struct StageStamp {
   std::string outputHash() const;
 };
 
-/// Reads `dir/stamp.json`; empty when it is missing or unreadable (a stale stamp is not an error).
+/// The format_version of `dir/stamp.json` when it is a stage stamp of any version, else 0.
+int storedStampVersion(const std::filesystem::path& dir);
+
+/// Reads `dir/stamp.json` (version kStageStampVersion); empty when it is missing, unreadable or of
+/// another version (a stale stamp is not an error).
 std::optional<StageStamp> readStageStamp(const std::filesystem::path& dir);
 
 /// Writes `dir/stamp.json` atomically (overwriting).

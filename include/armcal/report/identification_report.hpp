@@ -25,6 +25,7 @@
 #include <utility>
 #include <vector>
 
+#include "armcal/calibration/dataset.hpp"
 #include "armcal/calibration/hand_eye.hpp"
 #include "armcal/calibration/identification.hpp"
 #include "armcal/core/atomic_file.hpp"
@@ -34,8 +35,11 @@ namespace armcal {
 
 /// Version of the armcal.identification format written here (2: model_covariance, weak
 /// directions, targets; 3: identification.yaml round-trip exact (17 digits) and also the output of
-/// the run's identify stage, which wrote hand_eye.yaml before).
-inline constexpr int kIdentificationFormatVersion = 3;
+/// the run's identify stage, which wrote hand_eye.yaml before; 4: identification.json also holds
+/// the fit counts, the start RMS, the held-out reprojection and every sample's camera pose error —
+/// the run's identify stage writes identification.json through this header instead of its own
+/// result.json).
+inline constexpr int kIdentificationFormatVersion = 4;
 
 /// The camera pose predicted by the nominal and the calibrated model against a reference.
 struct IdentificationValidation {
@@ -44,6 +48,40 @@ struct IdentificationValidation {
   PoseErrors nominal;                  ///< Nominal model + hand-eye start.
   PoseErrors calibrated;               ///< The identified model.
   std::optional<PoseErrors> true_model;  ///< The true model (simulated datasets: the floor).
+};
+
+/// Reprojection RMS of the held-out samples at their joint readings (they include the readings'
+/// error: the fit estimates the true angles of its own samples only).
+struct HeldOutReprojection {
+  double nominal_px = 0;     ///< Nominal model with the hand-eye start, px.
+  double calibrated_px = 0;  ///< The identified model, px.
+};
+
+/// The camera pose of every compared sample (calibration and held-out, in dataset order) predicted
+/// at its joint readings by the nominal model (with the hand-eye start) and by the identified one.
+struct SampleErrors {
+  std::vector<std::string> samples;   ///< Sample names.
+  std::vector<bool> held_out;         ///< Per sample: held out of the fit.
+  PoseErrors nominal_vs_vision;       ///< Against the camera pose measured by vision (PnP map_T_cam).
+  PoseErrors calibrated_vs_vision;    ///< Same, identified model.
+  /// Against the true camera pose of a simulated dataset, over the samples that have one.
+  std::optional<PoseErrors> nominal_vs_truth, calibrated_vs_truth;
+  /// With the truth: the simulation's quantisation floor (SimulationTruth::floor_mean_m), m.
+  double truth_floor_mean_m = 0;
+};
+
+/// One sample that shows the map, as compareIdentification needs it.
+struct ComparedSample {
+  IdentificationSample sample;           ///< Name, joint readings (rad), observation.
+  bool held_out = false;                 ///< Held out of the fit.
+  Pose map_T_cam = Pose::Identity();     ///< The camera in the map frame measured by vision, m.
+  std::optional<Pose> map_T_cam_true;    ///< The true one (simulated datasets), m.
+};
+
+/// The true setup of a simulated dataset: its truth file and the true robot model it names.
+struct IdentificationTrueSetup {
+  SimulationTruth truth;  ///< ee_T_cam, base_T_map, the quantisation floor.
+  RobotModel robot;       ///< The true robot model.
 };
 
 /// Everything one identification reports.
@@ -59,7 +97,19 @@ struct IdentificationReport {
   std::vector<std::pair<std::string, std::string>> skipped;  ///< (sample, reason) not used.
   CrossValidation cross_validation;        ///< folds == 0 when not run.
   IdentificationValidation validation;     ///< Camera pose errors.
+  std::size_t samples_held_out = 0;        ///< Held-out samples that show the map.
+  std::optional<HeldOutReprojection> held_out_reprojection;  ///< With held-out samples.
+  SampleErrors sample_errors;              ///< Every sample's camera pose error.
 };
+
+/// Fills `report`'s validation (held-out samples, else the calibration ones, against the truth when
+/// every one of them has a true pose, else against vision), samples_held_out,
+/// held_out_reprojection and sample_errors from `problem` (the nominal model, camera and hand-eye
+/// start the fit began from), report.result and `samples` (every sample that shows the map, in
+/// dataset order). `armcal identify` and the run's identify stage both call it.
+void compareIdentification(IdentificationReport& report, const IdentificationProblem& problem,
+                           const std::vector<ComparedSample>& samples,
+                           const std::optional<IdentificationTrueSetup>& truth);
 
 /// "Hand-eye initialisation (AX = ZB, nominal model)": every method's consistency and translations.
 Table handEyeTable(const HandEyeResult& hand_eye);
