@@ -21,6 +21,11 @@ foreach(t test_cli test_devices test_capture)
     target_compile_definitions(${t} PRIVATE ARMCAL_EXE="$<TARGET_FILE:armcal_cli>")
   endif()
 endforeach()
+# The README's step-by-step block, run as written in an empty folder with the built armcal first on
+# PATH (scripts/readme-steps.sh): it fails when any command of the block fails.
+add_test(NAME readme_steps
+  COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/readme-steps.sh $<TARGET_FILE_DIR:armcal_cli> ${PROJECT_SOURCE_DIR}/README.md)
+set_tests_properties(readme_steps PROPERTIES TIMEOUT 1500)
 # The workbook test reads the .xlsx (a zip) back with zlib, independently of libxlsxwriter.
 if(TARGET test_report)
   find_package(ZLIB REQUIRED)

@@ -28,16 +28,21 @@ int run(const Options& o) {
   using namespace armcal;
   namespace fs = std::filesystem;
   armcal::cli::requireInputFiles(o.images);
+  armcal::cli::requireInputFiles(std::vector<std::string>{o.camera});
   const CameraModel cam = loadCamera(o.camera, nullptr, armcal::cli::parseImageSize(o.image_size));
   const Undistorter undistorter(cam, o.alpha_option->count() ? std::optional<double>(o.alpha) : std::nullopt);
   const Overwrite policy = o.force ? Overwrite::kAllow : Overwrite::kRefuse;
-  if (!o.output_camera.empty()) checkWritable(o.output_camera, policy);
   std::vector<std::pair<std::string, fs::path>> derived;
   for (const auto& in : o.images) derived.emplace_back(in, fs::path(o.output_dir) / fs::path(in).filename());
   armcal::cli::requireDistinctDerivedOutputs(derived);
+  std::vector<fs::path> all_outputs;
+  for (const auto& d : derived) all_outputs.push_back(d.second);
+  all_outputs.emplace_back(o.output_camera);  // may lie inside the output folder; not an input, not an image's name
+  armcal::cli::requireDistinctOutputs(all_outputs);
   std::error_code ec;
   fs::create_directories(o.output_dir, ec);
   if (!fs::is_directory(o.output_dir)) throw InputError(o.output_dir + ": cannot create output directory");
+  if (!o.output_camera.empty()) checkWritable(o.output_camera, policy);
   std::vector<fs::path> outputs;
   for (const auto& in : o.images) {
     const fs::path out = fs::path(o.output_dir) / fs::path(in).filename();

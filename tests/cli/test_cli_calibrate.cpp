@@ -5,6 +5,7 @@
 
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -176,6 +177,22 @@ TEST_F(CliCalibrate, UndistortKeepsChannelsAndWritesTheOutputCamera) {
                 " " + (dir_ / "in" / "colour.png").string());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_EQ(armcal::loadCamera(camera_).fx, 600.0) << "the input camera is never replaced";
+  // The camera may go into the output folder that the command creates (README: -o undistorted/
+  // --output-camera undistorted/camera.yaml), but not onto one of the images it writes there.
+  r = runArmcal("undistort --camera " + cam + " --output-camera " + (dir_ / "und4" / "camera.yaml").string() + " -o " +
+                (dir_ / "und4").string() + " " + (dir_ / "in" / "colour.png").string());
+  EXPECT_EQ(r.code, 0) << r.output;
+  const armcal::CameraModel inside = armcal::loadCamera(dir_ / "und4" / "camera.yaml");
+  for (double d : inside.dist) EXPECT_EQ(d, 0.0);
+  std::ostringstream k4;
+  k4 << "fx " << inside.fx << "  fy " << inside.fy;
+  EXPECT_TRUE(contains(r.output, k4.str())) << r.output << " vs " << k4.str();
+  EXPECT_TRUE(fs::exists(dir_ / "und4" / "colour.png"));
+  r = runArmcal("undistort --camera " + cam + " --output-camera " + (dir_ / "und5" / "colour.png").string() + " -o " +
+                (dir_ / "und5").string() + " " + (dir_ / "in" / "colour.png").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "two outputs on one path")) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "und5" / "colour.png"));
 }
 
 // OpenCV's left01-14 (left10 has no full board): `--subpix-window 11` refines as OpenCV's sample
@@ -379,4 +396,72 @@ TEST(CliCalibrateLens, FisheyeFromRosCameraInfoToCalibrationAndBack) {
   r = runArmcal("camera " + tutorial.string() + " --image-size 640by480");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_TRUE(contains(r.output, "--image-size: expected WxH")) << r.output;
+}
+
+// `render --pattern charuco` and `--pattern map` make the inputs of calibrate and detect with exact
+// truth: calibrating the ChArUco renders recovers the camera that rendered them, and the marker
+// corners detect finds in the map renders are where the truth files put them (id = marker id·4 +
+// corner). Options of another pattern, and a map without --map, are refused before any output.
+TEST_F(CliCalibrate, RendersCharucoAndMapWithTruthThatDetectionConfirms) {
+  const std::string cam = camera_.string();
+  CliRun r = runArmcal("render --camera " + cam + " --pattern charuco --squares-x 5 --squares-y 7 --square 0.03 "
+                       "--marker 0.022 --random 10 --distance 0.45 0.7 --blur 0.8 --noise 1 -o " + (dir_ / "charuco").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto ct = armcal::readJsonDocument(dir_ / "charuco" / "view_000.json", "armcal.render_truth", 2);
+  EXPECT_EQ(ct["target"]["kind"], "charuco");
+  EXPECT_EQ(ct["points"].size(), 24u);  // (5-1) x (7-1) ChArUco corners
+  r = runArmcal("calibrate --pattern charuco --squares-x 5 --squares-y 7 --square 0.03 --marker 0.022 "
+                "--dictionary DICT_6X6_250 -o " + (dir_ / "charuco.yaml").string() + views(dir_ / "charuco", 10));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const armcal::CameraModel got = armcal::loadCamera(dir_ / "charuco.yaml");
+  EXPECT_NEAR(got.fx, 600, 600 * 0.003) << r.output;
+  EXPECT_NEAR(got.fy, 600, 600 * 0.003);
+  EXPECT_NEAR(got.cx, 319.5, 1.5);
+  EXPECT_NEAR(got.cy, 239.5, 1.5);
+  EXPECT_NEAR(got.dist[0], -0.12, 0.01);
+
+  r = runArmcal("render --camera " + cam + " --pattern map --map paper_a --random 3 --distance 0.55 0.75 --blur 0.8 "
+                "--noise 1 -o " + (dir_ / "shots").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  r = runArmcal("detect --camera " + cam + " --map paper_a --json " + (dir_ / "det.json").string() +
+                views(dir_ / "shots", 3));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto det = armcal::readJsonDocument(dir_ / "det.json", "armcal.detections", 1);
+  int compared = 0;
+  double worst = 0;
+  for (int v = 0; v < 3; ++v) {
+    char name[32];
+    std::snprintf(name, sizeof name, "view_%03d.json", v);
+    const auto truth = armcal::readJsonDocument(dir_ / "shots" / name, "armcal.render_truth", 2);
+    ASSERT_EQ(truth["target"]["kind"], "marker_map");
+    ASSERT_EQ(truth["points"].size(), 24u);
+    for (const auto& m : det["images"][v]["markers"]) {
+      for (int k = 0; k < 4; ++k) {
+        for (const auto& p : truth["points"]) {
+          if (p["id"].get<int>() != m["id"].get<int>() * 4 + k) continue;
+          ASSERT_TRUE(p["visible"].get<bool>());
+          const double du = m["corners_px"][k][0].get<double>() - p["q_px"][0].get<double>();
+          const double dv = m["corners_px"][k][1].get<double>() - p["q_px"][1].get<double>();
+          worst = std::max(worst, std::hypot(du, dv));
+          ++compared;
+        }
+      }
+    }
+  }
+  EXPECT_GE(compared, 3 * 20) << "most markers of every view detected";
+  EXPECT_LT(worst, 0.15) << "detected corners are where the truth puts them";
+
+  r = runArmcal("render --camera " + cam + " --pattern map --cols 5 --map paper_a --random 1 -o " + (dir_ / "bad1").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "--cols: applies to --pattern chessboard")) << r.output;
+  r = runArmcal("render --camera " + cam + " --map paper_a --random 1 -o " + (dir_ / "bad2").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "--map: applies to --pattern map")) << r.output;
+  r = runArmcal("render --camera " + cam + " --pattern map --random 1 -o " + (dir_ / "bad3").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  r = runArmcal("render --camera " + cam + " --pattern charuco --squares-x 5 --squares-y 7 --square 0.03 --marker 0.04 "
+                "--random 1 -o " + (dir_ / "bad4").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "--marker")) << r.output;
+  for (const char* d : {"bad1", "bad2", "bad3", "bad4"}) EXPECT_FALSE(fs::exists(dir_ / d / "view_000.png")) << d;
 }
