@@ -11,6 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "armcal/calibration/simulation.hpp"
+#include "armcal/camera/camera_io.hpp"
 #include "armcal/core/atomic_file.hpp"
 #include "armcal/markers/marker_map.hpp"
 #include "estimation/estimation_study.hpp"
@@ -581,6 +582,31 @@ TEST_F(HostileDataset, TwoCopiesOfSigtermCloseTogetherStopCleanly) {
   // The second copy arrives after the handler ran for the first (20 ms later): still one stop.
   expectCleanSigtermStop(*root_, setupArgs(),
                          "sh -c '\"$0\" \"$@\" & p=$!; sleep 4; kill -TERM $p; sleep 0.02; kill -TERM $p; wait $p'");
+}
+
+// undistort writes its images and --output-camera as one set: on a full disk (here: the second
+// image, noisy, is past the file-size limit; the first, flat, fits) neither the first image nor the
+// camera file is left, and the same command then runs.
+TEST(Hostile, UndistortOnAFullDiskLeavesNoOutputAndCanBeRerun) {
+  const fs::path dir = test::scratchDir("h");
+  writeCamera(dir / "cam.yaml");
+  CameraModel cam = loadCamera(dir / "cam.yaml");
+  fs::create_directories(dir / "in");
+  ASSERT_TRUE(cv::imwrite((dir / "in" / "a_flat.png").string(), cv::Mat(cam.height, cam.width, CV_8UC1, cv::Scalar(128))));
+  cv::Mat noisy(cam.height, cam.width, CV_8UC1);
+  cv::randu(noisy, 0, 255);
+  ASSERT_TRUE(cv::imwrite((dir / "in" / "b_noisy.png").string(), noisy));
+  const std::string undistort = "undistort --camera cam.yaml -o out --output-camera out/pinhole.yaml in/a_flat.png in/b_noisy.png";
+  const Result r = armcal(undistort, dir, "trap '' XFSZ; ulimit -f 16;");
+  EXPECT_NE(r.code, 0) << r.out;
+  expectNoInternals(r.out);
+  EXPECT_TRUE(has(r.out, "b_noisy.png")) << r.out;
+  EXPECT_EQ(joined(filesIn(dir / "out")), "") << "a failed undistort leaves none of its files, no temporaries";
+  const Result again = armcal(undistort, dir);
+  ASSERT_EQ(again.code, 0) << again.out;
+  EXPECT_LT(fs::file_size(dir / "out" / "a_flat.png"), 16u * 512) << "the flat image fits under the limit above";
+  EXPECT_GT(fs::file_size(dir / "out" / "b_noisy.png"), 16u * 512) << "the limit above must cut the noisy image";
+  EXPECT_TRUE(fs::exists(dir / "out" / "pinhole.yaml"));
 }
 
 }  // namespace

@@ -97,8 +97,15 @@ TEST(GenICamSource, OpensByIpAddressAtThePaperCamerasSizeWithARenderedMapView) {
   FakeGigECamera cam([&](const FakeFrameRequest&) { return view; }, fakeOptions("armcal-t2", 2430, 1984, 10));
   auto src = openFrameSource("aravis:127.0.0.1?pixel_format=Mono8");
   EXPECT_EQ(src->frameSize(), cv::Size(2430, 1984));
+  // A 4.8 MB frame is ~3300 packets on the loopback: on a loaded machine some frames lose packets
+  // and are reported dropped (kDropped, counted; BufferPoolIsBoundedAndLostFramesAreCounted). What
+  // this test holds is that a frame that does arrive is the render, pixel for pixel.
   Frame f;
-  ASSERT_EQ(src->next(f), FrameRead::kFrame) << src->endMessage();
+  FrameRead got = FrameRead::kDropped;
+  int reads = 0;
+  for (; reads < 20 && got == FrameRead::kDropped; ++reads) got = src->next(f);
+  ASSERT_EQ(got, FrameRead::kFrame) << src->endMessage() << " (after " << reads << " reads)";
+  EXPECT_EQ(src->incompleteFrames() + 1, static_cast<std::size_t>(reads)) << "every read before was a counted incomplete frame";
   EXPECT_EQ(cv::norm(f.image, view, cv::NORM_INF), 0) << "the render arrived altered";
 }
 
