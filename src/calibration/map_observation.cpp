@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "armcal/core/error.hpp"
+#include "armcal/markers/map_pose.hpp"
 #include "armcal/markers/marker_detector.hpp"
 
 namespace armcal {
@@ -21,15 +22,35 @@ std::vector<cv::Point2d> toCv(const std::vector<Eigen::Vector2d>& p) {
   for (const auto& v : p) out.emplace_back(v.x(), v.y());
   return out;
 }
+// True when every point lies in the map frame's plane z = 0 (a flat map's corners).
+bool inMapPlane(const std::vector<Eigen::Vector3d>& p) {
+  return std::all_of(p.begin(), p.end(), [](const Eigen::Vector3d& v) { return v.z() == 0.0; });
+}
 }  // namespace
 
 MapObservation observeMap(const cv::Mat& image, const MarkerMap& map, const CameraModel& camera) {
   // The project's detector: downscaled candidate search, edge-line sub-pixel corners that honour
   // the lens distortion, duplicate ids resolved (armcal/markers/marker_detector.hpp).
   const MarkerDetections d = detectMapMarkers(image, map, camera);
+  // Only the markers consistent with one map pose (estimateMapPose's inliers, as the pipeline's
+  // poses stage keeps): a marker partly hidden by another sheet of a 3-D map, or mis-detected,
+  // would otherwise bias the PnP start and the hand-eye initialisation. When no map pose can be
+  // found every detected marker is kept (the fit's robust loss then decides).
+  std::vector<MarkerDetection> in_map;
+  for (const auto& m : d.markers)
+    if (m.map_index >= 0) in_map.push_back(m);
+  std::vector<int> used;
+  if (!in_map.empty()) {
+    try {
+      used = estimateMapPose(in_map, map, camera).used_ids;
+    } catch (const Error&) {
+      used.clear();
+    }
+  }
   MapObservation obs;
   for (const auto& m : d.markers) {
     if (m.map_index < 0) continue;
+    if (!used.empty() && std::find(used.begin(), used.end(), m.id) == used.end()) continue;
     const auto map_corners = map.cornersInMap(static_cast<std::size_t>(m.map_index));
     obs.marker_ids.push_back(m.id);
     for (int j = 0; j < 4; ++j) {
@@ -85,8 +106,11 @@ Pose estimateCamTMap(const MapObservation& obs, const CameraModel& camera) {
     D = cv::Mat();
   }
   cv::Mat rvec, tvec;
-  // IPPE: the map is planar (z = 0 in the map frame); exact for 4 or more coplanar corners.
-  cv::solvePnP(object, image, camera.cameraMatrix(), D, rvec, tvec, false, cv::SOLVEPNP_IPPE);
+  // Corners in the map's plane z = 0 (a flat map): IPPE, exact for 4 or more coplanar points. Any
+  // other corners (a 3-D map: several sheets, or one sheet off the map's plane, where OpenCV's IPPE
+  // returns a wrong pose): SQPnP, the global minimum for points in general position or coplanar.
+  const int method = inMapPlane(obs.map_p) ? cv::SOLVEPNP_IPPE : cv::SOLVEPNP_SQPNP;
+  cv::solvePnP(object, image, camera.cameraMatrix(), D, rvec, tvec, false, method);
   cv::solvePnPRefineLM(object, image, camera.cameraMatrix(), D, rvec, tvec);
   return fromRvecTvec(cv::Vec3d(rvec.at<double>(0), rvec.at<double>(1), rvec.at<double>(2)),
                       cv::Vec3d(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2)));
@@ -104,7 +128,11 @@ double observationRms(const MapObservation& obs, const CameraModel& camera, cons
 MapObservation projectMap(const MarkerMap& map, const CameraModel& camera, const Pose& cam_T_map,
                           double margin_px) {
   MapObservation obs;
+  const Eigen::Vector3d map_p_cam = cam_T_map.inverse().translation();
   for (std::size_t m = 0; m < map.markers.size(); ++m) {
+    // A marker printed on a face that looks away from the camera (a 3-D map) is not seen.
+    const Pose map_T_marker = map.mapTMarker(m);
+    if (map_T_marker.linear().col(2).dot(map_p_cam - map_T_marker.translation()) <= 0) continue;
     const auto corners = map.cornersInMap(m);
     std::array<Eigen::Vector2d, 4> px;
     bool inside = true;

@@ -9,6 +9,7 @@
 #include "armcal/camera/image_file.hpp"
 #include "armcal/core/error.hpp"
 #include "armcal/kinematics/forward_kinematics.hpp"
+#include "armcal/calibration/simulation_scene.hpp"
 #include "armcal/markers/marker_map_texture.hpp"
 #include "armcal/core/units.hpp"
 
@@ -196,7 +197,7 @@ void writeSimulatedDataset(const fs::path& dir, const SimulationOptions& o, cons
   ds.joint_resolution = o.joint_quantum;
   ds.description = "simulated by armcal simulate (seed " + std::to_string(o.seed) + ")";
 
-  const MarkerMapTexture texture = simulationSheet(o.map);
+  const SimulationScene scene(o.map);
   for (std::size_t i = 0; i < plan.samples.size(); ++i) {
     const auto& s = plan.samples[i];
     char name[32];
@@ -210,7 +211,7 @@ void writeSimulatedDataset(const fs::path& dir, const SimulationOptions& o, cons
     d.held_out = s.held_out;
     RenderOptions ro = o.render;
     ro.noise_seed = o.seed * 1000003ULL + i;
-    const cv::Mat img = renderPlanarTarget(o.camera, texture, s.base_T_cam.inverse() * o.base_T_map, ro);
+    const cv::Mat img = scene.render(o.camera, s.base_T_cam.inverse() * o.base_T_map, ro);
     writeImage(dir / d.image, img, Overwrite::kAllow);
     ds.samples.push_back(std::move(d));
     if (progress) progress(i + 1, plan.samples.size(), ds.samples.back().image.string());

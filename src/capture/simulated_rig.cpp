@@ -5,10 +5,10 @@
 #include <random>
 
 #include "armcal/calibration/simulation.hpp"
+#include "armcal/calibration/simulation_scene.hpp"
 #include "armcal/camera/camera_io.hpp"
 #include "armcal/core/error.hpp"
 #include "armcal/devices/fake_gige_camera.hpp"
-#include "armcal/markers/marker_map_texture.hpp"
 
 namespace armcal {
 
@@ -25,7 +25,7 @@ SimulatedRigOptions::SimulatedRigOptions()
 struct SimulatedRig::Impl {
   SimulatedRigOptions options;
   RigTruth truth;
-  MarkerMapTexture texture;
+  SimulationScene scene;
   std::unique_ptr<SimulatedDynamixelBus> bus;
   std::unique_ptr<FakeGigECamera> camera;
   mutable std::mutex mu;
@@ -33,7 +33,7 @@ struct SimulatedRig::Impl {
   mutable cv::Mat cached;
   mutable std::size_t renders = 0;
 
-  explicit Impl(const SimulatedRigOptions& o) : options(o), texture(simulationSheet(o.map)) {}
+  explicit Impl(const SimulatedRigOptions& o) : options(o), scene(o.map) {}
 
   std::vector<double> positions() const {
     std::vector<double> p;
@@ -48,7 +48,7 @@ struct SimulatedRig::Impl {
     std::uint64_t h = options.seed * 1000003ULL;
     for (double t : ticks) h = h * 1315423911ULL + static_cast<std::uint64_t>(std::llround(t * 16));
     r.noise_seed = h;
-    return renderPlanarTarget(options.camera, texture, cam_T_map, r);
+    return scene.render(options.camera, cam_T_map, r);
   }
 };
 

@@ -150,19 +150,22 @@ MapBuildResult buildMarkerMap(const std::vector<MapBuildView>& views, const Came
 
   // Bodies: one per free marker, one per rigid sheet of the layout.
   std::vector<Body> bodies;
-  std::map<std::string, int> sheet_body;
+  std::map<int, int> sheet_body;  // layout sheet index (-1: its map plane) -> body
   for (std::size_t k = 0; k < markers.size(); ++k) {
     MarkerInfo& m = markers[k];
     int sheet = -2;
     if (o.rigid_sheets) {
       const int li = o.rigid_sheets->indexOf(m.id);
-      if (li >= 0) {
-        const MarkerPlacement& p = o.rigid_sheets->markers[static_cast<std::size_t>(li)];
-        if (std::abs(p.size - m.side) > 1e-9) {
-          throw InputError("--sheets layout: marker " + std::to_string(m.id) + " is " + std::to_string(p.size) +
+      const MarkerPlacement* p = li >= 0 ? &o.rigid_sheets->markers[static_cast<std::size_t>(li)] : nullptr;
+      // A marker the layout places alone (an unnamed sheet of its own) has nothing to be rigid
+      // with: it stays free, as a marker the layout does not list.
+      if (p && p->sheet >= 0 && o.rigid_sheets->sheets[static_cast<std::size_t>(p->sheet)].name.empty()) p = nullptr;
+      if (p) {
+        if (std::abs(p->size - m.side) > 1e-9) {
+          throw InputError("--sheets layout: marker " + std::to_string(m.id) + " is " + std::to_string(p->size) +
                            " m there but " + std::to_string(m.side) + " m in the detections");
         }
-        sheet = p.sheet;
+        sheet = p->sheet;
         // The marker's pose on its sheet, as printed.
         const MarkerMap sheet_map = o.rigid_sheets->sheetMap(sheet);
         m.body_T_marker = sheet_map.mapTMarker(static_cast<std::size_t>(sheet_map.indexOf(m.id)));
@@ -172,14 +175,12 @@ MapBuildResult buildMarkerMap(const std::vector<MapBuildView>& views, const Came
       bodies.push_back({});
       m.body = static_cast<int>(bodies.size()) - 1;
     } else {
-      const std::string key = sheet < 0 ? std::string("(plane)")
-                                        : o.rigid_sheets->sheets[static_cast<std::size_t>(sheet)].name;
-      auto it = sheet_body.find(key);
+      auto it = sheet_body.find(sheet);
       if (it == sheet_body.end()) {
         Body b;
-        b.sheet = key.empty() ? "sheet_" + std::to_string(sheet) : key;
+        b.sheet = sheet < 0 ? std::string("(plane)") : o.rigid_sheets->sheets[static_cast<std::size_t>(sheet)].name;
         bodies.push_back(b);
-        it = sheet_body.emplace(key, static_cast<int>(bodies.size()) - 1).first;
+        it = sheet_body.emplace(sheet, static_cast<int>(bodies.size()) - 1).first;
       }
       m.body = it->second;
     }

@@ -7,16 +7,20 @@
 #include <array>
 #include <cstdio>
 #include <fstream>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <string>
 
 #include "armcal/calibration/dataset.hpp"
+#include "armcal/calibration/map_observation.hpp"
+#include "armcal/camera/image_file.hpp"
 #include "armcal/camera/camera_io.hpp"
 #include "armcal/core/atomic_file.hpp"
 #include "armcal/calibration/hand_eye_file.hpp"
 #include "armcal/kinematics/robot_model.hpp"
 #include "support/cli_run.hpp"
+#include "support/marker_scenes.hpp"
 #include "support/test_support.hpp"
 
 namespace {
@@ -262,6 +266,39 @@ TEST(CliIdentify, SimulateIdentifyAndBadInputs) {
     SCOPED_TRACE("too few samples, joint vector length mismatch");
     tooFewSamplesAndJointMismatchAreClearErrors();
   }
+}
+
+// The same study with a 3-D map (a box on the floor: markers on the floor, the box's top and two
+// sides): `simulate` renders the sheets as a scene, `identify` fits corners of several planes and
+// must meet exactly the flat map's targets against the truth files (held-out camera position within
+// 1.25x the quantisation floor, every estimate within 4 sigma of the identifiable truth, the
+// identified-to-target ones within 0.2 mm / 0.05 deg).
+TEST(CliIdentify, SimulateWithA3dMapIdentifiesAsWellAsWithAFlatMap) {
+  fs::path dir = fs::path(ARMCAL_BINARY_DIR) / "test-scratch" / "CliIdentify.dataset3d";
+  fs::remove_all(dir);
+  fs::create_directories(dir.parent_path());
+  const fs::path map_file = dir.parent_path() / "CliIdentify.box_on_floor.yaml";
+  const armcal::MarkerMap box = armcal::test::boxOnFloorMap();
+  armcal::saveMarkerMap(map_file, box, armcal::Overwrite::kAllow);
+  CliRun sim = armcal("simulate --robot phantomx_reactor --camera-preset paper --camera-scale 0.5 --map " +
+                      q(map_file) + " --poses 40 --held-out 20 --seed 3 -o " + q(dir));
+  dir_ = &dir;
+  simulate_ = &sim;
+  ASSERT_EQ(sim.code, 0) << sim.output;
+  // The images really are of a 3-D map: most show markers of two or more sheets (corners that are
+  // not coplanar), detected with the map.
+  const armcal::Dataset ds = armcal::loadDataset(dir);
+  const armcal::CameraModel cam = armcal::loadCamera(dir / "camera.yaml");
+  int multi_sheet = 0;
+  for (std::size_t i = 0; i < ds.samples.size(); i += 6) {
+    const armcal::MapObservation obs = armcal::observeMap(armcal::readGrayImage(ds.resolve(ds.samples[i].image)), box, cam);
+    std::set<int> sheets;
+    for (int id : obs.marker_ids) sheets.insert(box.markers[static_cast<std::size_t>(box.indexOf(id))].sheet);
+    multi_sheet += sheets.size() >= 2;
+  }
+  EXPECT_GE(multi_sheet, 7) << "of 10 images checked";
+  SCOPED_TRACE("simulate (3-D map) -> identify meets the flat map's targets");
+  simulateThenIdentifyMeetsTheTargets();
 }
 
 TEST(CliPlanPoses, ChoosesConfigurationsBetterThanRandom) {

@@ -33,12 +33,13 @@ struct Study {
 
 /// `candidates` > poses: the samples are planned by O1 among that many (the simulator's default is
 /// 400); 0: random configurations (the estimation tests' studies). `held_out` extra random samples.
+/// `map`: the map in the world (default paper_a; a 3-D map is rendered as a scene of sheets).
 inline Study makeStudy(int poses, std::uint64_t seed, const CameraModel& camera, int candidates = 0,
-                       int held_out = 0) {
+                       int held_out = 0, const MarkerMap& map = markerMapPreset("paper_a")) {
   Study s;
   s.options.nominal = phantomxReactor();
   s.options.camera = camera;
-  s.options.map = markerMapPreset("paper_a");
+  s.options.map = map;
   s.options.poses = poses;
   s.options.seed = seed;
   s.options.candidates = candidates;

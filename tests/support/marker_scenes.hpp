@@ -68,6 +68,36 @@ inline MarkerMap boxAndWallMap() {
   return map;
 }
 
+/// A box on the floor for a camera on an arm looking down (DICT_6X6_250, 10 markers of 5 cm): four
+/// markers on the floor, the map's z = 0 plane facing up (ids 0-3 at (±12, ±9) cm); a 2x2 grid on
+/// the box's top 8 cm above the floor (sheet "top", ids 4-7, pitch 6 cm); one marker on each of
+/// the box's east and west faces (sheets "east" facing +x, "west" facing -x, ids 8, 9, centres
+/// 4 cm up). Seen from above, an image holds corners of two or three planes (non-coplanar).
+inline MarkerMap boxOnFloorMap() {
+  MarkerMap map;
+  map.name = "box_on_floor";
+  map.dictionary_name = "DICT_6X6_250";
+  map.dictionary = loadDictionary(map.dictionary_name);
+  auto add = [&](int id, double x, double y, int s) {
+    MarkerPlacement m;
+    m.id = id;
+    m.x = x;
+    m.y = y;
+    m.size = 0.05;
+    m.sheet = s;
+    map.markers.push_back(m);
+  };
+  for (int k = 0; k < 4; ++k) add(k, k % 2 ? 0.12 : -0.12, k < 2 ? 0.09 : -0.09, -1);
+  const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY(), Z = Eigen::Vector3d::UnitZ();
+  map.sheets.push_back({"top", sheetPose(X, Y, {0, 0, 0.08})});
+  for (int k = 0; k < 4; ++k) add(4 + k, k % 2 ? 0.03 : -0.03, k < 2 ? 0.03 : -0.03, 0);
+  map.sheets.push_back({"east", sheetPose(-Z, Y, {0.075, 0, 0.04})});
+  add(8, 0, 0, 1);
+  map.sheets.push_back({"west", sheetPose(Z, Y, {-0.075, 0, 0.04})});
+  add(9, 0, 0, 2);
+  return map;
+}
+
 /// cam_T_map of a camera at `eye` (map frame) looking at `target`, image up roughly along map +y.
 inline Pose lookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, double roll = 0) {
   const Eigen::Vector3d z = (target - eye).normalized();               // optical axis

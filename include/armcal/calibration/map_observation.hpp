@@ -37,12 +37,15 @@ struct MapObservation {
 
 /// Detects the markers of `map` in an 8-bit image of `camera` with the project's detector
 /// (detectMapMarkers, default options: edge-line sub-pixel corners) and pairs the corners with their
-/// map positions. An image without the map gives an empty observation. Throws InputError when the
+/// map positions, keeping the markers the map pose rests on (estimateMapPose's used_ids: a marker
+/// partly hidden by another sheet, or mis-detected, is left out; all are kept when no map pose is
+/// found). An image without the map gives an empty observation. Throws InputError when the
 /// image is empty, not 8-bit or not the camera's size.
 MapObservation observeMap(const cv::Mat& image, const MarkerMap& map, const CameraModel& camera);
 
-/// cam_T_map from all observed corners (planar PnP, then Levenberg–Marquardt refinement on every
-/// corner). Throws NotFoundError when fewer than 4 corners are given.
+/// cam_T_map from all observed corners (PnP: IPPE when the corners are coplanar — a flat map, or
+/// one sheet of a 3-D map —, SQPnP when they span several sheets; then Levenberg–Marquardt
+/// refinement on every corner). Throws NotFoundError when fewer than 4 corners are given.
 Pose estimateCamTMap(const MapObservation& obs, const CameraModel& camera);
 
 /// The observation of the markers a map pose rests on (MapPose::used_ids): each marker of `map`
@@ -61,7 +64,9 @@ std::string identificationSkipReason(std::size_t markers_detected, const std::st
 double observationRms(const MapObservation& obs, const CameraModel& camera, const Pose& cam_T_map);
 
 /// The exact corners of every marker seen at cam_T_map (projected with the camera model), markers
-/// whose 4 corners lie in front of the camera and inside the image shrunk by `margin_px`.
+/// whose printed face looks toward the camera (a 3-D map's markers facing away are left out;
+/// occlusion by other sheets is not modelled) and whose 4 corners lie in front of the camera and
+/// inside the image shrunk by `margin_px`.
 MapObservation projectMap(const MarkerMap& map, const CameraModel& camera, const Pose& cam_T_map,
                           double margin_px = 0);
 

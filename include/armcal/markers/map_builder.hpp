@@ -61,7 +61,8 @@ struct MapBuildOptions {
   /// Levenberg–Marquardt iteration limit per adjustment. Default 100.
   int max_iterations = 100;
   /// Optional layout of sheets (a map file's sheets): the markers of each of its sheets keep their
-  /// printed placement and share one unknown sheet pose. Markers not on a sheet of it stay free.
+  /// printed placement and share one unknown sheet pose. Markers not on a named sheet of it (not
+  /// listed, or placed alone by their pose) stay free.
   std::optional<MarkerMap> rigid_sheets;
   /// Threads for Ceres. Default 1.
   int threads = 1;
