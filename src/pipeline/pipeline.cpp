@@ -294,8 +294,8 @@ PipelineResult runPipeline(const RunConfig& config, const PipelineOptions& optio
       throw InputError("stage '" + def.name + "': " + (dir / "stamp.json").string() + " is a stage record of version " +
                        std::to_string(v) + ", made by another armcal (this one reads version " +
                        std::to_string(kStageStampVersion) +
-                       ": the validate and identify stages write validation.json and identification.json instead of "
-                       "result.json); its results are not read. Pass --force to recompute them, or choose another -o folder");
+                       ": the validate, identify and estimate stages write validation.json, identification.json and "
+                       "estimates.json instead of result.json); its results are not read. Pass --force to recompute them, or choose another -o folder");
     }
     if (!forced && stampIsFresh(dir, input_hash)) {
       const auto stamp = readStageStamp(dir);

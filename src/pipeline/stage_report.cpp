@@ -1,6 +1,7 @@
 // Stage report: report.html, report.md, tables/*.csv and report.xlsx from the stages' results.
 #include <opencv2/imgcodecs.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <ctime>
 #include <map>
@@ -63,9 +64,9 @@ PartVerdict graded(const std::string& part, double value, const GradeThresholds&
 double jointsVsReadingRmsDeg(const json& est) {
   double sum2 = 0;
   int n = 0;
-  for (const auto& s : est.at("samples")) {
+  for (const auto& s : est.at("estimates")) {
     if (s.at("status") != "ok") continue;
-    const auto q = s.at("q").get<std::vector<double>>(), qr = s.at("q_read").get<std::vector<double>>();
+    const auto q = s.at("q").get<std::vector<double>>(), qr = s.at("reading").get<std::vector<double>>();
     for (std::size_t j = 0; j < q.size() && j < qr.size(); ++j) {
       const double d = std::remainder(q[j] - qr[j], 2 * M_PI) * kDegPerRad;
       sum2 += d * d;
@@ -94,7 +95,9 @@ std::vector<PartVerdict> verdicts(const json& cam, const json& val, const json& 
                      "camera position model vs vision " + fmt("%.2f mm", cal_mm) + " mean (nominal model " +
                          fmt("%.2f mm", nom_mm) + ")"));
   const double jr = jointsVsReadingRmsDeg(est);
-  const int ok = est.at("ok").get<int>(), all = static_cast<int>(est.at("samples").size());
+  const json& records = est.at("estimates");
+  const int ok = static_cast<int>(std::count_if(records.begin(), records.end(), [](const json& s) { return s.at("status") == "ok"; }));
+  const int all = static_cast<int>(records.size());
   v.push_back(graded("joints", jr, kJointsVsReadingDeg,
                      "estimate − reading " + fmt("%.3f deg", jr) + " RMS, " + std::to_string(ok) + " of " +
                          std::to_string(all) + " images estimated"));
@@ -623,11 +626,13 @@ void estimationSection(Report& rep, const Context& c, const json& est) {
   std::vector<double> rx, ry, dx;
   std::vector<std::vector<double>> jx(n), jy(n), js(n);
   int idx = 0;
-  for (const auto& s : est.at("samples")) {
-    std::vector<Cell> row = {s.at("name").get<std::string>(), std::string(s.at("held_out").get<bool>() ? "held out" : "fit"),
+  // estimates.json has one record per dataset sample, in the dataset's order.
+  for (const auto& s : est.at("estimates")) {
+    const bool held_out = static_cast<std::size_t>(idx) < c.dataset.samples.size() && c.dataset.samples[idx].held_out;
+    std::vector<Cell> row = {s.at("name").get<std::string>(), std::string(held_out ? "held out" : "fit"),
                              s.at("status").get<std::string>()};
     const bool ok = s.at("status") == "ok";
-    const auto qr = s.at("q_read").get<std::vector<double>>();
+    const auto qr = s.at("reading").get<std::vector<double>>();
     for (int j = 0; j < n; ++j) {
       if (!ok) {
         row.push_back(Cell());
@@ -638,14 +643,15 @@ void estimationSection(Report& rep, const Context& c, const json& est) {
       row.push_back(d * kDegPerRad);
       diffs[j].push_back(d * kDegPerRad);
       sigmas[j].push_back(sg * kDegPerRad);
-      if (s.contains("q_true")) truth_diffs[j].push_back(std::remainder(q - s.at("q_true")[j].get<double>(), 2 * M_PI) * kDegPerRad);
+      if (s.contains("truth")) truth_diffs[j].push_back(std::remainder(q - s.at("truth")[j].get<double>(), 2 * M_PI) * kDegPerRad);
       rx.push_back(qr[j] * kDegPerRad), ry.push_back(q * kDegPerRad);
       jx[j].push_back(idx + 0.12 * (j - (n - 1) / 2.0));
       jy[j].push_back(d * kDegPerRad);
       js[j].push_back(sg * kDegPerRad);
     }
-    row.push_back(ok ? Cell(s.at("rms_px").get<double>()) : Cell());
-    row.push_back(ok ? Cell(s.at("branch").get<std::string>()) : Cell(s.at("message").get<std::string>()));
+    const json* chosen = ok ? &s.at("solutions").at(s.at("chosen").get<std::size_t>()) : nullptr;
+    row.push_back(ok ? Cell(chosen->at("rms_px").get<double>()) : Cell());
+    row.push_back(ok ? Cell(chosen->at("branch").get<std::string>()) : Cell(s.at("message").get<std::string>()));
     t.addRow(row);
     ++idx;
   }
@@ -673,7 +679,7 @@ void estimationSection(Report& rep, const Context& c, const json& est) {
   // Per joint scatter (reading, estimate).
   std::size_t pos = 0;
   std::vector<std::vector<double>> sx(n), sy(n);
-  for (const auto& s : est.at("samples")) {
+  for (const auto& s : est.at("estimates")) {
     if (s.at("status") != "ok") continue;
     for (int j = 0; j < n; ++j, ++pos) sx[j].push_back(rx[pos]), sy[j].push_back(ry[pos]);
   }
@@ -685,7 +691,7 @@ void estimationSection(Report& rep, const Context& c, const json& est) {
   for (int j = 0; j < n; ++j) g.errorBars(c.nominal.joints[j].name, jx[j], jy[j], js[j]);
   g.referenceLine("", 0, 0);
   rep.figure(g, "joint_differences", "Difference between the estimated and the read joint angle with the estimate's 1σ.");
-  t.addNote("Every estimated angle and its σ: stages/estimate/result.json.");
+  t.addNote("Every estimated angle and its σ: stages/estimate/estimates.json.");
   rep.table(t, "joint_estimates");
 }
 
@@ -693,8 +699,10 @@ void estimationSection(Report& rep, const Context& c, const json& est) {
 
 StageRun runReportStage(const Context& c, const fs::path& dir) {
   const json cam = readStageResult(c, "camera"), poses = readStageResult(c, "poses"), fk = readStageResult(c, "fk"),
-             ik = readStageResult(c, "ik"), est = readStageResult(c, "estimate");
-  // The validate and identify stages write the documents of `armcal validate` and `armcal identify`.
+             ik = readStageResult(c, "ik");
+  // The validate, identify and estimate stages write the documents of `armcal validate`,
+  // `armcal identify` and `armcal estimate`.
+  const json est = readJsonDocument(c.stageDir("estimate") / "estimates.json", "armcal.estimates", 1);
   const json val = readJsonDocument(c.stageDir("validate") / "validation.json", "armcal.validation", kValidationFormatVersion);
   const json id = readJsonDocument(c.stageDir("identify") / "identification.json", "armcal.identification",
                                    kIdentificationFormatVersion);
@@ -717,8 +725,8 @@ StageRun runReportStage(const Context& c, const fs::path& dir) {
     const auto stamp = readStageStamp(c.stageDir(name));
     st.addRow({name, stamp ? stamp->summary : std::string("")});
   }
-  st.addNote("Outputs of every stage are in stages/<stage>/ (validation.json, identification.json, result.json, camera.yaml, "
-             "robot_calibrated.yaml, identification.yaml).");
+  st.addNote("Outputs of every stage are in stages/<stage>/ (validation.json, identification.json, estimates.json, "
+             "result.json, camera.yaml, robot_calibrated.yaml, identification.yaml).");
   rep.table(st, "stages");
 
   cameraSection(rep, cam);

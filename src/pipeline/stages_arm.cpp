@@ -385,7 +385,6 @@ StageRun runEstimateStage(const Context& c, const fs::path& dir) {
   setup.model_covariance = he.model_covariance;
   setup.validate("run");
   const auto& samples = c.dataset.samples;
-  std::vector<json> out(samples.size());
   std::vector<EstimateRecord> records(samples.size());
   std::atomic<std::size_t> done{0};
   std::mutex mu;
@@ -402,20 +401,6 @@ StageRun runEstimateStage(const Context& c, const fs::path& dir) {
     if (s.q_true) {
       records[i].truth = Eigen::Map<const Eigen::VectorXd>(s.q_true->data(), static_cast<Eigen::Index>(s.q_true->size()));
     }
-    json j = {{"name", s.name}, {"held_out", s.held_out}, {"status", toString(e.status)}, {"message", e.message},
-              {"q_read", s.q}, {"markers", d.markers.size()}, {"solutions", e.solutions.size()}};
-    if (s.q_true) j["q_true"] = *s.q_true;
-    if (e.status == EstimateStatus::kOk) {
-      j["q"] = toJson(e.q);
-      j["sigma"] = toJson(e.sigma);
-      if (e.model_covariance.size()) {
-        // The calibrated model's share of σ (identify's covariance propagated), radians.
-        j["sigma_model"] = toJson(Eigen::VectorXd(e.model_covariance.diagonal().cwiseMax(0.0).cwiseSqrt()));
-      }
-      j["rms_px"] = e.solutions[e.chosen].rms_px;
-      j["branch"] = e.solutions[e.chosen].branch;
-    }
-    out[i] = j;
     const std::size_t n = ++done;
     std::lock_guard<std::mutex> lock(mu);
     c.progress(n, samples.size(), s.name);
@@ -429,9 +414,9 @@ StageRun runEstimateStage(const Context& c, const fs::path& dir) {
                   acc.rms_vs_truth * kDegPerRad, acc.rms_reading_vs_truth * kDegPerRad, acc.percent_within_3sigma);
     vs_truth = t;
   }
-  json data = {{"samples", out}, {"ok", ok}};
   // estimates.json / estimates.csv: the files `armcal estimate --dataset D --robot R --camera C --map M
-  // --hand-eye H --json … -o …` writes for these inputs (tests/cli/test_cli_run.cpp compares them).
+  // --hand-eye H --json … -o …` writes for these inputs (tests/cli/test_cli_run.cpp compares them);
+  // the report reads estimates.json.
   const json inputs = {{"robot", (c.stageDir("identify") / "robot_calibrated.yaml").string()},
                        {"camera", camera_file.string()},
                        {"map", c.map_source},
@@ -440,11 +425,10 @@ StageRun runEstimateStage(const Context& c, const fs::path& dir) {
   writeJsonAtomically(dir / "estimates.json", estimatesJson(setup.robot, records, inputs), Overwrite::kAllow);
   writeTextAtomically(dir / "estimates.csv", estimatesTable(setup.robot, records, AngleUnit::kRad).toCsv(),
                       Overwrite::kAllow);
-  writeStageResult(dir, "estimate", data);
   char buf[200];
   std::snprintf(buf, sizeof buf, "%zu of %zu images estimated; RMS (estimate - reading) %.3f deg over all joints", ok,
                 samples.size(), acc.rms_vs_reading * kDegPerRad);
-  return {{"estimates.json", "estimates.csv", "result.json"}, buf + vs_truth};
+  return {{"estimates.json", "estimates.csv"}, buf + vs_truth};
 }
 
 }  // namespace armcal::pipeline_detail

@@ -171,18 +171,19 @@ void ikReachesThePapersTargetWithEverySolution() {
 
 void jointEstimatesMatchTheTruth() {
   SCOPED_TRACE("JointEstimatesMatchTheTruth");
-  const json e = stageData(fullRun(), "estimate");
+  const json e = armcal::readJsonDocument(fullRun() / "stages" / "estimate" / "estimates.json", "armcal.estimates", 1);
   int ok = 0, inside = 0;
   double sum2 = 0;
   int n = 0;
-  for (const auto& s : e.at("samples")) {
+  for (const auto& s : e.at("estimates")) {
     if (s.at("status") != "ok") continue;
     ++ok;
     // The identification's covariance reaches the estimate stage (identify -> identification.yaml -> σ).
-    ASSERT_TRUE(s.contains("sigma_model")) << s.at("name");
+    ASSERT_EQ(s.at("model_covariance").size(), s.at("q").size()) << s.at("name");
     for (std::size_t j = 0; j < s.at("q").size(); ++j) {
-      const double d = std::remainder(s.at("q")[j].get<double>() - s.at("q_true")[j].get<double>(), 2 * M_PI);
-      const double sigma = s.at("sigma")[j].get<double>(), sigma_model = s.at("sigma_model")[j].get<double>();
+      const double d = std::remainder(s.at("q")[j].get<double>() - s.at("truth")[j].get<double>(), 2 * M_PI);
+      const double sigma = s.at("sigma")[j].get<double>();
+      const double sigma_model = std::sqrt(std::max(0.0, s.at("model_covariance")[j][j].get<double>()));
       EXPECT_GT(sigma_model, 0) << s.at("name") << " q" << j + 1;
       EXPECT_GE(sigma, sigma_model) << s.at("name") << " q" << j + 1;
       inside += std::abs(d) <= 3 * sigma;

@@ -1,6 +1,6 @@
 // armcal/pipeline/stage_stamp.hpp — "is this stage's output still the output of these inputs?"
 //
-// Every stage of `armcal run` ends by writing a stamp file (stamp.json, format armcal.stage_stamp v2)
+// Every stage of `armcal run` ends by writing a stamp file (stamp.json, format armcal.stage_stamp v3)
 // into its folder, after all of its outputs: the 64-bit FNV-1a hash of its inputs (the stage's
 // options, the contents of every input file, the output hashes of the stages it reads) and the
 // hash of every output file it wrote. A rerun recomputes the input hash; the stage is skipped when
@@ -25,10 +25,11 @@ namespace armcal {
 
 /// Version of the stage stamp, which is also the version of the stage folders' layout (1: every
 /// stage wrote a private result.json; 2: the validate and identify stages write the documents of
-/// `armcal validate` and `armcal identify`, validation.json and identification.json). A stamp of
+/// `armcal validate` and `armcal identify`, validation.json and identification.json; 3: the
+/// estimate stage's estimates.json, the file of `armcal estimate`, is its only result). A stamp of
 /// another version is not read: runPipeline refuses such a folder (unless forced) instead of
 /// misreading it.
-inline constexpr int kStageStampVersion = 2;
+inline constexpr int kStageStampVersion = 3;
 
 /// Incremental FNV-1a (64 bit) over labelled strings and file contents.
 class StampHasher {
