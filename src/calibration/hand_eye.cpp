@@ -149,11 +149,19 @@ HandEyeResult solveHandEye(const std::vector<Pose>& base_T_ee, const std::vector
     }
   }
   if (!std::isfinite(best)) throw NotConvergedError("hand-eye: no method returned a finite solution");
+  double best_rotation = std::numeric_limits<double>::infinity();
+  for (const auto& s : result.solutions) {
+    if (s.valid) best_rotation = std::min(best_rotation, s.rms_rotation);
+  }
+  for (auto& s : result.solutions) {
+    s.consistent = s.valid && s.rms_position <= std::max(kHandEyeConsistencyFactor * best, kHandEyeConsistencyFloorM) &&
+                   s.rms_rotation <= std::max(kHandEyeConsistencyFactor * best_rotation, kHandEyeConsistencyFloorRad);
+  }
   for (std::size_t a = 0; a < result.solutions.size(); ++a) {
     for (std::size_t b = a + 1; b < result.solutions.size(); ++b) {
       const auto& sa = result.solutions[a];
       const auto& sb = result.solutions[b];
-      if (!sa.valid || !sb.valid) continue;
+      if (!sa.consistent || !sb.consistent) continue;
       result.ee_T_cam_spread_m = std::max(result.ee_T_cam_spread_m,
                                           (sa.ee_T_cam.translation() - sb.ee_T_cam.translation()).norm());
       result.ee_T_cam_spread_rad =
@@ -165,6 +173,14 @@ HandEyeResult solveHandEye(const std::vector<Pose>& base_T_ee, const std::vector
     }
   }
   return result;
+}
+
+std::string HandEyeResult::inconsistentMethods() const {
+  std::string names;
+  for (const auto& s : solutions) {
+    if (s.valid && !s.consistent) names += (names.empty() ? "" : ", ") + s.method;
+  }
+  return names;
 }
 
 }  // namespace armcal

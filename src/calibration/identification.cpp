@@ -870,6 +870,35 @@ double reprojectionRms(const RobotModel& model, const CameraModel& camera, const
   return n ? std::sqrt(sum / static_cast<double>(n)) : 0;
 }
 
+namespace {
+
+// Σ over the samples' corners of Σ_j σ² |∂q_px/∂q_j|² (central differences, 1e-6 rad): the squared
+// pixel error the joint reading noise alone gives when predicting at the readings.
+double jointNoisePixelSq(const IdentificationResult& fit, const std::vector<IdentificationSample>& samples, double sigma) {
+  if (!(sigma > 0)) return 0;
+  constexpr double kStep = 1e-6;
+  auto project = [&](const Eigen::VectorXd& q, const IdentificationSample& s, std::vector<Eigen::Vector2d>* out) {
+    const Pose cam_T_map = baseTCam(fit.model, q, fit.ee_T_cam).inverse() * fit.base_T_map;
+    out->clear();
+    for (const auto& p : s.observation.map_p) out->push_back(fit.camera.project(cam_T_map * p));
+  };
+  double sum = 0;
+  std::vector<Eigen::Vector2d> plus, minus;
+  for (const auto& s : samples) {
+    for (Eigen::Index j = 0; j < s.q.size(); ++j) {
+      Eigen::VectorXd qp = s.q, qm = s.q;
+      qp[j] += kStep;
+      qm[j] -= kStep;
+      project(qp, s, &plus);
+      project(qm, s, &minus);
+      for (std::size_t i = 0; i < plus.size(); ++i) sum += sigma * sigma * ((plus[i] - minus[i]) / (2 * kStep)).squaredNorm();
+    }
+  }
+  return sum;
+}
+
+}  // namespace
+
 CrossValidation crossValidate(const IdentificationProblem& problem, const IdentificationOptions& options, int folds,
                               unsigned seed) {
   if (folds < 2) throw InputError("cross-validation: need at least 2 folds, got " + std::to_string(folds));
@@ -883,7 +912,7 @@ CrossValidation crossValidate(const IdentificationProblem& problem, const Identi
   std::shuffle(idx.begin(), idx.end(), rng);
   CrossValidation cv;
   cv.folds = folds;
-  double sum_sq = 0, sum_pos = 0;
+  double sum_sq = 0, sum_pos = 0, expected_sq = 0;
   std::size_t corners = 0, held = 0;
   for (int f = 0; f < folds; ++f) {
     const std::size_t b = n * static_cast<std::size_t>(f) / static_cast<std::size_t>(folds);
@@ -904,6 +933,7 @@ CrossValidation crossValidate(const IdentificationProblem& problem, const Identi
       continue;
     }
     const double rms = reprojectionRms(fit.model, fit.camera, fit.ee_T_cam, fit.base_T_map, test);
+    expected_sq += jointNoisePixelSq(fit, test, options.joint_sigma);
     double pos = 0;
     std::size_t c = 0;
     for (const auto& s : test) {
@@ -920,6 +950,7 @@ CrossValidation crossValidate(const IdentificationProblem& problem, const Identi
     held += test.size();
   }
   cv.rms_px = corners ? std::sqrt(sum_sq / static_cast<double>(corners)) : 0;
+  cv.expected_rms_px = corners ? std::sqrt(expected_sq / static_cast<double>(corners)) : 0;
   cv.mean_position_m = held ? sum_pos / static_cast<double>(held) : 0;
   return cv;
 }

@@ -144,7 +144,7 @@ nlohmann::json handEyeMethodsJson(const HandEyeResult& he) {
   nlohmann::json a = nlohmann::json::array();
   for (const auto& s : he.solutions) {
     a.push_back({{"method", s.method}, {"valid", s.valid}, {"rms_position_m", s.rms_position},
-                 {"rms_rotation_rad", s.rms_rotation}, {"ee_T_cam", poseToRowMajor(s.ee_T_cam)},
+                 {"rms_rotation_rad", s.rms_rotation}, {"consistent", s.consistent}, {"ee_T_cam", poseToRowMajor(s.ee_T_cam)},
                  {"base_T_map", poseToRowMajor(s.base_T_map)}});
   }
   return a;
@@ -159,15 +159,22 @@ Table handEyeTable(const HandEyeResult& he) {
       het.addRow({s.method, std::monostate{}, std::monostate{}, std::string("failed"), std::string("failed")});
       continue;
     }
-    het.addRow({s.method + (&s == &he.best() ? " (start)" : ""), s.rms_position * 1e3, s.rms_rotation / kRadPerDeg,
-                xyzMm(s.ee_T_cam), xyzMm(s.base_T_map)});
+    het.addRow({s.method + (&s == &he.best() ? " (start)" : s.consistent ? "" : " (degenerate)"), s.rms_position * 1e3,
+                s.rms_rotation / kRadPerDeg, xyzMm(s.ee_T_cam), xyzMm(s.base_T_map)});
   }
   char spread[256];
   std::snprintf(spread, sizeof(spread),
-                "methods agree within: ee_T_cam %.3f mm / %.4f deg, base_T_map %.3f mm / %.4f deg",
+                "consistent methods agree within: ee_T_cam %.3f mm / %.4f deg, base_T_map %.3f mm / %.4f deg",
                 he.ee_T_cam_spread_m * 1e3, he.ee_T_cam_spread_rad / kRadPerDeg, he.base_T_map_spread_m * 1e3,
                 he.base_T_map_spread_rad / kRadPerDeg);
   het.addNote(spread);
+  const std::string left_out = he.inconsistentMethods();
+  if (!left_out.empty()) {
+    char factor[16];
+    std::snprintf(factor, sizeof(factor), "%.2f", kHandEyeConsistencyFactor);
+    het.addNote("degenerate for these motions (consistency RMS > " + std::string(factor) + " x the best's), left out: " + left_out);
+  }
+  het.addNote("consistent methods differ by about the nominal model's error (mm); cm means a wrong reading or image");
   return het;
 }
 
@@ -269,9 +276,20 @@ std::string identificationSummaryText(const IdentificationReport& rep) {
 
 std::string crossValidationText(const CrossValidation& cv) {
   if (cv.folds == 0) return {};
-  char b[256];
-  std::snprintf(b, sizeof(b), "%d-fold cross-validation: left-out RMS %.3f px, camera position vs vision %.3f mm mean, %d failed folds\n\n",
-                cv.folds, cv.rms_px, cv.mean_position_m * 1e3, cv.failed_folds);
+  char b[640];
+  int n = std::snprintf(b, sizeof(b), "%d-fold cross-validation: left-out RMS %.3f px, camera position vs vision %.3f mm mean, %d failed folds\n",
+                        cv.folds, cv.rms_px, cv.mean_position_m * 1e3, cv.failed_folds);
+  if (cv.expected_rms_px > 0) {
+    const double ratio = cv.rms_px / cv.expected_rms_px;
+    std::snprintf(b + n, sizeof(b) - static_cast<std::size_t>(n),
+                  "  left-out samples are predicted at their joint readings, whose noise alone gives %.3f px (the fit RMS is\n"
+                  "  lower: it re-estimates each fitted sample's joints); ratio %.2f: %s\n\n",
+                  cv.expected_rms_px, ratio,
+                  ratio <= 1.5 ? "as the readings explain" : "check: the left-out samples fit worse than their reading noise explains (a wrong reading, a loose mount, a model that does not generalise)");
+  } else {
+    std::snprintf(b + n, sizeof(b) - static_cast<std::size_t>(n),
+                  "  (joint readings taken as exact: the left-out RMS should be near the fit RMS)\n\n");
+  }
   return b;
 }
 
@@ -334,7 +352,8 @@ nlohmann::json identificationJson(const IdentificationReport& rep) {
   doc["skipped"] = nlohmann::json::array();
   for (const auto& [n, why] : rep.skipped) doc["skipped"].push_back({{"sample", n}, {"reason", why}});
   doc["cross_validation"] = {{"folds", cv.folds}, {"rms_px", cv.rms_px}, {"mean_position_m", cv.mean_position_m},
-                             {"failed_folds", cv.failed_folds}, {"fold_rms_px", cv.fold_rms_px}};
+                             {"failed_folds", cv.failed_folds}, {"fold_rms_px", cv.fold_rms_px},
+                             {"expected_rms_px", cv.expected_rms_px}};
   doc["initial_rms_px"] = r.initial_rms_px;
   doc["estimated_count"] = r.estimated_count;
   doc["residual_count"] = r.residual_count;

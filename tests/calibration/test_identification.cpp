@@ -322,6 +322,12 @@ TEST(Identification, CrossValidationPredictsLeftOutSamples) {
   EXPECT_LT(cv.rms_px, 1.3 * true_rms);
   EXPECT_GT(full.initial_rms_px, 2 * cv.rms_px);
   EXPECT_LT(cv.mean_position_m, 2e-3);
+  // What the reading noise alone gives (σ_q propagated through each fold's model) is what the true
+  // model's error at the quantised readings actually is, within the spread of 30 samples.
+  EXPECT_GT(cv.expected_rms_px, 0.7 * true_rms) << cv.expected_rms_px << " vs " << true_rms;
+  EXPECT_LT(cv.expected_rms_px, 1.3 * true_rms) << cv.expected_rms_px << " vs " << true_rms;
+  opt.joint_sigma = 0;
+  EXPECT_EQ(crossValidate(p, opt, 3).expected_rms_px, 0.0) << "readings taken as exact";
 }
 
 TEST(HandEye, AllMethodsRecoverExactTransforms) {
@@ -341,7 +347,42 @@ TEST(HandEye, AllMethodsRecoverExactTransforms) {
     EXPECT_LT(s.rms_position, 1e-5) << s.method;
   }
   EXPECT_LT(he.ee_T_cam_spread_m, 2e-5);
+  for (const auto& s : he.solutions) EXPECT_TRUE(s.consistent) << s.method;
+  EXPECT_EQ(he.inconsistentMethods(), "");
   EXPECT_THROW(solveHandEye({base_T_ee[0], base_T_ee[1]}, {cam_T_map[0], cam_T_map[1]}), InputError);
+}
+
+// With the nominal model (mm of model error) and quantised readings the methods disagree; those
+// whose consistency RMS is above 1.25x the best's are marked inconsistent, and the spread is the
+// largest pairwise distance among the others only (recomputed here).
+TEST(HandEye, InconsistentMethodsAreMarkedAndLeftOutOfTheSpread) {
+  const World w = makeWorld(30, 0, 9);
+  std::vector<Pose> base_T_ee, cam_T_map;
+  for (const auto& s : w.plan.samples) {
+    base_T_ee.push_back(forwardKinematics(w.options.nominal, s.q_read));
+    cam_T_map.push_back(s.base_T_cam.inverse() * w.options.base_T_map);
+  }
+  const HandEyeResult he = solveHandEye(base_T_ee, cam_T_map);
+  double best_p = 1e300, best_r = 1e300;
+  for (const auto& s : he.solutions) {
+    if (!s.valid) continue;
+    best_p = std::min(best_p, s.rms_position);
+    best_r = std::min(best_r, s.rms_rotation);
+  }
+  std::string names;
+  double spread = 0;
+  for (const auto& a : he.solutions) {
+    const bool want = a.valid && a.rms_position <= std::max(1.25 * best_p, 1e-4) && a.rms_rotation <= std::max(1.25 * best_r, 1e-4);
+    EXPECT_EQ(a.consistent, want) << a.method;
+    if (a.valid && !want) names += (names.empty() ? "" : ", ") + a.method;
+    for (const auto& b : he.solutions) {
+      if (a.consistent && b.consistent) spread = std::max(spread, (a.ee_T_cam.translation() - b.ee_T_cam.translation()).norm());
+    }
+  }
+  EXPECT_EQ(he.inconsistentMethods(), names);
+  EXPECT_EQ(he.ee_T_cam_spread_m, spread);
+  EXPECT_TRUE(he.best().consistent);
+  EXPECT_GT(best_p, 1e-4) << "the model error must put the methods above the floor for this test to mean something";
 }
 
 TEST(PoseSelection, GreedyExchangeBeatsRandomSubsets) {

@@ -117,6 +117,11 @@ struct CrossValidation {
   double rms_px = 0;                    ///< Over all left-out corners, px.
   double mean_position_m = 0;           ///< Mean over all left-out samples, m.
   int failed_folds = 0;                 ///< Folds whose solve did not converge.
+  /// The left-out RMS that the joint reading noise alone gives, px: left-out samples are predicted
+  /// at their readings (the fit re-estimates the fitted samples' joints, the left-out ones cannot),
+  /// so σ_q moves every projected corner by √(Σ_j σ_q² |∂q_px/∂q_j|²) (first order, each fold's
+  /// model). 0 when the readings are taken as exact (joint_sigma = 0).
+  double expected_rms_px = 0;
 };
 CrossValidation crossValidate(const IdentificationProblem& problem, const IdentificationOptions& options,
                               int folds, unsigned seed = 1);
