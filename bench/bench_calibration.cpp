@@ -55,8 +55,9 @@ const armcal::CalibrationPattern& pattern() {
 }
 
 bool plainOpenCVDetect(const cv::Mat& gray, std::vector<cv::Point2f>& corners) {
-  if (!cv::findChessboardCorners(gray, cv::Size(kCols, kRows), corners,
-                                 cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_FAST_CHECK)) {
+  if (!cv::findChessboardCorners(
+          gray, cv::Size(kCols, kRows), corners,
+          cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_FAST_CHECK)) {
     return false;
   }
   cv::cornerSubPix(gray, corners, cv::Size(11, 11), cv::Size(-1, -1),
@@ -114,9 +115,10 @@ void BM_Calibrate24_Armcal(benchmark::State& state) {
   armcal::CameraCalibrationResult r;
   for (auto _ : state) {
     std::vector<armcal::ViewObservation> obs(v.images.size());
-    armcal::parallelFor(v.images.size(), [&](std::size_t i) {
-      obs[i] = armcal::detectPattern(v.images[i], "view" + std::to_string(i), pattern(), opt);
-    }, opt.threads);
+    armcal::parallelFor(
+        v.images.size(),
+        [&](std::size_t i) { obs[i] = armcal::detectPattern(v.images[i], "view" + std::to_string(i), pattern(), opt); },
+        opt.threads);
     r = armcal::calibrateCameraFromViews(obs, pattern(), opt);
   }
   setCounters(state, r.rms_px, r.camera.cameraMatrix(), r.camera.distCoeffs());

@@ -61,8 +61,8 @@ int main(int argc, char** argv) {
       const ChessboardStudyResult r = runChessboardStudy(o);
       std::ostringstream c;
       c << std::showpos << std::setprecision(4) << (r.calibration.camera.fx / r.truth.fx - 1) * 100 << ", "
-        << (r.calibration.camera.fy / r.truth.fy - 1) * 100 << " (" << std::noshowpos
-        << r.calibration.views_used << " views, corners " << std::setprecision(3) << r.mean_corner_error_px << " px)";
+        << (r.calibration.camera.fy / r.truth.fy - 1) * 100 << " (" << std::noshowpos << r.calibration.views_used
+        << " views, corners " << std::setprecision(3) << r.mean_corner_error_px << " px)";
       board_cell = c.str();
     }
     for (const std::string& name : maps) {
@@ -75,11 +75,11 @@ int main(int argc, char** argv) {
       }
       study::finish(&ours);
       study::finish(&cv_plain);
-      std::cout << "| " << model.name << " | " << (name == "paper_a" ? "a" : "c") << " | "
-                << std::setprecision(4) << ours.corner_px << " | " << std::showpos << ours.edge_bias_px
-                << std::noshowpos << " | " << ours.edge_spread_px << " | " << std::setprecision(3) << cv_plain.corner_px
-                << " | " << std::showpos << cv_plain.edge_bias_px << std::noshowpos << " | " << cv_plain.edge_spread_px
-                << " | " << std::setprecision(3) << ours.neighbour_pct << " / " << cv_plain.neighbour_pct << " | "
+      std::cout << "| " << model.name << " | " << (name == "paper_a" ? "a" : "c") << " | " << std::setprecision(4)
+                << ours.corner_px << " | " << std::showpos << ours.edge_bias_px << std::noshowpos << " | "
+                << ours.edge_spread_px << " | " << std::setprecision(3) << cv_plain.corner_px << " | " << std::showpos
+                << cv_plain.edge_bias_px << std::noshowpos << " | " << cv_plain.edge_spread_px << " | "
+                << std::setprecision(3) << ours.neighbour_pct << " / " << cv_plain.neighbour_pct << " | "
                 << ours.position_mm << " / " << cv_plain.position_mm << " | " << ours.markers_found << "/"
                 << ours.markers_in_view << " / " << cv_plain.markers_found << "/" << cv_plain.markers_in_view << " |";
       if (chessboard) std::cout << " " << (name == maps.front() ? board_cell : "") << " |";

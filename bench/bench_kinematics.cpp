@@ -15,10 +15,10 @@
 #include <random>
 #include <vector>
 
+#include "armcal/core/units.hpp"
 #include "armcal/kinematics/forward_kinematics.hpp"
 #include "armcal/kinematics/numeric_ik.hpp"
 #include "armcal/kinematics/reactor_ik.hpp"
-#include "armcal/core/units.hpp"
 
 #ifdef ARMCAL_HAVE_KDL
 #include <kdl/chain.hpp>
@@ -124,7 +124,8 @@ bool success5D(const RobotModel& arm, Eigen::VectorXd q, const Target5D& t) {
   for (int i = 0; i < q.size(); ++i) q[i] = std::remainder(q[i], 2 * kPi);
   if (!jointsOutsideLimits(arm, q).empty()) return false;
   const Pose T = forwardKinematics(arm, q);
-  return (T.translation() - t.p).norm() < 1e-6 && T.linear().col(2).cross(t.a).norm() < 1e-6 && T.linear().col(2).dot(t.a) > 0;
+  return (T.translation() - t.p).norm() < 1e-6 && T.linear().col(2).cross(t.a).norm() < 1e-6 &&
+         T.linear().col(2).dot(t.a) > 0;
 }
 
 void BM_NumericIk5D_Armcal(benchmark::State& state) {
@@ -138,7 +139,8 @@ void BM_NumericIk5D_Armcal(benchmark::State& state) {
     const auto t0 = std::chrono::steady_clock::now();
     for (int k = 0; k < kNumericTargets; ++k) {
       opt.seed = k + 1;
-      const NumericIkResult r = solveNumericIk(arm, NumericIkTarget::positionDirection(targets[k].p, targets[k].a), Eigen::VectorXd(), opt);
+      const NumericIkResult r =
+          solveNumericIk(arm, NumericIkTarget::positionDirection(targets[k].p, targets[k].a), Eigen::VectorXd(), opt);
       ok += r.converged && success5D(arm, r.q, targets[k]);
       starts += r.starts;
     }
@@ -210,7 +212,8 @@ void kdlNumeric(benchmark::State& state, int max_starts) {
       A.col(1) = t.a.cross(x);
       A.col(2) = t.a;
       const Eigen::Matrix3d At = A.transpose();
-      const KDL::Frame a_T_base(KDL::Rotation(At(0, 0), At(0, 1), At(0, 2), At(1, 0), At(1, 1), At(1, 2), At(2, 0), At(2, 1), At(2, 2)));
+      const KDL::Frame a_T_base(
+          KDL::Rotation(At(0, 0), At(0, 1), At(0, 2), At(1, 0), At(1, 1), At(1, 2), At(2, 0), At(2, 1), At(2, 2)));
       KDL::Chain chain;
       chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None), a_T_base));
       chain.addChain(base_chain);
@@ -230,7 +233,8 @@ void kdlNumeric(benchmark::State& state, int max_starts) {
         if (s == 0) {
           q0.data.setZero();
         } else {
-          for (int i = 0; i < 5; ++i) q0(i) = std::uniform_real_distribution<double>(arm.joints[i].q_min, arm.joints[i].q_max)(rng);
+          for (int i = 0; i < 5; ++i)
+            q0(i) = std::uniform_real_distribution<double>(arm.joints[i].q_min, arm.joints[i].q_max)(rng);
         }
         solver.CartToJnt(q0, goal, q);
         success = success5D(arm, q.data, t);

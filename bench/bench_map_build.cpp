@@ -97,7 +97,9 @@ struct Scene {
         if (!in) continue;
         f.has_pose = true;
         f.pose = estimateSingleMarkerPose(f.corners_px, f.side, cam);
-        for (int j = 0; j < 2; ++j) f.marker_p_cam[static_cast<std::size_t>(j)] = f.pose.cam_T_marker[static_cast<std::size_t>(j)].inverse().translation();
+        for (int j = 0; j < 2; ++j)
+          f.marker_p_cam[static_cast<std::size_t>(j)] =
+              f.pose.cam_T_marker[static_cast<std::size_t>(j)].inverse().translation();
         mv.detections.markers.push_back(f);
       }
       detections.push_back(mv);

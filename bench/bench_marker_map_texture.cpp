@@ -28,7 +28,8 @@ void BM_ArmcalTextureImage(benchmark::State& state) {
   for (auto _ : state) {
     for (int v = 0; v < h; ++v) {
       auto* row = img.ptr<uchar>(v);
-      for (int u = 0; u < w; ++u) row[u] = static_cast<uchar>(255 * texture.reflectance((u + 0.5) / ppm, -(v + 0.5) / ppm));
+      for (int u = 0; u < w; ++u)
+        row[u] = static_cast<uchar>(255 * texture.reflectance((u + 0.5) / ppm, -(v + 0.5) / ppm));
     }
     benchmark::DoNotOptimize(img.data);
   }

@@ -237,7 +237,8 @@ class RatioReporter : public benchmark::ConsoleReporter {
     };
     const Result* def = get("BM_OpenCV_Default");
     const Result* a3 = get("BM_OpenCV_Aruco3");
-    std::cout << std::fixed << std::setprecision(2) << "\nRatios (OpenCV time / armcal time; accuracy OpenCV error / armcal error):\n";
+    std::cout << std::fixed << std::setprecision(2)
+              << "\nRatios (OpenCV time / armcal time; accuracy OpenCV error / armcal error):\n";
     for (const char* name : {"BM_Armcal_Full", "BM_Armcal_Hinted"}) {
       const Result* r = get(name);
       if (!r) continue;

@@ -7,8 +7,8 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
-#include "armcal/calibration/simulation.hpp"
 #include "armcal/calibration/camera_on_arm.hpp"
+#include "armcal/calibration/simulation.hpp"
 #include "armcal/kinematics/forward_kinematics.hpp"
 #include "armcal/markers/marker_map_texture.hpp"
 #include "armcal/sim/renderer.hpp"

@@ -21,12 +21,12 @@
 #include <opencv2/imgcodecs.hpp>
 #include <random>
 
-#include "bench_sequence.hpp"
 #include "armcal/calibration/simulation.hpp"
 #include "armcal/estimation/arm_tracker.hpp"
 #include "armcal/kinematics/forward_kinematics.hpp"
 #include "armcal/markers/marker_map_texture.hpp"
 #include "armcal/sim/renderer.hpp"
+#include "bench_sequence.hpp"
 
 namespace {
 

@@ -27,7 +27,8 @@ inline Pose parsePoseOption(const std::string& text, const std::string& option) 
     }
     v.push_back(d);
   }
-  if (v.size() != 6) throw InputError(option + ": expected 6 numbers 'x,y,z,roll,pitch,yaw' (m, deg), got '" + text + "'");
+  if (v.size() != 6)
+    throw InputError(option + ": expected 6 numbers 'x,y,z,roll,pitch,yaw' (m, deg), got '" + text + "'");
   Pose T = Pose::Identity();
   T.linear() = fromRollPitchYaw(v[3] * M_PI / 180, v[4] * M_PI / 180, v[5] * M_PI / 180);
   T.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
@@ -55,7 +56,8 @@ inline CameraModel cameraOption(const std::string& file, const std::string& pres
   } else {
     cam = loadCamera(file);
   }
-  if (!(scale > 0 && scale <= 1)) throw InputError("--camera-scale: expected a value in (0, 1], got " + std::to_string(scale));
+  if (!(scale > 0 && scale <= 1))
+    throw InputError("--camera-scale: expected a value in (0, 1], got " + std::to_string(scale));
   if (scale != 1) {
     cam.width = static_cast<int>(std::lround(cam.width * scale));
     cam.height = static_cast<int>(std::lround(cam.height * scale));

@@ -7,10 +7,10 @@
 #include "armcal/camera/calibration.hpp"
 #include "armcal/camera/camera_io.hpp"
 #include "armcal/capture/chessboard_capture.hpp"
-#include "armcal/core/output_set.hpp"
-#include "armcal/devices/frame_source.hpp"
 #include "armcal/core/error.hpp"
 #include "armcal/core/json_document.hpp"
+#include "armcal/core/output_set.hpp"
+#include "armcal/devices/frame_source.hpp"
 #include "armcal/markers/marker_map.hpp"
 #include "armcal/report/calibration_report.hpp"
 #include "command.hpp"
@@ -61,7 +61,8 @@ std::vector<std::filesystem::path> captureViews(const Options& o, const armcal::
   co.validate();
   std::unique_ptr<FrameSource> source = openFrameSource(o.capture);
   std::cerr << "calibrate --capture: move the chessboard through the image and hold it still at each place; "
-               "Ctrl-C ends\n  camera: " << source->description() << "\n";
+               "Ctrl-C ends\n  camera: "
+            << source->description() << "\n";
   const bool tty = ::isatty(STDERR_FILENO);
   std::string last;
   const auto files = runChessboardCapture(
@@ -93,8 +94,8 @@ int run(const Options& o) {
     pattern = CalibrationPattern::chessboard(o.cols, o.rows, o.square);
   } else if (o.pattern == "charuco") {
     if (o.squares_x == 0 || o.squares_y == 0) throw InputError("--pattern charuco needs --squares-x and --squares-y");
-    pattern = CalibrationPattern::charuco(o.squares_x, o.squares_y, o.square, o.marker,
-                                          loadDictionary(o.dictionary), o.dictionary);
+    pattern = CalibrationPattern::charuco(o.squares_x, o.squares_y, o.square, o.marker, loadDictionary(o.dictionary),
+                                          o.dictionary);
   } else {
     throw InputError("--pattern: expected 'chessboard' or 'charuco', got '" + o.pattern + "'");
   }
@@ -112,8 +113,9 @@ int run(const Options& o) {
   }
   opt.model = *model;
   if (opt.model == LensModel::kFisheye && (o.fix_aspect || o.fix_k3 || o.zero_tangent)) {
-    throw InputError("--model fisheye: --fix-aspect-ratio, --fix-k3 and --zero-tangent are options of the brown and "
-                     "rational models");
+    throw InputError(
+        "--model fisheye: --fix-aspect-ratio, --fix-k3 and --zero-tangent are options of the brown and "
+        "rational models");
   }
   if (o.fix_aspect) opt.flags |= cv::CALIB_FIX_ASPECT_RATIO;
   if (o.fix_k3) opt.flags |= cv::CALIB_FIX_K3;
@@ -123,9 +125,10 @@ int run(const Options& o) {
   std::vector<std::filesystem::path> files(o.images.begin(), o.images.end());
   if (!o.capture.empty()) files = captureViews(o, pattern);
   if (files.empty()) throw InputError("no images: give calibration images, or --capture SPEC --capture-dir DIR");
-  const auto views = detectPatternInFiles(files, pattern, opt, [](std::size_t done, std::size_t total, const std::string& what) {
-    armcal::cli::printProgress("detecting", done, total, what);
-  });
+  const auto views =
+      detectPatternInFiles(files, pattern, opt, [](std::size_t done, std::size_t total, const std::string& what) {
+        armcal::cli::printProgress("detecting", done, total, what);
+      });
   if (armcal::cli::interrupted()) throw Error("interrupted; nothing written", ExitCode::kInterrupted);
   const CameraCalibrationResult r = calibrateCameraFromViews(views, pattern, opt);
 
@@ -174,16 +177,24 @@ const bool registered = armcal::cli::registerCommand(
                      "Chessboard: capture the views live from this camera source (aravis:..., N, /dev/videoN) until "
                      "--min-coverage of the image and --min-views are reached; then calibrate on them");
       app.add_option("--capture-dir", o->capture_dir, "--capture: folder the captured views are saved in");
-      app.add_option("--min-coverage", o->min_coverage, "--capture: share of an 8x6 grid over the image the corners must cover")
+      app.add_option("--min-coverage", o->min_coverage,
+                     "--capture: share of an 8x6 grid over the image the corners must cover")
           ->capture_default_str();
       app.add_option("--min-views", o->min_views, "--capture: views to capture at least")->capture_default_str();
       app.add_option("--pattern", o->pattern, "chessboard or charuco")->capture_default_str();
-      app.add_option("--cols", o->cols, "Chessboard: inner corners per row")->check(armcal::cli::inRange(armcal::NumberRange::count(2, 1000)));
-      app.add_option("--rows", o->rows, "Chessboard: inner corners per column")->check(armcal::cli::inRange(armcal::NumberRange::count(2, 1000)));
-      app.add_option("--squares-x", o->squares_x, "ChArUco: squares along x")->check(armcal::cli::inRange(armcal::NumberRange::count(2, 1000)));
-      app.add_option("--squares-y", o->squares_y, "ChArUco: squares along y")->check(armcal::cli::inRange(armcal::NumberRange::count(2, 1000)));
-      app.add_option("--square", o->square, "Square side, metres")->required()->check(armcal::cli::metresInRange("--square", armcal::NumberRange::positive("m").upTo(10), 0.5));
-      app.add_option("--marker", o->marker, "ChArUco: marker side, metres")->check(armcal::cli::metresInRange("--marker", armcal::NumberRange::positive("m").upTo(10), 0.5));
+      app.add_option("--cols", o->cols, "Chessboard: inner corners per row")
+          ->check(armcal::cli::inRange(armcal::NumberRange::count(2, 1000)));
+      app.add_option("--rows", o->rows, "Chessboard: inner corners per column")
+          ->check(armcal::cli::inRange(armcal::NumberRange::count(2, 1000)));
+      app.add_option("--squares-x", o->squares_x, "ChArUco: squares along x")
+          ->check(armcal::cli::inRange(armcal::NumberRange::count(2, 1000)));
+      app.add_option("--squares-y", o->squares_y, "ChArUco: squares along y")
+          ->check(armcal::cli::inRange(armcal::NumberRange::count(2, 1000)));
+      app.add_option("--square", o->square, "Square side, metres")
+          ->required()
+          ->check(armcal::cli::metresInRange("--square", armcal::NumberRange::positive("m").upTo(10), 0.5));
+      app.add_option("--marker", o->marker, "ChArUco: marker side, metres")
+          ->check(armcal::cli::metresInRange("--marker", armcal::NumberRange::positive("m").upTo(10), 0.5));
       app.add_option("--dictionary", o->dictionary, "ChArUco: ArUco dictionary (OpenCV name or custom file)")
           ->capture_default_str();
       app.add_option("-o,--output", o->output, "Camera file to write (OpenCV YAML)")->required();
@@ -204,7 +215,9 @@ const bool registered = armcal::cli::registerCommand(
                      "view; 0 = adaptive: at most 11 px and 40 % of the corner spacing")
           ->check(armcal::cli::inRange(armcal::NumberRange::count(0, 100)))
           ->capture_default_str();
-      app.add_option("--threads", o->threads, "Detection threads (0 = all cores)")->check(armcal::cli::inRange(armcal::NumberRange::count(0, 1024)))->capture_default_str();
+      app.add_option("--threads", o->threads, "Detection threads (0 = all cores)")
+          ->check(armcal::cli::inRange(armcal::NumberRange::count(0, 1024)))
+          ->capture_default_str();
       app.add_flag("--force", o->force, "Overwrite existing output files");
       return [o]() { return run(*o); };
     },

@@ -44,8 +44,7 @@ int run(const Options& o) {
   std::cout << std::setprecision(10);
   std::cout << "image size   " << cam.width << " x " << cam.height << " px\n"
             << "fx, fy       " << cam.fx << ", " << cam.fy << " px\n"
-            << "cx, cy       " << cam.cx << ", " << cam.cy << " px\n"
-            ;
+            << "cx, cy       " << cam.cx << ", " << cam.cy << " px\n";
   if (cam.lens == LensModel::kBrown) {
     std::cout << "k1 k2 p1 p2 k3  " << cam.dist[0] << " " << cam.dist[1] << " " << cam.dist[2] << " " << cam.dist[3]
               << " " << cam.dist[4] << "\n";

@@ -11,10 +11,10 @@
 #include "armcal/capture/capture_dataset.hpp"
 #include "armcal/capture/manual_capture.hpp"
 #include "armcal/capture/planned_capture.hpp"
+#include "armcal/core/units.hpp"
 #include "armcal/devices/frame_source.hpp"
 #include "armcal/devices/joint_source.hpp"
 #include "armcal/kinematics/robot_model.hpp"
-#include "armcal/core/units.hpp"
 #include "command.hpp"
 
 namespace {
@@ -60,7 +60,8 @@ armcal::CaptureDataset openDataset(const Options& o, const armcal::JointMap& map
   const Overwrite policy = o.force ? Overwrite::kAllow : Overwrite::kRefuse;
   if (o.resume) {
     if (!o.camera.empty() || !o.map.empty() || !o.map_preset.empty()) {
-      throw InputError("--resume continues with the capture's own camera.yaml and map.yaml: leave out --camera and --map");
+      throw InputError(
+          "--resume continues with the capture's own camera.yaml and map.yaml: leave out --camera and --map");
     }
     CaptureDataset ds = CaptureDataset::resume(o.output);
     if (static_cast<std::size_t>(ds.robot().dof()) != map.size()) {
@@ -84,8 +85,9 @@ armcal::CaptureDataset openDataset(const Options& o, const armcal::JointMap& map
     const auto& s = *map.joints[0].servo;
     setup.joint_resolution = s.range_deg / s.ticks / s.gear_ratio * kRadPerDeg;
   }
-  setup.description = std::string("captured by armcal capture (") + (o.poses.empty() ? "manual" : "planned, " + o.poses) +
-                      "); camera " + o.source + "; joints " + o.joints;
+  setup.description = std::string("captured by armcal capture (") +
+                      (o.poses.empty() ? "manual" : "planned, " + o.poses) + "); camera " + o.source + "; joints " +
+                      o.joints;
   setup.camera_source = o.source;
   setup.joint_source = o.joints;
   return CaptureDataset::create(o.output, setup, policy);
@@ -94,8 +96,9 @@ armcal::CaptureDataset openDataset(const Options& o, const armcal::JointMap& map
 int runPlanned(const Options& o, armcal::JointMap& map, armcal::CaptureDataset& ds, armcal::FrameSource& cam) {
   using namespace armcal;
   if (!o.move) {
-    throw InputError("planned capture moves the arm: add --move to allow it (check the workspace is clear, keep a "
-                     "hand on the power switch); --speed-deg limits the joint speed [17 deg/s]");
+    throw InputError(
+        "planned capture moves the arm: add --move to allow it (check the workspace is clear, keep a "
+        "hand on the power switch); --speed-deg limits the joint speed [17 deg/s]");
   }
   const auto poses = loadCapturePoses(o.poses, o.held_out_poses, o.units, map.size());
   PlannedCaptureOptions po;
@@ -109,14 +112,14 @@ int runPlanned(const Options& o, armcal::JointMap& map, armcal::CaptureDataset& 
   jo.cancelled = [] { return cli::interrupted(); };
   std::unique_ptr<JointDriver> arm = openJointDriver(o.joints, map, jo);
   std::cerr << "capture: " << poses.size() << " poses from " << o.poses
-            << (o.held_out_poses.empty() ? "" : " + " + o.held_out_poses) << "; " << ds.size()
-            << " already in " << o.output << "\n  arm: " << arm->description() << "\n  camera: " << cam.description()
-            << "\n";
+            << (o.held_out_poses.empty() ? "" : " + " + o.held_out_poses) << "; " << ds.size() << " already in "
+            << o.output << "\n  arm: " << arm->description() << "\n  camera: " << cam.description() << "\n";
   const PlannedCaptureSummary sum = runPlannedCapture(
       *arm, cam, ds, poses, po,
       [](const PoseReport& r) {
-        const char* what = r.outcome == PoseOutcome::kCaptured ? "captured" :
-                           r.outcome == PoseOutcome::kAlreadyDone ? "already captured" : "REJECTED";
+        const char* what = r.outcome == PoseOutcome::kCaptured      ? "captured"
+                           : r.outcome == PoseOutcome::kAlreadyDone ? "already captured"
+                                                                    : "REJECTED";
         std::fprintf(stderr, "[%zu/%zu] %s %s", r.index + 1, r.total, r.name.c_str(), what);
         if (r.outcome != PoseOutcome::kAlreadyDone) {
           std::fprintf(stderr, " (settled in %.1f s, %d markers in view, sharpness %.0f)%s%s", r.settle_s, r.markers,
@@ -128,8 +131,9 @@ int runPlanned(const Options& o, armcal::JointMap& map, armcal::CaptureDataset& 
       [] { return cli::interrupted(); });
   std::cout << "wrote " << o.output << "/dataset.yaml: " << ds.size() << " samples (" << sum.captured
             << " captured now, " << sum.already_done << " from before, " << sum.rejected << " poses rejected)\n";
-  if (sum.stopped) throw Error("interrupted; the " + std::to_string(ds.size()) + " samples written are kept (continue with --resume)",
-                               ExitCode::kInterrupted);
+  if (sum.stopped)
+    throw Error("interrupted; the " + std::to_string(ds.size()) + " samples written are kept (continue with --resume)",
+                ExitCode::kInterrupted);
   return 0;
 }
 
@@ -150,14 +154,15 @@ int runManual(const Options& o, armcal::JointMap& map, armcal::CaptureDataset& d
   std::unique_ptr<JointSource> joints = openJointSource(o.joints, map, jo);
   if (o.torque_off) {
     auto* arm = dynamic_cast<JointDriver*>(joints.get());
-    if (!arm) throw InputError("--torque-off: the joint source '" + o.joints + "' cannot switch torque (not dynamixel:)");
+    if (!arm)
+      throw InputError("--torque-off: the joint source '" + o.joints + "' cannot switch torque (not dynamixel:)");
     arm->setTorque(false);
   }
   const bool tty = ::isatty(STDERR_FILENO);
   std::cerr << "capture (manual): pose the arm; Enter takes a sample, q + Enter ends"
-            << (o.auto_still > 0 ? "; a sample is also taken when the arm has been still for " +
-                                       std::to_string(o.auto_still) + " s"
-                                 : "")
+            << (o.auto_still > 0
+                    ? "; a sample is also taken when the arm has been still for " + std::to_string(o.auto_still) + " s"
+                    : "")
             << "\n  joints: " << joints->description() << "\n  camera: " << cam.description() << "\n";
   bool quit = false;
   std::string last_event;
@@ -223,7 +228,8 @@ const bool registered = armcal::cli::registerCommand(
           "  armcal capture ... --resume -o capture                       # after an interruption\n"
           "  armcal capture --source 0 --joints lines:tcp://127.0.0.1:5005 --joint-map arm_joints.yaml \\\n"
           "      --robot my_arm.yaml --camera camera.yaml --map map.yaml --auto-still 1.5 -o capture\n");
-      app.add_option("--source", o->source, "Camera source spec (aravis:..., N, /dev/videoN; docs/capture.md)")->required();
+      app.add_option("--source", o->source, "Camera source spec (aravis:..., N, /dev/videoN; docs/capture.md)")
+          ->required();
       app.add_option("--joints", o->joints, "Joint source spec (dynamixel:PORT?baud=..., lines:...)")->required();
       app.add_option("--joint-map", o->joint_map, "Joint map file (docs/formats/joint_map.md)")->required();
       app.add_option("--robot", o->robot, "Nominal robot: preset name or robot YAML file")->capture_default_str();
@@ -237,7 +243,8 @@ const bool registered = armcal::cli::registerCommand(
       app.add_option("--speed-deg", o->speed_deg, "Planned: joint speed of the moves, deg/s")->capture_default_str();
       app.add_option("--goal-tolerance-deg", o->goal_tolerance_deg, "Planned: settled reading vs goal, deg")
           ->capture_default_str();
-      app.add_option("--attempts", o->attempts, "Planned: tries per pose when a sample is rejected")->capture_default_str();
+      app.add_option("--attempts", o->attempts, "Planned: tries per pose when a sample is rejected")
+          ->capture_default_str();
       app.add_option("--settle-tolerance-deg", o->settle_tolerance_deg, "Readings this still count as at rest, deg")
           ->capture_default_str();
       app.add_option("--settle-time", o->settle_time, "... for this long, s")->capture_default_str();
@@ -254,10 +261,13 @@ const bool registered = armcal::cli::registerCommand(
           ->capture_default_str();
       app.add_option("--auto-still", o->auto_still, "Manual: take a sample when still this long, s (0: Enter only)")
           ->capture_default_str();
-      app.add_option("--min-change-deg", o->min_change_deg, "Manual, automatic samples: move this much between them, deg")
+      app.add_option("--min-change-deg", o->min_change_deg,
+                     "Manual, automatic samples: move this much between them, deg")
           ->capture_default_str();
-      app.add_option("--count", o->count, "Manual: stop after this many new samples (0: until q)")->capture_default_str();
-      app.add_flag("--torque-off", o->torque_off, "Manual: switch the servos' torque off so the arm can be posed by hand");
+      app.add_option("--count", o->count, "Manual: stop after this many new samples (0: until q)")
+          ->capture_default_str();
+      app.add_flag("--torque-off", o->torque_off,
+                   "Manual: switch the servos' torque off so the arm can be posed by hand");
       app.add_flag("--held-out", o->held_out, "Manual: write the samples as held-out (validation) samples");
       app.add_flag("--resume", o->resume, "Continue the capture in the output folder");
       app.add_flag("--force", o->force, "Start again in a folder that holds a capture (its samples are replaced)");

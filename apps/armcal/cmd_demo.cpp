@@ -51,10 +51,10 @@ int run(Options o) {
             << "  map     paper_a (2x3 markers of 8 cm, DICT_6X6_250, ids 14-19) on the floor 0.75 m below the base\n"
             << "  samples " << o.study.poses << " calibration + " << o.study.held_out << " held-out arm poses\n\n";
   std::cerr << "[inputs] generating the study in " << (out / "inputs").string() << "\n";
-  const DemoStudyResult d = writeDemoStudy(out / "inputs", o.study, policy,
-                                           [](std::size_t done, std::size_t total, const std::string& what) {
-                                             armcal::cli::printProgress("  ", done, total, what);
-                                           });
+  const DemoStudyResult d =
+      writeDemoStudy(out / "inputs", o.study, policy, [](std::size_t done, std::size_t total, const std::string& what) {
+        armcal::cli::printProgress("  ", done, total, what);
+      });
   if (d.reused) {
     std::cerr << "[inputs] up to date, reused\n";
   } else {
@@ -90,9 +90,15 @@ const bool registered = armcal::cli::registerCommand(
           "  armcal demo --output demo-out --force      # what `make demo` runs\n"
           "  armcal demo --output /tmp/d --quick        # half-size images, fewer samples (~1 min)");
       app.add_option("-o,--output", o->output, "Output folder")->capture_default_str();
-      app.add_option("--views", o->study.chessboard_views, "Chessboard views for the camera calibration")->check(armcal::cli::inRange(armcal::NumberRange::count(3, 1000)))->capture_default_str();
-      app.add_option("--poses", o->study.poses, "Calibration samples of the arm")->check(armcal::cli::inRange(armcal::NumberRange::count(3, 10000)))->capture_default_str();
-      app.add_option("--held-out", o->study.held_out, "Held-out samples")->check(armcal::cli::inRange(armcal::NumberRange::count(0, 10000)))->capture_default_str();
+      app.add_option("--views", o->study.chessboard_views, "Chessboard views for the camera calibration")
+          ->check(armcal::cli::inRange(armcal::NumberRange::count(3, 1000)))
+          ->capture_default_str();
+      app.add_option("--poses", o->study.poses, "Calibration samples of the arm")
+          ->check(armcal::cli::inRange(armcal::NumberRange::count(3, 10000)))
+          ->capture_default_str();
+      app.add_option("--held-out", o->study.held_out, "Held-out samples")
+          ->check(armcal::cli::inRange(armcal::NumberRange::count(0, 10000)))
+          ->capture_default_str();
       app.add_option("--seed", o->study.seed, "Seed of the simulated arm, poses and noise")->capture_default_str();
       app.add_flag("--quick", o->quick, "Half-size images (1215x992, same field of view), 8 views, 12+3 samples");
       app.add_option("--from", o->from, "Recompute the pipeline from this stage on");

@@ -3,22 +3,22 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
-#include <sstream>
 #include <opencv2/aruco.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
+#include <sstream>
 
+#include "armcal/camera/camera_io.hpp"
 #include "armcal/camera/image_file.hpp"
 #include "armcal/core/error.hpp"
 #include "armcal/core/json_document.hpp"
-#include "armcal/camera/camera_io.hpp"
 #include "armcal/markers/free_markers.hpp"
 #include "armcal/report/detection_report.hpp"
 #include "armcal/report/table.hpp"
-#include "option_checks.hpp"
 #include "command.hpp"
 #include "entry_checks.hpp"
 #include "marker_run.hpp"
+#include "option_checks.hpp"
 
 namespace {
 
@@ -89,8 +89,7 @@ cv::Mat drawOverlay(const armcal::cli::ImageResult& r, const armcal::cli::Marker
               thickness);
   }
   if (r.map_pose) {
-    drawFrame(img, run.camera, r.map_pose->cam_T_map, static_cast<float>(run.map.markers[0].size * 1.5),
-              2 * thickness);
+    drawFrame(img, run.camera, r.map_pose->cam_T_map, static_cast<float>(run.map.markers[0].size * 1.5), 2 * thickness);
   }
   return img;
 }
@@ -123,8 +122,14 @@ int runWithoutMap(const Options& o) {
     const FreeMarkerDetections d = detectFreeMarkers(gray, *dictionary, sizes, camera, dopt);
     Table t(file + ": " + std::to_string(d.markers.size()) + " markers of " + o.dictionary +
             " (camera position in each marker's frame, both IPPE candidates)");
-    t.addColumn("id").addColumn("side", "cm", 2).addColumn("candidate").addColumn("rms", "px", 3)
-        .addColumn("x", "cm", 2).addColumn("y", "cm", 2).addColumn("z", "cm", 2).addColumn("distance", "cm", 2)
+    t.addColumn("id")
+        .addColumn("side", "cm", 2)
+        .addColumn("candidate")
+        .addColumn("rms", "px", 3)
+        .addColumn("x", "cm", 2)
+        .addColumn("y", "cm", 2)
+        .addColumn("z", "cm", 2)
+        .addColumn("distance", "cm", 2)
         .addColumn("ambiguous");
     for (const FreeMarker& m : d.markers) {
       if (!m.has_pose) {
@@ -160,10 +165,12 @@ int runWithoutMap(const Options& o) {
     writeJsonAtomically(o.json, doc, policy);
     std::cout << "wrote " << o.json << "\n";
   }
-  for (const auto& f : without) std::cerr << "armcal detect: warning: no marker of " << o.dictionary << " found in " << f << "\n";
+  for (const auto& f : without)
+    std::cerr << "armcal detect: warning: no marker of " << o.dictionary << " found in " << f << "\n";
   if (!o.run.images.empty() && without.size() == o.run.images.size()) {
-    throw NotFoundError("no marker of " + o.dictionary + " found in " +
-                        (without.size() == 1 ? without[0] : "any of the " + std::to_string(without.size()) + " images"));
+    throw NotFoundError(
+        "no marker of " + o.dictionary + " found in " +
+        (without.size() == 1 ? without[0] : "any of the " + std::to_string(without.size()) + " images"));
   }
   return 0;
 }
@@ -172,12 +179,14 @@ int run(const Options& o) {
   using namespace armcal;
   if (o.run.map_file.empty()) {
     if (o.dictionary.empty()) {
-      throw InputError("give --map FILE (a marker map), or --dictionary D with --marker-size S to detect markers without a map");
+      throw InputError(
+          "give --map FILE (a marker map), or --dictionary D with --marker-size S to detect markers without a map");
     }
     return runWithoutMap(o);
   }
   if (!o.dictionary.empty() || o.marker_size != 0 || !o.marker_sizes.empty()) {
-    throw InputError("--dictionary/--marker-size/--marker-sizes are for detection without a map; the map file gives them");
+    throw InputError(
+        "--dictionary/--marker-size/--marker-sizes are for detection without a map; the map file gives them");
   }
   const Overwrite policy = o.run.force ? Overwrite::kAllow : Overwrite::kRefuse;
   cli::requireInputFiles(o.run.images);
@@ -189,7 +198,8 @@ int run(const Options& o) {
     cli::requireDistinctDerivedOutputs(derived);
     std::error_code ec;
     fs::create_directories(o.overlay_dir, ec);
-    if (!fs::is_directory(o.overlay_dir)) throw InputError("--overlay " + o.overlay_dir + ": cannot create the directory");
+    if (!fs::is_directory(o.overlay_dir))
+      throw InputError("--overlay " + o.overlay_dir + ": cannot create the directory");
     for (const auto& img : o.run.images) checkWritable(overlayPath(o.overlay_dir, img), policy);
   }
   cli::MarkerRun run = cli::runMarkerPipeline(o.run, !o.overlay_dir.empty());
@@ -201,7 +211,8 @@ int run(const Options& o) {
     }
   }
   if (!o.json.empty()) {
-    DetectionsDocument doc{o.run.camera_file, o.run.map_file, &run.map, o.run.refinement, o.run.outlier_px, {}, run.without_map};
+    DetectionsDocument doc{o.run.camera_file, o.run.map_file, &run.map, o.run.refinement, o.run.outlier_px, {},
+                           run.without_map};
     for (const auto& r : run.results) doc.images.emplace_back(r.file, r);
     writeJsonAtomically(o.json, detectionsJson(doc), policy);
     std::cout << "wrote " << o.json << "\n";

@@ -6,12 +6,12 @@
 #include "armcal/calibration/dataset.hpp"
 #include "armcal/camera/image_file.hpp"
 #include "armcal/core/error.hpp"
-#include "armcal/core/plausibility.hpp"
 #include "armcal/core/json_document.hpp"
-#include "armcal/report/estimate_report.hpp"
+#include "armcal/core/plausibility.hpp"
+#include "armcal/core/units.hpp"
 #include "armcal/devices/frame_source.hpp"
 #include "armcal/estimation/joint_estimator.hpp"
-#include "armcal/core/units.hpp"
+#include "armcal/report/estimate_report.hpp"
 #include "command.hpp"
 #include "entry_checks.hpp"
 #include "estimation_args.hpp"
@@ -128,11 +128,20 @@ int run(const Options& o) {
   int code = 0;
   for (const auto& r : records) {
     switch (r.estimate.status) {
-      case EstimateStatus::kOk: break;
-      case EstimateStatus::kMapNotFound: code = std::max(code, static_cast<int>(ExitCode::kNotFound)); break;
-      case EstimateStatus::kUnreachable: code = std::max(code, static_cast<int>(ExitCode::kUnreachable)); break;
-      case EstimateStatus::kNotConverged: code = std::max(code, static_cast<int>(ExitCode::kNotConverged)); break;
-      case EstimateStatus::kSingular: code = std::max(code, kExitImplausible); break;
+      case EstimateStatus::kOk:
+        break;
+      case EstimateStatus::kMapNotFound:
+        code = std::max(code, static_cast<int>(ExitCode::kNotFound));
+        break;
+      case EstimateStatus::kUnreachable:
+        code = std::max(code, static_cast<int>(ExitCode::kUnreachable));
+        break;
+      case EstimateStatus::kNotConverged:
+        code = std::max(code, static_cast<int>(ExitCode::kNotConverged));
+        break;
+      case EstimateStatus::kSingular:
+        code = std::max(code, kExitImplausible);
+        break;
     }
   }
   return code;

@@ -63,7 +63,8 @@ const bool registered = armcal::cli::registerCommand(
       app.add_flag("--deg", o->deg, "Joint values and printed angles in degrees");
       app.add_flag("--frames", o->frames, "Also print every intermediate DH frame");
       app.add_flag("--json", o->json, "Print JSON (format armcal.fk) instead of tables");
-      app.add_flag("--allow-outside-limits", o->allow_outside, "Compute even when a joint is outside its limits (warns)");
+      app.add_flag("--allow-outside-limits", o->allow_outside,
+                   "Compute even when a joint is outside its limits (warns)");
       return [o]() { return run(*o); };
     },
     40);

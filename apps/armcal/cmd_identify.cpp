@@ -10,15 +10,15 @@
 #include "armcal/calibration/hand_eye.hpp"
 #include "armcal/calibration/identification.hpp"
 #include "armcal/calibration/identification_check.hpp"
-#include "armcal/core/plausibility.hpp"
 #include "armcal/calibration/identification_truth.hpp"
-#include "armcal/camera/image_file.hpp"
 #include "armcal/calibration/map_observation.hpp"
+#include "armcal/camera/image_file.hpp"
+#include "armcal/core/plausibility.hpp"
+#include "armcal/core/units.hpp"
+#include "armcal/kinematics/forward_kinematics.hpp"
 #include "armcal/markers/map_pose.hpp"
 #include "armcal/markers/marker_detector.hpp"
-#include "armcal/kinematics/forward_kinematics.hpp"
 #include "armcal/report/identification_report.hpp"
-#include "armcal/core/units.hpp"
 #include "command.hpp"
 #include "entry_checks.hpp"
 #include "option_checks.hpp"
@@ -129,8 +129,9 @@ SeenSamples detectSamples(const Inputs& in) {
       out.skipped.emplace_back(s.name, skip);
       continue;
     }
-    Seen seen{i, {s.name, Eigen::Map<const Eigen::VectorXd>(s.q.data(), static_cast<Eigen::Index>(s.q.size())),
-                  observationOfUsedMarkers(d.markers, in.map, pose->used_ids)},
+    Seen seen{i,
+              {s.name, Eigen::Map<const Eigen::VectorXd>(s.q.data(), static_cast<Eigen::Index>(s.q.size())),
+               observationOfUsedMarkers(d.markers, in.map, pose->used_ids)},
               pose->cam_T_map};
     (s.held_out ? out.held : out.cal).push_back(std::move(seen));
   }
@@ -187,9 +188,9 @@ int run(const Options& o) {
   std::cout << seen.cal.size() << " calibration samples, " << seen.held.size() << " held-out samples, "
             << seen.skipped.size() << " skipped\n";
   if (seen.cal.size() < 3) {
-    throw InputError(o.dataset + ": only " + std::to_string(seen.cal.size()) +
-                     " calibration samples show the map; at least " +
-                     std::to_string(minimumSamples(static_cast<std::size_t>(4 * in.nominal.dof() + 12))) + " are needed");
+    throw InputError(
+        o.dataset + ": only " + std::to_string(seen.cal.size()) + " calibration samples show the map; at least " +
+        std::to_string(minimumSamples(static_cast<std::size_t>(4 * in.nominal.dof() + 12))) + " are needed");
   }
 
   IdentificationReport rep;
@@ -286,17 +287,25 @@ const bool registered = armcal::cli::registerCommand(
       app.add_option("-o,--output", o->output, "Output folder")->required();
       app.add_option("--joints", o->joints_csv, "Joint readings CSV 'sample,image,q1..qn' (dataset joint units)");
       app.add_option("--loss", o->loss, "Robust loss: none, huber, cauchy")->capture_default_str();
-      app.add_option("--loss-scale", o->loss_scale, "Robust loss scale, px")->check(armcal::cli::inRange(armcal::NumberRange::positive("px").upTo(1000)))->capture_default_str();
+      app.add_option("--loss-scale", o->loss_scale, "Robust loss scale, px")
+          ->check(armcal::cli::inRange(armcal::NumberRange::positive("px").upTo(1000)))
+          ->capture_default_str();
       app.add_option("--pixel-sigma", o->pixel_sigma,
-                     "Corner noise sigma, px (with noisy readings a first guess: re-estimated from the residuals)")->check(armcal::cli::inRange(armcal::NumberRange::between(1e-3, 100, "px")))
+                     "Corner noise sigma, px (with noisy readings a first guess: re-estimated from the residuals)")
+          ->check(armcal::cli::inRange(armcal::NumberRange::between(1e-3, 100, "px")))
           ->capture_default_str();
       app.add_option("--joint-sigma-deg", o->joint_sigma_deg,
-                     "Joint reading noise sigma, deg (default: joint_resolution/sqrt(12); 0 = exact readings)")->check(armcal::cli::inRange(armcal::NumberRange::between(0, 90, "deg")));
+                     "Joint reading noise sigma, deg (default: joint_resolution/sqrt(12); 0 = exact readings)")
+          ->check(armcal::cli::inRange(armcal::NumberRange::between(0, 90, "deg")));
       app.add_flag("--refine-intrinsics", o->refine_intrinsics, "Also estimate fx, fy, cx, cy");
       armcal::cli::imageSizeOption(app, o->image_size);
       app.add_option("--fix", o->fix, "Hold a parameter at its start value (repeatable), e.g. q2.alpha");
-      app.add_option("--folds", o->folds, "k of k-fold cross-validation (0 = none)")->check(armcal::cli::inRange(armcal::NumberRange::count(0, 1000)))->capture_default_str();
-      app.add_option("--max-iterations", o->max_iterations, "Solver iterations")->check(armcal::cli::inRange(armcal::NumberRange::count(1, 100000)))->capture_default_str();
+      app.add_option("--folds", o->folds, "k of k-fold cross-validation (0 = none)")
+          ->check(armcal::cli::inRange(armcal::NumberRange::count(0, 1000)))
+          ->capture_default_str();
+      app.add_option("--max-iterations", o->max_iterations, "Solver iterations")
+          ->check(armcal::cli::inRange(armcal::NumberRange::count(1, 100000)))
+          ->capture_default_str();
       app.add_flag("--force", o->force, "Overwrite existing outputs");
       return [o]() { return run(*o); };
     },

@@ -42,7 +42,8 @@ int run(const Options& o, bool roll_given) {
   using namespace armcal::cli;
   const RobotModel arm = robotModelByName(o.robot, o.base, o.tip);
   const int n = arm.dof();
-  if (!(o.tolerance > 0) || !(o.angle_tolerance_deg > 0)) throw InputError("--tolerance and --angle-tolerance must be > 0");
+  if (!(o.tolerance > 0) || !(o.angle_tolerance_deg > 0))
+    throw InputError("--tolerance and --angle-tolerance must be > 0");
   const double angle_tol = o.angle_tolerance_deg * kRadPerDeg;
 
   // The target.
@@ -69,8 +70,10 @@ int run(const Options& o, bool roll_given) {
   Eigen::VectorXd q_current = Eigen::VectorXd::Zero(n);
   if (!o.current.empty()) q_current = jointVectorFromCli(arm, o.current, o.deg, "--current");
   IkPreference pref = IkPreference::kNearest;
-  if (o.prefer == "low-elbow") pref = IkPreference::kLowElbow;
-  else if (o.prefer != "nearest") throw InputError("--prefer: expected 'nearest' or 'low-elbow', got '" + o.prefer + "'");
+  if (o.prefer == "low-elbow")
+    pref = IkPreference::kLowElbow;
+  else if (o.prefer != "nearest")
+    throw InputError("--prefer: expected 'nearest' or 'low-elbow', got '" + o.prefer + "'");
 
   IkOptions ik_options;
   ik_options.force_numeric = o.numeric;
@@ -94,8 +97,7 @@ int run(const Options& o, bool roll_given) {
   report.angle_tolerance_deg = o.angle_tolerance_deg;
   report.reachable = pos_res <= o.tolerance && ang_res <= angle_tol && numeric_converged;
   const bool reachable = report.reachable;
-  const int preferred_in_limits =
-      report.preferred >= 0 && sols[report.preferred].within_limits ? report.preferred : -1;
+  const int preferred_in_limits = report.preferred >= 0 && sols[report.preferred].within_limits ? report.preferred : -1;
   if (o.json) {
     std::cout << ikJson(report).dump(2) << "\n";
   } else {
@@ -107,7 +109,8 @@ int run(const Options& o, bool roll_given) {
   }
   if (!reachable) {
     throw UnreachableError("unreachable: closest pose is " + fmtG(pos_res) + " m and " + fmtG(ang_res / kRadPerDeg) +
-                           " deg away (tolerances " + fmtG(o.tolerance) + " m, " + fmtG(o.angle_tolerance_deg) + " deg)");
+                           " deg away (tolerances " + fmtG(o.tolerance) + " m, " + fmtG(o.angle_tolerance_deg) +
+                           " deg)");
   }
   if (preferred_in_limits < 0 && !o.allow_outside) {
     throw UnreachableError("unreachable within the joint limits: every solution has a joint outside its limits (" +
@@ -139,22 +142,33 @@ const bool registered = armcal::cli::registerCommand(
           "  # the paper's Table 5 target, 5-D (roll free):\n"
           "  armcal ik --robot phantomx_reactor --deg --position 0.0334 -0.1908 0.1834 --approach 0.33983 -0.94049 0\n"
           "  # ... with the roll of the paper's solution 3 (q5 = -180 deg is outside the AX-12's +-150 deg):\n"
-          "  armcal ik --robot phantomx_reactor --deg --position 0.0334 -0.1908 0.1834 --approach 0.33983 -0.94049 0 \\\n"
+          "  armcal ik --robot phantomx_reactor --deg --position 0.0334 -0.1908 0.1834 --approach 0.33983 -0.94049 0 "
+          "\\\n"
           "            --roll -90 --allow-outside-limits --all\n"
           "  armcal ik --robot arm.yaml --htm 1 0 0 0.2  0 1 0 0  0 0 1 0.1  0 0 0 1 --json\n"
           "Exit codes: 0 ok, 2 bad input, 4 unreachable, 5 numeric solver did not converge.\n"
           "JSON output: docs/kinematics.md (format armcal.ik, version 1).");
       app.add_option("--robot", o->robot, armcal::cli::robotOptionHelp())->capture_default_str();
       armcal::cli::addChainOptions(app, o->base, o->tip);
-      app.add_option("--position", o->position, "Target ee position x y z [m], base frame")->expected(3)->allow_extra_args(false);
-      app.add_option("--approach", o->approach, "Target approach axis (ee z) ax ay az, base frame")->expected(3)->allow_extra_args(false);
-      CLI::Option* roll = app.add_option("--roll", o->roll, "Roll about the approach (rad, or deg with --deg)")->check(armcal::cli::inRange(armcal::NumberRange::finite()));
+      app.add_option("--position", o->position, "Target ee position x y z [m], base frame")
+          ->expected(3)
+          ->allow_extra_args(false);
+      app.add_option("--approach", o->approach, "Target approach axis (ee z) ax ay az, base frame")
+          ->expected(3)
+          ->allow_extra_args(false);
+      CLI::Option* roll = app.add_option("--roll", o->roll, "Roll about the approach (rad, or deg with --deg)")
+                              ->check(armcal::cli::inRange(armcal::NumberRange::finite()));
       app.add_option("--htm", o->htm, "Target base_T_ee: 16 numbers, row-major")->expected(16)->allow_extra_args(false);
-      app.add_option("--current", o->current, "Current configuration (for the preferred solution and a free q5)")->expected(-1);
-      app.add_option("--prefer", o->prefer, "Preferred solution: nearest (to --current) or low-elbow (the paper's choice)")
+      app.add_option("--current", o->current, "Current configuration (for the preferred solution and a free q5)")
+          ->expected(-1);
+      app.add_option("--prefer", o->prefer,
+                     "Preferred solution: nearest (to --current) or low-elbow (the paper's choice)")
           ->capture_default_str();
-      app.add_option("--tolerance", o->tolerance, "Largest position residual accepted as reachable [m]")->check(armcal::cli::inRange(armcal::NumberRange::positive("m").upTo(1)))->capture_default_str();
-      app.add_option("--angle-tolerance", o->angle_tolerance_deg, "Largest angle residual accepted as reachable [deg]")->check(armcal::cli::inRange(armcal::NumberRange::positive("deg").upTo(180)))
+      app.add_option("--tolerance", o->tolerance, "Largest position residual accepted as reachable [m]")
+          ->check(armcal::cli::inRange(armcal::NumberRange::positive("m").upTo(1)))
+          ->capture_default_str();
+      app.add_option("--angle-tolerance", o->angle_tolerance_deg, "Largest angle residual accepted as reachable [deg]")
+          ->check(armcal::cli::inRange(armcal::NumberRange::positive("deg").upTo(180)))
           ->capture_default_str();
       app.add_flag("--deg", o->deg, "Angles (--roll, --current, printed joints) in degrees");
       app.add_flag("--numeric", o->numeric, "Use the numeric solver even for Reactor-class arms");

@@ -73,7 +73,8 @@ std::string formatReading(const armcal::JointReading& r, const armcal::JointMap&
     const double v = r.q[static_cast<Eigen::Index>(j)] / (deg ? armcal::cli::kRadPerDeg : 1.0);
     os << "  " << map.joints[j].name << " " << std::showpos << std::setprecision(deg ? 2 : 4) << v << std::noshowpos
        << (deg ? "°" : "");
-    if (j < r.ticks.size()) os << " [" << r.ticks[j] << (j < r.joint_moving.size() && r.joint_moving[j] ? " moving]" : "]");
+    if (j < r.ticks.size())
+      os << " [" << r.ticks[j] << (j < r.joint_moving.size() && r.joint_moving[j] ? " moving]" : "]");
   }
   os << (r.moving ? "  MOVING" : "");
   return os.str();
@@ -135,7 +136,8 @@ const bool registered = armcal::cli::registerCommand(
           "from the robot model. To check zero and direction: pose each joint by hand (torque is not\n"
           "switched on) at the model's zero and at +90 degrees and compare with the printed angles.\n\n"
           "Examples:\n"
-          "  armcal joints --source dynamixel:/dev/ttyUSB0 --map examples/joint_map_reactor.yaml --robot phantomx_reactor\n"
+          "  armcal joints --source dynamixel:/dev/ttyUSB0 --map examples/joint_map_reactor.yaml --robot "
+          "phantomx_reactor\n"
           "  armcal joints --source 'dynamixel:/dev/ttyUSB0?baud=57600' --map arm.yaml --once\n"
           "  my_bridge | armcal joints --source 'lines:-?units=deg' --joints 6 --rate 20\n"
           "Exit codes: 0 ok, 2 bad input (options, joint map, malformed feed line), 6 device failure\n"

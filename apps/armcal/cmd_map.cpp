@@ -60,7 +60,8 @@ std::vector<double> parseNumbers(const std::string& text, char sep, const std::s
       out.push_back(std::stod(part, &used));
       if (used != part.size()) throw std::invalid_argument(part);
     } catch (const std::exception&) {
-      throw armcal::InputError(flag + ": expected numbers separated by '" + std::string(1, sep) + "', got '" + text + "'");
+      throw armcal::InputError(flag + ": expected numbers separated by '" + std::string(1, sep) + "', got '" + text +
+                               "'");
     }
   }
   return out;
@@ -84,7 +85,8 @@ int runMake(const Options& o) {
     if (dims[0] < 1 || dims[1] < 1 || dims[0] > 1e5 || dims[1] > 1e5)
       throw InputError("--grid: expected 1 to 100000 markers each way, got '" + o.grid + "'");
     if (o.size <= 0) throw InputError("--size: expected the marker side (> 0), got " + std::to_string(o.size));
-    if (o.order != "column" && o.order != "row") throw InputError("--order: expected 'column' or 'row', got '" + o.order + "'");
+    if (o.order != "column" && o.order != "row")
+      throw InputError("--order: expected 'column' or 'row', got '" + o.order + "'");
     std::vector<double> pitch = o.pitch.empty() ? std::vector<double>{} : parseNumbers(o.pitch, ',', "--pitch");
     if (pitch.size() == 1) pitch.push_back(pitch[0]);
     if (pitch.size() != 2) throw InputError("--pitch: expected PX,PY (or one value for both), got '" + o.pitch + "'");
@@ -175,16 +177,28 @@ int runShow(const Options& o) {
   Table markers("Marker map '" + map.name + "' (" + map.dictionary_name + ")");
   std::ostringstream note;
   if (map.sheets.empty()) {
-    markers.addColumn("id").addColumn("x", "cm", 3).addColumn("y", "cm", 3).addColumn("rotation", "deg", 2).addColumn("side", "cm", 3);
+    markers.addColumn("id")
+        .addColumn("x", "cm", 3)
+        .addColumn("y", "cm", 3)
+        .addColumn("rotation", "deg", 2)
+        .addColumn("side", "cm", 3);
     for (const auto& m : map.markers) {
       markers.addRow({std::to_string(m.id), m.x * 100, m.y * 100, m.rotation * 180 / M_PI, m.size * 100});
     }
     const auto box = map.extent();
-    note << "extent " << box.sizes().x() * 100 << " x " << box.sizes().y() * 100 << " cm; map frame x right, y up, origin as the file states";
+    note << "extent " << box.sizes().x() * 100 << " x " << box.sizes().y() * 100
+         << " cm; map frame x right, y up, origin as the file states";
   } else {
     // A 3-D map: every marker's pose map_T_marker (centre and roll/pitch/yaw) in the map frame.
-    markers.addColumn("id").addColumn("sheet").addColumn("x", "cm", 3).addColumn("y", "cm", 3).addColumn("z", "cm", 3)
-        .addColumn("roll", "deg", 2).addColumn("pitch", "deg", 2).addColumn("yaw", "deg", 2).addColumn("side", "cm", 3);
+    markers.addColumn("id")
+        .addColumn("sheet")
+        .addColumn("x", "cm", 3)
+        .addColumn("y", "cm", 3)
+        .addColumn("z", "cm", 3)
+        .addColumn("roll", "deg", 2)
+        .addColumn("pitch", "deg", 2)
+        .addColumn("yaw", "deg", 2)
+        .addColumn("side", "cm", 3);
     for (std::size_t i = 0; i < map.markers.size(); ++i) {
       const auto& m = map.markers[i];
       const Pose T = map.mapTMarker(i);
@@ -197,13 +211,18 @@ int runShow(const Options& o) {
                       T.translation().z() * 100, rpy.x(), rpy.y(), rpy.z(), m.size * 100});
     }
     const auto box = map.extent3d();
-    note << "3-D map, " << map.sheets.size() << " sheets; extent " << box.sizes().x() * 100 << " x " << box.sizes().y() * 100
-         << " x " << box.sizes().z() * 100 << " cm; marker poses map_T_marker in the map frame";
+    note << "3-D map, " << map.sheets.size() << " sheets; extent " << box.sizes().x() * 100 << " x "
+         << box.sizes().y() * 100 << " x " << box.sizes().z() * 100
+         << " cm; marker poses map_T_marker in the map frame";
   }
   markers.addNote(note.str());
   Table neighbours(map.sheets.empty() ? "Neighbour distances, truth (cf. the paper's Table 2)"
                                       : "Neighbour distances on each sheet, truth");
-  neighbours.addColumn("pair").addColumn("direction").addColumn("dx", "cm", 3).addColumn("dy", "cm", 3).addColumn("distance", "cm", 3);
+  neighbours.addColumn("pair")
+      .addColumn("direction")
+      .addColumn("dx", "cm", 3)
+      .addColumn("dy", "cm", 3)
+      .addColumn("distance", "cm", 3);
   for (const auto& n : markerNeighbours(map)) {
     neighbours.addRow({std::to_string(n.id_a) + "-" + std::to_string(n.id_b), n.horizontal ? "horizontal" : "vertical",
                        n.dx * 100, n.dy * 100, n.distance * 100});
@@ -229,7 +248,8 @@ int runBuild(const Options& o) {
   for (const auto& extra : {o.report, o.plot})
     if (!extra.empty()) outputs.push_back(extra);
   cli::requireDistinctOutputs(outputs);
-  if (o.marker_size == 0 && o.marker_sizes.empty()) throw InputError("give --marker-size SIDE (metres) and/or --marker-sizes ID=SIDE,...");
+  if (o.marker_size == 0 && o.marker_sizes.empty())
+    throw InputError("give --marker-size SIDE (metres) and/or --marker-sizes ID=SIDE,...");
   const MarkerSizes sizes = MarkerSizes::parse(o.marker_size, o.marker_sizes, "--marker-size/--marker-sizes");
   const CameraModel camera = loadCamera(o.camera_file, nullptr, cli::parseImageSize(o.image_size));
   const auto dictionary = loadDictionary(o.dictionary);
@@ -256,18 +276,26 @@ int runBuild(const Options& o) {
   const MapBuildResult r = buildMarkerMap(views, camera, o.dictionary, name, bo);
   Table t("Built map '" + name + "': " + std::to_string(r.markers.size()) + " markers, reference " +
           std::to_string(r.reference_id));
-  t.addColumn("id").addColumn("sheet").addColumn("views").addColumn("rms", "px", 3).addColumn("x", "cm", 3)
-      .addColumn("y", "cm", 3).addColumn("z", "cm", 3).addColumn("sigma_pos", "mm", 3).addColumn("sigma_rot", "deg", 4);
+  t.addColumn("id")
+      .addColumn("sheet")
+      .addColumn("views")
+      .addColumn("rms", "px", 3)
+      .addColumn("x", "cm", 3)
+      .addColumn("y", "cm", 3)
+      .addColumn("z", "cm", 3)
+      .addColumn("sigma_pos", "mm", 3)
+      .addColumn("sigma_rot", "deg", 4);
   for (const BuiltMarker& m : r.markers) {
     const Eigen::Vector3d p = m.map_T_marker.translation() * 100;
-    t.addRow({std::to_string(m.id), m.reference ? "(reference)" : m.sheet, static_cast<double>(m.views), m.rms_px, p.x(),
-              p.y(), p.z(), m.position_sigma.norm() * 1e3, m.orientation_sigma * 180 / M_PI});
+    t.addRow({std::to_string(m.id), m.reference ? "(reference)" : m.sheet, static_cast<double>(m.views), m.rms_px,
+              p.x(), p.y(), p.z(), m.position_sigma.norm() * 1e3, m.orientation_sigma * 180 / M_PI});
   }
   int used = 0;
   for (const auto& v : r.views) used += v.used;
   std::ostringstream note;
   note << used << "/" << views.size() << " images used; corner RMS " << r.rms_px << " px (noise sigma " << r.sigma_px
-       << " px); detection " << detect_s << " s, initialisation " << r.init_seconds << " s, adjustment " << r.solve_seconds << " s";
+       << " px); detection " << detect_s << " s, initialisation " << r.init_seconds << " s, adjustment "
+       << r.solve_seconds << " s";
   t.addNote(note.str());
   std::cout << t.toText();
   for (const auto& w : r.warnings) std::cerr << "armcal map build: warning: " << w << "\n";
@@ -311,7 +339,8 @@ const bool registered = armcal::cli::registerCommand(
       CLI::App* make = app.add_subcommand("make", "Write a map file from the grid shorthand or a preset");
       make->add_option("--grid", o->grid, "COLSxROWS markers, e.g. 2x3");
       make->add_option("--first-id", o->first_id, "Id of the top-left marker (default 0)");
-      make->add_option("--size", o->size, "Marker side (black square), metres (cm with --cm)")->check(armcal::cli::inRange(armcal::NumberRange::positive().upTo(100)));
+      make->add_option("--size", o->size, "Marker side (black square), metres (cm with --cm)")
+          ->check(armcal::cli::inRange(armcal::NumberRange::positive().upTo(100)));
       make->add_option("--pitch", o->pitch, "Centre pitch PX,PY (horizontal,vertical), metres (cm with --cm)");
       make->add_option("--order", o->order, "Id order: 'column' (down each column, as the paper) or 'row'")
           ->capture_default_str();
@@ -328,10 +357,13 @@ const bool registered = armcal::cli::registerCommand(
       print->add_option("file", o->input, "Map file");
       print->add_option("--preset", o->preset, "Print a built-in map instead: paper_a, paper_b, paper_c");
       print->add_option("-o,--output", o->output, "Output .pdf (vector), .svg (vector) or .png (raster)")->required();
-      print->add_option("--dpi", o->dpi, "PNG resolution, dots per inch")->check(armcal::cli::inRange(armcal::NumberRange::between(10, 2400, "dpi")))->capture_default_str();
-      print->add_option("--paper", o->paper,
-                        "a4 | letter (orientation chosen to fit) | a4-portrait | a4-landscape | letter-portrait | "
-                        "letter-landscape | fit")
+      print->add_option("--dpi", o->dpi, "PNG resolution, dots per inch")
+          ->check(armcal::cli::inRange(armcal::NumberRange::between(10, 2400, "dpi")))
+          ->capture_default_str();
+      print
+          ->add_option("--paper", o->paper,
+                       "a4 | letter (orientation chosen to fit) | a4-portrait | a4-landscape | letter-portrait | "
+                       "letter-landscape | fit")
           ->capture_default_str();
       print->add_flag("--no-decorations", o->no_decorations, "Markers only: no rulers, scale bar, labels or text");
       print->add_flag("--force", o->force, "Overwrite an existing output");
@@ -349,7 +381,8 @@ const bool registered = armcal::cli::registerCommand(
 
       CLI::App* build = app.add_subcommand("build", "Build a 3-D map from photographs of markers placed by hand");
       build->add_option("images", o->images, "Images of the markers")->required();
-      build->add_option("--camera", o->camera_file, "Camera calibration file (OpenCV YAML or ROS camera_info)")->required();
+      build->add_option("--camera", o->camera_file, "Camera calibration file (OpenCV YAML or ROS camera_info)")
+          ->required();
       armcal::cli::imageSizeOption(*build, o->image_size);
       build->add_option("--dictionary", o->dictionary, "The markers' dictionary")->capture_default_str();
       build->add_option("--marker-size", o->marker_size, "Printed marker side, metres")

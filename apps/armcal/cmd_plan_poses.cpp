@@ -72,8 +72,10 @@ int run(const Options& o) {
   saveJointCsv(o.output, q, names, images, o.units, policy);
   Table t("Pose plan");
   t.addColumn("set").addColumn("samples").addColumn("O1", "", 5).addColumn("condition_number", "", 4);
-  t.addRow({std::string("chosen (greedy + exchange)"), static_cast<double>(sel.chosen.size()), sel.o1, sel.condition_number});
-  t.addRow({std::string("random subsets (mean)"), static_cast<double>(sel.chosen.size()), sel.random_o1_mean, std::monostate{}});
+  t.addRow({std::string("chosen (greedy + exchange)"), static_cast<double>(sel.chosen.size()), sel.o1,
+            sel.condition_number});
+  t.addRow({std::string("random subsets (mean)"), static_cast<double>(sel.chosen.size()), sel.random_o1_mean,
+            std::monostate{}});
   t.addNote(std::to_string(sel.parameters.size()) + " identifiable parameters; " + std::to_string(sel.exchanges) +
             " exchanges; O1 over the scaled (1 mm, 1 mrad) marginal information, pixel sigma " +
             std::to_string(o.pixel_sigma) + " px, joint sigma " + std::to_string(o.joint_sigma_deg) + " deg");
@@ -98,16 +100,26 @@ const bool registered = armcal::cli::registerCommand(
       app.add_option("--robot", o->robot, "Robot: preset name or robot YAML file")->capture_default_str();
       app.add_option("--camera", o->camera, "Camera file");
       app.add_option("--camera-preset", o->camera_preset, "Built-in camera: 'paper'");
-      app.add_option("--camera-scale", o->camera_scale, "Scale the camera (same field of view)")->check(armcal::cli::inRange(armcal::NumberRange::between(0.01, 10)))->capture_default_str();
+      app.add_option("--camera-scale", o->camera_scale, "Scale the camera (same field of view)")
+          ->check(armcal::cli::inRange(armcal::NumberRange::between(0.01, 10)))
+          ->capture_default_str();
       app.add_option("--map", o->map, "Marker map file");
       app.add_option("--map-preset", o->map_preset, "Built-in map: paper_a, paper_b, paper_c");
       app.add_option("--ee-T-cam", o->ee_T_cam, "Camera mount guess 'x,y,z,roll,pitch,yaw' (m, deg)");
       app.add_option("--base-T-map", o->base_T_map, "Map placement guess 'x,y,z,roll,pitch,yaw' (m, deg)");
-      app.add_option("--poses", o->poses, "Configurations to choose")->check(armcal::cli::inRange(armcal::NumberRange::count(1, 100000)))->capture_default_str();
-      app.add_option("--candidates", o->candidates, "Candidate configurations to draw")->check(armcal::cli::inRange(armcal::NumberRange::count(1, 10000000)))->capture_default_str();
+      app.add_option("--poses", o->poses, "Configurations to choose")
+          ->check(armcal::cli::inRange(armcal::NumberRange::count(1, 100000)))
+          ->capture_default_str();
+      app.add_option("--candidates", o->candidates, "Candidate configurations to draw")
+          ->check(armcal::cli::inRange(armcal::NumberRange::count(1, 10000000)))
+          ->capture_default_str();
       app.add_option("--seed", o->seed, "Random seed")->capture_default_str();
-      app.add_option("--pixel-sigma", o->pixel_sigma, "Corner noise sigma, px")->check(armcal::cli::inRange(armcal::NumberRange::between(1e-3, 100, "px")))->capture_default_str();
-      app.add_option("--joint-sigma-deg", o->joint_sigma_deg, "Joint reading noise sigma, deg")->check(armcal::cli::inRange(armcal::NumberRange::between(1e-6, 90, "deg")))->capture_default_str();
+      app.add_option("--pixel-sigma", o->pixel_sigma, "Corner noise sigma, px")
+          ->check(armcal::cli::inRange(armcal::NumberRange::between(1e-3, 100, "px")))
+          ->capture_default_str();
+      app.add_option("--joint-sigma-deg", o->joint_sigma_deg, "Joint reading noise sigma, deg")
+          ->check(armcal::cli::inRange(armcal::NumberRange::between(1e-6, 90, "deg")))
+          ->capture_default_str();
       app.add_option("--units", o->units, "Units of the CSV joint values: deg or rad")->capture_default_str();
       app.add_option("-o,--output", o->output, "Joints CSV to write")->required();
       app.add_flag("--force", o->force, "Overwrite an existing output");

@@ -4,8 +4,8 @@
 #include <memory>
 #include <sstream>
 
-#include "armcal/report/arm_plot.hpp"
 #include "armcal/kinematics/forward_kinematics.hpp"
+#include "armcal/report/arm_plot.hpp"
 #include "command.hpp"
 #include "option_checks.hpp"
 #include "robot_args.hpp"
@@ -48,7 +48,8 @@ int run(const Options& o) {
     cap << std::fixed << std::setprecision(o.deg ? 1 : 3) << "q = (";
     for (int i = 0; i < q.size(); ++i) cap << (i ? ", " : "") << jointForDisplay(arm, i, q[i], o.deg);
     const Eigen::Vector3d p = forwardKinematics(arm, q).translation();
-    cap << ")" << (o.deg ? " deg" : "") << std::setprecision(3) << "  ee (" << p.x() << ", " << p.y() << ", " << p.z() << ") m";
+    cap << ")" << (o.deg ? " deg" : "") << std::setprecision(3) << "  ee (" << p.x() << ", " << p.y() << ", " << p.z()
+        << ") m";
     configs.push_back({q, cap.str()});
   }
   std::vector<Eigen::Vector3d> targets;
@@ -65,7 +66,8 @@ int run(const Options& o) {
   opt.title = o.title.empty() ? arm.name : o.title;
   for (const std::string& out : o.outputs) {
     writeArmPlot(out, arm, configs, targets, opt, policy);
-    std::cout << "wrote " << out << " (" << configs.size() << " configuration" << (configs.size() > 1 ? "s" : "") << ")\n";
+    std::cout << "wrote " << out << " (" << configs.size() << " configuration" << (configs.size() > 1 ? "s" : "")
+              << ")\n";
   }
   return 0;
 }
@@ -90,15 +92,24 @@ const bool registered = armcal::cli::registerCommand(
       app.add_option("--robot", o->robot, armcal::cli::robotOptionHelp())->capture_default_str();
       armcal::cli::addChainOptions(app, o->base, o->tip);
       app.add_option("-o,--output", o->outputs, "Output file (.svg or .png); repeat for several")->required();
-      app.add_option("--q", o->qs, "A configuration: n joint values in quotes, e.g. --q \"0 0 0 0 0\"; repeat for panels")
+      app.add_option("--q", o->qs,
+                     "A configuration: n joint values in quotes, e.g. --q \"0 0 0 0 0\"; repeat for panels")
           ->required();
       app.add_option("--target", o->target, "A target point x y z [m] to mark")->expected(3);
       app.add_flag("--deg", o->deg, "Joint values in degrees");
       app.add_flag("--perspective", o->perspective, "Perspective projection (default orthographic)");
-      app.add_option("--azimuth", o->azimuth_deg, "View azimuth about base z [deg]")->check(armcal::cli::inRange(armcal::NumberRange::finite("deg")))->capture_default_str();
-      app.add_option("--elevation", o->elevation_deg, "View elevation above the base xy plane [deg]")->check(armcal::cli::inRange(armcal::NumberRange::between(-90, 90, "deg")))->capture_default_str();
-      app.add_option("--width", o->width, "Panel width [px]")->check(armcal::cli::inRange(armcal::NumberRange::count(16, 20000)))->capture_default_str();
-      app.add_option("--height", o->height, "Panel height [px]")->check(armcal::cli::inRange(armcal::NumberRange::count(16, 20000)))->capture_default_str();
+      app.add_option("--azimuth", o->azimuth_deg, "View azimuth about base z [deg]")
+          ->check(armcal::cli::inRange(armcal::NumberRange::finite("deg")))
+          ->capture_default_str();
+      app.add_option("--elevation", o->elevation_deg, "View elevation above the base xy plane [deg]")
+          ->check(armcal::cli::inRange(armcal::NumberRange::between(-90, 90, "deg")))
+          ->capture_default_str();
+      app.add_option("--width", o->width, "Panel width [px]")
+          ->check(armcal::cli::inRange(armcal::NumberRange::count(16, 20000)))
+          ->capture_default_str();
+      app.add_option("--height", o->height, "Panel height [px]")
+          ->check(armcal::cli::inRange(armcal::NumberRange::count(16, 20000)))
+          ->capture_default_str();
       app.add_option("--title", o->title, "Title (default: the robot name)");
       app.add_flag("--allow-outside-limits", o->allow_outside, "Draw configurations outside the joint limits (warns)");
       app.add_flag("--force", o->force, "Overwrite existing outputs");

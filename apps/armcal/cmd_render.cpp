@@ -77,7 +77,7 @@ struct Target {
   std::vector<Eigen::Vector3d> points;
   std::vector<int> ids;
   armcal::PrintedFace face = armcal::PrintedFace::kNegativeZ;
-  armcal::PlaneBounds pose_bounds;                     // the sheet in the frame --random poses are drawn for
+  armcal::PlaneBounds pose_bounds;                        // the sheet in the frame --random poses are drawn for
   armcal::Pose view_T_target = armcal::Pose::Identity();  // that frame -> the target's frame
   nlohmann::json description;
   std::string what;
@@ -89,7 +89,8 @@ Target mapTarget(const Options& o) {
   using namespace armcal;
   const MarkerMap map = markerMapFileOrPreset(o.map);
   if (!map.isFlat()) {
-    throw InputError("--map " + o.map + ": a 3-D map (sheets not in one plane) cannot be rendered as one sheet; "
+    throw InputError("--map " + o.map +
+                     ": a 3-D map (sheets not in one plane) cannot be rendered as one sheet; "
                      "render each sheet's map (armcal map show) or simulate a dataset");
   }
   auto texture = std::make_unique<MarkerMapTexture>(simulationSheet(map));
@@ -107,8 +108,11 @@ Target mapTarget(const Options& o) {
     }
     markers.push_back({{"id", map.markers[m].id}, {"size", map.markers[m].size}});
   }
-  t.description = {{"kind", "marker_map"}, {"name", map.name}, {"dictionary", map.dictionary_name},
-                   {"sheet", {b.min_x, b.min_y, b.max_x, b.max_y}}, {"markers", markers}};
+  t.description = {{"kind", "marker_map"},
+                   {"name", map.name},
+                   {"dictionary", map.dictionary_name},
+                   {"sheet", {b.min_x, b.min_y, b.max_x, b.max_y}},
+                   {"markers", markers}};
   t.what = "map '" + map.name + "' (" + std::to_string(map.markers.size()) + " markers)";
   t.texture = std::move(texture);
   return t;
@@ -122,17 +126,21 @@ Target makeTarget(const Options& o) {
     if (o.squares_x == 0 || o.squares_y == 0 || o.marker == 0) {
       throw InputError("--pattern charuco needs --squares-x, --squares-y and --marker");
     }
-    if (!(o.marker < o.square)) throw InputError("--marker: expected less than --square (" + std::to_string(o.square) + " m)");
-    auto board = std::make_unique<CharucoTexture>(o.squares_x, o.squares_y, o.square, o.marker, loadDictionary(o.dictionary), o.margin);
+    if (!(o.marker < o.square))
+      throw InputError("--marker: expected less than --square (" + std::to_string(o.square) + " m)");
+    auto board = std::make_unique<CharucoTexture>(o.squares_x, o.squares_y, o.square, o.marker,
+                                                  loadDictionary(o.dictionary), o.margin);
     t.points = board->corners();
-    t.description = {{"kind", "charuco"}, {"squares_x", o.squares_x}, {"squares_y", o.squares_y}, {"square", o.square},
-                     {"marker", o.marker}, {"dictionary", o.dictionary}, {"margin", o.margin}};
+    t.description = {{"kind", "charuco"},  {"squares_x", o.squares_x}, {"squares_y", o.squares_y},
+                     {"square", o.square}, {"marker", o.marker},       {"dictionary", o.dictionary},
+                     {"margin", o.margin}};
     t.what = "a " + std::to_string(o.squares_x) + "x" + std::to_string(o.squares_y) + " ChArUco board";
     t.texture = std::move(board);
   } else {
     auto board = std::make_unique<ChessboardTexture>(o.cols, o.rows, o.square, o.margin);
     t.points = board->corners();
-    t.description = {{"kind", "chessboard"}, {"cols", o.cols}, {"rows", o.rows}, {"square", o.square}, {"margin", o.margin}};
+    t.description = {
+        {"kind", "chessboard"}, {"cols", o.cols}, {"rows", o.rows}, {"square", o.square}, {"margin", o.margin}};
     t.what = "a " + std::to_string(o.cols) + "x" + std::to_string(o.rows) + " chessboard";
     t.texture = std::move(board);
   }
@@ -213,7 +221,8 @@ const bool registered = armcal::cli::registerCommand(
           "  armcal render --random 24 --distance 1.0 1.5 --blur 1.2 --noise 2 -o views/   # paper camera\n"
           "  armcal render --camera camera.yaml --pose 0,0,0,-0.05,-0.07,1.2 -o views/\n"
           "  armcal render --deg --pose 20,-10,5,-0.05,-0.07,1.2 --cols 9 --rows 6 --square 0.025 -o views/\n"
-          "  armcal render --pattern charuco --squares-x 5 --squares-y 7 --square 0.04 --marker 0.02 --random 20 --distance 1.3 1.8 -o charuco/\n"
+          "  armcal render --pattern charuco --squares-x 5 --squares-y 7 --square 0.04 --marker 0.02 --random 20 "
+          "--distance 1.3 1.8 -o charuco/\n"
           "  armcal render --pattern map --map paper_a --random 12 --distance 1.4 2.0 -o shots/   # map photographs\n"
           "--pose is cam_T_target as roll,pitch,yaw (radians, or degrees with --deg; R = Rz(yaw)Ry(pitch)Rx(roll))\n"
           "and x,y,z (metres) of the target frame in the camera frame: the chessboard's first inner corner, the\n"
@@ -227,44 +236,87 @@ const bool registered = armcal::cli::registerCommand(
           armcal::cli::imageFormationHelp());
       app.add_option("--camera", o->camera, "Camera file (default: --preset paper)");
       app.add_option("--preset", o->preset, "Built-in camera: paper")->capture_default_str();
-      app.add_option("--pattern", o->pattern, "What to render: chessboard, charuco (a ChArUco board) or map (a flat marker map)")->check(CLI::IsMember({"chessboard", "charuco", "map"}))->capture_default_str();
-      auto* cols_opt = app.add_option("--cols", o->cols, "Inner corners per row")->check(armcal::cli::inRange(armcal::NumberRange::count(2, 1000)))->capture_default_str();
-      auto* rows_opt = app.add_option("--rows", o->rows, "Inner corners per column")->check(armcal::cli::inRange(armcal::NumberRange::count(2, 1000)))->capture_default_str();
-      auto* sx_opt = app.add_option("--squares-x", o->squares_x, "ChArUco: squares along x")->check(armcal::cli::inRange(armcal::NumberRange::count(2, 1000)));
-      auto* sy_opt = app.add_option("--squares-y", o->squares_y, "ChArUco: squares along y")->check(armcal::cli::inRange(armcal::NumberRange::count(2, 1000)));
-      auto* square_opt = app.add_option("--square", o->square, "Square side, metres (chessboard, ChArUco)")->check(armcal::cli::metresInRange("--square", armcal::NumberRange::positive("m").upTo(10), 0.5))->capture_default_str();
-      auto* marker_opt = app.add_option("--marker", o->marker, "ChArUco: marker side, metres (< --square)")->check(armcal::cli::metresInRange("--marker", armcal::NumberRange::positive("m").upTo(10), 0.5));
-      auto* dict_opt = app.add_option("--dictionary", o->dictionary, "ChArUco: ArUco dictionary (OpenCV name or custom file)")->capture_default_str();
-      auto* map_opt = app.add_option("--map", o->map, "Map: marker map file or preset (paper_a, paper_b, paper_c); its sheet as armcal simulate prints it");
-      auto* margin_opt = app.add_option("--margin", o->margin, "White margin, metres (chessboard, ChArUco)")->check(armcal::cli::inRange(armcal::NumberRange::between(0, 10, "m")))->capture_default_str();
+      app.add_option("--pattern", o->pattern,
+                     "What to render: chessboard, charuco (a ChArUco board) or map (a flat marker map)")
+          ->check(CLI::IsMember({"chessboard", "charuco", "map"}))
+          ->capture_default_str();
+      auto* cols_opt = app.add_option("--cols", o->cols, "Inner corners per row")
+                           ->check(armcal::cli::inRange(armcal::NumberRange::count(2, 1000)))
+                           ->capture_default_str();
+      auto* rows_opt = app.add_option("--rows", o->rows, "Inner corners per column")
+                           ->check(armcal::cli::inRange(armcal::NumberRange::count(2, 1000)))
+                           ->capture_default_str();
+      auto* sx_opt = app.add_option("--squares-x", o->squares_x, "ChArUco: squares along x")
+                         ->check(armcal::cli::inRange(armcal::NumberRange::count(2, 1000)));
+      auto* sy_opt = app.add_option("--squares-y", o->squares_y, "ChArUco: squares along y")
+                         ->check(armcal::cli::inRange(armcal::NumberRange::count(2, 1000)));
+      auto* square_opt =
+          app.add_option("--square", o->square, "Square side, metres (chessboard, ChArUco)")
+              ->check(armcal::cli::metresInRange("--square", armcal::NumberRange::positive("m").upTo(10), 0.5))
+              ->capture_default_str();
+      auto* marker_opt =
+          app.add_option("--marker", o->marker, "ChArUco: marker side, metres (< --square)")
+              ->check(armcal::cli::metresInRange("--marker", armcal::NumberRange::positive("m").upTo(10), 0.5));
+      auto* dict_opt =
+          app.add_option("--dictionary", o->dictionary, "ChArUco: ArUco dictionary (OpenCV name or custom file)")
+              ->capture_default_str();
+      auto* map_opt = app.add_option(
+          "--map", o->map,
+          "Map: marker map file or preset (paper_a, paper_b, paper_c); its sheet as armcal simulate prints it");
+      auto* margin_opt = app.add_option("--margin", o->margin, "White margin, metres (chessboard, ChArUco)")
+                             ->check(armcal::cli::inRange(armcal::NumberRange::between(0, 10, "m")))
+                             ->capture_default_str();
       app.add_option("--pose", o->poses, "cam_T_target: roll,pitch,yaw,x,y,z (repeatable)");
       app.add_flag("--deg", o->deg, "--pose angles are in degrees");
-      app.add_option("--random", o->random, "Add N random calibration poses")->check(armcal::cli::inRange(armcal::NumberRange::count(0, 100000)));
-      app.add_option("--distance", o->distance, "Distance range of --random, metres (MIN MAX)")->check(armcal::cli::inRange(armcal::NumberRange::positive("m").upTo(1000)))->expected(2);
+      app.add_option("--random", o->random, "Add N random calibration poses")
+          ->check(armcal::cli::inRange(armcal::NumberRange::count(0, 100000)));
+      app.add_option("--distance", o->distance, "Distance range of --random, metres (MIN MAX)")
+          ->check(armcal::cli::inRange(armcal::NumberRange::positive("m").upTo(1000)))
+          ->expected(2);
       app.add_option("--seed", o->seed, "Seed of --random poses")->capture_default_str();
-      app.add_option("--blur", o->render.blur_sigma_px, "Optical blur, Gaussian sigma in px")->check(armcal::cli::inRange(armcal::NumberRange::between(0, 50, "px")))->capture_default_str();
-      app.add_option("--noise", o->render.noise_sigma, "Sensor noise, Gaussian sigma in grey levels")->check(armcal::cli::inRange(armcal::NumberRange::between(0, 255, "grey levels")))->capture_default_str();
-      app.add_option("--noise-seed", o->render.noise_seed, "Seed of the noise (view i uses seed + i)")->capture_default_str();
-      app.add_option("--black", o->render.black_level, "Grey level of black ink")->check(armcal::cli::inRange(armcal::NumberRange::between(0, 255, "grey levels")))->capture_default_str();
-      app.add_option("--white", o->render.white_level, "Grey level of white paper")->check(armcal::cli::inRange(armcal::NumberRange::between(0, 255, "grey levels")))->capture_default_str();
-      app.add_option("--background", o->render.background, "Grey level outside the sheet")->check(armcal::cli::inRange(armcal::NumberRange::between(0, 255, "grey levels")))->capture_default_str();
-      app.add_option("--edge-samples", o->render.edge_samples, "N of the NxN supersampling at edges")->check(armcal::cli::inRange(armcal::NumberRange::count(1, 64)))->capture_default_str();
+      app.add_option("--blur", o->render.blur_sigma_px, "Optical blur, Gaussian sigma in px")
+          ->check(armcal::cli::inRange(armcal::NumberRange::between(0, 50, "px")))
+          ->capture_default_str();
+      app.add_option("--noise", o->render.noise_sigma, "Sensor noise, Gaussian sigma in grey levels")
+          ->check(armcal::cli::inRange(armcal::NumberRange::between(0, 255, "grey levels")))
+          ->capture_default_str();
+      app.add_option("--noise-seed", o->render.noise_seed, "Seed of the noise (view i uses seed + i)")
+          ->capture_default_str();
+      app.add_option("--black", o->render.black_level, "Grey level of black ink")
+          ->check(armcal::cli::inRange(armcal::NumberRange::between(0, 255, "grey levels")))
+          ->capture_default_str();
+      app.add_option("--white", o->render.white_level, "Grey level of white paper")
+          ->check(armcal::cli::inRange(armcal::NumberRange::between(0, 255, "grey levels")))
+          ->capture_default_str();
+      app.add_option("--background", o->render.background, "Grey level outside the sheet")
+          ->check(armcal::cli::inRange(armcal::NumberRange::between(0, 255, "grey levels")))
+          ->capture_default_str();
+      app.add_option("--edge-samples", o->render.edge_samples, "N of the NxN supersampling at edges")
+          ->check(armcal::cli::inRange(armcal::NumberRange::count(1, 64)))
+          ->capture_default_str();
       armcal::cli::addImageFormationOptions(app, o->formation);
       app.add_option("-o,--output", o->output_dir, "Output directory (created when missing)")->required();
       app.add_flag("--force", o->force, "Overwrite existing output files");
       return [o, cols_opt, rows_opt, sx_opt, sy_opt, square_opt, marker_opt, dict_opt, map_opt, margin_opt]() {
         // An option of another pattern is a mistake (a --map without --pattern map would render a chessboard).
         const std::vector<std::pair<CLI::Option*, std::string>> owner = {
-            {cols_opt, "chessboard"}, {rows_opt, "chessboard"}, {sx_opt, "charuco"}, {sy_opt, "charuco"},
-            {marker_opt, "charuco"}, {dict_opt, "charuco"}, {map_opt, "map"},
+            {cols_opt, "chessboard"},
+            {rows_opt, "chessboard"},
+            {sx_opt, "charuco"},
+            {sy_opt, "charuco"},
+            {marker_opt, "charuco"},
+            {dict_opt, "charuco"},
+            {map_opt, "map"},
             {square_opt, o->pattern == "map" ? "chessboard or charuco" : o->pattern},
             {margin_opt, o->pattern == "map" ? "chessboard or charuco" : o->pattern}};
         for (const auto& [opt, pattern] : owner) {
           if (opt->count() > 0 && pattern.find(o->pattern) == std::string::npos) {
-            throw armcal::InputError(opt->get_name() + ": applies to --pattern " + pattern + " (this is --pattern " + o->pattern + ")");
+            throw armcal::InputError(opt->get_name() + ": applies to --pattern " + pattern + " (this is --pattern " +
+                                     o->pattern + ")");
           }
         }
-        if (o->pattern == "map" && o->map.empty()) throw armcal::InputError("--pattern map needs --map FILE or a preset name");
+        if (o->pattern == "map" && o->map.empty())
+          throw armcal::InputError("--pattern map needs --map FILE or a preset name");
         return run(*o);
       };
     },

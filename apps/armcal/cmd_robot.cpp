@@ -31,8 +31,7 @@ int runExport(const Options& o) {
   const RobotModel m = robotModelByName(o.robot, o.base, o.tip);
   if (!o.urdf.empty()) saveUrdf(o.urdf, m, policy);
   if (!o.yaml.empty()) saveRobotModel(o.yaml, m, policy);
-  std::cout << "robot " << m.name << " (" << m.dof() << " joints, "
-            << (m.isDh() ? "DH" : "joint origins") << ")";
+  std::cout << "robot " << m.name << " (" << m.dof() << " joints, " << (m.isDh() ? "DH" : "joint origins") << ")";
   if (!o.urdf.empty()) std::cout << " -> " << o.urdf << " (URDF, base_link .. ee_link)";
   if (!o.yaml.empty()) std::cout << " -> " << o.yaml << " (robot YAML)";
   std::cout << "\n";

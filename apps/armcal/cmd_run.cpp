@@ -28,7 +28,8 @@ int run(const Options& o) {
 }
 
 const bool registered = armcal::cli::registerCommand(
-    "run", "Run the whole pipeline from one config: camera, map check, poses, FK, identification, IK, estimation, report",
+    "run",
+    "Run the whole pipeline from one config: camera, map check, poses, FK, identification, IK, estimation, report",
     [](CLI::App& app) -> armcal::cli::Runner {
       auto o = std::make_shared<Options>();
       app.footer(
@@ -53,7 +54,8 @@ const bool registered = armcal::cli::registerCommand(
       app.add_option("config", o->config, "Run config (YAML, format armcal.run_config)")->required();
       app.add_option("-o,--output", o->output, "Output folder (default: run-<config name> beside the config)");
       app.add_flag("--force", o->force, "Recompute stages whose inputs changed and overwrite their outputs");
-      app.add_option("--from", o->from, "Recompute from this stage on (camera, validate, poses, fk, identify, ik, estimate, report)");
+      app.add_option("--from", o->from,
+                     "Recompute from this stage on (camera, validate, poses, fk, identify, ik, estimate, report)");
       return [o]() { return run(*o); };
     },
     90);

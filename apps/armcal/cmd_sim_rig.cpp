@@ -36,7 +36,8 @@ int serve(const ServeOptions& o) {
   s.map = cli::mapOption(o.map, o.map.empty() ? o.map_preset : "");
   s.joint_map = loadJointMap(o.joint_map);
   s.seed = o.seed;
-  if (o.length_dev_mm < 0 || o.angle_dev_deg < 0) throw InputError("--length-deviation-mm, --angle-deviation-deg: expected >= 0");
+  if (o.length_dev_mm < 0 || o.angle_dev_deg < 0)
+    throw InputError("--length-deviation-mm, --angle-deviation-deg: expected >= 0");
   s.length_deviation = o.length_dev_mm * 1e-3;
   s.angle_deviation = o.angle_dev_deg * M_PI / 180;
   s.render.blur_sigma_px = o.blur;
@@ -57,12 +58,14 @@ int serve(const ServeOptions& o) {
   std::cout << "simulated rig running (Ctrl-C stops it" << (o.duration > 0 ? ", or after --duration" : "") << ")\n"
             << "  joints: " << rig.jointSpec() << "\n"
             << "  camera: " << rig.cameraSpec() << "\n"
-            << "  wrote " << o.output << "/rig.yaml, truth.yaml, robot_true.yaml, joint_map.yaml, robot.yaml, camera.yaml, map.yaml\n"
+            << "  wrote " << o.output
+            << "/rig.yaml, truth.yaml, robot_true.yaml, joint_map.yaml, robot.yaml, camera.yaml, map.yaml\n"
             << std::flush;
   const auto t0 = std::chrono::steady_clock::now();
   while (!cli::interrupted()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    if (o.duration > 0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > o.duration) break;
+    if (o.duration > 0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > o.duration)
+      break;
   }
   std::cout << "simulated rig stopped (" << rig.rendersMade() << " images rendered)\n";
   return 0;
@@ -106,7 +109,8 @@ const bool registered = armcal::cli::registerCommand(
           "  armcal sim-rig truth --rig rig --capture cap -o cap_truth\n"
           "  armcal identify cap_truth -o cap_truth/calibrated\n");
       CLI::App* s = app.add_subcommand("serve", "Start the simulated rig and write its folder");
-      s->add_option("--joint-map", so->joint_map, "Joint map of the servos (e.g. examples/joint_map_reactor.yaml)")->required();
+      s->add_option("--joint-map", so->joint_map, "Joint map of the servos (e.g. examples/joint_map_reactor.yaml)")
+          ->required();
       s->add_option("--robot", so->robot, "Nominal robot: preset name or robot YAML file")->capture_default_str();
       s->add_option("--camera", so->camera, "Camera file (instead of --camera-preset)");
       s->add_option("--camera-preset", so->camera_preset, "Built-in camera")->capture_default_str();
@@ -114,13 +118,16 @@ const bool registered = armcal::cli::registerCommand(
           ->capture_default_str();
       s->add_option("--map", so->map, "Marker map file (instead of --map-preset)");
       s->add_option("--map-preset", so->map_preset, "Built-in map")->capture_default_str();
-      s->add_option("--seed", so->seed, "Seed of the true arm, the sub-tick truth and the noise")->capture_default_str();
-      s->add_option("--length-deviation-mm", so->length_dev_mm, "True b, a = nominal ± U(this) mm")->capture_default_str();
+      s->add_option("--seed", so->seed, "Seed of the true arm, the sub-tick truth and the noise")
+          ->capture_default_str();
+      s->add_option("--length-deviation-mm", so->length_dev_mm, "True b, a = nominal ± U(this) mm")
+          ->capture_default_str();
       s->add_option("--angle-deviation-deg", so->angle_dev_deg, "True theta offset, alpha = nominal ± U(this) deg")
           ->capture_default_str();
       s->add_option("--blur", so->blur, "Render blur sigma, px")->capture_default_str();
       s->add_option("--noise", so->noise, "Render noise sigma, grey levels")->capture_default_str();
-      s->add_option("--speed-scale", so->speed_scale, "Servo speed multiplier (> 1: quicker moves)")->capture_default_str();
+      s->add_option("--speed-scale", so->speed_scale, "Servo speed multiplier (> 1: quicker moves)")
+          ->capture_default_str();
       s->add_option("--baud", so->baud, "The servos' baud rate")->capture_default_str();
       s->add_option("--fps", so->fps, "Camera frame rate when free running")->capture_default_str();
       s->add_option("--serial", so->serial, "The camera's serial number")->capture_default_str();

@@ -57,7 +57,8 @@ int run(const Options& o) {
   std::cerr << "simulate: " << plan.samples.size() << " configurations see the map (" << plan.trials
             << " drawn within the joint limits)";
   if (plan.planned_o1 > 0)
-    std::cerr << "; calibration samples chosen among " << o.candidates << " candidates by O1 (" << plan.planned_o1 << ")";
+    std::cerr << "; calibration samples chosen among " << o.candidates << " candidates by O1 (" << plan.planned_o1
+              << ")";
   std::cerr << "\n";
   writeSimulatedDataset(o.output, s, plan, policy, [](std::size_t done, std::size_t total, const std::string& what) {
     cli::printProgress("render", done, total, what);
@@ -65,12 +66,12 @@ int run(const Options& o) {
   std::cout.precision(4);
   std::cout << "wrote " << o.output << "/dataset.yaml (" << o.poses << " calibration + " << o.held_out
             << " held-out samples), truth.yaml, robot_true.yaml, images/\n"
-            << "camera " << s.camera.width << "x" << s.camera.height << " px, map " << s.map.name
-            << ", base_T_map " << cli::poseOptionText(s.base_T_map) << ", ee_T_cam " << cli::poseOptionText(s.ee_T_cam)
-            << " (m, deg)\n"
-            << "quantisation floor (true model at the " << o.joint_step_deg << " deg readings vs true camera position): "
-            << (o.held_out > 0 ? "held-out" : "all") << " mean " << plan.floor_mean_m * 1e3 << " mm, max "
-            << plan.floor_max_m * 1e3 << " mm (all samples mean " << plan.floor_all_mean_m * 1e3 << " mm)\n";
+            << "camera " << s.camera.width << "x" << s.camera.height << " px, map " << s.map.name << ", base_T_map "
+            << cli::poseOptionText(s.base_T_map) << ", ee_T_cam " << cli::poseOptionText(s.ee_T_cam) << " (m, deg)\n"
+            << "quantisation floor (true model at the " << o.joint_step_deg
+            << " deg readings vs true camera position): " << (o.held_out > 0 ? "held-out" : "all") << " mean "
+            << plan.floor_mean_m * 1e3 << " mm, max " << plan.floor_max_m * 1e3 << " mm (all samples mean "
+            << plan.floor_all_mean_m * 1e3 << " mm)\n";
   return 0;
 }
 
@@ -93,32 +94,50 @@ const bool registered = armcal::cli::registerCommand(
           armcal::cli::imageFormationHelp() +
           "With --shift the images move but camera.yaml keeps the true principal point: the dataset's camera is then\n"
           "off by the shift, as a mis-calibrated principal point would be.\n");
-      app.add_option("--robot", o->robot, "Nominal robot: preset name, robot YAML file or URDF (--base, --tip)")->capture_default_str();
+      app.add_option("--robot", o->robot, "Nominal robot: preset name, robot YAML file or URDF (--base, --tip)")
+          ->capture_default_str();
       armcal::cli::addChainOptions(app, o->base, o->tip);
       app.add_option("--camera", o->camera, "Camera file (OpenCV YAML / ROS camera_info)");
       app.add_option("--camera-preset", o->camera_preset, "Built-in camera: 'paper'");
       app.add_option("--camera-scale", o->camera_scale,
-                     "Scale the camera (same field of view, fewer pixels; e.g. 0.5 for fast tests)")->check(armcal::cli::inRange(armcal::NumberRange::between(0.01, 10)))
+                     "Scale the camera (same field of view, fewer pixels; e.g. 0.5 for fast tests)")
+          ->check(armcal::cli::inRange(armcal::NumberRange::between(0.01, 10)))
           ->capture_default_str();
       app.add_option("--map", o->map, "Marker map file");
       app.add_option("--map-preset", o->map_preset, "Built-in map: paper_a, paper_b, paper_c");
-      app.add_option("--poses", o->poses, "Calibration samples")->check(armcal::cli::inRange(armcal::NumberRange::count(1, 100000)))->capture_default_str();
-      app.add_option("--held-out", o->held_out, "Extra held-out (validation) samples")->check(armcal::cli::inRange(armcal::NumberRange::count(0, 100000)))->capture_default_str();
+      app.add_option("--poses", o->poses, "Calibration samples")
+          ->check(armcal::cli::inRange(armcal::NumberRange::count(1, 100000)))
+          ->capture_default_str();
+      app.add_option("--held-out", o->held_out, "Extra held-out (validation) samples")
+          ->check(armcal::cli::inRange(armcal::NumberRange::count(0, 100000)))
+          ->capture_default_str();
       app.add_option("--candidates", o->candidates,
                      "Plan the capture: choose the --poses calibration samples among this many visible random "
                      "configurations by the observability index O1 (as plan-poses does; 0 = random samples; DH "
-                     "robots only, a URDF robot's samples are random)")->check(armcal::cli::inRange(armcal::NumberRange::count(1, 10000000)))
+                     "robots only, a URDF robot's samples are random)")
+          ->check(armcal::cli::inRange(armcal::NumberRange::count(1, 10000000)))
           ->capture_default_str();
       app.add_option("--seed", o->seed, "Random seed (true arm, configurations, noise)")->capture_default_str();
-      app.add_option("--length-deviation-mm", o->length_dev_mm, "True b, a = nominal ± U(this) mm (URDF robot: each joint origin's x, y, z)")->check(armcal::cli::inRange(armcal::NumberRange::between(0, 1000, "mm")))->capture_default_str();
-      app.add_option("--angle-deviation-deg", o->angle_dev_deg, "True theta offset, alpha = nominal ± U(this) deg (URDF robot: each joint origin's roll, pitch, yaw)")->check(armcal::cli::inRange(armcal::NumberRange::between(0, 90, "deg")))
+      app.add_option("--length-deviation-mm", o->length_dev_mm,
+                     "True b, a = nominal ± U(this) mm (URDF robot: each joint origin's x, y, z)")
+          ->check(armcal::cli::inRange(armcal::NumberRange::between(0, 1000, "mm")))
           ->capture_default_str();
-      app.add_option("--joint-step-deg", o->joint_step_deg, "Joint reading quantisation step (0 = exact)")->check(armcal::cli::inRange(armcal::NumberRange::between(0, 90, "deg")))
+      app.add_option(
+             "--angle-deviation-deg", o->angle_dev_deg,
+             "True theta offset, alpha = nominal ± U(this) deg (URDF robot: each joint origin's roll, pitch, yaw)")
+          ->check(armcal::cli::inRange(armcal::NumberRange::between(0, 90, "deg")))
+          ->capture_default_str();
+      app.add_option("--joint-step-deg", o->joint_step_deg, "Joint reading quantisation step (0 = exact)")
+          ->check(armcal::cli::inRange(armcal::NumberRange::between(0, 90, "deg")))
           ->capture_default_str();
       app.add_option("--ee-T-cam", o->ee_T_cam, "Camera mount 'x,y,z,roll,pitch,yaw' (m, deg)");
       app.add_option("--base-T-map", o->base_T_map, "Map placement 'x,y,z,roll,pitch,yaw' (m, deg)");
-      app.add_option("--blur", o->blur, "Render blur sigma, px")->check(armcal::cli::inRange(armcal::NumberRange::between(0, 50, "px")))->capture_default_str();
-      app.add_option("--noise", o->noise, "Render noise sigma, grey levels")->check(armcal::cli::inRange(armcal::NumberRange::between(0, 255, "grey levels")))->capture_default_str();
+      app.add_option("--blur", o->blur, "Render blur sigma, px")
+          ->check(armcal::cli::inRange(armcal::NumberRange::between(0, 50, "px")))
+          ->capture_default_str();
+      app.add_option("--noise", o->noise, "Render noise sigma, grey levels")
+          ->check(armcal::cli::inRange(armcal::NumberRange::between(0, 255, "grey levels")))
+          ->capture_default_str();
       armcal::cli::addImageFormationOptions(app, o->formation);
       app.add_option("-o,--output", o->output, "Dataset folder to write")->required();
       app.add_flag("--force", o->force, "Overwrite an existing dataset");

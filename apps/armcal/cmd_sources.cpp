@@ -28,11 +28,18 @@ std::string sizeText(int w, int h) { return w > 0 && h > 0 ? std::to_string(w) +
 
 armcal::Table camerasTable(const std::vector<armcal::CameraInfo>& cams) {
   armcal::Table t("Cameras");
-  t.addColumn("source spec").addColumn("transport").addColumn("camera").addColumn("serial / bus").addColumn("size")
-      .addColumn("sensor").addColumn("pixel format").addColumn("offers").addColumn("note");
+  t.addColumn("source spec")
+      .addColumn("transport")
+      .addColumn("camera")
+      .addColumn("serial / bus")
+      .addColumn("size")
+      .addColumn("sensor")
+      .addColumn("pixel format")
+      .addColumn("offers")
+      .addColumn("note");
   for (const auto& c : cams) {
-    t.addRow({c.spec, c.transport, c.name, c.serial, sizeText(c.width, c.height), sizeText(c.sensor_width, c.sensor_height),
-              c.pixel_format, joined(c.pixel_formats), c.note});
+    t.addRow({c.spec, c.transport, c.name, c.serial, sizeText(c.width, c.height),
+              sizeText(c.sensor_width, c.sensor_height), c.pixel_format, joined(c.pixel_formats), c.note});
   }
   return t;
 }
@@ -47,18 +54,27 @@ int run(const Options& o) {
   lo.aravis = !o.no_aravis;
   const std::vector<CameraInfo> cams = listCameras(lo);
   if (cams.empty()) {
-    std::cout << "no camera found (looked at " << (lo.v4l2 ? "/dev/video*" : "") << (lo.v4l2 && lo.aravis ? " and " : "")
-              << (lo.aravis ? "GigE Vision / USB3 Vision through Aravis" : "") << ")\n";
+    std::cout << "no camera found (looked at " << (lo.v4l2 ? "/dev/video*" : "")
+              << (lo.v4l2 && lo.aravis ? " and " : "") << (lo.aravis ? "GigE Vision / USB3 Vision through Aravis" : "")
+              << ")\n";
   } else {
     std::cout << camerasTable(cams).toText();
   }
   if (!o.json.empty()) {
     nlohmann::json doc = {{"format", "armcal.sources"}, {"version", 1}, {"cameras", nlohmann::json::array()}};
     for (const auto& c : cams) {
-      doc["cameras"].push_back({{"spec", c.spec}, {"transport", c.transport}, {"name", c.name}, {"serial", c.serial},
-                                {"address", c.address}, {"width", c.width}, {"height", c.height},
-                                {"sensor_width", c.sensor_width}, {"sensor_height", c.sensor_height},
-                                {"pixel_format", c.pixel_format}, {"pixel_formats", c.pixel_formats}, {"note", c.note}});
+      doc["cameras"].push_back({{"spec", c.spec},
+                                {"transport", c.transport},
+                                {"name", c.name},
+                                {"serial", c.serial},
+                                {"address", c.address},
+                                {"width", c.width},
+                                {"height", c.height},
+                                {"sensor_width", c.sensor_width},
+                                {"sensor_height", c.sensor_height},
+                                {"pixel_format", c.pixel_format},
+                                {"pixel_formats", c.pixel_formats},
+                                {"note", c.note}});
     }
     writeJsonAtomically(o.json, doc, policy);
     std::cout << "wrote " << o.json << "\n";

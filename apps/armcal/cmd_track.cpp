@@ -1,4 +1,5 @@
 // `armcal track`: joint angles over a sequence — an image folder, a video file or a live camera.
+#include <unistd.h>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -8,23 +9,22 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 #include <sstream>
-#include <unistd.h>
 
 #include "armcal/core/error.hpp"
 #include "armcal/core/json_document.hpp"
 #include "armcal/core/output_set.hpp"
-#include "armcal/estimation/arm_overlay.hpp"
-#include "armcal/estimation/arm_tracker.hpp"
-#include "armcal/report/estimate_report.hpp"
 #include "armcal/devices/frame_source.hpp"
 #include "armcal/devices/joint_map.hpp"
 #include "armcal/devices/joint_source.hpp"
+#include "armcal/estimation/arm_overlay.hpp"
+#include "armcal/estimation/arm_tracker.hpp"
 #include "armcal/estimation/line_log.hpp"
 #include "armcal/estimation/tracking_run.hpp"
+#include "armcal/report/estimate_report.hpp"
 #include "command.hpp"
 #include "entry_checks.hpp"
-#include "option_checks.hpp"
 #include "estimation_args.hpp"
+#include "option_checks.hpp"
 
 namespace {
 
@@ -191,7 +191,8 @@ int run(const Options& o) {
   cli::requireDistinctOutputs({o.csv, o.overlay, o.json});
   if (!o.json.empty()) checkWritable(o.json, policy);
   if (setup.camera.width * o.overlay_scale < 16 || setup.camera.height * o.overlay_scale < 16)
-    throw InputError("--overlay-scale: " + std::to_string(o.overlay_scale) + " makes the overlay smaller than 16x16 px");
+    throw InputError("--overlay-scale: " + std::to_string(o.overlay_scale) +
+                     " makes the overlay smaller than 16x16 px");
 
   FrameSourceOptions so;
   so.folder_fps = o.fps;
@@ -266,9 +267,7 @@ int run(const Options& o) {
       [&](const Frame& frame, const std::string& why) {
         std::cerr << "armcal track: frame " << frame.index << " (" << frame.name << "): " << why << "; skipped\n";
       },
-      o.max_frames, o.setup.camera, [&](const Frame&) {
-        return sampled ? sampled->latest().q : Eigen::VectorXd();
-      });
+      o.max_frames, o.setup.camera, [&](const Frame&) { return sampled ? sampled->latest().q : Eigen::VectorXd(); });
   if (live_line) std::cerr << "\n";
   int code = 0;
   std::string stop_reason = toString(outcome.stop);
@@ -308,20 +307,23 @@ int run(const Options& o) {
   add("CPU per frame (one core) [ms]", t_cpu.empty() ? Cell() : Cell(1e3 * mean(t_cpu)));
   add("throughput incl. decoding/output [frames/s]", wall > 0 ? Cell(t_total.size() / wall) : Cell());
   add("mean latency detect / pose / IK [ms]", t_total.empty() ? Cell() : Cell([&] {
-    char b[96];
-    std::snprintf(b, sizeof b, "%.1f / %.1f / %.1f", 1e3 * mean(t_detect), 1e3 * mean(t_pose), 1e3 * mean(t_ik));
-    return std::string(b);
-  }()));
+        char b[96];
+        std::snprintf(b, sizeof b, "%.1f / %.1f / %.1f", 1e3 * mean(t_detect), 1e3 * mean(t_pose), 1e3 * mean(t_ik));
+        return std::string(b);
+      }()));
   add("latency p50 / p95 [ms]", t_total.empty() ? Cell() : Cell([&] {
-    char b[64];
-    std::snprintf(b, sizeof b, "%.1f / %.1f", 1e3 * percentile(t_total, 0.5), 1e3 * percentile(t_total, 0.95));
-    return std::string(b);
-  }()));
+        char b[64];
+        std::snprintf(b, sizeof b, "%.1f / %.1f", 1e3 * percentile(t_total, 0.5), 1e3 * percentile(t_total, 0.95));
+        return std::string(b);
+      }()));
   add("joint CSV", o.csv + " (" + std::to_string(csv.lines() - 1) + " rows)");
   std::cout << summary.toText();
   if (!o.json.empty()) {
-    nlohmann::json inputs = {{"robot", o.setup.robot}, {"camera", o.setup.camera}, {"map", o.setup.map},
-                             {"hand_eye", o.setup.hand_eye}, {"source", o.source}};
+    nlohmann::json inputs = {{"robot", o.setup.robot},
+                             {"camera", o.setup.camera},
+                             {"map", o.setup.map},
+                             {"hand_eye", o.setup.hand_eye},
+                             {"source", o.source}};
     nlohmann::json doc = estimatesJson(setup.robot, kept, inputs);
     doc["summary"] = summary.toJson();
     writeJsonAtomically(o.json, doc, policy);
@@ -365,18 +367,23 @@ const bool registered = armcal::cli::registerCommand(
           "               --joints 'dynamixel:/dev/ttyUSB0?baud=1000000&protocol=1' --joint-map reactor.yaml\n"
           "CSV columns: docs/formats/estimates.md.");
       armcal::cli::addSetupOptions(app, o->setup, true);
-      app.add_option("source", o->source, "Image folder, video file, camera index, /dev/videoN or aravis:<camera>?<settings>")->required();
+      app.add_option("source", o->source,
+                     "Image folder, video file, camera index, /dev/videoN or aravis:<camera>?<settings>")
+          ->required();
       app.add_option("--joints", o->joints,
                      "Joint source read beside every frame: dynamixel:/dev/ttyUSB0?baud=1000000&protocol=1, lines:-, "
                      "lines:FILE, lines:tcp://127.0.0.1:PORT (docs/devices.md)");
       app.add_option("--joint-map", o->joint_map, "Joint map of --joints (armcal.joint_map; optional for lines:)");
       app.add_option("-o,--csv", o->csv, "CSV of joint angles over time (must not exist unless --force)")->required();
-      app.add_option("--overlay", o->overlay, "Write an overlay video (MJPG .avi): markers, map axes, the estimated arm");
-      app.add_option("--overlay-scale", o->overlay_scale, "Scale of the overlay video frames, (0, 1] (default 0.5)")->check(armcal::cli::inRange(armcal::NumberRange::between(0.01, 1)));
+      app.add_option("--overlay", o->overlay,
+                     "Write an overlay video (MJPG .avi): markers, map axes, the estimated arm");
+      app.add_option("--overlay-scale", o->overlay_scale, "Scale of the overlay video frames, (0, 1] (default 0.5)")
+          ->check(armcal::cli::inRange(armcal::NumberRange::between(0.01, 1)));
       app.add_option("--json", o->json, "Also write every frame's full estimate as JSON at the end");
       app.add_option("--fps", o->fps, "Frame rate for image folders and the overlay video (default 23)")
           ->check(armcal::cli::inRange(armcal::NumberRange::positive("frames/s").upTo(10000)));
-      app.add_option("--max-frames", o->max_frames, "Stop after this many frames (0 = all)")->check(armcal::cli::inRange(armcal::NumberRange::count(0, 1e15)));
+      app.add_option("--max-frames", o->max_frames, "Stop after this many frames (0 = all)")
+          ->check(armcal::cli::inRange(armcal::NumberRange::count(0, 1e15)));
       app.add_flag("--no-hints", o->no_hints, "Do not seed detection with the previous frame's pose");
       app.add_flag("--deg", o->deg, "CSV joint columns in degrees (default radians)");
       app.add_flag("--quiet", o->quiet, "Do not print a line for every failed frame");

@@ -93,7 +93,8 @@ const bool registered = armcal::cli::registerCommand(
       app.add_option("-o,--output", o->output_dir, "Output directory (created when missing)")->required();
       app.add_option("--output-camera", o->output_camera,
                      "Also write the camera of the undistorted images (no distortion, the new K) as OpenCV YAML");
-      o->alpha_option = app.add_option("--alpha", o->alpha, "Free scaling in [0, 1] for getOptimalNewCameraMatrix")->check(armcal::cli::inRange(armcal::NumberRange::between(0, 1)));
+      o->alpha_option = app.add_option("--alpha", o->alpha, "Free scaling in [0, 1] for getOptimalNewCameraMatrix")
+                            ->check(armcal::cli::inRange(armcal::NumberRange::between(0, 1)));
       app.add_flag("--force", o->force, "Overwrite existing output files");
       return [o]() { return run(*o); };
     },

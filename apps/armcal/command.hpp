@@ -31,8 +31,7 @@ struct CommandRegistration {
 };
 
 /// Registers a subcommand; returns true so it can initialise a static.
-bool registerCommand(const std::string& name, const std::string& description, Setup setup,
-                     int order = 100);
+bool registerCommand(const std::string& name, const std::string& description, Setup setup, int order = 100);
 
 /// All registered subcommands.
 std::vector<CommandRegistration>& commands();

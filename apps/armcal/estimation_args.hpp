@@ -5,9 +5,9 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "armcal/calibration/camera_on_arm.hpp"
 #include "armcal/core/error.hpp"
 #include "armcal/estimation/arm_tracker.hpp"
-#include "armcal/calibration/camera_on_arm.hpp"
 #include "option_checks.hpp"
 #include "robot_args.hpp"
 
@@ -29,9 +29,10 @@ struct SetupArgs {
 /// Adds --robot, --camera, --image-size, --map, --hand-eye, --prefer, --unreachable-px, --refine. With
 /// `required` false the setup files may come from elsewhere (a dataset).
 inline void addSetupOptions(CLI::App& app, SetupArgs& a, bool required) {
-  auto* r = app.add_option("--robot", a.robot,
-                           "Robot model: the calibrated robot YAML (armcal identify), a preset (phantomx_reactor, ur5e) or "
-                           "a URDF (--base, --tip)");
+  auto* r =
+      app.add_option("--robot", a.robot,
+                     "Robot model: the calibrated robot YAML (armcal identify), a preset (phantomx_reactor, ur5e) or "
+                     "a URDF (--base, --tip)");
   addChainOptions(app, a.base, a.tip);
   auto* c = app.add_option("--camera", a.camera, "Camera file (OpenCV YAML, armcal calibrate)");
   imageSizeOption(app, a.image_size);
@@ -51,7 +52,8 @@ inline void addSetupOptions(CLI::App& app, SetupArgs& a, bool required) {
       ->check(CLI::IsMember({"low-elbow", "first"}));
   app.add_option("--unreachable-px", a.unreachable_px,
                  "An image is 'unreachable' when the best arm fit leaves more than this RMS [px] (and 3x the "
-                 "free camera pose's RMS)")->check(armcal::cli::inRange(armcal::NumberRange::positive("px").upTo(1e4)));
+                 "free camera pose's RMS)")
+      ->check(armcal::cli::inRange(armcal::NumberRange::positive("px").upTo(1e4)));
   app.add_option("--refine", a.refinement, "Marker corner refinement: edges (default), subpix or none")
       ->check(CLI::IsMember({"edges", "subpix", "none"}));
 }

@@ -10,38 +10,77 @@ namespace armcal::cli {
 void addImageFormationOptions(CLI::App& app, ImageFormationArgs& a) {
   const std::string g = "Image formation (docs/image_formation.md)";
   auto range = [](const NumberRange& r) { return inRange(r); };
-  app.add_option("--sampling", a.sampling, "Rays per pixel: area (edge pixels supersampled, sheared grid), grid (plain NxN grid), point (pixel centre only)")
-      ->check(CLI::IsMember({"area", "grid", "point"}))->capture_default_str()->group(g);
-  app.add_option("--raster-texel-mm", a.raster_texel_mm, "Read the target from a raster of this texel size (mm, bilinear) instead of the exact texture; 0 = exact")
-      ->check(range(NumberRange::between(0, 1000, "mm")))->capture_default_str()->group(g);
+  app.add_option("--sampling", a.sampling,
+                 "Rays per pixel: area (edge pixels supersampled, sheared grid), grid (plain NxN grid), point (pixel "
+                 "centre only)")
+      ->check(CLI::IsMember({"area", "grid", "point"}))
+      ->capture_default_str()
+      ->group(g);
+  app.add_option(
+         "--raster-texel-mm", a.raster_texel_mm,
+         "Read the target from a raster of this texel size (mm, bilinear) instead of the exact texture; 0 = exact")
+      ->check(range(NumberRange::between(0, 1000, "mm")))
+      ->capture_default_str()
+      ->group(g);
   app.add_option("--defocus", a.defocus_px, "Defocus disk PSF of this radius, px (after --blur); 0 = none")
-      ->check(range(NumberRange::between(0, 50, "px")))->capture_default_str()->group(g);
-  app.add_option("--motion", a.motion, "Linear motion blur: LENGTH (px) ANGLE (deg from +u toward +v), centred on each point")
-      ->expected(2)->check(range(NumberRange::between(-360, 360)))->group(g);
-  app.add_option("--vignetting", a.vignetting, "Fraction of light lost at the farthest image corner (1 - s*(r/r_max)^2)")
-      ->check(range(NumberRange::between(0, 0.95)))->capture_default_str()->group(g);
+      ->check(range(NumberRange::between(0, 50, "px")))
+      ->capture_default_str()
+      ->group(g);
+  app.add_option("--motion", a.motion,
+                 "Linear motion blur: LENGTH (px) ANGLE (deg from +u toward +v), centred on each point")
+      ->expected(2)
+      ->check(range(NumberRange::between(-360, 360)))
+      ->group(g);
+  app.add_option("--vignetting", a.vignetting,
+                 "Fraction of light lost at the farthest image corner (1 - s*(r/r_max)^2)")
+      ->check(range(NumberRange::between(0, 0.95)))
+      ->capture_default_str()
+      ->group(g);
   app.add_option("--bayer", a.bayer, "Bayer pattern of a colour sensor (then demosaiced and converted to grey)")
-      ->check(CLI::IsMember({"none", "rggb", "bggr", "grbg", "gbrg"}))->capture_default_str()->group(g);
+      ->check(CLI::IsMember({"none", "rggb", "bggr", "grbg", "gbrg"}))
+      ->capture_default_str()
+      ->group(g);
   app.add_option("--demosaic", a.demosaic, "OpenCV demosaicing for --bayer: bilinear, vng, ea")
-      ->check(CLI::IsMember({"bilinear", "vng", "ea"}))->capture_default_str()->group(g);
+      ->check(CLI::IsMember({"bilinear", "vng", "ea"}))
+      ->capture_default_str()
+      ->group(g);
   app.add_option("--bayer-gains", a.bayer_gains, "Sensitivity of the R G B sites (white-balanced after the demosaic)")
-      ->expected(3)->check(range(NumberRange::between(0.05, 20)))->group(g);
-  app.add_option("--shot-gain", a.shot_gain, "Poisson shot noise: conversion gain, grey levels per electron (0 = off; e.g. 0.05)")
-      ->check(range(NumberRange::between(0, 10, "grey levels/e-")))->capture_default_str()->group(g);
+      ->expected(3)
+      ->check(range(NumberRange::between(0.05, 20)))
+      ->group(g);
+  app.add_option("--shot-gain", a.shot_gain,
+                 "Poisson shot noise: conversion gain, grey levels per electron (0 = off; e.g. 0.05)")
+      ->check(range(NumberRange::between(0, 10, "grey levels/e-")))
+      ->capture_default_str()
+      ->group(g);
   app.add_option("--read-noise", a.read_noise_e, "Read noise sigma, electrons (with --shot-gain)")
-      ->check(range(NumberRange::between(0, 1e6, "e-")))->capture_default_str()->group(g);
+      ->check(range(NumberRange::between(0, 1e6, "e-")))
+      ->capture_default_str()
+      ->group(g);
   app.add_option("--gain", a.gain, "Sensor response: gain on the encoded signal")
-      ->check(range(NumberRange::positive().upTo(100)))->capture_default_str()->group(g);
+      ->check(range(NumberRange::positive().upTo(100)))
+      ->capture_default_str()
+      ->group(g);
   app.add_option("--offset", a.offset, "Sensor response: offset, grey levels")
-      ->check(range(NumberRange::between(-255, 255, "grey levels")))->capture_default_str()->group(g);
+      ->check(range(NumberRange::between(-255, 255, "grey levels")))
+      ->capture_default_str()
+      ->group(g);
   app.add_option("--gamma", a.gamma, "Sensor response: encoding gamma, D ~ E^(1/gamma) (2.2 ~ sRGB)")
-      ->check(range(NumberRange::between(0.1, 10)))->capture_default_str()->group(g);
+      ->check(range(NumberRange::between(0.1, 10)))
+      ->capture_default_str()
+      ->group(g);
   app.add_option("--saturation", a.saturation, "Sensor response: output clips at this grey level")
-      ->check(range(NumberRange::between(1, 255, "grey levels")))->capture_default_str()->group(g);
+      ->check(range(NumberRange::between(1, 255, "grey levels")))
+      ->capture_default_str()
+      ->group(g);
   app.add_option("--jpeg", a.jpeg, "Save as JPEG at this quality and read back (1-100; 0 = PNG as rendered)")
-      ->check(range(NumberRange::count(0, 100)))->capture_default_str()->group(g);
+      ->check(range(NumberRange::count(0, 100)))
+      ->capture_default_str()
+      ->group(g);
   app.add_option("--shift", a.shift, "Shift the whole image by DU DV px (the truth files follow the shift)")
-      ->expected(2)->check(range(NumberRange::between(-10, 10, "px")))->group(g);
+      ->expected(2)
+      ->check(range(NumberRange::between(-10, 10, "px")))
+      ->group(g);
 }
 
 void applyImageFormationArgs(const ImageFormationArgs& a, RenderOptions* o) {

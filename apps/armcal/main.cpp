@@ -30,9 +30,9 @@
 #include <opencv2/core.hpp>
 
 #include "armcal/core/error.hpp"
-#include "armcal/core/version.hpp"
 #include "armcal/core/output_set.hpp"
 #include "armcal/core/resource_limits.hpp"
+#include "armcal/core/version.hpp"
 #include "command.hpp"
 #include "option_checks.hpp"
 #include "stderr_filter.hpp"
@@ -207,7 +207,6 @@ int main(int argc, char** argv) {
       ->check(inRange(armcal::NumberRange::positive("MP").upTo(1e5)))
       ->capture_default_str();
   app.set_version_flag("--version", armcal::generator());
-
 
   auto& regs = commands();
   std::stable_sort(regs.begin(), regs.end(),

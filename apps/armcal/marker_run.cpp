@@ -16,14 +16,15 @@ namespace armcal::cli {
 void addMarkerRunOptions(CLI::App& app, MarkerRunOptions& o, bool map_required) {
   app.add_option("--camera", o.camera_file, "Camera calibration file (OpenCV YAML or ROS camera_info)")->required();
   imageSizeOption(app, o.image_size);
-  CLI::Option* map = app.add_option("--map", o.map_file,
-                                    "Marker map file (docs/formats/marker_map.md) or a preset: paper_a, paper_b, paper_c");
+  CLI::Option* map = app.add_option(
+      "--map", o.map_file, "Marker map file (docs/formats/marker_map.md) or a preset: paper_a, paper_b, paper_c");
   if (map_required) map->required();
   app.add_option("images", o.images, "Images to process")->required();
   app.add_option("--refine", o.refinement, "Corner refinement: edges (default), subpix (OpenCV cornerSubPix), none")
       ->capture_default_str();
   app.add_option("--outlier-px", o.outlier_px,
-                 "Reject a marker from the map pose when its corner RMS exceeds this many pixels")->check(armcal::cli::inRange(armcal::NumberRange::positive("px").upTo(1e4)))
+                 "Reject a marker from the map pose when its corner RMS exceeds this many pixels")
+      ->check(armcal::cli::inRange(armcal::NumberRange::positive("px").upTo(1e4)))
       ->capture_default_str();
   app.add_flag("--force", o.force, "Overwrite existing output files");
 }

@@ -31,7 +31,7 @@ void addMarkerRunOptions(CLI::App& app, MarkerRunOptions& o, bool map_required =
 /// One processed image: its markers and map pose (markers/map_detection.hpp), its file and pixels.
 struct ImageResult : MapDetection {
   std::string file;
-  cv::Mat gray;                       ///< Kept only when the caller asks for it (overlays).
+  cv::Mat gray;  ///< Kept only when the caller asks for it (overlays).
 };
 
 /// Loaded inputs and per-image results.

@@ -7,8 +7,8 @@
 
 #include <CLI/CLI.hpp>
 #include <iostream>
-#include <optional>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <regex>
 #include <string>
 
@@ -61,9 +61,9 @@ inline CLI::Option* imageSizeOption(CLI::App& app, std::string& text) {
                   "files); a file's own size must agree")
       ->check(CLI::Validator(
           [](std::string& t) -> std::string {
-            return parseImageSize(t) ? std::string()
-                                     : "--image-size: expected WxH with 1 to 100000 px each (e.g. 1280x720), got '" +
-                                           t + "'";
+            return parseImageSize(t)
+                       ? std::string()
+                       : "--image-size: expected WxH with 1 to 100000 px each (e.g. 1280x720), got '" + t + "'";
           },
           "WxH", ""));
 }

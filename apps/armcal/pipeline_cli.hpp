@@ -38,7 +38,8 @@ inline void printPipelineResult(const PipelineResult& r) {
   }
   char t[32];
   std::snprintf(t, sizeof t, "%.1f s", r.seconds);
-  std::cout << "\ntotal " << t << "\nreport: " << r.report_html.string() << "\n        " << r.report_md.string() << "\n";
+  std::cout << "\ntotal " << t << "\nreport: " << r.report_html.string() << "\n        " << r.report_md.string()
+            << "\n";
 }
 
 }  // namespace armcal::cli

@@ -26,8 +26,7 @@ inline const char* robotOptionHelp() {
 
 /// Adds --base and --tip: the links a URDF robot's serial chain runs between.
 inline void addChainOptions(CLI::App& app, std::string& base, std::string& tip) {
-  app.add_option("--base", base,
-                 "URDF robot only: the chain's base link (default: the URDF's root link)");
+  app.add_option("--base", base, "URDF robot only: the chain's base link (default: the URDF's root link)");
   app.add_option("--tip", tip,
                  "URDF robot only: the chain's tip link, the ee (default: the only leaf link; required when "
                  "the URDF has several)");
@@ -67,7 +66,8 @@ inline Eigen::VectorXd jointVectorFromCli(const RobotModel& m, const std::vector
   Eigen::VectorXd q(m.dof());
   for (int i = 0; i < m.dof(); ++i) {
     if (!std::isfinite(values[i])) {
-      throw InputError(what + ": joint " + std::to_string(i + 1) + " (" + m.joints[i].name + ") is not a finite number");
+      throw InputError(what + ": joint " + std::to_string(i + 1) + " (" + m.joints[i].name +
+                       ") is not a finite number");
     }
     q[i] = values[i] * (deg && m.joints[i].type == JointType::kRevolute ? kRadPerDeg : 1.0);
   }

@@ -74,8 +74,8 @@ std::string translateStderrLine(const std::string& prefix, const std::string& li
   if (startsWith(line, "TIFF")) return w + "TIFF decoder: " + trimmed(line);
   if (startsWith(line, "[ WARN:") || startsWith(line, "[ERROR:") || startsWith(line, "[ INFO:"))
     return w + "video/image back-end: " + openCvLogMessage(line);
-  if (startsWith(line, "(") && (line.find("GStreamer-") != std::string::npos ||
-                                line.find("GLib") != std::string::npos)) {
+  if (startsWith(line, "(") &&
+      (line.find("GStreamer-") != std::string::npos || line.find("GLib") != std::string::npos)) {
     const std::size_t p = line.find("**: ");
     std::string msg = p == std::string::npos ? line : line.substr(p + 4);
     // GLib puts a time stamp "12:00:00.000: " before the message.

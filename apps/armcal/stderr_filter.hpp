@@ -10,8 +10,8 @@
 // Progress lines ("\r...") are passed through at once.
 #pragma once
 
-#include <string>
 #include <sys/types.h>
+#include <string>
 
 namespace armcal::cli {
 

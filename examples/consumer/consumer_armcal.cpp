@@ -25,7 +25,10 @@ int main() {
   const double err = (pose.cam_T_map.translation() - cam_T_map.translation()).norm();
 
   armcal::Table t;
-  t.addColumn("markers").addColumn("x", "mm", 2).addColumn("y", "mm", 2).addColumn("z", "mm", 2)
+  t.addColumn("markers")
+      .addColumn("x", "mm", 2)
+      .addColumn("y", "mm", 2)
+      .addColumn("z", "mm", 2)
       .addColumn("error", "mm", 3);
   const Eigen::Vector3d p = pose.cam_T_map.translation() * 1e3;
   t.addRow({static_cast<double>(found.markers.size()), p.x(), p.y(), p.z(), err * 1e3});

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 
+#include "armcal/calibration/hand_eye_file.hpp"
 #include "armcal/camera/camera_io.hpp"
 #include "armcal/core/error.hpp"
-#include "armcal/calibration/hand_eye_file.hpp"
 #include "armcal/kinematics/forward_kinematics.hpp"
 
 namespace armcal {
@@ -16,8 +16,8 @@ void CameraOnArm::validate(const std::string& where) const {
 }
 
 CameraOnArm loadCameraOnArm(const std::string& robot, const std::filesystem::path& camera, const std::string& map,
-                            const std::filesystem::path& hand_eye, const std::string& base,
-                            const std::string& tip, const std::optional<cv::Size>& image_size) {
+                            const std::filesystem::path& hand_eye, const std::string& base, const std::string& tip,
+                            const std::optional<cv::Size>& image_size) {
   CameraOnArm s;
   s.robot = robotModelByName(robot, base, tip);
   s.camera = loadCamera(camera, nullptr, image_size);

@@ -19,14 +19,13 @@ namespace {
 constexpr int kDatasetVersion = 1;
 constexpr int kTruthVersion = 1;
 
-void checkFormat(const YAML::Node& root, const std::string& format, int max_version,
-                 const std::string& where) {
+void checkFormat(const YAML::Node& root, const std::string& format, int max_version, const std::string& where) {
   const std::string f = yamlString(root, "format", where);
   if (f != format) throw InputError(where + ": field 'format': expected '" + format + "', got '" + f + "'");
   const int v = yamlInt(root, "format_version", where);
   if (v < 1 || v > max_version) {
-    throw InputError(where + ": field 'format_version': expected 1.." + std::to_string(max_version) +
-                     ", got " + std::to_string(v));
+    throw InputError(where + ": field 'format_version': expected 1.." + std::to_string(max_version) + ", got " +
+                     std::to_string(v));
   }
 }
 
@@ -149,9 +148,8 @@ std::vector<DatasetSample> loadJointCsv(const fs::path& csv, const std::string& 
   return samples;
 }
 
-void saveJointCsv(const fs::path& csv, const std::vector<std::vector<double>>& q,
-                  const std::vector<std::string>& names, const std::vector<std::string>& images,
-                  const std::string& units, Overwrite policy) {
+void saveJointCsv(const fs::path& csv, const std::vector<std::vector<double>>& q, const std::vector<std::string>& names,
+                  const std::vector<std::string>& images, const std::string& units, Overwrite policy) {
   const double to_rad = jointUnitToRadians(units, csv.string());
   std::ostringstream out;
   out.precision(12);
@@ -175,8 +173,9 @@ static Dataset loadDatasetBody(const fs::path& dir_or_yaml) {
   const std::string file = yaml.string();
   const YAML::Node root = loadYamlFile(yaml);
   checkFormat(root, "armcal.dataset", kDatasetVersion, file);
-  requireKnownKeys(root, {"format", "format_version", "description", "robot", "camera", "map", "truth", "camera_source",
-                          "joint_source", "joint_units", "joint_resolution", "joints_csv", "samples"},
+  requireKnownKeys(root,
+                   {"format", "format_version", "description", "robot", "camera", "map", "truth", "camera_source",
+                    "joint_source", "joint_units", "joint_resolution", "joints_csv", "samples"},
                    file);
 
   Dataset ds;
@@ -207,8 +206,9 @@ static Dataset loadDatasetBody(const fs::path& dir_or_yaml) {
       const YAML::Node s = samples[i];
       DatasetSample d;
       const std::string where = file + ": samples[" + std::to_string(i) + "]";
-      requireKnownKeys(s, {"name", "image", "role", "q", "q_true", "base_T_cam_true", "device_timestamp_ns", "joints_time_s"},
-                       where);
+      requireKnownKeys(
+          s, {"name", "image", "role", "q", "q_true", "base_T_cam_true", "device_timestamp_ns", "joints_time_s"},
+          where);
       d.name = s["name"] ? yamlString(s, "name", where) : "s" + std::to_string(i);
       const std::string w = file + ": sample '" + d.name + "'";
       d.image = yamlString(s, "image", w);
@@ -254,8 +254,8 @@ void validateJointCount(const Dataset& ds, std::size_t n_joints) {
   for (const auto& s : ds.samples) {
     if (s.q.size() != n_joints) {
       throw InputError(file + ": sample '" + s.name + "': expected " + std::to_string(n_joints) +
-                       " joint values (the robot model " + ds.robot_file.string() + " has " +
-                       std::to_string(n_joints) + " joints), got " + std::to_string(s.q.size()));
+                       " joint values (the robot model " + ds.robot_file.string() + " has " + std::to_string(n_joints) +
+                       " joints), got " + std::to_string(s.q.size()));
     }
     if (s.q_true && s.q_true->size() != n_joints) {
       throw InputError((ds.folder / "dataset.yaml").string() + ": sample '" + s.name + "': field 'q_true': expected " +

@@ -116,8 +116,10 @@ HandEyeResult solveHandEye(const std::vector<Pose>& base_T_ee, const std::vector
       split(cam_T_map[i], R_t2c, t_t2c);
     }
     const std::pair<const char*, cv::HandEyeCalibrationMethod> methods[] = {
-        {"TSAI", cv::CALIB_HAND_EYE_TSAI},       {"PARK", cv::CALIB_HAND_EYE_PARK},
-        {"HORAUD", cv::CALIB_HAND_EYE_HORAUD},   {"ANDREFF", cv::CALIB_HAND_EYE_ANDREFF},
+        {"TSAI", cv::CALIB_HAND_EYE_TSAI},
+        {"PARK", cv::CALIB_HAND_EYE_PARK},
+        {"HORAUD", cv::CALIB_HAND_EYE_HORAUD},
+        {"ANDREFF", cv::CALIB_HAND_EYE_ANDREFF},
         {"DANIILIDIS", cv::CALIB_HAND_EYE_DANIILIDIS}};
     for (const auto& [name, method] : methods) {
       HandEyeSolution s;
@@ -162,14 +164,14 @@ HandEyeResult solveHandEye(const std::vector<Pose>& base_T_ee, const std::vector
       const auto& sa = result.solutions[a];
       const auto& sb = result.solutions[b];
       if (!sa.consistent || !sb.consistent) continue;
-      result.ee_T_cam_spread_m = std::max(result.ee_T_cam_spread_m,
-                                          (sa.ee_T_cam.translation() - sb.ee_T_cam.translation()).norm());
+      result.ee_T_cam_spread_m =
+          std::max(result.ee_T_cam_spread_m, (sa.ee_T_cam.translation() - sb.ee_T_cam.translation()).norm());
       result.ee_T_cam_spread_rad =
           std::max(result.ee_T_cam_spread_rad, rotationAngleBetween(sa.ee_T_cam.linear(), sb.ee_T_cam.linear()));
-      result.base_T_map_spread_m = std::max(
-          result.base_T_map_spread_m, (sa.base_T_map.translation() - sb.base_T_map.translation()).norm());
-      result.base_T_map_spread_rad = std::max(
-          result.base_T_map_spread_rad, rotationAngleBetween(sa.base_T_map.linear(), sb.base_T_map.linear()));
+      result.base_T_map_spread_m =
+          std::max(result.base_T_map_spread_m, (sa.base_T_map.translation() - sb.base_T_map.translation()).norm());
+      result.base_T_map_spread_rad =
+          std::max(result.base_T_map_spread_rad, rotationAngleBetween(sa.base_T_map.linear(), sb.base_T_map.linear()));
     }
   }
   return result;

@@ -50,7 +50,8 @@ static HandEye loadHandEyeBody(const std::filesystem::path& path) {
     Eigen::MatrixXd C(static_cast<Eigen::Index>(L), static_cast<Eigen::Index>(L));
     for (std::size_t i = 0; i < L; ++i)
       for (std::size_t j = 0; j < L; ++j) C(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = m[i * L + j];
-    if (!C.allFinite() || (C - C.transpose()).cwiseAbs().maxCoeff() > 1e-9 * std::max(1e-300, C.cwiseAbs().maxCoeff()) ||
+    if (!C.allFinite() ||
+        (C - C.transpose()).cwiseAbs().maxCoeff() > 1e-9 * std::max(1e-300, C.cwiseAbs().maxCoeff()) ||
         (C.diagonal().array() < 0).any()) {
       throw InputError(field + ": the matrix must be finite and symmetric with a non-negative diagonal");
     }

@@ -33,9 +33,15 @@ Eigen::Matrix<T, 3, 3> rotZYX(const T& a, const T& b, const T& c) {
   using std::sin;
   const T ca = cos(a), sa = sin(a), cb = cos(b), sb = sin(b), cc = cos(c), sc = sin(c);
   Eigen::Matrix<T, 3, 3> R;
-  R(0, 0) = cc * cb; R(0, 1) = cc * sb * sa - sc * ca; R(0, 2) = cc * sb * ca + sc * sa;
-  R(1, 0) = sc * cb; R(1, 1) = sc * sb * sa + cc * ca; R(1, 2) = sc * sb * ca - cc * sa;
-  R(2, 0) = -sb;     R(2, 1) = cb * sa;                R(2, 2) = cb * ca;
+  R(0, 0) = cc * cb;
+  R(0, 1) = cc * sb * sa - sc * ca;
+  R(0, 2) = cc * sb * ca + sc * sa;
+  R(1, 0) = sc * cb;
+  R(1, 1) = sc * sb * sa + cc * ca;
+  R(1, 2) = sc * sb * ca - cc * sa;
+  R(2, 0) = -sb;
+  R(2, 1) = cb * sa;
+  R(2, 2) = cb * ca;
   return R;
 }
 
@@ -111,7 +117,7 @@ class JointPrior : public ceres::CostFunction {
 /// The parameter vectors, the cost functions, and their evaluation.
 struct ResidualModel {
   const RobotModel* model = nullptr;
-  std::vector<double> dh;       // 4n
+  std::vector<double> dh;  // 4n
   double ee[kPoseSize] = {0};
   double map[kPoseSize] = {0};
   double intr[kIntrSize] = {0};
@@ -124,7 +130,7 @@ struct ResidualModel {
   std::size_t dof = 0;
   double* dqBlock(std::size_t sample) { return dq.data() + sample * dof; }
   std::size_t sampleCount() const { return dof ? dq.size() / dof : 0; }
-  double weight = 1;                      // 1 / σ_px
+  double weight = 1;  // 1 / σ_px
   std::vector<std::unique_ptr<ceres::CostFunction>> costs;
   std::vector<std::size_t> cost_sample;  // sample index of each cost
 
@@ -226,7 +232,8 @@ std::vector<double> parameterScales(const RobotModel& m) {
     (void)rev;
     s.insert(s.end(), {kAngleScale, kLengthScale, kLengthScale, kAngleScale});
   }
-  for (int g = 0; g < 2; ++g) s.insert(s.end(), {kLengthScale, kLengthScale, kLengthScale, kAngleScale, kAngleScale, kAngleScale});
+  for (int g = 0; g < 2; ++g)
+    s.insert(s.end(), {kLengthScale, kLengthScale, kLengthScale, kAngleScale, kAngleScale, kAngleScale});
   s.insert(s.end(), {kPixelScale, kPixelScale, kPixelScale, kPixelScale});
   return s;
 }
@@ -290,7 +297,8 @@ bool IdentificationOptions::IsValid(std::string* error) const {
   };
   if (!(loss_scale_px > 0) || !std::isfinite(loss_scale_px)) return fail("loss_scale_px must be > 0");
   if (!(rank_tolerance > 0 && rank_tolerance < 1)) return fail("rank_tolerance must be in (0, 1)");
-  if (!(target_length_m > 0) || !(target_angle_rad > 0) || !(target_px > 0)) return fail("accuracy targets must be > 0");
+  if (!(target_length_m > 0) || !(target_angle_rad > 0) || !(target_px > 0))
+    return fail("accuracy targets must be > 0");
   if (max_iterations < 1) return fail("max_iterations must be >= 1");
   if (threads < 1) return fail("threads must be >= 1");
   return true;
@@ -301,10 +309,10 @@ std::size_t minimumSamples(std::size_t unknowns) { return (2 * unknowns + 5) / 6
 std::vector<std::size_t> identificationPriority(std::size_t n_joints) {
   const std::size_t n_dh = 4 * n_joints;
   std::vector<std::size_t> order;
-  for (std::size_t k = 0; k < 6; ++k) order.push_back(n_dh + 6 + k);  // base_T_map
-  for (std::size_t k = 0; k < 6; ++k) order.push_back(n_dh + k);      // ee_T_cam
-  for (std::size_t k = 0; k < 4; ++k) order.push_back(n_dh + 12 + k); // intrinsics
-  for (std::size_t k = 0; k < n_dh; ++k) order.push_back(k);          // DH, joint by joint
+  for (std::size_t k = 0; k < 6; ++k) order.push_back(n_dh + 6 + k);   // base_T_map
+  for (std::size_t k = 0; k < 6; ++k) order.push_back(n_dh + k);       // ee_T_cam
+  for (std::size_t k = 0; k < 4; ++k) order.push_back(n_dh + 12 + k);  // intrinsics
+  for (std::size_t k = 0; k < n_dh; ++k) order.push_back(k);           // DH, joint by joint
   return order;
 }
 
@@ -341,7 +349,8 @@ IdentifiabilityAnalysis analyseIdentifiability(const Eigen::MatrixXd& J, const s
     }
     // Which kept parameters absorb it: least-squares fit of its column by theirs.
     Eigen::MatrixXd Jk(J.rows(), static_cast<Eigen::Index>(kept.size()));
-    for (std::size_t k = 0; k < kept.size(); ++k) Jk.col(static_cast<Eigen::Index>(k)) = J.col(static_cast<Eigen::Index>(kept[k]));
+    for (std::size_t k = 0; k < kept.size(); ++k)
+      Jk.col(static_cast<Eigen::Index>(k)) = J.col(static_cast<Eigen::Index>(kept[k]));
     const Eigen::VectorXd w = Jk.colPivHouseholderQr().solve(col);
     std::vector<std::size_t> idx(kept.size());
     std::iota(idx.begin(), idx.end(), 0);
@@ -376,7 +385,8 @@ Observability observabilityFromSpectrum(const Eigen::VectorXd& singular_values, 
   o.o1 = std::exp(log_sum / static_cast<double>(L)) / std::sqrt(static_cast<double>(std::max<std::size_t>(1, samples)));
   std::vector<Eigen::Index> idx(static_cast<std::size_t>(weakest.size()));
   std::iota(idx.begin(), idx.end(), 0);
-  std::sort(idx.begin(), idx.end(), [&](Eigen::Index a, Eigen::Index b) { return std::abs(weakest(a)) > std::abs(weakest(b)); });
+  std::sort(idx.begin(), idx.end(),
+            [&](Eigen::Index a, Eigen::Index b) { return std::abs(weakest(a)) > std::abs(weakest(b)); });
   std::ostringstream os;
   os.precision(2);
   for (std::size_t k = 0; k < std::min<std::size_t>(3, idx.size()); ++k) {
@@ -424,8 +434,9 @@ Eigen::MatrixXd scaledJacobian(const RobotModel& model, const CameraModel& camer
                                bool with_intrinsics, std::vector<std::string>* parameter_names,
                                Eigen::MatrixXd* J_joints) {
   if (!model.isDh()) {
-    throw InputError("identification: '" + model.name +
-                     "' is a joint-origin (URDF) chain; identification takes a DH robot (robot YAML or preset) for now");
+    throw InputError(
+        "identification: '" + model.name +
+        "' is a joint-origin (URDF) chain; identification takes a DH robot (robot YAML or preset) for now");
   }
   ResidualModel rm;
   rm.init(model, camera, ee_T_cam, base_T_map, samples);
@@ -470,8 +481,8 @@ std::vector<bool> heldParameters(const std::vector<std::string>& names, const Id
 // The fit, solved in place on rm's parameter blocks: Ceres over the estimated parameters (a subset
 // manifold where a block is partly estimated) with the robust loss, and with noisy readings the
 // per-sample joint corrections under their prior, eliminated first (DENSE_SCHUR).
-ceres::Solver::Summary solveFit(ResidualModel& rm, const std::vector<bool>& estimated, const IdentificationOptions& options,
-                                double loss_scale) {
+ceres::Solver::Summary solveFit(ResidualModel& rm, const std::vector<bool>& estimated,
+                                const IdentificationOptions& options, double loss_scale) {
   const bool eiv = options.joint_sigma > 0;
   const std::size_t n_dh = rm.n_dh();
   const int dof = static_cast<int>(rm.dof);
@@ -535,7 +546,8 @@ void pixelStatistics(const Eigen::VectorXd& r, const IdentificationOptions& opti
   result.residual_count = m;
   const Eigen::VectorXd r_px = r * options.pixel_sigma;
   double max_sq = 0;
-  for (Eigen::Index i = 0; i + 1 < r_px.size(); i += 2) max_sq = std::max(max_sq, r_px(i) * r_px(i) + r_px(i + 1) * r_px(i + 1));
+  for (Eigen::Index i = 0; i + 1 < r_px.size(); i += 2)
+    max_sq = std::max(max_sq, r_px(i) * r_px(i) + r_px(i + 1) * r_px(i + 1));
   result.rms_px = std::sqrt(r_px.squaredNorm() / static_cast<double>(m / 2));
   result.max_px = std::sqrt(max_sq);
   for (Eigen::Index c = 0; c < r_px.size(); c += 8) {
@@ -651,8 +663,9 @@ IdentificationResult identifyKinematics(const IdentificationProblem& problem, co
   problem.nominal.validate("robot model");
   const RobotModel& model = problem.nominal;
   if (!model.isDh()) {
-    throw InputError("identification: '" + model.name +
-                     "' is a joint-origin (URDF) chain; identification takes a DH robot (robot YAML or preset) for now");
+    throw InputError(
+        "identification: '" + model.name +
+        "' is a joint-origin (URDF) chain; identification takes a DH robot (robot YAML or preset) for now");
   }
   checkSamples(problem.nominal, problem.samples);
   const auto t0 = std::chrono::steady_clock::now();
@@ -664,9 +677,10 @@ IdentificationResult identifyKinematics(const IdentificationProblem& problem, co
   const std::size_t P = names.size() - (options.refine_intrinsics ? 0 : kIntrSize);
   const std::size_t needed = minimumSamples(P);
   if (problem.samples.size() < needed) {
-    throw InputError("too few samples: " + std::to_string(problem.samples.size()) + " given, at least " +
-                     std::to_string(needed) + " needed for " + std::to_string(P) +
-                     " unknowns (each image fixes at most 6 pose degrees of freedom; armcal asks for twice the unknowns)");
+    throw InputError(
+        "too few samples: " + std::to_string(problem.samples.size()) + " given, at least " + std::to_string(needed) +
+        " needed for " + std::to_string(P) +
+        " unknowns (each image fixes at most 6 pose degrees of freedom; armcal asks for twice the unknowns)");
   }
 
   ResidualModel rm;
@@ -681,8 +695,9 @@ IdentificationResult identifyKinematics(const IdentificationProblem& problem, co
   Eigen::VectorXd r;
   Eigen::MatrixXd J, Jq;
   if (!rm.evaluate(&r, &J)) {
-    throw InputError("identification: at the starting point a map corner is behind the camera; check the "
-                     "hand-eye initialisation (ee_T_cam, base_T_map)");
+    throw InputError(
+        "identification: at the starting point a map corner is behind the camera; check the "
+        "hand-eye initialisation (ee_T_cam, base_T_map)");
   }
   IdentificationResult result;
   result.initial_rms_px = std::sqrt(r.squaredNorm() / static_cast<double>(r.size() / 2)) * options.pixel_sigma;
@@ -753,7 +768,9 @@ IdentificationResult identifyKinematics(const IdentificationProblem& problem, co
   // Statistical identifiability against the accuracy targets.
   std::vector<double> targets(names.size());
   for (std::size_t k = 0; k < names.size(); ++k) {
-    targets[k] = units[k] == "m" ? options.target_length_m : units[k] == "rad" ? options.target_angle_rad : options.target_px;
+    targets[k] = units[k] == "m"     ? options.target_length_m
+                 : units[k] == "rad" ? options.target_angle_rad
+                                     : options.target_px;
   }
   const Eigen::MatrixXd weak_v = weakDirections(result.covariance, est_idx, targets, est_names, result.weak_directions);
 
@@ -806,8 +823,9 @@ IdentificationResult identifyKinematics(const IdentificationProblem& problem, co
   // estimated from the (robust-weighted) pixel residuals, σ̂² = Σr² / (m − L − N·n), and the problem
   // solved once more with it when it differs from the guess by more than 25 %.
   if (eiv && options.estimate_pixel_sigma) {
-    const double pixel_dof = static_cast<double>(m) - static_cast<double>(L) -
-                             static_cast<double>(problem.samples.size() * static_cast<std::size_t>(problem.nominal.dof()));
+    const double pixel_dof =
+        static_cast<double>(m) - static_cast<double>(L) -
+        static_cast<double>(problem.samples.size() * static_cast<std::size_t>(problem.nominal.dof()));
     const double sigma_hat = pixel_dof > 0 ? std::sqrt(r_w.squaredNorm() / pixel_dof) * options.pixel_sigma : 0;
     if (sigma_hat > 0 && std::abs(sigma_hat / options.pixel_sigma - 1) > 0.25) {
       IdentificationOptions again = options;
@@ -835,7 +853,8 @@ double PoseErrors::max_position_m() const {
   return position_m.empty() ? 0 : *std::max_element(position_m.begin(), position_m.end());
 }
 double PoseErrors::mean_rotation_rad() const {
-  return rotation_rad.empty() ? 0 : std::accumulate(rotation_rad.begin(), rotation_rad.end(), 0.0) / rotation_rad.size();
+  return rotation_rad.empty() ? 0
+                              : std::accumulate(rotation_rad.begin(), rotation_rad.end(), 0.0) / rotation_rad.size();
 }
 double PoseErrors::max_rotation_rad() const {
   return rotation_rad.empty() ? 0 : *std::max_element(rotation_rad.begin(), rotation_rad.end());
@@ -854,8 +873,8 @@ PoseErrors predictionErrors(const RobotModel& model, const Pose& ee_T_cam, const
   return e;
 }
 
-double reprojectionRms(const RobotModel& model, const CameraModel& camera, const Pose& ee_T_cam,
-                       const Pose& base_T_map, const std::vector<IdentificationSample>& samples) {
+double reprojectionRms(const RobotModel& model, const CameraModel& camera, const Pose& ee_T_cam, const Pose& base_T_map,
+                       const std::vector<IdentificationSample>& samples) {
   double sum = 0;
   std::size_t n = 0;
   for (const auto& s : samples) {
@@ -874,7 +893,8 @@ namespace {
 
 // Σ over the samples' corners of Σ_j σ² |∂q_px/∂q_j|² (central differences, 1e-6 rad): the squared
 // pixel error the joint reading noise alone gives when predicting at the readings.
-double jointNoisePixelSq(const IdentificationResult& fit, const std::vector<IdentificationSample>& samples, double sigma) {
+double jointNoisePixelSq(const IdentificationResult& fit, const std::vector<IdentificationSample>& samples,
+                         double sigma) {
   if (!(sigma > 0)) return 0;
   constexpr double kStep = 1e-6;
   auto project = [&](const Eigen::VectorXd& q, const IdentificationSample& s, std::vector<Eigen::Vector2d>* out) {
@@ -891,7 +911,8 @@ double jointNoisePixelSq(const IdentificationResult& fit, const std::vector<Iden
       qm[j] -= kStep;
       project(qp, s, &plus);
       project(qm, s, &minus);
-      for (std::size_t i = 0; i < plus.size(); ++i) sum += sigma * sigma * ((plus[i] - minus[i]) / (2 * kStep)).squaredNorm();
+      for (std::size_t i = 0; i < plus.size(); ++i)
+        sum += sigma * sigma * ((plus[i] - minus[i]) / (2 * kStep)).squaredNorm();
     }
   }
   return sum;
@@ -904,7 +925,8 @@ CrossValidation crossValidate(const IdentificationProblem& problem, const Identi
   if (folds < 2) throw InputError("cross-validation: need at least 2 folds, got " + std::to_string(folds));
   const std::size_t n = problem.samples.size();
   if (static_cast<std::size_t>(folds) > n) {
-    throw InputError("cross-validation: " + std::to_string(folds) + " folds but only " + std::to_string(n) + " samples");
+    throw InputError("cross-validation: " + std::to_string(folds) + " folds but only " + std::to_string(n) +
+                     " samples");
   }
   std::vector<std::size_t> idx(n);
   std::iota(idx.begin(), idx.end(), 0);

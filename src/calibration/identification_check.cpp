@@ -30,8 +30,7 @@ IdentificationCheck checkIdentification(const IdentificationProblem& problem, co
   for (const auto& s : problem.samples) {
     SampleFit f;
     f.name = s.name;
-    const Pose cam_T_map =
-        (forwardKinematics(result.model, s.q) * result.ee_T_cam).inverse() * result.base_T_map;
+    const Pose cam_T_map = (forwardKinematics(result.model, s.q) * result.ee_T_cam).inverse() * result.base_T_map;
     f.model_rms_px = observationRms(s.observation, result.camera, cam_T_map);
     f.free_rms_px = observationRms(s.observation, result.camera, estimateCamTMap(s.observation, result.camera));
     model.push_back(f.model_rms_px);
@@ -47,12 +46,12 @@ IdentificationCheck checkIdentification(const IdentificationProblem& problem, co
   for (const auto& f : c.samples) {
     if (f.model_rms_px > std::max({8 * c.typical_rms_px, 20 * noise, 5.0})) bad.push_back(&f);
   }
-  std::sort(bad.begin(), bad.end(), [](const SampleFit* a, const SampleFit* b) { return a->model_rms_px > b->model_rms_px; });
+  std::sort(bad.begin(), bad.end(),
+            [](const SampleFit* a, const SampleFit* b) { return a->model_rms_px > b->model_rms_px; });
   for (const SampleFit* f : bad) c.suspects.push_back(f->name);
 
   const std::string head = "the identified model does not explain the images: fit RMS " + px(result.rms_px) +
-                           " against a corner noise of " + px(c.corner_noise_px) +
-                           " (each image's own map pose); ";
+                           " against a corner noise of " + px(c.corner_noise_px) + " (each image's own map pose); ";
   if (!bad.empty()) {
     std::string list;
     for (std::size_t k = 0; k < bad.size() && k < 8; ++k)

@@ -125,8 +125,7 @@ double observationRms(const MapObservation& obs, const CameraModel& camera, cons
   return std::sqrt(sum / static_cast<double>(obs.q_px.size()));
 }
 
-MapObservation projectMap(const MarkerMap& map, const CameraModel& camera, const Pose& cam_T_map,
-                          double margin_px) {
+MapObservation projectMap(const MarkerMap& map, const CameraModel& camera, const Pose& cam_T_map, double margin_px) {
   MapObservation obs;
   const Eigen::Vector3d map_p_cam = cam_T_map.inverse().translation();
   for (std::size_t m = 0; m < map.markers.size(); ++m) {

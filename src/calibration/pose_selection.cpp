@@ -134,7 +134,7 @@ PoseSelection selectPoses(const RobotModel& model, const CameraModel& camera, co
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(S - ridge);
   const double lmin = std::max(eig.eigenvalues()(0), 0.0);
   sel.condition_number = lmin > 0 ? std::sqrt(eig.eigenvalues()(eig.eigenvalues().size() - 1) / lmin)
-                                   : std::numeric_limits<double>::infinity();
+                                  : std::numeric_limits<double>::infinity();
   // Random subsets of the same size, for comparison.
   std::mt19937 rng(options.seed);
   std::vector<std::size_t> idx(M);

@@ -5,13 +5,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "armcal/calibration/simulation_scene.hpp"
 #include "armcal/camera/camera_io.hpp"
 #include "armcal/camera/image_file.hpp"
 #include "armcal/core/error.hpp"
-#include "armcal/kinematics/forward_kinematics.hpp"
-#include "armcal/calibration/simulation_scene.hpp"
-#include "armcal/markers/marker_map_texture.hpp"
 #include "armcal/core/units.hpp"
+#include "armcal/kinematics/forward_kinematics.hpp"
+#include "armcal/markers/marker_map_texture.hpp"
 
 namespace armcal {
 

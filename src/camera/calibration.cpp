@@ -66,8 +66,8 @@ struct SchurCovariance {
     const Eigen::MatrixXd Sn = d.asDiagonal() * S * d.asDiagonal();
     const Eigen::LDLT<Eigen::MatrixXd> ldlt(Sn);
     if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return false;
-    const Eigen::MatrixXd cov =
-        (sse / static_cast<double>(dof)) * d.asDiagonal() * ldlt.solve(Eigen::MatrixXd::Identity(m, m)) * d.asDiagonal();
+    const Eigen::MatrixXd cov = (sse / static_cast<double>(dof)) * d.asDiagonal() *
+                                ldlt.solve(Eigen::MatrixXd::Identity(m, m)) * d.asDiagonal();
     out->assign(static_cast<std::size_t>(m), 0.0);
     for (int j = 0; j < m; ++j) {
       const double var = cov(j, j);
@@ -91,7 +91,8 @@ std::vector<bool> freeLensParameters(LensModel model, int flags) {
                         cv::CALIB_FIX_K4, cv::CALIB_FIX_K5, cv::CALIB_FIX_K6};
   const int k_index[6] = {4, 5, 8, 9, 10, 11};
   for (int i = 0; i < 6; ++i)
-    if ((flags & fix_k[i]) && static_cast<std::size_t>(k_index[i]) < free.size()) free[static_cast<std::size_t>(k_index[i])] = false;
+    if ((flags & fix_k[i]) && static_cast<std::size_t>(k_index[i]) < free.size())
+      free[static_cast<std::size_t>(k_index[i])] = false;
   if ((flags & cv::CALIB_FIX_S1_S2_S3_S4) && free.size() == 16) free[12] = free[13] = free[14] = free[15] = false;
   return free;
 }
@@ -107,8 +108,8 @@ std::vector<bool> freeLensParameters(LensModel model, int flags) {
 // freedom or the matrix is not positive definite.
 bool gaussNewtonIntrinsicStdDev(const std::vector<std::vector<cv::Point3f>>& object_points,
                                 const std::vector<std::vector<cv::Point2f>>& image_points,
-                                const std::vector<cv::Mat>& rvecs, const std::vector<cv::Mat>& tvecs,
-                                const cv::Mat& K, const cv::Mat& D, int flags, std::array<double, 9>& std_dev) {
+                                const std::vector<cv::Mat>& rvecs, const std::vector<cv::Mat>& tvecs, const cv::Mat& K,
+                                const cv::Mat& D, int flags, std::array<double, 9>& std_dev) {
   const std::vector<bool> free = freeLensParameters(LensModel::kBrown, flags);
   std::vector<int> cols;  // intrinsic index (0..8) of each unknown
   for (int k = 0; k < 9; ++k)
@@ -140,7 +141,8 @@ bool gaussNewtonIntrinsicStdDev(const std::vector<std::vector<cv::Point3f>>& obj
   std::vector<double> sd;
   if (!acc.stdDev(&sd)) return false;
   std::array<double, 9> out{};
-  for (int j = 0; j < m; ++j) out[static_cast<std::size_t>(cols[static_cast<std::size_t>(j)])] = sd[static_cast<std::size_t>(j)];
+  for (int j = 0; j < m; ++j)
+    out[static_cast<std::size_t>(cols[static_cast<std::size_t>(j)])] = sd[static_cast<std::size_t>(j)];
   if (aspect != 0 && free[1]) out[0] = aspect * out[1];
   std_dev = out;
   return true;
@@ -195,15 +197,16 @@ bool lensModelStdDev(const CameraModel& cam, const std::vector<std::vector<cv::P
   std::vector<double> sd;
   if (!acc.stdDev(&sd)) return false;
   std_dev->assign(free.size(), 0.0);
-  for (int j = 0; j < m; ++j) (*std_dev)[static_cast<std::size_t>(cols[static_cast<std::size_t>(j)])] = sd[static_cast<std::size_t>(j)];
+  for (int j = 0; j < m; ++j)
+    (*std_dev)[static_cast<std::size_t>(cols[static_cast<std::size_t>(j)])] = sd[static_cast<std::size_t>(j)];
   if (fixed_aspect && free[1]) (*std_dev)[0] = aspect * (*std_dev)[1];
   return true;
 }
 
 // Pixels of a view's object points: cv::projectPoints for brown (as before), armcal's projection
 // for the other models.
-std::vector<cv::Point2f> projectView(const CameraModel& cam, const std::vector<cv::Point3f>& object, const cv::Mat& rvec,
-                                     const cv::Mat& tvec, const cv::Mat& K, const cv::Mat& D) {
+std::vector<cv::Point2f> projectView(const CameraModel& cam, const std::vector<cv::Point3f>& object,
+                                     const cv::Mat& rvec, const cv::Mat& tvec, const cv::Mat& K, const cv::Mat& D) {
   std::vector<cv::Point2f> projected;
   if (cam.lens == LensModel::kBrown) {
     cv::projectPoints(object, rvec, tvec, K, D, projected);
@@ -259,8 +262,7 @@ ViewObservation detectPattern(const cv::Mat& gray, const std::string& name, cons
     det.rows = pattern.rows;
     const ChessboardDetection d = detectChessboard(gray, det);
     if (!d.found) {
-      view.rejection = "chessboard " + std::to_string(pattern.cols) + "x" + std::to_string(pattern.rows) +
-                       " not found";
+      view.rejection = "chessboard " + std::to_string(pattern.cols) + "x" + std::to_string(pattern.rows) + " not found";
       return view;
     }
     view.image_points = d.corners;
@@ -345,12 +347,14 @@ CameraCalibrationResult calibrateCameraFromViews(const std::vector<ViewObservati
   pattern.validate();
   const int unsupported = cv::CALIB_RATIONAL_MODEL | cv::CALIB_THIN_PRISM_MODEL | cv::CALIB_TILTED_MODEL;
   if (options.flags & unsupported) {
-    throw InputError("calibration flags: the lens model is chosen by the model option (brown, rational, "
-                     "rational+prism, fisheye), not by OpenCV's model flags");
+    throw InputError(
+        "calibration flags: the lens model is chosen by the model option (brown, rational, "
+        "rational+prism, fisheye), not by OpenCV's model flags");
   }
   if (options.model == LensModel::kFisheye && options.flags != 0) {
-    throw InputError("calibration flags: the fisheye model takes no OpenCV calibration flags (fix-aspect, fix-k3, "
-                     "zero-tangent are brown/rational options)");
+    throw InputError(
+        "calibration flags: the fisheye model takes no OpenCV calibration flags (fix-aspect, fix-k3, "
+        "zero-tangent are brown/rational options)");
   }
   if (views.empty()) throw InputError("no views to calibrate from");
   const cv::Size size = views[0].image_size;
@@ -398,12 +402,13 @@ CameraCalibrationResult calibrateCameraFromViews(const std::vector<ViewObservati
     try {
       rms = calibrateFisheye(object_points, image_points, size, options.criteria, K, D, rvecs, tvecs);
     } catch (const cv::Exception&) {
-      throw NotConvergedError("fisheye calibration failed (OpenCV's cv::fisheye::calibrate stopped on an "
-                              "ill-conditioned view); check the views and the pattern size");
+      throw NotConvergedError(
+          "fisheye calibration failed (OpenCV's cv::fisheye::calibrate stopped on an "
+          "ill-conditioned view); check the views and the pattern size");
     }
   } else if (pattern.kind == PatternKind::kChessboard) {
-    rms = cv::calibrateCamera(object_points, image_points, size, K, D, rvecs, tvecs, std_intrinsics,
-                                      std_extrinsics, per_view, flags, options.criteria);
+    rms = cv::calibrateCamera(object_points, image_points, size, K, D, rvecs, tvecs, std_intrinsics, std_extrinsics,
+                              per_view, flags, options.criteria);
   } else {
     rms = cv::aruco::calibrateCameraCharuco(image_points, ids, pattern.charucoBoard(), size, K, D, rvecs, tvecs,
                                             std_intrinsics, std_extrinsics, per_view, flags, options.criteria);
@@ -430,7 +435,8 @@ CameraCalibrationResult calibrateCameraFromViews(const std::vector<ViewObservati
         sd[static_cast<std::size_t>(k)] = std_intrinsics.at<double>(k);
       }
     }
-    for (int k = 0; k < 9 && k < 4 + n_lens; ++k) result.std_dev[static_cast<std::size_t>(k)] = sd[static_cast<std::size_t>(k)];
+    for (int k = 0; k < 9 && k < 4 + n_lens; ++k)
+      result.std_dev[static_cast<std::size_t>(k)] = sd[static_cast<std::size_t>(k)];
     result.lens_std_dev.assign(sd.begin() + 4, sd.end());
   }
 
@@ -489,7 +495,8 @@ CameraCalibrationResult calibrateCameraFromViews(const std::vector<ViewObservati
   for (const auto& [covered, side] : edges) {
     if (!covered) {
       result.warnings.push_back(std::string("no corner within ") + fmt(100 * options.edge_band, 0) + " % of the " +
-                                side + " edge: the distortion there is extrapolated; add views with the board "
+                                side +
+                                " edge: the distortion there is extrapolated; add views with the board "
                                 "near that edge");
     }
   }

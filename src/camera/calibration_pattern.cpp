@@ -74,8 +74,8 @@ std::vector<cv::Point3f> CalibrationPattern::chessboardPoints() const {
 }
 
 cv::Ptr<cv::aruco::CharucoBoard> CalibrationPattern::charucoBoard() const {
-  return cv::aruco::CharucoBoard::create(squares_x, squares_y, static_cast<float>(square),
-                                         static_cast<float>(marker), dictionary);
+  return cv::aruco::CharucoBoard::create(squares_x, squares_y, static_cast<float>(square), static_cast<float>(marker),
+                                         dictionary);
 }
 
 int CalibrationPattern::cornerCount() const {

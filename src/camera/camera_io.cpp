@@ -1,8 +1,8 @@
 #include "armcal/camera/camera_io.hpp"
 
 #include <iomanip>
-#include <regex>
 #include <opencv2/core/persistence.hpp>
+#include <regex>
 #include <sstream>
 
 #include "armcal/core/error.hpp"
@@ -16,9 +16,8 @@ namespace {
 bool looksLikeRosCameraInfo(const fs::path& path, const std::string& text) {
   // ROS camera_info YAML has "camera_matrix:\n  rows: 3" without the !!opencv-matrix tag and no
   // %YAML:1.0 header; cv::FileStorage cannot read it.
-  return text.find("!!opencv-matrix") == std::string::npos &&
-         text.find("camera_matrix") != std::string::npos && text.find("%YAML:1.0") == std::string::npos &&
-         path.extension() != ".xml" && path.extension() != ".json";
+  return text.find("!!opencv-matrix") == std::string::npos && text.find("camera_matrix") != std::string::npos &&
+         text.find("%YAML:1.0") == std::string::npos && path.extension() != ".xml" && path.extension() != ".json";
 }
 
 // The image size from the file or, when the file has none (OpenCV's tutorial files), from the caller
@@ -27,13 +26,14 @@ cv::Size resolveImageSize(const std::string& where, std::optional<cv::Size> in_f
                           const std::optional<cv::Size>& given) {
   if (in_file && given && *in_file != *given) {
     throw InputError(where + ": fields 'image_width'/'image_height' say " + std::to_string(in_file->width) + "x" +
-                     std::to_string(in_file->height) + " but --image-size gives " + std::to_string(given->width) +
-                     "x" + std::to_string(given->height));
+                     std::to_string(in_file->height) + " but --image-size gives " + std::to_string(given->width) + "x" +
+                     std::to_string(given->height));
   }
   if (in_file) return *in_file;
   if (given) return *given;
-  throw InputError(where + ": no image size (fields 'image_width'/'image_height' are missing); give the size the "
-                           "calibration was made at with --image-size WxH");
+  throw InputError(where +
+                   ": no image size (fields 'image_width'/'image_height' are missing); give the size the "
+                   "calibration was made at with --image-size WxH");
 }
 
 // ROS camera_info's distortion_model: plumb_bob, rational_polynomial or equidistant (absent: plumb_bob,
@@ -58,8 +58,8 @@ static CameraModel loadRosBody(const fs::path& path, CameraFileInfo* info, const
   const cv::Size size = resolveImageSize(where, in_file, image_size);
   const LensModel model = rosLensModel(root, where);
   auto K = yamlDoubles(yamlRequire(root, "camera_matrix", where), "data", 9, where + ": camera_matrix");
-  auto D = yamlDoubles(yamlRequire(root, "distortion_coefficients", where), "data", -1,
-                       where + ": distortion_coefficients");
+  auto D =
+      yamlDoubles(yamlRequire(root, "distortion_coefficients", where), "data", -1, where + ": distortion_coefficients");
   // ROS writes plumb_bob with 5 values and rational_polynomial with 8; an empty D is no distortion.
   if (D.empty()) D.assign(static_cast<std::size_t>(lensCoefficientCount(model)), 0.0);
   cv::Mat Km(3, 3, CV_64F, K.data());
@@ -182,8 +182,9 @@ CameraModel loadCamera(const fs::path& path, CameraFileInfo* info, const std::op
     K = readSmallMatrix(requireNode("camera_matrix"), "camera_matrix", where);
     D = readSmallMatrix(requireNode("distortion_coefficients"), "distortion_coefficients", where);
   } catch (const cv::Exception& e) {
-    throw InputError(where + ": fields 'camera_matrix' / 'distortion_coefficients': expected !!opencv-matrix "
-                            "entries with rows, cols, dt and rows x cols numbers in data");
+    throw InputError(where +
+                     ": fields 'camera_matrix' / 'distortion_coefficients': expected !!opencv-matrix "
+                     "entries with rows, cols, dt and rows x cols numbers in data");
   }
   if (K.empty()) throw InputError(where + ": field 'camera_matrix': expected a 3x3 matrix");
   CameraModel cam = model ? CameraModel::fromOpenCV(K, D, *model, size.width, size.height,
@@ -198,15 +199,15 @@ CameraModel loadCamera(const fs::path& path, CameraFileInfo* info, const std::op
   return cam;
 }
 
-void saveCamera(const fs::path& path, const CameraModel& camera, const CameraFileInfo& info,
-                Overwrite policy) {
+void saveCamera(const fs::path& path, const CameraModel& camera, const CameraFileInfo& info, Overwrite policy) {
   camera.validate("camera to save as " + path.string());
   writeAtomically(
       path,
       [&](const fs::path& tmp) {
         cv::FileStorage fs(tmp.string(), cv::FileStorage::WRITE);
         if (!fs.isOpened()) throw InputError(path.string() + ": cannot open for writing");
-        fs << "armcal_format" << "armcal.camera";
+        fs << "armcal_format"
+           << "armcal.camera";
         fs << "armcal_format_version" << 2;
         fs << "camera_name" << info.camera_name;
         fs << "image_width" << camera.width;
@@ -227,13 +228,18 @@ void saveCamera(const fs::path& path, const CameraModel& camera, const CameraFil
 
 std::string rosDistortionModel(LensModel model) {
   switch (model) {
-    case LensModel::kBrown: return "plumb_bob";
-    case LensModel::kRational: return "rational_polynomial";
-    case LensModel::kFisheye: return "equidistant";
-    case LensModel::kRationalPrism: break;
+    case LensModel::kBrown:
+      return "plumb_bob";
+    case LensModel::kRational:
+      return "rational_polynomial";
+    case LensModel::kFisheye:
+      return "equidistant";
+    case LensModel::kRationalPrism:
+      break;
   }
-  throw InputError("ROS camera_info has no distortion_model for the rational+prism lens (its thin prism terms "
-                   "s1..s4); write the OpenCV YAML camera file instead");
+  throw InputError(
+      "ROS camera_info has no distortion_model for the rational+prism lens (its thin prism terms "
+      "s1..s4); write the OpenCV YAML camera file instead");
 }
 
 std::string rosCameraInfoYaml(const CameraModel& c, const CameraFileInfo& info) {
@@ -244,16 +250,16 @@ std::string rosCameraInfoYaml(const CameraModel& c, const CameraFileInfo& info) 
   o << "image_width: " << c.width << "\n";
   o << "image_height: " << c.height << "\n";
   o << "camera_name: " << info.camera_name << "\n";
-  o << "camera_matrix:\n  rows: 3\n  cols: 3\n  data: [" << c.fx << ", 0, " << c.cx << ", 0, " << c.fy
-    << ", " << c.cy << ", 0, 0, 1]\n";
+  o << "camera_matrix:\n  rows: 3\n  cols: 3\n  data: [" << c.fx << ", 0, " << c.cx << ", 0, " << c.fy << ", " << c.cy
+    << ", 0, 0, 1]\n";
   o << "distortion_model: " << model << "\n";
   const std::vector<double> d = c.coefficients();
   o << "distortion_coefficients:\n  rows: 1\n  cols: " << d.size() << "\n  data: [";
   for (std::size_t i = 0; i < d.size(); ++i) o << (i ? ", " : "") << d[i];
   o << "]\n";
   o << "rectification_matrix:\n  rows: 3\n  cols: 3\n  data: [1, 0, 0, 0, 1, 0, 0, 0, 1]\n";
-  o << "projection_matrix:\n  rows: 3\n  cols: 4\n  data: [" << c.fx << ", 0, " << c.cx << ", 0, 0, "
-    << c.fy << ", " << c.cy << ", 0, 0, 0, 1, 0]\n";
+  o << "projection_matrix:\n  rows: 3\n  cols: 4\n  data: [" << c.fx << ", 0, " << c.cx << ", 0, 0, " << c.fy << ", "
+    << c.cy << ", 0, 0, 0, 1, 0]\n";
   return o.str();
 }
 

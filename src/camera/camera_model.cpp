@@ -12,20 +12,28 @@ namespace armcal {
 
 int lensCoefficientCount(LensModel model) {
   switch (model) {
-    case LensModel::kBrown: return 5;
-    case LensModel::kRational: return 8;
-    case LensModel::kRationalPrism: return 12;
-    case LensModel::kFisheye: return 4;
+    case LensModel::kBrown:
+      return 5;
+    case LensModel::kRational:
+      return 8;
+    case LensModel::kRationalPrism:
+      return 12;
+    case LensModel::kFisheye:
+      return 4;
   }
   return 5;
 }
 
 std::string lensModelName(LensModel model) {
   switch (model) {
-    case LensModel::kBrown: return "brown";
-    case LensModel::kRational: return "rational";
-    case LensModel::kRationalPrism: return "rational+prism";
-    case LensModel::kFisheye: return "fisheye";
+    case LensModel::kBrown:
+      return "brown";
+    case LensModel::kRational:
+      return "rational";
+    case LensModel::kRationalPrism:
+      return "rational+prism";
+    case LensModel::kFisheye:
+      return "fisheye";
   }
   return "brown";
 }
@@ -127,9 +135,7 @@ Unprojection CameraModel::unproject(const Eigen::Vector2d& q_px, const Eigen::Ve
   return out;
 }
 
-cv::Mat CameraModel::cameraMatrix() const {
-  return (cv::Mat_<double>(3, 3) << fx, 0, cx, 0, fy, cy, 0, 0, 1);
-}
+cv::Mat CameraModel::cameraMatrix() const { return (cv::Mat_<double>(3, 3) << fx, 0, cx, 0, fy, cy, 0, 0, 1); }
 
 cv::Mat CameraModel::distCoeffs() const {
   if (lens == LensModel::kBrown) return (cv::Mat_<double>(1, 5) << dist[0], dist[1], dist[2], dist[3], dist[4]);
@@ -152,8 +158,9 @@ LensModel modelOfCount(const cv::Mat& D64, const std::string& what) {
   if (n == 12) return LensModel::kRationalPrism;
   if (n == 14) {
     if (D64.at<double>(0, 12) != 0.0 || D64.at<double>(0, 13) != 0.0) {
-      throw InputError(what + ": distortion_coefficients: the tilted model (tauX, tauY, coefficients 13-14) "
-                              "is not supported; they must be zero");
+      throw InputError(what +
+                       ": distortion_coefficients: the tilted model (tauX, tauY, coefficients 13-14) "
+                       "is not supported; they must be zero");
     }
     return LensModel::kRationalPrism;
   }
@@ -209,11 +216,13 @@ CameraModel CameraModel::fromOpenCV(const cv::Mat& K, const cv::Mat& D, LensMode
     const bool fits = model == LensModel::kFisheye ? n == want : (n >= want || (model == LensModel::kBrown && n == 4));
     if (!fits) {
       throw InputError(what + ": distortion_coefficients: the " + lensModelName(model) + " model has " +
-                       std::to_string(want) + " coefficients (" + [&] {
+                       std::to_string(want) + " coefficients (" +
+                       [&] {
                          std::string names;
                          for (const auto& c : lensCoefficientNames(model)) names += (names.empty() ? "" : " ") + c;
                          return names;
-                       }() + "), got " + std::to_string(n));
+                       }() +
+                       "), got " + std::to_string(n));
     }
     for (int i = 0; i < std::min(n, want); ++i) cam.dist[static_cast<std::size_t>(i)] = D64.at<double>(0, i);
     for (int i = want; i < n; ++i) {

@@ -50,8 +50,8 @@ ChessboardDetection detectChessboard(const cv::Mat& gray, const ChessboardDetect
     throw InputError("detectChessboard: expected a non-empty 8-bit grey image");
   }
   if (o.cols < 2 || o.rows < 2) {
-    throw InputError("detectChessboard: need at least 2x2 inner corners, got " + std::to_string(o.cols) +
-                     "x" + std::to_string(o.rows));
+    throw InputError("detectChessboard: need at least 2x2 inner corners, got " + std::to_string(o.cols) + "x" +
+                     std::to_string(o.rows));
   }
   const cv::Size pattern(o.cols, o.rows);
   ChessboardDetection d;

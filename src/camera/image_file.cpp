@@ -89,7 +89,8 @@ cv::Mat readImage(const fs::path& path, ImageChannels channels) {
   if (w > 0 || h > 0) checkImagePixels(where, w, h);
   cv::Mat img;
   try {
-    const int flags = channels == ImageChannels::kGray ? cv::IMREAD_GRAYSCALE : (cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
+    const int flags =
+        channels == ImageChannels::kGray ? cv::IMREAD_GRAYSCALE : (cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
     img = cv::imdecode(bytes, flags);
   } catch (const cv::Exception& e) {
     throw InputError(where + ": cannot decode image (" + e.err + ")");

@@ -29,11 +29,10 @@ double largestMotion(const std::vector<cv::Point2f>& a, const std::vector<cv::Po
 
 }  // namespace
 
-std::vector<std::filesystem::path> runChessboardCapture(FrameSource& source, const CalibrationPattern& pattern,
-                                                        const std::filesystem::path& image_dir,
-                                                        const ChessboardCaptureOptions& o,
-                                                        const std::function<void(const ChessboardCaptureStatus&)>& status,
-                                                        const std::function<bool()>& stop) {
+std::vector<std::filesystem::path> runChessboardCapture(
+    FrameSource& source, const CalibrationPattern& pattern, const std::filesystem::path& image_dir,
+    const ChessboardCaptureOptions& o, const std::function<void(const ChessboardCaptureStatus&)>& status,
+    const std::function<bool()>& stop) {
   if (pattern.kind != PatternKind::kChessboard) {
     throw InputError("--capture: only chessboard patterns can be captured live (use --pattern chessboard)");
   }

@@ -45,9 +45,7 @@ int ImageCoverage::covered() const { return static_cast<int>(std::count(cells_.b
 
 double ImageCoverage::fraction() const { return static_cast<double>(covered()) / cells(); }
 
-bool ImageCoverage::isCovered(int col, int row) const {
-  return cells_.at(static_cast<std::size_t>(row * cols_ + col));
-}
+bool ImageCoverage::isCovered(int col, int row) const { return cells_.at(static_cast<std::size_t>(row * cols_ + col)); }
 
 std::string ImageCoverage::toText() const {
   std::string s;
@@ -65,7 +63,8 @@ std::string ImageCoverage::uncoveredRegions() const {
   bool any[3][3] = {};
   for (int r = 0; r < rows_; ++r)
     for (int c = 0; c < cols_; ++c)
-      if (!isCovered(c, r)) any[std::min(2, (2 * r + 1) * 3 / (2 * rows_))][std::min(2, (2 * c + 1) * 3 / (2 * cols_))] = true;
+      if (!isCovered(c, r))
+        any[std::min(2, (2 * r + 1) * 3 / (2 * rows_))][std::min(2, (2 * c + 1) * 3 / (2 * cols_))] = true;
   std::string s;
   for (int v = 0; v < 3; ++v)
     for (int h = 0; h < 3; ++h)

@@ -23,7 +23,8 @@ CheckVerdict reachedGoal(const Eigen::VectorXd& q, const Eigen::VectorXd& goal, 
   Eigen::Index j = 0;
   const double d = (q - goal).cwiseAbs().maxCoeff(&j);
   char buf[200];
-  std::snprintf(buf, sizeof(buf), "joint %d settled %.2f deg from its goal (tolerance %.2f deg): blocked or overloaded?",
+  std::snprintf(buf, sizeof(buf),
+                "joint %d settled %.2f deg from its goal (tolerance %.2f deg): blocked or overloaded?",
                 static_cast<int>(j) + 1, d / kRadPerDeg, tolerance / kRadPerDeg);
   v.ok = d <= tolerance;
   v.reason = v.ok ? "" : buf;
@@ -119,8 +120,8 @@ PlannedCaptureSummary runPlannedCapture(JointDriver& arm, FrameSource& source, C
       }
       const auto t0 = std::chrono::steady_clock::now();
       arm.moveTo(p.q, o.speed_rad_s);
-      const std::string what = "pose '" + p.name + "' (" + std::to_string(i + 1) + " of " +
-                               std::to_string(poses.size()) + ")";
+      const std::string what =
+          "pose '" + p.name + "' (" + std::to_string(i + 1) + " of " + std::to_string(poses.size()) + ")";
       JointReading settled = waitUntilSettled(arm, o.settle, o.poll_s, what, stop);
       r.settle_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       if (stop && stop()) {
@@ -144,8 +145,10 @@ PlannedCaptureSummary runPlannedCapture(JointDriver& arm, FrameSource& source, C
           if (a + 1 < o.attempts) waitUntilSettled(arm, o.settle, o.poll_s, what, stop);
         }
       }
-      if (r.outcome == PoseOutcome::kCaptured) ++sum.captured;
-      else ++sum.rejected;
+      if (r.outcome == PoseOutcome::kCaptured)
+        ++sum.captured;
+      else
+        ++sum.rejected;
     }
     sum.reports.push_back(r);
     if (report) report(r);

@@ -9,7 +9,8 @@ void SampleOptions::validate() const {
   if (frames < 1) throw InputError("--frames: expected at least 1, got " + std::to_string(frames));
   if (flush_frames < 0) throw InputError("--flush-frames: expected 0 or more, got " + std::to_string(flush_frames));
   if (!(exposure_tolerance_rad >= 0)) throw InputError("--exposure-tolerance-deg: expected a value >= 0");
-  if (view.min_markers < 1) throw InputError("--min-markers: expected at least 1, got " + std::to_string(view.min_markers));
+  if (view.min_markers < 1)
+    throw InputError("--min-markers: expected at least 1, got " + std::to_string(view.min_markers));
   if (!(view.margin_px >= 0)) throw InputError("--margin-px: expected a value >= 0");
   if (max_dropped < 1) throw InputError("max dropped frames: expected at least 1");
 }
@@ -48,8 +49,8 @@ std::vector<Frame> grabFreshFrames(FrameSource& source, int count, const SampleO
   return frames;
 }
 
-AcquiredSample acquireSample(JointSource& joints, FrameSource& source, const CameraModel& camera,
-                             const MarkerMap& map, const SampleOptions& options) {
+AcquiredSample acquireSample(JointSource& joints, FrameSource& source, const CameraModel& camera, const MarkerMap& map,
+                             const SampleOptions& options) {
   AcquiredSample s;
   s.before = joints.read();
   std::vector<Frame> frames = grabFreshFrames(source, options.frames, options);

@@ -13,8 +13,8 @@ using armcal::units::kRadPerDeg;
 CheckVerdict jointsUnchanged(const Eigen::VectorXd& before, const Eigen::VectorXd& after, double tolerance_rad) {
   CheckVerdict v;
   if (before.size() != after.size() || before.size() == 0) {
-    v.reason = "joint readings before and after the exposure have different sizes (" +
-               std::to_string(before.size()) + " and " + std::to_string(after.size()) + ")";
+    v.reason = "joint readings before and after the exposure have different sizes (" + std::to_string(before.size()) +
+               " and " + std::to_string(after.size()) + ")";
     return v;
   }
   Eigen::Index j = 0;

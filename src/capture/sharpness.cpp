@@ -10,8 +10,10 @@ double imageSharpness(const cv::Mat& image) {
   if (image.empty()) throw InputError("sharpness: the image is empty");
   if (image.depth() != CV_8U) throw InputError("sharpness: expected an 8-bit image");
   cv::Mat gray = image;
-  if (image.channels() == 3) cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
-  else if (image.channels() != 1) throw InputError("sharpness: expected a grey or BGR image");
+  if (image.channels() == 3)
+    cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
+  else if (image.channels() != 1)
+    throw InputError("sharpness: expected a grey or BGR image");
   cv::Mat gx, gy;
   cv::Sobel(gray, gx, CV_32F, 1, 0, 3);
   cv::Sobel(gray, gy, CV_32F, 0, 1, 3);

@@ -21,8 +21,7 @@ fs::path parentOf(const fs::path& path) {
 fs::path temporaryBeside(const fs::path& path) {
   static std::atomic<unsigned> counter{0};
   std::ostringstream name;
-  name << "." << path.stem().string() << ".tmp-" << ::getpid() << "-" << counter++
-       << path.extension().string();
+  name << "." << path.stem().string() << ".tmp-" << ::getpid() << "-" << counter++ << path.extension().string();
   return parentOf(path) / name.str();
 }
 }  // namespace
@@ -31,12 +30,10 @@ void checkWritable(const fs::path& path, Overwrite policy) {
   std::error_code ec;
   const fs::path dir = parentOf(path);
   if (!fs::is_directory(dir, ec)) {
-    throw InputError(path.string() + ": cannot write: directory '" + dir.string() +
-                     "' does not exist");
+    throw InputError(path.string() + ": cannot write: directory '" + dir.string() + "' does not exist");
   }
   if (::access(dir.c_str(), W_OK) != 0) {
-    throw InputError(path.string() + ": cannot write: directory '" + dir.string() +
-                     "' is not writable");
+    throw InputError(path.string() + ": cannot write: directory '" + dir.string() + "' is not writable");
   }
   if (const OutputSet* set = OutputSet::active()) set->checkNotInput(path);  // before "exists": the real problem
   const fs::file_status st = fs::symlink_status(path, ec);
@@ -70,8 +67,7 @@ void finishTemporary(const fs::path& tmp, const fs::path& path) {
   }
 }
 
-void writeAtomically(const fs::path& path, const std::function<void(const fs::path& tmp)>& writer,
-                     Overwrite policy) {
+void writeAtomically(const fs::path& path, const std::function<void(const fs::path& tmp)>& writer, Overwrite policy) {
   checkWritable(path, policy);
   const fs::path tmp = temporaryBeside(path);
   try {

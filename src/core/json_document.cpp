@@ -49,8 +49,7 @@ std::string textPosition(const std::string& text, std::size_t byte) {
 
 }  // namespace
 
-nlohmann::json readJsonDocument(const std::filesystem::path& path, const std::string& format,
-                                int max_version) {
+nlohmann::json readJsonDocument(const std::filesystem::path& path, const std::string& format, int max_version) {
   const std::string text = readTextFile(path);
   nlohmann::json j;
   try {
@@ -65,7 +64,8 @@ nlohmann::json readJsonDocument(const std::filesystem::path& path, const std::st
     throw InputError(path.string() + ": field 'format': expected \"" + format + "\"");
   }
   if (!j.contains("format_version")) {
-    throw InputError(path.string() + ": missing field 'format_version' (an integer ≤ " + std::to_string(max_version) + ")");
+    throw InputError(path.string() + ": missing field 'format_version' (an integer ≤ " + std::to_string(max_version) +
+                     ")");
   }
   (void)jsonInt(j["format_version"], path.string() + ": field 'format_version'", 1, max_version);
   return j;

@@ -96,7 +96,8 @@ void OutputSet::adopt(const fs::path& tmp, const fs::path& dest) {
   std::lock_guard<std::mutex> lock(mu_);
   if (!staged_names_.insert(id.normal.string()).second) {
     removeQuietly(tmp);
-    throw InputError(dest.string() + ": two outputs of this command on one path (the names collide, e.g. "
+    throw InputError(dest.string() +
+                     ": two outputs of this command on one path (the names collide, e.g. "
                      "two inputs with the same file name); nothing was written");
   }
   staged_.emplace_back(tmp, dest);
@@ -108,8 +109,8 @@ void OutputSet::commit() {
     std::error_code ec;
     fs::rename(staged_[i].first, staged_[i].second, ec);
     if (ec) {
-      const std::string what = staged_[i].second.string() + ": cannot move the finished file into place (" +
-                               ec.message() + ")";
+      const std::string what =
+          staged_[i].second.string() + ": cannot move the finished file into place (" + ec.message() + ")";
       for (std::size_t j = i; j < staged_.size(); ++j) removeQuietly(staged_[j].first);
       staged_.clear();
       done_ = true;

@@ -24,9 +24,9 @@ void checkImagePixels(const std::string& where, long long width, long long heigh
   const double limit = maxImageMegapixels();
   if (width <= 0 || height <= 0 || mp > limit) {
     throw InputError(where + ": " + std::to_string(width) + "x" + std::to_string(height) + " = " +
-                     numberText(std::round(mp * 10) / 10) + " megapixels is beyond the limit of " +
-                     numberText(limit) + " megapixels (raise it with --max-megapixels " +
-                     numberText(std::ceil(mp)) + " if the image is really meant)");
+                     numberText(std::round(mp * 10) / 10) + " megapixels is beyond the limit of " + numberText(limit) +
+                     " megapixels (raise it with --max-megapixels " + numberText(std::ceil(mp)) +
+                     " if the image is really meant)");
   }
 }
 

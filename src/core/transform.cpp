@@ -24,8 +24,7 @@ Eigen::Vector3d rollPitchYaw(const Eigen::Matrix3d& R) {
 }
 
 Eigen::Matrix3d fromRollPitchYaw(double roll, double pitch, double yaw) {
-  return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
-          Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+  return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
           Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
       .toRotationMatrix();
 }
@@ -58,8 +57,8 @@ Pose poseFromMatrix(const Eigen::Matrix4d& M, const std::string& what) {
   if (!M.allFinite()) throw InputError(what + ": matrix has non-finite entries");
   const double orth = (R.transpose() * R - Eigen::Matrix3d::Identity()).norm();
   if (orth > 1e-6 || R.determinant() < 0) {
-    throw InputError(what + ": upper-left 3x3 is not a rotation (|RᵀR − I| = " +
-                     std::to_string(orth) + ", det = " + std::to_string(R.determinant()) + ")");
+    throw InputError(what + ": upper-left 3x3 is not a rotation (|RᵀR − I| = " + std::to_string(orth) +
+                     ", det = " + std::to_string(R.determinant()) + ")");
   }
   if ((M.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-9) {
     throw InputError(what + ": last row must be 0 0 0 1");

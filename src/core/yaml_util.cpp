@@ -14,8 +14,8 @@ YAML::Node loadYamlFile(const std::filesystem::path& path) {
     if (!root || root.IsNull()) throw InputError(path.string() + ": file is empty");
     return root;
   } catch (const YAML::ParserException& e) {
-    throw InputError(path.string() + ": YAML syntax error at line " + std::to_string(e.mark.line + 1) +
-                     ", column " + std::to_string(e.mark.column + 1) + ": " + e.msg);
+    throw InputError(path.string() + ": YAML syntax error at line " + std::to_string(e.mark.line + 1) + ", column " +
+                     std::to_string(e.mark.column + 1) + ": " + e.msg);
   } catch (const YAML::BadFile&) {
     throw InputError(path.string() + ": cannot read");
   }
@@ -64,8 +64,7 @@ double yamlDouble(const YAML::Node& node, const std::string& key, const std::str
   return asDouble(yamlRequire(node, key, where), key, where);
 }
 
-double yamlDoubleOr(const YAML::Node& node, const std::string& key, double fallback,
-                    const std::string& where) {
+double yamlDoubleOr(const YAML::Node& node, const std::string& key, double fallback, const std::string& where) {
   if (!node.IsMap() || !node[key]) return fallback;
   return asDouble(node[key], key, where);
 }
@@ -91,8 +90,8 @@ std::vector<double> yamlDoubles(const YAML::Node& node, const std::string& key, 
   YAML::Node v = yamlRequire(node, key, where);
   if (!v.IsSequence()) throw InputError(where + ": field '" + key + "': expected a list of numbers");
   if (expected_size >= 0 && static_cast<int>(v.size()) != expected_size) {
-    throw InputError(where + ": field '" + key + "': expected " + std::to_string(expected_size) +
-                     " numbers, got " + std::to_string(v.size()));
+    throw InputError(where + ": field '" + key + "': expected " + std::to_string(expected_size) + " numbers, got " +
+                     std::to_string(v.size()));
   }
   std::vector<double> out;
   for (std::size_t i = 0; i < v.size(); ++i) {

@@ -40,7 +40,11 @@ int videoNumber(const fs::path& p) {
 bool queryV4l2(const fs::path& dev, CameraInfo& c) {
   const int fd = ::open(dev.c_str(), O_RDWR | O_NONBLOCK);
   if (fd < 0) {
-    c.note = std::string("cannot be opened (") + (errno == EBUSY ? "busy" : errno == EACCES ? "no permission: join group video" : "error") + ")";
+    c.note = std::string("cannot be opened (") +
+             (errno == EBUSY    ? "busy"
+              : errno == EACCES ? "no permission: join group video"
+                                : "error") +
+             ")";
     return true;
   }
   v4l2_capability cap{};
@@ -76,7 +80,8 @@ void listV4l2(std::vector<CameraInfo>& out) {
     const std::string n = e.path().filename().string();
     if (n.rfind("video", 0) == 0) devices.push_back(e.path());
   }
-  std::sort(devices.begin(), devices.end(), [](const fs::path& a, const fs::path& b) { return videoNumber(a) < videoNumber(b); });
+  std::sort(devices.begin(), devices.end(),
+            [](const fs::path& a, const fs::path& b) { return videoNumber(a) < videoNumber(b); });
   for (const fs::path& p : devices) {
     CameraInfo c;
     c.spec = p.string();
@@ -102,8 +107,9 @@ void describeGenICam(const GenICamDeviceEntry& e, CameraInfo& c) {
     c.pixel_formats = d.enumEntryList("PixelFormat");
     if (!d.isController()) c.note = "in use: another program controls it (values read, not changed)";
   } catch (const Error&) {
-    c.note = "answers discovery but cannot be opened (another program may control it, or it is not in this "
-             "computer's subnet)";
+    c.note =
+        "answers discovery but cannot be opened (another program may control it, or it is not in this "
+        "computer's subnet)";
   }
 }
 

@@ -36,8 +36,7 @@ std::string DynamixelBus::where() const {
   return port_.path() + " (" + protocolName(protocol_) + ", " + std::to_string(port_.baud()) + " baud)";
 }
 
-DynamixelBus::Attempt DynamixelBus::receive(const std::vector<std::uint8_t>& ids,
-                                            std::size_t request_bytes) {
+DynamixelBus::Attempt DynamixelBus::receive(const std::vector<std::uint8_t>& ids, std::size_t request_bytes) {
   Attempt a;
   a.outcome = Outcome::kOk;
   dxl::PacketParser parser(protocol_);
@@ -51,8 +50,8 @@ DynamixelBus::Attempt DynamixelBus::receive(const std::vector<std::uint8_t>& ids
       a.failed_index = a.packets.size();
       if (!p->check_ok) {
         a.outcome = Outcome::kBadCheck;
-        a.detail = "received " + hex(p->check_received, protocol_ == DynamixelProtocol::kV1 ? 2 : 4) +
-                   ", computed " + hex(p->check_expected, protocol_ == DynamixelProtocol::kV1 ? 2 : 4);
+        a.detail = "received " + hex(p->check_received, protocol_ == DynamixelProtocol::kV1 ? 2 : 4) + ", computed " +
+                   hex(p->check_expected, protocol_ == DynamixelProtocol::kV1 ? 2 : 4);
         return a;
       }
       auto status = dxl::toStatus(protocol_, *p);
@@ -125,11 +124,11 @@ void DynamixelBus::fail(const Attempt& a, const std::vector<std::uint8_t>& ids, 
                         ") on every one of " + std::to_string(tries) + " tries (" + what +
                         "): noise on the bus, a loose cable, or two servos sharing id " + id);
     case Outcome::kWrongId:
-      throw DeviceError(where() + ": expected an answer from servo " + id + ", got one from servo " +
-                        a.detail + " (" + what + "): two servos share an id, or a late answer");
+      throw DeviceError(where() + ": expected an answer from servo " + id + ", got one from servo " + a.detail + " (" +
+                        what + "): two servos share an id, or a late answer");
     case Outcome::kRefused:
-      throw DeviceError(where() + ": servo " + id + " did not execute the instruction (" + what +
-                        "): it reported " + a.detail);
+      throw DeviceError(where() + ": servo " + id + " did not execute the instruction (" + what + "): it reported " +
+                        a.detail);
     case Outcome::kOk:
       break;
   }
@@ -137,8 +136,7 @@ void DynamixelBus::fail(const Attempt& a, const std::vector<std::uint8_t>& ids, 
 }
 
 std::vector<dxl::StatusPacket> DynamixelBus::transact(const std::vector<std::uint8_t>& packet,
-                                                      const std::vector<std::uint8_t>& ids,
-                                                      const std::string& what) {
+                                                      const std::vector<std::uint8_t>& ids, const std::string& what) {
   const int tries = 1 + std::max(0, options_.retries);
   Attempt a = exchange(packet, ids, tries);
   if (a.outcome != Outcome::kOk) fail(a, ids, what, tries);
@@ -157,9 +155,8 @@ dxl::StatusPacket DynamixelBus::read(std::uint8_t id, std::uint16_t address, std
                                      const std::string& what) {
   auto st = transact(dxl::readPacket(protocol_, id, address, length), {id}, what).front();
   if (st.params.size() != length)
-    throw DeviceError(where() + ": servo " + std::to_string(id) + " answered " +
-                      std::to_string(st.params.size()) + " bytes instead of " + std::to_string(length) +
-                      " (" + what + ")");
+    throw DeviceError(where() + ": servo " + std::to_string(id) + " answered " + std::to_string(st.params.size()) +
+                      " bytes instead of " + std::to_string(length) + " (" + what + ")");
   return st;
 }
 
@@ -174,16 +171,14 @@ void DynamixelBus::write(std::uint8_t id, std::uint16_t address, const std::vect
 }
 
 std::vector<dxl::StatusPacket> DynamixelBus::syncRead(std::uint16_t address, std::uint16_t length,
-                                                      const std::vector<std::uint8_t>& ids,
-                                                      const std::string& what) {
-  if (protocol_ != DynamixelProtocol::kV2)
-    throw InputError(where() + ": sync read exists in protocol 2.0 only");
+                                                      const std::vector<std::uint8_t>& ids, const std::string& what) {
+  if (protocol_ != DynamixelProtocol::kV2) throw InputError(where() + ": sync read exists in protocol 2.0 only");
   auto out = transact(dxl::syncReadPacket(address, length, ids), ids, what);
   for (std::size_t i = 0; i < out.size(); ++i)
     if (out[i].params.size() != length)
       throw DeviceError(where() + ": servo " + std::to_string(ids[i]) + " answered " +
-                        std::to_string(out[i].params.size()) + " bytes instead of " +
-                        std::to_string(length) + " (" + what + ")");
+                        std::to_string(out[i].params.size()) + " bytes instead of " + std::to_string(length) + " (" +
+                        what + ")");
   return out;
 }
 
@@ -195,8 +190,8 @@ std::vector<dxl::StatusPacket> DynamixelBus::bulkRead(const std::vector<dxl::Bul
   for (std::size_t i = 0; i < out.size(); ++i)
     if (out[i].params.size() != items[i].length)
       throw DeviceError(where() + ": servo " + std::to_string(ids[i]) + " answered " +
-                        std::to_string(out[i].params.size()) + " bytes instead of " +
-                        std::to_string(items[i].length) + " (" + what + ")");
+                        std::to_string(out[i].params.size()) + " bytes instead of " + std::to_string(items[i].length) +
+                        " (" + what + ")");
   return out;
 }
 

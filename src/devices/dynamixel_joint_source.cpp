@@ -7,9 +7,9 @@
 #include <thread>
 
 #include "armcal/core/error.hpp"
+#include "armcal/core/units.hpp"
 #include "armcal/devices/dynamixel_bus.hpp"
 #include "armcal/devices/dynamixel_control_table.hpp"
-#include "armcal/core/units.hpp"
 #include "spec_query.hpp"
 
 namespace armcal {
@@ -85,17 +85,18 @@ class DynamixelJointSource final : public JointDriver {
 
 DynamixelProtocol busProtocol(const DynamixelSourceOptions& options, const JointMap& map) {
   if (!map.allServos())
-    throw InputError("joint map " + map.source + ": a Dynamixel source needs a servo (id, zero_tick, "
+    throw InputError("joint map " + map.source +
+                     ": a Dynamixel source needs a servo (id, zero_tick, "
                      "direction) on every joint");
   const DynamixelProtocol p = map.joints.front().servo->protocol;
   for (const auto& j : map.joints)
     if (j.servo->protocol != p)
-      throw InputError("joint map " + map.source + ": joints use protocol 1.0 and 2.0; one bus speaks "
+      throw InputError("joint map " + map.source +
+                       ": joints use protocol 1.0 and 2.0; one bus speaks "
                        "one protocol (give each bus its own joint source)");
   if (options.protocol && *options.protocol != p)
-    throw InputError(options.port + ": the spec asks for " + protocolName(*options.protocol) +
-                     " but the joint map " + map.source + " declares " + protocolName(p) +
-                     " (its 'protocol' field)");
+    throw InputError(options.port + ": the spec asks for " + protocolName(*options.protocol) + " but the joint map " +
+                     map.source + " declares " + protocolName(p) + " (its 'protocol' field)");
   return p;
 }
 
@@ -138,8 +139,11 @@ void DynamixelJointSource::pingAll() {
   if (present.empty()) diagnoseSilence();
   throw DeviceError(bus_->where() + ": servo" + (missing.size() > 1 ? "s " : " ") + joinIds(missing) +
                     " did not answer a ping (servo" + (present.size() > 1 ? "s " : " ") + joinIds(present) +
-                    " did); the joint map " + map_.source + " expects servos " +
-                    joinIds([&] { std::vector<int> v; for (auto& s : slots_) v.push_back(s.id); return v; }()) +
+                    " did); the joint map " + map_.source + " expects servos " + joinIds([&] {
+                      std::vector<int> v;
+                      for (auto& s : slots_) v.push_back(s.id);
+                      return v;
+                    }()) +
                     " — check the missing servo's id, its cable and power");
 }
 
@@ -148,8 +152,8 @@ void DynamixelJointSource::diagnoseSilence() {
   const int baud = bus_->port().baud();
   std::vector<int> ids;
   for (const auto& s : slots_) ids.push_back(s.id);
-  const std::string head = bus_->where() + ": no servo answered (expected servos " + joinIds(ids) +
-                           " of the joint map " + map_.source + ")";
+  const std::string head =
+      bus_->where() + ": no servo answered (expected servos " + joinIds(ids) + " of the joint map " + map_.source + ")";
   if (!options_.probe) throw DeviceError(head + " — check the baud rate, the protocol, the port and the bus power");
   const DynamixelBusOptions saved = bus_->options();
   bus_->setOptions({std::min(saved.timeout_ms, 30), 0});
@@ -212,11 +216,13 @@ void DynamixelJointSource::chooseReadMode() {
       mode_ = v2 ? DynamixelReadMode::kSync : (all_mx ? DynamixelReadMode::kBulk : DynamixelReadMode::kSequential);
       return;
     case DynamixelReadMode::kSync:
-      if (!v2) throw InputError(options_.port + ": read=sync: protocol 1.0 has no sync read (use read=bulk for MX servos)");
+      if (!v2)
+        throw InputError(options_.port + ": read=sync: protocol 1.0 has no sync read (use read=bulk for MX servos)");
       break;
     case DynamixelReadMode::kBulk:
       if (!v2 && !all_mx)
-        throw InputError(options_.port + ": read=bulk: AX servos do not answer a protocol-1.0 bulk read (MX servos "
+        throw InputError(options_.port +
+                         ": read=bulk: AX servos do not answer a protocol-1.0 bulk read (MX servos "
                          "and later do); use read=sequential");
       break;
     case DynamixelReadMode::kSequential:
@@ -228,7 +234,7 @@ void DynamixelJointSource::chooseReadMode() {
 std::string DynamixelJointSource::description() const {
   std::vector<int> ids;
   for (const auto& s : slots_) ids.push_back(s.id);
-  const char* how = mode_ == DynamixelReadMode::kSync ? "one sync read per reading"
+  const char* how = mode_ == DynamixelReadMode::kSync   ? "one sync read per reading"
                     : mode_ == DynamixelReadMode::kBulk ? "one bulk read per reading"
                                                         : "one read per servo";
   return "Dynamixel " + protocolName(protocol_) + " on " + options_.port + " at " +
@@ -290,8 +296,8 @@ void DynamixelJointSource::addJointFaults(std::size_t j, const std::vector<Raw>&
   const double half_tick = 0.5 * b.range_deg / b.ticks * kRadPerDeg / b.gear_ratio;
   if (q < e.q_min - half_tick || q > e.q_max + half_tick)
     faults.push_back(options_.port + ": " + jointName(j) + " (servo " + std::to_string(b.id) + "): " + deg(q) +
-                     " (tick " + std::to_string(own.tick) + ") is outside the joint limits [" + deg(e.q_min) +
-                     ", " + deg(e.q_max) + "]");
+                     " (tick " + std::to_string(own.tick) + ") is outside the joint limits [" + deg(e.q_min) + ", " +
+                     deg(e.q_max) + "]");
   // The pair is compared at rest only: while it moves, its two positions are read one after the
   // other (AX servos: one read per servo) and differ by the distance moved in between (at 150°/s
   // and ~20 ms per read, ~10 ticks), which is no slipped horn.
@@ -346,15 +352,19 @@ void DynamixelJointSource::moveTo(const Eigen::VectorXd& q, double speed_rad_s) 
   if (!(speed_rad_s > 0) || !std::isfinite(speed_rad_s))
     throw InputError("move: the joint speed must be a positive number of rad/s");
   const DynamixelControlTable& t = table();
-  struct Command { const Slot* slot; std::int64_t goal; std::int64_t speed; };
+  struct Command {
+    const Slot* slot;
+    std::int64_t goal;
+    std::int64_t speed;
+  };
   std::vector<Command> commands;
   for (std::size_t j = 0; j < map_.size(); ++j) {
     const JointMapEntry& e = map_.joints[j];
     const ServoBinding& b = *e.servo;
     const double qj = q[static_cast<Eigen::Index>(j)];
     if (!std::isfinite(qj) || qj < e.q_min || qj > e.q_max)
-      throw InputError("move: " + jointName(j) + " goal " + deg(qj) + " is outside the joint limits [" +
-                       deg(e.q_min) + ", " + deg(e.q_max) + "]");
+      throw InputError("move: " + jointName(j) + " goal " + deg(qj) + " is outside the joint limits [" + deg(e.q_min) +
+                       ", " + deg(e.q_max) + "]");
     const double tick = map_.toTicks(j, qj);
     const double rpm = map_.servoSpeed(j, speed_rad_s) * 60.0 / (2 * kPi);
     const std::int64_t speed = std::clamp<std::int64_t>(std::llround(rpm / b.speed_unit_rpm), 1, b.max_speed_value);
@@ -406,12 +416,17 @@ DynamixelSourceOptions parseDynamixelSpec(const std::string& rest, const std::st
   o.probe = detail::specInt(q, "probe", 1, 0, 1, spec) == 1;
   if (q.options.count("read")) {
     const std::string r = q.options.at("read");
-    if (r == "auto") o.read = DynamixelReadMode::kAuto;
-    else if (r == "sequential") o.read = DynamixelReadMode::kSequential;
-    else if (r == "bulk") o.read = DynamixelReadMode::kBulk;
-    else if (r == "sync") o.read = DynamixelReadMode::kSync;
+    if (r == "auto")
+      o.read = DynamixelReadMode::kAuto;
+    else if (r == "sequential")
+      o.read = DynamixelReadMode::kSequential;
+    else if (r == "bulk")
+      o.read = DynamixelReadMode::kBulk;
+    else if (r == "sync")
+      o.read = DynamixelReadMode::kSync;
     else
-      throw InputError("joint source '" + spec + "': option 'read': expected auto, sequential, bulk or sync, got '" + r + "'");
+      throw InputError("joint source '" + spec + "': option 'read': expected auto, sequential, bulk or sync, got '" +
+                       r + "'");
   }
   return o;
 }

@@ -12,8 +12,7 @@ constexpr std::array<std::uint16_t, 256> makeCrcTable() {
   std::array<std::uint16_t, 256> table{};
   for (unsigned i = 0; i < 256; ++i) {
     std::uint16_t crc = static_cast<std::uint16_t>(i << 8);
-    for (int b = 0; b < 8; ++b)
-      crc = static_cast<std::uint16_t>((crc & 0x8000) ? (crc << 1) ^ 0x8005 : crc << 1);
+    for (int b = 0; b < 8; ++b) crc = static_cast<std::uint16_t>((crc & 0x8000) ? (crc << 1) ^ 0x8005 : crc << 1);
     table[i] = crc;
   }
   return table;
@@ -38,19 +37,18 @@ std::vector<std::uint8_t> unstuff(const std::uint8_t* p, std::size_t n) {
   out.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t m = out.size();
-    if (p[i] == 0xFD && m >= 3 && out[m - 3] == 0xFF && out[m - 2] == 0xFF && out[m - 1] == 0xFD)
-      continue;
+    if (p[i] == 0xFD && m >= 3 && out[m - 3] == 0xFF && out[m - 2] == 0xFF && out[m - 1] == 0xFD) continue;
     out.push_back(p[i]);
   }
   return out;
 }
 
-std::vector<std::uint8_t> frame1(std::uint8_t id, std::uint8_t first,
-                                 const std::vector<std::uint8_t>& params) {
+std::vector<std::uint8_t> frame1(std::uint8_t id, std::uint8_t first, const std::vector<std::uint8_t>& params) {
   if (params.size() > 253) throw std::invalid_argument("protocol 1.0 packet longer than 255 bytes");
   std::vector<std::uint8_t> p;
   p.reserve(params.size() + 6);
-  for (std::uint8_t b : {std::uint8_t{0xFF}, std::uint8_t{0xFF}, id, static_cast<std::uint8_t>(params.size() + 2), first})
+  for (std::uint8_t b :
+       {std::uint8_t{0xFF}, std::uint8_t{0xFF}, id, static_cast<std::uint8_t>(params.size() + 2), first})
     p.push_back(b);
   for (std::uint8_t b : params) p.push_back(b);
   p.push_back(checksum1(p.data() + 2, p.size() - 2));
@@ -99,8 +97,7 @@ std::vector<std::uint8_t> toLittleEndian(std::int64_t value, int size) {
   return out;
 }
 
-std::vector<std::uint8_t> encodeInstruction(DynamixelProtocol protocol, std::uint8_t id,
-                                            std::uint8_t instruction,
+std::vector<std::uint8_t> encodeInstruction(DynamixelProtocol protocol, std::uint8_t id, std::uint8_t instruction,
                                             const std::vector<std::uint8_t>& params) {
   if (protocol == DynamixelProtocol::kV1) return frame1(id, instruction, params);
   std::vector<std::uint8_t> body = {instruction};
@@ -133,8 +130,8 @@ std::vector<std::uint8_t> pingPacket(DynamixelProtocol protocol, std::uint8_t id
   return encodeInstruction(protocol, id, kPing, {});
 }
 
-std::vector<std::uint8_t> readPacket(DynamixelProtocol protocol, std::uint8_t id,
-                                     std::uint16_t address, std::uint16_t length) {
+std::vector<std::uint8_t> readPacket(DynamixelProtocol protocol, std::uint8_t id, std::uint16_t address,
+                                     std::uint16_t length) {
   std::vector<std::uint8_t> params;
   if (protocol == DynamixelProtocol::kV1) {
     params = {static_cast<std::uint8_t>(address), static_cast<std::uint8_t>(length)};
@@ -145,8 +142,8 @@ std::vector<std::uint8_t> readPacket(DynamixelProtocol protocol, std::uint8_t id
   return encodeInstruction(protocol, id, kRead, params);
 }
 
-std::vector<std::uint8_t> writePacket(DynamixelProtocol protocol, std::uint8_t id,
-                                      std::uint16_t address, const std::vector<std::uint8_t>& data) {
+std::vector<std::uint8_t> writePacket(DynamixelProtocol protocol, std::uint8_t id, std::uint16_t address,
+                                      const std::vector<std::uint8_t>& data) {
   std::vector<std::uint8_t> params;
   if (protocol == DynamixelProtocol::kV1)
     params.push_back(static_cast<std::uint8_t>(address));
@@ -165,8 +162,7 @@ std::vector<std::uint8_t> syncReadPacket(std::uint16_t address, std::uint16_t le
   return encodeInstruction(DynamixelProtocol::kV2, kBroadcastId, kSyncRead, params);
 }
 
-std::vector<std::uint8_t> syncWritePacket(DynamixelProtocol protocol, std::uint16_t address,
-                                          std::uint16_t length,
+std::vector<std::uint8_t> syncWritePacket(DynamixelProtocol protocol, std::uint16_t address, std::uint16_t length,
                                           const std::vector<SyncWriteItem>& items) {
   std::vector<std::uint8_t> params;
   if (protocol == DynamixelProtocol::kV1) {
@@ -183,8 +179,7 @@ std::vector<std::uint8_t> syncWritePacket(DynamixelProtocol protocol, std::uint1
   return encodeInstruction(protocol, kBroadcastId, kSyncWrite, params);
 }
 
-std::vector<std::uint8_t> bulkReadPacket(DynamixelProtocol protocol,
-                                         const std::vector<BulkReadItem>& items) {
+std::vector<std::uint8_t> bulkReadPacket(DynamixelProtocol protocol, const std::vector<BulkReadItem>& items) {
   std::vector<std::uint8_t> params;
   if (protocol == DynamixelProtocol::kV1) {
     params.push_back(0x00);
@@ -203,26 +198,20 @@ std::vector<std::uint8_t> bulkReadPacket(DynamixelProtocol protocol,
   return encodeInstruction(protocol, kBroadcastId, kBulkRead, params);
 }
 
-void PacketParser::feed(const std::uint8_t* data, std::size_t n) {
-  buffer_.insert(buffer_.end(), data, data + n);
-}
+void PacketParser::feed(const std::uint8_t* data, std::size_t n) { buffer_.insert(buffer_.end(), data, data + n); }
 
 void PacketParser::skip(std::size_t n) {
   skipped_ += n;
   buffer_.erase(buffer_.begin(), buffer_.begin() + static_cast<std::ptrdiff_t>(n));
 }
 
-std::optional<Packet> PacketParser::next() {
-  return protocol_ == DynamixelProtocol::kV1 ? next1() : next2();
-}
+std::optional<Packet> PacketParser::next() { return protocol_ == DynamixelProtocol::kV1 ? next1() : next2(); }
 
 std::optional<Packet> PacketParser::next1() {
   for (;;) {
     // Find FF FF followed by an id that is not FF (FF FF FF … is a header with extra FF).
     std::size_t i = 0;
-    while (i + 2 < buffer_.size() &&
-           !(buffer_[i] == 0xFF && buffer_[i + 1] == 0xFF && buffer_[i + 2] != 0xFF))
-      ++i;
+    while (i + 2 < buffer_.size() && !(buffer_[i] == 0xFF && buffer_[i + 1] == 0xFF && buffer_[i + 2] != 0xFF)) ++i;
     skip(i);
     if (buffer_.size() < 4) return std::nullopt;
     const std::size_t len = buffer_[3];
@@ -247,8 +236,8 @@ std::optional<Packet> PacketParser::next1() {
 std::optional<Packet> PacketParser::next2() {
   for (;;) {
     std::size_t i = 0;
-    while (i + 3 < buffer_.size() && !(buffer_[i] == 0xFF && buffer_[i + 1] == 0xFF &&
-                                       buffer_[i + 2] == 0xFD && buffer_[i + 3] == 0x00))
+    while (i + 3 < buffer_.size() &&
+           !(buffer_[i] == 0xFF && buffer_[i + 1] == 0xFF && buffer_[i + 2] == 0xFD && buffer_[i + 3] == 0x00))
       ++i;
     skip(i);
     if (buffer_.size() < 7) return std::nullopt;
@@ -273,10 +262,13 @@ std::optional<Packet> PacketParser::next2() {
 }
 
 std::vector<std::string> protocol1ErrorNames(std::uint8_t error) {
-  static const char* const kNames[8] = {"input voltage error", "angle limit error",
-                                        "overheating error",   "range error",
+  static const char* const kNames[8] = {"input voltage error",
+                                        "angle limit error",
+                                        "overheating error",
+                                        "range error",
                                         "checksum error (the servo received a corrupt packet)",
-                                        "overload error",      "instruction error",
+                                        "overload error",
+                                        "instruction error",
                                         "bit 7 (undefined)"};
   std::vector<std::string> out;
   for (int b = 0; b < 8; ++b)
@@ -286,23 +278,36 @@ std::vector<std::string> protocol1ErrorNames(std::uint8_t error) {
 
 std::string protocol2ErrorName(std::uint8_t error) {
   switch (error & 0x7F) {
-    case 0: return "";
-    case 1: return "result fail";
-    case 2: return "instruction error";
-    case 3: return "CRC error (the servo received a corrupt packet)";
-    case 4: return "data range error";
-    case 5: return "data length error";
-    case 6: return "data limit error";
-    case 7: return "access error";
-    default: return "error number " + std::to_string(error & 0x7F);
+    case 0:
+      return "";
+    case 1:
+      return "result fail";
+    case 2:
+      return "instruction error";
+    case 3:
+      return "CRC error (the servo received a corrupt packet)";
+    case 4:
+      return "data range error";
+    case 5:
+      return "data length error";
+    case 6:
+      return "data limit error";
+    case 7:
+      return "access error";
+    default:
+      return "error number " + std::to_string(error & 0x7F);
   }
 }
 
 std::vector<std::string> hardwareErrorNames(std::uint8_t status) {
-  static const char* const kNames[8] = {"input voltage error", "bit 1",
-                                        "overheating error",   "motor encoder error",
-                                        "electrical shock error", "overload error",
-                                        "bit 6",               "bit 7"};
+  static const char* const kNames[8] = {"input voltage error",
+                                        "bit 1",
+                                        "overheating error",
+                                        "motor encoder error",
+                                        "electrical shock error",
+                                        "overload error",
+                                        "bit 6",
+                                        "bit 7"};
   std::vector<std::string> out;
   for (int b = 0; b < 8; ++b)
     if (status & (1u << b)) out.emplace_back(kNames[b]);

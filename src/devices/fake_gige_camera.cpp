@@ -16,8 +16,8 @@
 #include <thread>
 #include <vector>
 
-#include "armcal/core/error.hpp"
 #include "aravis_support.hpp"
+#include "armcal/core/error.hpp"
 
 namespace armcal {
 
@@ -46,7 +46,8 @@ std::string extendedDescription() {
   std::string text(xml, size);
   const std::string anchor = "<pValue>PixelFormatRegister</pValue>";
   const auto at = text.find(anchor);
-  if (at == std::string::npos) throw InputError("fake GigE camera: unexpected fake camera description (no PixelFormat)");
+  if (at == std::string::npos)
+    throw InputError("fake GigE camera: unexpected fake camera description (no PixelFormat)");
   std::string entries;
   for (const auto& f : kExtraFormats) {
     if (text.find("EnumEntry Name=\"" + std::string(f.name) + "\"") != std::string::npos) continue;
@@ -98,8 +99,9 @@ void requireFreeGvcpPort(double wait_s) {
   const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_s);
   while (!gvcpPortFree()) {
     if (std::chrono::steady_clock::now() >= until)
-      throw DeviceError("fake GigE camera: UDP port 3956 on 127.0.0.1 is in use (another fake camera, or a GigE "
-                     "Vision tool, is running)");
+      throw DeviceError(
+          "fake GigE camera: UDP port 3956 on 127.0.0.1 is in use (another fake camera, or a GigE "
+          "Vision tool, is running)");
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
 }

@@ -64,7 +64,8 @@ class FolderSource : public FrameSource {
 
 class CaptureSource : public FrameSource {
  public:
-  CaptureSource(const std::string& spec, bool camera, const FrameSourceOptions& o) : spec_(spec), camera_(camera), o_(o) {
+  CaptureSource(const std::string& spec, bool camera, const FrameSourceOptions& o)
+      : spec_(spec), camera_(camera), o_(o) {
     if (camera && std::all_of(spec.begin(), spec.end(), [](unsigned char c) { return std::isdigit(c); })) {
       cap_.open(std::stoi(spec), cv::CAP_V4L2);
       if (!cap_.isOpened()) cap_.open(std::stoi(spec), cv::CAP_ANY);
@@ -75,8 +76,9 @@ class CaptureSource : public FrameSource {
       if (!cap_.isOpened()) cap_.open(spec, cv::CAP_ANY);
     }
     if (!cap_.isOpened()) {
-      throw InputError(camera ? "camera '" + spec + "': cannot be opened (no such device, or it is busy or not a "
-                                "video capture device)"
+      throw InputError(camera ? "camera '" + spec +
+                                    "': cannot be opened (no such device, or it is busy or not a "
+                                    "video capture device)"
                               : spec + ": cannot be opened as a video (unknown container or codec)");
     }
     if (camera && o.camera_width > 0 && o.camera_height > 0) {
@@ -187,7 +189,8 @@ void FrameSource::requireSize(int width, int height, const std::string& camera_w
 std::unique_ptr<FrameSource> openFrameSource(const std::string& spec, const FrameSourceOptions& options) {
   if (!(options.folder_fps > 0)) throw InputError("frame source: folder_fps must be > 0");
   if (options.max_consecutive_failures < 1) throw InputError("frame source: max_consecutive_failures must be ≥ 1");
-  if (spec.empty()) throw InputError("frame source: empty name (give a folder, a video file, a camera index or aravis:)");
+  if (spec.empty())
+    throw InputError("frame source: empty name (give a folder, a video file, a camera index or aravis:)");
   if (isGenICamSpec(spec)) return openGenICamSource(parseGenICamSpec(spec));
   const bool digits = std::all_of(spec.begin(), spec.end(), [](unsigned char c) { return std::isdigit(c); });
   if (digits) return std::make_unique<CaptureSource>(spec, true, options);

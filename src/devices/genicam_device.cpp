@@ -13,7 +13,6 @@ namespace armcal {
 using aravis::GErrorSlot;
 using aravis::Owned;
 
-
 namespace {
 
 std::string str(const char* s) { return s ? s : ""; }
@@ -37,8 +36,7 @@ std::string listOf(const std::vector<GenICamDeviceEntry>& all) {
 }
 
 bool matches(const GenICamDeviceEntry& e, const std::string& name) {
-  return name == e.id || name == e.serial || name == e.model || name == e.address ||
-         name == e.vendor + "-" + e.serial;
+  return name == e.id || name == e.serial || name == e.model || name == e.address || name == e.vendor + "-" + e.serial;
 }
 
 std::string formatNumber(double v) {
@@ -123,7 +121,8 @@ void GenICamDevice::setEnum(const std::string& feature, const std::string& value
   GErrorSlot e;
   const bool available = arv_camera_is_enumeration_entry_available(s_->cam(), feature.c_str(), value.c_str(), e.out());
   if (!available || e.failed())
-    unfit(feature + " has no entry '" + value + "' (needed for " + for_what + "; it offers " + enumEntries(feature) + ")");
+    unfit(feature + " has no entry '" + value + "' (needed for " + for_what + "; it offers " + enumEntries(feature) +
+          ")");
   if (getEnum(feature) == value) return;
   if (!writable(s_->dev(), feature)) unfit("feature " + feature + " is not writable now (needed for " + for_what + ")");
   arv_camera_set_string(s_->cam(), feature.c_str(), value.c_str(), e.out());
@@ -161,7 +160,8 @@ void GenICamDevice::setInteger(const std::string& feature, long value, const std
   GErrorSlot e;
   gint64 lo = 0, hi = 0;
   arv_camera_get_integer_bounds(s_->cam(), feature.c_str(), &lo, &hi, e.out());
-  if (!e.failed()) requireInRange(feature, for_what, static_cast<double>(value), static_cast<double>(lo), static_cast<double>(hi));
+  if (!e.failed())
+    requireInRange(feature, for_what, static_cast<double>(value), static_cast<double>(lo), static_cast<double>(hi));
   arv_camera_set_integer(s_->cam(), feature.c_str(), value, e.out());
   if (e.failed()) fail("could not set " + feature + " to " + std::to_string(value) + " (for " + for_what + ")");
 }
@@ -170,7 +170,8 @@ void GenICamDevice::setBoolean(const std::string& feature, bool value, const std
   requireWritable(feature, for_what, "");
   GErrorSlot e;
   arv_camera_set_boolean(s_->cam(), feature.c_str(), value ? TRUE : FALSE, e.out());
-  if (e.failed()) fail(std::string("could not set ") + feature + " to " + (value ? "true" : "false") + " (for " + for_what + ")");
+  if (e.failed())
+    fail(std::string("could not set ") + feature + " to " + (value ? "true" : "false") + " (for " + for_what + ")");
 }
 
 void GenICamDevice::execute(const std::string& feature, const std::string& for_what) {
@@ -211,7 +212,8 @@ std::string GenICamDevice::enumEntries(const std::string& feature) const {
 }
 
 double GenICamDevice::frameRate() const {
-  for (const char* f : {"AcquisitionFrameRate", "AcquisitionFrameRateAbs", "ResultingFrameRate", "ResultingFrameRateAbs"}) {
+  for (const char* f :
+       {"AcquisitionFrameRate", "AcquisitionFrameRateAbs", "ResultingFrameRate", "ResultingFrameRateAbs"}) {
     if (!has(f)) continue;
     GErrorSlot e;
     const double v = arv_camera_get_float(s_->cam(), f, e.out());
@@ -275,9 +277,9 @@ GenICamDevice openById(const std::string& spec, const std::string& id, std::stri
   }
   if (e.failed() || !camera) {
     throw DeviceError("camera '" + spec + "' (" + label +
-                     (discovered ? "): found but cannot be opened (another program may control it, or its IP address "
-                                   "is not reachable from this computer's subnet)"
-                                 : "): no GenICam camera answers at this address"));
+                      (discovered ? "): found but cannot be opened (another program may control it, or its IP address "
+                                    "is not reachable from this computer's subnet)"
+                                  : "): no GenICam camera answers at this address"));
   }
   if (!discovered) {
     label = str(arv_camera_get_vendor_name(camera.get(), nullptr)) + " " +

@@ -76,8 +76,8 @@ class GenICamDevice {
 
  private:
   struct State;
-  [[noreturn]] void fail(const std::string& what) const;          // DeviceError
-  [[noreturn]] void unfit(const std::string& what) const;         // InputError
+  [[noreturn]] void fail(const std::string& what) const;   // DeviceError
+  [[noreturn]] void unfit(const std::string& what) const;  // InputError
   void requireWritable(const std::string& feature, const std::string& for_what, const std::string& hint) const;
   void requireInRange(const std::string& feature, const std::string& for_what, double value, double lo,
                       double hi) const;

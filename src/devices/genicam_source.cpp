@@ -8,9 +8,9 @@
 #include <sstream>
 #include <vector>
 
+#include "aravis_support.hpp"
 #include "armcal/core/error.hpp"
 #include "armcal/devices/pixel_formats.hpp"
-#include "aravis_support.hpp"
 #include "genicam_device.hpp"
 
 namespace armcal {
@@ -20,7 +20,8 @@ namespace {
 using aravis::GErrorSlot;
 using aravis::Owned;
 
-const char* const kKnownOptions = "exposure_us, gain_db, gain_raw, fps, pixel_format, trigger, line, packet_size, buffers, timeout_s";
+const char* const kKnownOptions =
+    "exposure_us, gain_db, gain_raw, fps, pixel_format, trigger, line, packet_size, buffers, timeout_s";
 
 double parseNumber(const std::string& spec, const std::string& key, const std::string& value) {
   char* end = nullptr;
@@ -43,7 +44,8 @@ void applyOption(GenICamSpec& s, const std::string& key, const std::string& valu
     s.gain_db = parseNumber(s.spec, key, value);
   } else if (key == "gain_raw") {
     const double v = parseNumber(s.spec, key, value);
-    if (v != std::floor(v)) throw InputError("camera '" + s.spec + "': option gain_raw=" + value + " must be an integer");
+    if (v != std::floor(v))
+      throw InputError("camera '" + s.spec + "': option gain_raw=" + value + " must be an integer");
     s.gain_raw = static_cast<long>(v);
   } else if (key == "fps") {
     s.fps = parsePositive(s.spec, key, value);
@@ -86,9 +88,12 @@ bool isGenICamSpec(const std::string& spec) { return spec.rfind("aravis:", 0) ==
 
 std::string toString(GenICamTrigger t) {
   switch (t) {
-    case GenICamTrigger::kNone: return "none";
-    case GenICamTrigger::kSoftware: return "software";
-    case GenICamTrigger::kHardware: return "hardware";
+    case GenICamTrigger::kNone:
+      return "none";
+    case GenICamTrigger::kSoftware:
+      return "software";
+    case GenICamTrigger::kHardware:
+      return "hardware";
   }
   return "none";
 }
@@ -240,9 +245,9 @@ class GenICamSource : public FrameSource {
     end_message_ = "camera '" + spec_.spec + "' (" + device_.label() + ") delivered no frame for " +
                    std::to_string(static_cast<int>(std::lround(spec_.timeout_s))) + " s after " +
                    std::to_string(received_) + " frames" +
-                   (device_.controlLost() ? ": the connection was lost"
+                   (device_.controlLost()                        ? ": the connection was lost"
                     : spec_.trigger == GenICamTrigger::kHardware ? " (waiting for a trigger on " + spec_.line + ")"
-                                                                  : ": disconnected?");
+                                                                 : ": disconnected?");
     return FrameRead::kDisconnected;
   }
 
@@ -313,6 +318,8 @@ class GenICamSource : public FrameSource {
 
 }  // namespace
 
-std::unique_ptr<FrameSource> openGenICamSource(const GenICamSpec& spec) { return std::make_unique<GenICamSource>(spec); }
+std::unique_ptr<FrameSource> openGenICamSource(const GenICamSpec& spec) {
+  return std::make_unique<GenICamSource>(spec);
+}
 
 }  // namespace armcal

@@ -9,8 +9,8 @@
 #include <sstream>
 
 #include "armcal/core/error.hpp"
-#include "armcal/core/yaml_util.hpp"
 #include "armcal/core/units.hpp"
+#include "armcal/core/yaml_util.hpp"
 
 namespace armcal {
 namespace {
@@ -20,8 +20,7 @@ using armcal::units::kRadPerDeg;
 constexpr const char* kFormat = "armcal.joint_map";
 constexpr int kVersion = 1;
 
-void checkKeys(const YAML::Node& node, std::initializer_list<const char*> known,
-               const std::string& where) {
+void checkKeys(const YAML::Node& node, std::initializer_list<const char*> known, const std::string& where) {
   for (const auto& kv : node) {
     const std::string key = kv.first.Scalar();
     bool ok = false;
@@ -50,8 +49,7 @@ std::string fmt(double v) {
 
 // Checks the servo fields that need no file context (shared by parsing and the simulator).
 void validateServo(const ServoBinding& s, const std::string& where) {
-  if (s.id < 0 || s.id > 252)
-    throw InputError(where + ": field 'id': expected 0..252, got " + std::to_string(s.id));
+  if (s.id < 0 || s.id > 252) throw InputError(where + ": field 'id': expected 0..252, got " + std::to_string(s.id));
   if (s.ticks < 2 || s.ticks > (1 << 20))
     throw InputError(where + ": field 'ticks': expected 2..1048576, got " + std::to_string(s.ticks));
   if (!(s.range_deg > 0 && s.range_deg <= 360.0 * 256))
@@ -68,19 +66,17 @@ void validateServo(const ServoBinding& s, const std::string& where) {
       throw InputError(where + ": field 'mirror_id': expected 0..252 and not the joint's own id " +
                        std::to_string(s.id) + ", got " + std::to_string(s.mirror_id));
     if (!(s.mirror_zero_tick >= 0 && s.mirror_zero_tick <= s.ticks - 1))
-      throw InputError(where + ": field 'mirror_zero_tick': expected 0.." + std::to_string(s.ticks - 1) +
-                       ", got " + fmt(s.mirror_zero_tick));
+      throw InputError(where + ": field 'mirror_zero_tick': expected 0.." + std::to_string(s.ticks - 1) + ", got " +
+                       fmt(s.mirror_zero_tick));
     if (!(s.mirror_tolerance_ticks >= 0))
-      throw InputError(where + ": field 'mirror_tolerance_ticks': expected >= 0, got " +
-                       fmt(s.mirror_tolerance_ticks));
+      throw InputError(where + ": field 'mirror_tolerance_ticks': expected >= 0, got " + fmt(s.mirror_tolerance_ticks));
   }
 }
 
 ServoBinding parseServo(const YAML::Node& j, const std::string& default_model, int default_protocol,
                         const std::string& where) {
   const std::string model = j["model"] ? yamlString(j, "model", where) : default_model;
-  if (model.empty())
-    throw InputError(where + ": missing field 'model' (e.g. AX-12A; or give a top-level 'model')");
+  if (model.empty()) throw InputError(where + ": missing field 'model' (e.g. AX-12A; or give a top-level 'model')");
   const int proto = j["protocol"] ? yamlInt(j, "protocol", where) : default_protocol;
   ServoBinding s = servoModelDefaults(model, protocolFrom(proto, where), where);
   s.id = yamlInt(j, "id", where);
@@ -100,23 +96,24 @@ ServoBinding parseServo(const YAML::Node& j, const std::string& default_model, i
   return s;
 }
 
-JointMapEntry parseJoint(const YAML::Node& j, std::size_t index, const std::string& default_model,
-                         int default_protocol, const std::string& file) {
+JointMapEntry parseJoint(const YAML::Node& j, std::size_t index, const std::string& default_model, int default_protocol,
+                         const std::string& file) {
   const std::string where = file + ": joints[" + std::to_string(index) + "]";
   if (!j.IsMap()) throw InputError(where + ": expected a mapping with the joint's fields");
-  checkKeys(j, {"name", "id", "model", "protocol", "ticks", "range_deg", "zero_tick", "direction",
-                "gear_ratio", "limits_deg", "mirror_id", "mirror_zero_tick", "mirror_tolerance_ticks"},
+  checkKeys(j,
+            {"name", "id", "model", "protocol", "ticks", "range_deg", "zero_tick", "direction", "gear_ratio",
+             "limits_deg", "mirror_id", "mirror_zero_tick", "mirror_tolerance_ticks"},
             where);
   JointMapEntry e;
   e.name = j["name"] ? yamlString(j, "name", where) : "q" + std::to_string(index + 1);
-  const bool any_servo = j["id"] || j["zero_tick"] || j["direction"] || j["model"] || j["ticks"] ||
-                         j["range_deg"] || j["gear_ratio"] || j["protocol"] || j["mirror_id"];
+  const bool any_servo = j["id"] || j["zero_tick"] || j["direction"] || j["model"] || j["ticks"] || j["range_deg"] ||
+                         j["gear_ratio"] || j["protocol"] || j["mirror_id"];
   if (any_servo) e.servo = parseServo(j, default_model, default_protocol, where + " (" + e.name + ")");
   if (j["limits_deg"]) {
     const auto lim = yamlDoubles(j, "limits_deg", 2, where);
     if (!(lim[0] < lim[1]))
-      throw InputError(where + ": field 'limits_deg': expected [lower, upper] with lower < upper, got [" +
-                       fmt(lim[0]) + ", " + fmt(lim[1]) + "]");
+      throw InputError(where + ": field 'limits_deg': expected [lower, upper] with lower < upper, got [" + fmt(lim[0]) +
+                       ", " + fmt(lim[1]) + "]");
     e.q_min = lim[0] * kRadPerDeg;
     e.q_max = lim[1] * kRadPerDeg;
   }
@@ -131,16 +128,15 @@ void checkUniqueIds(const JointMap& map, const std::string& where) {
     for (int id : {s->id, s->mirror_id}) {
       if (id < 0) continue;
       if (!seen.insert(id).second)
-        throw InputError(where + ": joints[" + std::to_string(i) + "] (" + map.joints[i].name +
-                         "): servo id " + std::to_string(id) + " is used twice");
+        throw InputError(where + ": joints[" + std::to_string(i) + "] (" + map.joints[i].name + "): servo id " +
+                         std::to_string(id) + " is used twice");
     }
   }
 }
 
 }  // namespace
 
-ServoBinding servoModelDefaults(const std::string& model, DynamixelProtocol protocol,
-                                const std::string& what) {
+ServoBinding servoModelDefaults(const std::string& model, DynamixelProtocol protocol, const std::string& what) {
   ServoBinding s;
   s.model = model;
   s.protocol = protocol;
@@ -165,8 +161,7 @@ ServoBinding servoModelDefaults(const std::string& model, DynamixelProtocol prot
     s.max_speed_rpm = max_rpm;
     s.zero_tick = 2048;
   };
-  if (model == "AX-12A" || model == "AX-12" || model == "AX-12+" || model == "AX-12W" ||
-      model == "AX-18A") {
+  if (model == "AX-12A" || model == "AX-12" || model == "AX-12+" || model == "AX-12W" || model == "AX-18A") {
     if (!v1) throw InputError(what + ": servo model " + model + " speaks protocol 1.0 only, not 2.0");
     // Model numbers checked against the e-manual: AX-12A 12. AX-12W, AX-18A are not checked (0).
     const bool ax12 = model == "AX-12A" || model == "AX-12" || model == "AX-12+";
@@ -183,9 +178,8 @@ ServoBinding servoModelDefaults(const std::string& model, DynamixelProtocol prot
       xtable(0, rpm);
     return s;
   }
-  if (startsWith(model, "XL") || startsWith(model, "XM") || startsWith(model, "XH") ||
-      startsWith(model, "XC") || startsWith(model, "XD") || startsWith(model, "XW") ||
-      startsWith(model, "2XL") || startsWith(model, "2XC")) {
+  if (startsWith(model, "XL") || startsWith(model, "XM") || startsWith(model, "XH") || startsWith(model, "XC") ||
+      startsWith(model, "XD") || startsWith(model, "XW") || startsWith(model, "2XL") || startsWith(model, "2XC")) {
     // X series answer protocol 1.0 or 2.0 (their Protocol Type item) with the same table.
     const int number = model == "XL430-W250" ? 1060 : (model == "XM430-W210" ? 1030 : 0);
     xtable(number, 60.0);
@@ -217,8 +211,7 @@ double JointMap::servoSpeed(std::size_t j, double joint_speed_rad_s) const {
   return joint_speed_rad_s * (s ? s->gear_ratio : 1.0);
 }
 
-void JointMap::setLimits(const std::vector<double>& q_min, const std::vector<double>& q_max,
-                         const std::string& what) {
+void JointMap::setLimits(const std::vector<double>& q_min, const std::vector<double>& q_max, const std::string& what) {
   if (q_min.size() != joints.size() || q_max.size() != joints.size())
     throw InputError(what + ": " + std::to_string(q_min.size()) + " joint limits for a joint map of " +
                      std::to_string(joints.size()) + " joints" +
@@ -239,14 +232,13 @@ JointMap parseJointMap(const std::string& yaml_text, const std::string& what) {
   } catch (const YAML::ParserException& e) {
     throw InputError(what + ": YAML syntax error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
-  if (!root.IsMap())
-    throw InputError(what + ": expected a YAML mapping (see docs/formats/joint_map.md)");
+  if (!root.IsMap()) throw InputError(what + ": expected a YAML mapping (see docs/formats/joint_map.md)");
   checkKeys(root, {"format", "format_version", "description", "model", "protocol", "joints"}, what);
   const std::string f = yamlString(root, "format", what);
-  if (f != kFormat) throw InputError(what + ": field 'format': expected '" + std::string(kFormat) + "', got '" + f + "'");
+  if (f != kFormat)
+    throw InputError(what + ": field 'format': expected '" + std::string(kFormat) + "', got '" + f + "'");
   const int v = yamlInt(root, "format_version", what);
-  if (v != kVersion)
-    throw InputError(what + ": field 'format_version': expected 1, got " + std::to_string(v));
+  if (v != kVersion) throw InputError(what + ": field 'format_version': expected 1, got " + std::to_string(v));
   JointMap map;
   map.source = what;
   if (root["description"]) map.description = yamlString(root, "description", what);
@@ -297,8 +289,8 @@ std::string formatJointMap(const JointMap& map) {
       }
     }
     if (j.q_min > -1e299 || j.q_max < 1e299)
-      out << YAML::Key << "limits_deg" << YAML::Value << YAML::Flow << YAML::BeginSeq
-          << j.q_min / kRadPerDeg << j.q_max / kRadPerDeg << YAML::EndSeq;
+      out << YAML::Key << "limits_deg" << YAML::Value << YAML::Flow << YAML::BeginSeq << j.q_min / kRadPerDeg
+          << j.q_max / kRadPerDeg << YAML::EndSeq;
     out << YAML::EndMap;
   }
   out << YAML::EndSeq << YAML::EndMap;

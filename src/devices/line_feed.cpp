@@ -53,7 +53,8 @@ class LineReader {
       }
       if (eof_) {
         if (!buffer_.empty())
-          throw InputError(what_ + ": line " + std::to_string(lines_ + 1) + ": the last line has no newline (incomplete)");
+          throw InputError(what_ + ": line " + std::to_string(lines_ + 1) +
+                           ": the last line has no newline (incomplete)");
         return std::nullopt;
       }
       if (buffer_.size() > kMaxLine)
@@ -64,8 +65,8 @@ class LineReader {
         if (timeout_ms > 0) {
           const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
           if (left <= 0)
-            throw DeviceError(what_ + ": no complete line within " + std::to_string(timeout_ms) +
-                              " ms (after line " + std::to_string(lines_) + ")");
+            throw DeviceError(what_ + ": no complete line within " + std::to_string(timeout_ms) + " ms (after line " +
+                              std::to_string(lines_) + ")");
           ms = static_cast<int>(left);
         }
       }
@@ -129,7 +130,8 @@ int connectTcp(const std::string& target, const std::string& spec, int timeout_m
     int err = 0;
     socklen_t len = sizeof err;
     ::getsockopt(fd, SOL_SOCKET, SO_ERROR, &err, &len);
-    if (rc == 1 && err == 0) rc = 0;
+    if (rc == 1 && err == 0)
+      rc = 0;
     else {
       errno = rc == 0 ? ETIMEDOUT : err;
       rc = -1;
@@ -202,7 +204,9 @@ class LineFeedSource final : public JointSource {
   std::size_t jointCount() const override { return map_.size(); }
   std::string description() const override {
     return "line feed from " + kind_ + " (" + std::to_string(map_.size()) + " joints, " +
-           (units_ == Units::kRadPerDeg ? "deg" : units_ == Units::kRad ? "rad" : "units from the header") +
+           (units_ == Units::kRadPerDeg ? "deg"
+            : units_ == Units::kRad     ? "rad"
+                                        : "units from the header") +
            ", " + (latest_ ? "newest line" : "every line") + ")";
   }
 
@@ -266,10 +270,12 @@ class LineFeedSource final : public JointSource {
       throw InputError(at() + ": expected " + std::to_string(map_.size() + 1) + " numbers (t and " +
                        std::to_string(map_.size()) + " joints), got " + std::to_string(v.size()));
     if (units_ == Units::kUndeclared)
-      throw InputError(at() + ": the joint units are not declared: add a '# units: deg' (or rad) line before the "
+      throw InputError(at() +
+                       ": the joint units are not declared: add a '# units: deg' (or rad) line before the "
                        "readings, or the option ?units=deg");
     if (have_t_ && v[0] < last_t_)
-      throw InputError(at() + ": time " + std::to_string(v[0]) + " s goes backwards (previous reading at t = " + std::to_string(last_t_) + " s)");
+      throw InputError(at() + ": time " + std::to_string(v[0]) +
+                       " s goes backwards (previous reading at t = " + std::to_string(last_t_) + " s)");
     have_t_ = true;
     last_t_ = v[0];
     JointReading r;
@@ -290,7 +296,8 @@ class LineFeedSource final : public JointSource {
         os.setf(std::ios::fixed);
         os.precision(2);
         os << where() << ": line " << line_of_reading_ << ": joint " << j + 1 << " '" << e.name << "' at "
-           << q / kRadPerDeg << "° is outside the joint limits [" << e.q_min / kRadPerDeg << "°, " << e.q_max / kRadPerDeg << "°]";
+           << q / kRadPerDeg << "° is outside the joint limits [" << e.q_min / kRadPerDeg << "°, "
+           << e.q_max / kRadPerDeg << "°]";
         r.faults.push_back(os.str());
       }
     }

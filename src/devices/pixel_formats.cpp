@@ -15,8 +15,8 @@ struct FormatInfo {
   const char* name;
   std::uint32_t code;
   int bytes;
-  int bits;        // significant bits per sample
-  char bayer[3];   // PFNC colour order of the top-left 2 pixels, "" for non-Bayer
+  int bits;       // significant bits per sample
+  char bayer[3];  // PFNC colour order of the top-left 2 pixels, "" for non-Bayer
 };
 
 // PFNC codes (GenICam Pixel Format Naming Convention 2.x).
@@ -159,8 +159,8 @@ void encodePixels(PixelFormat f, const cv::Mat& image, std::vector<std::uint8_t>
   const int type = image.type();
   if (type != CV_8UC1 && type != CV_8UC3 && !(type == CV_16UC1 && fi.bytes == 2 && !isBayer(f))) {
     throw InputError(std::string("fake camera image: expected 8-bit grey or BGR") +
-                     (fi.bytes == 2 ? " (or 16-bit grey for " + std::string(fi.name) + ")" : "") + ", got OpenCV type " +
-                     std::to_string(type));
+                     (fi.bytes == 2 ? " (or 16-bit grey for " + std::string(fi.name) + ")" : "") +
+                     ", got OpenCV type " + std::to_string(type));
   }
   cv::Mat bgr;
   if (type == CV_8UC3) {

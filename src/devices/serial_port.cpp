@@ -25,8 +25,8 @@ std::string sysError(const std::string& path, const std::string& what) {
 
 void checkBaud(const std::string& path, int baud) {
   if (baud < kMinBaud || baud > kMaxBaud)
-    throw InputError(path + ": baud rate " + std::to_string(baud) + " is outside " +
-                     std::to_string(kMinBaud) + "–" + std::to_string(kMaxBaud));
+    throw InputError(path + ": baud rate " + std::to_string(baud) + " is outside " + std::to_string(kMinBaud) + "–" +
+                     std::to_string(kMaxBaud));
 }
 
 // Raw 8N1, no flow control, reads return at once (VMIN = VTIME = 0; waiting is done with poll).
@@ -82,8 +82,7 @@ void SerialPort::close() noexcept {
 
 void SerialPort::setBaud(int baud) {
   checkBaud(path_, baud);
-  if (!setTtyBaud(fd_, baud))
-    throw DeviceError(sysError(path_, "cannot set " + std::to_string(baud) + " baud"));
+  if (!setTtyBaud(fd_, baud)) throw DeviceError(sysError(path_, "cannot set " + std::to_string(baud) + " baud"));
   baud_ = baud;
 }
 

@@ -43,7 +43,7 @@ struct Servo {
   double pos = 0;                   // present position [ticks]
   Clock::time_point last = Clock::now();
   bool missing = false;
-  int corrupt = 0;                  // status packets still to corrupt (−1: all)
+  int corrupt = 0;  // status packets still to corrupt (−1: all)
   std::uint8_t error_bits = 0;
 
   const DynamixelControlTable& table() const { return controlTable(spec.table); }
@@ -59,9 +59,7 @@ struct Servo {
   bool torqueOn() const { return image[table().torque_enable] != 0; }
   double goal() const { return static_cast<double>(get(table().goal_position, table().position_size)); }
   bool moving() const { return torqueOn() && std::abs(goal() - pos) > 1e-9; }
-  bool bulkCapable(DynamixelProtocol p) const {
-    return p == DynamixelProtocol::kV2 || spec.model.rfind("MX", 0) == 0;
-  }
+  bool bulkCapable(DynamixelProtocol p) const { return p == DynamixelProtocol::kV2 || spec.model.rfind("MX", 0) == 0; }
 };
 
 void initImage(Servo& s) {
@@ -69,19 +67,19 @@ void initImage(Servo& s) {
   const bool x = s.spec.table == DynamixelTable::kX;
   s.image.assign(x ? 700 : 256, 0);
   s.set(t.model_number, reportedModelNumber(s.spec), 2);
-  s.image[x ? 6 : 2] = 40;                 // firmware version
+  s.image[x ? 6 : 2] = 40;  // firmware version
   s.image[x ? 7 : 3] = static_cast<std::uint8_t>(s.id);
-  s.image[x ? 8 : 4] = 1;                  // baud rate code (1 Mbps; informative only)
-  s.image[x ? 9 : 5] = 250;                // return delay time
+  s.image[x ? 8 : 4] = 1;    // baud rate code (1 Mbps; informative only)
+  s.image[x ? 9 : 5] = 250;  // return delay time
   s.image[t.status_return_level] = 2;
   if (x) {
-    s.image[11] = 3;                       // position control mode
+    s.image[11] = 3;  // position control mode
     s.image[13] = 2;
-    s.set(48, s.spec.ticks - 1, 4);        // max position limit
-    s.set(144, 120, 2);                    // 12.0 V
-    s.image[146] = 40;                     // 40 °C
+    s.set(48, s.spec.ticks - 1, 4);  // max position limit
+    s.set(144, 120, 2);              // 12.0 V
+    s.image[146] = 40;               // 40 °C
   } else {
-    s.set(8, s.spec.ticks - 1, 2);         // CCW angle limit
+    s.set(8, s.spec.ticks - 1, 2);  // CCW angle limit
     s.image[11] = 70;
     s.image[12] = 60;
     s.image[13] = 140;
@@ -135,8 +133,7 @@ struct SimulatedDynamixelBus::Impl {
     s.pos = std::abs(d) <= step ? s.goal() : s.pos + (d > 0 ? step : -step);
   }
 
-  std::vector<std::uint8_t> statusBytes(Servo& s, std::uint8_t op_error,
-                                        const std::vector<std::uint8_t>& params) {
+  std::vector<std::uint8_t> statusBytes(Servo& s, std::uint8_t op_error, const std::vector<std::uint8_t>& params) {
     dxl::StatusPacket st;
     st.id = static_cast<std::uint8_t>(s.id);
     st.params = params;
@@ -483,7 +480,8 @@ Eigen::VectorXd simulatedJointAngles(const SimulatedDynamixelBus& bus, const Joi
   Eigen::VectorXd q(static_cast<Eigen::Index>(map.size()));
   for (std::size_t j = 0; j < map.size(); ++j) {
     const auto& b = map.joints[j].servo;
-    if (!b) throw InputError("simulated joint angles: joint " + std::to_string(j + 1) + " of the joint map has no servo");
+    if (!b)
+      throw InputError("simulated joint angles: joint " + std::to_string(j + 1) + " of the joint map has no servo");
     q[static_cast<Eigen::Index>(j)] = map.toRadians(j, bus.position(b->id));
   }
   return q;

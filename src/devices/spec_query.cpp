@@ -21,15 +21,13 @@ SpecQuery splitSpecQuery(const std::string& rest, const std::string& spec) {
     if (eq == std::string::npos || eq == 0)
       throw InputError("joint source '" + spec + "': option '" + item + "': expected key=value");
     const std::string key = item.substr(0, eq);
-    if (q.options.count(key))
-      throw InputError("joint source '" + spec + "': option '" + key + "' given twice");
+    if (q.options.count(key)) throw InputError("joint source '" + spec + "': option '" + key + "' given twice");
     q.options[key] = item.substr(eq + 1);
   }
   return q;
 }
 
-int specInt(const SpecQuery& q, const std::string& key, int fallback, int lo, int hi,
-            const std::string& spec) {
+int specInt(const SpecQuery& q, const std::string& key, int fallback, int lo, int hi, const std::string& spec) {
   auto it = q.options.find(key);
   if (it == q.options.end()) return fallback;
   const std::string& v = it->second;
@@ -37,8 +35,8 @@ int specInt(const SpecQuery& q, const std::string& key, int fallback, int lo, in
   errno = 0;
   const long x = std::strtol(v.c_str(), &end, 10);
   if (v.empty() || *end != '\0' || errno != 0 || x < lo || x > hi)
-    throw InputError("joint source '" + spec + "': option '" + key + "': expected an integer in " +
-                     std::to_string(lo) + ".." + std::to_string(hi) + ", got '" + v + "'");
+    throw InputError("joint source '" + spec + "': option '" + key + "': expected an integer in " + std::to_string(lo) +
+                     ".." + std::to_string(hi) + ", got '" + v + "'");
   return static_cast<int>(x);
 }
 
@@ -49,8 +47,8 @@ void specCheckKeys(const SpecQuery& q, const std::string& known, const std::stri
   while (std::getline(ss, k, ',')) ok[k] = true;
   for (const auto& kv : q.options)
     if (!ok.count(kv.first))
-      throw InputError("joint source '" + spec + "': unknown option '" + kv.first +
-                       "' (expected one of: " + known + ")");
+      throw InputError("joint source '" + spec + "': unknown option '" + kv.first + "' (expected one of: " + known +
+                       ")");
 }
 
 }  // namespace armcal::detail

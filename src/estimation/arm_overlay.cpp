@@ -11,7 +11,9 @@ namespace armcal {
 
 namespace {
 
-cv::Point toPoint(const Eigen::Vector2d& q) { return {static_cast<int>(std::lround(q.x())), static_cast<int>(std::lround(q.y()))}; }
+cv::Point toPoint(const Eigen::Vector2d& q) {
+  return {static_cast<int>(std::lround(q.x())), static_cast<int>(std::lround(q.y()))};
+}
 
 bool projectIfVisible(const CameraModel& cam, const Pose& cam_T_x, const Eigen::Vector3d& x_p, Eigen::Vector2d& q) {
   const Eigen::Vector3d c = cam_T_x * x_p;
@@ -107,7 +109,8 @@ cv::Mat drawTrackingOverlay(const cv::Mat& image, const CameraOnArm& setup, cons
       double reach = 0;
       for (const Pose& T : data.base_T_frame) reach = std::max(reach, T.translation().norm());
       reach = std::max(reach, 0.05) * 1.1;
-      const double azimuth = std::atan2(data.base_T_frame.back().translation().y(), data.base_T_frame.back().translation().x());
+      const double azimuth =
+          std::atan2(data.base_T_frame.back().translation().y(), data.base_T_frame.back().translation().x());
       const Eigen::Vector2d dir(std::cos(azimuth), std::sin(azimuth));
       auto side = [&](const Eigen::Vector3d& p) {
         const double h = dir.dot(p.head<2>());
@@ -120,7 +123,8 @@ cv::Mat drawTrackingOverlay(const cv::Mat& image, const CameraOnArm& setup, cons
       for (std::size_t i = 1; i < data.base_T_frame.size(); ++i)
         cv::line(bgr, side(data.base_T_frame[i - 1].translation()), side(data.base_T_frame[i].translation()),
                  cv::Scalar(255, 255, 0), 2 * thick, cv::LINE_AA);
-      for (const Pose& T : data.base_T_frame) cv::circle(bgr, side(T.translation()), 3 * thick, cv::Scalar(0, 200, 255), -1);
+      for (const Pose& T : data.base_T_frame)
+        cv::circle(bgr, side(T.translation()), 3 * thick, cv::Scalar(0, 200, 255), -1);
     }
   }
   if (o.text) {

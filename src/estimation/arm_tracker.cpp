@@ -85,7 +85,7 @@ TrackedFrame ArmTracker::process(const cv::Mat& image, std::size_t index, double
     case EstimateStatus::kUnreachable:
       ++counters_.unreachable;
       last_cam_T_map_ = out.estimate.map_pose.cam_T_map;  // the map is there: keep seeding detection
-      prev_q_.resize(0);  // but not with a velocity
+      prev_q_.resize(0);                                  // but not with a velocity
       break;
     case EstimateStatus::kSingular:
       ++counters_.singular;

@@ -2,20 +2,20 @@
 
 #include <ceres/ceres.h>
 
+#include <Eigen/SVD>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <Eigen/SVD>
 #include <limits>
 #include <memory>
 
 #include "armcal/calibration/identification.hpp"
 #include "armcal/core/error.hpp"
+#include "armcal/core/units.hpp"
 #include "armcal/kinematics/forward_kinematics.hpp"
 #include "armcal/kinematics/ik_seeds.hpp"
 #include "armcal/kinematics/numeric_ik.hpp"
-#include "armcal/core/units.hpp"
 
 namespace armcal {
 
@@ -82,7 +82,8 @@ struct Refined {
 
 std::unique_ptr<ceres::DynamicAutoDiffCostFunction<JointReprojection, 8>> makeCost(const JointReprojection& functor,
                                                                                    int n) {
-  auto cost = std::make_unique<ceres::DynamicAutoDiffCostFunction<JointReprojection, 8>>(new JointReprojection(functor));
+  auto cost =
+      std::make_unique<ceres::DynamicAutoDiffCostFunction<JointReprojection, 8>>(new JointReprojection(functor));
   cost->AddParameterBlock(n);
   cost->SetNumResiduals(static_cast<int>(2 * functor.q_px.size()));
   return cost;
@@ -152,11 +153,16 @@ bool JointEstimatorOptions::IsValid(std::string* error) const {
 
 std::string toString(EstimateStatus status) {
   switch (status) {
-    case EstimateStatus::kOk: return "ok";
-    case EstimateStatus::kMapNotFound: return "map_not_found";
-    case EstimateStatus::kUnreachable: return "unreachable";
-    case EstimateStatus::kNotConverged: return "not_converged";
-    case EstimateStatus::kSingular: return "singular";
+    case EstimateStatus::kOk:
+      return "ok";
+    case EstimateStatus::kMapNotFound:
+      return "map_not_found";
+    case EstimateStatus::kUnreachable:
+      return "unreachable";
+    case EstimateStatus::kNotConverged:
+      return "not_converged";
+    case EstimateStatus::kSingular:
+      return "singular";
   }
   return "unknown";
 }
@@ -184,14 +190,16 @@ std::string undeterminedJoints(const RobotModel& model, const Eigen::VectorXd& s
     std::string out;
     for (std::size_t k = 0; k < names.size(); ++k)
       out += (k == 0 ? "" : k + 1 == names.size() ? " and " : ", ") + names[k];
-    return out + (names.size() > 1 ? " (they move together without changing the image)" : " (it moves without changing the image)");
+    return out + (names.size() > 1 ? " (they move together without changing the image)"
+                                   : " (it moves without changing the image)");
   }
   std::string out;
   for (int i = 0; i < model.dof(); ++i) {
     if (sigma[i] <= kUndeterminedSigma) continue;
     const bool revolute = model.joints[static_cast<std::size_t>(i)].type == JointType::kRevolute;
     char value[48];
-    std::snprintf(value, sizeof value, revolute ? "%.0f deg" : "%.3f m", revolute ? sigma[i] * units::kDegPerRad : sigma[i]);
+    std::snprintf(value, sizeof value, revolute ? "%.0f deg" : "%.3f m",
+                  revolute ? sigma[i] * units::kDegPerRad : sigma[i]);
     out += (out.empty() ? "" : ", ") + name(i) + " (sigma " + value + ")";
   }
   return out;

@@ -4,10 +4,14 @@ namespace armcal {
 
 std::string toString(TrackingStop stop) {
   switch (stop) {
-    case TrackingStop::kEndOfStream: return "end of stream";
-    case TrackingStop::kDisconnected: return "disconnected";
-    case TrackingStop::kRequested: return "interrupted";
-    case TrackingStop::kMaxFrames: return "frame limit";
+    case TrackingStop::kEndOfStream:
+      return "end of stream";
+    case TrackingStop::kDisconnected:
+      return "disconnected";
+    case TrackingStop::kRequested:
+      return "interrupted";
+    case TrackingStop::kMaxFrames:
+      return "frame limit";
   }
   return "unknown";
 }

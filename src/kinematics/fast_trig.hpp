@@ -24,12 +24,15 @@ inline void fastSinCos(double x, double* s, double* c) {
   const double y2 = 2.0 * y;
   const double z = ((x - y2 * DP1) - y2 * DP2) - y2 * DP3;  // z ∈ [−π/4, π/4]
   const double zz = z * z;
+  // The polynomials laid out by degree:
+  // clang-format off
   const double ps = ((((1.58962301576546568060E-10 * zz - 2.50507477628578072866E-8) * zz +
                        2.75573136213857245213E-6) * zz - 1.98412698295895385996E-4) * zz +
                      8.33333333332211858878E-3) * zz - 1.66666666666666307295E-1;
   const double pc = ((((-1.13585365213876817300E-11 * zz + 2.08757008419747316778E-9) * zz -
                        2.75573141792967388112E-7) * zz + 2.48015872888517045348E-5) * zz -
                      1.38888888888730564116E-3) * zz + 4.16666666666665929218E-2;
+  // clang-format on
   const double sz = z + z * zz * ps;
   const double cz = 1.0 - 0.5 * zz + zz * zz * pc;
   // Quadrant j mod 4 → (sin, cos) = (sz, cz), (cz, −sz), (−sz, −cz), (−cz, sz), branch-free so

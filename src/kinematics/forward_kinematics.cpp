@@ -29,8 +29,8 @@ inline void twistTrig(double alpha, double& ca, double& sa) {
 // Post-multiplies the frame (R column-major in r[0..8], origin in p[0..2]) by one DH row,
 // exploiting the row's structure instead of a general 4x4 product: standard
 // Rz(θ)Tz(b)Tx(a)Rx(α) costs 24 multiplications (a general frame product: 36).
-inline void applyDhRow(DhConvention conv, double ct, double st, double ca, double sa, double a, double b,
-                       double* r, double* p) {
+inline void applyDhRow(DhConvention conv, double ct, double st, double ca, double sa, double a, double b, double* r,
+                       double* p) {
   double* r0 = r;
   double* r1 = r + 3;
   double* r2 = r + 6;
@@ -123,9 +123,7 @@ Pose anyChain(const RobotModel& model, const double* q, Pose* frames) {
 
 }  // namespace
 
-Pose forwardKinematicsUnchecked(const RobotModel& model, const double* q) {
-  return anyChain<false>(model, q, nullptr);
-}
+Pose forwardKinematicsUnchecked(const RobotModel& model, const double* q) { return anyChain<false>(model, q, nullptr); }
 
 Pose forwardKinematics(const RobotModel& model, RobotData& data, const Eigen::VectorXd& q) {
   checkJointVector(model, q, "forwardKinematics");
@@ -143,8 +141,7 @@ Pose forwardKinematicsTool(const RobotModel& model, const Eigen::VectorXd& q) {
 }
 
 const Eigen::Matrix<double, 6, Eigen::Dynamic>& geometricJacobian(const RobotModel& model, RobotData& data,
-                                                                   const Eigen::VectorXd& q,
-                                                                   JacobianPoint point) {
+                                                                  const Eigen::VectorXd& q, JacobianPoint point) {
   const Pose base_T_ee = forwardKinematics(model, data, q);
   const Eigen::Vector3d base_p =
       point == JacobianPoint::kEe ? base_T_ee.translation() : (base_T_ee * model.ee_T_tool).translation();

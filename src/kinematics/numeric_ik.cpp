@@ -6,8 +6,8 @@
 #include <random>
 
 #include "armcal/core/error.hpp"
-#include "armcal/kinematics/forward_kinematics.hpp"
 #include "armcal/core/units.hpp"
+#include "armcal/kinematics/forward_kinematics.hpp"
 
 namespace armcal {
 
@@ -52,9 +52,7 @@ class Solver {
     }
   }
 
-  bool ok(const Errors& e) const {
-    return e.position <= o_.position_tolerance && e.angle <= o_.angle_tolerance;
-  }
+  bool ok(const Errors& e) const { return e.position <= o_.position_tolerance && e.angle <= o_.angle_tolerance; }
 
   /// Whether descend() enforces the joint limits (the options' respect_limits by default).
   bool limits = true;

@@ -4,9 +4,9 @@
 #include <cmath>
 
 #include "armcal/core/error.hpp"
-#include "fast_trig.hpp"
-#include "armcal/kinematics/forward_kinematics.hpp"
 #include "armcal/core/units.hpp"
+#include "armcal/kinematics/forward_kinematics.hpp"
+#include "fast_trig.hpp"
 
 namespace armcal {
 
@@ -42,9 +42,7 @@ double fitAngle(double a, double lo, double hi, double ref) {
 
 bool near(double v, double target) { return std::abs(v - target) < 1e-12; }
 
-Eigen::Matrix3d rotX(double t) {
-  return Eigen::AngleAxisd(t, Eigen::Vector3d::UnitX()).toRotationMatrix();
-}
+Eigen::Matrix3d rotX(double t) { return Eigen::AngleAxisd(t, Eigen::Vector3d::UnitX()).toRotationMatrix(); }
 
 double angleBetween(const Eigen::Vector3d& u, const Eigen::Vector3d& v) {
   return std::atan2(u.cross(v).norm(), u.dot(v));
@@ -141,8 +139,8 @@ ReactorGeometry reactorGeometry(const RobotModel& m) {
 
 // The target in frame 0, for the frame 5' = frame5 · C⁻¹ (whose z is the joint-5 axis).
 struct FrameZeroTarget {
-  Eigen::Vector3d p, a;                                // position and approach of 5'
-  Eigen::Matrix3d R0t = Eigen::Matrix3d::Identity();   // requested rotation of 5' (6-D)
+  Eigen::Vector3d p, a;                                    // position and approach of 5'
+  Eigen::Matrix3d R0t = Eigen::Matrix3d::Identity();       // requested rotation of 5' (6-D)
   Eigen::Matrix3d target_R = Eigen::Matrix3d::Identity();  // requested ee rotation, base frame (6-D)
   bool six_d = false;
 };
@@ -264,7 +262,7 @@ void solveRoot(const RobotModel& m, const ReactorGeometry& g, const FrameZeroTar
   }
   const Eigen::Vector3d o1b = o1 + J[1].b * R01.col(2);
   const Eigen::Vector3d sw = R01 * Eigen::Vector3d(u, v, 0);  // shoulder → wrist
-  Eigen::Vector3d nrm = R01.col(2).cross(sw);                // in-plane normal of that line
+  Eigen::Vector3d nrm = R01.col(2).cross(sw);                 // in-plane normal of that line
   if (nrm.dot(up) < 0) nrm = -nrm;
   const bool line_vertical = std::abs(nrm.dot(up)) <= 1e-12 * nrm.norm();
   for (int ei = 0; ei < n_theta3; ++ei) {
@@ -312,10 +310,9 @@ void solveRoot(const RobotModel& m, const ReactorGeometry& g, const FrameZeroTar
 ReactorIkResult closestRoot(RootSolutions roots[2], int n_theta1) {
   ReactorIkResult res;
   int best = 0;
-  if (n_theta1 == 2 &&
-      (roots[1].position_residual < roots[0].position_residual - 1e-12 ||
-       (std::abs(roots[1].position_residual - roots[0].position_residual) <= 1e-12 &&
-        roots[1].angle_residual < roots[0].angle_residual - 1e-12))) {
+  if (n_theta1 == 2 && (roots[1].position_residual < roots[0].position_residual - 1e-12 ||
+                        (std::abs(roots[1].position_residual - roots[0].position_residual) <= 1e-12 &&
+                         roots[1].angle_residual < roots[0].angle_residual - 1e-12))) {
     best = 1;
   }
   res.reached = roots[best].reached;
@@ -386,8 +383,7 @@ int preferredSolution(const ReactorIkResult& r, const Eigen::VectorXd& q_current
         score += (s.q[j] - c) * (s.q[j] - c);
       }
     }
-    const bool better = best < 0 || (s.within_limits && !best_in) ||
-                        (s.within_limits == best_in && score < best_score);
+    const bool better = best < 0 || (s.within_limits && !best_in) || (s.within_limits == best_in && score < best_score);
     if (better) {
       best = static_cast<int>(i);
       best_in = s.within_limits;

@@ -8,8 +8,8 @@
 #include <sstream>
 
 #include "armcal/core/error.hpp"
-#include "armcal/core/yaml_util.hpp"
 #include "armcal/core/units.hpp"
+#include "armcal/core/yaml_util.hpp"
 #include "armcal/kinematics/forward_kinematics.hpp"
 #include "armcal/kinematics/urdf_robot.hpp"
 
@@ -87,13 +87,12 @@ std::string inUnits(double si, double scale) {
   for (int p = 1; p <= 17; ++p) {
     std::ostringstream s;
     s << std::setprecision(p) << si / scale;
-    const bool exponent = s.str().find('e') != std::string::npos && std::abs(si / scale) >= 1e-4 &&
-                          std::abs(si / scale) < 1e15;
+    const bool exponent =
+        s.str().find('e') != std::string::npos && std::abs(si / scale) >= 1e-4 && std::abs(si / scale) < 1e15;
     if (!exponent && std::stod(s.str()) * scale == si) return s.str();
   }
   return numText(si / scale);
 }
-
 
 void checkJointKeys(const YAML::Node& jn, const std::vector<std::string>& known, const std::string& w) {
   std::string list;
@@ -111,9 +110,12 @@ void checkJointKeys(const YAML::Node& jn, const std::vector<std::string>& known,
 void readJointCommon(const YAML::Node& jn, std::size_t i, const RobotFileUnits& u, const std::string& w, DhJoint& j) {
   j.name = jn["name"] ? yamlString(jn, "name", w) : "q" + std::to_string(i + 1);
   const std::string type = jn["type"] ? yamlString(jn, "type", w) : std::string("revolute");
-  if (type == "revolute") j.type = JointType::kRevolute;
-  else if (type == "prismatic") j.type = JointType::kPrismatic;
-  else throw InputError(w + ": field 'type': expected 'revolute' or 'prismatic', got '" + type + "'");
+  if (type == "revolute")
+    j.type = JointType::kRevolute;
+  else if (type == "prismatic")
+    j.type = JointType::kPrismatic;
+  else
+    throw InputError(w + ": field 'type': expected 'revolute' or 'prismatic', got '" + type + "'");
   const double qs = j.type == JointType::kRevolute ? u.angleScale() : u.lengthScale();
   if (jn["min"]) j.q_min = yamlDouble(jn, "min", w) * qs;
   if (jn["max"]) j.q_max = yamlDouble(jn, "max", w) * qs;
@@ -174,8 +176,8 @@ std::vector<double> RobotModel::dhParameters() const {
 
 void RobotModel::setDhParameters(const std::vector<double>& packed) {
   if (packed.size() != 4 * joints.size()) {
-    throw InputError("setDhParameters: expected " + std::to_string(4 * joints.size()) +
-                     " values (4 per joint), got " + std::to_string(packed.size()));
+    throw InputError("setDhParameters: expected " + std::to_string(4 * joints.size()) + " values (4 per joint), got " +
+                     std::to_string(packed.size()));
   }
   for (std::size_t i = 0; i < joints.size(); ++i) {
     joints[i].theta_offset = packed[4 * i];
@@ -254,9 +256,10 @@ RobotModel ur5e() {
       "Universal Robots UR5e, standard DH published by Universal Robots (Parameters for calculations "
       "of kinematics and dynamics). Joint limits +-360 deg.";
   const double h = kPi / 2, lim = 2 * kPi;
-  m.joints = {presetRow("shoulder_pan_joint", 0.1625, 0.0, h, lim), presetRow("shoulder_lift_joint", 0.0, -0.425, 0.0, lim),
-              presetRow("elbow_joint", 0.0, -0.3922, 0.0, lim),     presetRow("wrist_1_joint", 0.1333, 0.0, h, lim),
-              presetRow("wrist_2_joint", 0.0997, 0.0, -h, lim),     presetRow("wrist_3_joint", 0.0996, 0.0, 0.0, lim)};
+  m.joints = {
+      presetRow("shoulder_pan_joint", 0.1625, 0.0, h, lim), presetRow("shoulder_lift_joint", 0.0, -0.425, 0.0, lim),
+      presetRow("elbow_joint", 0.0, -0.3922, 0.0, lim),     presetRow("wrist_1_joint", 0.1333, 0.0, h, lim),
+      presetRow("wrist_2_joint", 0.0997, 0.0, -h, lim),     presetRow("wrist_3_joint", 0.0996, 0.0, 0.0, lim)};
   return m;
 }
 
@@ -323,18 +326,24 @@ static RobotModel robotModelFromYamlBody(const std::string& text, const std::str
       throw InputError(where + ": field 'format': expected 'armcal.robot_model', got '" + f + "'");
     }
     const int v = yamlInt(root, "format_version", where);
-    if (v > 2) throw InputError(where + ": field 'format_version': version " + std::to_string(v) +
-                                " is newer than this armcal reads (2)");
+    if (v > 2)
+      throw InputError(where + ": field 'format_version': version " + std::to_string(v) +
+                       " is newer than this armcal reads (2)");
   }
   RobotModel m;
   m.name = root["name"] ? yamlString(root, "name", where) : std::string("robot");
   if (root["note"]) m.note = yamlString(root, "note", where);
   if (root["convention"]) {
     const std::string c = yamlString(root, "convention", where);
-    if (c == "standard") m.convention = DhConvention::kStandard;
-    else if (c == "modified") m.convention = DhConvention::kModified;
-    else if (c == "joint_origins") m.convention = DhConvention::kJointOrigins;
-    else throw InputError(where + ": field 'convention': expected 'standard', 'modified' or 'joint_origins', got '" + c + "'");
+    if (c == "standard")
+      m.convention = DhConvention::kStandard;
+    else if (c == "modified")
+      m.convention = DhConvention::kModified;
+    else if (c == "joint_origins")
+      m.convention = DhConvention::kJointOrigins;
+    else
+      throw InputError(where + ": field 'convention': expected 'standard', 'modified' or 'joint_origins', got '" + c +
+                       "'");
   }
   const YAML::Node units = yamlRequire(root, "units", where);
   m.file_units.length = yamlString(units, "length", where + ": units");
@@ -377,8 +386,8 @@ std::string robotModelToYaml(const RobotModel& m) {
   auto len = [&](double v) { return inUnits(v, ls); };
   auto ang = [&](double v) { return inUnits(v, as); };
   std::ostringstream y;
-  y << "# armcal robot model (docs/formats/robot_model.md). Lengths in " << m.file_units.length
-    << ", angles in " << m.file_units.angle << ".\n";
+  y << "# armcal robot model (docs/formats/robot_model.md). Lengths in " << m.file_units.length << ", angles in "
+    << m.file_units.angle << ".\n";
   // DH models stay version 1 (unchanged files); joint-origin models need version 2.
   y << "format: armcal.robot_model\nformat_version: " << (m.isDh() ? 1 : 2) << "\n";
   YAML::Emitter name_e;
@@ -390,7 +399,10 @@ std::string robotModelToYaml(const RobotModel& m) {
     y << "note: " << note_e.c_str() << "\n";
   }
   y << "convention: "
-    << (m.convention == DhConvention::kStandard ? "standard" : m.isDh() ? "modified" : "joint_origins") << "\n";
+    << (m.convention == DhConvention::kStandard ? "standard"
+        : m.isDh()                              ? "modified"
+                                                : "joint_origins")
+    << "\n";
   y << "units: {length: " << m.file_units.length << ", angle: " << m.file_units.angle << "}\n";
   auto transform = [&](const std::string& key, const Pose& T, const std::string& indent) {
     const Eigen::Matrix4d M = T.matrix();
@@ -439,8 +451,8 @@ void saveRobotModel(const std::filesystem::path& path, const RobotModel& model, 
 
 void checkJointVector(const RobotModel& model, const Eigen::VectorXd& q, const std::string& where) {
   if (q.size() != model.dof()) {
-    throw InputError(where + ": expected " + std::to_string(model.dof()) + " joint values for '" +
-                     model.name + "', got " + std::to_string(q.size()));
+    throw InputError(where + ": expected " + std::to_string(model.dof()) + " joint values for '" + model.name +
+                     "', got " + std::to_string(q.size()));
   }
   for (int i = 0; i < q.size(); ++i) {
     if (!std::isfinite(q[i])) {
@@ -466,8 +478,7 @@ std::string describeLimitViolations(const RobotModel& model, const Eigen::Vector
     const double k = rev ? 1.0 / kRadPerDeg : 1.0;
     const std::string unit = rev ? " deg" : " m";
     if (!s.empty()) s += "; ";
-    s += j.name + " = " + fmt(q[i] * k) + unit + " outside [" + fmt(j.q_min * k) + ", " + fmt(j.q_max * k) +
-         "]" + unit;
+    s += j.name + " = " + fmt(q[i] * k) + unit + " outside [" + fmt(j.q_min * k) + ", " + fmt(j.q_max * k) + "]" + unit;
   }
   return s;
 }

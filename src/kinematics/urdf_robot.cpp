@@ -74,8 +74,10 @@ void checkJointElement(const TiXmlElement* j, const std::string& where, const st
   const std::string w = at(where, j) + ": joint '" + name + "'";
   static const std::set<std::string> kTypes = {"revolute", "continuous", "prismatic", "fixed", "floating", "planar"};
   if (!kTypes.count(type)) {
-    throw InputError(w + ": attribute 'type': expected revolute, continuous, prismatic, fixed, floating or planar, "
-                         "got '" + type + "'");
+    throw InputError(w +
+                     ": attribute 'type': expected revolute, continuous, prismatic, fixed, floating or planar, "
+                     "got '" +
+                     type + "'");
   }
   for (const char* role : {"parent", "child"}) {
     const TiXmlElement* e = j->FirstChildElement(role);
@@ -96,8 +98,8 @@ void checkJointElement(const TiXmlElement* j, const std::string& where, const st
     // would be a joint that cannot move).
     for (const char* attr : {"lower", "upper", "effort", "velocity"}) {
       if (!finiteNumber(l->Attribute(attr))) {
-        throw InputError(at(where, l) + ": joint '" + name + "': <limit>: attribute '" + attr +
-                         "': expected a number" + (l->Attribute(attr) ? std::string(", got '") + l->Attribute(attr) + "'" : ""));
+        throw InputError(at(where, l) + ": joint '" + name + "': <limit>: attribute '" + attr + "': expected a number" +
+                         (l->Attribute(attr) ? std::string(", got '") + l->Attribute(attr) + "'" : ""));
       }
     }
   }
@@ -108,7 +110,8 @@ UrdfIndex indexUrdf(const std::string& xml, const std::string& where) {
   doc.Parse(xml.c_str());
   if (doc.Error()) {
     throw InputError(where + ": malformed XML at line " + std::to_string(doc.ErrorRow()) + ", column " +
-                     std::to_string(doc.ErrorCol()) + " (expected a URDF: <robot name=\"...\"> with <link> and <joint> elements)");
+                     std::to_string(doc.ErrorCol()) +
+                     " (expected a URDF: <robot name=\"...\"> with <link> and <joint> elements)");
   }
   const TiXmlElement* robot = doc.RootElement();
   if (!robot || std::string(robot->Value()) != "robot") {
@@ -153,7 +156,8 @@ UrdfIndex indexUrdf(const std::string& xml, const std::string& where) {
   if (idx.links.empty()) throw InputError(where + ": the URDF has no <link>");
   if (n_roots != 1) {
     throw InputError(where + ": a URDF is one tree with one root link; " +
-                     (n_roots == 0 ? std::string("the joints form a loop") : "found " + std::to_string(n_roots) + " roots: " + roots));
+                     (n_roots == 0 ? std::string("the joints form a loop")
+                                   : "found " + std::to_string(n_roots) + " roots: " + roots));
   }
   return idx;
 }
@@ -187,7 +191,8 @@ urdf::ModelInterfaceSharedPtr parseQuietly(const std::string& xml) {
 
 Pose toPose(const urdf::Pose& p) {
   Pose T = Pose::Identity();
-  T.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).normalized().toRotationMatrix();
+  T.linear() =
+      Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).normalized().toRotationMatrix();
   T.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
   return T;
 }
@@ -262,8 +267,8 @@ RobotModel chainModel(const urdf::ModelInterface& model, const UrdfIndex& idx, c
   Pose carry = Pose::Identity();  // fixed joints waiting to be folded into the next origin
   for (const urdf::JointConstSharedPtr& uj : chainJoints(model, base, tip, where)) {
     const auto it = idx.joints.find(uj->name);
-    const std::string w = where + ": line " + std::to_string(it == idx.joints.end() ? 0 : it->second.line) +
-                          ": joint '" + uj->name + "'";
+    const std::string w =
+        where + ": line " + std::to_string(it == idx.joints.end() ? 0 : it->second.line) + ": joint '" + uj->name + "'";
     if (uj->type == urdf::Joint::FLOATING || uj->type == urdf::Joint::PLANAR) {
       throw InputError(w + ": a " + (uj->type == urdf::Joint::FLOATING ? "floating" : "planar") +
                        " joint is on the chain " + base + " -> " + tip +
@@ -302,11 +307,20 @@ std::string xmlEscape(const std::string& text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -352,9 +366,10 @@ RobotModel robotModelFromUrdf(const std::string& xml, const std::string& where, 
   const UrdfIndex idx = indexUrdf(xml, where);
   const urdf::ModelInterfaceSharedPtr model = parseQuietly(xml);
   if (!model) {
-    throw InputError(where + ": not a valid URDF (the URDF parser refused it; check the <robot name>, every "
-                             "<link>/<joint> name, <origin>/<axis>/<limit> values and <mimic>/<calibration> "
-                             "elements against the URDF specification)");
+    throw InputError(where +
+                     ": not a valid URDF (the URDF parser refused it; check the <robot name>, every "
+                     "<link>/<joint> name, <origin>/<axis>/<limit> values and <mimic>/<calibration> "
+                     "elements against the URDF specification)");
   }
   const std::string b = base.empty() ? model->getRoot()->name : base;
   const std::string t = tip.empty() ? defaultTip(*model, where) : tip;

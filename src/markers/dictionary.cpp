@@ -92,11 +92,12 @@ cv::Ptr<cv::aruco::Dictionary> readCustomDictionary(const std::filesystem::path&
   for (int i = 0; i < nmarkers; ++i) {
     const std::string key = "marker_" + std::to_string(i);
     const cv::FileNode n = root[key];
-    if (n.empty()) throw InputError(where + ": missing field '" + key + "' (nmarkers is " + std::to_string(nmarkers) + ")");
-    if (!n.isString()) throw InputError(where + ": field '" + key + "': expected a string of " + std::to_string(nbits) + " bits");
+    if (n.empty())
+      throw InputError(where + ": missing field '" + key + "' (nmarkers is " + std::to_string(nmarkers) + ")");
+    if (!n.isString())
+      throw InputError(where + ": field '" + key + "': expected a string of " + std::to_string(nbits) + " bits");
     const std::string bits_text = static_cast<std::string>(n);
-    if (static_cast<int>(bits_text.size()) != nbits ||
-        bits_text.find_first_not_of("01") != std::string::npos) {
+    if (static_cast<int>(bits_text.size()) != nbits || bits_text.find_first_not_of("01") != std::string::npos) {
       throw InputError(where + ": field '" + key + "': expected " + std::to_string(nbits) +
                        " characters '0'/'1', got '" + bits_text + "'");
     }

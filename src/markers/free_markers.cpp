@@ -24,7 +24,8 @@ bool MarkerSizes::IsValid(std::string* error) const {
   }
   for (const auto& [id, s] : per_id) {
     if (id < 0 || bad(s)) {
-      if (error) *error = "id " + std::to_string(id) + ": expected an id >= 0 and a side in (0, 10] m, got " + std::to_string(s);
+      if (error)
+        *error = "id " + std::to_string(id) + ": expected an id >= 0 and a side in (0, 10] m, got " + std::to_string(s);
       return false;
     }
   }
@@ -98,7 +99,8 @@ nlohmann::json freeMarkerDetectionsJson(const FreeMarkerDetections& d) {
     markers.push_back(mj);
   }
   nlohmann::json rejected = nlohmann::json::array();
-  for (const auto& x : d.rejected) rejected.push_back({{"id", x.id}, {"corners_px", corners(x.corners_px)}, {"reason", x.reason}});
+  for (const auto& x : d.rejected)
+    rejected.push_back({{"id", x.id}, {"corners_px", corners(x.corners_px)}, {"reason", x.reason}});
   return {{"markers", markers}, {"dropped_detections", rejected}, {"candidate_downscale", d.downscale}};
 }
 

@@ -10,9 +10,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <numeric>
-#include <filesystem>
 #include <sstream>
 
 #include "armcal/camera/pixel_residual.hpp"
@@ -73,20 +73,21 @@ struct Obs {
 struct MarkerInfo {
   int id = 0;
   double side = 0;
-  int body = -1;                         // index into bodies
+  int body = -1;  // index into bodies
   Pose body_T_marker = Pose::Identity();
-  std::vector<int> obs;                  // indices into observations
+  std::vector<int> obs;  // indices into observations
 };
 
 struct Body {
-  std::string sheet;                     // rigid sheet name, empty for a free marker
+  std::string sheet;  // rigid sheet name, empty for a free marker
   std::vector<int> markers;
   bool placed = false;
   Params params{};
 };
 
 int findRoot(std::vector<int>& parent, int i) {
-  while (parent[static_cast<std::size_t>(i)] != i) i = parent[static_cast<std::size_t>(i)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(i)])];
+  while (parent[static_cast<std::size_t>(i)] != i)
+    i = parent[static_cast<std::size_t>(i)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(i)])];
   return i;
 }
 
@@ -145,8 +146,9 @@ MapBuildResult buildMarkerMap(const std::vector<MapBuildView>& views, const Came
       obs.push_back({static_cast<int>(v), it->second, &d});
     }
   }
-  if (markers.empty()) throw NotFoundError("map build: no marker of known side was found in any of the " +
-                                           std::to_string(views.size()) + " images");
+  if (markers.empty())
+    throw NotFoundError("map build: no marker of known side was found in any of the " + std::to_string(views.size()) +
+                        " images");
 
   // Bodies: one per free marker, one per rigid sheet of the layout.
   std::vector<Body> bodies;
@@ -192,12 +194,14 @@ MapBuildResult buildMarkerMap(const std::vector<MapBuildView>& views, const Came
   if (o.reference_id >= 0) {
     const auto it = index_of.find(o.reference_id);
     if (it == index_of.end()) {
-      throw InputError("map build: the reference marker " + std::to_string(o.reference_id) + " is not seen in any image");
+      throw InputError("map build: the reference marker " + std::to_string(o.reference_id) +
+                       " is not seen in any image");
     }
     ref = it->second;
   } else {
     for (std::size_t k = 0; k < markers.size(); ++k)
-      if (ref < 0 || markers[k].obs.size() > markers[static_cast<std::size_t>(ref)].obs.size()) ref = static_cast<int>(k);
+      if (ref < 0 || markers[k].obs.size() > markers[static_cast<std::size_t>(ref)].obs.size())
+        ref = static_cast<int>(k);
   }
   out.reference_id = markers[static_cast<std::size_t>(ref)].id;
   std::vector<int> parent(markers.size());
@@ -207,7 +211,10 @@ MapBuildResult buildMarkerMap(const std::vector<MapBuildView>& views, const Came
     std::vector<int> first_in_view(views.size(), -1);
     for (const Obs& ob : obs) {
       int& f = first_in_view[static_cast<std::size_t>(ob.view)];
-      if (f < 0) f = ob.marker; else unite(f, ob.marker);
+      if (f < 0)
+        f = ob.marker;
+      else
+        unite(f, ob.marker);
     }
     for (const Body& b : bodies)
       for (int k : b.markers) unite(b.markers.front(), k);
@@ -239,7 +246,8 @@ MapBuildResult buildMarkerMap(const std::vector<MapBuildView>& views, const Came
   // The gauge is the reference marker's frame: its body pose is held at map_T_body = body_T_marker⁻¹.
   const int ref_body = markers[static_cast<std::size_t>(ref)].body;
   std::vector<std::vector<int>> view_obs(views.size());
-  for (std::size_t i = 0; i < obs.size(); ++i) view_obs[static_cast<std::size_t>(obs[i].view)].push_back(static_cast<int>(i));
+  for (std::size_t i = 0; i < obs.size(); ++i)
+    view_obs[static_cast<std::size_t>(obs[i].view)].push_back(static_cast<int>(i));
 
   for (int round = 0; round < 10000; ++round) {
     bool changed = false;
@@ -290,13 +298,15 @@ MapBuildResult buildMarkerMap(const std::vector<MapBuildView>& views, const Came
       const MarkerInfo& m = markers[k];
       std::vector<const Obs*> seen;
       for (int oi : m.obs)
-        if (view_posed[static_cast<std::size_t>(obs[static_cast<std::size_t>(oi)].view)]) seen.push_back(&obs[static_cast<std::size_t>(oi)]);
+        if (view_posed[static_cast<std::size_t>(obs[static_cast<std::size_t>(oi)].view)])
+          seen.push_back(&obs[static_cast<std::size_t>(oi)]);
       if (seen.empty()) continue;
       double best = std::numeric_limits<double>::infinity();
       Pose best_pose = Pose::Identity();
       for (const Obs* a : seen) {
         for (int c = 0; c < 2; ++c) {
-          const Pose cand = cam_T_map[static_cast<std::size_t>(a->view)].inverse() * a->det->pose.cam_T_marker[static_cast<std::size_t>(c)];
+          const Pose cand = cam_T_map[static_cast<std::size_t>(a->view)].inverse() *
+                            a->det->pose.cam_T_marker[static_cast<std::size_t>(c)];
           double score = 0;
           for (const Obs* b : seen) {
             const double e = obsRms(cam, cam_T_map[static_cast<std::size_t>(b->view)] * cand, m, *b->det);
@@ -325,7 +335,8 @@ MapBuildResult buildMarkerMap(const std::vector<MapBuildView>& views, const Came
   const auto t1 = Clock::now();
   std::vector<Params> view_params(views.size());
   for (std::size_t v = 0; v < views.size(); ++v) view_params[v] = toParams(cam_T_map[v]);
-  for (Obs& ob : obs) ob.used = view_posed[static_cast<std::size_t>(ob.view)] && placed[static_cast<std::size_t>(ob.marker)];
+  for (Obs& ob : obs)
+    ob.used = view_posed[static_cast<std::size_t>(ob.view)] && placed[static_cast<std::size_t>(ob.marker)];
   auto cornerBodyP = [&](const MarkerInfo& m, int k) {
     return Eigen::Vector3d(m.body_T_marker * markerCornersInMarker(m.side)[static_cast<std::size_t>(k)]);
   };
@@ -339,8 +350,9 @@ MapBuildResult buildMarkerMap(const std::vector<MapBuildView>& views, const Came
       double* vp = view_params[static_cast<std::size_t>(ob.view)].data();
       double* bp = bodies[static_cast<std::size_t>(m.body)].params.data();
       for (int k = 0; k < 4; ++k) {
-        problem.AddResidualBlock(BuildCornerCost::Create(ob.det->corners_px[static_cast<std::size_t>(k)], cornerBodyP(m, k), cam),
-                                 new ceres::HuberLoss(o.huber_px), vp, bp);
+        problem.AddResidualBlock(
+            BuildCornerCost::Create(ob.det->corners_px[static_cast<std::size_t>(k)], cornerBodyP(m, k), cam),
+            new ceres::HuberLoss(o.huber_px), vp, bp);
       }
       ordering->AddElementToGroup(vp, 0);
       ordering->AddElementToGroup(bp, 1);
@@ -359,7 +371,8 @@ MapBuildResult buildMarkerMap(const std::vector<MapBuildView>& views, const Came
     ceres::Solver::Summary summary;
     ceres::Solve(so, &problem, &summary);
     out.iterations += static_cast<int>(summary.iterations.size());
-    if (!summary.IsSolutionUsable()) throw NotConvergedError("map build: the bundle adjustment failed: " + summary.message);
+    if (!summary.IsSolutionUsable())
+      throw NotConvergedError("map build: the bundle adjustment failed: " + summary.message);
     // Outliers: a marker in an image whose corner RMS exceeds outlier_px.
     bool dropped = false;
     for (Obs& ob : obs) {
@@ -401,7 +414,8 @@ MapBuildResult buildMarkerMap(const std::vector<MapBuildView>& views, const Came
     ++m_views[static_cast<std::size_t>(ob.marker)];
     ++v_markers[v];
     for (int k = 0; k < 4; ++k) {
-      std::unique_ptr<ceres::CostFunction> f(BuildCornerCost::Create(ob.det->corners_px[static_cast<std::size_t>(k)], cornerBodyP(m, k), cam));
+      std::unique_ptr<ceres::CostFunction> f(
+          BuildCornerCost::Create(ob.det->corners_px[static_cast<std::size_t>(k)], cornerBodyP(m, k), cam));
       double r[2], jv[12], jb[12];
       double* jacs[2] = {jv, jb};
       const double* params[2] = {view_params[v].data(), bodies[static_cast<std::size_t>(m.body)].params.data()};
@@ -440,7 +454,8 @@ MapBuildResult buildMarkerMap(const std::vector<MapBuildView>& views, const Came
   out.map.name = name;
   out.map.dictionary_name = dictionary_name;
   out.map.dictionary = loadDictionary(dictionary_name);
-  if (!predefinedDictionary(dictionary_name)) out.map.dictionary_file = std::filesystem::absolute(dictionary_name).lexically_normal();
+  if (!predefinedDictionary(dictionary_name))
+    out.map.dictionary_file = std::filesystem::absolute(dictionary_name).lexically_normal();
   std::map<int, int> body_sheet;  // body -> sheet index in out.map
   std::vector<std::size_t> order(markers.size());
   std::iota(order.begin(), order.end(), 0);
@@ -481,12 +496,15 @@ MapBuildResult buildMarkerMap(const std::vector<MapBuildView>& views, const Came
       out.single_view_ids.push_back(m.id);
       std::string where;
       for (int oi : m.obs)
-        if (obs[static_cast<std::size_t>(oi)].used) where = views[static_cast<std::size_t>(obs[static_cast<std::size_t>(oi)].view)].image;
+        if (obs[static_cast<std::size_t>(oi)].used)
+          where = views[static_cast<std::size_t>(obs[static_cast<std::size_t>(oi)].view)].image;
       out.warnings.push_back("marker " + std::to_string(m.id) + " is seen in only one image (" + where +
                              "): its pose rests on that image alone; take more images that show it with other markers");
     }
     int dropped = 0;
-    for (int oi : m.obs) dropped += view_posed[static_cast<std::size_t>(obs[static_cast<std::size_t>(oi)].view)] && !obs[static_cast<std::size_t>(oi)].used;
+    for (int oi : m.obs)
+      dropped += view_posed[static_cast<std::size_t>(obs[static_cast<std::size_t>(oi)].view)] &&
+                 !obs[static_cast<std::size_t>(oi)].used;
     if (dropped > 0 && dropped * 2 >= static_cast<int>(m.obs.size())) {
       std::ostringstream w;
       w << "marker " << m.id << " disagrees with the others in " << dropped << " of " << m.obs.size()
@@ -517,7 +535,8 @@ MapBuildResult buildMarkerMap(const std::vector<MapBuildView>& views, const Came
     out.markers.push_back(bm);
   }
   for (const int id : out.disconnected_ids) {
-    out.warnings.push_back("marker " + std::to_string(id) + " is never seen together with the markers connected to marker " +
+    out.warnings.push_back("marker " + std::to_string(id) +
+                           " is never seen together with the markers connected to marker " +
                            std::to_string(out.reference_id) + " (directly or through others): left out of the map");
   }
   for (std::size_t v = 0; v < views.size(); ++v) {

@@ -35,8 +35,7 @@ struct CornerReprojectionCost {
 
   static ceres::CostFunction* Create(const Eigen::Vector2d& q_px, const Eigen::Vector3d& map_p,
                                      const CameraModel& cam) {
-    return new ceres::AutoDiffCostFunction<CornerReprojectionCost, 2, 6>(
-        new CornerReprojectionCost(q_px, map_p, cam));
+    return new ceres::AutoDiffCostFunction<CornerReprojectionCost, 2, 6>(new CornerReprojectionCost(q_px, map_p, cam));
   }
 
   Eigen::Vector2d q_px_;
@@ -65,8 +64,8 @@ struct Refinement {
   Eigen::VectorXd residuals;
 };
 
-Refinement refinePose(const std::vector<const MarkerDetection*>& used, const MarkerMap& map,
-                      const CameraModel& cam, const Pose& start, const MapPoseOptions& o, bool want_jacobian) {
+Refinement refinePose(const std::vector<const MarkerDetection*>& used, const MarkerMap& map, const CameraModel& cam,
+                      const Pose& start, const MapPoseOptions& o, bool want_jacobian) {
   Refinement r;
   r.params = toParams(start);
   ceres::Problem::Options po;
@@ -92,9 +91,8 @@ Refinement refinePose(const std::vector<const MarkerDetection*>& used, const Mar
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
   r.iterations = static_cast<int>(summary.iterations.size());
-  r.ok = summary.IsSolutionUsable() && std::all_of(r.params.begin(), r.params.end(), [](double v) {
-           return std::isfinite(v);
-         });
+  r.ok = summary.IsSolutionUsable() &&
+         std::all_of(r.params.begin(), r.params.end(), [](double v) { return std::isfinite(v); });
   if (r.ok && want_jacobian) {
     // Unweighted Jacobian and residuals for the covariance (the Huber loss is quadratic for inliers).
     const int n = static_cast<int>(used.size()) * 4;
@@ -168,14 +166,13 @@ bool MapPoseOptions::IsValid(std::string* error) const {
   return true;
 }
 
-MapPose estimateMapPose(const std::vector<MarkerDetection>& markers, const MarkerMap& map,
-                        const CameraModel& cam, const MapPoseOptions& o) {
+MapPose estimateMapPose(const std::vector<MarkerDetection>& markers, const MarkerMap& map, const CameraModel& cam,
+                        const MapPoseOptions& o) {
   std::string why;
   if (!o.IsValid(&why)) throw InputError("map pose options: " + why);
   if (markers.empty()) throw NotFoundError("no marker of map '" + map.name + "' to estimate its pose from");
   for (const auto& d : markers) {
-    if (d.map_index < 0 || d.map_index >= static_cast<int>(map.markers.size()) ||
-        map.markers[d.map_index].id != d.id) {
+    if (d.map_index < 0 || d.map_index >= static_cast<int>(map.markers.size()) || map.markers[d.map_index].id != d.id) {
       std::ostringstream m;
       m << "estimateMapPose: detection of id " << d.id << " does not belong to map '" << map.name << "'";
       throw InputError(m.str());
@@ -235,7 +232,8 @@ MapPose estimateMapPose(const std::vector<MarkerDetection>& markers, const Marke
     m.precision(3);
     m << "map '" << map.name << "': none of the " << markers.size()
       << " detected markers is consistent with one map pose (best single-marker pose: corner RMS above "
-      << o.outlier_threshold_px * 4 << " px for every marker); check the camera's lens model, the marker size and the map";
+      << o.outlier_threshold_px * 4
+      << " px for every marker); check the camera's lens model, the marker size and the map";
     throw NotFoundError(m.str());
   }
   MapPose out;
@@ -252,9 +250,8 @@ MapPose estimateMapPose(const std::vector<MarkerDetection>& markers, const Marke
     double m2 = 0;
     for (int k = 0; k < 4; ++k) {
       const Eigen::Vector3d cam_p = cam_T_map * obj[k];
-      const Eigen::Vector2d r =
-          cam_p.z() > 0 ? Eigen::Vector2d(d.corners_px[k] - cam.project(cam_p))
-                        : Eigen::Vector2d(std::numeric_limits<double>::infinity(), 0);
+      const Eigen::Vector2d r = cam_p.z() > 0 ? Eigen::Vector2d(d.corners_px[k] - cam.project(cam_p))
+                                              : Eigen::Vector2d(std::numeric_limits<double>::infinity(), 0);
       out.residuals.push_back({d.id, k, r, inlier[i] != 0});
       m2 += r.squaredNorm();
       if (inlier[i]) {
@@ -269,8 +266,8 @@ MapPose estimateMapPose(const std::vector<MarkerDetection>& markers, const Marke
     } else {
       std::ostringstream m;
       m.precision(3);
-      m << "marker " << d.id << ": corner RMS " << rms << " px under the map pose exceeds "
-        << o.outlier_threshold_px << " px (mis-detected, or not where the map says)";
+      m << "marker " << d.id << ": corner RMS " << rms << " px under the map pose exceeds " << o.outlier_threshold_px
+        << " px (mis-detected, or not where the map says)";
       out.rejected.push_back({d.id, rms, m.str()});
     }
   }
@@ -291,8 +288,8 @@ MapPose estimateMapPose(const std::vector<MarkerDetection>& markers, const Marke
         const double h = 1e-7;
         a[j] += h;
         b[j] -= h;
-        G.col(j) = (fromParams(a.data()).inverse().translation() - fromParams(b.data()).inverse().translation()) /
-                   (2 * h);
+        G.col(j) =
+            (fromParams(a.data()).inverse().translation() - fromParams(b.data()).inverse().translation()) / (2 * h);
       }
       out.map_p_cam_covariance = G * out.covariance * G.transpose();
     }

@@ -24,15 +24,15 @@ namespace {
 
 constexpr double kMetrePerInch = 0.0254;
 constexpr double kPtPerMetre = 72.0 / kMetrePerInch;
-constexpr double kInset = 0.005;      // printers cannot print this close to the edge
-constexpr double kQuiet = 0.002;      // white zone kept around every marker
-constexpr double kGap = 0.0005;       // between two decorations
-constexpr double kFont = 0.002;       // text height (em size), metres
+constexpr double kInset = 0.005;  // printers cannot print this close to the edge
+constexpr double kQuiet = 0.002;  // white zone kept around every marker
+constexpr double kGap = 0.0005;   // between two decorations
+constexpr double kFont = 0.002;   // text height (em size), metres
 constexpr double kRulerFont = 0.0016;
 constexpr double kLineWidth = 0.00012;
 constexpr double kTickCm = 0.0025, kTick5 = 0.00175, kTickMm = 0.001;
 constexpr double kScaleBar = 0.05;
-constexpr double kStep = 0.00025;     // layout search step
+constexpr double kStep = 0.00025;  // layout search step
 
 struct Box {
   Eigen::Vector2d lo, hi;
@@ -59,7 +59,10 @@ struct TextMeasure {
   cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_A8, 1, 1);
   cairo_t* cr = cairo_create(surface);
   TextMeasure() { setFont(cr); }
-  ~TextMeasure() { cairo_destroy(cr); cairo_surface_destroy(surface); }
+  ~TextMeasure() {
+    cairo_destroy(cr);
+    cairo_surface_destroy(surface);
+  }
   /// Width and height of the ink of `text` at font size `size` (metres), and the bearings.
   cairo_text_extents_t extents(const std::string& text, double size) const {
     cairo_set_font_size(cr, size);
@@ -99,7 +102,10 @@ struct Planner {
         const Eigen::Vector2d t(x, y);
         const double d = (t - preferred).squaredNorm();
         if (d >= best) continue;
-        if (clear(shape.shifted(t), outside_only)) { best = d; at = t; }
+        if (clear(shape.shifted(t), outside_only)) {
+          best = d;
+          at = t;
+        }
       }
     }
     return std::isfinite(best);
@@ -124,7 +130,10 @@ std::string uniqueLengths(const std::vector<double>& values) {
   for (double v : values) {
     const long key = std::lround(v * 1e5);
     if (!seen.insert(key).second) continue;
-    if (seen.size() > 3) { out += ", ..."; break; }
+    if (seen.size() > 3) {
+      out += ", ...";
+      break;
+    }
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.2f", v * 1000);
     out += (out.empty() ? "" : ", ") + std::string(buf);
@@ -155,7 +164,10 @@ std::array<Eigen::Vector2d, 4> pageCorners(const MarkerMap& map, std::size_t i, 
 
 Box pageBox(const MarkerMap& map, std::size_t i, const Eigen::Vector2d& origin) {
   Box b{Eigen::Vector2d::Constant(1e9), Eigen::Vector2d::Constant(-1e9)};
-  for (const auto& p : pageCorners(map, i, origin)) { b.lo = b.lo.cwiseMin(p); b.hi = b.hi.cwiseMax(p); }
+  for (const auto& p : pageCorners(map, i, origin)) {
+    b.lo = b.lo.cwiseMin(p);
+    b.hi = b.hi.cwiseMax(p);
+  }
   return b;
 }
 
@@ -168,11 +180,19 @@ PaperChoice choosePaper(const std::string& paper, double map_w, double map_h) {
   const std::string p = lower(paper);
   double pw = 0, ph = 0;
   std::string base;
-  if (p.rfind("a4", 0) == 0) { pw = 0.210; ph = 0.297; base = "A4"; }
-  else if (p.rfind("letter", 0) == 0) { pw = 0.2159; ph = 0.2794; base = "Letter"; }
+  if (p.rfind("a4", 0) == 0) {
+    pw = 0.210;
+    ph = 0.297;
+    base = "A4";
+  } else if (p.rfind("letter", 0) == 0) {
+    pw = 0.2159;
+    ph = 0.2794;
+    base = "Letter";
+  }
   const std::string suffix = base.empty() ? "" : p.substr(base.size());
   if (base.empty() || (suffix != "" && suffix != "-portrait" && suffix != "-landscape")) {
-    throw InputError("paper '" + paper + "': expected a4, a4-portrait, a4-landscape, letter, letter-portrait, letter-landscape or fit");
+    throw InputError("paper '" + paper +
+                     "': expected a4, a4-portrait, a4-landscape, letter, letter-portrait, letter-landscape or fit");
   }
   const double portrait = std::min(pw - map_w, ph - map_h) / 2;
   const double landscape = std::min(ph - map_w, pw - map_h) / 2;
@@ -182,7 +202,8 @@ PaperChoice choosePaper(const std::string& paper, double map_w, double map_h) {
   if (margin < 0) {
     char buf[160];
     std::snprintf(buf, sizeof buf, "the map (%.1f x %.1f mm) does not fit on %s %s (%.1f x %.1f mm)", map_w * 1000,
-                  map_h * 1000, base.c_str(), land ? "landscape" : "portrait", (land ? ph : pw) * 1000, (land ? pw : ph) * 1000);
+                  map_h * 1000, base.c_str(), land ? "landscape" : "portrait", (land ? ph : pw) * 1000,
+                  (land ? pw : ph) * 1000);
     throw InputError(std::string(buf) + "; use --paper fit" + (suffix.empty() ? "" : " or the other orientation"));
   }
   return land ? PaperChoice{ph, pw, base + " landscape"} : PaperChoice{pw, ph, base + " portrait"};
@@ -207,7 +228,10 @@ void drawMarker(cairo_t* cr, const MarkerMap& map, std::size_t i, const Eigen::V
   // cells share exact edges and no anti-aliasing seam can appear between them.
   for (int r = 0; r < cells; ++r) {
     for (int c = 0; c < cells;) {
-      if (!black(r, c)) { ++c; continue; }
+      if (!black(r, c)) {
+        ++c;
+        continue;
+      }
       int end = c;
       while (end < cells && black(r, end)) ++end;
       cairo_rectangle(cr, -h + c * cell, -h + r * cell, (end - c) * cell, cell);
@@ -237,7 +261,8 @@ void drawRuler(cairo_t* cr, bool horizontal, const RulerSpec& r, const TextMeasu
   cairo_set_line_width(cr, kLineWidth);
   cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
   const auto pt = [&](double along, double across) {
-    return horizontal ? Eigen::Vector2d(r.start + along, r.base + across) : Eigen::Vector2d(r.base + across, r.start + along);
+    return horizontal ? Eigen::Vector2d(r.start + along, r.base + across)
+                      : Eigen::Vector2d(r.base + across, r.start + along);
   };
   const int n = static_cast<int>(std::floor(r.length * 1000 + 1e-6));
   Eigen::Vector2d a = pt(0, 0), b = pt(n * 0.001, 0);
@@ -270,8 +295,10 @@ void drawScaleBar(cairo_t* cr, const PrintItem& item) {
   const double x0 = item.min.x(), y0 = item.min.y() + (kFont - bar_h) / 2;
   for (int k = 0; k < 5; ++k) {
     cairo_rectangle(cr, x0 + k * length / 5, y0, length / 5, bar_h);
-    if (k % 2 == 0) cairo_fill(cr);
-    else cairo_new_path(cr);
+    if (k % 2 == 0)
+      cairo_fill(cr);
+    else
+      cairo_new_path(cr);
   }
   cairo_set_line_width(cr, kLineWidth);
   cairo_rectangle(cr, x0 + kLineWidth / 2, y0 + kLineWidth / 2, length - kLineWidth, bar_h - kLineWidth);
@@ -318,14 +345,18 @@ Layout computeLayout(const MarkerMap& map, const PrintOptions& options) {
     top = (p.h - map_h) / 2;
   }
   out.map_origin = Eigen::Vector2d(left - ext.min().x(), top + ext.max().y());
-  out.min_margin = std::min(std::min(left, top), std::min(out.page_width - left - map_w, out.page_height - top - map_h));
+  out.min_margin =
+      std::min(std::min(left, top), std::min(out.page_width - left - map_w, out.page_height - top - map_h));
   if (out.min_margin < kInset) {
-    out.warnings.push_back("markers come within " + mm(out.min_margin, 1) + " of the sheet edge; many printers cannot print closer than 5 mm (try --paper fit or the other orientation)");
+    out.warnings.push_back(
+        "markers come within " + mm(out.min_margin, 1) +
+        " of the sheet edge; many printers cannot print closer than 5 mm (try --paper fit or the other orientation)");
   }
   if (!options.decorations) return L;
 
   Planner planner{out.page_width, out.page_height, {}, {}};
-  for (std::size_t i = 0; i < map.markers.size(); ++i) planner.obstacles.push_back(pageBox(map, i, out.map_origin).grown(kQuiet));
+  for (std::size_t i = 0; i < map.markers.size(); ++i)
+    planner.obstacles.push_back(pageBox(map, i, out.map_origin).grown(kQuiet));
   const TextMeasure tm;
   const double map_l = left, map_t = top;
   const auto addItem = [&](PrintItem item) {
@@ -343,7 +374,10 @@ Layout computeLayout(const MarkerMap& map, const PrintOptions& options) {
     // Search only vertical offsets: the ruler stays aligned with the map's left edge.
     double best = std::numeric_limits<double>::infinity();
     for (double y = 0; y <= out.page_height; y += kStep) {
-      if (std::abs(y - preferred) < best && planner.free(shape.shifted({map_l, y}))) { best = std::abs(y - preferred); at = {map_l, y}; }
+      if (std::abs(y - preferred) < best && planner.free(shape.shifted({map_l, y}))) {
+        best = std::abs(y - preferred);
+        at = {map_l, y};
+      }
     }
     if (std::isfinite(best)) {
       L.have_h = true;
@@ -362,7 +396,10 @@ Layout computeLayout(const MarkerMap& map, const PrintOptions& options) {
     double best = std::numeric_limits<double>::infinity();
     Eigen::Vector2d at = Eigen::Vector2d::Zero();
     for (double x = 0; x <= out.page_width; x += kStep) {
-      if (std::abs(x - preferred) < best && planner.free(shape.shifted({x, map_t}))) { best = std::abs(x - preferred); at = {x, map_t}; }
+      if (std::abs(x - preferred) < best && planner.free(shape.shifted({x, map_t}))) {
+        best = std::abs(x - preferred);
+        at = {x, map_t};
+      }
     }
     if (std::isfinite(best)) {
       L.have_v = true;
@@ -380,11 +417,12 @@ Layout computeLayout(const MarkerMap& map, const PrintOptions& options) {
   for (const auto& n : markerNeighbours(map)) (n.horizontal ? hpitch : vpitch).push_back(n.distance);
   std::string pitch_text;
   if (!hpitch.empty()) pitch_text = "horizontal " + uniqueLengths(hpitch);
-  if (!vpitch.empty()) pitch_text += (pitch_text.empty() ? "" : ", ") + std::string("vertical ") + uniqueLengths(vpitch);
+  if (!vpitch.empty())
+    pitch_text += (pitch_text.empty() ? "" : ", ") + std::string("vertical ") + uniqueLengths(vpitch);
   std::vector<std::pair<std::string, std::string>> lines = {
       {"text", "armcal marker map " + map.name + " - " +
-                   (map.dictionary_file.empty() ? map.dictionary_name : map.dictionary_file.filename().string()) + ", " +
-                   idList(map)},
+                   (map.dictionary_file.empty() ? map.dictionary_name : map.dictionary_file.filename().string()) +
+                   ", " + idList(map)},
       {"text", "PRINT AT 100 % (\"actual size\", no fit-to-page)."},
       {"text", "Check with a vernier: marker side " + uniqueLengths(sides) + (pitch_text.empty() ? "" : ",")},
   };
@@ -465,9 +503,13 @@ Layout computeLayout(const MarkerMap& map, const PrintOptions& options) {
         Eigen::Vector2d at = below;
         bool ok = !first && planner.clear(shape.shifted(at), outside_only);
         if (!ok) {
-          const Eigen::Vector2d preferred = first ? column_top : Eigen::Vector2d(column_top.x() + column_w + 0.003, column_top.y());
+          const Eigen::Vector2d preferred =
+              first ? column_top : Eigen::Vector2d(column_top.x() + column_w + 0.003, column_top.y());
           ok = planner.place(shape, preferred, at, outside_only);
-          if (ok) { column_top = at; column_w = 0; }
+          if (ok) {
+            column_top = at;
+            column_w = 0;
+          }
         }
         if (!ok) continue;
         first = false;
@@ -491,7 +533,9 @@ Layout computeLayout(const MarkerMap& map, const PrintOptions& options) {
         break;
       }
     }
-    if (!placed) out.warnings.push_back("no room for the " + (kind == "scale_bar" ? std::string("scale bar") : "text '" + text + "'"));
+    if (!placed)
+      out.warnings.push_back("no room for the " +
+                             (kind == "scale_bar" ? std::string("scale bar") : "text '" + text + "'"));
   }
 
   // Each marker's id beside it: below, above, right or left, in that order of preference.
@@ -504,7 +548,7 @@ Layout computeLayout(const MarkerMap& map, const PrintOptions& options) {
     const Eigen::Vector2d sz(e.width, kFont);
     const Eigen::Vector2d tries[] = {{cx - sz.x() / 2, mb.hi.y() + d}, {cx - sz.x() / 2, mb.lo.y() - d - sz.y()},
                                      {mb.hi.x() + d, cy - sz.y() / 2}, {mb.lo.x() - d - sz.x(), cy - sz.y() / 2},
-                                     {mb.lo.x(), mb.hi.y() + d}, {mb.hi.x() - sz.x(), mb.lo.y() - d - sz.y()}};
+                                     {mb.lo.x(), mb.hi.y() + d},       {mb.hi.x() - sz.x(), mb.lo.y() - d - sz.y()}};
     bool placed = false;
     for (const auto& t : tries) {
       const Box b{t, t + sz};
@@ -518,10 +562,12 @@ Layout computeLayout(const MarkerMap& map, const PrintOptions& options) {
   }
   if (!unlabelled.empty()) {
     std::string list;
-    for (std::size_t k = 0; k < unlabelled.size() && k < 10; ++k) list += (k ? ", " : "") + std::to_string(unlabelled[k]);
+    for (std::size_t k = 0; k < unlabelled.size() && k < 10; ++k)
+      list += (k ? ", " : "") + std::to_string(unlabelled[k]);
     if (unlabelled.size() > 10) list += ", ...";
-    out.warnings.push_back("no room beside " + std::to_string(unlabelled.size()) + " of " + std::to_string(map.markers.size()) +
-                           " markers for their id labels (ids " + list + "); `armcal map show` lists them");
+    out.warnings.push_back("no room beside " + std::to_string(unlabelled.size()) + " of " +
+                           std::to_string(map.markers.size()) + " markers for their id labels (ids " + list +
+                           "); `armcal map show` lists them");
   }
   return L;
 }
@@ -561,7 +607,8 @@ void addPngResolution(const fs::path& png, double dpi) {
   std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   in.close();
   constexpr std::size_t kAfterIhdr = 8 + 8 + 13 + 4;
-  if (bytes.size() < kAfterIhdr || bytes.compare(12, 4, "IHDR") != 0) throw Error(png.string() + ": unexpected PNG layout");
+  if (bytes.size() < kAfterIhdr || bytes.compare(12, 4, "IHDR") != 0)
+    throw Error(png.string() + ": unexpected PNG layout");
   const auto ppm = static_cast<std::uint32_t>(std::lround(dpi / kMetrePerInch));
   unsigned char chunk[4 + 4 + 9 + 4] = {0, 0, 0, 9, 'p', 'H', 'Y', 's'};
   for (int k = 0; k < 2; ++k) {
@@ -590,7 +637,8 @@ PrintLayout layoutMarkerMap(const MarkerMap& map, const PrintOptions& options) {
 PrintLayout printMarkerMap(const MarkerMap& map, const fs::path& path, const PrintOptions& options, Overwrite policy) {
   const std::string ext = lower(path.extension().string());
   if (ext != ".pdf" && ext != ".svg" && ext != ".png") {
-    throw InputError(path.string() + ": unknown output format '" + path.extension().string() + "' (expected .pdf, .svg or .png)");
+    throw InputError(path.string() + ": unknown output format '" + path.extension().string() +
+                     "' (expected .pdf, .svg or .png)");
   }
   const Layout L = computeLayout(map, options);
   if (ext == ".png") {
@@ -600,44 +648,48 @@ PrintLayout printMarkerMap(const MarkerMap& map, const fs::path& path, const Pri
       throw InputError(path.string() + ": a PNG of this " + mm(std::max(L.out.page_width, L.out.page_height), 0) +
                        " page at " + std::to_string(static_cast<int>(options.dpi)) + " dpi would be " +
                        std::to_string(static_cast<long>(longest)) + " px long (at most 32767): use --dpi " +
-                       std::to_string(static_cast<int>(std::floor(kMaxSide * kMetrePerInch / std::max(L.out.page_width, L.out.page_height)))) +
+                       std::to_string(static_cast<int>(
+                           std::floor(kMaxSide * kMetrePerInch / std::max(L.out.page_width, L.out.page_height)))) +
                        " or less, or a PDF");
     }
   }
   checkWritable(path, policy);
-  writeAtomically(path, [&](const fs::path& tmp) {
-    const double wpt = L.out.page_width * kPtPerMetre, hpt = L.out.page_height * kPtPerMetre;
-    cairo_surface_t* surface = nullptr;
-    double scale = kPtPerMetre;
-    if (ext == ".pdf") {
-      surface = cairo_pdf_surface_create(tmp.c_str(), wpt, hpt);
-      cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_TITLE, ("armcal marker map " + map.name).c_str());
-      cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_CREATOR, "armcal map print");
-    } else if (ext == ".svg") {
-      surface = cairo_svg_surface_create(tmp.c_str(), wpt, hpt);
-      cairo_svg_surface_set_document_unit(surface, CAIRO_SVG_UNIT_PT);  // width/height in pt = exact size
-    } else {
-      scale = options.dpi / kMetrePerInch;
-      const int wpx = static_cast<int>(std::lround(L.out.page_width * scale));
-      const int hpx = static_cast<int>(std::lround(L.out.page_height * scale));
-      surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, wpx, hpx);
-    }
-    std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> guard(surface, &cairo_surface_destroy);
-    check(cairo_surface_status(surface), path);
-    cairo_t* cr = cairo_create(surface);
-    cairo_scale(cr, scale, scale);  // user units: metres on the page, y down
-    render(cr, map, L);
-    const cairo_status_t drawn = cairo_status(cr);
-    cairo_destroy(cr);
-    check(drawn, path);
-    if (ext == ".png") {
-      check(cairo_surface_write_to_png(surface, tmp.c_str()), path);
-      addPngResolution(tmp, options.dpi);
-    } else {
-      cairo_surface_finish(surface);
-      check(cairo_surface_status(surface), path);
-    }
-  }, policy);
+  writeAtomically(
+      path,
+      [&](const fs::path& tmp) {
+        const double wpt = L.out.page_width * kPtPerMetre, hpt = L.out.page_height * kPtPerMetre;
+        cairo_surface_t* surface = nullptr;
+        double scale = kPtPerMetre;
+        if (ext == ".pdf") {
+          surface = cairo_pdf_surface_create(tmp.c_str(), wpt, hpt);
+          cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_TITLE, ("armcal marker map " + map.name).c_str());
+          cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_CREATOR, "armcal map print");
+        } else if (ext == ".svg") {
+          surface = cairo_svg_surface_create(tmp.c_str(), wpt, hpt);
+          cairo_svg_surface_set_document_unit(surface, CAIRO_SVG_UNIT_PT);  // width/height in pt = exact size
+        } else {
+          scale = options.dpi / kMetrePerInch;
+          const int wpx = static_cast<int>(std::lround(L.out.page_width * scale));
+          const int hpx = static_cast<int>(std::lround(L.out.page_height * scale));
+          surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, wpx, hpx);
+        }
+        std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> guard(surface, &cairo_surface_destroy);
+        check(cairo_surface_status(surface), path);
+        cairo_t* cr = cairo_create(surface);
+        cairo_scale(cr, scale, scale);  // user units: metres on the page, y down
+        render(cr, map, L);
+        const cairo_status_t drawn = cairo_status(cr);
+        cairo_destroy(cr);
+        check(drawn, path);
+        if (ext == ".png") {
+          check(cairo_surface_write_to_png(surface, tmp.c_str()), path);
+          addPngResolution(tmp, options.dpi);
+        } else {
+          cairo_surface_finish(surface);
+          check(cairo_surface_status(surface), path);
+        }
+      },
+      policy);
   return L.out;
 }
 

@@ -77,8 +77,8 @@ bool sampleEdge(const cv::Mat& g, const CameraModel& cam, const Eigen::Vector2d&
                 const MarkerDetectorOptions& o, std::vector<EdgePoint>* out) {
   out->clear();
   const int n_samples = coarse ? std::max(12, o.edge_samples / 3) : o.edge_samples;
-  const double step = 0.5;        // area-locator sampling step, px
-  const double search_step = 1.0; // coarse search step, px
+  const double step = 0.5;         // area-locator sampling step, px
+  const double search_step = 1.0;  // coarse search step, px
   const int half = std::max(2, static_cast<int>(std::ceil(search_px / search_step)));
   const int m = 2 * half + 1;
   double prof[512];
@@ -335,8 +335,8 @@ void candidateSearch(const cv::Mat& g, const MarkerMap& map, const MarkerDetecto
   *factor_out = factor;
 }
 
-void refine(const cv::Mat& g, const CameraModel& cam, const MarkerDetectorOptions& o, double first_search,
-            int cells, MarkerDetection* d) {
+void refine(const cv::Mat& g, const CameraModel& cam, const MarkerDetectorOptions& o, double first_search, int cells,
+            MarkerDetection* d) {
   switch (o.refinement) {
     case CornerRefinement::kNone:
       return;
@@ -421,8 +421,8 @@ std::vector<MarkerCorners> coarseQuads(const cv::Mat& small, int f, const Marker
 // Refines one map marker from approximate corners (first pass ±search_px) and, when `verify`,
 // checks that its bits read as `id` in rotation 0 (corners from a prediction; corners whose bits
 // were just decoded need no second reading); on success fills *d (then refined as o.refinement asks).
-bool detectAt(const cv::Mat& g, const MarkerMap& map, const CameraModel& cam, const MarkerDetectorOptions& o,
-              int cells, int id, const MarkerCorners& corners, double search_px, bool verify, MarkerDetection* d) {
+bool detectAt(const cv::Mat& g, const MarkerMap& map, const CameraModel& cam, const MarkerDetectorOptions& o, int cells,
+              int id, const MarkerCorners& corners, double search_px, bool verify, MarkerDetection* d) {
   double rms = -1;
   MarkerCorners c = corners;
   if (!refineCornersByEdges(g, cam, c, search_px, o, &rms, cells) || rms > o.max_edge_rms_px ||
@@ -500,7 +500,8 @@ bool coarseSearch(const cv::Mat& g, const MarkerMap& map, const CameraModel& cam
   };
   for (const MarkerCorners& q : quads) {
     const Eigen::Vector2d centre = (q[0] + q[1] + q[2] + q[3]) / 4;
-    if (std::any_of(decoded.begin(), decoded.end(), [&](const MarkerCorners& m) { return inside(m, centre); })) continue;
+    if (std::any_of(decoded.begin(), decoded.end(), [&](const MarkerCorners& m) { return inside(m, centre); }))
+      continue;
     int id = -1, rotation = 0;
     if (!decodeMarker(g, q, *map.dictionary, &id, &rotation, true)) continue;
     decoded.push_back(q);
@@ -536,8 +537,8 @@ void checkDetectionInput(const cv::Mat& image, const CameraModel& camera, const 
   if (image.depth() != CV_8U) throw InputError(std::string(who) + ": expected an 8-bit image");
   if (image.cols != camera.width || image.rows != camera.height) {
     std::ostringstream m;
-    m << "image is " << image.cols << "x" << image.rows << " px but the camera calibration is for "
-      << camera.width << "x" << camera.height << " px";
+    m << "image is " << image.cols << "x" << image.rows << " px but the camera calibration is for " << camera.width
+      << "x" << camera.height << " px";
     throw InputError(m.str());
   }
 }
@@ -553,9 +554,12 @@ CornerRefinement parseCornerRefinement(const std::string& name, const std::strin
 
 std::string toString(CornerRefinement r) {
   switch (r) {
-    case CornerRefinement::kNone: return "none";
-    case CornerRefinement::kOpenCvSubpix: return "subpix";
-    case CornerRefinement::kEdgeLines: return "edges";
+    case CornerRefinement::kNone:
+      return "none";
+    case CornerRefinement::kOpenCvSubpix:
+      return "subpix";
+    case CornerRefinement::kEdgeLines:
+      return "edges";
   }
   return "?";
 }
@@ -567,7 +571,8 @@ bool MarkerDetectorOptions::IsValid(std::string* error) const {
   };
   if (max_candidate_width < 0) return fail("max_candidate_width must be >= 0");
   if (coarse_size < 0) return fail("coarse_size must be >= 0");
-  if (!(coarse_min_marker_px >= 8 && coarse_min_marker_px <= 1000)) return fail("coarse_min_marker_px must be in [8, 1000]");
+  if (!(coarse_min_marker_px >= 8 && coarse_min_marker_px <= 1000))
+    return fail("coarse_min_marker_px must be in [8, 1000]");
   if (!(min_marker_ratio > 0 && min_marker_ratio < 1)) return fail("min_marker_ratio must be in (0, 1)");
   if (edge_samples < 8 || edge_samples > 4096) return fail("edge_samples must be in [8, 4096]");
   if (!(edge_margin >= 0 && edge_margin < 0.45)) return fail("edge_margin must be in [0, 0.45)");
@@ -580,9 +585,8 @@ bool MarkerDetectorOptions::IsValid(std::string* error) const {
   return true;
 }
 
-bool refineCornersByEdges(const cv::Mat& gray, const CameraModel& cam, MarkerCorners& corners_px,
-                          double search_px, const MarkerDetectorOptions& o, double* edge_rms_px,
-                          int cells_per_side) {
+bool refineCornersByEdges(const cv::Mat& gray, const CameraModel& cam, MarkerCorners& corners_px, double search_px,
+                          const MarkerDetectorOptions& o, double* edge_rms_px, int cells_per_side) {
   MarkerCorners c = corners_px;
   if (signedArea(c) < 0) return false;  // not clockwise in the image: not a marker seen from the front
   double rms_px = 0;
@@ -699,7 +703,8 @@ MarkerDetections detectMapMarkers(const cv::Mat& image, const MarkerMap& map, co
       found.clear();
     }
   }
-  if (!out.used_hints) out.used_coarse_search = coarseSearch(g, map, camera, o, cells, &found, &out.foreign_ids, &out.downscale);
+  if (!out.used_hints)
+    out.used_coarse_search = coarseSearch(g, map, camera, o, cells, &found, &out.foreign_ids, &out.downscale);
   if (!out.used_hints && !out.used_coarse_search) {
     std::vector<Candidate> cands;
     candidateSearch(g, map, o, o.max_candidate_width, o.min_marker_ratio, &cands, &out.foreign_ids, &out.downscale);

@@ -30,8 +30,14 @@ double overlapDepth(const std::array<Eigen::Vector2d, 4>& a, const std::array<Ei
       const Eigen::Vector2d edge = (*poly)[(e + 1) % 4] - (*poly)[e];
       const Eigen::Vector2d axis = Eigen::Vector2d(-edge.y(), edge.x()).normalized();
       double amin = 1e300, amax = -1e300, bmin = 1e300, bmax = -1e300;
-      for (const auto& p : a) { amin = std::min(amin, axis.dot(p)); amax = std::max(amax, axis.dot(p)); }
-      for (const auto& p : b) { bmin = std::min(bmin, axis.dot(p)); bmax = std::max(bmax, axis.dot(p)); }
+      for (const auto& p : a) {
+        amin = std::min(amin, axis.dot(p));
+        amax = std::max(amax, axis.dot(p));
+      }
+      for (const auto& p : b) {
+        bmin = std::min(bmin, axis.dot(p));
+        bmax = std::max(bmax, axis.dot(p));
+      }
       depth = std::min(depth, std::min(amax, bmax) - std::max(amin, bmin));
     }
   }
@@ -152,12 +158,12 @@ void MarkerMap::validate(const std::string& where) const {
     const MarkerPlacement& m = markers[i];
     const std::string field = where + ": markers[" + std::to_string(i) + "] (id " + std::to_string(m.id) + ")";
     if (m.id < 0 || m.id >= n) {
-      throw InputError(field + ": field 'id': " + std::to_string(m.id) + " is outside dictionary " +
-                       dictionary_name + " (ids 0.." + std::to_string(n - 1) + ")");
+      throw InputError(field + ": field 'id': " + std::to_string(m.id) + " is outside dictionary " + dictionary_name +
+                       " (ids 0.." + std::to_string(n - 1) + ")");
     }
     if (!std::isfinite(m.size) || m.size <= 0 || m.size > 10.0) {
-      throw InputError(field + ": field 'size': expected a marker side in (0, 10] m, got " +
-                       std::to_string(m.size) + " m");
+      throw InputError(field + ": field 'size': expected a marker side in (0, 10] m, got " + std::to_string(m.size) +
+                       " m");
     }
     if (!std::isfinite(m.x) || !std::isfinite(m.y) || !std::isfinite(m.rotation)) {
       throw InputError(field + ": placement is not finite");
@@ -212,10 +218,13 @@ std::vector<MarkerNeighbour> markerNeighbours(const MarkerMap& map) {
         if (a == b || ms[a].sheet != ms[b].sheet) continue;
         const double dx = ms[b].x - ms[a].x, dy = ms[b].y - ms[a].y;
         const double half = 0.5 * std::min(ms[a].size, ms[b].size);
-        const double along = horizontal ? dx : -dy;     // right, or down the page
+        const double along = horizontal ? dx : -dy;  // right, or down the page
         const double across = horizontal ? dy : dx;
         if (along <= 0 || std::abs(across) >= half) continue;
-        if (best < 0 || along < best_d) { best = static_cast<int>(b); best_d = along; }
+        if (best < 0 || along < best_d) {
+          best = static_cast<int>(b);
+          best_d = along;
+        }
       }
       if (best < 0) continue;
       MarkerNeighbour n;
@@ -234,11 +243,12 @@ std::vector<MarkerNeighbour> markerNeighbours(const MarkerMap& map) {
   return out;
 }
 
-MarkerMap makeGridMap(const std::string& name, const std::string& dictionary_name, int cols, int rows,
-                      int first_id, double size, double pitch_x, double pitch_y, bool column_major) {
+MarkerMap makeGridMap(const std::string& name, const std::string& dictionary_name, int cols, int rows, int first_id,
+                      double size, double pitch_x, double pitch_y, bool column_major) {
   const std::string where = "grid map '" + name + "'";
   if (cols < 1 || rows < 1) {
-    throw InputError(where + ": expected at least 1x1 markers, got " + std::to_string(cols) + "x" + std::to_string(rows));
+    throw InputError(where + ": expected at least 1x1 markers, got " + std::to_string(cols) + "x" +
+                     std::to_string(rows));
   }
   if (!std::isfinite(size) || size <= 0) throw InputError(where + ": marker size must be > 0");
   if (!std::isfinite(pitch_x) || !std::isfinite(pitch_y) || (cols > 1 && pitch_x <= 0) || (rows > 1 && pitch_y <= 0)) {

@@ -37,16 +37,15 @@ void checkKeys(const YAML::Node& node, std::initializer_list<const char*> known,
   requireKnownKeys(node, std::vector<std::string>(known.begin(), known.end()), where);
 }
 
-
 /// Where a planar layout's markers go while reading.
 struct Layout {
   MarkerMap* map;
-  int sheet;               // -1: the map's plane
+  int sheet;  // -1: the map's plane
   bool has_default_size;
-  double default_size;     // metres
-  double scale;            // file units -> metres
+  double default_size;  // metres
+  double scale;         // file units -> metres
   int version;
-  std::string name;        // for the grid's errors
+  std::string name;  // for the grid's errors
 };
 
 /// A pose from `position` [x, y, z] (file units) with `rpy` / `rpy_deg` (roll, pitch, yaw; default
@@ -135,9 +134,10 @@ void readLayout(const YAML::Node& node, const std::string& where, const Layout& 
     } else {
       p.x = yamlDouble(m, "x", mw) * scale;
       p.y = yamlDouble(m, "y", mw) * scale;
-      if (m["rotation"] && m["rotation_deg"]) throw InputError(mw + ": give 'rotation' (rad) or 'rotation_deg', not both");
-      p.rotation = m["rotation_deg"] ? yamlDouble(m, "rotation_deg", mw) * M_PI / 180.0
-                                     : yamlDoubleOr(m, "rotation", 0.0, mw);
+      if (m["rotation"] && m["rotation_deg"])
+        throw InputError(mw + ": give 'rotation' (rad) or 'rotation_deg', not both");
+      p.rotation =
+          m["rotation_deg"] ? yamlDouble(m, "rotation_deg", mw) * M_PI / 180.0 : yamlDoubleOr(m, "rotation", 0.0, mw);
     }
     if (m["size"]) {
       p.size = yamlDouble(m, "size", mw) * scale;
@@ -161,7 +161,9 @@ static MarkerMap parseMarkerMapBody(const std::string& yaml_text, const std::str
                      std::to_string(e.mark.column + 1) + ": " + e.msg);
   }
   if (!root.IsMap()) throw InputError(where + ": expected a YAML mapping (a marker map file)");
-  checkKeys(root, {"format", "format_version", "name", "dictionary", "units", "marker_size", "markers", "grid", "sheets"}, where);
+  checkKeys(root,
+            {"format", "format_version", "name", "dictionary", "units", "marker_size", "markers", "grid", "sheets"},
+            where);
   const std::string format = yamlString(root, "format", where);
   if (format != kFormat) {
     throw InputError(where + ": field 'format': expected '" + std::string(kFormat) + "', got '" + format + "'");
@@ -199,7 +201,8 @@ static MarkerMap parseMarkerMapBody(const std::string& yaml_text, const std::str
   if (root["grid"] || root["markers"] || !root["sheets"]) readLayout(root, where, top);
   if (root["sheets"]) {
     const YAML::Node sheets = root["sheets"];
-    if (!sheets.IsSequence()) throw InputError(where + ": field 'sheets': expected a list of {name, position, rpy, markers}");
+    if (!sheets.IsSequence())
+      throw InputError(where + ": field 'sheets': expected a list of {name, position, rpy, markers}");
     for (std::size_t i = 0; i < sheets.size(); ++i) {
       const YAML::Node sh = sheets[i];
       const std::string sw = where + ": sheets[" + std::to_string(i) + "]";

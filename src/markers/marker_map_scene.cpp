@@ -21,7 +21,8 @@ MarkerMapScene::MarkerMapScene(const MarkerMap& map, double margin) {
 
 std::vector<ScenePlane> MarkerMapScene::planes(const Pose& cam_T_map) const {
   std::vector<ScenePlane> out;
-  for (std::size_t i = 0; i < textures_.size(); ++i) out.push_back({textures_[i].get(), cam_T_map * map_T_sheet_[i], false});
+  for (std::size_t i = 0; i < textures_.size(); ++i)
+    out.push_back({textures_[i].get(), cam_T_map * map_T_sheet_[i], false});
   return out;
 }
 

@@ -83,7 +83,8 @@ void MarkerMapTexture::build(const MarkerMap& map) {
     const int j0 = std::clamp(static_cast<int>(std::floor((q.min_y - grid_y0_) * grid_inv_)), 0, grid_ny_ - 1);
     const int j1 = std::clamp(static_cast<int>(std::floor((q.max_y - grid_y0_) * grid_inv_)), 0, grid_ny_ - 1);
     for (int j = j0; j <= j1; ++j) {
-      for (int k = i0; k <= i1; ++k) buckets_[static_cast<std::size_t>(j * grid_nx_ + k)].push_back(static_cast<int>(i));
+      for (int k = i0; k <= i1; ++k)
+        buckets_[static_cast<std::size_t>(j * grid_nx_ + k)].push_back(static_cast<int>(i));
     }
   }
 }
@@ -96,7 +97,7 @@ int MarkerMapTexture::markerAt(double x, double y) const {
     const Square& s = squares_[static_cast<std::size_t>(i)];
     if (x < s.min_x || x > s.max_x || y < s.min_y || y > s.max_y) continue;
     const double dx = x - s.cx, dy = y - s.cy;
-    const double mx = s.cos_r * dx + s.sin_r * dy;   // marker frame: Rz(-ψ)·(p - c)
+    const double mx = s.cos_r * dx + s.sin_r * dy;  // marker frame: Rz(-ψ)·(p - c)
     const double my = -s.sin_r * dx + s.cos_r * dy;
     if (mx >= -s.half && mx < s.half && my > -s.half && my <= s.half) return i;
   }

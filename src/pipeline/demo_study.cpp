@@ -83,20 +83,20 @@ DemoStudyResult writeDemoStudy(const fs::path& folder, const DemoStudyOptions& o
   // 3. The run config.
   char square[32];
   std::snprintf(square, sizeof square, "%.3f", study.square);
-  const std::string config = std::string("# The built-in study of `armcal demo` (generated; see docs/user_guide.md).\n") +
-                             "format: " + kRunConfigFormat + "\n" + "format_version: " +
-                             std::to_string(kRunConfigFormatVersion) + "\n" +
-                             "name: demo - simulated PhantomX Reactor at the paper's geometry\n"
-                             "camera:\n"
-                             "  chessboard:\n"
-                             "    images: [chessboard/]\n"
-                             "    cols: " + std::to_string(study.cols) + "\n" +
-                             "    rows: " + std::to_string(study.rows) + "\n" +
-                             "    square: " + square + "\n" +
-                             "  truth: camera_truth.yaml\n"
-                             "map: paper_a\n"
-                             "robot: phantomx_reactor\n"
-                             "dataset: dataset\n";
+  const std::string config =
+      std::string("# The built-in study of `armcal demo` (generated; see docs/user_guide.md).\n") +
+      "format: " + kRunConfigFormat + "\n" + "format_version: " + std::to_string(kRunConfigFormatVersion) + "\n" +
+      "name: demo - simulated PhantomX Reactor at the paper's geometry\n"
+      "camera:\n"
+      "  chessboard:\n"
+      "    images: [chessboard/]\n"
+      "    cols: " +
+      std::to_string(study.cols) + "\n" + "    rows: " + std::to_string(study.rows) + "\n" + "    square: " + square +
+      "\n" +
+      "  truth: camera_truth.yaml\n"
+      "map: paper_a\n"
+      "robot: phantomx_reactor\n"
+      "dataset: dataset\n";
   writeTextAtomically(result.config, config, policy);
   StageStamp stamp;
   stamp.stage = "demo_study";

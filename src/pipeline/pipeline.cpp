@@ -6,10 +6,10 @@
 #include <map>
 #include <random>
 
+#include "armcal/calibration/camera_on_arm.hpp"
 #include "armcal/calibration/dataset.hpp"
 #include "armcal/core/error.hpp"
 #include "armcal/core/json_document.hpp"
-#include "armcal/calibration/camera_on_arm.hpp"
 #include "armcal/pipeline/stage_stamp.hpp"
 #include "armcal/report/identification_report.hpp"
 #include "stages.hpp"
@@ -20,8 +20,8 @@ using pipeline_detail::Context;
 using pipeline_detail::StageRun;
 
 const std::vector<std::string>& pipelineStageNames() {
-  static const std::vector<std::string> names = {"camera", "validate", "poses",    "fk",
-                                                 "identify", "ik",     "estimate", "report"};
+  static const std::vector<std::string> names = {"camera",   "validate", "poses",    "fk",
+                                                 "identify", "ik",       "estimate", "report"};
   return names;
 }
 
@@ -29,9 +29,9 @@ namespace pipeline_detail {
 
 void Context::checkCancelled() const {
   if (opt.cancelled && opt.cancelled()) {
-    throw Error("interrupted; finished stages are kept in " + (out / "stages").string() +
-                    " and a rerun resumes after them",
-                ExitCode::kInterrupted);
+    throw Error(
+        "interrupted; finished stages are kept in " + (out / "stages").string() + " and a rerun resumes after them",
+        ExitCode::kInterrupted);
   }
 }
 
@@ -101,7 +101,8 @@ std::string isoNow() {
 void loadInputs(Context& c) {
   const RunConfig& cfg = c.cfg;
   c.dataset = loadDataset(cfg.dataset_dir);
-  const std::string ds_file = (fs::is_directory(cfg.dataset_dir) ? cfg.dataset_dir / "dataset.yaml" : cfg.dataset_dir).string();
+  const std::string ds_file =
+      (fs::is_directory(cfg.dataset_dir) ? cfg.dataset_dir / "dataset.yaml" : cfg.dataset_dir).string();
   if (c.dataset.samples.empty()) throw InputError(ds_file + ": field 'samples': the dataset has no samples");
 
   if (!cfg.map.empty()) {
@@ -183,7 +184,8 @@ std::string stageInputHash(const Context& c, const StageDef& def, const std::map
 // Removes temporary files an interrupted atomic write left (".<stem>.tmp-<pid>-<n><ext>").
 void sweepTemporaries(const fs::path& dir) {
   std::error_code ec;
-  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator();
+       it.increment(ec)) {
     if (it->path().filename() == "stages") {
       it.disable_recursion_pending();
       continue;
@@ -203,9 +205,8 @@ void prepareOutputFolder(const fs::path& out) {
 }
 
 bool isRunId(const std::string& id) {
-  return id.size() == 32 && std::all_of(id.begin(), id.end(), [](char ch) {
-           return (ch >= '0' && ch <= '9') || (ch >= 'a' && ch <= 'f');
-         });
+  return id.size() == 32 && std::all_of(id.begin(), id.end(),
+                                        [](char ch) { return (ch >= '0' && ch <= '9') || (ch >= 'a' && ch <= 'f'); });
 }
 
 // The run id of `out`/run.json, or "" when it is not a valid run record of armcal's.
@@ -236,7 +237,8 @@ std::string claimRunFolder(const fs::path& out) {
   if (fs::is_directory(out) && !fs::is_empty(out, ec)) {
     const std::string id = runRecordId(out);
     if (id.empty()) {
-      throw InputError(out.string() + ": the folder is not empty and holds no armcal run record (run.json with "
+      throw InputError(out.string() +
+                       ": the folder is not empty and holds no armcal run record (run.json with "
                        "format armcal.run, format_version 1 and a run_id); nothing was written. Choose a new or "
                        "empty -o folder");
     }
@@ -295,7 +297,8 @@ PipelineResult runPipeline(const RunConfig& config, const PipelineOptions& optio
                        std::to_string(v) + ", made by another armcal (this one reads version " +
                        std::to_string(kStageStampVersion) +
                        ": the validate, identify and estimate stages write validation.json, identification.json and "
-                       "estimates.json instead of result.json); its results are not read. Pass --force to recompute them, or choose another -o folder");
+                       "estimates.json instead of result.json); its results are not read. Pass --force to recompute "
+                       "them, or choose another -o folder");
     }
     if (!forced && stampIsFresh(dir, input_hash)) {
       const auto stamp = readStageStamp(dir);

@@ -122,8 +122,8 @@ std::string fileOrPreset(const fs::path& folder, const std::string& value, const
   if (std::find(presets.begin(), presets.end(), value) != presets.end()) return value;
   std::string list;
   for (const auto& n : presets) list += (list.empty() ? "" : ", ") + n;
-  throw InputError(where + ": '" + value + "' is neither an existing file (" + p.string() +
-                   ") nor a built-in name (" + list + ")");
+  throw InputError(where + ": '" + value + "' is neither an existing file (" + p.string() + ") nor a built-in name (" +
+                   list + ")");
 }
 
 void checkKeys(const YAML::Node& node, const std::vector<std::string>& allowed, const std::string& where) {
@@ -168,28 +168,31 @@ static RunConfig loadRunConfigBody(const fs::path& path) {
   if (!root.IsMap()) throw InputError(where + ": expected a YAML mapping (format: " + kRunConfigFormat + ")");
   const std::string format = yamlString(root, "format", where);
   if (format != kRunConfigFormat) {
-    throw InputError(where + ": field 'format': expected '" + std::string(kRunConfigFormat) + "', got '" + format + "'");
+    throw InputError(where + ": field 'format': expected '" + std::string(kRunConfigFormat) + "', got '" + format +
+                     "'");
   }
   const int version = yamlInt(root, "format_version", where);
   if (version < 1 || version > kRunConfigFormatVersion) {
     throw InputError(where + ": field 'format_version': this armcal reads version 1, got " + std::to_string(version));
   }
-  checkKeys(root, {"format", "format_version", "name", "camera", "map", "robot", "dataset", "validation",
-                   "identification", "ik", "report"},
+  checkKeys(root,
+            {"format", "format_version", "name", "camera", "map", "robot", "dataset", "validation", "identification",
+             "ik", "report"},
             where);
 
   RunConfig cfg;
   cfg.file = fs::absolute(path).lexically_normal();
   cfg.folder = cfg.file.parent_path();
   cfg.name = root["name"] ? yamlString(root, "name", where) : cfg.file.stem().string();
-  nlohmann::json resolved = {{"format", kRunConfigFormat}, {"format_version", kRunConfigFormatVersion},
-                             {"name", cfg.name}};
+  nlohmann::json resolved = {
+      {"format", kRunConfigFormat}, {"format_version", kRunConfigFormatVersion}, {"name", cfg.name}};
 
   // camera
   const YAML::Node cam = yamlRequire(root, "camera", where);
   const std::string cw = where + ": camera";
   checkKeys(cam, {"file", "chessboard", "truth", "image_size"}, cw);
-  if (cam["image_size"] && !cam["file"]) throw InputError(cw + ": field 'image_size' is for a camera 'file' without one");
+  if (cam["image_size"] && !cam["file"])
+    throw InputError(cw + ": field 'image_size' is for a camera 'file' without one");
   if (cam["file"] && cam["chessboard"]) throw InputError(cw + ": give either 'file' or 'chessboard', not both");
   if (cam["file"]) {
     cfg.camera.file = existingPath(cfg.folder, yamlString(cam, "file", cw), cw + ": field 'file'");
@@ -240,7 +243,8 @@ static RunConfig loadRunConfigBody(const fs::path& path) {
     cfg.map = fileOrPreset(cfg.folder, yamlString(root, "map", where), markerMapPresetNames(), where + ": field 'map'");
   }
   if (root["robot"]) {
-    cfg.robot = fileOrPreset(cfg.folder, yamlString(root, "robot", where), robotPresetNames(), where + ": field 'robot'");
+    cfg.robot =
+        fileOrPreset(cfg.folder, yamlString(root, "robot", where), robotPresetNames(), where + ": field 'robot'");
   }
   resolved["map"] = cfg.map;
   resolved["robot"] = cfg.robot;
@@ -267,8 +271,9 @@ static RunConfig loadRunConfigBody(const fs::path& path) {
   auto& id = cfg.identification;
   if (const YAML::Node n = root["identification"]) {
     const std::string iw = where + ": identification";
-    checkKeys(n, {"loss", "loss_scale_px", "pixel_sigma", "joint_sigma", "joint_sigma_deg", "refine_intrinsics",
-                  "fixed", "max_iterations"},
+    checkKeys(n,
+              {"loss", "loss_scale_px", "pixel_sigma", "joint_sigma", "joint_sigma_deg", "refine_intrinsics", "fixed",
+               "max_iterations"},
               iw);
     if (n["loss"]) id.loss = yamlString(n, "loss", iw);
     if (id.loss != "none" && id.loss != "huber" && id.loss != "cauchy") {
@@ -276,7 +281,8 @@ static RunConfig loadRunConfigBody(const fs::path& path) {
     }
     id.loss_scale_px = yamlDoubleOr(n, "loss_scale_px", id.loss_scale_px, iw);
     id.pixel_sigma = yamlDoubleOr(n, "pixel_sigma", id.pixel_sigma, iw);
-    if (n["joint_sigma"] && n["joint_sigma_deg"]) throw InputError(iw + ": give joint_sigma or joint_sigma_deg, not both");
+    if (n["joint_sigma"] && n["joint_sigma_deg"])
+      throw InputError(iw + ": give joint_sigma or joint_sigma_deg, not both");
     if (n["joint_sigma"]) {
       id.joint_sigma = yamlDouble(n, "joint_sigma", iw);
       requireNumber(iw + ": field 'joint_sigma'", id.joint_sigma, NumberRange::between(0, M_PI / 2, "rad"));
@@ -299,9 +305,12 @@ static RunConfig loadRunConfigBody(const fs::path& path) {
     requireNumber(iw + ": field 'pixel_sigma'", id.pixel_sigma, NumberRange::between(1e-3, 100, "px"));
     if (id.max_iterations < 1) throw InputError(iw + ": field 'max_iterations': must be >= 1");
   }
-  resolved["identification"] = {{"loss", id.loss},           {"loss_scale_px", id.loss_scale_px},
-                                {"pixel_sigma", id.pixel_sigma}, {"joint_sigma", id.joint_sigma},
-                                {"refine_intrinsics", id.refine_intrinsics}, {"fixed", id.fixed},
+  resolved["identification"] = {{"loss", id.loss},
+                                {"loss_scale_px", id.loss_scale_px},
+                                {"pixel_sigma", id.pixel_sigma},
+                                {"joint_sigma", id.joint_sigma},
+                                {"refine_intrinsics", id.refine_intrinsics},
+                                {"fixed", id.fixed},
                                 {"max_iterations", id.max_iterations}};
   if (const YAML::Node n = root["ik"]) {
     checkKeys(n, {"paper_target"}, where + ": ik");

@@ -7,17 +7,17 @@
 #include <map>
 
 #include "armcal/calibration/dataset.hpp"
+#include "armcal/calibration/hand_eye_file.hpp"
 #include "armcal/core/error.hpp"
 #include "armcal/core/json_document.hpp"
-#include "armcal/calibration/hand_eye_file.hpp"
+#include "armcal/core/units.hpp"
 #include "armcal/kinematics/forward_kinematics.hpp"
+#include "armcal/pipeline/stage_stamp.hpp"
 #include "armcal/report/html_report.hpp"
 #include "armcal/report/identification_report.hpp"
 #include "armcal/report/plot3d.hpp"
 #include "armcal/report/validation_report.hpp"
 #include "armcal/report/verdict.hpp"
-#include "armcal/pipeline/stage_stamp.hpp"
-#include "armcal/core/units.hpp"
 #include "stages.hpp"
 
 namespace armcal::pipeline_detail {
@@ -48,10 +48,14 @@ struct PartVerdict {
 
 Callout calloutOf(Grade g) {
   switch (g) {
-    case Grade::kGood: return Callout::kSuccess;
-    case Grade::kCheck: return Callout::kWarning;
-    case Grade::kPoor: return Callout::kError;
-    case Grade::kNotChecked: break;
+    case Grade::kGood:
+      return Callout::kSuccess;
+    case Grade::kCheck:
+      return Callout::kWarning;
+    case Grade::kPoor:
+      return Callout::kError;
+    case Grade::kNotChecked:
+      break;
   }
   return Callout::kInfo;
 }
@@ -79,8 +83,10 @@ double jointsVsReadingRmsDeg(const json& est) {
 std::vector<PartVerdict> verdicts(const json& cam, const json& val, const json& id, const json& est) {
   std::vector<PartVerdict> v;
   if (cam.at("source") == "file") {
-    v.push_back({"camera", Grade::kNotChecked, "taken from " + fs::path(cam.at("file").get<std::string>()).filename().string() +
-                 " (not calibrated in this run)", thresholdText(kCameraRmsPx)});
+    v.push_back({"camera", Grade::kNotChecked,
+                 "taken from " + fs::path(cam.at("file").get<std::string>()).filename().string() +
+                     " (not calibrated in this run)",
+                 thresholdText(kCameraRmsPx)});
   } else {
     const double rms = cam.at("rms_px").get<double>();
     v.push_back(graded("camera", rms, kCameraRmsPx, "calibration RMS " + fmt("%.3f px", rms)));
@@ -96,7 +102,8 @@ std::vector<PartVerdict> verdicts(const json& cam, const json& val, const json& 
                          fmt("%.2f mm", nom_mm) + ")"));
   const double jr = jointsVsReadingRmsDeg(est);
   const json& records = est.at("estimates");
-  const int ok = static_cast<int>(std::count_if(records.begin(), records.end(), [](const json& s) { return s.at("status") == "ok"; }));
+  const int ok = static_cast<int>(
+      std::count_if(records.begin(), records.end(), [](const json& s) { return s.at("status") == "ok"; }));
   const int all = static_cast<int>(records.size());
   v.push_back(graded("joints", jr, kJointsVsReadingDeg,
                      "estimate − reading " + fmt("%.3f deg", jr) + " RMS, " + std::to_string(ok) + " of " +
@@ -111,7 +118,7 @@ void verdictSection(Report& rep, const std::vector<PartVerdict>& parts) {
   for (const PartVerdict& p : parts) {
     if (p.grade == Grade::kPoor || (p.grade == Grade::kCheck && worst != Grade::kPoor)) worst = p.grade;
   }
-  rep.paragraph(worst == Grade::kGood ? "Every graded part is good: the calibration can be used."
+  rep.paragraph(worst == Grade::kGood    ? "Every graded part is good: the calibration can be used."
                 : worst == Grade::kCheck ? "Usable, but check the parts marked 'check' in their sections below."
                                          : "Do not use this calibration before fixing the parts marked 'poor'.");
   Table t("Verdict");
@@ -130,11 +137,12 @@ void cameraSection(Report& rep, const json& cam) {
   if (cam.at("source") == "file") {
     rep.paragraph("The camera was taken from " + cam.at("file").get<std::string>() + " (not calibrated in this run).");
   } else {
-    rep.paragraph("Calibrated from chessboard images with OpenCV (Zhang's method; pinhole + k1 k2 p1 p2 k3, the paper's "
-                  "eqs. 2, 4–8). " + std::to_string(cam.at("views_used").get<int>()) + " of " +
-                  std::to_string(cam.at("views").size()) + " views used, " +
-                  std::to_string(cam.at("corners_used").get<int>()) + " corners; corners cover " +
-                  fmt("%.0f %%", 100 * cam.at("coverage").get<double>()) + " of the image.");
+    rep.paragraph(
+        "Calibrated from chessboard images with OpenCV (Zhang's method; pinhole + k1 k2 p1 p2 k3, the paper's "
+        "eqs. 2, 4–8). " +
+        std::to_string(cam.at("views_used").get<int>()) + " of " + std::to_string(cam.at("views").size()) +
+        " views used, " + std::to_string(cam.at("corners_used").get<int>()) + " corners; corners cover " +
+        fmt("%.0f %%", 100 * cam.at("coverage").get<double>()) + " of the image.");
     const double rms = cam.at("rms_px").get<double>();
     rep.callout(rms < 0.5 ? Callout::kSuccess : Callout::kWarning,
                 "RMS reprojection error " + fmt("%.3f px", rms) + ", worst residual " +
@@ -183,7 +191,8 @@ void cameraSection(Report& rep, const json& cam) {
   f.xLabel("view (index in input order)").yLabel("reprojection error", "px").yFromZero();
   f.line("RMS", x, rms, plot::Style().withMarker(plot::Marker::kCircle));
   f.line("worst corner", x, worst, plot::Style().withDash(plot::Dash::kDashed).withMarker(plot::Marker::kSquare, 5));
-  rep.figure(f, "reprojection_per_view", "RMS (solid) and worst (dashed) corner reprojection error of every used view.");
+  rep.figure(f, "reprojection_per_view",
+             "RMS (solid) and worst (dashed) corner reprojection error of every used view.");
 
   std::vector<double> u, v, du, dv;
   const json& res = cam.at("residuals");
@@ -206,10 +215,16 @@ void cameraSection(Report& rep, const json& cam) {
   rep.figure(h, "residual_histogram", "Histogram of the u and v residual components of all corners.");
 
   Table vt("Chessboard views");
-  vt.addColumn("view").addColumn("used").addColumn("corners").addColumn("RMS", "px", 3).addColumn("worst", "px", 3).addColumn("note");
+  vt.addColumn("view")
+      .addColumn("used")
+      .addColumn("corners")
+      .addColumn("RMS", "px", 3)
+      .addColumn("worst", "px", 3)
+      .addColumn("note");
   for (const auto& w : views) {
     vt.addRow({w.at("name").get<std::string>(), std::string(w.at("used").get<bool>() ? "yes" : "no"),
-               static_cast<double>(w.at("corners").get<int>()), w.at("rms_px").get<double>(), w.at("worst_px").get<double>(),
+               static_cast<double>(w.at("corners").get<int>()), w.at("rms_px").get<double>(),
+               w.at("worst_px").get<double>(),
                w.at("outlier").get<bool>() ? std::string("outlier") : w.at("rejection").get<std::string>()});
   }
   rep.table(vt, "chessboard_views");
@@ -217,10 +232,11 @@ void cameraSection(Report& rep, const json& cam) {
 
 void validationSection(Report& rep, const Context& c, const json& val, const fs::path& vdir) {
   rep.section("Map validation (paper Tables 1–3)");
-  rep.paragraph("Each marker's pose is estimated on its own (IPPE); the camera's position and orientation in each "
-                "marker's frame follow from eq. 14 (P_c = −Rᵀt, R_c = Rᵀ). Distances between neighbouring marker centres "
-                "measured that way are compared with the printed map. Images: " +
-                std::string(c.cfg.validation.images.empty() ? "dataset" : "validation images") + ".");
+  rep.paragraph(
+      "Each marker's pose is estimated on its own (IPPE); the camera's position and orientation in each "
+      "marker's frame follow from eq. 14 (P_c = −Rᵀt, R_c = Rᵀ). Distances between neighbouring marker centres "
+      "measured that way are compared with the printed map. Images: " +
+      std::string(c.cfg.validation.images.empty() ? "dataset" : "validation images") + ".");
   // Table 1 as in the paper: the first image's markers (every image's rows are in
   // stages/validate/validation.json).
   const json& markers = val.at("markers");
@@ -233,10 +249,12 @@ void validationSection(Report& rep, const Context& c, const json& val, const fs:
     if (m.at("image") != first_image) continue;
     const Eigen::Vector3d a = vec3(m.at("cam_p_marker")) * kCm, b = vec3(m.at("marker_p_cam")) * kCm,
                           r = vec3(m.at("marker_rpy_cam")) * kDegPerRad;
-    t1.addRow({static_cast<double>(m.at("id").get<int>()), a.x(), a.y(), a.z(), b.x(), b.y(), b.z(), r.x(), r.y(), r.z()});
+    t1.addRow(
+        {static_cast<double>(m.at("id").get<int>()), a.x(), a.y(), a.z(), b.x(), b.y(), b.z(), r.x(), r.y(), r.z()});
   }
-  t1.addNote("(X_i, Y_i, Z_i): marker centre in the camera frame; (X_c, Y_c, Z_c) = −Rᵀt: camera in the marker frame; "
-             "α, β, γ: roll, pitch, yaw of R_c = Rᵀ (eq. 14). All images: stages/validate/validation.json.");
+  t1.addNote(
+      "(X_i, Y_i, Z_i): marker centre in the camera frame; (X_c, Y_c, Z_c) = −Rᵀt: camera in the marker frame; "
+      "α, β, γ: roll, pitch, yaw of R_c = Rᵀ (eq. 14). All images: stages/validate/validation.json.");
   std::map<std::string, std::pair<double, int>> per_pair;
   std::map<std::string, double> pair_truth, pair_sq;
   std::map<std::string, bool> pair_horizontal;
@@ -260,16 +278,20 @@ void validationSection(Report& rep, const Context& c, const json& val, const fs:
     t2.addRow({p, std::string(pair_horizontal[p] ? "horizontal" : "vertical"), n, mean * kCm, sd * kCm, tru * kCm,
                (mean - tru) * kCm, 100 * (mean - tru) / tru});
   }
-  t2.addNote("Each measurement is |t_a − t_b| of two single-marker poses in one image; every measurement: "
-             "stages/validate/validation.json.");
+  t2.addNote(
+      "Each measurement is |t_a − t_b| of two single-marker poses in one image; every measurement: "
+      "stages/validate/validation.json.");
   Table t3("Marker distances against the printed map (the paper's Table 3)");
-  t3.addColumn("reading").addColumn("horizontal", "cm", 4).addColumn("vertical", "cm", 4).addColumn("map distance", "cm", 3);
+  t3.addColumn("reading")
+      .addColumn("horizontal", "cm", 4)
+      .addColumn("vertical", "cm", 4)
+      .addColumn("map distance", "cm", 3);
   const json &h = val.at("horizontal"), &w = val.at("vertical"), &d = val.at("distance");
   const bool td = !d.at("true_m").is_null();
-  t3.addRow({std::string("measured"), h.at("mean_measured_m").get<double>() * kCm, w.at("mean_measured_m").get<double>() * kCm,
-             d.at("mean_map_distance_m").get<double>() * kCm});
-  t3.addRow({std::string("true value"), h.at("mean_true_m").get<double>() * kCm, w.at("mean_true_m").get<double>() * kCm,
-             td ? Cell(d.at("true_m").get<double>() * kCm) : Cell()});
+  t3.addRow({std::string("measured"), h.at("mean_measured_m").get<double>() * kCm,
+             w.at("mean_measured_m").get<double>() * kCm, d.at("mean_map_distance_m").get<double>() * kCm});
+  t3.addRow({std::string("true value"), h.at("mean_true_m").get<double>() * kCm,
+             w.at("mean_true_m").get<double>() * kCm, td ? Cell(d.at("true_m").get<double>() * kCm) : Cell()});
   t3.addRow({std::string("error"), h.at("error_m").get<double>() * kCm, w.at("error_m").get<double>() * kCm,
              td ? Cell(d.at("error_m").get<double>() * kCm) : Cell()});
   t3.addRow({std::string("% error"), h.at("percent_error").get<double>(), w.at("percent_error").get<double>(),
@@ -288,7 +310,8 @@ void validationSection(Report& rep, const Context& c, const json& val, const fs:
   }
   plot::Figure f("Marker distances vs truth");
   f.yLabel("centre-to-centre distance", "cm").yFromZero();
-  f.bars(pair_order, {{"measured (mean over images)", meas, std::nullopt}, {"printed map", tru, std::nullopt}}, true, 2);
+  f.bars(pair_order, {{"measured (mean over images)", meas, std::nullopt}, {"printed map", tru, std::nullopt}}, true,
+         2);
   rep.figure(f, "map_distances", "Mean measured distance of every neighbour pair against the map's truth (Table 2).");
   rep.table(t2, "table2_neighbour_distances");
   rep.table(t1, "table1_marker_poses");
@@ -308,10 +331,11 @@ void validationSection(Report& rep, const Context& c, const json& val, const fs:
 
 void posesSection(Report& rep, const json& poses, const json& fk) {
   rep.section("Camera pose per sample and nominal forward kinematics");
-  rep.paragraph("Every dataset image gives the camera's pose in the map frame from all detected corners (robust "
-                "Levenberg–Marquardt). The hand-eye initialisation (AX = ZB, OpenCV's solvers side by side) then ties the "
-                "camera to the flange and the map to the base; with them, the nominal model's forward kinematics at the joint "
-                "readings predicts the camera position P, which the paper compares with the measured P_c.");
+  rep.paragraph(
+      "Every dataset image gives the camera's pose in the map frame from all detected corners (robust "
+      "Levenberg–Marquardt). The hand-eye initialisation (AX = ZB, OpenCV's solvers side by side) then ties the "
+      "camera to the flange and the map to the base; with them, the nominal model's forward kinematics at the joint "
+      "readings predicts the camera position P, which the paper compares with the measured P_c.");
   Table hm("Hand-eye initialisation methods");
   hm.addColumn("method").addColumn("valid").addColumn("RMS position", "mm", 2).addColumn("RMS rotation", "deg", 3);
   for (const auto& m : fk.at("methods")) {
@@ -329,17 +353,19 @@ void posesSection(Report& rep, const json& poses, const json& fk) {
   for (const auto& s : poses.at("samples")) by_name[s.at("name").get<std::string>()] = s;
   for (const auto& s : fk.at("samples")) {
     const Eigen::Vector3d P = vec3(s.at("P")) * kCm, Pc = vec3(s.at("P_c")) * kCm;
-    t.addRow({s.at("name").get<std::string>(), std::string(s.at("held_out").get<bool>() ? "held out" : "fit"), P.x(), P.y(),
-              P.z(), Pc.x(), Pc.y(), Pc.z(), s.at("error_m").get<double>() * kMmPerM});
+    t.addRow({s.at("name").get<std::string>(), std::string(s.at("held_out").get<bool>() ? "held out" : "fit"), P.x(),
+              P.y(), P.z(), Pc.x(), Pc.y(), Pc.z(), s.at("error_m").get<double>() * kMmPerM});
   }
   t.addNote("Mean " + fmt("%.2f mm", fk.at("mean_error_m").get<double>() * kMmPerM) + ", max " +
-            fmt("%.2f mm", fk.at("max_error_m").get<double>() * kMmPerM) + ". Samples without a map pose are not listed.");
+            fmt("%.2f mm", fk.at("max_error_m").get<double>() * kMmPerM) +
+            ". Samples without a map pose are not listed.");
   rep.table(t, "fk_vs_vision");
   int missing = 0;
   for (const auto& s : poses.at("samples")) missing += s.at("status") != "ok";
   if (missing) {
-    rep.callout(Callout::kWarning, std::to_string(missing) + " sample(s) without a map pose (map not found or pose failed); "
-                                   "they are left out of every later stage.");
+    rep.callout(Callout::kWarning, std::to_string(missing) +
+                                       " sample(s) without a map pose (map not found or pose failed); "
+                                       "they are left out of every later stage.");
   }
 }
 
@@ -354,22 +380,25 @@ std::vector<Eigen::Vector3d> armPolyline(const RobotModel& model, const Eigen::V
 
 void identificationSection(Report& rep, const Context& c, const json& id, const json& fk, const json& poses) {
   rep.section("Kinematic identification");
-  rep.paragraph("One least-squares problem over every corner of every fitted sample estimates the DH parameters, the camera "
-                "mount ee_T_cam and the map placement base_T_map (Ceres, " + c.cfg.identification.loss +
-                " loss; joint reading noise σ " + fmt("%.3f deg", id.at("joint_sigma_rad").get<double>() * kDegPerRad) +
-                "). Parameters that the camera cannot tell apart are held at their nominal values and named with the ones "
-                "that absorb them.");
+  rep.paragraph(
+      "One least-squares problem over every corner of every fitted sample estimates the DH parameters, the camera "
+      "mount ee_T_cam and the map placement base_T_map (Ceres, " +
+      c.cfg.identification.loss + " loss; joint reading noise σ " +
+      fmt("%.3f deg", id.at("joint_sigma_rad").get<double>() * kDegPerRad) +
+      "). Parameters that the camera cannot tell apart are held at their nominal values and named with the ones "
+      "that absorb them.");
   const json& nv = id.at("sample_errors").at("vision").at("nominal");
   const json& cv_ = id.at("sample_errors").at("vision").at("calibrated");
-  rep.callout(Callout::kSuccess,
-              "Camera position predicted by the model vs measured by vision: mean " +
-                  fmt("%.2f mm", cv_.at("position_mean_m").get<double>() * kMmPerM) + " calibrated, " +
-                  fmt("%.2f mm", nv.at("position_mean_m").get<double>() * kMmPerM) + " nominal. Reprojection RMS " +
-                  fmt("%.3f px", id.at("rms_px").get<double>()) + " (start " +
-                  fmt("%.2f px", id.at("initial_rms_px").get<double>()) + ").");
+  rep.callout(Callout::kSuccess, "Camera position predicted by the model vs measured by vision: mean " +
+                                     fmt("%.2f mm", cv_.at("position_mean_m").get<double>() * kMmPerM) +
+                                     " calibrated, " +
+                                     fmt("%.2f mm", nv.at("position_mean_m").get<double>() * kMmPerM) +
+                                     " nominal. Reprojection RMS " + fmt("%.3f px", id.at("rms_px").get<double>()) +
+                                     " (start " + fmt("%.2f px", id.at("initial_rms_px").get<double>()) + ").");
   Table s("Identification summary");
   s.addColumn("quantity").addColumn("nominal", "", 3).addColumn("calibrated", "", 3);
-  s.addRow({std::string("reprojection RMS [px]"), id.at("initial_rms_px").get<double>(), id.at("rms_px").get<double>()});
+  s.addRow(
+      {std::string("reprojection RMS [px]"), id.at("initial_rms_px").get<double>(), id.at("rms_px").get<double>()});
   if (id.contains("held_out_reprojection")) {
     const json& h = id.at("held_out_reprojection");
     s.addRow({std::string("held-out reprojection RMS [px]"), h.at("nominal_px").get<double>(),
@@ -383,15 +412,17 @@ void identificationSection(Report& rep, const Context& c, const json& id, const 
             cv_.at("rotation_mean_rad").get<double>() * kDegPerRad});
   if (id.at("sample_errors").contains("truth")) {
     const json& tr = id.at("sample_errors").at("truth");
-    s.addRow({std::string("camera position vs truth, mean [mm]"), tr.at("nominal").at("position_mean_m").get<double>() * kMmPerM,
+    s.addRow({std::string("camera position vs truth, mean [mm]"),
+              tr.at("nominal").at("position_mean_m").get<double>() * kMmPerM,
               tr.at("calibrated").at("position_mean_m").get<double>() * kMmPerM});
     s.addNote("Truth from the simulation; the joint-reading quantisation alone leaves " +
               fmt("%.2f mm", tr.at("floor_mean_m").get<double>() * kMmPerM) + " (the floor no calibration can beat).");
   }
   if (id.contains("held_out_reprojection")) {
-    s.addNote("Held-out reprojection RMS evaluates each held-out image at its joint *readings*, so it includes the "
-              "reading quantisation (a 0.1° joint error moves a narrow-field image by many pixels); the fitted RMS does "
-              "not, since the fit estimates the true angles (errors in variables).");
+    s.addNote(
+        "Held-out reprojection RMS evaluates each held-out image at its joint *readings*, so it includes the "
+        "reading quantisation (a 0.1° joint error moves a narrow-field image by many pixels); the fitted RMS does "
+        "not, since the fit estimates the true angles (errors in variables).");
   }
   s.addNote(std::to_string(id.at("estimated_count").get<int>()) + " parameters estimated from " +
             std::to_string(id.at("samples_fitted").get<int>()) + " samples (" +
@@ -401,7 +432,11 @@ void identificationSection(Report& rep, const Context& c, const json& id, const 
   rep.table(s, "identification_summary");
 
   Table p("Identified parameters");
-  p.addColumn("parameter").addColumn("unit").addColumn("nominal / start", "", 6).addColumn("estimate", "", 6).addColumn("σ", "", 6);
+  p.addColumn("parameter")
+      .addColumn("unit")
+      .addColumn("nominal / start", "", 6)
+      .addColumn("estimate", "", 6)
+      .addColumn("σ", "", 6);
   p.addColumn("truth", "", 6).addColumn("truth, identifiable", "", 6).addColumn("error / σ", "", 2).addColumn("status");
   std::vector<std::string> labels;
   std::vector<double> est, sig, tru;
@@ -416,9 +451,12 @@ void identificationSection(Report& rep, const Context& c, const json& id, const 
     const double sigma = e ? q.at("sigma").get<double>() : NAN;
     p.addRow({q.at("name").get<std::string>(), unit, q.at("start").get<double>(), q.at("estimate").get<double>(),
               e ? Cell(sigma) : Cell(), q.contains("truth") ? Cell(q.at("truth").get<double>()) : Cell(),
-              has_eq ? Cell(eq) : Cell(), has_eq && sigma > 0 ? Cell((q.at("estimate").get<double>() - eq) / sigma) : Cell(),
-              e ? std::string("estimated") : q.at("reason").get<std::string>() +
-                                                 (q.at("absorbed_into").get<std::string>().empty() ? "" : " → " + q.at("absorbed_into").get<std::string>())});
+              has_eq ? Cell(eq) : Cell(),
+              has_eq && sigma > 0 ? Cell((q.at("estimate").get<double>() - eq) / sigma) : Cell(),
+              e ? std::string("estimated")
+                : q.at("reason").get<std::string>() + (q.at("absorbed_into").get<std::string>().empty()
+                                                           ? ""
+                                                           : " → " + q.at("absorbed_into").get<std::string>())});
     const std::string name = q.at("name").get<std::string>();
     if (!e || name.rfind("ee_T_cam", 0) == 0 || name.rfind("base_T_map", 0) == 0 || unit == "px") continue;
     const double k = unit == "rad" ? kDegPerRad : kMmPerM;
@@ -430,10 +468,11 @@ void identificationSection(Report& rep, const Context& c, const json& id, const 
     any_truth = any_truth || std::isfinite(t);
   }
   if (any_identifiable) {
-    p.addNote("truth, identifiable: what a perfect identification returns with the unidentifiable parameters held "
-              "at their nominal values (the same solver on exact corners at the true joint angles); the raw truth of "
-              "an estimated parameter differs from it by what that parameter absorbs. error / σ: (estimate − truth, "
-              "identifiable) / σ.");
+    p.addNote(
+        "truth, identifiable: what a perfect identification returns with the unidentifiable parameters held "
+        "at their nominal values (the same solver on exact corners at the true joint angles); the raw truth of "
+        "an estimated parameter differs from it by what that parameter absorbs. error / σ: (estimate − truth, "
+        "identifiable) / σ.");
   }
   if (!labels.empty()) {
     plot::Figure f("DH corrections: estimate − nominal", 760, std::max(300, 60 + 26 * static_cast<int>(labels.size())));
@@ -459,14 +498,18 @@ void identificationSection(Report& rep, const Context& c, const json& id, const 
   e.xLabel("sample (index among posed samples)").yLabel("|model − vision|", "mm").yFromZero();
   e.line("nominal model", xs, en, plot::Style().withMarker(plot::Marker::kCross));
   e.line("calibrated model", xs, ec, plot::Style().withMarker(plot::Marker::kCircle));
-  rep.figure(e, "position_error_per_sample", "Distance between the camera position predicted by forward kinematics and "
-                                             "the one measured from the map, for the nominal and the calibrated model.");
+  rep.figure(e, "position_error_per_sample",
+             "Distance between the camera position predicted by forward kinematics and "
+             "the one measured from the map, for the nominal and the calibrated model.");
 
   // 3-D scene in the calibrated base frame.
   const RobotModel cal = loadRobotModel(c.stageDir("identify") / "robot_calibrated.yaml");
-  const Pose ee_T_cam_c = poseFromJson(id.at("ee_T_cam"), "ee_T_cam"), base_T_map_c = poseFromJson(id.at("base_T_map"), "base_T_map");
-  const Pose ee_T_cam_n = poseFromJson(fk.at("ee_T_cam"), "ee_T_cam"), base_T_map_n = poseFromJson(fk.at("base_T_map"), "base_T_map");
-  const Pose cal_T_nom = base_T_map_c * base_T_map_n.inverse();  // nominal base frame → calibrated base frame (via the map)
+  const Pose ee_T_cam_c = poseFromJson(id.at("ee_T_cam"), "ee_T_cam"),
+             base_T_map_c = poseFromJson(id.at("base_T_map"), "base_T_map");
+  const Pose ee_T_cam_n = poseFromJson(fk.at("ee_T_cam"), "ee_T_cam"),
+             base_T_map_n = poseFromJson(fk.at("base_T_map"), "base_T_map");
+  const Pose cal_T_nom =
+      base_T_map_c * base_T_map_n.inverse();  // nominal base frame → calibrated base frame (via the map)
   std::vector<Eigen::Vector3d> meas, nomp, calp;
   std::vector<Eigen::VectorXd> qs;
   for (const auto& sj : poses.at("samples")) {
@@ -504,10 +547,11 @@ void identificationSection(Report& rep, const Context& c, const json& id, const 
   sc.segments("", meas, nomp, plot::Style().withColor(plot::paletteColor(1)).withWidth(0.8));
   sc.frame(Pose::Identity(), 0.05);
   sc.frame(base_T_map_c, 0.05);
-  rep.figure(sc.toFigure("Arm, map and camera positions (calibrated base frame)"), "arm_3d",
-             "Orthographic view: the calibrated arm at three of the sampled configurations, the map, and every sample's "
-             "camera position measured by vision (circles), predicted by the nominal model (crosses, joined to the "
-             "measurement) and by the calibrated model (plus signs).");
+  rep.figure(
+      sc.toFigure("Arm, map and camera positions (calibrated base frame)"), "arm_3d",
+      "Orthographic view: the calibrated arm at three of the sampled configurations, the map, and every sample's "
+      "camera position measured by vision (circles), predicted by the nominal model (crosses, joined to the "
+      "measurement) and by the calibrated model (plus signs).");
 }
 
 // The paper's Table 5 layout (rows θ1…θ5, X, Y, Z, error; one column per solution) for `cols`.
@@ -532,29 +576,36 @@ Table table5Layout(const std::string& title, const json& cols, const char* head)
   }
   add("error between actual and calculated [m]",
       [](const json& c) { return Cell(fmt("%.3g", c.at("position_error_m").get<double>())); });
-  add("approach error [deg]", [](const json& c) { return Cell(fmt("%.2f", c.at("approach_error_rad").get<double>() * kDegPerRad)); });
+  add("approach error [deg]",
+      [](const json& c) { return Cell(fmt("%.2f", c.at("approach_error_rad").get<double>() * kDegPerRad)); });
   return tb;
 }
 
 void paperTable5Section(Report& rep, const json& t5) {
   const auto target = t5.at("target_m").get<std::vector<double>>();
-  const std::string where = "(" + fmt("%.4f", target[0]) + ", " + fmt("%.4f", target[1]) + ", " + fmt("%.4f", target[2]) + ") m";
-  Table printed = table5Layout("The paper's Table 5 as printed, checked by forward kinematics (nominal model, paper Table 4)",
-                               t5.at("printed"), "printed ");
-  printed.addNote("The paper's four columns evaluated by forward kinematics (eqs. 15–18) against its target " + where +
-                  ". The paper prints errors 0.2874, 0.2874, 2.082e-17 and 1.388e-17: only column 3 reaches the target "
-                  "(to the rounding of its printed angles); columns 1–2 reach the mirrored point (0.0334, 0.0966, 0.1834) "
-                  "and column 4 reaches neither.");
+  const std::string where =
+      "(" + fmt("%.4f", target[0]) + ", " + fmt("%.4f", target[1]) + ", " + fmt("%.4f", target[2]) + ") m";
+  Table printed =
+      table5Layout("The paper's Table 5 as printed, checked by forward kinematics (nominal model, paper Table 4)",
+                   t5.at("printed"), "printed ");
+  printed.addNote(
+      "The paper's four columns evaluated by forward kinematics (eqs. 15–18) against its target " + where +
+      ". The paper prints errors 0.2874, 0.2874, 2.082e-17 and 1.388e-17: only column 3 reaches the target "
+      "(to the rounding of its printed angles); columns 1–2 reach the mirrored point (0.0334, 0.0966, 0.1834) "
+      "and column 4 reaches neither.");
   rep.table(printed, "table5_printed");
-  Table truth = table5Layout("The paper's Table 5 corrected: every closed-form solution for the same target (nominal model)",
-                             t5.at("true"), "");
+  Table truth =
+      table5Layout("The paper's Table 5 corrected: every closed-form solution for the same target (nominal model)",
+                   t5.at("true"), "");
   std::string branches;
   for (std::size_t k = 0; k < t5.at("true").size(); ++k) {
     branches += (k ? "; " : "") + std::to_string(k + 1) + ": " + t5.at("true")[k].value("branch", std::string("?"));
   }
-  truth.addNote("Columns in the paper's order — 1–2 of the θ1 = 90° root (they reach the position, but their approach "
-                "is turned, because a 5-DOF arm's approach must lie in its own plane), 3–4 of the θ1 = −70.14° root, which "
-                "reach the full target pose. Branches: " + branches + ". docs/kinematics.md derives them.");
+  truth.addNote(
+      "Columns in the paper's order — 1–2 of the θ1 = 90° root (they reach the position, but their approach "
+      "is turned, because a 5-DOF arm's approach must lie in its own plane), 3–4 of the θ1 = −70.14° root, which "
+      "reach the full target pose. Branches: " +
+      branches + ". docs/kinematics.md derives them.");
   rep.table(truth, "table5_corrected");
 }
 
@@ -566,9 +617,10 @@ void paperTable5Section(Report& rep, const json& t5) {
 void ikSection(Report& rep, const json& ik) {
   rep.section("Inverse kinematics of the calibrated model (paper Table 5)");
   if (ik.contains("paper_table5")) paperTable5Section(rep, ik.at("paper_table5"));
-  rep.paragraph("All closed-form solutions (shoulder front/back × elbow up/down) are computed on the Reactor-class "
-                "idealisation of the calibrated model and refined numerically on the calibrated model itself. Targets: the "
-                "paper's Table 5 end-effector position, and the end-effector poses measured by vision for the held-out samples.");
+  rep.paragraph(
+      "All closed-form solutions (shoulder front/back × elbow up/down) are computed on the Reactor-class "
+      "idealisation of the calibrated model and refined numerically on the calibrated model itself. Targets: the "
+      "paper's Table 5 end-effector position, and the end-effector poses measured by vision for the held-out samples.");
   for (const auto& t : ik.at("targets")) {
     const bool paper = t.at("kind") == "paper";
     Table tb(paper ? "All solutions for the paper's target (0.0334, −0.1908, 0.1834) m (the paper's Table 5)"
@@ -599,13 +651,16 @@ void ikSection(Report& rep, const json& ik) {
       const auto qr = t.at("q_reading").get<std::vector<double>>();
       std::string r;
       for (double v : qr) r += (r.empty() ? "" : ", ") + fmt("%.2f", v * kDegPerRad);
-      tb.addNote("Joint reading: (" + r + ") deg. Target: the end-effector pose measured by vision, base_T_map · "
-                 "cam_T_map⁻¹ · ee_T_cam⁻¹ (6-D; the angle error is what a 5-DOF arm cannot follow). 'to reading': wrapped "
-                 "joint distance to the reading.");
+      tb.addNote(
+          "Joint reading: (" + r +
+          ") deg. Target: the end-effector pose measured by vision, base_T_map · "
+          "cam_T_map⁻¹ · ee_T_cam⁻¹ (6-D; the angle error is what a 5-DOF arm cannot follow). 'to reading': wrapped "
+          "joint distance to the reading.");
     } else {
-      tb.addNote("Target: the printed position with the approach axis of the paper's solution 3 (a 5-D target: a 5-DOF "
-                 "arm cannot take an arbitrary orientation). The paper's own rows 1, 2 and 4 do not reach its target under "
-                 "its Table 4 model (docs/kinematics.md); every solution above does, to the stated error.");
+      tb.addNote(
+          "Target: the printed position with the approach axis of the paper's solution 3 (a 5-D target: a 5-DOF "
+          "arm cannot take an arbitrary orientation). The paper's own rows 1, 2 and 4 do not reach its target under "
+          "its Table 4 model (docs/kinematics.md); every solution above does, to the stated error.");
     }
     rep.table(tb, paper ? "table5_paper_target" : "ik_" + t.at("name").get<std::string>());
   }
@@ -614,9 +669,11 @@ void ikSection(Report& rep, const json& ik) {
 
 void estimationSection(Report& rep, const Context& c, const json& est) {
   rep.section("Joint angles from images (calibrated model)");
-  rep.paragraph("For every image, the joint angles are estimated from the map corners alone with the calibrated model "
-                "(all IK branches refined on the pixels, the one nearest the reading chosen) and compared with the joint "
-                "readings" + std::string(c.dataset.samples.front().q_true ? " and the simulation's true angles." : "."));
+  rep.paragraph(
+      "For every image, the joint angles are estimated from the map corners alone with the calibrated model "
+      "(all IK branches refined on the pixels, the one nearest the reading chosen) and compared with the joint "
+      "readings" +
+      std::string(c.dataset.samples.front().q_true ? " and the simulation's true angles." : "."));
   const int n = c.nominal.dof();
   Table t("Joint estimates: estimate − reading per image");
   t.addColumn("sample").addColumn("role").addColumn("status");
@@ -643,7 +700,8 @@ void estimationSection(Report& rep, const Context& c, const json& est) {
       row.push_back(d * kDegPerRad);
       diffs[j].push_back(d * kDegPerRad);
       sigmas[j].push_back(sg * kDegPerRad);
-      if (s.contains("truth")) truth_diffs[j].push_back(std::remainder(q - s.at("truth")[j].get<double>(), 2 * M_PI) * kDegPerRad);
+      if (s.contains("truth"))
+        truth_diffs[j].push_back(std::remainder(q - s.at("truth")[j].get<double>(), 2 * M_PI) * kDegPerRad);
       rx.push_back(qr[j] * kDegPerRad), ry.push_back(q * kDegPerRad);
       jx[j].push_back(idx + 0.12 * (j - (n - 1) / 2.0));
       jy[j].push_back(d * kDegPerRad);
@@ -656,7 +714,10 @@ void estimationSection(Report& rep, const Context& c, const json& est) {
     ++idx;
   }
   Table sm("Joint estimation summary");
-  sm.addColumn("joint").addColumn("estimates").addColumn("RMS (estimate − reading)", "deg", 3).addColumn("mean σ", "deg", 3);
+  sm.addColumn("joint")
+      .addColumn("estimates")
+      .addColumn("RMS (estimate − reading)", "deg", 3)
+      .addColumn("mean σ", "deg", 3);
   const bool has_truth = !truth_diffs[0].empty();
   if (has_truth) sm.addColumn("RMS (estimate − truth)", "deg", 3);
   for (int j = 0; j < n; ++j) {
@@ -670,8 +731,9 @@ void estimationSection(Report& rep, const Context& c, const json& est) {
     sm.addRow(row);
   }
   if (has_truth) {
-    sm.addNote("The readings are quantised (joint_resolution of the dataset); against the truth the estimate is judged "
-               "independently of that quantisation.");
+    sm.addNote(
+        "The readings are quantised (joint_resolution of the dataset); against the truth the estimate is judged "
+        "independently of that quantisation.");
   }
   rep.table(sm, "joint_estimation_summary");
   plot::Figure f("Estimated vs read joint angles");
@@ -685,12 +747,14 @@ void estimationSection(Report& rep, const Context& c, const json& est) {
   }
   for (int j = 0; j < n; ++j) f.scatter(c.nominal.joints[j].name, sx[j], sy[j]);
   f.referenceLine("y = x", 0, 1);
-  rep.figure(f, "joints_estimated_vs_read", "Every joint of every image: estimate against reading; points on the line agree.");
+  rep.figure(f, "joints_estimated_vs_read",
+             "Every joint of every image: estimate against reading; points on the line agree.");
   plot::Figure g("Estimate − reading per image, ±1σ");
   g.xLabel("image (index in the dataset)").yLabel("estimate − reading", "deg");
   for (int j = 0; j < n; ++j) g.errorBars(c.nominal.joints[j].name, jx[j], jy[j], js[j]);
   g.referenceLine("", 0, 0);
-  rep.figure(g, "joint_differences", "Difference between the estimated and the read joint angle with the estimate's 1σ.");
+  rep.figure(g, "joint_differences",
+             "Difference between the estimated and the read joint angle with the estimate's 1σ.");
   t.addNote("Every estimated angle and its σ: stages/estimate/estimates.json.");
   rep.table(t, "joint_estimates");
 }
@@ -703,16 +767,18 @@ StageRun runReportStage(const Context& c, const fs::path& dir) {
   // The validate, identify and estimate stages write the documents of `armcal validate`,
   // `armcal identify` and `armcal estimate`.
   const json est = readJsonDocument(c.stageDir("estimate") / "estimates.json", "armcal.estimates", 1);
-  const json val = readJsonDocument(c.stageDir("validate") / "validation.json", "armcal.validation", kValidationFormatVersion);
+  const json val =
+      readJsonDocument(c.stageDir("validate") / "validation.json", "armcal.validation", kValidationFormatVersion);
   const json id = readJsonDocument(c.stageDir("identify") / "identification.json", "armcal.identification",
                                    kIdentificationFormatVersion);
   Report rep("armcal run — " + c.cfg.name);
   // No date: the same inputs give the same report, byte for byte (run.json records when it ran).
   rep.meta("config", c.cfg.file.string()).meta("dataset", c.dataset.folder.string());
-  rep.meta("samples", std::to_string(c.dataset.samples.size()) + " (" + std::to_string(c.dataset.heldOutIndices().size()) +
-                          " held out)");
-  rep.meta("robot", c.robot_source).meta("map", c.map.name + " (" + c.map.dictionary_name + ", " +
-                                            std::to_string(c.map.markers.size()) + " markers)");
+  rep.meta("samples", std::to_string(c.dataset.samples.size()) + " (" +
+                          std::to_string(c.dataset.heldOutIndices().size()) + " held out)");
+  rep.meta("robot", c.robot_source)
+      .meta("map",
+            c.map.name + " (" + c.map.dictionary_name + ", " + std::to_string(c.map.markers.size()) + " markers)");
   if (!c.opt.command_line.empty()) rep.meta("command", c.opt.command_line);
   if (!c.dataset.description.empty()) rep.paragraph(c.dataset.description);
 
@@ -725,8 +791,9 @@ StageRun runReportStage(const Context& c, const fs::path& dir) {
     const auto stamp = readStageStamp(c.stageDir(name));
     st.addRow({name, stamp ? stamp->summary : std::string("")});
   }
-  st.addNote("Outputs of every stage are in stages/<stage>/ (validation.json, identification.json, estimates.json, "
-             "result.json, camera.yaml, robot_calibrated.yaml, identification.yaml).");
+  st.addNote(
+      "Outputs of every stage are in stages/<stage>/ (validation.json, identification.json, estimates.json, "
+      "result.json, camera.yaml, robot_calibrated.yaml, identification.yaml).");
   rep.table(st, "stages");
 
   cameraSection(rep, cam);
@@ -739,7 +806,8 @@ StageRun runReportStage(const Context& c, const fs::path& dir) {
   const auto written = rep.write(c.out, Overwrite::kAllow);
   StageRun r;
   for (const auto& p : written) r.outputs.push_back(fs::relative(p, dir).string());
-  r.summary = "report.html, report.md, report.xlsx and " + std::to_string(written.size()) + " files in " + c.out.string();
+  r.summary =
+      "report.html, report.md, report.xlsx and " + std::to_string(written.size()) + " files in " + c.out.string();
   return r;
 }
 

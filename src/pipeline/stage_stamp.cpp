@@ -28,9 +28,7 @@ StampHasher& StampHasher::add(const std::string& label, const std::string& value
   return *this;
 }
 
-StampHasher& StampHasher::addFile(const fs::path& path) {
-  return add("file:" + path.string(), hashFile(path));
-}
+StampHasher& StampHasher::addFile(const fs::path& path) { return add("file:" + path.string(), hashFile(path)); }
 
 std::string StampHasher::hex() const {
   char buf[17];

@@ -20,12 +20,12 @@ namespace armcal::pipeline_detail {
 struct Context {
   const RunConfig& cfg;
   const PipelineOptions& opt;
-  std::filesystem::path out;     ///< The run folder.
-  Dataset dataset;               ///< The camera-on-arm dataset.
-  MarkerMap map;                 ///< The marker map.
-  std::string map_source;        ///< File or preset name of the map.
-  RobotModel nominal;            ///< The nominal robot model.
-  std::string robot_source;      ///< File or preset name of the robot.
+  std::filesystem::path out;                       ///< The run folder.
+  Dataset dataset;                                 ///< The camera-on-arm dataset.
+  MarkerMap map;                                   ///< The marker map.
+  std::string map_source;                          ///< File or preset name of the map.
+  RobotModel nominal;                              ///< The nominal robot model.
+  std::string robot_source;                        ///< File or preset name of the robot.
   std::vector<std::filesystem::path> input_files;  ///< Dataset files (yaml, csv, images), map/robot files.
 
   /// OUTPUT/stages/<name>.

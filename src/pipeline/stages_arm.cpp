@@ -4,27 +4,27 @@
 #include <cmath>
 #include <mutex>
 
+#include "armcal/calibration/camera_on_arm.hpp"
 #include "armcal/calibration/hand_eye.hpp"
+#include "armcal/calibration/hand_eye_file.hpp"
 #include "armcal/calibration/identification.hpp"
 #include "armcal/calibration/identification_check.hpp"
-#include "armcal/core/plausibility.hpp"
 #include "armcal/calibration/identification_truth.hpp"
+#include "armcal/calibration/map_observation.hpp"
 #include "armcal/camera/camera_io.hpp"
 #include "armcal/camera/image_file.hpp"
 #include "armcal/core/error.hpp"
 #include "armcal/core/json_document.hpp"
 #include "armcal/core/parallel.hpp"
-#include "armcal/calibration/camera_on_arm.hpp"
-#include "armcal/calibration/hand_eye_file.hpp"
-#include "armcal/calibration/map_observation.hpp"
+#include "armcal/core/plausibility.hpp"
+#include "armcal/core/units.hpp"
 #include "armcal/estimation/joint_estimator.hpp"
 #include "armcal/kinematics/forward_kinematics.hpp"
+#include "armcal/kinematics/ik_seeds.hpp"
 #include "armcal/kinematics/numeric_ik.hpp"
 #include "armcal/kinematics/paper_table5.hpp"
-#include "armcal/kinematics/ik_seeds.hpp"
 #include "armcal/kinematics/reactor_ik.hpp"
 #include "armcal/markers/marker_detector.hpp"
-#include "armcal/core/units.hpp"
 #include "armcal/report/estimate_report.hpp"
 #include "armcal/report/identification_report.hpp"
 #include "stages.hpp"
@@ -59,7 +59,8 @@ std::string skipReason(const json& e) {
 
 // Samples of the poses stage with a map pose; `skipped` (when given) gets every sample the
 // identification leaves out, with the reason `armcal identify` gives.
-std::vector<PosedSample> posedSamples(const Context& c, std::vector<std::pair<std::string, std::string>>* skipped = nullptr) {
+std::vector<PosedSample> posedSamples(const Context& c,
+                                      std::vector<std::pair<std::string, std::string>>* skipped = nullptr) {
   const json poses = readStageResult(c, "poses");
   std::vector<PosedSample> out;
   const auto& arr = poses.at("samples");
@@ -140,8 +141,11 @@ json allIkSolutions(const RobotModel& model, const Pose& base_T_ee, const Eigen:
     if (dup) continue;
     found.push_back(n.q);
     const Pose reached = forwardKinematics(model, n.q);
-    json s = {{"branch", branches[k]}, {"q", toJson(n.q)}, {"reached", toJson(Eigen::Vector3d(reached.translation()))},
-              {"position_error_m", n.position_error}, {"angle_error_rad", n.angle_error},
+    json s = {{"branch", branches[k]},
+              {"q", toJson(n.q)},
+              {"reached", toJson(Eigen::Vector3d(reached.translation()))},
+              {"position_error_m", n.position_error},
+              {"angle_error_rad", n.angle_error},
               {"within_limits", jointsOutsideLimits(model, n.q).empty()}};
     if (q_reading.size()) s["distance_to_reading_rad"] = wrappedJointDistance(model, n.q, q_reading);
     out.push_back(s);
@@ -217,8 +221,12 @@ StageRun runFkStage(const Context& c, const fs::path& dir) {
     const Pose base_T_cam_vis = best.base_T_map * s.cam_T_map.inverse();
     const double err = (base_T_cam_fk.translation() - base_T_cam_vis.translation()).norm();
     const double ang = rotationAngleBetween(base_T_cam_fk.linear(), base_T_cam_vis.linear());
-    rows.push_back({{"name", s.name}, {"held_out", s.held_out}, {"P", toJson(Eigen::Vector3d(base_T_cam_fk.translation()))},
-                    {"P_c", toJson(Eigen::Vector3d(base_T_cam_vis.translation()))}, {"error_m", err}, {"angle_rad", ang}});
+    rows.push_back({{"name", s.name},
+                    {"held_out", s.held_out},
+                    {"P", toJson(Eigen::Vector3d(base_T_cam_fk.translation()))},
+                    {"P_c", toJson(Eigen::Vector3d(base_T_cam_vis.translation()))},
+                    {"error_m", err},
+                    {"angle_rad", ang}});
     sum += err;
     worst = std::max(worst, err);
   }
@@ -239,7 +247,8 @@ StageRun runFkStage(const Context& c, const fs::path& dir) {
   saveHandEye(dir / "hand_eye_initial.yaml", h, Overwrite::kAllow);
   writeStageResult(dir, "fk", data);
   return {{"hand_eye_initial.yaml", "result.json"},
-          "hand-eye " + best.method + "; nominal FK vs vision |P - P_c| mean " + mm(sum / samples.size()) + ", max " + mm(worst)};
+          "hand-eye " + best.method + "; nominal FK vs vision |P - P_c| mean " + mm(sum / samples.size()) + ", max " +
+              mm(worst)};
 }
 
 StageRun runIdentifyStage(const Context& c, const fs::path& dir) {
@@ -274,7 +283,8 @@ StageRun runIdentifyStage(const Context& c, const fs::path& dir) {
   rep.result = identifyKinematics(p, o);
   const IdentificationResult& r = rep.result;
   if (!r.converged) {
-    throw NotConvergedError("identification did not converge: " + r.message + " (nothing written to " + dir.string() + ")");
+    throw NotConvergedError("identification did not converge: " + r.message + " (nothing written to " + dir.string() +
+                            ")");
   }
   if (const IdentificationCheck check = checkIdentification(p, r); !check.plausible) {
     throw ImplausibleError(check.message + " (to " + dir.string() + ")");
@@ -315,10 +325,12 @@ StageRun runIdentifyStage(const Context& c, const fs::path& dir) {
     outputs.push_back("camera_refined.yaml");
   }
   char buf[240];
-  std::snprintf(buf, sizeof buf, "%zu parameters from %zu samples, RMS %.3f px (start %.2f px); camera position vs vision mean %s (nominal %s)",
-                r.estimated_count, p.samples.size(), r.rms_px, r.initial_rms_px,
-                mm(rep.sample_errors.calibrated_vs_vision.mean_position_m()).c_str(),
-                mm(rep.sample_errors.nominal_vs_vision.mean_position_m()).c_str());
+  std::snprintf(
+      buf, sizeof buf,
+      "%zu parameters from %zu samples, RMS %.3f px (start %.2f px); camera position vs vision mean %s (nominal %s)",
+      r.estimated_count, p.samples.size(), r.rms_px, r.initial_rms_px,
+      mm(rep.sample_errors.calibrated_vs_vision.mean_position_m()).c_str(),
+      mm(rep.sample_errors.nominal_vs_vision.mean_position_m()).c_str());
   return {outputs, buf};
 }
 
@@ -333,7 +345,9 @@ StageRun runIkStage(const Context& c, const fs::path& dir) {
     if (c.nominal.dof() == 5) {
       Pose target = forwardKinematics(c.nominal, paperTable5PrintedColumn(2));
       target.translation() = paperTable5Target();
-      targets.push_back({{"name", "paper Table 5 target"}, {"kind", "paper"}, {"base_T_ee", poseToRowMajor(target)},
+      targets.push_back({{"name", "paper Table 5 target"},
+                         {"kind", "paper"},
+                         {"base_T_ee", poseToRowMajor(target)},
                          {"solutions", allIkSolutions(model, target, Eigen::VectorXd(), true)}});
       paper_table5 = paperTable5Json(c.nominal, target);
     }
@@ -346,7 +360,8 @@ StageRun runIkStage(const Context& c, const fs::path& dir) {
   }
   const bool have_held = !chosen.empty();
   if (!have_held) {
-    for (std::size_t i = 0; i < samples.size() && chosen.size() < 5; i += std::max<std::size_t>(1, samples.size() / 5)) {
+    for (std::size_t i = 0; i < samples.size() && chosen.size() < 5;
+         i += std::max<std::size_t>(1, samples.size() / 5)) {
       chosen.push_back(samples[i]);
     }
   }
@@ -358,8 +373,12 @@ StageRun runIkStage(const Context& c, const fs::path& dir) {
     double best = 1e300;
     for (const auto& x : sol) best = std::min(best, x.at("distance_to_reading_rad").get<double>());
     ok += best < 2.0 / kDegPerRad;
-    targets.push_back({{"name", s.name}, {"kind", have_held ? "held_out" : "sample"}, {"base_T_ee", poseToRowMajor(base_T_ee)},
-                       {"q_reading", toJson(s.q)}, {"solutions", sol}, {"nearest_distance_rad", best}});
+    targets.push_back({{"name", s.name},
+                       {"kind", have_held ? "held_out" : "sample"},
+                       {"base_T_ee", poseToRowMajor(base_T_ee)},
+                       {"q_reading", toJson(s.q)},
+                       {"solutions", sol},
+                       {"nearest_distance_rad", best}});
   }
   json data = {{"targets", targets}};
   if (!paper_table5.is_null()) data["paper_table5"] = paper_table5;
@@ -399,7 +418,8 @@ StageRun runEstimateStage(const Context& c, const fs::path& dir) {
     records[i] = makeEstimateRecord(s.name, e, d.markers.size());
     records[i].reading = q_read;
     if (s.q_true) {
-      records[i].truth = Eigen::Map<const Eigen::VectorXd>(s.q_true->data(), static_cast<Eigen::Index>(s.q_true->size()));
+      records[i].truth =
+          Eigen::Map<const Eigen::VectorXd>(s.q_true->data(), static_cast<Eigen::Index>(s.q_true->size()));
     }
     const std::size_t n = ++done;
     std::lock_guard<std::mutex> lock(mu);

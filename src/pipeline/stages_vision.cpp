@@ -49,8 +49,8 @@ std::string guessDictionary(const cv::Mat& gray, const std::string& except) {
   cv::Mat small = gray;
   const int factor = std::max(1, gray.cols / 1000);
   if (factor > 1) cv::resize(gray, small, cv::Size(gray.cols / factor, gray.rows / factor), 0, 0, cv::INTER_AREA);
-  for (const char* name : {"DICT_6X6_250", "DICT_4X4_50", "DICT_5X5_100", "DICT_7X7_250", "DICT_ARUCO_ORIGINAL",
-                           "DICT_APRILTAG_36h11"}) {
+  for (const char* name :
+       {"DICT_6X6_250", "DICT_4X4_50", "DICT_5X5_100", "DICT_7X7_250", "DICT_ARUCO_ORIGINAL", "DICT_APRILTAG_36h11"}) {
     if (except == name) continue;
     const auto dict = loadDictionary(name);
     std::vector<std::vector<cv::Point2f>> corners;
@@ -69,14 +69,15 @@ std::string guessDictionary(const cv::Mat& gray, const std::string& except) {
                                   const std::vector<int>& foreign_ids, const std::string& what) {
   std::vector<int> map_ids;
   for (const auto& m : c.map.markers) map_ids.push_back(m.id);
-  const std::string map_desc = "map '" + c.map.name + "' (" + c.map_source + ": " + c.map.dictionary_name + ", ids " +
-                               idList(map_ids) + ")";
+  const std::string map_desc =
+      "map '" + c.map.name + "' (" + c.map_source + ": " + c.map.dictionary_name + ", ids " + idList(map_ids) + ")";
   if (!foreign_ids.empty()) {
     throw InputError("none of the " + std::to_string(images.size()) + " " + what + " shows a marker of the " +
                      map_desc + ", but they show ids " + idList(foreign_ids) +
                      " of the same dictionary: is it the map that was printed?");
   }
-  const std::string other = images.empty() ? std::string() : guessDictionary(readGrayImage(images.front()), c.map.dictionary_name);
+  const std::string other =
+      images.empty() ? std::string() : guessDictionary(readGrayImage(images.front()), c.map.dictionary_name);
   if (!other.empty()) {
     throw InputError("none of the " + std::to_string(images.size()) + " " + what + " shows a marker of the " +
                      map_desc + "; " + images.front().string() + " holds markers of " + other +
@@ -93,7 +94,9 @@ cv::Mat drawOverlay(const cv::Mat& gray, const MarkerDetections& d, const std::o
   cv::cvtColor(gray, bgr, cv::COLOR_GRAY2BGR);
   const double s = std::max(1.0, gray.cols / 1200.0);
   const int thick = std::max(2, static_cast<int>(std::lround(2 * s)));
-  auto pt = [](const Eigen::Vector2d& p) { return cv::Point(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y()))); };
+  auto pt = [](const Eigen::Vector2d& p) {
+    return cv::Point(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y())));
+  };
   for (const auto& m : d.markers) {
     std::vector<cv::Point> poly;
     for (const auto& q : m.corners_px) poly.push_back(pt(q));
@@ -111,7 +114,8 @@ cv::Mat drawOverlay(const cv::Mat& gray, const MarkerDetections& d, const std::o
     const cv::Scalar colors[3] = {cv::Scalar(0, 0, 255), cv::Scalar(0, 180, 0), cv::Scalar(255, 0, 0)};
     for (int a = 0; a < 3; ++a) {
       const Eigen::Vector3d e = mp->cam_T_map * (len * Eigen::Vector3d::Unit(a));
-      if (o.z() > 0 && e.z() > 0) cv::line(bgr, pt(cam.project(o)), pt(cam.project(e)), colors[a], thick * 2, cv::LINE_AA);
+      if (o.z() > 0 && e.z() > 0)
+        cv::line(bgr, pt(cam.project(o)), pt(cam.project(e)), colors[a], thick * 2, cv::LINE_AA);
     }
   }
   return bgr;
@@ -169,8 +173,8 @@ StageRun runCameraStage(const Context& c, const fs::path& dir) {
     data["source"] = "chessboard";
     data["calibration"] = calibrationReportJson(r, truth ? &*truth : nullptr);
     if (truth) {
-      data["truth"] = {{"fx", truth->fx}, {"fy", truth->fy}, {"cx", truth->cx}, {"cy", truth->cy},
-                       {"dist", truth->coefficients()}};
+      data["truth"] = {
+          {"fx", truth->fx}, {"fy", truth->fy}, {"cx", truth->cx}, {"cy", truth->cy}, {"dist", truth->coefficients()}};
     }
     std::vector<double> sd(r.std_dev.begin(), r.std_dev.end());
     if (r.camera.lens != LensModel::kBrown) {  // fx fy cx cy and every coefficient of the model
@@ -188,15 +192,20 @@ StageRun runCameraStage(const Context& c, const fs::path& dir) {
     json vj = json::array(), res = json::array();
     for (std::size_t i = 0; i < r.views.size(); ++i) {
       const ViewReport& v = r.views[i];
-      vj.push_back({{"name", fs::path(v.name).filename().string()}, {"used", v.used}, {"rejection", v.rejection},
-                    {"corners", v.corners}, {"rms_px", v.rms_px}, {"worst_px", v.worst_px}, {"outlier", v.outlier}});
+      vj.push_back({{"name", fs::path(v.name).filename().string()},
+                    {"used", v.used},
+                    {"rejection", v.rejection},
+                    {"corners", v.corners},
+                    {"rms_px", v.rms_px},
+                    {"worst_px", v.worst_px},
+                    {"outlier", v.outlier}});
       if (!v.used || i >= views.size()) continue;
       const ViewObservation& ob = views[i];
       for (std::size_t k = 0; k < ob.image_points.size(); ++k) {
         const cv::Point3f& P = ob.object_points[k];
         const Eigen::Vector2d q = cam.project(v.cam_T_target * Eigen::Vector3d(P.x, P.y, P.z));
-        res.push_back({ob.image_points[k].x, ob.image_points[k].y, ob.image_points[k].x - q.x(),
-                       ob.image_points[k].y - q.y()});
+        res.push_back(
+            {ob.image_points[k].x, ob.image_points[k].y, ob.image_points[k].x - q.x(), ob.image_points[k].y - q.y()});
       }
     }
     data["views"] = vj;
@@ -216,8 +225,8 @@ StageRun runCameraStage(const Context& c, const fs::path& dir) {
   // The arm's images must come from this camera at this resolution.
   const fs::path first = c.dataset.resolve(c.dataset.samples.front().image);
   checkImageSize(readGrayImage(first), cam, first, what);
-  data["camera"] = {{"width", cam.width}, {"height", cam.height}, {"fx", cam.fx}, {"fy", cam.fy},
-                    {"cx", cam.cx},       {"cy", cam.cy},         {"dist", cam.coefficients()}};
+  data["camera"] = {{"width", cam.width}, {"height", cam.height},      {"fx", cam.fx}, {"fy", cam.fy}, {"cx", cam.cx},
+                    {"cy", cam.cy},       {"dist", cam.coefficients()}};
   if (cam.lens != LensModel::kBrown) data["camera"]["distortion_model"] = lensModelName(cam.lens);
   saveCamera(dir / "camera.yaml", cam, info, Overwrite::kAllow);
   writeStageResult(dir, "camera", data);
@@ -229,7 +238,8 @@ StageRun runValidateStage(const Context& c, const fs::path& dir) {
   std::vector<fs::path> files = c.cfg.validation.images;
   const bool from_dataset = files.empty();
   if (from_dataset) {
-    for (std::size_t i : evenlySpread(c.dataset.samples.size(), static_cast<std::size_t>(c.cfg.validation.max_dataset_images))) {
+    for (std::size_t i :
+         evenlySpread(c.dataset.samples.size(), static_cast<std::size_t>(c.cfg.validation.max_dataset_images))) {
       files.push_back(c.dataset.resolve(c.dataset.samples[i].image));
     }
   }
@@ -263,9 +273,10 @@ StageRun runValidateStage(const Context& c, const fs::path& dir) {
 
   // validation.json as `armcal validate --camera stages/camera/camera.yaml --map M IMAGES --json` writes
   // it (one writer, validation_report.hpp); the overlays are the stage's own.
-  writeJsonAtomically(dir / "validation.json",
-                      validationJson(v, imgs, c.map.name, {(c.stageDir("camera") / "camera.yaml").string(), c.map_source}),
-                      Overwrite::kAllow);
+  writeJsonAtomically(
+      dir / "validation.json",
+      validationJson(v, imgs, c.map.name, {(c.stageDir("camera") / "camera.yaml").string(), c.map_source}),
+      Overwrite::kAllow);
   std::vector<std::string> outputs = {"validation.json"};
   std::error_code ec;
   fs::create_directories(dir / "overlays", ec);
@@ -276,9 +287,10 @@ StageRun runValidateStage(const Context& c, const fs::path& dir) {
     outputs.push_back(name);
   }
   char buf[200];
-  std::snprintf(buf, sizeof buf, "%zu images; horizontal %.2f cm (true %.2f, %.2f %%), vertical %.2f cm (true %.2f, %.2f %%)",
-                imgs.size(), v.horizontal.mean_measured_m * 100, v.horizontal.mean_true_m * 100, v.horizontal.percent_error,
-                v.vertical.mean_measured_m * 100, v.vertical.mean_true_m * 100, v.vertical.percent_error);
+  std::snprintf(
+      buf, sizeof buf, "%zu images; horizontal %.2f cm (true %.2f, %.2f %%), vertical %.2f cm (true %.2f, %.2f %%)",
+      imgs.size(), v.horizontal.mean_measured_m * 100, v.horizontal.mean_true_m * 100, v.horizontal.percent_error,
+      v.vertical.mean_measured_m * 100, v.vertical.mean_true_m * 100, v.vertical.percent_error);
   return {outputs, buf};
 }
 
@@ -297,8 +309,11 @@ StageRun runPosesStage(const Context& c, const fs::path& dir) {
     checkImageSize(gray, cam, file, "stages/camera/camera.yaml");
     const MarkerDetections d = detectMapMarkers(gray, c.map, cam);
     foreign[i] = d.foreign_ids;
-    json e = {{"name", s.name}, {"image", s.image.string()}, {"held_out", s.held_out},
-              {"q", std::vector<double>(s.q.begin(), s.q.end())}, {"detected", d.markers.size()}};
+    json e = {{"name", s.name},
+              {"image", s.image.string()},
+              {"held_out", s.held_out},
+              {"q", std::vector<double>(s.q.begin(), s.q.end())},
+              {"detected", d.markers.size()}};
     if (s.q_true) e["q_true"] = *s.q_true;
     if (s.base_T_cam_true) e["base_T_cam_true"] = poseToRowMajor(*s.base_T_cam_true);
     if (d.markers.empty()) {

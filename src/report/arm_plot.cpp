@@ -175,8 +175,8 @@ void writeArmPlot(const std::filesystem::path& path, const RobotModel& model,
       cairo_stroke(cr);
       // Base plate and base axes.
       cairo_set_source_rgba(cr, 0.6, 0.6, 0.6, 0.35);
-      const Eigen::Vector2d c0 = toPx({-plate, -plate, 0}), c1 = toPx({plate, -plate, 0}),
-                            c2 = toPx({plate, plate, 0}), c3 = toPx({-plate, plate, 0});
+      const Eigen::Vector2d c0 = toPx({-plate, -plate, 0}), c1 = toPx({plate, -plate, 0}), c2 = toPx({plate, plate, 0}),
+                            c3 = toPx({-plate, plate, 0});
       cairo_move_to(cr, c0.x(), c0.y());
       cairo_line_to(cr, c1.x(), c1.y());
       cairo_line_to(cr, c2.x(), c2.y());
@@ -229,9 +229,10 @@ void writeArmPlot(const std::filesystem::path& path, const RobotModel& model,
     // Legend.
     cairo_set_font_size(cr, 11);
     cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
-    const std::string legend = std::string(o.perspective ? "perspective" : "orthographic") +
-                               " view, azimuth " + std::to_string(static_cast<int>(std::lround(o.view_azimuth * 180 / M_PI))) +
-                               " deg, elevation " + std::to_string(static_cast<int>(std::lround(o.view_elevation * 180 / M_PI))) +
+    const std::string legend = std::string(o.perspective ? "perspective" : "orthographic") + " view, azimuth " +
+                               std::to_string(static_cast<int>(std::lround(o.view_azimuth * 180 / M_PI))) +
+                               " deg, elevation " +
+                               std::to_string(static_cast<int>(std::lround(o.view_elevation * 180 / M_PI))) +
                                " deg; frames x red, y green, z blue; targets x magenta";
     cairo_move_to(cr, 10, total_h - 6);
     cairo_show_text(cr, legend.c_str());
@@ -240,9 +241,8 @@ void writeArmPlot(const std::filesystem::path& path, const RobotModel& model,
   writeAtomically(
       path,
       [&](const std::filesystem::path& tmp) {
-        cairo_surface_t* surface = ext == ".svg"
-                                       ? cairo_svg_surface_create(tmp.string().c_str(), total_w, total_h)
-                                       : cairo_image_surface_create(CAIRO_FORMAT_ARGB32, total_w, total_h);
+        cairo_surface_t* surface = ext == ".svg" ? cairo_svg_surface_create(tmp.string().c_str(), total_w, total_h)
+                                                 : cairo_image_surface_create(CAIRO_FORMAT_ARGB32, total_w, total_h);
         cairo_t* cr = cairo_create(surface);
         draw(cr);
         cairo_destroy(cr);

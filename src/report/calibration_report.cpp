@@ -53,7 +53,9 @@ Table calibrationSummaryTable(const CameraCalibrationResult& r) {
   t.addRow({"corners used", std::to_string(r.corners_used)});
   t.addRow({"image covered by corners [%]", num(100 * r.coverage.fraction, 1)});
   std::string edges;
-  for (auto [ok, side] : {std::pair{r.coverage.left, "left"}, {r.coverage.right, "right"}, {r.coverage.top, "top"},
+  for (auto [ok, side] : {std::pair{r.coverage.left, "left"},
+                          {r.coverage.right, "right"},
+                          {r.coverage.top, "top"},
                           {r.coverage.bottom, "bottom"}}) {
     edges += std::string(side) + (ok ? " yes  " : " NO  ");
   }
@@ -97,8 +99,13 @@ Table intrinsicsTable(const CameraCalibrationResult& r, const CameraModel* truth
 
 Table calibrationViewsTable(const CameraCalibrationResult& r) {
   Table t("Views");
-  t.addColumn("view").addColumn("used").addColumn("corners").addColumn("rms", "px", 4).addColumn("worst", "px", 4)
-      .addColumn("outlier").addColumn("note");
+  t.addColumn("view")
+      .addColumn("used")
+      .addColumn("corners")
+      .addColumn("rms", "px", 4)
+      .addColumn("worst", "px", 4)
+      .addColumn("outlier")
+      .addColumn("note");
   for (const auto& v : r.views) {
     t.addRow({v.name, std::string(v.used ? "yes" : "no"), static_cast<double>(v.corners),
               v.used ? Cell(v.rms_px) : Cell(), v.used ? Cell(v.worst_px) : Cell(),
@@ -111,8 +118,9 @@ nlohmann::json calibrationReportJson(const CameraCalibrationResult& r, const Cam
   nlohmann::json doc = jsonDocument("armcal.calibration_report", 1);
   doc["pattern"] = r.pattern;
   const CameraModel& c = r.camera;
-  doc["camera"] = {{"image_width", c.width}, {"image_height", c.height}, {"fx", c.fx}, {"fy", c.fy},
-                   {"cx", c.cx}, {"cy", c.cy}, {"dist", c.coefficients()}};
+  doc["camera"] = {
+      {"image_width", c.width},  {"image_height", c.height}, {"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy},
+      {"dist", c.coefficients()}};
   if (c.lens != LensModel::kBrown) doc["camera"]["distortion_model"] = lensModelName(c.lens);
   nlohmann::json sd = nlohmann::json::object();
   const auto names = paramNames(c.lens);
@@ -124,8 +132,11 @@ nlohmann::json calibrationReportJson(const CameraCalibrationResult& r, const Cam
   doc["worst_view"] = r.worst_view;
   doc["views_used"] = r.views_used;
   doc["corners_used"] = r.corners_used;
-  doc["coverage"] = {{"fraction", r.coverage.fraction}, {"left", r.coverage.left}, {"right", r.coverage.right},
-                     {"top", r.coverage.top}, {"bottom", r.coverage.bottom}};
+  doc["coverage"] = {{"fraction", r.coverage.fraction},
+                     {"left", r.coverage.left},
+                     {"right", r.coverage.right},
+                     {"top", r.coverage.top},
+                     {"bottom", r.coverage.bottom}};
   nlohmann::json views = nlohmann::json::array();
   for (const auto& v : r.views) {
     nlohmann::json j = {{"name", v.name}, {"used", v.used}, {"corners", v.corners}, {"outlier", v.outlier}};
@@ -143,8 +154,8 @@ nlohmann::json calibrationReportJson(const CameraCalibrationResult& r, const Cam
   doc["views"] = views;
   doc["warnings"] = r.warnings;
   if (truth) {
-    doc["truth"] = {{"fx", truth->fx}, {"fy", truth->fy}, {"cx", truth->cx}, {"cy", truth->cy},
-                    {"dist", truth->coefficients()}};
+    doc["truth"] = {
+        {"fx", truth->fx}, {"fy", truth->fy}, {"cx", truth->cx}, {"cy", truth->cy}, {"dist", truth->coefficients()}};
     if (truth->lens != LensModel::kBrown) doc["truth"]["distortion_model"] = lensModelName(truth->lens);
   }
   doc["tables"] = {calibrationSummaryTable(r).toJson(), intrinsicsTable(r, truth).toJson(),

@@ -63,7 +63,9 @@ nlohmann::json mapPoseJson(const MapPose& mp) {
   p["rejected"] = rej;
   nlohmann::json res = nlohmann::json::array();
   for (const auto& c : mp.residuals)
-    res.push_back({{"id", c.id}, {"corner", c.corner}, {"residual_px", {c.residual_px.x(), c.residual_px.y()}},
+    res.push_back({{"id", c.id},
+                   {"corner", c.corner},
+                   {"residual_px", {c.residual_px.x(), c.residual_px.y()}},
                    {"used", c.used}});
   p["residuals"] = res;
   return p;
@@ -122,7 +124,9 @@ nlohmann::json detectionsJson(const DetectionsDocument& doc) {
   if (doc.map == nullptr) throw Error("detectionsJson: the document has no map");
   nlohmann::json j = jsonDocument("armcal.detections", kDetectionsFormatVersion);
   j["camera_file"] = doc.camera_file;
-  j["map"] = {{"name", doc.map->name}, {"source", doc.map_source}, {"dictionary", doc.map->dictionary_name},
+  j["map"] = {{"name", doc.map->name},
+              {"source", doc.map_source},
+              {"dictionary", doc.map->dictionary_name},
               {"markers", doc.map->markers.size()}};
   j["refinement"] = doc.refinement;
   j["outlier_px"] = doc.outlier_px;

@@ -25,7 +25,8 @@ std::string jointName(const RobotModel& model, int i) {
 // Scale and unit of joint i's column.
 std::pair<double, std::string> jointScale(const RobotModel& model, int i, AngleUnit unit) {
   if (model.joints[i].type == JointType::kPrismatic) return {1.0, "m"};
-  return unit == AngleUnit::kDeg ? std::make_pair(units::kDegPerRad, std::string("deg")) : std::make_pair(1.0, std::string("rad"));
+  return unit == AngleUnit::kDeg ? std::make_pair(units::kDegPerRad, std::string("deg"))
+                                 : std::make_pair(1.0, std::string("rad"));
 }
 
 nlohmann::json vec(const Eigen::VectorXd& v) {
@@ -110,8 +111,9 @@ Table estimatesTable(const RobotModel& model, const std::vector<EstimateRecord>&
         row.push_back(r.reading ? Cell((*r.reading)[i] * jointScale(model, i, unit).first) : Cell());
     if (any_reading)
       for (int i = 0; i < n; ++i)
-        row.push_back(ok && r.reading ? Cell(wrap(model, i, e.q[i] - (*r.reading)[i]) * jointScale(model, i, unit).first)
-                                      : Cell());
+        row.push_back(ok && r.reading
+                          ? Cell(wrap(model, i, e.q[i] - (*r.reading)[i]) * jointScale(model, i, unit).first)
+                          : Cell());
     if (any_truth)
       for (int i = 0; i < n; ++i)
         row.push_back(ok && r.truth ? Cell(wrap(model, i, e.q[i] - (*r.truth)[i]) * jointScale(model, i, unit).first)

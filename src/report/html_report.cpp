@@ -45,8 +45,10 @@ namespace {
 std::string fileSlug(const std::string& s) {
   std::string out;
   for (unsigned char c : s) {
-    if (std::isalnum(c)) out += static_cast<char>(std::tolower(c));
-    else if (!out.empty() && out.back() != '-') out += '-';
+    if (std::isalnum(c))
+      out += static_cast<char>(std::tolower(c));
+    else if (!out.empty() && out.back() != '-')
+      out += '-';
   }
   while (!out.empty() && out.back() == '-') out.pop_back();
   if (out.size() > 60) out.resize(60);
@@ -57,9 +59,12 @@ std::string fileSlug(const std::string& s) {
 std::string markdownAnchor(const std::string& heading) {
   std::string out;
   for (unsigned char c : heading) {
-    if (std::isalnum(c)) out += static_cast<char>(std::tolower(c));
-    else if (c == ' ') out += '-';
-    else if (c == '-' || c == '_' || c >= 0x80) out += static_cast<char>(c);
+    if (std::isalnum(c))
+      out += static_cast<char>(std::tolower(c));
+    else if (c == ' ')
+      out += '-';
+    else if (c == '-' || c == '_' || c >= 0x80)
+      out += static_cast<char>(c);
   }
   return out;
 }
@@ -135,18 +140,26 @@ footer{margin-top:44px;border-top:1px solid var(--rule);padding-top:8px;font-siz
 
 const char* calloutClass(Callout c) {
   switch (c) {
-    case Callout::kSuccess: return "success";
-    case Callout::kWarning: return "warning";
-    case Callout::kError: return "error";
-    default: return "info";
+    case Callout::kSuccess:
+      return "success";
+    case Callout::kWarning:
+      return "warning";
+    case Callout::kError:
+      return "error";
+    default:
+      return "info";
   }
 }
 const char* calloutWord(Callout c) {
   switch (c) {
-    case Callout::kSuccess: return "OK";
-    case Callout::kWarning: return "Warning";
-    case Callout::kError: return "Error";
-    default: return "Note";
+    case Callout::kSuccess:
+      return "OK";
+    case Callout::kWarning:
+      return "Warning";
+    case Callout::kError:
+      return "Error";
+    default:
+      return "Note";
   }
 }
 
@@ -170,7 +183,13 @@ Report& Report::section(const std::string& heading) {
 Report& Report::subsection(const std::string& heading) {
   ++subsections_;
   const std::string n = std::to_string(sections_) + "." + std::to_string(subsections_);
-  Block b{Block::kSubsection, heading, n, "sec-" + std::to_string(sections_) + "-" + std::to_string(subsections_), {}, {}, 0};
+  Block b{Block::kSubsection,
+          heading,
+          n,
+          "sec-" + std::to_string(sections_) + "-" + std::to_string(subsections_),
+          {},
+          {},
+          0};
   blocks_.push_back(std::move(b));
   return *this;
 }
@@ -198,8 +217,12 @@ std::string Report::uniqueStem(const std::string& wanted, const std::string& fal
 
 Report& Report::table(const Table& table, const std::string& file_stem) {
   const std::size_t n = tables_.size() + 1;
-  Block b{Block::kTable, table.title(), std::to_string(n), "table-" + std::to_string(n),
-          uniqueStem(file_stem.empty() ? table.title() : file_stem, "table-" + std::to_string(n), "tables"), {},
+  Block b{Block::kTable,
+          table.title(),
+          std::to_string(n),
+          "table-" + std::to_string(n),
+          uniqueStem(file_stem.empty() ? table.title() : file_stem, "table-" + std::to_string(n), "tables"),
+          {},
           tables_.size()};
   tables_.push_back(table);
   blocks_.push_back(std::move(b));
@@ -208,15 +231,20 @@ Report& Report::table(const Table& table, const std::string& file_stem) {
 
 Report& Report::figure(const plot::Figure& figure, const std::string& file_stem, const std::string& caption) {
   const std::size_t n = figures_.size() + 1;
-  Block b{Block::kFigure, caption.empty() ? figure.title() : caption, std::to_string(n), "fig-" + std::to_string(n),
-          uniqueStem(file_stem.empty() ? figure.title() : file_stem, "figure-" + std::to_string(n), "plots"), {},
+  Block b{Block::kFigure,
+          caption.empty() ? figure.title() : caption,
+          std::to_string(n),
+          "fig-" + std::to_string(n),
+          uniqueStem(file_stem.empty() ? figure.title() : file_stem, "figure-" + std::to_string(n), "plots"),
+          {},
           figures_.size()};
   figures_.push_back(figure);
   blocks_.push_back(std::move(b));
   return *this;
 }
 
-Report& Report::image(const cv::Mat& image, const std::string& file_stem, const std::string& caption, int max_width_px) {
+Report& Report::image(const cv::Mat& image, const std::string& file_stem, const std::string& caption,
+                      int max_width_px) {
   if (image.empty()) throw InputError("report image '" + file_stem + "': the image is empty");
   if (image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3 && image.channels() != 4)) {
     throw InputError("report image '" + file_stem + "': expected an 8-bit grey, BGR or BGRA image, got type " +
@@ -236,8 +264,12 @@ Report& Report::image(const cv::Mat& image, const std::string& file_stem, const 
   }
   Thumbnail t{std::string(buf.begin(), buf.end()), thumb.cols, thumb.rows, image.cols, image.rows};
   const std::size_t n = images_.size() + 1;
-  Block b{Block::kImage, caption, {}, "img-" + std::to_string(n),
-          uniqueStem(file_stem.empty() ? caption : file_stem, "image-" + std::to_string(n), "images"), {},
+  Block b{Block::kImage,
+          caption,
+          {},
+          "img-" + std::to_string(n),
+          uniqueStem(file_stem.empty() ? caption : file_stem, "image-" + std::to_string(n), "images"),
+          {},
           images_.size()};
   images_.push_back(std::move(t));
   blocks_.push_back(std::move(b));
@@ -251,7 +283,8 @@ std::string Report::toHtml() const {
     << "<meta name=\"generator\" content=\"armcal\">\n"
     << "<meta name=\"armcal-format\" content=\"" << kReportFormat << "\">\n"
     << "<meta name=\"armcal-format-version\" content=\"" << kReportFormatVersion << "\">\n"
-    << "<title>" << htmlEscape(title_) << "</title>\n<style>" << kCss << "</style>\n</head>\n<body>\n<div class=\"page\">\n";
+    << "<title>" << htmlEscape(title_) << "</title>\n<style>" << kCss
+    << "</style>\n</head>\n<body>\n<div class=\"page\">\n";
   o << "<header class=\"top\">\n<h1>" << htmlEscape(title_) << "</h1>\n";
   if (!meta_.empty()) {
     o << "<dl class=\"meta\">";
@@ -260,19 +293,28 @@ std::string Report::toHtml() const {
   }
   o << "</header>\n";
   // Table of contents.
-  const bool has_sections = std::any_of(blocks_.begin(), blocks_.end(), [](const Block& b) { return b.kind == Block::kSection; });
+  const bool has_sections =
+      std::any_of(blocks_.begin(), blocks_.end(), [](const Block& b) { return b.kind == Block::kSection; });
   if (has_sections) {
     o << "<nav class=\"toc\" aria-label=\"Contents\">\n<div class=\"toc-title\">Contents</div>\n<ol>";
     bool open_sub = false, open_item = false;
     for (const Block& b : blocks_) {
       if (b.kind == Block::kSection) {
-        if (open_sub) { o << "</ol>"; open_sub = false; }
+        if (open_sub) {
+          o << "</ol>";
+          open_sub = false;
+        }
         if (open_item) o << "</li>";
-        o << "\n<li><a href=\"#" << b.anchor << "\"><span class=\"no\">" << b.number << "</span>" << htmlEscape(b.text) << "</a>";
+        o << "\n<li><a href=\"#" << b.anchor << "\"><span class=\"no\">" << b.number << "</span>" << htmlEscape(b.text)
+          << "</a>";
         open_item = true;
       } else if (b.kind == Block::kSubsection) {
-        if (!open_sub) { o << "<ol>"; open_sub = true; }
-        o << "<li><a href=\"#" << b.anchor << "\"><span class=\"no\">" << b.number << "</span>" << htmlEscape(b.text) << "</a></li>";
+        if (!open_sub) {
+          o << "<ol>";
+          open_sub = true;
+        }
+        o << "<li><a href=\"#" << b.anchor << "\"><span class=\"no\">" << b.number << "</span>" << htmlEscape(b.text)
+          << "</a></li>";
       }
     }
     if (open_sub) o << "</ol>";
@@ -282,13 +324,18 @@ std::string Report::toHtml() const {
   o << "<main>\n";
   bool in_gallery = false;
   for (const Block& b : blocks_) {
-    if (b.kind != Block::kImage && in_gallery) { o << "</div>\n"; in_gallery = false; }
+    if (b.kind != Block::kImage && in_gallery) {
+      o << "</div>\n";
+      in_gallery = false;
+    }
     switch (b.kind) {
       case Block::kSection:
-        o << "<h2 id=\"" << b.anchor << "\"><span class=\"no\">" << b.number << "</span>" << htmlEscape(b.text) << "</h2>\n";
+        o << "<h2 id=\"" << b.anchor << "\"><span class=\"no\">" << b.number << "</span>" << htmlEscape(b.text)
+          << "</h2>\n";
         break;
       case Block::kSubsection:
-        o << "<h3 id=\"" << b.anchor << "\"><span class=\"no\">" << b.number << "</span>" << htmlEscape(b.text) << "</h3>\n";
+        o << "<h3 id=\"" << b.anchor << "\"><span class=\"no\">" << b.number << "</span>" << htmlEscape(b.text)
+          << "</h3>\n";
         break;
       case Block::kParagraph:
         o << "<p>" << htmlEscape(b.text) << "</p>\n";
@@ -302,11 +349,13 @@ std::string Report::toHtml() const {
         std::string html = t.toHtml();
         const std::string label = "<span class=\"lbl\">Table " + b.number + ".</span>";
         const std::size_t cap = html.find("<caption>");
-        if (cap != std::string::npos) html.insert(cap + 9, label);
-        else html.insert(html.find("<table>") + 7, "<caption>" + label + "</caption>");
-        o << "<div class=\"table-wrap\" id=\"" << b.anchor << "\">" << html
-          << "<p class=\"dl\"><a download=\"" << b.stem << ".csv\" href=\"data:text/csv;charset=utf-8;base64,"
-          << base64Encode(t.toCsv()) << "\">Download CSV</a> · also <code>tables/" << b.stem
+        if (cap != std::string::npos)
+          html.insert(cap + 9, label);
+        else
+          html.insert(html.find("<table>") + 7, "<caption>" + label + "</caption>");
+        o << "<div class=\"table-wrap\" id=\"" << b.anchor << "\">" << html << "<p class=\"dl\"><a download=\""
+          << b.stem << ".csv\" href=\"data:text/csv;charset=utf-8;base64," << base64Encode(t.toCsv())
+          << "\">Download CSV</a> · also <code>tables/" << b.stem
           << ".csv</code> and sheet in <code>report.xlsx</code></p></div>\n";
         break;
       }
@@ -316,18 +365,22 @@ std::string Report::toHtml() const {
         std::string svg = f.toSvg(b.anchor + "-");
         const std::size_t root = svg.find("<svg ");
         if (root != std::string::npos) svg.insert(root + 5, "style=\"max-width:" + std::to_string(f.width()) + "px\" ");
-        o << "<figure class=\"plot\" id=\"" << b.anchor << "\">\n" << svg
-          << "\n<figcaption><span class=\"lbl\">Figure " << b.number << ".</span>" << htmlEscape(b.text)
+        o << "<figure class=\"plot\" id=\"" << b.anchor << "\">\n"
+          << svg << "\n<figcaption><span class=\"lbl\">Figure " << b.number << ".</span>" << htmlEscape(b.text)
           << "</figcaption>\n</figure>\n";
         break;
       }
       case Block::kImage: {
-        if (!in_gallery) { o << "<div class=\"gallery\">\n"; in_gallery = true; }
+        if (!in_gallery) {
+          o << "<div class=\"gallery\">\n";
+          in_gallery = true;
+        }
         const Thumbnail& t = images_[b.index];
-        o << "<figure class=\"thumb\" id=\"" << b.anchor << "\"><img src=\"data:image/jpeg;base64," << base64Encode(t.jpeg)
-          << "\" width=\"" << t.width << "\" height=\"" << t.height << "\" alt=\"" << htmlEscape(b.text) << "\">"
-          << "<figcaption>" << htmlEscape(b.text) << " <span class=\"dim\">(" << t.source_width << "×" << t.source_height
-          << " px)</span></figcaption></figure>\n";
+        o << "<figure class=\"thumb\" id=\"" << b.anchor << "\"><img src=\"data:image/jpeg;base64,"
+          << base64Encode(t.jpeg) << "\" width=\"" << t.width << "\" height=\"" << t.height << "\" alt=\""
+          << htmlEscape(b.text) << "\">"
+          << "<figcaption>" << htmlEscape(b.text) << " <span class=\"dim\">(" << t.source_width << "×"
+          << t.source_height << " px)</span></figcaption></figure>\n";
         break;
       }
     }
@@ -345,7 +398,8 @@ std::string Report::toMarkdown() const {
   o << "# " << title_ << "\n\n";
   for (const auto& [k, v] : meta_) o << "- **" << markdownEscape(k) << ":** " << markdownEscape(v) << "\n";
   if (!meta_.empty()) o << "\n";
-  const bool has_sections = std::any_of(blocks_.begin(), blocks_.end(), [](const Block& b) { return b.kind == Block::kSection; });
+  const bool has_sections =
+      std::any_of(blocks_.begin(), blocks_.end(), [](const Block& b) { return b.kind == Block::kSection; });
   if (has_sections) {
     o << "## Contents\n\n";
     for (const Block& b : blocks_) {
@@ -357,12 +411,23 @@ std::string Report::toMarkdown() const {
   }
   bool in_gallery = false;
   for (const Block& b : blocks_) {
-    if (b.kind != Block::kImage && in_gallery) { o << "\n"; in_gallery = false; }
+    if (b.kind != Block::kImage && in_gallery) {
+      o << "\n";
+      in_gallery = false;
+    }
     switch (b.kind) {
-      case Block::kSection: o << "## " << b.number << " " << b.text << "\n\n"; break;
-      case Block::kSubsection: o << "### " << b.number << " " << b.text << "\n\n"; break;
-      case Block::kParagraph: o << markdownEscape(b.text) << "\n\n"; break;
-      case Block::kCallout: o << "> **" << calloutWord(b.level) << ":** " << markdownEscape(b.text) << "\n\n"; break;
+      case Block::kSection:
+        o << "## " << b.number << " " << b.text << "\n\n";
+        break;
+      case Block::kSubsection:
+        o << "### " << b.number << " " << b.text << "\n\n";
+        break;
+      case Block::kParagraph:
+        o << markdownEscape(b.text) << "\n\n";
+        break;
+      case Block::kCallout:
+        o << "> **" << calloutWord(b.level) << ":** " << markdownEscape(b.text) << "\n\n";
+        break;
       case Block::kTable: {
         const Table& t = tables_[b.index];
         o << "**Table " << b.number << (t.title().empty() ? "" : ": " + t.title()) << "**\n\n";
@@ -406,8 +471,8 @@ std::vector<std::filesystem::path> Report::write(const std::filesystem::path& fo
     if (b.kind == Block::kImage) jpg.push_back(folder / "images" / (b.stem + ".jpg"));
   }
   for (const char* sub : {"tables", "plots", "images"}) {
-    const bool needed = (std::string(sub) == "tables" && !csv.empty()) || (std::string(sub) == "plots" && !svg.empty()) ||
-                        (std::string(sub) == "images" && !jpg.empty());
+    const bool needed = (std::string(sub) == "tables" && !csv.empty()) ||
+                        (std::string(sub) == "plots" && !svg.empty()) || (std::string(sub) == "images" && !jpg.empty());
     if (needed) {
       fs::create_directories(folder / sub, ec);
       if (ec) throw InputError((folder / sub).string() + ": cannot create: " + ec.message());

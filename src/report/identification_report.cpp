@@ -46,9 +46,12 @@ std::vector<double> rowMajor(const Eigen::MatrixXd& M) {
 }
 
 nlohmann::json poseErrorsJson(const PoseErrors& e) {
-  return nlohmann::json{{"position_mean_m", e.mean_position_m()}, {"position_max_m", e.max_position_m()},
-                        {"rotation_mean_rad", e.mean_rotation_rad()}, {"rotation_max_rad", e.max_rotation_rad()},
-                        {"position_m", e.position_m}, {"rotation_rad", e.rotation_rad}};
+  return nlohmann::json{{"position_mean_m", e.mean_position_m()},
+                        {"position_max_m", e.max_position_m()},
+                        {"rotation_mean_rad", e.mean_rotation_rad()},
+                        {"rotation_max_rad", e.max_rotation_rad()},
+                        {"position_m", e.position_m},
+                        {"rotation_rad", e.rotation_rad}};
 }
 
 nlohmann::json parametersJson(const IdentificationReport& rep) {
@@ -56,10 +59,17 @@ nlohmann::json parametersJson(const IdentificationReport& rep) {
   const IdentificationResult& r = rep.result;
   for (std::size_t k = 0; k < r.parameters.size(); ++k) {
     const auto& p = r.parameters[k];
-    nlohmann::json j = {{"name", p.name}, {"unit", p.unit}, {"start", p.start}, {"estimate", p.estimate},
-                        {"sigma", p.sigma}, {"estimated", p.estimated}, {"reason", p.reason},
-                        {"absorbed_into", p.absorbed_into}, {"target", p.target},
-                        {"within_target", p.within_target}, {"weak_direction", p.weak_direction}};
+    nlohmann::json j = {{"name", p.name},
+                        {"unit", p.unit},
+                        {"start", p.start},
+                        {"estimate", p.estimate},
+                        {"sigma", p.sigma},
+                        {"estimated", p.estimated},
+                        {"reason", p.reason},
+                        {"absorbed_into", p.absorbed_into},
+                        {"target", p.target},
+                        {"within_target", p.within_target},
+                        {"weak_direction", p.weak_direction}};
     if (k < rep.truth_raw.size()) j["truth"] = rep.truth_raw[k];
     if (k < rep.truth_identifiable.size()) j["truth_identifiable"] = rep.truth_identifiable[k];
     a.push_back(j);
@@ -69,9 +79,11 @@ nlohmann::json parametersJson(const IdentificationReport& rep) {
 
 nlohmann::json sampleErrorsJson(const SampleErrors& e) {
   std::vector<bool> held(e.held_out.begin(), e.held_out.end());
-  nlohmann::json j = {{"samples", e.samples}, {"held_out", held},
-                      {"vision", {{"nominal", poseErrorsJson(e.nominal_vs_vision)},
-                                  {"calibrated", poseErrorsJson(e.calibrated_vs_vision)}}}};
+  nlohmann::json j = {
+      {"samples", e.samples},
+      {"held_out", held},
+      {"vision",
+       {{"nominal", poseErrorsJson(e.nominal_vs_vision)}, {"calibrated", poseErrorsJson(e.calibrated_vs_vision)}}}};
   if (e.nominal_vs_truth && e.calibrated_vs_truth) {
     j["truth"] = {{"nominal", poseErrorsJson(*e.nominal_vs_truth)},
                   {"calibrated", poseErrorsJson(*e.calibrated_vs_truth)},
@@ -87,8 +99,9 @@ IdentificationValidation validationOf(const IdentificationProblem& problem, cons
                                       const std::optional<IdentificationTrueSetup>& truth) {
   std::vector<const ComparedSample*> held, cal;
   for (const auto& s : samples) (s.held_out ? held : cal).push_back(&s);
-  const bool use_truth = truth && !held.empty() &&
-                         std::all_of(held.begin(), held.end(), [](const ComparedSample* s) { return s->map_T_cam_true.has_value(); });
+  const bool use_truth = truth && !held.empty() && std::all_of(held.begin(), held.end(), [](const ComparedSample* s) {
+                           return s->map_T_cam_true.has_value();
+                         });
   std::vector<Eigen::VectorXd> qv;
   std::vector<Pose> ref;
   for (const ComparedSample* s : held.empty() ? cal : held) {
@@ -143,8 +156,12 @@ void compareIdentification(IdentificationReport& rep, const IdentificationProble
 nlohmann::json handEyeMethodsJson(const HandEyeResult& he) {
   nlohmann::json a = nlohmann::json::array();
   for (const auto& s : he.solutions) {
-    a.push_back({{"method", s.method}, {"valid", s.valid}, {"rms_position_m", s.rms_position},
-                 {"rms_rotation_rad", s.rms_rotation}, {"consistent", s.consistent}, {"ee_T_cam", poseToRowMajor(s.ee_T_cam)},
+    a.push_back({{"method", s.method},
+                 {"valid", s.valid},
+                 {"rms_position_m", s.rms_position},
+                 {"rms_rotation_rad", s.rms_rotation},
+                 {"consistent", s.consistent},
+                 {"ee_T_cam", poseToRowMajor(s.ee_T_cam)},
                  {"base_T_map", poseToRowMajor(s.base_T_map)}});
   }
   return a;
@@ -152,15 +169,20 @@ nlohmann::json handEyeMethodsJson(const HandEyeResult& he) {
 
 Table handEyeTable(const HandEyeResult& he) {
   Table het("Hand-eye initialisation (AX = ZB, nominal model)");
-  het.addColumn("method").addColumn("consistency_rms", "mm", 3).addColumn("consistency_rms", "deg", 4)
-      .addColumn("ee_T_cam x,y,z", "mm").addColumn("base_T_map x,y,z", "mm");
+  het.addColumn("method")
+      .addColumn("consistency_rms", "mm", 3)
+      .addColumn("consistency_rms", "deg", 4)
+      .addColumn("ee_T_cam x,y,z", "mm")
+      .addColumn("base_T_map x,y,z", "mm");
   for (const auto& s : he.solutions) {
     if (!s.valid) {
       het.addRow({s.method, std::monostate{}, std::monostate{}, std::string("failed"), std::string("failed")});
       continue;
     }
-    het.addRow({s.method + (&s == &he.best() ? " (start)" : s.consistent ? "" : " (degenerate)"), s.rms_position * 1e3,
-                s.rms_rotation / kRadPerDeg, xyzMm(s.ee_T_cam), xyzMm(s.base_T_map)});
+    het.addRow({s.method + (&s == &he.best() ? " (start)"
+                            : s.consistent   ? ""
+                                             : " (degenerate)"),
+                s.rms_position * 1e3, s.rms_rotation / kRadPerDeg, xyzMm(s.ee_T_cam), xyzMm(s.base_T_map)});
   }
   char spread[256];
   std::snprintf(spread, sizeof(spread),
@@ -172,7 +194,8 @@ Table handEyeTable(const HandEyeResult& he) {
   if (!left_out.empty()) {
     char factor[16];
     std::snprintf(factor, sizeof(factor), "%.2f", kHandEyeConsistencyFactor);
-    het.addNote("degenerate for these motions (consistency RMS > " + std::string(factor) + " x the best's), left out: " + left_out);
+    het.addNote("degenerate for these motions (consistency RMS > " + std::string(factor) +
+                " x the best's), left out: " + left_out);
   }
   het.addNote("consistent methods differ by about the nominal model's error (mm); cm means a wrong reading or image");
   return het;
@@ -189,7 +212,10 @@ Table identifiedParametersTable(const IdentificationReport& rep) {
   const IdentificationResult& r = rep.result;
   const bool truth = !rep.truth_raw.empty();
   Table pt("Identified parameters");
-  pt.addColumn("parameter").addColumn("unit").addColumn("start", "", 4).addColumn("estimate", "", 4)
+  pt.addColumn("parameter")
+      .addColumn("unit")
+      .addColumn("start", "", 4)
+      .addColumn("estimate", "", 4)
       .addColumn("sigma", "", 4);
   if (truth) pt.addColumn("truth", "", 4).addColumn("truth_identifiable", "", 4).addColumn("error", "", 4);
   pt.addColumn("status");
@@ -206,14 +232,17 @@ Table identifiedParametersTable(const IdentificationReport& rep) {
     row.push_back(parameterStatus(p));
     pt.addRow(row);
   }
-  pt.addNote("Pose rotations rx, ry, rz are increments about the frame axes from the hand-eye start: "
-             "R = Rz(rz)·Ry(ry)·Rx(rx)·R_start.");
+  pt.addNote(
+      "Pose rotations rx, ry, rz are increments about the frame axes from the hand-eye start: "
+      "R = Rz(rz)·Ry(ry)·Rx(rx)·R_start.");
   if (truth) {
-    pt.addNote("truth_identifiable: the truth expressed with the unidentifiable parameters held at their nominal "
-               "values (the same solver on exact corners at the true joint angles).");
+    pt.addNote(
+        "truth_identifiable: the truth expressed with the unidentifiable parameters held at their nominal "
+        "values (the same solver on exact corners at the true joint angles).");
   }
-  pt.addNote("within target: 3 sigma <= target (0.2 mm, 0.05 deg, 1 px); weak: structurally identifiable but the data fix "
-             "it less well, along the combinations W listed below.");
+  pt.addNote(
+      "within target: 3 sigma <= target (0.2 mm, 0.05 deg, 1 px); weak: structurally identifiable but the data fix "
+      "it less well, along the combinations W listed below.");
   return pt;
 }
 
@@ -230,8 +259,12 @@ Table weakCombinationsTable(const IdentificationResult& r) {
 Table identificationValidationTable(const IdentificationValidation& v) {
   Table vt(std::string("Camera pose error on ") + (v.held_out ? "held-out samples" : "the calibration samples") +
            " (map frame, vs " + v.reference + ")");
-  vt.addColumn("model").addColumn("samples").addColumn("position_mean", "mm", 3).addColumn("position_max", "mm", 3)
-      .addColumn("rotation_mean", "deg", 4).addColumn("rotation_max", "deg", 4);
+  vt.addColumn("model")
+      .addColumn("samples")
+      .addColumn("position_mean", "mm", 3)
+      .addColumn("position_max", "mm", 3)
+      .addColumn("rotation_mean", "deg", 4)
+      .addColumn("rotation_max", "deg", 4);
   auto addErr = [&](const std::string& name, const PoseErrors& e) {
     vt.addRow({name, static_cast<double>(e.position_m.size()), e.mean_position_m() * 1e3, e.max_position_m() * 1e3,
                e.mean_rotation_rad() / kRadPerDeg, e.max_rotation_rad() / kRadPerDeg});
@@ -254,12 +287,12 @@ std::string identificationSummaryText(const IdentificationReport& rep) {
   const IdentificationResult& r = rep.result;
   const IdentificationOptions& opt = rep.options;
   char obs_line[512];
-  std::snprintf(obs_line, sizeof(obs_line),
-                "fit: %zu samples, %zu residuals, %zu unknowns estimated; RMS %.3f px, max %.3f px, %zu outlier markers, "
-                "%d iterations, %.2f s\nobservability: condition number %.4g, O1 %.4g; weakest direction %s\n",
-                rep.samples_fitted, r.residual_count, r.estimated_count, r.rms_px, r.max_px, r.outlier_markers,
-                r.iterations, r.seconds, r.observability.condition_number, r.observability.o1,
-                r.observability.weakest_direction.c_str());
+  std::snprintf(
+      obs_line, sizeof(obs_line),
+      "fit: %zu samples, %zu residuals, %zu unknowns estimated; RMS %.3f px, max %.3f px, %zu outlier markers, "
+      "%d iterations, %.2f s\nobservability: condition number %.4g, O1 %.4g; weakest direction %s\n",
+      rep.samples_fitted, r.residual_count, r.estimated_count, r.rms_px, r.max_px, r.outlier_markers, r.iterations,
+      r.seconds, r.observability.condition_number, r.observability.o1, r.observability.weakest_direction.c_str());
   std::ostringstream s;
   s << obs_line;
   s << "corner noise sigma: " << r.pixel_sigma_used << " px"
@@ -268,8 +301,9 @@ std::string identificationSummaryText(const IdentificationReport& rep) {
             : std::string())
     << "\n";
   s << "joint readings: "
-    << (opt.joint_sigma > 0 ? "noisy, sigma " + std::to_string(opt.joint_sigma / kRadPerDeg) + " deg (errors in variables)"
-                            : std::string("taken as exact"))
+    << (opt.joint_sigma > 0
+            ? "noisy, sigma " + std::to_string(opt.joint_sigma / kRadPerDeg) + " deg (errors in variables)"
+            : std::string("taken as exact"))
     << "\n\n";
   return s.str();
 }
@@ -277,15 +311,20 @@ std::string identificationSummaryText(const IdentificationReport& rep) {
 std::string crossValidationText(const CrossValidation& cv) {
   if (cv.folds == 0) return {};
   char b[640];
-  int n = std::snprintf(b, sizeof(b), "%d-fold cross-validation: left-out RMS %.3f px, camera position vs vision %.3f mm mean, %d failed folds\n",
-                        cv.folds, cv.rms_px, cv.mean_position_m * 1e3, cv.failed_folds);
+  int n = std::snprintf(
+      b, sizeof(b),
+      "%d-fold cross-validation: left-out RMS %.3f px, camera position vs vision %.3f mm mean, %d failed folds\n",
+      cv.folds, cv.rms_px, cv.mean_position_m * 1e3, cv.failed_folds);
   if (cv.expected_rms_px > 0) {
     const double ratio = cv.rms_px / cv.expected_rms_px;
-    std::snprintf(b + n, sizeof(b) - static_cast<std::size_t>(n),
-                  "  left-out samples are predicted at their joint readings, whose noise alone gives %.3f px (the fit RMS is\n"
-                  "  lower: it re-estimates each fitted sample's joints); ratio %.2f: %s\n\n",
-                  cv.expected_rms_px, ratio,
-                  ratio <= 1.5 ? "as the readings explain" : "check: the left-out samples fit worse than their reading noise explains (a wrong reading, a loose mount, a model that does not generalise)");
+    std::snprintf(
+        b + n, sizeof(b) - static_cast<std::size_t>(n),
+        "  left-out samples are predicted at their joint readings, whose noise alone gives %.3f px (the fit RMS is\n"
+        "  lower: it re-estimates each fitted sample's joints); ratio %.2f: %s\n\n",
+        cv.expected_rms_px, ratio,
+        ratio <= 1.5 ? "as the readings explain"
+                     : "check: the left-out samples fit worse than their reading noise explains (a wrong reading, a "
+                       "loose mount, a model that does not generalise)");
   } else {
     std::snprintf(b + n, sizeof(b) - static_cast<std::size_t>(n),
                   "  (joint readings taken as exact: the left-out RMS should be near the fit RMS)\n\n");
@@ -300,7 +339,8 @@ std::string identificationYaml(const IdentificationReport& rep) {
   y << YAML::BeginMap << YAML::Key << "format" << YAML::Value << "armcal.identification" << YAML::Key
     << "format_version" << YAML::Value << kIdentificationFormatVersion << YAML::Key << "robot" << YAML::Value
     << rep.robot_calibrated;
-  for (const auto& [key, T] : {std::pair<const char*, const Pose*>{"ee_T_cam", &r.ee_T_cam}, {"base_T_map", &r.base_T_map}}) {
+  for (const auto& [key, T] :
+       {std::pair<const char*, const Pose*>{"ee_T_cam", &r.ee_T_cam}, {"base_T_map", &r.base_T_map}}) {
     y << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
     for (double v : poseToRowMajor(*T)) y << v;
     y << YAML::EndSeq;
@@ -339,20 +379,28 @@ nlohmann::json identificationJson(const IdentificationReport& rep) {
                           {"weakest_direction", r.observability.weakest_direction},
                           {"singular_values", std::vector<double>(sv.data(), sv.data() + sv.size())}};
   doc["hand_eye"] = handEyeMethodsJson(he);
-  doc["hand_eye_spread"] = {{"ee_T_cam_m", he.ee_T_cam_spread_m}, {"ee_T_cam_rad", he.ee_T_cam_spread_rad},
-                            {"base_T_map_m", he.base_T_map_spread_m}, {"base_T_map_rad", he.base_T_map_spread_rad}};
+  doc["hand_eye_spread"] = {{"ee_T_cam_m", he.ee_T_cam_spread_m},
+                            {"ee_T_cam_rad", he.ee_T_cam_spread_rad},
+                            {"base_T_map_m", he.base_T_map_spread_m},
+                            {"base_T_map_rad", he.base_T_map_spread_rad}};
   doc["parameters"] = parametersJson(rep);
   doc["weak_directions"] = nlohmann::json::array();
   for (const auto& w : r.weak_directions) {
-    doc["weak_directions"].push_back({{"sigma_target", w.sigma_target}, {"description", w.description},
-                                      {"direction", std::vector<double>(w.direction.data(), w.direction.data() + w.direction.size())}});
+    doc["weak_directions"].push_back(
+        {{"sigma_target", w.sigma_target},
+         {"description", w.description},
+         {"direction", std::vector<double>(w.direction.data(), w.direction.data() + w.direction.size())}});
   }
-  doc["model_covariance"] = {{"parametrisation", kCovarianceParametrisation}, {"parameters", r.covariance_names},
+  doc["model_covariance"] = {{"parametrisation", kCovarianceParametrisation},
+                             {"parameters", r.covariance_names},
                              {"matrix", rowMajor(r.covariance)}};
   doc["skipped"] = nlohmann::json::array();
   for (const auto& [n, why] : rep.skipped) doc["skipped"].push_back({{"sample", n}, {"reason", why}});
-  doc["cross_validation"] = {{"folds", cv.folds}, {"rms_px", cv.rms_px}, {"mean_position_m", cv.mean_position_m},
-                             {"failed_folds", cv.failed_folds}, {"fold_rms_px", cv.fold_rms_px},
+  doc["cross_validation"] = {{"folds", cv.folds},
+                             {"rms_px", cv.rms_px},
+                             {"mean_position_m", cv.mean_position_m},
+                             {"failed_folds", cv.failed_folds},
+                             {"fold_rms_px", cv.fold_rms_px},
                              {"expected_rms_px", cv.expected_rms_px}};
   doc["initial_rms_px"] = r.initial_rms_px;
   doc["estimated_count"] = r.estimated_count;
@@ -365,8 +413,10 @@ nlohmann::json identificationJson(const IdentificationReport& rep) {
   }
   doc["sample_errors"] = sampleErrorsJson(rep.sample_errors);
   const IdentificationValidation& v = rep.validation;
-  doc["validation"] = {{"samples", v.held_out ? "held_out" : "calibration"}, {"reference", v.reference},
-                       {"nominal", poseErrorsJson(v.nominal)}, {"calibrated", poseErrorsJson(v.calibrated)}};
+  doc["validation"] = {{"samples", v.held_out ? "held_out" : "calibration"},
+                       {"reference", v.reference},
+                       {"nominal", poseErrorsJson(v.nominal)},
+                       {"calibrated", poseErrorsJson(v.calibrated)}};
   if (v.true_model) doc["validation"]["true_model"] = poseErrorsJson(*v.true_model);
   doc["tables"] = {identifiedParametersTable(rep).toJson(), identificationValidationTable(v).toJson(),
                    handEyeTable(he).toJson(), weakCombinationsTable(r).toJson()};

@@ -43,7 +43,8 @@ Table fkTransformTable(const Pose& base_T_ee) {
   Table htm("base_T_ee (homogeneous transform, translation in m)");
   for (int c = 0; c < 4; ++c) htm.addColumn(c < 3 ? std::string("r") + "xyz"[c] : "t", "", 6);
   for (int r = 0; r < 4; ++r) {
-    htm.addRow({base_T_ee.matrix()(r, 0), base_T_ee.matrix()(r, 1), base_T_ee.matrix()(r, 2), base_T_ee.matrix()(r, 3)});
+    htm.addRow(
+        {base_T_ee.matrix()(r, 0), base_T_ee.matrix()(r, 1), base_T_ee.matrix()(r, 2), base_T_ee.matrix()(r, 3)});
   }
   return htm;
 }
@@ -138,8 +139,8 @@ Table ikSolutionsTable(const IkReport& rep) {
   addRows(others, "other ", false);
   const IkPoseTarget& target = rep.target;
   std::ostringstream note;
-  note << "target: position (" << target.base_p_ee.transpose() << ") m, approach (" << target.base_v_approach.transpose()
-       << ")"
+  note << "target: position (" << target.base_p_ee.transpose() << ") m, approach ("
+       << target.base_v_approach.transpose() << ")"
        << (six_d ? ", x axis (" + fmtG(target.base_v_x->x(), 6) + " " + fmtG(target.base_v_x->y(), 6) + " " +
                        fmtG(target.base_v_x->z(), 6) + ")"
                  : std::string(", roll free (q5 from --current)"));
@@ -156,10 +157,10 @@ Table ikSolutionsTable(const IkReport& rep) {
         "'other' rows: the other shoulder root of the position; they reach a different pose (cf. the paper's Table 5 "
         "rows 1-2)");
   }
-  table.addNote(std::string("preferred: ") +
-                (rep.preference == IkPreference::kNearest ? "nearest to --current"
-                                                          : "lowest elbow (links closer to the base)") +
-                ", among solutions within the joint limits");
+  table.addNote(
+      std::string("preferred: ") +
+      (rep.preference == IkPreference::kNearest ? "nearest to --current" : "lowest elbow (links closer to the base)") +
+      ", among solutions within the joint limits");
   return table;
 }
 

@@ -25,9 +25,14 @@ namespace {
 // Makes [lo, hi] finite, ordered and of non-zero width.
 void sanitiseRange(double& lo, double& hi) {
   if (!std::isfinite(lo) || !std::isfinite(hi)) {
-    if (std::isfinite(lo)) hi = lo;
-    else if (std::isfinite(hi)) lo = hi;
-    else { lo = 0.0; hi = 1.0; }
+    if (std::isfinite(lo))
+      hi = lo;
+    else if (std::isfinite(hi))
+      lo = hi;
+    else {
+      lo = 0.0;
+      hi = 1.0;
+    }
   }
   if (lo > hi) std::swap(lo, hi);
   if (hi - lo <= 1e-12 * std::max(std::abs(lo), std::abs(hi)) || hi == lo) {
@@ -37,9 +42,7 @@ void sanitiseRange(double& lo, double& hi) {
   }
 }
 
-int decimalsFor(double step) {
-  return std::max(0, static_cast<int>(-std::floor(std::log10(step) + 1e-9)));
-}
+int decimalsFor(double step) { return std::max(0, static_cast<int>(-std::floor(std::log10(step) + 1e-9))); }
 
 // Removes the floating-point noise of k·step (0.30000000000000004 → 0.3).
 double cleanMultiple(long long k, double step, int decimals) {

@@ -23,8 +23,7 @@ std::string Color::css() const {
 
 Color paletteColor(std::size_t i) {
   // Okabe & Ito (2008), reordered so the first colours contrast most on white; yellow last.
-  static const unsigned kPalette[] = {0x0072B2, 0xD55E00, 0x009E73, 0xCC79A7,
-                                      0xE69F00, 0x56B4E9, 0x000000, 0xF0E442};
+  static const unsigned kPalette[] = {0x0072B2, 0xD55E00, 0x009E73, 0xCC79A7, 0xE69F00, 0x56B4E9, 0x000000, 0xF0E442};
   return Color::hex(kPalette[i % (sizeof kPalette / sizeof kPalette[0])]);
 }
 
@@ -120,8 +119,7 @@ Figure& Figure::note(std::string text) {
   return *this;
 }
 
-Figure& Figure::line(const std::string& name, const std::vector<double>& x, const std::vector<double>& y,
-                     Style style) {
+Figure& Figure::line(const std::string& name, const std::vector<double>& x, const std::vector<double>& y, Style style) {
   checkSizes("line", name, x.size(), {y.size()});
   LineSeries s{name, x, y, style, impl_->nextColor(style.color), false};
   impl_->series.emplace_back(std::move(s));
@@ -137,8 +135,8 @@ Figure& Figure::scatter(const std::string& name, const std::vector<double>& x, c
   return *this;
 }
 
-Figure& Figure::bars(const std::vector<std::string>& categories, const std::vector<BarGroup>& groups,
-                     bool value_labels, int label_decimals) {
+Figure& Figure::bars(const std::vector<std::string>& categories, const std::vector<BarGroup>& groups, bool value_labels,
+                     int label_decimals) {
   BarSeries s{categories, groups, value_labels, label_decimals};
   for (BarGroup& g : s.groups) {
     checkSizes("bars", g.name, categories.size(), {g.values.size()});
@@ -159,8 +157,8 @@ Figure& Figure::errorBars(const std::string& name, const std::vector<double>& x,
 }
 
 Figure& Figure::estimates(const std::vector<std::string>& labels, const std::vector<double>& estimate,
-                          const std::vector<double>& sigma, const std::vector<double>& truth,
-                          Orientation orientation, const std::string& name) {
+                          const std::vector<double>& sigma, const std::vector<double>& truth, Orientation orientation,
+                          const std::string& name) {
   checkSizes("estimates", name, labels.size(), {estimate.size(), sigma.size()});
   if (!truth.empty()) checkSizes("estimates", name + " (truth)", labels.size(), {truth.size()});
   std::vector<double> index(labels.size());
@@ -181,7 +179,8 @@ Figure& Figure::estimates(const std::vector<std::string>& labels, const std::vec
 
 Figure& Figure::histogram(const std::string& name, const std::vector<double>& values, int bins, Style style) {
   std::vector<double> v;
-  for (double x : values) if (std::isfinite(x)) v.push_back(x);
+  for (double x : values)
+    if (std::isfinite(x)) v.push_back(x);
   HistSeries h{name, {}, {}, impl_->nextColor(style.color)};
   if (!v.empty()) {
     const auto [mn, mx] = std::minmax_element(v.begin(), v.end());
@@ -214,8 +213,8 @@ Figure& Figure::quiver(const std::string& name, const std::vector<double>& x, co
                        const std::vector<double>& dx, const std::vector<double>& dy, double scale, Style style) {
   checkSizes("quiver", name, x.size(), {y.size(), dx.size(), dy.size()});
   if (style.line_width == Style{}.line_width) style.line_width = 1.2;
-  QuiverSeries q{name, x, y, dx, dy, std::isfinite(scale) && scale > 0 ? scale : 0.0, style,
-                 impl_->nextColor(style.color)};
+  QuiverSeries q{
+      name, x, y, dx, dy, std::isfinite(scale) && scale > 0 ? scale : 0.0, style, impl_->nextColor(style.color)};
   impl_->series.emplace_back(std::move(q));
   return *this;
 }
@@ -226,15 +225,25 @@ Figure& Figure::heatMap(const std::vector<double>& values, int rows, int cols, d
     throw std::invalid_argument("plot heatMap '" + label + "': " + std::to_string(values.size()) + " values for " +
                                 std::to_string(rows) + " x " + std::to_string(cols) + " cells");
   }
-  HeatSeries h{values, rows, cols, x_lo, x_hi, y_lo, y_hi, v_lo, v_hi, unit.empty() ? label : label + " [" + unit + "]"};
+  HeatSeries h{values, rows, cols, x_lo, x_hi,
+               y_lo,   y_hi, v_lo, v_hi, unit.empty() ? label : label + " [" + unit + "]"};
   if (!(v_lo < v_hi)) {
     h.v_lo = std::numeric_limits<double>::infinity();
     h.v_hi = -h.v_lo;
     for (double v : values) {
-      if (std::isfinite(v)) { h.v_lo = std::min(h.v_lo, v); h.v_hi = std::max(h.v_hi, v); }
+      if (std::isfinite(v)) {
+        h.v_lo = std::min(h.v_lo, v);
+        h.v_hi = std::max(h.v_hi, v);
+      }
     }
-    if (!(h.v_lo <= h.v_hi)) { h.v_lo = 0.0; h.v_hi = 1.0; }
-    if (h.v_lo == h.v_hi) { h.v_lo -= 0.5; h.v_hi += 0.5; }
+    if (!(h.v_lo <= h.v_hi)) {
+      h.v_lo = 0.0;
+      h.v_hi = 1.0;
+    }
+    if (h.v_lo == h.v_hi) {
+      h.v_lo -= 0.5;
+      h.v_hi += 0.5;
+    }
   }
   impl_->series.emplace_back(std::move(h));
   return *this;

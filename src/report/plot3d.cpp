@@ -41,8 +41,8 @@ Scene3d& Scene3d::points(const std::string& name, const std::vector<Eigen::Vecto
 Scene3d& Scene3d::segments(const std::string& name, const std::vector<Eigen::Vector3d>& a,
                            const std::vector<Eigen::Vector3d>& b, Style style) {
   if (a.size() != b.size()) {
-    throw std::invalid_argument("Scene3d::segments '" + name + "': " + std::to_string(a.size()) +
-                                " start points but " + std::to_string(b.size()) + " end points");
+    throw std::invalid_argument("Scene3d::segments '" + name + "': " + std::to_string(a.size()) + " start points but " +
+                                std::to_string(b.size()) + " end points");
   }
   items_.push_back({Item::kSegments, name, a, b, style});
   return *this;
@@ -70,7 +70,11 @@ Figure Scene3d::toFigure(const std::string& title, const std::string& unit, int 
   const double nan = std::numeric_limits<double>::quiet_NaN();
   auto projectAll = [&](const std::vector<Eigen::Vector3d>& pts, std::vector<double>& x, std::vector<double>& y) {
     for (const Eigen::Vector3d& p : pts) {
-      if (!p.allFinite()) { x.push_back(nan); y.push_back(nan); continue; }
+      if (!p.allFinite()) {
+        x.push_back(nan);
+        y.push_back(nan);
+        continue;
+      }
       const Eigen::Vector2d q = view_.project(p);
       x.push_back(q.x());
       y.push_back(q.y());
@@ -82,8 +86,10 @@ Figure Scene3d::toFigure(const std::string& title, const std::string& unit, int 
       for (const auto* v : {&it.p, &it.q}) {
         for (const Eigen::Vector3d& p : *v) {
           if (!p.allFinite()) continue;
-          xmin = std::min(xmin, p.x()); xmax = std::max(xmax, p.x());
-          ymin = std::min(ymin, p.y()); ymax = std::max(ymax, p.y());
+          xmin = std::min(xmin, p.x());
+          xmax = std::max(xmax, p.x());
+          ymin = std::min(ymin, p.y());
+          ymax = std::max(ymax, p.y());
         }
       }
     }
@@ -95,7 +101,8 @@ Figure Scene3d::toFigure(const std::string& title, const std::string& unit, int 
       std::vector<double> gx, gy;
       auto seg = [&](Eigen::Vector3d a, Eigen::Vector3d b) {
         projectAll({a, b}, gx, gy);
-        gx.push_back(nan); gy.push_back(nan);
+        gx.push_back(nan);
+        gy.push_back(nan);
       };
       for (double x = x0; x <= x1 + 1e-9 * step; x += step) seg({x, y0, grid_z_}, {x, y1, grid_z_});
       for (double y = y0; y <= y1 + 1e-9 * step; y += step) seg({x0, y, grid_z_}, {x1, y, grid_z_});
@@ -107,13 +114,16 @@ Figure Scene3d::toFigure(const std::string& title, const std::string& unit, int 
     if (it.kind == Item::kSegments) {
       for (std::size_t i = 0; i < it.p.size(); ++i) {
         projectAll({it.p[i], it.q[i]}, x, y);
-        x.push_back(nan); y.push_back(nan);
+        x.push_back(nan);
+        y.push_back(nan);
       }
       f.line(it.name, x, y, it.style);
     } else {
       projectAll(it.p, x, y);
-      if (it.kind == Item::kLine) f.line(it.name, x, y, it.style);
-      else f.scatter(it.name, x, y, it.style);
+      if (it.kind == Item::kLine)
+        f.line(it.name, x, y, it.style);
+      else
+        f.scatter(it.name, x, y, it.style);
     }
   }
   std::array<std::array<double, 2>, 3> dirs;

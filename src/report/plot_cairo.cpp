@@ -25,8 +25,10 @@ void drawText(cairo_t* cr, const std::string& s, double x, double y, double ha, 
   const double w = textWidth(cr, s);
   const double cap = fe.ascent * 0.72;  // roughly the cap height
   double by = y;
-  if (va == 0.0) by = y + cap;
-  else if (va == 0.5) by = y + cap / 2.0;
+  if (va == 0.0)
+    by = y + cap;
+  else if (va == 0.5)
+    by = y + cap / 2.0;
   cairo_move_to(cr, x - ha * w, by);
   cairo_show_text(cr, s.c_str());
   cairo_new_path(cr);
@@ -48,9 +50,15 @@ void applyDash(cairo_t* cr, Dash d, double width) {
 void markerPath(cairo_t* cr, Marker m, double cx, double cy, double d) {
   const double r = d / 2.0;
   switch (m) {
-    case Marker::kNone: break;
-    case Marker::kCircle: cairo_new_sub_path(cr); cairo_arc(cr, cx, cy, r, 0, 2 * M_PI); break;
-    case Marker::kSquare: cairo_rectangle(cr, cx - r * 0.9, cy - r * 0.9, 1.8 * r, 1.8 * r); break;
+    case Marker::kNone:
+      break;
+    case Marker::kCircle:
+      cairo_new_sub_path(cr);
+      cairo_arc(cr, cx, cy, r, 0, 2 * M_PI);
+      break;
+    case Marker::kSquare:
+      cairo_rectangle(cr, cx - r * 0.9, cy - r * 0.9, 1.8 * r, 1.8 * r);
+      break;
     case Marker::kTriangle:
       cairo_move_to(cr, cx, cy - 1.15 * r);
       cairo_line_to(cr, cx + r, cy + 0.75 * r);
@@ -65,12 +73,16 @@ void markerPath(cairo_t* cr, Marker m, double cx, double cy, double d) {
       cairo_close_path(cr);
       break;
     case Marker::kCross:
-      cairo_move_to(cr, cx - r, cy - r); cairo_line_to(cr, cx + r, cy + r);
-      cairo_move_to(cr, cx - r, cy + r); cairo_line_to(cr, cx + r, cy - r);
+      cairo_move_to(cr, cx - r, cy - r);
+      cairo_line_to(cr, cx + r, cy + r);
+      cairo_move_to(cr, cx - r, cy + r);
+      cairo_line_to(cr, cx + r, cy - r);
       break;
     case Marker::kPlus:
-      cairo_move_to(cr, cx - r, cy); cairo_line_to(cr, cx + r, cy);
-      cairo_move_to(cr, cx, cy - r); cairo_line_to(cr, cx, cy + r);
+      cairo_move_to(cr, cx - r, cy);
+      cairo_line_to(cr, cx + r, cy);
+      cairo_move_to(cr, cx, cy - r);
+      cairo_line_to(cr, cx, cy + r);
       break;
   }
 }

@@ -169,7 +169,7 @@ struct Figure::Impl {
   void render(cairo_t* cr) const;
   // The parts render draws, in its order (plot_render.cpp).
   void drawGrid(cairo_t* cr, const Layout& L) const;
-  void drawAxes(cairo_t* cr, const Layout& L) const;      // frame, ticks, tick and axis labels
+  void drawAxes(cairo_t* cr, const Layout& L) const;  // frame, ticks, tick and axis labels
   void drawTitleAndNote(cairo_t* cr) const;
   void drawQuiverKey(cairo_t* cr, const Layout& L) const;  // the first quiver's scale arrow
   void drawColourBar(cairo_t* cr, const Layout& L) const;  // the first heat map's colour bar

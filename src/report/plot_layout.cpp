@@ -10,36 +10,50 @@ Layout Figure::Impl::layout(cairo_t* cr) const {
   for (const Series& s : series) {
     if (const auto* l = std::get_if<LineSeries>(&s)) {
       for (std::size_t i = 0; i < l->x.size(); ++i) {
-        if (std::isfinite(l->x[i]) && std::isfinite(l->y[i])) { bx.add(l->x[i]); by.add(l->y[i]); }
+        if (std::isfinite(l->x[i]) && std::isfinite(l->y[i])) {
+          bx.add(l->x[i]);
+          by.add(l->y[i]);
+        }
       }
     } else if (const auto* b = std::get_if<BarSeries>(&s)) {
       by.add(0.0);
       by.anchor_zero = true;
-      for (const BarGroup& g : b->groups) for (double v : g.values) by.add(v);
+      for (const BarGroup& g : b->groups)
+        for (double v : g.values) by.add(v);
     } else if (const auto* e = std::get_if<ErrorSeries>(&s)) {
       for (std::size_t i = 0; i < e->x.size(); ++i) {
         if (!std::isfinite(e->x[i]) || !std::isfinite(e->y[i])) continue;
         const double sg = std::isfinite(e->sigma[i]) ? std::abs(e->sigma[i]) : 0.0;
         if (e->orientation == Orientation::kVertical) {
-          bx.add(e->x[i]); by.add(e->y[i] - sg); by.add(e->y[i] + sg);
+          bx.add(e->x[i]);
+          by.add(e->y[i] - sg);
+          by.add(e->y[i] + sg);
         } else {
-          by.add(e->y[i]); bx.add(e->x[i] - sg); bx.add(e->x[i] + sg);
+          by.add(e->y[i]);
+          bx.add(e->x[i] - sg);
+          bx.add(e->x[i] + sg);
         }
       }
     } else if (const auto* h = std::get_if<HistSeries>(&s)) {
       if (!h->edges.empty()) {
-        bx.add(h->edges.front()); bx.add(h->edges.back());
+        bx.add(h->edges.front());
+        bx.add(h->edges.back());
         by.add(0.0);
         by.anchor_zero = true;
         for (double c : h->counts) by.add(c);
       }
     } else if (const auto* q = std::get_if<QuiverSeries>(&s)) {
       for (std::size_t i = 0; i < q->x.size(); ++i) {
-        if (std::isfinite(q->x[i]) && std::isfinite(q->y[i])) { bx.add(q->x[i]); by.add(q->y[i]); }
+        if (std::isfinite(q->x[i]) && std::isfinite(q->y[i])) {
+          bx.add(q->x[i]);
+          by.add(q->y[i]);
+        }
       }
     } else if (const auto* hm = std::get_if<HeatSeries>(&s)) {
-      bx.add(hm->x_lo); bx.add(hm->x_hi);
-      by.add(hm->y_lo); by.add(hm->y_hi);
+      bx.add(hm->x_lo);
+      bx.add(hm->x_hi);
+      by.add(hm->y_lo);
+      by.add(hm->y_hi);
     }
   }
   if (y_from_zero && by.valid()) {
@@ -63,7 +77,11 @@ Layout Figure::Impl::layout(cairo_t* cr) const {
       hi = std::max(a.range->first, a.range->second);
     } else {
       fixed = false;
-      if (!b.valid()) { lo = 0.0; hi = 1.0; return; }
+      if (!b.valid()) {
+        lo = 0.0;
+        hi = 1.0;
+        return;
+      }
       lo = b.lo;
       hi = b.hi;
       const double pad = 0.03 * (hi - lo);
@@ -86,7 +104,10 @@ Layout Figure::Impl::layout(cairo_t* cr) const {
                       double px_per_tick) {
     if (categorical) {
       NiceTicks t;
-      t.lo = lo; t.hi = hi; t.step = 1.0; t.decimals = 0;
+      t.lo = lo;
+      t.hi = hi;
+      t.step = 1.0;
+      t.decimals = 0;
       for (std::size_t i = 0; i < ncat; ++i) t.values.push_back(static_cast<double>(i));
       return t;
     }
@@ -121,9 +142,11 @@ Layout Figure::Impl::layout(cairo_t* cr) const {
 
   setFont(cr, kTickSize);
   double ytick_w = 0.0;
-  if (!hide_axes) for (double v : L.yt.values) ytick_w = std::max(ytick_w, textWidth(cr, tickLabel(yaxis, L.yt, v, ycat)));
+  if (!hide_axes)
+    for (double v : L.yt.values) ytick_w = std::max(ytick_w, textWidth(cr, tickLabel(yaxis, L.yt, v, ycat)));
   double xtick_w = 0.0;
-  if (!hide_axes) for (double v : L.xt.values) xtick_w = std::max(xtick_w, textWidth(cr, tickLabel(xaxis, L.xt, v, xcat)));
+  if (!hide_axes)
+    for (double v : L.xt.values) xtick_w = std::max(xtick_w, textWidth(cr, tickLabel(xaxis, L.xt, v, xcat)));
   if (!hide_axes) {
     left += ytick_w + 8.0;
     if (!yaxis.text().empty()) left += kLabelSize + 8.0;
@@ -170,18 +193,22 @@ Layout Figure::Impl::layout(cairo_t* cr) const {
     const double sx = w / (L.xhi - L.xlo), sy = h / (L.yhi - L.ylo);
     if (!xfixed && sx > sy) {
       const double c = 0.5 * (L.xlo + L.xhi), half = 0.5 * w / sy;
-      L.xlo = c - half; L.xhi = c + half;
+      L.xlo = c - half;
+      L.xhi = c + half;
       xfixed = true;
     } else if (!yfixed && sy > sx) {
       const double c = 0.5 * (L.ylo + L.yhi), half = 0.5 * h / sx;
-      L.ylo = c - half; L.yhi = c + half;
+      L.ylo = c - half;
+      L.yhi = c + half;
       yfixed = true;
     } else if (sx > sy) {
       const double nw = sy * (L.xhi - L.xlo);
-      L.x0 += 0.5 * (w - nw); L.x1 = L.x0 + nw;
+      L.x0 += 0.5 * (w - nw);
+      L.x1 = L.x0 + nw;
     } else if (sy > sx) {
       const double nh = sx * (L.yhi - L.ylo);
-      L.y0 += 0.5 * (h - nh); L.y1 = L.y0 + nh;
+      L.y0 += 0.5 * (h - nh);
+      L.y1 = L.y0 + nh;
     }
   }
   // Final ticks inside the final ranges.
@@ -198,8 +225,10 @@ Layout Figure::Impl::layout(cairo_t* cr) const {
       }
       const double p95 = percentile(len, 0.95);
       L.quiver_ref = p95 > 0 ? niceNumber(p95, true) : 1.0;
-      if (q->scale > 0) L.quiver_scale = q->scale;
-      else L.quiver_scale = p95 > 0 ? niceNumber(0.06 * (L.xhi - L.xlo) / p95, true) : 1.0;
+      if (q->scale > 0)
+        L.quiver_scale = q->scale;
+      else
+        L.quiver_scale = p95 > 0 ? niceNumber(0.06 * (L.xhi - L.xlo) / p95, true) : 1.0;
       break;
     }
   }
@@ -215,7 +244,8 @@ std::vector<Figure::Impl::LegendEntry> Figure::Impl::legendEntries() const {
       out.push_back({l->name, LegendEntry::kLine, st, l->color});
       if (l->markers_only) out.back().style.line_width = 0.0;
     } else if (const auto* b = std::get_if<BarSeries>(&s)) {
-      for (const BarGroup& g : b->groups) if (!g.name.empty()) out.push_back({g.name, LegendEntry::kBox, {}, *g.color});
+      for (const BarGroup& g : b->groups)
+        if (!g.name.empty()) out.push_back({g.name, LegendEntry::kBox, {}, *g.color});
     } else if (const auto* e = std::get_if<ErrorSeries>(&s)) {
       if (!e->name.empty()) out.push_back({e->name, LegendEntry::kError, e->style, e->color});
     } else if (const auto* h = std::get_if<HistSeries>(&s)) {

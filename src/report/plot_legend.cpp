@@ -53,21 +53,39 @@ void Figure::Impl::drawLegend(cairo_t* cr, const Layout& L) const {
     if (!triad) order.push_back(LegendPosition::kBottomLeft);
     std::size_t best = std::numeric_limits<std::size_t>::max();
     for (LegendPosition p : order) {
-      const double cx = (p == LegendPosition::kTopLeft || p == LegendPosition::kBottomLeft) ? L.x0 + inset : L.x1 - bw - inset;
-      const double cy = (p == LegendPosition::kTopLeft || p == LegendPosition::kTopRight) ? L.y0 + inset : L.y1 - bh - inset;
+      const double cx =
+          (p == LegendPosition::kTopLeft || p == LegendPosition::kBottomLeft) ? L.x0 + inset : L.x1 - bw - inset;
+      const double cy =
+          (p == LegendPosition::kTopLeft || p == LegendPosition::kTopRight) ? L.y0 + inset : L.y1 - bh - inset;
       std::size_t n = 0;
       for (const PixelPoint& q : pts) {
         if (q.x >= cx - 4 && q.x <= cx + bw + 4 && q.y >= cy - 4 && q.y <= cy + bh + 4) ++n;
       }
-      if (n < best) { best = n; pos = p; }
+      if (n < best) {
+        best = n;
+        pos = p;
+      }
     }
   }
   switch (pos) {
-    case LegendPosition::kTopLeft: bx = L.x0 + inset; by = L.y0 + inset; break;
-    case LegendPosition::kBottomLeft: bx = L.x0 + inset; by = L.y1 - bh - inset; break;
-    case LegendPosition::kBottomRight: bx = L.x1 - bw - inset; by = L.y1 - bh - inset; break;
-    case LegendPosition::kOutsideRight: bx = L.x1 + 14.0; by = L.y0; break;
-    default: break;
+    case LegendPosition::kTopLeft:
+      bx = L.x0 + inset;
+      by = L.y0 + inset;
+      break;
+    case LegendPosition::kBottomLeft:
+      bx = L.x0 + inset;
+      by = L.y1 - bh - inset;
+      break;
+    case LegendPosition::kBottomRight:
+      bx = L.x1 - bw - inset;
+      by = L.y1 - bh - inset;
+      break;
+    case LegendPosition::kOutsideRight:
+      bx = L.x1 + 14.0;
+      by = L.y0;
+      break;
+    default:
+      break;
   }
   cairo_save(cr);
   cairo_rectangle(cr, bx, by, bw, bh);
@@ -100,9 +118,12 @@ void Figure::Impl::drawLegend(cairo_t* cr, const Layout& L) const {
         break;
       case Impl::LegendEntry::kError:
         cairo_set_line_width(cr, 1.4);
-        cairo_move_to(cr, sx0 + 2, cy); cairo_line_to(cr, sx1 - 2, cy);
-        cairo_move_to(cr, sx0 + 2, cy - 4); cairo_line_to(cr, sx0 + 2, cy + 4);
-        cairo_move_to(cr, sx1 - 2, cy - 4); cairo_line_to(cr, sx1 - 2, cy + 4);
+        cairo_move_to(cr, sx0 + 2, cy);
+        cairo_line_to(cr, sx1 - 2, cy);
+        cairo_move_to(cr, sx0 + 2, cy - 4);
+        cairo_line_to(cr, sx0 + 2, cy + 4);
+        cairo_move_to(cr, sx1 - 2, cy - 4);
+        cairo_line_to(cr, sx1 - 2, cy + 4);
         cairo_stroke(cr);
         drawMarker(cr, e.style, e.color, 0.5 * (sx0 + sx1), cy);
         break;

@@ -28,20 +28,24 @@ void Figure::Impl::drawGrid(cairo_t* cr, const Layout& L) const {
     cairo_set_line_width(cr, 0.8);
     for (double v : L.xt.values) {
       const double x = std::round(L.X(v)) + 0.5;
-      cairo_move_to(cr, x, L.y0); cairo_line_to(cr, x, L.y1);
+      cairo_move_to(cr, x, L.y0);
+      cairo_line_to(cr, x, L.y1);
     }
     for (double v : L.yt.values) {
       const double y = std::round(L.Y(v)) + 0.5;
-      cairo_move_to(cr, L.x0, y); cairo_line_to(cr, L.x1, y);
+      cairo_move_to(cr, L.x0, y);
+      cairo_line_to(cr, L.x1, y);
     }
     cairo_stroke(cr);
     // Zero line slightly darker when zero is inside a value axis.
     setColor(cr, Color::hex(0xC4C4C4));
     if (!L.y_categorical && L.ylo < 0 && L.yhi > 0) {
-      cairo_move_to(cr, L.x0, std::round(L.Y(0)) + 0.5); cairo_line_to(cr, L.x1, std::round(L.Y(0)) + 0.5);
+      cairo_move_to(cr, L.x0, std::round(L.Y(0)) + 0.5);
+      cairo_line_to(cr, L.x1, std::round(L.Y(0)) + 0.5);
     }
     if (!L.x_categorical && L.xlo < 0 && L.xhi > 0) {
-      cairo_move_to(cr, std::round(L.X(0)) + 0.5, L.y0); cairo_line_to(cr, std::round(L.X(0)) + 0.5, L.y1);
+      cairo_move_to(cr, std::round(L.X(0)) + 0.5, L.y0);
+      cairo_line_to(cr, std::round(L.X(0)) + 0.5, L.y1);
     }
     cairo_stroke(cr);
   }
@@ -52,13 +56,15 @@ void Figure::Impl::drawAxes(cairo_t* cr, const Layout& L) const {
   if (!hide_axes) {
     setColor(cr, kFrame);
     cairo_set_line_width(cr, 1.0);
-    cairo_rectangle(cr, std::round(L.x0) + 0.5, std::round(L.y0) + 0.5, std::round(L.x1 - L.x0), std::round(L.y1 - L.y0));
+    cairo_rectangle(cr, std::round(L.x0) + 0.5, std::round(L.y0) + 0.5, std::round(L.x1 - L.x0),
+                    std::round(L.y1 - L.y0));
     cairo_stroke(cr);
     setFont(cr, kTickSize);
     for (double v : L.xt.values) {
       const double x = std::round(L.X(v)) + 0.5;
       setColor(cr, kFrame);
-      cairo_move_to(cr, x, L.y1); cairo_line_to(cr, x, L.y1 + 4.0);
+      cairo_move_to(cr, x, L.y1);
+      cairo_line_to(cr, x, L.y1 + 4.0);
       cairo_stroke(cr);
       setColor(cr, kInk);
       const std::string s = tickLabel(xaxis, L.xt, v, L.x_categorical);
@@ -76,7 +82,8 @@ void Figure::Impl::drawAxes(cairo_t* cr, const Layout& L) const {
     for (double v : L.yt.values) {
       const double y = std::round(L.Y(v)) + 0.5;
       setColor(cr, kFrame);
-      cairo_move_to(cr, L.x0 - 4.0, y); cairo_line_to(cr, L.x0, y);
+      cairo_move_to(cr, L.x0 - 4.0, y);
+      cairo_line_to(cr, L.x0, y);
       cairo_stroke(cr);
       setColor(cr, kInk);
       const std::string s = tickLabel(yaxis, L.yt, v, L.y_categorical);
@@ -121,7 +128,8 @@ void Figure::Impl::drawQuiverKey(cairo_t* cr, const Layout& L) const {
       char label[96];
       const std::string unit = xaxis.unit.empty() ? "" : " " + xaxis.unit;
       const NiceTicks fmt = niceTicks(0.0, L.quiver_ref, 2);
-      std::snprintf(label, sizeof label, "%s%s (arrows \u00d7%g)", fmt.format(L.quiver_ref).c_str(), unit.c_str(), L.quiver_scale);
+      std::snprintf(label, sizeof label, "%s%s (arrows \u00d7%g)", fmt.format(L.quiver_ref).c_str(), unit.c_str(),
+                    L.quiver_scale);
       setFont(cr, kSmallSize);
       const double tw = textWidth(cr, label);
       const double bw = std::max(tw, len_px) + 16.0, bh = 34.0;
@@ -163,7 +171,8 @@ void Figure::Impl::drawColourBar(cairo_t* cr, const Layout& L) const {
       for (double v : t.values) {
         const double y = L.y1 - (v - hm->v_lo) / (hm->v_hi - hm->v_lo) * (L.y1 - L.y0);
         setColor(cr, kFrame);
-        cairo_move_to(cr, bx + bw, y); cairo_line_to(cr, bx + bw + 4.0, y);
+        cairo_move_to(cr, bx + bw, y);
+        cairo_line_to(cr, bx + bw + 4.0, y);
         cairo_stroke(cr);
         setColor(cr, kInk);
         drawText(cr, t.format(v), bx + bw + 6.0, y, 0.0, 0.5);
@@ -209,13 +218,17 @@ void Figure::Impl::drawScaleBar(cairo_t* cr, const Layout& L) const {
     const double xr = L.x1 - 14.0, y = L.y1 - 16.0;
     setColor(cr, kInk);
     cairo_set_line_width(cr, 2.0);
-    cairo_move_to(cr, xr - len_px, y); cairo_line_to(cr, xr, y);
-    cairo_move_to(cr, xr - len_px, y - 4); cairo_line_to(cr, xr - len_px, y + 4);
-    cairo_move_to(cr, xr, y - 4); cairo_line_to(cr, xr, y + 4);
+    cairo_move_to(cr, xr - len_px, y);
+    cairo_line_to(cr, xr, y);
+    cairo_move_to(cr, xr - len_px, y - 4);
+    cairo_line_to(cr, xr - len_px, y + 4);
+    cairo_move_to(cr, xr, y - 4);
+    cairo_line_to(cr, xr, y + 4);
     cairo_stroke(cr);
     setFont(cr, kSmallSize);
     const NiceTicks fmt = niceTicks(0.0, len, 2);
-    drawText(cr, fmt.format(len) + (scale_bar_unit->empty() ? "" : " " + *scale_bar_unit), xr - 0.5 * len_px, y - 7.0, 0.5, 1.0);
+    drawText(cr, fmt.format(len) + (scale_bar_unit->empty() ? "" : " " + *scale_bar_unit), xr - 0.5 * len_px, y - 7.0,
+             0.5, 1.0);
   }
 }
 
@@ -274,7 +287,8 @@ std::string Figure::toSvg(const std::string& id_prefix) const {
   cairo_surface_finish(surface);
   cairo_surface_destroy(surface);
   if (status != CAIRO_STATUS_SUCCESS) {
-    throw Error(std::string("plot '") + impl_->title + "': cairo SVG rendering failed: " + cairo_status_to_string(status));
+    throw Error(std::string("plot '") + impl_->title +
+                "': cairo SVG rendering failed: " + cairo_status_to_string(status));
   }
   // Drop the XML declaration (not allowed inside HTML), prefix ids, add a <title>.
   if (svg.rfind("<?xml", 0) == 0) svg.erase(0, svg.find('\n') + 1);
@@ -313,12 +327,15 @@ void Figure::writePng(const std::filesystem::path& path, Overwrite policy, doubl
   cairo_destroy(cr);
   cairo_surface_flush(surface);
   try {
-    writeAtomically(path, [&](const std::filesystem::path& tmp) {
-      const cairo_status_t st = cairo_surface_write_to_png(surface, tmp.string().c_str());
-      if (st != CAIRO_STATUS_SUCCESS) {
-        throw Error(path.string() + ": cannot write PNG: " + cairo_status_to_string(st));
-      }
-    }, policy);
+    writeAtomically(
+        path,
+        [&](const std::filesystem::path& tmp) {
+          const cairo_status_t st = cairo_surface_write_to_png(surface, tmp.string().c_str());
+          if (st != CAIRO_STATUS_SUCCESS) {
+            throw Error(path.string() + ": cannot write PNG: " + cairo_status_to_string(st));
+          }
+        },
+        policy);
   } catch (...) {
     cairo_surface_destroy(surface);
     throw;

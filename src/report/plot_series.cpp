@@ -11,9 +11,14 @@ void Figure::Impl::drawSeries(cairo_t* cr, const Layout& L) const {
       if (!l->markers_only && l->style.line_width > 0) {
         bool pen = false;
         for (std::size_t i = 0; i < l->x.size(); ++i) {
-          if (!std::isfinite(l->x[i]) || !std::isfinite(l->y[i])) { pen = false; continue; }
-          if (pen) cairo_line_to(cr, L.X(l->x[i]), L.Y(l->y[i]));
-          else cairo_move_to(cr, L.X(l->x[i]), L.Y(l->y[i]));
+          if (!std::isfinite(l->x[i]) || !std::isfinite(l->y[i])) {
+            pen = false;
+            continue;
+          }
+          if (pen)
+            cairo_line_to(cr, L.X(l->x[i]), L.Y(l->y[i]));
+          else
+            cairo_move_to(cr, L.X(l->x[i]), L.Y(l->y[i]));
           pen = true;
         }
         setColor(cr, l->color);
@@ -22,7 +27,8 @@ void Figure::Impl::drawSeries(cairo_t* cr, const Layout& L) const {
         cairo_stroke(cr);
       }
       for (std::size_t i = 0; i < l->x.size(); ++i) {
-        if (std::isfinite(l->x[i]) && std::isfinite(l->y[i])) drawMarker(cr, l->style, l->color, L.X(l->x[i]), L.Y(l->y[i]));
+        if (std::isfinite(l->x[i]) && std::isfinite(l->y[i]))
+          drawMarker(cr, l->style, l->color, L.X(l->x[i]), L.Y(l->y[i]));
       }
     } else if (const auto* b = std::get_if<BarSeries>(&s)) {
       const std::size_t m = std::max<std::size_t>(1, b->groups.size());
@@ -32,7 +38,8 @@ void Figure::Impl::drawSeries(cairo_t* cr, const Layout& L) const {
         for (std::size_t i = 0; i < g.values.size(); ++i) {
           const double v = g.values[i];
           if (!std::isfinite(v)) continue;
-          const double xa = L.X(static_cast<double>(i) - 0.4 + j * bw), xb = L.X(static_cast<double>(i) - 0.4 + (j + 1) * bw);
+          const double xa = L.X(static_cast<double>(i) - 0.4 + j * bw),
+                       xb = L.X(static_cast<double>(i) - 0.4 + (j + 1) * bw);
           const double ya = L.Y(0.0), yb = L.Y(v);
           cairo_rectangle(cr, xa + 0.5, std::min(ya, yb), std::max(0.5, xb - xa - 1.0), std::abs(yb - ya));
           setColor(cr, *g.color);
@@ -56,20 +63,27 @@ void Figure::Impl::drawSeries(cairo_t* cr, const Layout& L) const {
         if (sg > 0) {
           if (e->orientation == Orientation::kVertical) {
             const double ya = L.Y(e->y[i] - sg), yb = L.Y(e->y[i] + sg);
-            cairo_move_to(cr, cx, ya); cairo_line_to(cr, cx, yb);
-            cairo_move_to(cr, cx - cap, ya); cairo_line_to(cr, cx + cap, ya);
-            cairo_move_to(cr, cx - cap, yb); cairo_line_to(cr, cx + cap, yb);
+            cairo_move_to(cr, cx, ya);
+            cairo_line_to(cr, cx, yb);
+            cairo_move_to(cr, cx - cap, ya);
+            cairo_line_to(cr, cx + cap, ya);
+            cairo_move_to(cr, cx - cap, yb);
+            cairo_line_to(cr, cx + cap, yb);
           } else {
             const double xa = L.X(e->x[i] - sg), xb = L.X(e->x[i] + sg);
-            cairo_move_to(cr, xa, cy); cairo_line_to(cr, xb, cy);
-            cairo_move_to(cr, xa, cy - cap); cairo_line_to(cr, xa, cy + cap);
-            cairo_move_to(cr, xb, cy - cap); cairo_line_to(cr, xb, cy + cap);
+            cairo_move_to(cr, xa, cy);
+            cairo_line_to(cr, xb, cy);
+            cairo_move_to(cr, xa, cy - cap);
+            cairo_line_to(cr, xa, cy + cap);
+            cairo_move_to(cr, xb, cy - cap);
+            cairo_line_to(cr, xb, cy + cap);
           }
           cairo_stroke(cr);
         }
       }
       for (std::size_t i = 0; i < e->x.size(); ++i) {
-        if (std::isfinite(e->x[i]) && std::isfinite(e->y[i])) drawMarker(cr, e->style, e->color, L.X(e->x[i]), L.Y(e->y[i]));
+        if (std::isfinite(e->x[i]) && std::isfinite(e->y[i]))
+          drawMarker(cr, e->style, e->color, L.X(e->x[i]), L.Y(e->y[i]));
       }
     } else if (const auto* h = std::get_if<HistSeries>(&s)) {
       for (std::size_t i = 0; i < h->counts.size(); ++i) {
@@ -88,7 +102,8 @@ void Figure::Impl::drawSeries(cairo_t* cr, const Layout& L) const {
     } else if (const auto* q = std::get_if<QuiverSeries>(&s)) {
       setColor(cr, q->color);
       for (std::size_t i = 0; i < q->x.size(); ++i) {
-        if (!std::isfinite(q->x[i]) || !std::isfinite(q->y[i]) || !std::isfinite(q->dx[i]) || !std::isfinite(q->dy[i])) continue;
+        if (!std::isfinite(q->x[i]) || !std::isfinite(q->y[i]) || !std::isfinite(q->dx[i]) || !std::isfinite(q->dy[i]))
+          continue;
         const double xa = L.X(q->x[i]), ya = L.Y(q->y[i]);
         const double xb = L.X(q->x[i] + L.quiver_scale * q->dx[i]), yb = L.Y(q->y[i] + L.quiver_scale * q->dy[i]);
         cairo_arc(cr, xa, ya, 1.3, 0, 2 * M_PI);
@@ -96,7 +111,8 @@ void Figure::Impl::drawSeries(cairo_t* cr, const Layout& L) const {
         drawArrow(cr, xa, ya, xb, yb, q->style.line_width);
       }
     } else if (const auto* hm = std::get_if<HeatSeries>(&s)) {
-      const double cw = (hm->x_hi - hm->x_lo) / std::max(1, hm->cols), ch = (hm->y_hi - hm->y_lo) / std::max(1, hm->rows);
+      const double cw = (hm->x_hi - hm->x_lo) / std::max(1, hm->cols),
+                   ch = (hm->y_hi - hm->y_lo) / std::max(1, hm->rows);
       for (int r = 0; r < hm->rows; ++r) {
         for (int c = 0; c < hm->cols; ++c) {
           const double v = hm->values[static_cast<std::size_t>(r) * hm->cols + c];
@@ -104,7 +120,8 @@ void Figure::Impl::drawSeries(cairo_t* cr, const Layout& L) const {
           const double xa = L.X(hm->x_lo + c * cw), xb = L.X(hm->x_lo + (c + 1) * cw);
           const double ya = L.Y(hm->y_lo + r * ch), yb = L.Y(hm->y_lo + (r + 1) * ch);
           // 0.3 px overlap hides anti-aliasing seams between cells.
-          cairo_rectangle(cr, std::min(xa, xb) - 0.3, std::min(ya, yb) - 0.3, std::abs(xb - xa) + 0.6, std::abs(yb - ya) + 0.6);
+          cairo_rectangle(cr, std::min(xa, xb) - 0.3, std::min(ya, yb) - 0.3, std::abs(xb - xa) + 0.6,
+                          std::abs(yb - ya) + 0.6);
           setColor(cr, viridis((v - hm->v_lo) / (hm->v_hi - hm->v_lo)));
           cairo_fill(cr);
         }

@@ -15,8 +15,8 @@ Table& Table::addColumn(const std::string& header, const std::string& unit, int 
 
 Table& Table::addRow(std::vector<Cell> row) {
   if (row.size() != columns_.size()) {
-    throw std::invalid_argument("Table '" + title_ + "': row has " + std::to_string(row.size()) +
-                                " cells, table has " + std::to_string(columns_.size()) + " columns");
+    throw std::invalid_argument("Table '" + title_ + "': row has " + std::to_string(row.size()) + " cells, table has " +
+                                std::to_string(columns_.size()) + " columns");
   }
   rows_.push_back(std::move(row));
   return *this;
@@ -105,10 +105,10 @@ namespace {
 // The symbols armcal's own headers and messages use, spelt in ASCII for CSV readers that assume a
 // legacy code page (Excel on Windows opens a UTF-8 CSV without a BOM as cp1252).
 constexpr std::pair<const char*, const char*> kAsciiSpelling[] = {
-    {"σ", "sigma"}, {"Δ", "d"},    {"θ", "theta"}, {"α", "alpha"}, {"β", "beta"}, {"γ", "gamma"}, {"−", "-"},
-    {"–", "-"},     {"—", "-"},    {"→", "->"},    {"≥", ">="},    {"≤", "<="},   {"±", "+/-"},   {"×", "x"},
-    {"·", "*"},     {"°", " deg"}, {"²", "^2"},    {"³", "^3"},    {"µ", "u"},    {"μ", "u"},     {"≈", "~"},
-    {"…", "..."}};
+    {"σ", "sigma"}, {"Δ", "d"}, {"θ", "theta"}, {"α", "alpha"}, {"β", "beta"}, {"γ", "gamma"},
+    {"−", "-"},     {"–", "-"}, {"—", "-"},     {"→", "->"},    {"≥", ">="},   {"≤", "<="},
+    {"±", "+/-"},   {"×", "x"}, {"·", "*"},     {"°", " deg"},  {"²", "^2"},   {"³", "^3"},
+    {"µ", "u"},     {"μ", "u"}, {"≈", "~"},     {"…", "..."}};
 
 std::string asciiSpelling(const std::string& s) {
   std::string out;
@@ -183,11 +183,20 @@ std::string htmlEscape(const std::string& s) {
   out.reserve(s.size());
   for (char ch : s) {
     switch (ch) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += ch;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += ch;
     }
   }
   return out;

@@ -20,9 +20,9 @@ Table validationMarkerTable(const MapValidation& v) {
   t.addColumn("rms", "px", 3).addColumn("ambiguous");
   for (const auto& m : v.markers) {
     t.addRow({m.image, static_cast<double>(m.id), m.cam_p_marker.x() * kCm, m.cam_p_marker.y() * kCm,
-              m.cam_p_marker.z() * kCm, m.marker_p_cam.x() * kCm, m.marker_p_cam.y() * kCm,
-              m.marker_p_cam.z() * kCm, m.marker_rpy_cam.x() * kDegPerRad, m.marker_rpy_cam.y() * kDegPerRad,
-              m.marker_rpy_cam.z() * kDegPerRad, m.reprojection_rms_px, std::string(m.ambiguous ? "yes" : "no")});
+              m.cam_p_marker.z() * kCm, m.marker_p_cam.x() * kCm, m.marker_p_cam.y() * kCm, m.marker_p_cam.z() * kCm,
+              m.marker_rpy_cam.x() * kDegPerRad, m.marker_rpy_cam.y() * kDegPerRad, m.marker_rpy_cam.z() * kDegPerRad,
+              m.reprojection_rms_px, std::string(m.ambiguous ? "yes" : "no")});
   }
   return t;
 }
@@ -52,10 +52,10 @@ Table validationSummaryTable(const MapValidation& v) {
             num(md, d.mean_map_distance_m * kCm), d.mean_marker_depth_m * kCm});
   t.addRow({std::string("true value"), num(hd, h.mean_true_m * kCm), num(vd, w.mean_true_m * kCm),
             num(td, d.true_m.value_or(0) * kCm), Cell()});
-  t.addRow({std::string("error"), num(hd, h.error_m * kCm), num(vd, w.error_m * kCm), num(td, d.error_m * kCm),
-            Cell()});
-  t.addRow({std::string("% error"), num(hd, h.percent_error), num(vd, w.percent_error), num(td, d.percent_error),
-            Cell()});
+  t.addRow(
+      {std::string("error"), num(hd, h.error_m * kCm), num(vd, w.error_m * kCm), num(td, d.error_m * kCm), Cell()});
+  t.addRow(
+      {std::string("% error"), num(hd, h.percent_error), num(vd, w.percent_error), num(td, d.percent_error), Cell()});
   t.addRow({std::string("mean |error| per pair"), num(hd, h.mean_abs_error_m * kCm), num(vd, w.mean_abs_error_m * kCm),
             Cell(), Cell()});
   t.addNote(std::to_string(h.pairs) + " horizontal and " + std::to_string(w.pairs) +
@@ -69,9 +69,9 @@ std::vector<std::string> validationCsvNames() {
 }
 
 nlohmann::json distanceSummaryJson(const DistanceSummary& s) {
-  return nlohmann::json{{"pairs", s.pairs},           {"mean_measured_m", s.mean_measured_m},
-                        {"mean_true_m", s.mean_true_m}, {"error_m", s.error_m},
-                        {"percent_error", s.percent_error}, {"mean_abs_error_m", s.mean_abs_error_m}};
+  return nlohmann::json{
+      {"pairs", s.pairs},     {"mean_measured_m", s.mean_measured_m}, {"mean_true_m", s.mean_true_m},
+      {"error_m", s.error_m}, {"percent_error", s.percent_error},     {"mean_abs_error_m", s.mean_abs_error_m}};
 }
 
 nlohmann::json validationSummaryJson(const MapValidation& v) {
@@ -90,8 +90,8 @@ nlohmann::json validationSummaryJson(const MapValidation& v) {
 nlohmann::json validationImagesJson(const std::vector<ValidationImage>& images) {
   nlohmann::json a = nlohmann::json::array();
   for (const auto& im : images) {
-    nlohmann::json e = {{"image", im.name}, {"markers", im.detections.markers.size()},
-                        {"foreign_ids", im.detections.foreign_ids}};
+    nlohmann::json e = {
+        {"image", im.name}, {"markers", im.detections.markers.size()}, {"foreign_ids", im.detections.foreign_ids}};
     if (im.map_pose) {
       e["rms_px"] = im.map_pose->rms_px;
       e["distance_m"] = im.map_pose->map_p_cam.norm();
@@ -116,15 +116,24 @@ nlohmann::json validationJson(const MapValidation& v, const std::vector<Validati
   doc["images_without_map"] = without;
   nlohmann::json rows = nlohmann::json::array();
   for (const auto& m : v.markers) {
-    rows.push_back({{"image", m.image}, {"id", m.id}, {"cam_p_marker", xyz(m.cam_p_marker)},
-                    {"marker_p_cam", xyz(m.marker_p_cam)}, {"marker_rpy_cam", xyz(m.marker_rpy_cam)},
-                    {"rms_px", m.reprojection_rms_px}, {"ambiguous", m.ambiguous}});
+    rows.push_back({{"image", m.image},
+                    {"id", m.id},
+                    {"cam_p_marker", xyz(m.cam_p_marker)},
+                    {"marker_p_cam", xyz(m.marker_p_cam)},
+                    {"marker_rpy_cam", xyz(m.marker_rpy_cam)},
+                    {"rms_px", m.reprojection_rms_px},
+                    {"ambiguous", m.ambiguous}});
   }
   doc["markers"] = rows;
   nlohmann::json nb = nlohmann::json::array();
   for (const auto& n : v.neighbours) {
-    nb.push_back({{"image", n.image}, {"id_a", n.id_a}, {"id_b", n.id_b}, {"horizontal", n.horizontal},
-                  {"measured_m", n.measured_m}, {"true_m", n.true_m}, {"error_m", n.error_m}});
+    nb.push_back({{"image", n.image},
+                  {"id_a", n.id_a},
+                  {"id_b", n.id_b},
+                  {"horizontal", n.horizontal},
+                  {"measured_m", n.measured_m},
+                  {"true_m", n.true_m},
+                  {"error_m", n.error_m}});
   }
   doc["neighbours"] = nb;
   doc["image_results"] = validationImagesJson(images);

@@ -7,10 +7,14 @@ namespace armcal {
 
 std::string gradeName(Grade grade) {
   switch (grade) {
-    case Grade::kGood: return "good";
-    case Grade::kCheck: return "check";
-    case Grade::kPoor: return "poor";
-    case Grade::kNotChecked: break;
+    case Grade::kGood:
+      return "good";
+    case Grade::kCheck:
+      return "check";
+    case Grade::kPoor:
+      return "poor";
+    case Grade::kNotChecked:
+      break;
   }
   return "not checked";
 }

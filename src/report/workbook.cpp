@@ -70,11 +70,25 @@ std::string excelSheetName(const std::string& wanted, const std::vector<std::str
   std::string s;
   for (char c : wanted) {
     switch (c) {
-      case '[': s += '('; break;
-      case ']': s += ')'; break;
-      case ':': case '\\': case '/': case '?': case '*': break;
-      case '\n': case '\r': case '\t': s += ' '; break;
-      default: s += c;
+      case '[':
+        s += '(';
+        break;
+      case ']':
+        s += ')';
+        break;
+      case ':':
+      case '\\':
+      case '/':
+      case '?':
+      case '*':
+        break;
+      case '\n':
+      case '\r':
+      case '\t':
+        s += ' ';
+        break;
+      default:
+        s += c;
     }
   }
   // Collapse runs of spaces left by removed characters.
@@ -104,86 +118,97 @@ Workbook& Workbook::add(const Table& table, const std::string& sheet_name) {
 }
 
 void Workbook::write(const std::filesystem::path& path, Overwrite policy) const {
-  writeAtomically(path, [&](const std::filesystem::path& tmp) {
-    lxw_workbook* wb = workbook_new(tmp.string().c_str());
-    if (!wb) throw Error(path.string() + ": libxlsxwriter could not create the workbook");
-    // A fixed creation time (2000-01-01 00:00 UTC; 0 would mean "now"): the same tables give the
-    // same file, byte for byte.
-    lxw_doc_properties props{};
-    props.created = 946684800;
-    workbook_set_properties(wb, &props);
-    // workbook_close frees the workbook; make sure it runs on every path.
-    struct Closer {
-      lxw_workbook* wb;
-      bool closed = false;
-      lxw_error close() { closed = true; return workbook_close(wb); }
-      ~Closer() { if (!closed) workbook_close(wb); }
-    } closer{wb};
-
-    lxw_format* title_fmt = workbook_add_format(wb);
-    format_set_bold(title_fmt);
-    format_set_font_size(title_fmt, 13);
-    lxw_format* header_fmt = workbook_add_format(wb);
-    format_set_bold(header_fmt);
-    format_set_bottom(header_fmt, LXW_BORDER_THIN);
-    format_set_bg_color(header_fmt, 0xE8EEF4);
-    format_set_text_wrap(header_fmt);
-    lxw_format* note_fmt = workbook_add_format(wb);
-    format_set_italic(note_fmt);
-    format_set_font_color(note_fmt, 0x555555);
-
-    if (tables_.empty()) {
-      workbook_add_worksheet(wb, "Empty");  // a workbook needs one sheet
-    }
-    for (std::size_t t = 0; t < tables_.size(); ++t) {
-      const Table& table = tables_[t];
-      lxw_worksheet* ws = workbook_add_worksheet(wb, names_[t].c_str());
-      if (!ws) throw Error(path.string() + ": libxlsxwriter rejected the sheet name '" + names_[t] + "'");
-      const auto& cols = table.columns();
-      std::vector<lxw_format*> num_fmt(cols.size());
-      std::vector<double> width(cols.size(), 8.0);
-      for (std::size_t c = 0; c < cols.size(); ++c) {
-        num_fmt[c] = workbook_add_format(wb);
-        format_set_num_format(num_fmt[c], numberFormat(cols[c].precision).c_str());
-        width[c] = std::max(width[c], static_cast<double>(utf8Length(table.headerText(c))) + 2.0);
-      }
-      lxw_row_t row = 0;
-      if (!table.title().empty()) {
-        worksheet_write_string(ws, row, 0, table.title().c_str(), title_fmt);
-        ++row;
-      }
-      const lxw_row_t header_row = row;
-      for (std::size_t c = 0; c < cols.size(); ++c) {
-        worksheet_write_string(ws, header_row, static_cast<lxw_col_t>(c), table.headerText(c).c_str(), header_fmt);
-      }
-      ++row;
-      for (std::size_t r = 0; r < table.rows().size(); ++r, ++row) {
-        for (std::size_t c = 0; c < cols.size(); ++c) {
-          const Cell& cell = table.rows()[r][c];
-          const auto col = static_cast<lxw_col_t>(c);
-          if (const auto* s = std::get_if<std::string>(&cell)) {
-            worksheet_write_string(ws, row, col, s->c_str(), nullptr);
-          } else if (const auto* v = std::get_if<double>(&cell)) {
-            if (std::isfinite(*v)) worksheet_write_number(ws, row, col, *v, num_fmt[c]);
-            else worksheet_write_string(ws, row, col, table.cellText(r, c).c_str(), nullptr);
+  writeAtomically(
+      path,
+      [&](const std::filesystem::path& tmp) {
+        lxw_workbook* wb = workbook_new(tmp.string().c_str());
+        if (!wb) throw Error(path.string() + ": libxlsxwriter could not create the workbook");
+        // A fixed creation time (2000-01-01 00:00 UTC; 0 would mean "now"): the same tables give the
+        // same file, byte for byte.
+        lxw_doc_properties props{};
+        props.created = 946684800;
+        workbook_set_properties(wb, &props);
+        // workbook_close frees the workbook; make sure it runs on every path.
+        struct Closer {
+          lxw_workbook* wb;
+          bool closed = false;
+          lxw_error close() {
+            closed = true;
+            return workbook_close(wb);
           }
-          width[c] = std::max(width[c], static_cast<double>(utf8Length(table.cellText(r, c))) + 2.0);
+          ~Closer() {
+            if (!closed) workbook_close(wb);
+          }
+        } closer{wb};
+
+        lxw_format* title_fmt = workbook_add_format(wb);
+        format_set_bold(title_fmt);
+        format_set_font_size(title_fmt, 13);
+        lxw_format* header_fmt = workbook_add_format(wb);
+        format_set_bold(header_fmt);
+        format_set_bottom(header_fmt, LXW_BORDER_THIN);
+        format_set_bg_color(header_fmt, 0xE8EEF4);
+        format_set_text_wrap(header_fmt);
+        lxw_format* note_fmt = workbook_add_format(wb);
+        format_set_italic(note_fmt);
+        format_set_font_color(note_fmt, 0x555555);
+
+        if (tables_.empty()) {
+          workbook_add_worksheet(wb, "Empty");  // a workbook needs one sheet
         }
-      }
-      if (!table.notes().empty()) ++row;
-      for (const std::string& note : table.notes()) {
-        worksheet_write_string(ws, row++, 0, note.c_str(), note_fmt);
-      }
-      for (std::size_t c = 0; c < cols.size(); ++c) {
-        worksheet_set_column(ws, static_cast<lxw_col_t>(c), static_cast<lxw_col_t>(c), std::min(width[c], 60.0), nullptr);
-      }
-      worksheet_freeze_panes(ws, header_row + 1, 0);
-    }
-    const lxw_error err = closer.close();
-    if (err != LXW_NO_ERROR) {
-      throw Error(path.string() + ": libxlsxwriter failed: " + lxw_strerror(err));
-    }
-  }, policy);
+        for (std::size_t t = 0; t < tables_.size(); ++t) {
+          const Table& table = tables_[t];
+          lxw_worksheet* ws = workbook_add_worksheet(wb, names_[t].c_str());
+          if (!ws) throw Error(path.string() + ": libxlsxwriter rejected the sheet name '" + names_[t] + "'");
+          const auto& cols = table.columns();
+          std::vector<lxw_format*> num_fmt(cols.size());
+          std::vector<double> width(cols.size(), 8.0);
+          for (std::size_t c = 0; c < cols.size(); ++c) {
+            num_fmt[c] = workbook_add_format(wb);
+            format_set_num_format(num_fmt[c], numberFormat(cols[c].precision).c_str());
+            width[c] = std::max(width[c], static_cast<double>(utf8Length(table.headerText(c))) + 2.0);
+          }
+          lxw_row_t row = 0;
+          if (!table.title().empty()) {
+            worksheet_write_string(ws, row, 0, table.title().c_str(), title_fmt);
+            ++row;
+          }
+          const lxw_row_t header_row = row;
+          for (std::size_t c = 0; c < cols.size(); ++c) {
+            worksheet_write_string(ws, header_row, static_cast<lxw_col_t>(c), table.headerText(c).c_str(), header_fmt);
+          }
+          ++row;
+          for (std::size_t r = 0; r < table.rows().size(); ++r, ++row) {
+            for (std::size_t c = 0; c < cols.size(); ++c) {
+              const Cell& cell = table.rows()[r][c];
+              const auto col = static_cast<lxw_col_t>(c);
+              if (const auto* s = std::get_if<std::string>(&cell)) {
+                worksheet_write_string(ws, row, col, s->c_str(), nullptr);
+              } else if (const auto* v = std::get_if<double>(&cell)) {
+                if (std::isfinite(*v))
+                  worksheet_write_number(ws, row, col, *v, num_fmt[c]);
+                else
+                  worksheet_write_string(ws, row, col, table.cellText(r, c).c_str(), nullptr);
+              }
+              width[c] = std::max(width[c], static_cast<double>(utf8Length(table.cellText(r, c))) + 2.0);
+            }
+          }
+          if (!table.notes().empty()) ++row;
+          for (const std::string& note : table.notes()) {
+            worksheet_write_string(ws, row++, 0, note.c_str(), note_fmt);
+          }
+          for (std::size_t c = 0; c < cols.size(); ++c) {
+            worksheet_set_column(ws, static_cast<lxw_col_t>(c), static_cast<lxw_col_t>(c), std::min(width[c], 60.0),
+                                 nullptr);
+          }
+          worksheet_freeze_panes(ws, header_row + 1, 0);
+        }
+        const lxw_error err = closer.close();
+        if (err != LXW_NO_ERROR) {
+          throw Error(path.string() + ": libxlsxwriter failed: " + lxw_strerror(err));
+        }
+      },
+      policy);
 }
 
 }  // namespace armcal

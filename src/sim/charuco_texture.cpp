@@ -18,8 +18,8 @@ CharucoTexture::CharucoTexture(int squares_x, int squares_y, double square, doub
   }
   if (!(margin >= 0)) throw InputError("charuco: margin must be zero or positive");
   if (!dictionary) throw InputError("charuco: no dictionary");
-  board_ = cv::aruco::CharucoBoard::create(squares_x, squares_y, static_cast<float>(square),
-                                           static_cast<float>(marker), dictionary);
+  board_ = cv::aruco::CharucoBoard::create(squares_x, squares_y, static_cast<float>(square), static_cast<float>(marker),
+                                           dictionary);
   // The squares' extent in the board frame: the bounding box of the markers grown to whole squares
   // (OpenCV places square (0, 0) at the frame origin; derive it rather than assume it).
   double mn_x = 1e300, mn_y = 1e300;
@@ -57,7 +57,8 @@ CharucoTexture::CharucoTexture(int squares_x, int squares_y, double square, doub
     cv::Mat img;
     cv::aruco::drawMarker(dictionary, board_->ids[m], cells, img, 1);
     mk.cells = img;
-    const int sx = static_cast<int>(std::floor((cx - x0_) / square)), sy = static_cast<int>(std::floor((cy - y0_) / square));
+    const int sx = static_cast<int>(std::floor((cx - x0_) / square)),
+              sy = static_cast<int>(std::floor((cy - y0_) / square));
     if (sx >= 0 && sy >= 0 && sx < squares_x && sy < squares_y) {
       white_[static_cast<std::size_t>(sy * squares_x + sx)] = 1;
       marker_of_square_[static_cast<std::size_t>(sy * squares_x + sx)] = static_cast<int>(markers_.size());

@@ -39,31 +39,34 @@ ChessboardStudyResult runChessboardStudy(const ChessboardStudyOptions& o, const 
   result.image_files.resize(o.output_dir.empty() ? 0 : n);
   std::mutex progress_mutex;
   std::size_t done = 0;
-  parallelFor(n, [&](std::size_t i) {
-    RenderOptions ro = o.render;
-    ro.noise_seed = o.render.noise_seed + i;  // independent noise per view
-    ro.threads = 1;                           // the views are the parallel work
-    const Pose& pose = result.cam_T_target[i];
-    const cv::Mat img = renderPlanarTarget(o.camera, board, pose, ro);
-    char name[32];
-    std::snprintf(name, sizeof name, "view_%03zu", i);
-    truths[i] = computeRenderTruth(result.truth, pose, board.corners());
-    truths[i].options = ro;
-    truths[i].image_file = std::string(name) + ".png";
-    truths[i].target = {{"kind", "chessboard"}, {"cols", o.cols}, {"rows", o.rows}, {"square", o.square},
-                        {"margin", o.margin}};
-    if (!o.output_dir.empty()) {
-      const auto png = o.output_dir / (std::string(name) + ".png");
-      writeImage(png, img, o.overwrite);
-      writeRenderTruth(o.output_dir / (std::string(name) + ".json"), truths[i], o.overwrite);
-      result.image_files[i] = png.string();
-    }
-    views[i] = detectPattern(img, name, pattern, o.calibration);
-    if (progress) {
-      std::lock_guard<std::mutex> lock(progress_mutex);
-      progress(++done, n, name);
-    }
-  }, o.calibration.threads);
+  parallelFor(
+      n,
+      [&](std::size_t i) {
+        RenderOptions ro = o.render;
+        ro.noise_seed = o.render.noise_seed + i;  // independent noise per view
+        ro.threads = 1;                           // the views are the parallel work
+        const Pose& pose = result.cam_T_target[i];
+        const cv::Mat img = renderPlanarTarget(o.camera, board, pose, ro);
+        char name[32];
+        std::snprintf(name, sizeof name, "view_%03zu", i);
+        truths[i] = computeRenderTruth(result.truth, pose, board.corners());
+        truths[i].options = ro;
+        truths[i].image_file = std::string(name) + ".png";
+        truths[i].target = {
+            {"kind", "chessboard"}, {"cols", o.cols}, {"rows", o.rows}, {"square", o.square}, {"margin", o.margin}};
+        if (!o.output_dir.empty()) {
+          const auto png = o.output_dir / (std::string(name) + ".png");
+          writeImage(png, img, o.overwrite);
+          writeRenderTruth(o.output_dir / (std::string(name) + ".json"), truths[i], o.overwrite);
+          result.image_files[i] = png.string();
+        }
+        views[i] = detectPattern(img, name, pattern, o.calibration);
+        if (progress) {
+          std::lock_guard<std::mutex> lock(progress_mutex);
+          progress(++done, n, name);
+        }
+      },
+      o.calibration.threads);
 
   // Detector accuracy against the exact projections (either corner order: a board with an odd
   // number of squares both ways is symmetric under a half turn).

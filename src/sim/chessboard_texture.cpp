@@ -22,8 +22,8 @@ ChessboardTexture::ChessboardTexture(int cols, int rows, double square, double m
 }
 
 double ChessboardTexture::reflectance(double x, double y) const {
-  const double sx = std::floor(x / square_) + 1;  // square column, 0 .. cols
-  const double sy = std::floor(y / square_) + 1;  // square row, 0 .. rows
+  const double sx = std::floor(x / square_) + 1;                 // square column, 0 .. cols
+  const double sy = std::floor(y / square_) + 1;                 // square row, 0 .. rows
   if (sx < 0 || sy < 0 || sx > cols_ || sy > rows_) return 1.0;  // white margin
   const long parity = static_cast<long>(sx) + static_cast<long>(sy);
   return (parity % 2 == 0) ? 0.0 : 1.0;

@@ -12,11 +12,16 @@ namespace {
 // Channel (0 R, 1 G, 2 B) of the pattern's four pixels in reading order.
 std::array<int, 4> layout(BayerPattern p) {
   switch (p) {
-    case BayerPattern::kRGGB: return {0, 1, 1, 2};
-    case BayerPattern::kBGGR: return {2, 1, 1, 0};
-    case BayerPattern::kGRBG: return {1, 0, 2, 1};
-    case BayerPattern::kGBRG: return {1, 2, 0, 1};
-    case BayerPattern::kNone: break;
+    case BayerPattern::kRGGB:
+      return {0, 1, 1, 2};
+    case BayerPattern::kBGGR:
+      return {2, 1, 1, 0};
+    case BayerPattern::kGRBG:
+      return {1, 0, 2, 1};
+    case BayerPattern::kGBRG:
+      return {1, 2, 0, 1};
+    case BayerPattern::kNone:
+      break;
   }
   return {1, 1, 1, 1};
 }
@@ -30,9 +35,12 @@ int conversionCode(const ColorFilter& c) {
   static const int ea[4] = {cv::COLOR_BayerRGGB2BGR_EA, cv::COLOR_BayerBGGR2BGR_EA, cv::COLOR_BayerGRBG2BGR_EA,
                             cv::COLOR_BayerGBRG2BGR_EA};
   switch (c.demosaic) {
-    case Demosaic::kBilinear: return bilinear[idx];
-    case Demosaic::kVng: return vng[idx];
-    case Demosaic::kEdgeAware: return ea[idx];
+    case Demosaic::kBilinear:
+      return bilinear[idx];
+    case Demosaic::kVng:
+      return vng[idx];
+    case Demosaic::kEdgeAware:
+      return ea[idx];
   }
   return bilinear[idx];
 }
@@ -48,7 +56,9 @@ bool ColorFilter::isValid(std::string* error) const {
   return true;
 }
 
-int ColorFilter::channelAt(int u, int v) const { return layout(pattern)[static_cast<std::size_t>(2 * (v & 1) + (u & 1))]; }
+int ColorFilter::channelAt(int u, int v) const {
+  return layout(pattern)[static_cast<std::size_t>(2 * (v & 1) + (u & 1))];
+}
 
 void applyBayerMosaic(cv::Mat1f& image, const ColorFilter& cfa) {
   std::string why;
@@ -56,7 +66,8 @@ void applyBayerMosaic(cv::Mat1f& image, const ColorFilter& cfa) {
   if (!cfa.enabled()) return;
   for (int v = 0; v < image.rows; ++v) {
     float* p = image.ptr<float>(v);
-    for (int u = 0; u < image.cols; ++u) p[u] = static_cast<float>(p[u] * cfa.gains[static_cast<std::size_t>(cfa.channelAt(u, v))]);
+    for (int u = 0; u < image.cols; ++u)
+      p[u] = static_cast<float>(p[u] * cfa.gains[static_cast<std::size_t>(cfa.channelAt(u, v))]);
   }
 }
 
@@ -82,7 +93,9 @@ cv::Mat demosaicToGrey(const cv::Mat& mosaic, const ColorFilter& cfa) {
   // White balance: BGR channel c holds gain·E; divide by the gain (rounded, saturated to 8 bits).
   std::vector<cv::Mat> ch;
   cv::split(bgr, ch);
-  for (int c = 0; c < 3; ++c) ch[static_cast<std::size_t>(c)].convertTo(ch[static_cast<std::size_t>(c)], CV_8U, 1.0 / cfa.gains[static_cast<std::size_t>(2 - c)]);
+  for (int c = 0; c < 3; ++c)
+    ch[static_cast<std::size_t>(c)].convertTo(ch[static_cast<std::size_t>(c)], CV_8U,
+                                              1.0 / cfa.gains[static_cast<std::size_t>(2 - c)]);
   cv::merge(ch, bgr);
   cv::Mat grey;
   cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
@@ -91,26 +104,35 @@ cv::Mat demosaicToGrey(const cv::Mat& mosaic, const ColorFilter& cfa) {
 
 std::string toString(BayerPattern p) {
   switch (p) {
-    case BayerPattern::kNone: return "none";
-    case BayerPattern::kRGGB: return "rggb";
-    case BayerPattern::kBGGR: return "bggr";
-    case BayerPattern::kGRBG: return "grbg";
-    case BayerPattern::kGBRG: return "gbrg";
+    case BayerPattern::kNone:
+      return "none";
+    case BayerPattern::kRGGB:
+      return "rggb";
+    case BayerPattern::kBGGR:
+      return "bggr";
+    case BayerPattern::kGRBG:
+      return "grbg";
+    case BayerPattern::kGBRG:
+      return "gbrg";
   }
   return "none";
 }
 
 std::string toString(Demosaic d) {
   switch (d) {
-    case Demosaic::kBilinear: return "bilinear";
-    case Demosaic::kVng: return "vng";
-    case Demosaic::kEdgeAware: return "ea";
+    case Demosaic::kBilinear:
+      return "bilinear";
+    case Demosaic::kVng:
+      return "vng";
+    case Demosaic::kEdgeAware:
+      return "ea";
   }
   return "bilinear";
 }
 
 BayerPattern parseBayerPattern(const std::string& name, const std::string& what) {
-  for (BayerPattern p : {BayerPattern::kNone, BayerPattern::kRGGB, BayerPattern::kBGGR, BayerPattern::kGRBG, BayerPattern::kGBRG})
+  for (BayerPattern p :
+       {BayerPattern::kNone, BayerPattern::kRGGB, BayerPattern::kBGGR, BayerPattern::kGRBG, BayerPattern::kGBRG})
     if (name == toString(p)) return p;
   throw InputError(what + ": unknown Bayer pattern '" + name + "' (expected none, rggb, bggr, grbg or gbrg)");
 }

@@ -25,8 +25,9 @@ cv::Mat jpegRoundTrip(const cv::Mat& image, const JpegCompression& jpeg) {
   } catch (const cv::Exception&) {
     ok = false;
   }
-  if (!ok) throw InputError("JPEG compression: the encoder failed on a " + std::to_string(image.cols) + "x" +
-                            std::to_string(image.rows) + " image");
+  if (!ok)
+    throw InputError("JPEG compression: the encoder failed on a " + std::to_string(image.cols) + "x" +
+                     std::to_string(image.rows) + " image");
   cv::Mat decoded = cv::imdecode(bytes, cv::IMREAD_GRAYSCALE);
   if (decoded.empty() || decoded.size() != image.size())
     throw InputError("JPEG compression: the decoder did not give the image back");

@@ -20,7 +20,8 @@ bool PointSpreadFunction::isValid(std::string* error) const {
     return false;
   };
   switch (kind) {
-    case PsfKind::kNone: return true;
+    case PsfKind::kNone:
+      return true;
     case PsfKind::kGaussian:
       return inRange(sigma_px, 50) ? true : fail("psf sigma_px must be in (0, 50] px");
     case PsfKind::kDisk:
@@ -34,10 +35,14 @@ bool PointSpreadFunction::isValid(std::string* error) const {
 
 int PointSpreadFunction::radius() const {
   switch (kind) {
-    case PsfKind::kNone: return 0;
-    case PsfKind::kGaussian: return static_cast<int>(std::ceil(4 * sigma_px)) + 1;
-    case PsfKind::kDisk: return static_cast<int>(std::ceil(radius_px + 0.5));
-    case PsfKind::kMotion: return static_cast<int>(std::ceil(0.5 * length_px + 0.5));
+    case PsfKind::kNone:
+      return 0;
+    case PsfKind::kGaussian:
+      return static_cast<int>(std::ceil(4 * sigma_px)) + 1;
+    case PsfKind::kDisk:
+      return static_cast<int>(std::ceil(radius_px + 0.5));
+    case PsfKind::kMotion:
+      return static_cast<int>(std::ceil(0.5 * length_px + 0.5));
   }
   return 0;
 }
@@ -48,7 +53,9 @@ cv::Mat1d psfKernel(const PointSpreadFunction& psf) {
   const int r = psf.radius();
   cv::Mat1d k = cv::Mat1d::zeros(2 * r + 1, 2 * r + 1);
   switch (psf.kind) {
-    case PsfKind::kNone: k(0, 0) = 1; return k;
+    case PsfKind::kNone:
+      k(0, 0) = 1;
+      return k;
     case PsfKind::kGaussian: {
       // The impulse response of cv::GaussianBlur on a float image (what applyPsf runs): its kernel
       // size rule for CV_32F, sampled and normalised per axis.
@@ -95,9 +102,8 @@ void applyPsf(cv::Mat1f& image, const PointSpreadFunction& psf, const cv::Rect& 
   if (!psf.isValid(&why)) throw InputError("point-spread function: " + why);
   if (psf.kind == PsfKind::kNone || region.empty()) return;
   const int pad = psf.radius();
-  const cv::Rect grown =
-      cv::Rect(region.x - pad, region.y - pad, region.width + 2 * pad, region.height + 2 * pad) &
-      cv::Rect(0, 0, image.cols, image.rows);
+  const cv::Rect grown = cv::Rect(region.x - pad, region.y - pad, region.width + 2 * pad, region.height + 2 * pad) &
+                         cv::Rect(0, 0, image.cols, image.rows);
   cv::Mat1f roi = image(grown);
   cv::Mat1f blurred;
   if (psf.kind == PsfKind::kGaussian) {
@@ -113,10 +119,14 @@ void applyPsf(cv::Mat1f& image, const PointSpreadFunction& psf, const cv::Rect& 
 
 std::string toString(PsfKind kind) {
   switch (kind) {
-    case PsfKind::kNone: return "none";
-    case PsfKind::kGaussian: return "gaussian";
-    case PsfKind::kDisk: return "disk";
-    case PsfKind::kMotion: return "motion";
+    case PsfKind::kNone:
+      return "none";
+    case PsfKind::kGaussian:
+      return "gaussian";
+    case PsfKind::kDisk:
+      return "disk";
+    case PsfKind::kMotion:
+      return "motion";
   }
   return "none";
 }

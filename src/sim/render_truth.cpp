@@ -38,8 +38,8 @@ RenderTruth computeRenderTruth(const CameraModel& camera, const Pose& cam_T_targ
                                const std::vector<Eigen::Vector3d>& target_p, const std::vector<int>& ids,
                                PrintedFace face) {
   if (!ids.empty() && ids.size() != target_p.size()) {
-    throw InputError("render truth: " + std::to_string(ids.size()) + " ids for " +
-                     std::to_string(target_p.size()) + " points");
+    throw InputError("render truth: " + std::to_string(ids.size()) + " ids for " + std::to_string(target_p.size()) +
+                     " points");
   }
   RenderTruth truth;
   truth.camera = camera;
@@ -73,8 +73,9 @@ nlohmann::json renderTruthJson(const RenderTruth& t) {
   doc["image"] = t.image_file;
   doc["pixel_convention"] = "integer coordinates are pixel centres; the image spans [-0.5, w-0.5] x [-0.5, h-0.5]";
   const CameraModel& c = t.camera;
-  doc["camera"] = {{"image_width", c.width}, {"image_height", c.height}, {"fx", c.fx},   {"fy", c.fy},
-                   {"cx", c.cx},            {"cy", c.cy},              {"dist", c.coefficients()}};
+  doc["camera"] = {
+      {"image_width", c.width},  {"image_height", c.height}, {"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy},
+      {"dist", c.coefficients()}};
   if (c.lens != LensModel::kBrown) doc["camera"]["distortion_model"] = lensModelName(c.lens);
   cv::Vec3d rvec, tvec;
   toRvecTvec(t.cam_T_target, rvec, tvec);
@@ -83,23 +84,30 @@ nlohmann::json renderTruthJson(const RenderTruth& t) {
                          {"tvec", {tvec[0], tvec[1], tvec[2]}},
                          {"roll_pitch_yaw", vec(rollPitchYaw(t.cam_T_target.linear()))}};
   const RenderOptions& o = t.options;
-  doc["render"] = {{"black_level", o.black_level},     {"white_level", o.white_level},
-                   {"background", o.background},       {"blur_sigma_px", o.blur_sigma_px},
-                   {"noise_sigma", o.noise_sigma},     {"noise_seed", o.noise_seed},
+  doc["render"] = {{"black_level", o.black_level},     {"white_level", o.white_level}, {"background", o.background},
+                   {"blur_sigma_px", o.blur_sigma_px}, {"noise_sigma", o.noise_sigma}, {"noise_seed", o.noise_seed},
                    {"edge_samples", o.edge_samples}};
-  doc["image_formation"] = {
-      {"sampling", toString(o.sampling)},
-      {"raster_texel_m", o.raster_texel_m},
-      {"psf", {{"kind", toString(o.psf.kind)}, {"sigma_px", o.psf.sigma_px}, {"radius_px", o.psf.radius_px},
-               {"length_px", o.psf.length_px}, {"angle_rad", o.psf.angle_rad}}},
-      {"vignetting", o.vignetting.strength},
-      {"bayer", {{"pattern", toString(o.bayer.pattern)}, {"demosaic", toString(o.bayer.demosaic)},
-                 {"gains", {o.bayer.gains[0], o.bayer.gains[1], o.bayer.gains[2]}}}},
-      {"shot_noise", {{"gain", o.shot_noise.gain}, {"read_noise_e", o.shot_noise.read_noise_e}}},
-      {"response", {{"gain", o.response.gain}, {"offset", o.response.offset}, {"gamma", o.response.gamma},
-                    {"saturation", o.response.saturation}}},
-      {"jpeg_quality", o.jpeg.quality},
-      {"shift_px", {o.shift_u_px, o.shift_v_px}}};
+  doc["image_formation"] = {{"sampling", toString(o.sampling)},
+                            {"raster_texel_m", o.raster_texel_m},
+                            {"psf",
+                             {{"kind", toString(o.psf.kind)},
+                              {"sigma_px", o.psf.sigma_px},
+                              {"radius_px", o.psf.radius_px},
+                              {"length_px", o.psf.length_px},
+                              {"angle_rad", o.psf.angle_rad}}},
+                            {"vignetting", o.vignetting.strength},
+                            {"bayer",
+                             {{"pattern", toString(o.bayer.pattern)},
+                              {"demosaic", toString(o.bayer.demosaic)},
+                              {"gains", {o.bayer.gains[0], o.bayer.gains[1], o.bayer.gains[2]}}}},
+                            {"shot_noise", {{"gain", o.shot_noise.gain}, {"read_noise_e", o.shot_noise.read_noise_e}}},
+                            {"response",
+                             {{"gain", o.response.gain},
+                              {"offset", o.response.offset},
+                              {"gamma", o.response.gamma},
+                              {"saturation", o.response.saturation}}},
+                            {"jpeg_quality", o.jpeg.quality},
+                            {"shift_px", {o.shift_u_px, o.shift_v_px}}};
   doc["target"] = t.target;
   nlohmann::json pts = nlohmann::json::array();
   for (const PointTruth& p : t.points) {
@@ -148,8 +156,10 @@ void readImageFormation(const nlohmann::json& f, const std::string& where, Rende
   if (f.contains("bayer")) {
     const auto& b = f["bayer"];
     if (!b.is_object()) throw InputError(where + ": field 'bayer': expected an object");
-    o->bayer.pattern = parseBayerPattern(readName(b, "pattern", where + ".bayer", "none"), where + ": bayer: field 'pattern'");
-    o->bayer.demosaic = parseDemosaic(readName(b, "demosaic", where + ".bayer", "bilinear"), where + ": bayer: field 'demosaic'");
+    o->bayer.pattern =
+        parseBayerPattern(readName(b, "pattern", where + ".bayer", "none"), where + ": bayer: field 'pattern'");
+    o->bayer.demosaic =
+        parseDemosaic(readName(b, "demosaic", where + ".bayer", "bilinear"), where + ": bayer: field 'demosaic'");
     if (b.contains("gains")) {
       const auto g = readVec<3>(b["gains"], where + ": bayer.gains");
       o->bayer.gains = {g[0], g[1], g[2]};
@@ -167,7 +177,8 @@ void readImageFormation(const nlohmann::json& f, const std::string& where, Rende
     o->response.gamma = r.value("gamma", 1.0);
     o->response.saturation = r.value("saturation", 255.0);
   }
-  if (f.contains("jpeg_quality")) o->jpeg.quality = jsonInt(f["jpeg_quality"], where + ": field 'jpeg_quality'", 0, 100);
+  if (f.contains("jpeg_quality"))
+    o->jpeg.quality = jsonInt(f["jpeg_quality"], where + ": field 'jpeg_quality'", 0, 100);
   if (f.contains("shift_px")) {
     const auto s = readVec<2>(f["shift_px"], where + ": shift_px");
     o->shift_u_px = s[0];
@@ -184,8 +195,10 @@ RenderTruth readRenderTruth(const std::filesystem::path& path) {
   try {
     if (doc.contains("image") && doc["image"].is_string()) t.image_file = doc["image"].get<std::string>();
     const auto& c = field(doc, "camera", where);
-    t.camera.width = jsonInt(field(c, "image_width", where + ": camera"), where + ": camera: field 'image_width'", 1, 1 << 20);
-    t.camera.height = jsonInt(field(c, "image_height", where + ": camera"), where + ": camera: field 'image_height'", 1, 1 << 20);
+    t.camera.width =
+        jsonInt(field(c, "image_width", where + ": camera"), where + ": camera: field 'image_width'", 1, 1 << 20);
+    t.camera.height =
+        jsonInt(field(c, "image_height", where + ": camera"), where + ": camera: field 'image_height'", 1, 1 << 20);
     t.camera.fx = field(c, "fx", where + ": camera").get<double>();
     t.camera.fy = field(c, "fy", where + ": camera").get<double>();
     t.camera.cx = field(c, "cx", where + ": camera").get<double>();
@@ -194,8 +207,10 @@ RenderTruth readRenderTruth(const std::filesystem::path& path) {
       const std::string name = c["distortion_model"].is_string() ? c["distortion_model"].get<std::string>() : "";
       const auto model = lensModelFromName(name);
       if (!model) {
-        throw InputError(where + ": camera: field 'distortion_model': expected brown, rational, rational+prism or "
-                                 "fisheye, got '" + name + "'");
+        throw InputError(where +
+                         ": camera: field 'distortion_model': expected brown, rational, rational+prism or "
+                         "fisheye, got '" +
+                         name + "'");
       }
       t.camera.lens = *model;
     }
@@ -221,14 +236,17 @@ RenderTruth readRenderTruth(const std::filesystem::path& path) {
       t.options.blur_sigma_px = r.value("blur_sigma_px", t.options.blur_sigma_px);
       t.options.noise_sigma = r.value("noise_sigma", t.options.noise_sigma);
       if (r.contains("noise_seed")) {
-        if (!r["noise_seed"].is_number_unsigned() && !(r["noise_seed"].is_number_integer() && r["noise_seed"].get<long long>() >= 0)) {
+        if (!r["noise_seed"].is_number_unsigned() &&
+            !(r["noise_seed"].is_number_integer() && r["noise_seed"].get<long long>() >= 0)) {
           throw InputError(where + ": render: field 'noise_seed': expected a non-negative integer");
         }
         t.options.noise_seed = r["noise_seed"].get<std::uint64_t>();
       }
-      if (r.contains("edge_samples")) t.options.edge_samples = jsonInt(r["edge_samples"], where + ": render: field 'edge_samples'");
+      if (r.contains("edge_samples"))
+        t.options.edge_samples = jsonInt(r["edge_samples"], where + ": render: field 'edge_samples'");
     }
-    if (doc.contains("image_formation")) readImageFormation(doc["image_formation"], where + ": image_formation", &t.options);
+    if (doc.contains("image_formation"))
+      readImageFormation(doc["image_formation"], where + ": image_formation", &t.options);
     std::string why;
     if (!t.options.isValid(&why)) throw InputError(where + ": render settings: " + why);
     if (doc.contains("target")) t.target = doc["target"];
@@ -251,7 +269,8 @@ RenderTruth readRenderTruth(const std::filesystem::path& path) {
   } catch (const nlohmann::json::exception& e) {
     // nlohmann's text is not for users: the type mismatch is all it says.
     (void)e;
-    throw InputError(where + ": malformed render truth: a field has the wrong type (numbers, booleans and "
+    throw InputError(where +
+                     ": malformed render truth: a field has the wrong type (numbers, booleans and "
                      "arrays as docs/formats/render_truth.md describes)");
   }
   return t;

@@ -95,10 +95,18 @@ cv::Rect renderRegion(const CameraModel& cam, const PlanarTexture& texture, cons
       const double s = static_cast<double>(i) / kPerEdge;
       Eigen::Vector3d target_p;
       switch (e) {
-        case 0: target_p = {b.min_x + s * (b.max_x - b.min_x), b.min_y, 0}; break;
-        case 1: target_p = {b.max_x, b.min_y + s * (b.max_y - b.min_y), 0}; break;
-        case 2: target_p = {b.max_x - s * (b.max_x - b.min_x), b.max_y, 0}; break;
-        default: target_p = {b.min_x, b.max_y - s * (b.max_y - b.min_y), 0}; break;
+        case 0:
+          target_p = {b.min_x + s * (b.max_x - b.min_x), b.min_y, 0};
+          break;
+        case 1:
+          target_p = {b.max_x, b.min_y + s * (b.max_y - b.min_y), 0};
+          break;
+        case 2:
+          target_p = {b.max_x - s * (b.max_x - b.min_x), b.max_y, 0};
+          break;
+        default:
+          target_p = {b.min_x, b.max_y - s * (b.max_y - b.min_y), 0};
+          break;
       }
       const Eigen::Vector3d cam_p = cam_T_target * target_p;
       if (cam_p.z() <= 1e-9) return full;
@@ -264,7 +272,7 @@ struct TracedPlane {
   cv::Rect region;
   Eigen::Matrix3d Hinv;  // (X, Y, 1)·w = Hinv·(x, y, 1), w = 1/z_cam
   bool usable;
-  bool blank;            // one-sided and seen from behind: background grey, still opaque
+  bool blank;  // one-sided and seen from behind: background grey, still opaque
 };
 
 // A plane point hit by a pixel's ray: plane coordinates, w = 1/z_cam (larger is nearer) and the
@@ -368,7 +376,8 @@ cv::Mat renderPlanarScene(const CameraModel& camera, const std::vector<ScenePlan
             auto sample = [&](double du, double dv) -> double {
               if (hits.size() == 1) {
                 const Hit& h = hits[0].second;
-                return grey(*hits[0].first, h.X + h.M(0, 0) * du + h.M(0, 1) * dv, h.Y + h.M(1, 0) * du + h.M(1, 1) * dv);
+                return grey(*hits[0].first, h.X + h.M(0, 0) * du + h.M(0, 1) * dv,
+                            h.Y + h.M(1, 0) * du + h.M(1, 1) * dv);
               }
               const TracedPlane* best = nullptr;
               double best_w = 0, bx = 0, by = 0;

@@ -16,7 +16,8 @@ bool SensorResponse::isValid(std::string* error) const {
   if (!finite(gain) || gain <= 0 || gain > 100) return fail("response gain must be in (0, 100]");
   if (!finite(offset) || offset < -255 || offset > 255) return fail("response offset must be in -255..255 grey levels");
   if (!finite(gamma) || gamma < 0.1 || gamma > 10) return fail("response gamma must be in 0.1..10");
-  if (!finite(saturation) || saturation < 1 || saturation > 255) return fail("response saturation must be in 1..255 grey levels");
+  if (!finite(saturation) || saturation < 1 || saturation > 255)
+    return fail("response saturation must be in 1..255 grey levels");
   return true;
 }
 

@@ -14,8 +14,10 @@ bool ShotNoise::isValid(std::string* error) const {
     if (error) *error = m;
     return false;
   };
-  if (!std::isfinite(gain) || gain < 0 || gain > 10) return fail("shot noise gain must be in 0..10 grey levels per electron");
-  if (!std::isfinite(read_noise_e) || read_noise_e < 0 || read_noise_e > 1e6) return fail("read noise must be in 0..1e6 electrons");
+  if (!std::isfinite(gain) || gain < 0 || gain > 10)
+    return fail("shot noise gain must be in 0..10 grey levels per electron");
+  if (!std::isfinite(read_noise_e) || read_noise_e < 0 || read_noise_e > 1e6)
+    return fail("read noise must be in 0..1e6 electrons");
   return true;
 }
 

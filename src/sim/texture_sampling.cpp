@@ -10,9 +10,12 @@ namespace armcal {
 
 std::string toString(TextureSampling s) {
   switch (s) {
-    case TextureSampling::kAdaptiveArea: return "area";
-    case TextureSampling::kGridArea: return "grid";
-    case TextureSampling::kPoint: return "point";
+    case TextureSampling::kAdaptiveArea:
+      return "area";
+    case TextureSampling::kGridArea:
+      return "grid";
+    case TextureSampling::kPoint:
+      return "point";
   }
   return "area";
 }
@@ -28,7 +31,9 @@ RasterTexture::RasterTexture(const PlanarTexture& source, double texel_m, int th
   if (!(texel_m > 0) || !std::isfinite(texel_m)) throw InputError("raster texture: the texel size must be > 0 m");
   const double w = bounds_.max_x - bounds_.min_x, h = bounds_.max_y - bounds_.min_y;
   const double n = std::ceil(w / texel_m) * std::ceil(h / texel_m);
-  if (!(n <= 1e8)) throw InputError("raster texture: " + std::to_string(texel_m) + " m texels on this sheet would exceed 100 million texels");
+  if (!(n <= 1e8))
+    throw InputError("raster texture: " + std::to_string(texel_m) +
+                     " m texels on this sheet would exceed 100 million texels");
   cols_ = std::max(1, static_cast<int>(std::ceil(w / texel_m)));
   rows_ = std::max(1, static_cast<int>(std::ceil(h / texel_m)));
   texels_.assign(static_cast<std::size_t>(cols_) * static_cast<std::size_t>(rows_), 0.f);
@@ -45,8 +50,8 @@ RasterTexture::RasterTexture(const PlanarTexture& source, double texel_m, int th
           // Uniform texels (corners and centre agree) take that value; the others are the mean of
           // 16×16 samples, so an edge inside a texel is placed to 1/16 texel.
           const double centre = at(x0 + 0.5 * texel_, y0 + 0.5 * texel_);
-          const bool uniform = at(x0, y0) == centre && at(x0 + texel_, y0) == centre &&
-                               at(x0, y0 + texel_) == centre && at(x0 + texel_, y0 + texel_) == centre;
+          const bool uniform = at(x0, y0) == centre && at(x0 + texel_, y0) == centre && at(x0, y0 + texel_) == centre &&
+                               at(x0 + texel_, y0 + texel_) == centre;
           double value = centre;
           if (!uniform) {
             double sum = 0;
@@ -67,7 +72,10 @@ double RasterTexture::reflectance(double x, double y) const {
   const int c0 = std::min(static_cast<int>(fx), cols_ - 1), r0 = std::min(static_cast<int>(fy), rows_ - 1);
   const int c1 = std::min(c0 + 1, cols_ - 1), r1 = std::min(r0 + 1, rows_ - 1);
   const double ax = fx - c0, ay = fy - r0;
-  auto at = [&](int r, int c) { return static_cast<double>(texels_[static_cast<std::size_t>(r) * static_cast<std::size_t>(cols_) + static_cast<std::size_t>(c)]); };
+  auto at = [&](int r, int c) {
+    return static_cast<double>(
+        texels_[static_cast<std::size_t>(r) * static_cast<std::size_t>(cols_) + static_cast<std::size_t>(c)]);
+  };
   return (1 - ay) * ((1 - ax) * at(r0, c0) + ax * at(r0, c1)) + ay * ((1 - ax) * at(r1, c0) + ax * at(r1, c1));
 }
 

@@ -30,10 +30,18 @@ bool sheetInside(const CameraModel& cam, const PlaneBounds& b, const Pose& cam_T
       const double s = static_cast<double>(i) / kPerEdge;
       Eigen::Vector3d p;
       switch (e) {
-        case 0: p = {b.min_x + s * (b.max_x - b.min_x), b.min_y, 0}; break;
-        case 1: p = {b.max_x, b.min_y + s * (b.max_y - b.min_y), 0}; break;
-        case 2: p = {b.max_x - s * (b.max_x - b.min_x), b.max_y, 0}; break;
-        default: p = {b.min_x, b.max_y - s * (b.max_y - b.min_y), 0}; break;
+        case 0:
+          p = {b.min_x + s * (b.max_x - b.min_x), b.min_y, 0};
+          break;
+        case 1:
+          p = {b.max_x, b.min_y + s * (b.max_y - b.min_y), 0};
+          break;
+        case 2:
+          p = {b.max_x - s * (b.max_x - b.min_x), b.max_y, 0};
+          break;
+        default:
+          p = {b.min_x, b.max_y - s * (b.max_y - b.min_y), 0};
+          break;
       }
       const Eigen::Vector3d c = cam_T_target * p;
       if (c.z() <= 0) return false;

@@ -94,7 +94,8 @@ TEST(Dataset, JointReadingsFromCsv) {
   write(dir / "dataset.yaml",
         "format: armcal.dataset\nformat_version: 1\nrobot: r.yaml\ncamera: c.yaml\nmap: m.yaml\n"
         "joint_units: deg\njoints_csv: joints.csv\n");
-  write(dir / "joints.csv", "# captured 2026-12-12\nsample,image,q1,q2,q3\na,img/a.png,90,0,-45\nb,img/b.png,1.5,2,3\n");
+  write(dir / "joints.csv",
+        "# captured 2026-12-12\nsample,image,q1,q2,q3\na,img/a.png,90,0,-45\nb,img/b.png,1.5,2,3\n");
   const Dataset ds = loadDataset(dir / "dataset.yaml");
   ASSERT_EQ(ds.samples.size(), 2u);
   EXPECT_NEAR(ds.samples[0].q[0], M_PI / 2, 1e-12);
@@ -120,10 +121,13 @@ TEST(Dataset, BadInputNamesFileAndSample) {
     }
     return std::string("no error");
   };
-  EXPECT_NE(message(head + "samples:\n  - {name: a, image: a.png, q: [1, 2, 3, 4, 5]}\n  - {name: b, image: b.png, q: [1, 2, 3, 4]}\n", 5)
+  EXPECT_NE(message(head + "samples:\n  - {name: a, image: a.png, q: [1, 2, 3, 4, 5]}\n  - {name: b, image: b.png, q: "
+                           "[1, 2, 3, 4]}\n",
+                    5)
                 .find("dataset.yaml: sample 'b': expected 5 joint values"),
             std::string::npos);
-  EXPECT_NE(message(head + "samples:\n  - {name: a, image: a.png, q: [1, x]}\n").find("sample 'a': field 'q[1]': expected a number, got 'x'"),
+  EXPECT_NE(message(head + "samples:\n  - {name: a, image: a.png, q: [1, x]}\n")
+                .find("sample 'a': field 'q[1]': expected a number, got 'x'"),
             std::string::npos);
   EXPECT_NE(message(head + "joint_units: grad\nsamples: []\n").find("joint units"), std::string::npos);
   EXPECT_NE(message("format: armcal.dataset\nformat_version: 7\n").find("format_version"), std::string::npos);
@@ -131,7 +135,8 @@ TEST(Dataset, BadInputNamesFileAndSample) {
   EXPECT_NE(message(head + "samples:\n  - {name: a, image: a.png, q: [1]}\n  - {name: a, image: b.png, q: [1]}\n")
                 .find("duplicate sample name 'a'"),
             std::string::npos);
-  EXPECT_NE(message(head + "samples:\n  - {name: a, image: a.png, q: [1], role: test}\n").find("role"), std::string::npos);
+  EXPECT_NE(message(head + "samples:\n  - {name: a, image: a.png, q: [1], role: test}\n").find("role"),
+            std::string::npos);
   write(dir / "j.csv", "sample,image,q1,q2\na,a.png,1,2\nb,b.png,1\n");
   try {
     loadJointCsv(dir / "j.csv", "deg");

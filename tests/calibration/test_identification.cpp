@@ -10,8 +10,8 @@
 #include "armcal/calibration/pose_selection.hpp"
 #include "armcal/calibration/simulation.hpp"
 #include "armcal/core/error.hpp"
-#include "armcal/kinematics/forward_kinematics.hpp"
 #include "armcal/core/units.hpp"
+#include "armcal/kinematics/forward_kinematics.hpp"
 #include "support/lens_cameras.hpp"
 
 namespace armcal {
@@ -124,7 +124,7 @@ TEST(Identification, RecoversTheTrueArmFromQuantisedReadings) {
   for (const auto& q : r.parameters)
     if (!q.estimated) fixed[q.name] = q.absorbed_into;
   const std::vector<std::string> expect_fixed = {"q1.b", "q1.theta_offset", "q3.b", "q4.b",
-                                                 "q5.a", "q5.alpha", "q5.b", "q5.theta_offset"};
+                                                 "q5.a", "q5.alpha",        "q5.b", "q5.theta_offset"};
   std::vector<std::string> got;
   for (const auto& [k, v] : fixed) got.push_back(k);
   EXPECT_EQ(got, expect_fixed);
@@ -237,8 +237,8 @@ TEST(Identification, AutodiffJacobianMatchesFiniteDifferencesOfTheDoubleKinemati
   const auto samples = observe(w, false, 0.0, 1);
   const RobotModel& model = w.plan.truth;
   std::vector<std::string> names;
-  const Eigen::MatrixXd J = scaledJacobian(model, w.options.camera, w.options.ee_T_cam, w.options.base_T_map, samples,
-                                           false, &names);
+  const Eigen::MatrixXd J =
+      scaledJacobian(model, w.options.camera, w.options.ee_T_cam, w.options.base_T_map, samples, false, &names);
   auto residuals = [&](const RobotModel& m) {
     std::vector<double> r;
     for (const auto& s : samples) {
@@ -279,7 +279,8 @@ TEST(Identification, TooFewSamplesSaysHowManyAreNeeded) {
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     const std::string msg = e.what();
-    EXPECT_NE(msg.find("5 given, at least " + std::to_string(minimumSamples(32)) + " needed"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("5 given, at least " + std::to_string(minimumSamples(32)) + " needed"), std::string::npos)
+        << msg;
   }
 }
 
@@ -317,8 +318,8 @@ TEST(Identification, CrossValidationPredictsLeftOutSamples) {
   const IdentificationResult full = identifyKinematics(p, opt);
   // Left-out samples are predicted nearly as well as the TRUE model predicts them from the same
   // quantised readings (the floor), and far better than the nominal model.
-  const double true_rms = reprojectionRms(w.plan.truth, w.options.camera, w.options.ee_T_cam, w.options.base_T_map,
-                                          p.samples);
+  const double true_rms =
+      reprojectionRms(w.plan.truth, w.options.camera, w.options.ee_T_cam, w.options.base_T_map, p.samples);
   EXPECT_LT(cv.rms_px, 1.3 * true_rms);
   EXPECT_GT(full.initial_rms_px, 2 * cv.rms_px);
   EXPECT_LT(cv.mean_position_m, 2e-3);
@@ -372,11 +373,13 @@ TEST(HandEye, InconsistentMethodsAreMarkedAndLeftOutOfTheSpread) {
   std::string names;
   double spread = 0;
   for (const auto& a : he.solutions) {
-    const bool want = a.valid && a.rms_position <= std::max(1.25 * best_p, 1e-4) && a.rms_rotation <= std::max(1.25 * best_r, 1e-4);
+    const bool want =
+        a.valid && a.rms_position <= std::max(1.25 * best_p, 1e-4) && a.rms_rotation <= std::max(1.25 * best_r, 1e-4);
     EXPECT_EQ(a.consistent, want) << a.method;
     if (a.valid && !want) names += (names.empty() ? "" : ", ") + a.method;
     for (const auto& b : he.solutions) {
-      if (a.consistent && b.consistent) spread = std::max(spread, (a.ee_T_cam.translation() - b.ee_T_cam.translation()).norm());
+      if (a.consistent && b.consistent)
+        spread = std::max(spread, (a.ee_T_cam.translation() - b.ee_T_cam.translation()).norm());
     }
   }
   EXPECT_EQ(he.inconsistentMethods(), names);
@@ -391,8 +394,8 @@ TEST(PoseSelection, GreedyExchangeBeatsRandomSubsets) {
   o.camera = paperBaslerCamera();
   o.map = markerMapPreset("paper_a");
   std::mt19937_64 rng(4);
-  const auto cand = sampleVisibleConfigurations(o.nominal, o.camera, o.map, o.ee_T_cam, o.base_T_map, o.view, 200,
-                                                rng, 5000000);
+  const auto cand =
+      sampleVisibleConfigurations(o.nominal, o.camera, o.map, o.ee_T_cam, o.base_T_map, o.view, 200, rng, 5000000);
   ASSERT_EQ(cand.size(), 200u);
   PoseSelectionOptions so;
   so.count = 20;
@@ -458,7 +461,7 @@ TEST(Identification, FixedParameterStaysAtItsValue) {
   EXPECT_EQ(a2.reason, "fixed by user");
   EXPECT_EQ(a2.estimate, w.options.nominal.joints[1].a);  // exactly the start value
   EXPECT_EQ(r.model.joints[1].a, w.options.nominal.joints[1].a);
-  EXPECT_EQ(param(r, "ee_T_cam.ry").estimate, 0.0);       // the rotation increment stays 0
+  EXPECT_EQ(param(r, "ee_T_cam.ry").estimate, 0.0);  // the rotation increment stays 0
   EXPECT_EQ(std::count(r.covariance_names.begin(), r.covariance_names.end(), "q2.a"), 0);
   // Others still move: the true a3 differs from nominal by up to 2 mm.
   EXPECT_NE(param(r, "q3.a").estimate, w.options.nominal.joints[2].a);

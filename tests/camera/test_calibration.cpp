@@ -3,11 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
-#include <random>
 #include <opencv2/aruco/charuco.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <random>
 
 #include "armcal/camera/calibration.hpp"
 #include "armcal/camera/camera_io.hpp"
@@ -82,8 +82,8 @@ TEST(Calibration, SyntheticPaperCameraRecoversIntrinsics) {
             << ", " << r.truth.dist[1] << ", " << r.truth.dist[4] << "); OpenCV's default SVD steps: rms " << s.rms_px
             << ", k2 " << s.camera.dist[1] << ", k3 " << s.camera.dist[4] << ", cx " << s.camera.cx << "\n";
   std::cout << "synthetic: fx " << c.camera.fx << " +- " << c.std_dev[0] << ", fy " << c.camera.fy << " +- "
-            << c.std_dev[1] << ", cx " << c.camera.cx << " +- " << c.std_dev[2] << ", cy " << c.camera.cy
-            << " +- " << c.std_dev[3] << ", rms " << c.rms_px << ", corner error " << r.mean_corner_error_px
+            << c.std_dev[1] << ", cx " << c.camera.cx << " +- " << c.std_dev[2] << ", cy " << c.camera.cy << " +- "
+            << c.std_dev[3] << ", rms " << c.rms_px << ", corner error " << r.mean_corner_error_px
             << ", model difference over seen corners " << worst << " px\n";
   EXPECT_LT(worst, 2.0);
 }
@@ -119,7 +119,8 @@ TEST(Calibration, StandardDeviationsMatchTheMonteCarloSpread) {
       views[v].image_size = cv::Size(truth.width, truth.height);
       views[v].usable = true;
       views[v].object_points = target_p;
-      for (const auto& q : exact[v]) views[v].image_points.emplace_back(float(q.x + noise(rng)), float(q.y + noise(rng)));
+      for (const auto& q : exact[v])
+        views[v].image_points.emplace_back(float(q.x + noise(rng)), float(q.y + noise(rng)));
     }
     const CameraCalibrationResult r = calibrateCameraFromViews(views, pattern, {});
     const auto& d = r.camera.dist;
@@ -155,9 +156,9 @@ TEST(Calibration, RealChessboardMatchesPlainOpenCV) {
     ASSERT_FALSE(gray.empty()) << f;
     size = gray.size();
     std::vector<cv::Point2f> corners;
-    ASSERT_TRUE(cv::findChessboardCorners(gray, cv::Size(9, 6), corners,
-                                          cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE |
-                                              cv::CALIB_CB_FAST_CHECK));
+    ASSERT_TRUE(cv::findChessboardCorners(
+        gray, cv::Size(9, 6), corners,
+        cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_FAST_CHECK));
     cv::cornerSubPix(gray, corners, cv::Size(11, 11), cv::Size(-1, -1),
                      cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 30, 1e-4));
     image_points.push_back(corners);
@@ -194,8 +195,8 @@ TEST(Calibration, RealChessboardMatchesPlainOpenCV) {
   // The default detector clamps the window to the corner spacing: a much smaller residual.
   opt.detector.adaptive_window = true;
   const CameraCalibrationResult a = calibrateCameraFromViews(detectPatternInFiles(files, pattern, opt), pattern, opt);
-  std::cout << "left01-14 with the adaptive window: rms " << a.rms_px << " fx " << a.camera.fx << " fy "
-            << a.camera.fy << " cx " << a.camera.cx << " cy " << a.camera.cy << "\n";
+  std::cout << "left01-14 with the adaptive window: rms " << a.rms_px << " fx " << a.camera.fx << " fy " << a.camera.fy
+            << " cx " << a.camera.cx << " cy " << a.camera.cy << "\n";
   EXPECT_LT(a.rms_px, 0.6 * rms_cv);
   EXPECT_NEAR(a.camera.fx, K.at<double>(0, 0), 0.01 * K.at<double>(0, 0));
 }
@@ -243,9 +244,9 @@ TEST(Calibration, RealCharucoMatchesTutorialCalibration) {
   EXPECT_NEAR(r.camera.cx, K.at<double>(0, 2), 5.0);
   EXPECT_NEAR(r.camera.cy, K.at<double>(1, 2), 5.0);
   EXPECT_NEAR(r.rms_px, ref_rms, 0.03);
-  std::cout << "charuco: fx " << r.camera.fx << " fy " << r.camera.fy << " cx " << r.camera.cx << " cy "
-            << r.camera.cy << " rms " << r.rms_px << " (reference " << K.at<double>(0, 0) << " "
-            << K.at<double>(1, 1) << " " << K.at<double>(0, 2) << " " << K.at<double>(1, 2) << " " << ref_rms << ")\n";
+  std::cout << "charuco: fx " << r.camera.fx << " fy " << r.camera.fy << " cx " << r.camera.cx << " cy " << r.camera.cy
+            << " rms " << r.rms_px << " (reference " << K.at<double>(0, 0) << " " << K.at<double>(1, 1) << " "
+            << K.at<double>(0, 2) << " " << K.at<double>(1, 2) << " " << ref_rms << ")\n";
 }
 
 TEST(Calibration, RejectsTooFewViewsAndBadPatterns) {

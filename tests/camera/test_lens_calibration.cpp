@@ -7,8 +7,8 @@
 #include <iostream>
 
 #include "armcal/camera/calibration.hpp"
-#include "armcal/core/parallel.hpp"
 #include "armcal/core/error.hpp"
+#include "armcal/core/parallel.hpp"
 #include "armcal/markers/marker_map.hpp"
 #include "armcal/sim/charuco_texture.hpp"
 #include "armcal/sim/chessboard_study.hpp"
@@ -80,9 +80,9 @@ void chessboardCase(const CameraModel& truth, const std::string& what) {
 void charucoCase(const CameraModel& truth, const std::string& what) {
   const auto dict = loadDictionary("DICT_5X5_100");
   const CharucoTexture board(8, 6, 0.04, 0.03, dict, 0.02);
-  expectTargets(calibrateRenders(truth, board, CalibrationPattern::charuco(8, 6, 0.04, 0.03, dict, "DICT_5X5_100"),
-                                 nearPoses()),
-                truth, what);
+  expectTargets(
+      calibrateRenders(truth, board, CalibrationPattern::charuco(8, 6, 0.04, 0.03, dict, "DICT_5X5_100"), nearPoses()),
+      truth, what);
 }
 
 }  // namespace

@@ -243,33 +243,43 @@ TEST(LensModels, RosCameraInfoModelsAreReadAsWritten) {
       "rectification_matrix:\n  rows: 3\n  cols: 3\n  data: [1, 0, 0, 0, 1, 0, 0, 0, 1]\n"
       "projection_matrix:\n  rows: 3\n  cols: 4\n  data: [611.7, 0, 639.2, 0, 0, 612.3, 481.4, 0, 0, 0, 1, 0]\n";
   // The case of issue 16: a fisheye camera_info (equidistant, 4 coefficients) was read as plumb_bob.
-  const fs::path fish = writeText(dir / "fish.yaml", head + "distortion_model: equidistant\n"
-                                                        "distortion_coefficients:\n  rows: 1\n  cols: 4\n"
-                                                        "  data: [-0.021, 0.0043, -0.0021, 0.00031]\n" + tail);
+  const fs::path fish = writeText(dir / "fish.yaml", head +
+                                                         "distortion_model: equidistant\n"
+                                                         "distortion_coefficients:\n  rows: 1\n  cols: 4\n"
+                                                         "  data: [-0.021, 0.0043, -0.0021, 0.00031]\n" +
+                                                         tail);
   const CameraModel f = loadCamera(fish);
   expectSameCamera(f, fisheyeCamera());
   // ... so it projects as cv::fisheye does, not as a plumb_bob camera with those numbers.
   EXPECT_LT(worstAgainstOpenCV(f, randomRays(100, 1.0, 7)), 1e-9);
-  const fs::path rat = writeText(dir / "rat.yaml", head + "distortion_model: rational_polynomial\n"
-                                                      "distortion_coefficients:\n  rows: 1\n  cols: 8\n"
-                                                      "  data: [0.42, -0.031, 0.0007, -0.0004, 0.0012, 0.71, 0.052, 0.0018]\n" +
-                                                      tail);
+  const fs::path rat =
+      writeText(dir / "rat.yaml", head +
+                                      "distortion_model: rational_polynomial\n"
+                                      "distortion_coefficients:\n  rows: 1\n  cols: 8\n"
+                                      "  data: [0.42, -0.031, 0.0007, -0.0004, 0.0012, 0.71, 0.052, 0.0018]\n" +
+                                      tail);
   EXPECT_EQ(loadCamera(rat).lens, LensModel::kRational);
   EXPECT_EQ(loadCamera(rat).dist[5], 0.71);
-  const fs::path bad = writeText(dir / "bad.yaml", head + "distortion_model: kannala_brandt\n"
-                                                      "distortion_coefficients:\n  rows: 1\n  cols: 4\n"
-                                                      "  data: [0, 0, 0, 0]\n" + tail);
+  const fs::path bad = writeText(dir / "bad.yaml", head +
+                                                       "distortion_model: kannala_brandt\n"
+                                                       "distortion_coefficients:\n  rows: 1\n  cols: 4\n"
+                                                       "  data: [0, 0, 0, 0]\n" +
+                                                       tail);
   const std::string e = errorOf([&] { loadCamera(bad); });
   EXPECT_NE(e.find(bad.string()), std::string::npos) << e;
   EXPECT_NE(e.find("'kannala_brandt' is not supported"), std::string::npos) << e;
   // An equidistant model with 5 numbers is refused, naming the model.
-  const fs::path five = writeText(dir / "five.yaml", head + "distortion_model: equidistant\n"
-                                                        "distortion_coefficients:\n  rows: 1\n  cols: 5\n"
-                                                        "  data: [0.1, 0, 0, 0, 0]\n" + tail);
+  const fs::path five = writeText(dir / "five.yaml", head +
+                                                         "distortion_model: equidistant\n"
+                                                         "distortion_coefficients:\n  rows: 1\n  cols: 5\n"
+                                                         "  data: [0.1, 0, 0, 0, 0]\n" +
+                                                         tail);
   EXPECT_NE(errorOf([&] { loadCamera(five); }).find("fisheye model has 4 coefficients"), std::string::npos);
   // No distortion_model: plumb_bob, as before.
-  const fs::path old = writeText(dir / "old.yaml", head + "distortion_coefficients:\n  rows: 1\n  cols: 5\n"
-                                                      "  data: [-0.2, 0.05, 0, 0, 0]\n" + tail);
+  const fs::path old = writeText(dir / "old.yaml", head +
+                                                       "distortion_coefficients:\n  rows: 1\n  cols: 5\n"
+                                                       "  data: [-0.2, 0.05, 0, 0, 0]\n" +
+                                                       tail);
   EXPECT_EQ(loadCamera(old).lens, LensModel::kBrown);
 }
 
@@ -294,12 +304,13 @@ TEST(LensModels, CameraFileWithoutImageSizeNeedsTheSize) {
   EXPECT_NE(errorOf([&] { loadCamera(sized, nullptr, cv::Size(640, 480)); }).find("--image-size gives 640x480"),
             std::string::npos);
   // An unknown distortion_model key is refused, naming it.
-  const fs::path unknown = writeText(dir / "unknown.yml", "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n"
-                                                          "distortion_model: \"division\"\n"
-                                                          "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n"
-                                                          "   dt: d\n   data: [ 500., 0., 320., 0., 500., 240., 0., 0., 1. ]\n"
-                                                          "distortion_coefficients: !!opencv-matrix\n   rows: 1\n"
-                                                          "   cols: 5\n   dt: d\n   data: [ 0., 0., 0., 0., 0. ]\n");
+  const fs::path unknown = writeText(dir / "unknown.yml",
+                                     "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n"
+                                     "distortion_model: \"division\"\n"
+                                     "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n"
+                                     "   dt: d\n   data: [ 500., 0., 320., 0., 500., 240., 0., 0., 1. ]\n"
+                                     "distortion_coefficients: !!opencv-matrix\n   rows: 1\n"
+                                     "   cols: 5\n   dt: d\n   data: [ 0., 0., 0., 0., 0. ]\n");
   EXPECT_NE(errorOf([&] { loadCamera(unknown); }).find("'division' is not supported"), std::string::npos);
 }
 

@@ -2,8 +2,8 @@
 #include <gtest/gtest.h>
 
 #include "armcal/calibration/simulation.hpp"
-#include "armcal/capture/capture_dataset.hpp"
 #include "armcal/camera/image_file.hpp"
+#include "armcal/capture/capture_dataset.hpp"
 #include "armcal/core/error.hpp"
 #include "support/test_support.hpp"
 

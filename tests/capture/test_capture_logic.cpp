@@ -12,10 +12,10 @@
 #include "armcal/capture/settle_detector.hpp"
 #include "armcal/capture/sharpness.hpp"
 #include "armcal/core/error.hpp"
+#include "armcal/core/units.hpp"
 #include "armcal/kinematics/forward_kinematics.hpp"
 #include "armcal/markers/marker_map_texture.hpp"
 #include "armcal/sim/renderer.hpp"
-#include "armcal/core/units.hpp"
 #include "estimation/estimation_study.hpp"
 
 namespace armcal {

@@ -103,9 +103,13 @@ TEST(PlannedCapture, SettlesChecksAndWritesEveryPoseThenResumes) {
   std::vector<PoseReport> seen;
   // Stop after two poses, as Ctrl-C would.
   int reports = 0;
-  PlannedCaptureSummary sum = runPlannedCapture(arm, cam, ds, s.poses, fastOptions(),
-                                                [&](const PoseReport& r) { seen.push_back(r); ++reports; },
-                                                [&] { return reports >= 2; });
+  PlannedCaptureSummary sum = runPlannedCapture(
+      arm, cam, ds, s.poses, fastOptions(),
+      [&](const PoseReport& r) {
+        seen.push_back(r);
+        ++reports;
+      },
+      [&] { return reports >= 2; });
   EXPECT_TRUE(sum.stopped);
   EXPECT_EQ(sum.captured, 2u);
   EXPECT_TRUE(arm.torque_);
@@ -227,7 +231,8 @@ TEST(ManualCapture, SamplesWhenStillAtANewPoseAndOnRequest) {
   o.auto_still_s = 0;
   o.count = 1;
   int asked = 0;
-  sum = runManualCapture(arm, cam, ds, o, {}, [&] { return ++asked == 3; }, [&] { return asked > 10; });
+  sum = runManualCapture(
+      arm, cam, ds, o, {}, [&] { return ++asked == 3; }, [&] { return asked > 10; });
   EXPECT_EQ(sum.captured, 1u);
   EXPECT_EQ(ds.size(), 3u);
   EXPECT_EQ(nextSampleName(ds), "s003");

@@ -83,11 +83,12 @@ Accuracy identifyAndEstimate(const fs::path& ds) {
 }
 
 void expectTargets(const Accuracy& a, const std::string& what) {
-  std::printf("%s: held-out camera position calibrated %.4f mm, floor %.4f mm (%.3fx), nominal %.3f mm; "
-              "joints from images %.4f deg RMS over %zu held-out samples, error/sigma RMS %.2f, truth within 3 sigma "
-              "%zu/%zu\n",
-              what.c_str(), a.calibrated_m * 1e3, a.floor_m * 1e3, a.calibrated_m / a.floor_m, a.nominal_m * 1e3,
-              a.joints_rms_deg, a.held_out, a.z_rms, a.inside_3sigma, a.joints);
+  std::printf(
+      "%s: held-out camera position calibrated %.4f mm, floor %.4f mm (%.3fx), nominal %.3f mm; "
+      "joints from images %.4f deg RMS over %zu held-out samples, error/sigma RMS %.2f, truth within 3 sigma "
+      "%zu/%zu\n",
+      what.c_str(), a.calibrated_m * 1e3, a.floor_m * 1e3, a.calibrated_m / a.floor_m, a.nominal_m * 1e3,
+      a.joints_rms_deg, a.held_out, a.z_rms, a.inside_3sigma, a.joints);
   EXPECT_LE(a.calibrated_m, 1.25 * a.floor_m) << what;
   EXPECT_GE(a.nominal_m, 4 * a.calibrated_m) << what;
   EXPECT_EQ(a.held_out, 20u) << what;
@@ -112,8 +113,10 @@ TEST(CliCapture, PlannedCaptureOnTheSimulatedRigMatchesSimulate) {
   //    the weakest held-out poses is 0.2–0.7°, so the 0.05° RMS target is luck there (see
   //    docs/capture.md); the joints are checked for honest σ instead, on both datasets.
   const fs::path sim = root / "sim";
-  const CliRun s = armcal("simulate --camera-preset paper --camera-scale 0.5 --map-preset paper_a --poses 40 "
-                          "--held-out 20 --seed 3 -o " + q(sim));
+  const CliRun s = armcal(
+      "simulate --camera-preset paper --camera-scale 0.5 --map-preset paper_a --poses 40 "
+      "--held-out 20 --seed 3 -o " +
+      q(sim));
   ASSERT_EQ(s.code, 0) << s.output;
   const armcal::Dataset study = armcal::loadDataset(sim);
   std::vector<std::vector<double>> cal_q, ho_q;
@@ -138,10 +141,9 @@ TEST(CliCapture, PlannedCaptureOnTheSimulatedRigMatchesSimulate) {
   // schedule within the 50 ms a real servo gets (it failed once: "servo 3 did not answer" after 50
   // samples at load 10); the test gives the bus 400 ms per try, as a user would on a slow USB hub.
   const std::string joints = rig.jointSpec() + "&timeout_ms=400";
-  const std::string capture = "capture --source " + q(rig.cameraSpec()) + " --joints " + q(joints) +
-                              " --joint-map " + q(rigdir / "joint_map.yaml") + " --poses " + q(root / "plan.csv") +
-                              " --held-out-poses " + q(root / "held.csv") +
-                              " --speed-deg 150 --settle-time 0.25 -o " + q(cap);
+  const std::string capture = "capture --source " + q(rig.cameraSpec()) + " --joints " + q(joints) + " --joint-map " +
+                              q(rigdir / "joint_map.yaml") + " --poses " + q(root / "plan.csv") + " --held-out-poses " +
+                              q(root / "held.csv") + " --speed-deg 150 --settle-time 0.25 -o " + q(cap);
   const std::string fresh = " --robot " + q(rigdir / "robot.yaml") + " --camera " + q(rigdir / "camera.yaml") +
                             " --map " + q(rigdir / "map.yaml");
 

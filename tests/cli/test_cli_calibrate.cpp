@@ -28,8 +28,8 @@ struct CliRun {
 
 CliRun runArmcal(const std::string& args) {
   // One log per test process: ctest runs the TESTs of this file in parallel processes.
-  const fs::path log = fs::path(ARMCAL_BINARY_DIR) / "test-scratch" /
-                       ("cli_calibrate_" + std::to_string(::getpid()) + ".log");
+  const fs::path log =
+      fs::path(ARMCAL_BINARY_DIR) / "test-scratch" / ("cli_calibrate_" + std::to_string(::getpid()) + ".log");
   fs::create_directories(log.parent_path());
   const std::string cmd = std::string(ARMCAL_EXE) + " " + args + " > " + log.string() + " 2>&1";
   const int status = std::system(cmd.c_str());
@@ -75,9 +75,10 @@ class CliCalibrate : public ::testing::Test {
   void SetUp() override {
     dir_ = armcal::test::scratchDir("cli");
     camera_ = smallCamera(dir_);
-    const CliRun r = runArmcal("render --camera " + camera_.string() +
-                         " --cols 9 --rows 6 --square 0.025 --random 8 --distance 0.5 0.8 --blur 0.8 --noise 1 -o " +
-                         (dir_ / "views").string());
+    const CliRun r =
+        runArmcal("render --camera " + camera_.string() +
+                  " --cols 9 --rows 6 --square 0.025 --random 8 --distance 0.5 0.8 --blur 0.8 --noise 1 -o " +
+                  (dir_ / "views").string());
     ASSERT_EQ(r.code, 0) << r.output;
   }
   fs::path dir_, camera_;
@@ -87,8 +88,8 @@ class CliCalibrate : public ::testing::Test {
 
 TEST_F(CliCalibrate, CalibratesRenderedViewsAndRefusesToOverwrite) {
   const fs::path out = dir_ / "camera.yaml", json = dir_ / "report.json";
-  const std::string args = std::string("calibrate") + kBoard + " -o " + out.string() + " --json " + json.string() +
-                           views(dir_ / "views", 8);
+  const std::string args =
+      std::string("calibrate") + kBoard + " -o " + out.string() + " --json " + json.string() + views(dir_ / "views", 8);
   CliRun r = runArmcal(args);
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(contains(r.output, "RMS reprojection error")) << r.output;
@@ -120,7 +121,7 @@ TEST_F(CliCalibrate, CalibratesRenderedViewsAndRefusesToOverwrite) {
   r = runArmcal("undistort --camera " + out.string() + " -o " + (dir_ / "undist").string() + views(dir_ / "views", 2));
   EXPECT_EQ(r.code, 2) << r.output;  // refuses to overwrite
   r = runArmcal("undistort --camera " + out.string() + " --alpha 3 -o " + (dir_ / "undist2").string() +
-             views(dir_ / "views", 1));
+                views(dir_ / "views", 1));
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_TRUE(contains(r.output, "--alpha")) << r.output;
 }
@@ -148,10 +149,10 @@ TEST_F(CliCalibrate, UndistortKeepsChannelsAndWritesTheOutputCamera) {
     ASSERT_TRUE(cv::imwrite(channel_files.back(), ch));
   }
   const std::string cam = camera_.string(), out = (dir_ / "und").string();
-  CliRun r = runArmcal("undistort --camera " + cam + " --alpha 0.5 --output-camera " + (dir_ / "pinhole.yaml").string() +
-                       " -o " + out + " " + (dir_ / "in" / "colour.png").string() + " " +
-                       (dir_ / "in" / "deep.png").string() + " " + channel_files[0] + " " + channel_files[1] + " " +
-                       channel_files[2]);
+  CliRun r =
+      runArmcal("undistort --camera " + cam + " --alpha 0.5 --output-camera " + (dir_ / "pinhole.yaml").string() +
+                " -o " + out + " " + (dir_ / "in" / "colour.png").string() + " " + (dir_ / "in" / "deep.png").string() +
+                " " + channel_files[0] + " " + channel_files[1] + " " + channel_files[2]);
   ASSERT_EQ(r.code, 0) << r.output;
   const cv::Mat uc = cv::imread(out + "/colour.png", cv::IMREAD_UNCHANGED);
   ASSERT_EQ(uc.type(), CV_8UC3);
@@ -219,7 +220,8 @@ TEST(CliCalibrateRealData, SubpixWindowReproducesOpenCVsSample) {
   opt.detector.subpix_half_window = 11;
   const auto fixed = armcal::calibrateCameraFromViews(armcal::detectPatternInFiles(files, pattern, opt), pattern, opt);
   opt.detector = armcal::ChessboardDetectorOptions{};
-  const auto adaptive = armcal::calibrateCameraFromViews(armcal::detectPatternInFiles(files, pattern, opt), pattern, opt);
+  const auto adaptive =
+      armcal::calibrateCameraFromViews(armcal::detectPatternInFiles(files, pattern, opt), pattern, opt);
   const armcal::CameraModel cf = armcal::loadCamera(dir / "fixed.yaml"), ca = armcal::loadCamera(dir / "adaptive.yaml");
   EXPECT_EQ(cf.fx, fixed.camera.fx);
   EXPECT_EQ(cf.fy, fixed.camera.fy);
@@ -281,7 +283,7 @@ TEST_F(CliCalibrate, PatternNotFoundIsSkippedAndTooFewViewsFail) {
   const fs::path out = dir_ / "camera.yaml";
   // A view of the wrong board: skipped and listed, the calibration still succeeds.
   CliRun r = runArmcal("render --camera " + camera_.string() + " --cols 5 --rows 4 --square 0.03 --random 1 -o " +
-                 (dir_ / "other").string());
+                       (dir_ / "other").string());
   ASSERT_EQ(r.code, 0) << r.output;
   const std::string other = (dir_ / "other" / "view_000.png").string();
   r = runArmcal(std::string("calibrate") + kBoard + " -o " + out.string() + views(dir_ / "views", 5) + " " + other);
@@ -301,15 +303,16 @@ TEST_F(CliCalibrate, BadSizesAndUnwritableOutput) {
   const fs::path out = dir_ / "camera.yaml";
   for (const char* sq : {"0", "-0.02"}) {
     const CliRun r = runArmcal(std::string("calibrate --pattern chessboard --cols 9 --rows 6 --square ") + sq + " -o " +
-                         out.string() + views(dir_ / "views", 3));
+                               out.string() + views(dir_ / "views", 3));
     EXPECT_EQ(r.code, 2) << r.output;
     EXPECT_TRUE(contains(r.output, "--square")) << r.output;
   }
-  CliRun r = runArmcal(std::string("calibrate") + kBoard + " -o /nonexistent-dir/camera.yaml" + views(dir_ / "views", 3));
+  CliRun r =
+      runArmcal(std::string("calibrate") + kBoard + " -o /nonexistent-dir/camera.yaml" + views(dir_ / "views", 3));
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_TRUE(contains(r.output, "/nonexistent-dir/camera.yaml")) << r.output;
   r = runArmcal(std::string("calibrate --pattern charuco --squares-x 5 --squares-y 7 --square 0.04 --marker 0.05 -o ") +
-             out.string() + views(dir_ / "views", 3));
+                out.string() + views(dir_ / "views", 3));
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_TRUE(contains(r.output, "--marker")) << r.output;
   r = runArmcal("render --pose 1,2,3 -o " + (dir_ / "x").string());
@@ -404,14 +407,18 @@ TEST(CliCalibrateLens, FisheyeFromRosCameraInfoToCalibrationAndBack) {
 // corner). Options of another pattern, and a map without --map, are refused before any output.
 TEST_F(CliCalibrate, RendersCharucoAndMapWithTruthThatDetectionConfirms) {
   const std::string cam = camera_.string();
-  CliRun r = runArmcal("render --camera " + cam + " --pattern charuco --squares-x 5 --squares-y 7 --square 0.03 "
-                       "--marker 0.022 --random 10 --distance 0.45 0.7 --blur 0.8 --noise 1 -o " + (dir_ / "charuco").string());
+  CliRun r = runArmcal("render --camera " + cam +
+                       " --pattern charuco --squares-x 5 --squares-y 7 --square 0.03 "
+                       "--marker 0.022 --random 10 --distance 0.45 0.7 --blur 0.8 --noise 1 -o " +
+                       (dir_ / "charuco").string());
   ASSERT_EQ(r.code, 0) << r.output;
   const auto ct = armcal::readJsonDocument(dir_ / "charuco" / "view_000.json", "armcal.render_truth", 2);
   EXPECT_EQ(ct["target"]["kind"], "charuco");
   EXPECT_EQ(ct["points"].size(), 24u);  // (5-1) x (7-1) ChArUco corners
-  r = runArmcal("calibrate --pattern charuco --squares-x 5 --squares-y 7 --square 0.03 --marker 0.022 "
-                "--dictionary DICT_6X6_250 -o " + (dir_ / "charuco.yaml").string() + views(dir_ / "charuco", 10));
+  r = runArmcal(
+      "calibrate --pattern charuco --squares-x 5 --squares-y 7 --square 0.03 --marker 0.022 "
+      "--dictionary DICT_6X6_250 -o " +
+      (dir_ / "charuco.yaml").string() + views(dir_ / "charuco", 10));
   ASSERT_EQ(r.code, 0) << r.output;
   const armcal::CameraModel got = armcal::loadCamera(dir_ / "charuco.yaml");
   EXPECT_NEAR(got.fx, 600, 600 * 0.003) << r.output;
@@ -420,8 +427,10 @@ TEST_F(CliCalibrate, RendersCharucoAndMapWithTruthThatDetectionConfirms) {
   EXPECT_NEAR(got.cy, 239.5, 1.5);
   EXPECT_NEAR(got.dist[0], -0.12, 0.01);
 
-  r = runArmcal("render --camera " + cam + " --pattern map --map paper_a --random 3 --distance 0.55 0.75 --blur 0.8 "
-                "--noise 1 -o " + (dir_ / "shots").string());
+  r = runArmcal("render --camera " + cam +
+                " --pattern map --map paper_a --random 3 --distance 0.55 0.75 --blur 0.8 "
+                "--noise 1 -o " +
+                (dir_ / "shots").string());
   ASSERT_EQ(r.code, 0) << r.output;
   r = runArmcal("detect --camera " + cam + " --map paper_a --json " + (dir_ / "det.json").string() +
                 views(dir_ / "shots", 3));
@@ -451,7 +460,8 @@ TEST_F(CliCalibrate, RendersCharucoAndMapWithTruthThatDetectionConfirms) {
   EXPECT_GE(compared, 3 * 20) << "most markers of every view detected";
   EXPECT_LT(worst, 0.15) << "detected corners are where the truth puts them";
 
-  r = runArmcal("render --camera " + cam + " --pattern map --cols 5 --map paper_a --random 1 -o " + (dir_ / "bad1").string());
+  r = runArmcal("render --camera " + cam + " --pattern map --cols 5 --map paper_a --random 1 -o " +
+                (dir_ / "bad1").string());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_TRUE(contains(r.output, "--cols: applies to --pattern chessboard")) << r.output;
   r = runArmcal("render --camera " + cam + " --map paper_a --random 1 -o " + (dir_ / "bad2").string());
@@ -459,8 +469,10 @@ TEST_F(CliCalibrate, RendersCharucoAndMapWithTruthThatDetectionConfirms) {
   EXPECT_TRUE(contains(r.output, "--map: applies to --pattern map")) << r.output;
   r = runArmcal("render --camera " + cam + " --pattern map --random 1 -o " + (dir_ / "bad3").string());
   EXPECT_EQ(r.code, 2) << r.output;
-  r = runArmcal("render --camera " + cam + " --pattern charuco --squares-x 5 --squares-y 7 --square 0.03 --marker 0.04 "
-                "--random 1 -o " + (dir_ / "bad4").string());
+  r = runArmcal("render --camera " + cam +
+                " --pattern charuco --squares-x 5 --squares-y 7 --square 0.03 --marker 0.04 "
+                "--random 1 -o " +
+                (dir_ / "bad4").string());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_TRUE(contains(r.output, "--marker")) << r.output;
   for (const char* d : {"bad1", "bad2", "bad3", "bad4"}) EXPECT_FALSE(fs::exists(dir_ / d / "view_000.png")) << d;

@@ -57,8 +57,7 @@ void render(const MarkerMap& printed, const Pose& cam_T_map, const fs::path& fil
 // Two printed sheets in one plane (a map cannot hold an id twice, a printed scene can).
 class TwoSheets : public PlanarTexture {
  public:
-  TwoSheets(const MarkerMap& a, const MarkerMap& b)
-      : a_(a, MarkerMapTexture::sheetBounds(0.21, 0.297)), b_(b, 0.01) {}
+  TwoSheets(const MarkerMap& a, const MarkerMap& b) : a_(a, MarkerMapTexture::sheetBounds(0.21, 0.297)), b_(b, 0.01) {}
   double reflectance(double x, double y) const override {
     const PlaneBounds bb = b_.bounds();
     if (x >= bb.min_x && x <= bb.max_x && y >= bb.min_y && y <= bb.max_y) return b_.reflectance(x, y);
@@ -66,7 +65,8 @@ class TwoSheets : public PlanarTexture {
   }
   PlaneBounds bounds() const override {
     PlaneBounds p = a_.bounds(), q = b_.bounds();
-    return {std::min(p.min_x, q.min_x), std::min(p.min_y, q.min_y), std::max(p.max_x, q.max_x), std::max(p.max_y, q.max_y)};
+    return {std::min(p.min_x, q.min_x), std::min(p.min_y, q.min_y), std::max(p.max_x, q.max_x),
+            std::max(p.max_y, q.max_y)};
   }
 
  private:
@@ -171,7 +171,8 @@ TEST_F(CliDetect, DuplicatedIdKeepsTheConsistentCopy) {
 TEST_F(CliDetect, BadInputsAreRefusedWithClearMessages) {
   render(markerMapPreset("paper_a"), paperView({1239, 1023}), dir_ / "a.png");
   // Malformed map YAML.
-  writeTextAtomically(dir_ / "bad.yaml", "format: armcal.marker_map\nformat_version: 1\nmarkers: [ {id: 3, x: oops} ]\n",
+  writeTextAtomically(dir_ / "bad.yaml",
+                      "format: armcal.marker_map\nformat_version: 1\nmarkers: [ {id: 3, x: oops} ]\n",
                       Overwrite::kAllow);
   const RunResult bad_map = runArmcal("detect --camera cam.yaml --map bad.yaml a.png", dir_);
   EXPECT_EQ(bad_map.code, 2);

@@ -12,8 +12,8 @@
 
 #include "armcal/calibration/dataset.hpp"
 #include "armcal/core/atomic_file.hpp"
-#include "armcal/kinematics/forward_kinematics.hpp"
 #include "armcal/core/units.hpp"
+#include "armcal/kinematics/forward_kinematics.hpp"
 #include "estimation/estimation_study.hpp"
 #include "support/test_support.hpp"
 
@@ -148,7 +148,8 @@ TEST_F(CliEstimate, ImagesWithAReadingAndBadInputs) {
   const Eigen::VectorXd q = study_->plan.samples[0].q_read / kRadPerDeg;
   std::string reading;
   for (int i = 0; i < 5; ++i) reading += (i ? "," : "") + std::to_string(q[i]);
-  CliRun r = armcal("estimate " + setupArgs() + " '" + img.string() + "' --reading " + reading + " --deg --json e.json", dir);
+  CliRun r =
+      armcal("estimate " + setupArgs() + " '" + img.string() + "' --reading " + reading + " --deg --json e.json", dir);
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(readTextFile(dir / "e.json"));
   EXPECT_EQ(j["estimates"][0]["status"], "ok");
@@ -187,8 +188,8 @@ TEST_F(CliEstimate, CameraFileWithoutImageSizeTakesImageSize) {
   ASSERT_EQ(text.find("image_width"), std::string::npos);
   writeTextAtomically(dir / "nosize.yaml", text, Overwrite::kAllow);
   const std::string img = "'" + (sim / "images" / sampleImage(1)).string() + "'";
-  const std::string rest = " --robot '" + (sim / "robot_true.yaml").string() + "' --map '" + (sim / "map.yaml").string() +
-                           "' --hand-eye '" + (sim / "truth.yaml").string() + "' " + img;
+  const std::string rest = " --robot '" + (sim / "robot_true.yaml").string() + "' --map '" +
+                           (sim / "map.yaml").string() + "' --hand-eye '" + (sim / "truth.yaml").string() + "' " + img;
   CliRun r = armcal("estimate --camera nosize.yaml" + rest + " --json a.json", dir);
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("--image-size WxH"), std::string::npos) << r.err;
@@ -232,7 +233,8 @@ TEST_F(CliEstimate, UnreachablePoseIsReportedWithItsResidual) {
 TEST_F(CliEstimate, TrackVideoWithAFrameWithoutTheMap) {
   const fs::path dir = test::scratchDir("run");
   writeVideo(dir / "run.avi", 3);
-  const CliRun r = armcal("track " + setupArgs() + " run.avi -o joints.csv --overlay overlay.avi --json track.json", dir);
+  const CliRun r =
+      armcal("track " + setupArgs() + " run.avi -o joints.csv --overlay overlay.avi --json track.json", dir);
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   const std::size_t n = study_->plan.samples.size() + 1;
   const auto csv = lines(dir / "joints.csv");
@@ -273,8 +275,9 @@ TEST_F(CliEstimate, TrackRefusesOtherSizesAndCamerasThatCannotOpen) {
   CliRun r = armcal("track " + setupArgs() + " small.avi -o j.csv", dir);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("320x240"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find(std::to_string(study_->options.camera.width) + "x" + std::to_string(study_->options.camera.height)),
-            std::string::npos)
+  EXPECT_NE(
+      r.err.find(std::to_string(study_->options.camera.width) + "x" + std::to_string(study_->options.camera.height)),
+      std::string::npos)
       << r.err;
   EXPECT_FALSE(fs::exists(dir / "j.csv"));
   r = armcal("track " + setupArgs() + " 97 -o j.csv", dir);
@@ -286,7 +289,8 @@ TEST_F(CliEstimate, TruncatedVideoKeepsWhatWasMeasured) {
   const fs::path dir = test::scratchDir("run");
   writeVideo(dir / "full.avi", -1);
   const std::string bytes = readTextFile(dir / "full.avi");
-  std::ofstream(dir / "cut.avi", std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size() * 6 / 10));
+  std::ofstream(dir / "cut.avi", std::ios::binary)
+      .write(bytes.data(), static_cast<std::streamsize>(bytes.size() * 6 / 10));
   const CliRun r = armcal("track " + setupArgs() + " cut.avi -o j.csv", dir);
   EXPECT_EQ(r.code, 0) << r.err;
   const auto csv = lines(dir / "j.csv");
@@ -304,8 +308,8 @@ TEST_F(CliEstimate, CtrlCLeavesACompleteCsv) {
     std::snprintf(name, sizeof name, "f%03d.png", k);
     fs::create_symlink(*root_ / "sim" / "images" / sampleImage(k % 6), dir / "frames" / name);
   }
-  const CliRun r = armcal("track " + setupArgs() + " frames -o j.csv --overlay o.avi", dir,
-                       "timeout -s INT --preserve-status 4 ");
+  const CliRun r =
+      armcal("track " + setupArgs() + " frames -o j.csv --overlay o.avi", dir, "timeout -s INT --preserve-status 4 ");
   EXPECT_EQ(r.code, 130) << r.out << r.err;
   const std::string text = readTextFile(dir / "j.csv");
   ASSERT_FALSE(text.empty());

@@ -48,9 +48,9 @@ bool has(const std::string& s, const std::string& what) { return s.find(what) !=
 
 /// No text of OpenCV, the standard library, yaml-cpp or nlohmann-json in what the user saw.
 void expectNoInternals(const std::string& out) {
-  for (const char* raw : {"OpenCV(", "error: (-", "Assertion failed", "std::", "bad_alloc", "basic_filebuf",
-                          "filesystem error", "[json.exception", "yaml-cpp", "terminate called", "libpng",
-                          "Corrupt JPEG", "A subcommand is required"}) {
+  for (const char* raw :
+       {"OpenCV(", "error: (-", "Assertion failed", "std::", "bad_alloc", "basic_filebuf", "filesystem error",
+        "[json.exception", "yaml-cpp", "terminate called", "libpng", "Corrupt JPEG", "A subcommand is required"}) {
     EXPECT_FALSE(has(out, raw)) << "raw '" << raw << "' reached the user:\n" << out;
   }
 }
@@ -108,7 +108,8 @@ TEST(Hostile, IdentifyJointSigmaAndFoldsAreChecked) {
 
 TEST(Hostile, PlanPosesPixelSigmaZeroIsRefused) {
   const fs::path dir = test::scratchDir("h");
-  const Result r = armcal("plan-poses --camera-preset paper --map-preset paper_a --poses 5 --pixel-sigma 0 -o p.csv", dir);
+  const Result r =
+      armcal("plan-poses --camera-preset paper --map-preset paper_a --poses 5 --pixel-sigma 0 -o p.csv", dir);
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_TRUE(has(r.out, "--pixel-sigma: expected")) << r.out;
   EXPECT_FALSE(fs::exists(dir / "p.csv"));
@@ -147,8 +148,10 @@ TEST(Hostile, ImageFormationOptionsAreCheckedBeforeAnythingIsWritten) {
   EXPECT_FALSE(fs::exists(dir / "sim" / "dataset.yaml"));
   for (const Result* r : {&both, &gamma, &read, &bayer, &jpeg}) expectNoInternals(r->out);
   // Accepted: the truth file records the models and the shifted camera.
-  const Result ok = armcal("render --pose 0,0,0,-0.05,-0.07,1.2 --blur 1 --motion 2 30 --bayer rggb --shot-gain 0.05 "
-                           "--gamma 2.2 --jpeg 90 --shift 0.25 -0.5 -o v5", dir);
+  const Result ok = armcal(
+      "render --pose 0,0,0,-0.05,-0.07,1.2 --blur 1 --motion 2 30 --bayer rggb --shot-gain 0.05 "
+      "--gamma 2.2 --jpeg 90 --shift 0.25 -0.5 -o v5",
+      dir);
   ASSERT_EQ(ok.code, 0) << ok.out;
   const std::string truth = test::readFile(dir / "v5" / "view_000.json");
   EXPECT_TRUE(has(truth, "\"format_version\": 2")) << truth.substr(0, 200);
@@ -233,9 +236,10 @@ TEST(Hostile, CalibrateOutputOntoAnImageIsRefused) {
 TEST(Hostile, TwoOutputsOnOnePathAreRefused) {
   const fs::path dir = test::scratchDir("h");
   std::ofstream(dir / "img.png") << "not looked at";
-  const Result r = armcal("estimate --robot phantomx_reactor --camera c.yaml --map paper_a --hand-eye h.yaml "
-                          "img.png --reading 0,0,0,0,0 -o X --json X --force",
-                          dir);
+  const Result r = armcal(
+      "estimate --robot phantomx_reactor --camera c.yaml --map paper_a --hand-eye h.yaml "
+      "img.png --reading 0,0,0,0,0 -o X --json X --force",
+      dir);
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_TRUE(has(r.out, "two outputs on one path")) << r.out;
   EXPECT_FALSE(fs::exists(dir / "X"));
@@ -306,8 +310,8 @@ TEST(Hostile, HugeGridMapIsRefusedAtOnce) {
   EXPECT_TRUE(has(m.out, "dictionary")) << m.out;
   EXPECT_FALSE(fs::exists(dir / "big.yaml"));
   std::ofstream(dir / "grid.yaml") << "format: armcal.marker_map\nformat_version: 1\nname: big\n"
-                                       "dictionary: DICT_4X4_50\nmarker_size: 0.04\ngrid:\n  cols: 100000\n"
-                                       "  rows: 100000\n  pitch: [0.05, 0.05]\n  first_id: 0\n  order: column\n";
+                                      "dictionary: DICT_4X4_50\nmarker_size: 0.04\ngrid:\n  cols: 100000\n"
+                                      "  rows: 100000\n  pitch: [0.05, 0.05]\n  first_id: 0\n  order: column\n";
   const Result s = armcal("map show grid.yaml", dir);
   EXPECT_EQ(s.code, 2) << s.out;
   EXPECT_TRUE(has(s.out, "grid.yaml")) << s.out;
@@ -360,16 +364,16 @@ TEST(Hostile, CodecWarningsBecomeArmcalWarnings) {
   cv::imencode(".png", img, png);
   const std::vector<uchar> text = {0, 0, 0, 4, 't', 'E', 'X', 't', 'a', 0, 'b', 'c', 0xde, 0xad, 0xbe, 0xef};
   png.insert(png.end() - 12, text.begin(), text.end());  // before IEND
-  std::ofstream(dir / "crc.png", std::ios::binary).write(reinterpret_cast<const char*>(png.data()),
-                                                        static_cast<std::streamsize>(png.size()));
+  std::ofstream(dir / "crc.png", std::ios::binary)
+      .write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
   // A JPEG with damaged entropy-coded data: libjpeg warns "Corrupt JPEG data".
   cv::Mat noise(480, 640, CV_8UC1);
   cv::randu(noise, 0, 255);
   std::vector<uchar> jpg;
   cv::imencode(".jpg", noise, jpg);
   for (std::size_t i = jpg.size() / 2; i < jpg.size() / 2 + 64; ++i) jpg[i] = 0xFF;
-  std::ofstream(dir / "bad.jpg", std::ios::binary).write(reinterpret_cast<const char*>(jpg.data()),
-                                                        static_cast<std::streamsize>(jpg.size()));
+  std::ofstream(dir / "bad.jpg", std::ios::binary)
+      .write(reinterpret_cast<const char*>(jpg.data()), static_cast<std::streamsize>(jpg.size()));
   const Result r = armcal("detect --camera cam.yaml --map paper_a crc.png bad.jpg", dir);
   expectNoInternals(r.out);
   EXPECT_TRUE(has(r.out, "armcal detect: warning: PNG decoder")) << r.out;
@@ -379,9 +383,10 @@ TEST(Hostile, CodecWarningsBecomeArmcalWarnings) {
 TEST(Hostile, CalibrateOnAFullDiskLeavesNoOutputAndCanBeRerun) {
   const fs::path dir = test::scratchDir("h");
   writeCamera(dir / "cam.yaml");
-  const Result v = armcal("render --camera cam.yaml --cols 9 --rows 6 --square 0.025 --random 6 --distance 0.5 0.8 "
-                       "--noise 1 -o views",
-                       dir);
+  const Result v = armcal(
+      "render --camera cam.yaml --cols 9 --rows 6 --square 0.025 --random 6 --distance 0.5 0.8 "
+      "--noise 1 -o views",
+      dir);
   ASSERT_EQ(v.code, 0) << v.out;
   const std::string calibrate = "calibrate --cols 9 --rows 6 --square 0.025 -o out.yaml --json out.json views/*.png";
   // 8 blocks of 512 bytes: the camera file fits, the JSON report does not.
@@ -402,7 +407,8 @@ TEST(Hostile, CalibrateOnAFullDiskLeavesNoOutputAndCanBeRerun) {
 class HostileDataset : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    root_ = new fs::path(fs::path(ARMCAL_BINARY_DIR) / "test-scratch" / ("Hostile.study." + std::to_string(::getpid())));
+    root_ =
+        new fs::path(fs::path(ARMCAL_BINARY_DIR) / "test-scratch" / ("Hostile.study." + std::to_string(::getpid())));
     fs::remove_all(*root_);
     fs::create_directories(*root_);
     study_ = new test::Study(test::makeStudy(14, 5, test::scaledPaperCamera(0.4)));
@@ -469,8 +475,8 @@ TEST_F(HostileDataset, MapFileWithHalfTheMarkerSizeFailsTheScaleGate) {
   for (auto& m : map.markers) m.size *= 0.5;
   saveMarkerMap(dir / "half.yaml", map, Overwrite::kRefuse);
   const Result r = armcal("detect --camera '" + (*root_ / "sim" / "camera.yaml").string() + "' --map half.yaml '" +
-                           (*root_ / "sim" / "images" / "s000.png").string() + "'",
-                       dir);
+                              (*root_ / "sim" / "images" / "s000.png").string() + "'",
+                          dir);
   EXPECT_EQ(r.code, 7) << r.out;
   EXPECT_TRUE(has(r.out, "disagree about scale")) << r.out;
   EXPECT_TRUE(has(r.out, "marker size in the map file")) << r.out;
@@ -543,9 +549,9 @@ TEST_F(HostileDataset, EstimateOnAFullDiskLeavesNoOutput) {
 
 TEST_F(HostileDataset, TrackOnAFullDiskLeavesNoCutLineAndNoPartialSet) {
   const fs::path dir = test::scratchDir("h");
-  const Result r = armcal("track " + setupArgs() + " '" + (*root_ / "sim" / "images").string() +
-                           "' -o j.csv --json j.json",
-                       dir, diskFull(4));
+  const Result r =
+      armcal("track " + setupArgs() + " '" + (*root_ / "sim" / "images").string() + "' -o j.csv --json j.json", dir,
+             diskFull(4));
   EXPECT_NE(r.code, 0) << r.out;
   EXPECT_EQ(joined(filesIn(dir)), "") << "a failed track leaves none of its files";
 }
@@ -592,11 +598,13 @@ TEST(Hostile, UndistortOnAFullDiskLeavesNoOutputAndCanBeRerun) {
   writeCamera(dir / "cam.yaml");
   CameraModel cam = loadCamera(dir / "cam.yaml");
   fs::create_directories(dir / "in");
-  ASSERT_TRUE(cv::imwrite((dir / "in" / "a_flat.png").string(), cv::Mat(cam.height, cam.width, CV_8UC1, cv::Scalar(128))));
+  ASSERT_TRUE(
+      cv::imwrite((dir / "in" / "a_flat.png").string(), cv::Mat(cam.height, cam.width, CV_8UC1, cv::Scalar(128))));
   cv::Mat noisy(cam.height, cam.width, CV_8UC1);
   cv::randu(noisy, 0, 255);
   ASSERT_TRUE(cv::imwrite((dir / "in" / "b_noisy.png").string(), noisy));
-  const std::string undistort = "undistort --camera cam.yaml -o out --output-camera out/pinhole.yaml in/a_flat.png in/b_noisy.png";
+  const std::string undistort =
+      "undistort --camera cam.yaml -o out --output-camera out/pinhole.yaml in/a_flat.png in/b_noisy.png";
   const Result r = armcal(undistort, dir, "trap '' XFSZ; ulimit -f 16;");
   EXPECT_NE(r.code, 0) << r.out;
   expectNoInternals(r.out);

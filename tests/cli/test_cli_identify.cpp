@@ -7,17 +7,17 @@
 #include <array>
 #include <cstdio>
 #include <fstream>
-#include <set>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <set>
 #include <string>
 
 #include "armcal/calibration/dataset.hpp"
-#include "armcal/calibration/map_observation.hpp"
-#include "armcal/camera/image_file.hpp"
-#include "armcal/camera/camera_io.hpp"
-#include "armcal/core/atomic_file.hpp"
 #include "armcal/calibration/hand_eye_file.hpp"
+#include "armcal/calibration/map_observation.hpp"
+#include "armcal/camera/camera_io.hpp"
+#include "armcal/camera/image_file.hpp"
+#include "armcal/core/atomic_file.hpp"
 #include "armcal/kinematics/robot_model.hpp"
 #include "support/cli_run.hpp"
 #include "support/marker_scenes.hpp"
@@ -128,7 +128,8 @@ void simulateThenIdentifyMeetsTheTargets() {
     for (const auto& p : j["parameters"]) {
       if (p["name"] != he.model_covariance.parameters[k]) continue;
       EXPECT_NEAR(std::sqrt(he.model_covariance.covariance(k, k)), p["sigma"].get<double>(),
-                  0.02 * p["sigma"].get<double>()) << p["name"];
+                  0.02 * p["sigma"].get<double>())
+          << p["name"];
     }
   }
 
@@ -241,8 +242,10 @@ TEST(CliIdentify, SimulateIdentifyAndBadInputs) {
   fs::path dir = fs::path(ARMCAL_BINARY_DIR) / "test-scratch" / "CliIdentify.dataset";
   fs::remove_all(dir);
   // Half-size paper camera (same 18° x 15° field of view) keeps the renders test-sized.
-  CliRun sim = armcal("simulate --robot phantomx_reactor --camera-preset paper --camera-scale 0.5 "
-                      "--map-preset paper_a --poses 40 --held-out 20 --seed 3 -o " + q(dir));
+  CliRun sim = armcal(
+      "simulate --robot phantomx_reactor --camera-preset paper --camera-scale 0.5 "
+      "--map-preset paper_a --poses 40 --held-out 20 --seed 3 -o " +
+      q(dir));
   dir_ = &dir;
   simulate_ = &sim;
   ASSERT_EQ(sim.code, 0) << sim.output;
@@ -291,7 +294,8 @@ TEST(CliIdentify, SimulateWithA3dMapIdentifiesAsWellAsWithAFlatMap) {
   const armcal::CameraModel cam = armcal::loadCamera(dir / "camera.yaml");
   int multi_sheet = 0;
   for (std::size_t i = 0; i < ds.samples.size(); i += 6) {
-    const armcal::MapObservation obs = armcal::observeMap(armcal::readGrayImage(ds.resolve(ds.samples[i].image)), box, cam);
+    const armcal::MapObservation obs =
+        armcal::observeMap(armcal::readGrayImage(ds.resolve(ds.samples[i].image)), box, cam);
     std::set<int> sheets;
     for (int id : obs.marker_ids) sheets.insert(box.markers[static_cast<std::size_t>(box.indexOf(id))].sheet);
     multi_sheet += sheets.size() >= 2;

@@ -37,7 +37,8 @@ TEST(CliJoints, FaultsAndFailuresGiveExitCode6) {
   bus.setErrorBits(6, 0x04);
   auto r = runArmcalCli("joints --source dynamixel:" + bus.slavePath() + " --map " + kMap + " --once");
   EXPECT_EQ(r.code, 6) << r.output;
-  EXPECT_NE(r.output.find("FAULT " + bus.slavePath() + ": servo 6 (joint 4 'q4'): overheating error"), std::string::npos)
+  EXPECT_NE(r.output.find("FAULT " + bus.slavePath() + ": servo 6 (joint 4 'q4'): overheating error"),
+            std::string::npos)
       << r.output;
   bus.setErrorBits(6, 0);
   bus.setMissing(5, true);
@@ -59,7 +60,8 @@ TEST(CliJoints, LineFeedFromAFileAndBadInput) {
   std::ofstream(dir / "bad.txt") << "# units: deg\n0 1 2\n0.1 3\n";
   r = runArmcalCli("joints --source lines:" + (dir / "bad.txt").string() + " --joints 2 --rate 1000");
   EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find("bad.txt: line 3: expected 3 numbers (t and 2 joints), got 2"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("bad.txt: line 3: expected 3 numbers (t and 2 joints), got 2"), std::string::npos)
+      << r.output;
   r = runArmcalCli("joints --source dynamixel:/dev/ttyUSB9 --joints 5");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("--joints: only a line feed"), std::string::npos) << r.output;

@@ -2,16 +2,16 @@
 // messages on bad input.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <sys/wait.h>
 
-#include "armcal/kinematics/forward_kinematics.hpp"
 #include "armcal/core/units.hpp"
+#include "armcal/kinematics/forward_kinematics.hpp"
 #include "support/test_support.hpp"
 
 namespace {
@@ -184,8 +184,9 @@ TEST(CliKinematics, IkHtmNumericAndUnreachable) {
 TEST(CliKinematics, PlotArmWritesSvgAndPngAndRefusesOverwrite) {
   const auto dir = armcal::test::scratchDir("plot");
   const std::string svg = (dir / "arm.svg").string(), png = (dir / "arm.png").string();
-  const std::string args = "plot-arm --robot phantomx_reactor --deg -o " + svg + " -o " + png +
-                           " --q \"-70.14 0.59 90 -0.59 -150\" --q \"-70.14 90 -90 90 -150\" --target 0.0334 -0.1908 0.1834";
+  const std::string args =
+      "plot-arm --robot phantomx_reactor --deg -o " + svg + " -o " + png +
+      " --q \"-70.14 0.59 90 -0.59 -150\" --q \"-70.14 90 -90 90 -150\" --target 0.0334 -0.1908 0.1834";
   CmdResult r = armcalRun(args, dir);
   ASSERT_EQ(r.code, 0) << r.err;
   std::ifstream s(svg);
@@ -240,7 +241,8 @@ TEST(CliKinematics, UrdfRobotExportAndUse) {
   r = armcalRun("fk --robot " + yaml + " 0.1 -1.2 1.5", dir);
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(contains(r.out, "3 joints, joint origins (URDF)")) << r.out;
-  r = armcalRun("plot-arm --robot " + urdf + " -o " + (dir / "ur.svg").string() + " --q \"0.1 -1.2 1.5 -0.3 1.0 0.4\"", dir);
+  r = armcalRun("plot-arm --robot " + urdf + " -o " + (dir / "ur.svg").string() + " --q \"0.1 -1.2 1.5 -0.3 1.0 0.4\"",
+                dir);
   EXPECT_EQ(r.code, 0) << r.err;
   // Bad chains and options.
   r = armcalRun("fk --robot " + urdf + " --tip gripper 0 0 0 0 0 0", dir);

@@ -42,9 +42,11 @@ TEST(CliMap, MakeShowPrintRoundTrip) {
   const CliRun file = armcal("map show " + q(dir / "a.yaml") + " --format csv");
   ASSERT_EQ(preset.code, 0);
   EXPECT_EQ(preset.output.substr(preset.output.find("\n")), file.output.substr(file.output.find("\n")));
-  r = armcal("map make --grid 2x3 --first-id 14 --cm --size 8 --pitch 11.35,9.45 --order row -o " + q(dir / "row.yaml"));
+  r = armcal("map make --grid 2x3 --first-id 14 --cm --size 8 --pitch 11.35,9.45 --order row -o " +
+             q(dir / "row.yaml"));
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(armcal("map show " + q(dir / "row.yaml") + " --format csv").output.find("14-15,horizontal"), std::string::npos);
+  EXPECT_NE(armcal("map show " + q(dir / "row.yaml") + " --format csv").output.find("14-15,horizontal"),
+            std::string::npos);
   r = armcal("map print " + q(dir / "a.yaml") + " -o " + q(dir / "a.pdf"));
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("A4 portrait"), std::string::npos) << r.output;
@@ -65,7 +67,8 @@ TEST(CliMap, MakeShowPrintRoundTrip) {
 
 TEST(CliMap, BadInputFailsCleanlyWithoutOutput) {
   const auto dir = armcal::test::scratchDir("cli_map_bad");
-  const auto expectError = [&](const std::string& args, const std::string& part, const std::filesystem::path& must_not_exist = {}) {
+  const auto expectError = [&](const std::string& args, const std::string& part,
+                               const std::filesystem::path& must_not_exist = {}) {
     const CliRun r = armcal(args);
     EXPECT_EQ(r.code, 2) << args << "\n" << r.output;
     EXPECT_NE(r.output.find(part), std::string::npos) << args << "\n" << r.output;
@@ -89,8 +92,8 @@ TEST(CliMap, BadInputFailsCleanlyWithoutOutput) {
   expectError("map make --grid 2x3 --size 0.08 --pitch 0.05 -o " + q(dir / "g.yaml"), "overlaps", dir / "g.yaml");
   expectError("map make --grid 2by3 --size 0.08 --pitch 0.1 -o " + q(dir / "g.yaml"), "--grid", dir / "g.yaml");
   expectError("map make --grid 2x3 --size 0 --pitch 0.1 -o " + q(dir / "g.yaml"), "--size", dir / "g.yaml");
-  expectError("map make --grid 2x3 --size 0.08 --pitch 0.1 --first-id 248 -o " + q(dir / "g.yaml"), "outside dictionary",
-              dir / "g.yaml");
+  expectError("map make --grid 2x3 --size 0.08 --pitch 0.1 --first-id 248 -o " + q(dir / "g.yaml"),
+              "outside dictionary", dir / "g.yaml");
   expectError("map print --preset paper_z -o " + q(dir / "z.pdf"), "unknown map preset 'paper_z'", dir / "z.pdf");
   expectError("map print --preset paper_a --paper a5 -o " + q(dir / "z.pdf"), "paper 'a5'", dir / "z.pdf");
   expectError("map print --preset paper_a -o " + q(dir / "z.tiff"), "unknown output format", dir / "z.tiff");

@@ -31,8 +31,8 @@ CameraModel binnedCamera() {
 
 // Renders `map` from every pose (blur 1 px, noise 2 grey levels, noise seeds from `seed`) as
 // DIR/img_100.png, img_101.png, ...; returns the files as quoted command-line arguments.
-std::string renderViews(const fs::path& dir, const CameraModel& cam, const MarkerMap& map, const std::vector<Pose>& poses,
-                        std::uint64_t seed) {
+std::string renderViews(const fs::path& dir, const CameraModel& cam, const MarkerMap& map,
+                        const std::vector<Pose>& poses, std::uint64_t seed) {
   const MarkerMapScene scene(map);
   RenderOptions ro;
   ro.blur_sigma_px = 1.0;
@@ -55,7 +55,8 @@ TEST(CliMapBuild, DetectWithoutMapThenBuildAndUseTheMap) {
   const MarkerMap truth = test::boxAndWallMap();
   const auto poses = test::boxAndWallViews(24, 3, 0.9, 1.5);
   const std::string images = renderViews(dir, cam, truth, poses, 50);
-  const std::string sizes = " --dictionary DICT_6X6_250 --marker-size 0.07 --marker-sizes 14=0.06,15=0.06,18=0.06,19=0.06";
+  const std::string sizes =
+      " --dictionary DICT_6X6_250 --marker-size 0.07 --marker-sizes 14=0.06,15=0.06,18=0.06,19=0.06";
   // Detection without a map: a table per image and the JSON.
   CliRun r = cli("detect --camera " + q(dir / "cam.yaml") + sizes + " --json " + q(dir / "m.json") + " --force " +
                  q(dir / "img_100.png"));
@@ -100,7 +101,8 @@ TEST(CliMapBuild, DetectWithoutMapThenBuildAndUseTheMap) {
   EXPECT_NE(r.code, 0);
   EXPECT_FALSE(fs::exists(dir / "none.yaml"));
   EXPECT_FALSE(fs::exists(dir / "none.json"));
-  r = cli("map build --camera " + q(dir / "cam.yaml") + " --dictionary DICT_6X6_250 -o " + q(dir / "none.yaml") + images);
+  r = cli("map build --camera " + q(dir / "cam.yaml") + " --dictionary DICT_6X6_250 -o " + q(dir / "none.yaml") +
+          images);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("--marker-size"), std::string::npos) << r.output;
 }
@@ -119,14 +121,16 @@ TEST(CliMapBuild, RigidSheetsKeepTheirLayoutAndMatchTheRenderedTruth) {
   MarkerMap layout = truth;
   for (auto& sh : layout.sheets) {
     sh.map_T_sheet.translation() += Eigen::Vector3d(0.02, -0.02, 0.02);
-    sh.map_T_sheet.linear() = sh.map_T_sheet.linear() * Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    sh.map_T_sheet.linear() =
+        sh.map_T_sheet.linear() * Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   }
   saveMarkerMap(dir / "layout.yaml", layout, Overwrite::kAllow);
   const std::string images = renderViews(dir, cam, truth, test::boxAndWallViews(20, 11, 0.9, 1.4), 700);
-  const std::string sizes = " --dictionary DICT_6X6_250 --marker-size 0.07 --marker-sizes 14=0.06,15=0.06,18=0.06,19=0.06";
-  const CliRun r = cli("map build --camera " + q(dir / "cam.yaml") + sizes + " --reference 5 --sheets " +
-                       q(dir / "layout.yaml") + " -o " + q(dir / "built.yaml") + " --report " + q(dir / "built.json") +
-                       " --force" + images);
+  const std::string sizes =
+      " --dictionary DICT_6X6_250 --marker-size 0.07 --marker-sizes 14=0.06,15=0.06,18=0.06,19=0.06";
+  const CliRun r =
+      cli("map build --camera " + q(dir / "cam.yaml") + sizes + " --reference 5 --sheets " + q(dir / "layout.yaml") +
+          " -o " + q(dir / "built.yaml") + " --report " + q(dir / "built.json") + " --force" + images);
   ASSERT_EQ(r.code, 0) << r.output;
   const MarkerMap built = loadMarkerMap(dir / "built.yaml");
   std::ifstream rj(dir / "built.json");
@@ -169,8 +173,10 @@ TEST(CliMapBuild, RigidSheetsKeepTheirLayoutAndMatchTheRenderedTruth) {
       const int sa = truth.markers[static_cast<std::size_t>(ta)].sheet;
       if (sa < 0 || sa != truth.markers[static_cast<std::size_t>(tb)].sheet) continue;
       const Pose got = built.mapTMarker(a).inverse() * built.mapTMarker(b);
-      const Pose want = truth.mapTMarker(static_cast<std::size_t>(ta)).inverse() * truth.mapTMarker(static_cast<std::size_t>(tb));
-      EXPECT_LT((got.translation() - want.translation()).norm(), 1e-7) << built.markers[a].id << "-" << built.markers[b].id;
+      const Pose want =
+          truth.mapTMarker(static_cast<std::size_t>(ta)).inverse() * truth.mapTMarker(static_cast<std::size_t>(tb));
+      EXPECT_LT((got.translation() - want.translation()).norm(), 1e-7)
+          << built.markers[a].id << "-" << built.markers[b].id;
       EXPECT_LT(Eigen::AngleAxisd(want.linear().transpose() * got.linear()).angle(), 1e-7);
       ++pairs;
     }

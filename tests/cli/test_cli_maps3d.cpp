@@ -126,7 +126,8 @@ TEST_F(CliMaps3d, TrackFollowsTheRenderedTruth) {
     ro.noise_seed = 900 + static_cast<std::uint64_t>(k);
     char name[32];
     std::snprintf(name, sizeof name, "f%03d.png", k);
-    writeImage(dir / "frames" / name, scene.render(study_->options.camera, camTMapAt(study_->truth_setup, truth.back()), ro),
+    writeImage(dir / "frames" / name,
+               scene.render(study_->options.camera, camTMapAt(study_->truth_setup, truth.back()), ro),
                Overwrite::kAllow);
     feed << k / 23.0;
     const Eigen::VectorXd reading = quantiseJoints(truth.back(), study_->options.joint_quantum);
@@ -161,7 +162,8 @@ TEST_F(CliMaps3d, RunWithA3dMapFileMatchesTheTruth) {
   const CliRun r = cli("run " + q(dir / "run.yaml") + " -o " + q(dir / "out") + " --force");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(fs::exists(dir / "out" / "report.html"));
-  const nlohmann::json est = nlohmann::json::parse(readTextFile(dir / "out" / "stages" / "estimate" / "estimates.json"));
+  const nlohmann::json est =
+      nlohmann::json::parse(readTextFile(dir / "out" / "stages" / "estimate" / "estimates.json"));
   ASSERT_EQ(est["estimates"].size(), study_->plan.samples.size());
   double sum2_est = 0, sum2_read = 0;
   int n = 0;

@@ -1,12 +1,13 @@
 // `armcal demo --quick` and `armcal run` through the built executable: the demo-style report in
 // headless Chromium, bad input (missing files, camera size ≠ image size, wrong map dictionary,
 // foreign output folder) and a run killed mid-stage that resumes with intact outputs.
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <yaml-cpp/yaml.h>
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -17,7 +18,6 @@
 #include <opencv2/imgproc.hpp>
 #include <string>
 #include <thread>
-#include <yaml-cpp/yaml.h>
 
 #include "armcal/kinematics/robot_model.hpp"
 #include "support/browser_check.hpp"
@@ -69,7 +69,8 @@ void quickDemoPrintsTheReportAndEveryStage() {
   for (const char* s : {"camera", "validate", "poses", "fk", "identify", "ik", "estimate", "report"}) {
     EXPECT_NE(r.output.find(std::string("[") + s + "] up to date"), std::string::npos) << s << "\n" << r.output;
   }
-  EXPECT_NE(r.output.find("report: " + (fs::absolute(d) / "report.html").lexically_normal().string()), std::string::npos)
+  EXPECT_NE(r.output.find("report: " + (fs::absolute(d) / "report.html").lexically_normal().string()),
+            std::string::npos)
       << r.output;
 }
 
@@ -120,14 +121,16 @@ void cameraOfAnotherSizeIsRefused() {
   SCOPED_TRACE("CameraOfAnotherSizeIsRefused");
   const fs::path in = quickDemo() / "inputs";
   // The full-size paper camera against half-size images.
-  std::ofstream(in / "camera_full.yaml") << "%YAML:1.0\n---\nimage_width: 2430\nimage_height: 1984\n"
-                                            "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n"
-                                            "   data: [7567., 0., 1239., 0., 7590., 1023., 0., 0., 1.]\n"
-                                            "distortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n"
-                                            "   data: [0., 0., 0., 0., 0.]\n";
+  std::ofstream(in / "camera_full.yaml")
+      << "%YAML:1.0\n---\nimage_width: 2430\nimage_height: 1984\n"
+         "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n"
+         "   data: [7567., 0., 1239., 0., 7590., 1023., 0., 0., 1.]\n"
+         "distortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n"
+         "   data: [0., 0., 0., 0., 0.]\n";
   const std::string body = readFile(in / "run.yaml");
   const auto a = body.find("camera:"), b = body.find("map:");
-  std::ofstream(in / "wrong_camera.yaml") << body.substr(0, a) << "camera:\n  file: camera_full.yaml\n" << body.substr(b);
+  std::ofstream(in / "wrong_camera.yaml") << body.substr(0, a) << "camera:\n  file: camera_full.yaml\n"
+                                          << body.substr(b);
   const fs::path out = armcal::test::scratchDir("wrong_camera");
   const CliRun r = armcal("run " + q(in / "wrong_camera.yaml") + " -o " + q(out));
   EXPECT_EQ(r.code, 2) << r.output;
@@ -139,9 +142,10 @@ void cameraOfAnotherSizeIsRefused() {
 void mapOfAnotherDictionaryIsRefused() {
   SCOPED_TRACE("MapOfAnotherDictionaryIsRefused");
   const fs::path in = quickDemo() / "inputs";
-  std::ofstream(in / "map_4x4.yaml") << "format: armcal.marker_map\nformat_version: 1\nname: wrong_dictionary\n"
-                                        "dictionary: DICT_4X4_50\nmarker_size: 0.08\n"
-                                        "grid: {cols: 2, rows: 3, first_id: 14, pitch: [0.1135, 0.0945], order: column}\n";
+  std::ofstream(in / "map_4x4.yaml")
+      << "format: armcal.marker_map\nformat_version: 1\nname: wrong_dictionary\n"
+         "dictionary: DICT_4X4_50\nmarker_size: 0.08\n"
+         "grid: {cols: 2, rows: 3, first_id: 14, pitch: [0.1135, 0.0945], order: column}\n";
   const fs::path cfg = variant("wrong_map", "map: paper_a", "map: map_4x4.yaml");
   const CliRun r = armcal("run " + q(cfg) + " -o " + q(armcal::test::scratchDir("wrong_map")));
   EXPECT_EQ(r.code, 2) << r.output;
@@ -207,7 +211,8 @@ void killedMidStageResumesWithIntactOutputs() {
   // And the resumed run's results equal an uninterrupted run's (to rounding: OpenCV's and Eigen's
   // vectorised sums may differ in the last bits between processes).
   const auto resumed = armcal::loadRobotModel(out / "stages" / "identify" / "robot_calibrated.yaml").dhParameters();
-  const auto whole = armcal::loadRobotModel(quickDemo() / "stages" / "identify" / "robot_calibrated.yaml").dhParameters();
+  const auto whole =
+      armcal::loadRobotModel(quickDemo() / "stages" / "identify" / "robot_calibrated.yaml").dhParameters();
   ASSERT_EQ(resumed.size(), whole.size());
   for (std::size_t i = 0; i < whole.size(); ++i) EXPECT_NEAR(resumed[i], whole[i], 1e-6) << "DH parameter " << i;
 }
@@ -247,11 +252,11 @@ void estimateStageFilesAreTheEstimateCommandsFiles() {
   const nlohmann::json j = nlohmann::json::parse(readFile(stage / "estimates.json"));
   const nlohmann::json& in = j.at("inputs");
   const fs::path out = armcal::test::scratchDir("estimate-command");
-  const CliRun r = ::armcal::test::runArmcalCli("estimate --dataset " + q(in.at("dataset").get<std::string>()) + " --robot " +
-                          q(in.at("robot").get<std::string>()) + " --camera " + q(in.at("camera").get<std::string>()) +
-                          " --map " + q(in.at("map").get<std::string>()) + " --hand-eye " +
-                          q(in.at("hand_eye").get<std::string>()) + " -o " + q(out / "estimates.csv") + " --json " +
-                          q(out / "estimates.json"));
+  const CliRun r = ::armcal::test::runArmcalCli(
+      "estimate --dataset " + q(in.at("dataset").get<std::string>()) + " --robot " +
+      q(in.at("robot").get<std::string>()) + " --camera " + q(in.at("camera").get<std::string>()) + " --map " +
+      q(in.at("map").get<std::string>()) + " --hand-eye " + q(in.at("hand_eye").get<std::string>()) + " -o " +
+      q(out / "estimates.csv") + " --json " + q(out / "estimates.json"));
   ASSERT_LE(r.code, 5) << r.output;  // per-image failures still write both files
   ASSERT_TRUE(fs::exists(out / "estimates.json")) << r.output;
   EXPECT_EQ(readFile(out / "estimates.csv"), readFile(stage / "estimates.csv"));

@@ -37,13 +37,16 @@ TEST(AtomicFile, RefusesOverwriteAndLeavesNoTempOnFailure) {
   armcal::writeTextAtomically(p, "one", armcal::Overwrite::kRefuse);
   EXPECT_THROW(armcal::writeTextAtomically(p, "two", armcal::Overwrite::kRefuse), armcal::InputError);
   EXPECT_EQ(armcal::readTextFile(p), "one");
-  EXPECT_THROW(armcal::writeAtomically(
-                   p, [](const std::filesystem::path&) { throw std::runtime_error("boom"); },
-                   armcal::Overwrite::kAllow),
-               std::runtime_error);
+  EXPECT_THROW(
+      armcal::writeAtomically(
+          p, [](const std::filesystem::path&) { throw std::runtime_error("boom"); }, armcal::Overwrite::kAllow),
+      std::runtime_error);
   EXPECT_EQ(armcal::readTextFile(p), "one");
   int files = 0;
-  for (auto& e : std::filesystem::directory_iterator(dir)) { (void)e; ++files; }
+  for (auto& e : std::filesystem::directory_iterator(dir)) {
+    (void)e;
+    ++files;
+  }
   EXPECT_EQ(files, 1);
   EXPECT_THROW(armcal::checkWritable(dir / "nodir" / "x.txt", armcal::Overwrite::kAllow), armcal::InputError);
 }

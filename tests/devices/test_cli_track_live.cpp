@@ -63,12 +63,11 @@ TEST(CliTrackLive, GigECameraWithAJointFeedGivesReadingAndDifferencePerFrame) {
   FakeGigECamera cam([&](const FakeFrameRequest& r) { return frames[r.frame % frames.size()]; }, o);
 
   const fs::path sim = dir / "sim";
-  const std::string args = "track --robot '" + (sim / "robot_true.yaml").string() + "' --camera '" +
-                           (sim / "camera.yaml").string() + "' --map '" + (sim / "map.yaml").string() +
-                           "' --hand-eye '" + (sim / "truth.yaml").string() +
-                           "' 'aravis:armcal-live?trigger=software&pixel_format=Mono8' --joints 'lines:" +
-                           (dir / "feed.txt").string() + "' -o '" + (dir / "live.csv").string() +
-                           "' --max-frames 4";
+  const std::string args =
+      "track --robot '" + (sim / "robot_true.yaml").string() + "' --camera '" + (sim / "camera.yaml").string() +
+      "' --map '" + (sim / "map.yaml").string() + "' --hand-eye '" + (sim / "truth.yaml").string() +
+      "' 'aravis:armcal-live?trigger=software&pixel_format=Mono8' --joints 'lines:" + (dir / "feed.txt").string() +
+      "' -o '" + (dir / "live.csv").string() + "' --max-frames 4";
   const test::CliRun r = test::runArmcalCli(args);
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("estimate - reading: q1 "), std::string::npos) << r.output;

@@ -8,11 +8,11 @@
 #include <thread>
 
 #include "armcal/core/error.hpp"
+#include "armcal/core/units.hpp"
 #include "armcal/devices/dynamixel_protocol.hpp"
 #include "armcal/devices/joint_map.hpp"
 #include "armcal/devices/joint_source.hpp"
 #include "armcal/devices/simulated_dynamixel_bus.hpp"
-#include "armcal/core/units.hpp"
 
 namespace {
 
@@ -23,8 +23,9 @@ using armcal::units::kRadPerDeg;
 JointMap axMap(int n, const std::string& extra = "") {
   std::string y = "format: armcal.joint_map\nformat_version: 1\nmodel: AX-12A\nprotocol: 1\njoints:\n";
   for (int i = 1; i <= n; ++i)
-    y += "  - {name: q" + std::to_string(i) + ", id: " + std::to_string(i) + ", zero_tick: 512, direction: " +
-         (i % 2 ? "1" : "-1") + ", limits_deg: [-150, 150]" + (i == 1 ? extra : "") + "}\n";
+    y += "  - {name: q" + std::to_string(i) + ", id: " + std::to_string(i) +
+         ", zero_tick: 512, direction: " + (i % 2 ? "1" : "-1") + ", limits_deg: [-150, 150]" + (i == 1 ? extra : "") +
+         "}\n";
   return parseJointMap(y, "test_map.yaml");
 }
 
@@ -228,7 +229,8 @@ TEST(DynamixelSource, WrongProtocolIsDiagnosed) {
   SimulatedDynamixelBus bus({{1, "XL430-W250", 2048}}, o);
   const JointMap map = parseJointMap(
       "format: armcal.joint_map\nformat_version: 1\nmodel: XL430-W250\nprotocol: 1\njoints:\n"
-      "  - {id: 1, zero_tick: 2048, direction: 1}\n", "x1.yaml");
+      "  - {id: 1, zero_tick: 2048, direction: 1}\n",
+      "x1.yaml");
   const std::string e = errorOf([&] { openJointSource(spec(bus, "&timeout_ms=40"), map); });
   EXPECT_NE(e.find("answers at 1000000 baud with protocol 2.0"), std::string::npos) << e;
 }
@@ -329,7 +331,8 @@ TEST(DynamixelSource, MirroredServosGetMirroredGoalsAndAreCompared) {
   SimulatedDynamixelBus bus({{1, "AX-12A", 512}, {2, "AX-12A", 512}}, o);
   const JointMap map = parseJointMap(
       "format: armcal.joint_map\nformat_version: 1\nmodel: AX-12A\njoints:\n"
-      "  - {id: 1, mirror_id: 2, zero_tick: 512, direction: 1}\n", "m.yaml");
+      "  - {id: 1, mirror_id: 2, zero_tick: 512, direction: 1}\n",
+      "m.yaml");
   auto drv = openJointDriver(spec(bus), map);
   drv->setTorque(true);
   Eigen::VectorXd q(1);
@@ -372,8 +375,8 @@ TEST(DynamixelSource, ArbotixStyleSpecAt115200Baud) {
   o.baud = 115200;
   SimulatedDynamixelBus bus(axServos({512, 400, 600}), o);
   const auto t0 = std::chrono::steady_clock::now();
-  auto src = openJointSource("dynamixel:" + bus.slavePath() + "?baud=115200&timeout_ms=100&open_delay_ms=200",
-                             axMap(3));
+  auto src =
+      openJointSource("dynamixel:" + bus.slavePath() + "?baud=115200&timeout_ms=100&open_delay_ms=200", axMap(3));
   EXPECT_GE(std::chrono::steady_clock::now() - t0, std::chrono::milliseconds(200));
   EXPECT_NE(src->description().find("115200 baud"), std::string::npos);
   EXPECT_EQ(src->read().ticks, (std::vector<std::int64_t>{512, 400, 600}));
@@ -391,7 +394,8 @@ TEST(DynamixelSource, SpecErrors) {
   EXPECT_NE(errorOf([&] { openJointSource("dynamixel:/nonexistent/tty", map); }).find("/nonexistent/tty: cannot open"),
             std::string::npos);
   EXPECT_NE(errorOf([&] { openJointSource("dynamixel:/dev/null", map); }).find("not a serial port"), std::string::npos);
-  EXPECT_NE(errorOf([&] { openJointSource("serial:/dev/ttyUSB0", map); }).find("expected dynamixel:"), std::string::npos);
+  EXPECT_NE(errorOf([&] { openJointSource("serial:/dev/ttyUSB0", map); }).find("expected dynamixel:"),
+            std::string::npos);
   EXPECT_NE(errorOf([&] { openJointDriver("lines:-", map); }).find("cannot move the arm"), std::string::npos);
 }
 

@@ -81,7 +81,8 @@ TEST(FrameSource, MjpgVideoFramesTimestampsAndTruncation) {
 
   // A truncated copy: the frames before the cut are delivered, then the end is reported.
   const std::string bytes = readAll(avi);
-  std::ofstream(dir / "cut.avi", std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size() * 8 / 10));
+  std::ofstream(dir / "cut.avi", std::ios::binary)
+      .write(bytes.data(), static_cast<std::streamsize>(bytes.size() * 8 / 10));
   auto cut = openFrameSource((dir / "cut.avi").string());
   int got = 0;
   while (cut->next(f) == FrameRead::kFrame) ++got;

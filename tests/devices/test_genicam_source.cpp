@@ -105,18 +105,22 @@ TEST(GenICamSource, OpensByIpAddressAtThePaperCamerasSizeWithARenderedMapView) {
   int reads = 0;
   for (; reads < 20 && got == FrameRead::kDropped; ++reads) got = src->next(f);
   ASSERT_EQ(got, FrameRead::kFrame) << src->endMessage() << " (after " << reads << " reads)";
-  EXPECT_EQ(src->incompleteFrames() + 1, static_cast<std::size_t>(reads)) << "every read before was a counted incomplete frame";
+  EXPECT_EQ(src->incompleteFrames() + 1, static_cast<std::size_t>(reads))
+      << "every read before was a counted incomplete frame";
   EXPECT_EQ(cv::norm(f.image, view, cv::NORM_INF), 0) << "the render arrived altered";
 }
 
 TEST(GenICamSource, Mono12IsShiftedToEightBits) {
   cv::Mat twelve(240, 320, CV_16UC1);
   for (int y = 0; y < twelve.rows; ++y)
-    for (int x = 0; x < twelve.cols; ++x) twelve.at<std::uint16_t>(y, x) = static_cast<std::uint16_t>((13 * x + 17 * y) % 4096);
-  FakeGigECamera cam([&](const FakeFrameRequest& r) {
-    EXPECT_EQ(r.format, PixelFormat::kMono12);
-    return twelve;
-  }, fakeOptions("armcal-t3"));
+    for (int x = 0; x < twelve.cols; ++x)
+      twelve.at<std::uint16_t>(y, x) = static_cast<std::uint16_t>((13 * x + 17 * y) % 4096);
+  FakeGigECamera cam(
+      [&](const FakeFrameRequest& r) {
+        EXPECT_EQ(r.format, PixelFormat::kMono12);
+        return twelve;
+      },
+      fakeOptions("armcal-t3"));
   auto src = openFrameSource("aravis:armcal-t3?pixel_format=Mono12");
   Frame f;
   ASSERT_EQ(src->next(f), FrameRead::kFrame) << src->endMessage();
@@ -133,8 +137,8 @@ cv::Mat smoothColour(int w, int h) {
   cv::Mat m(h, w, CV_8UC3);
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
-      m.at<cv::Vec3b>(y, x) = cv::Vec3b(static_cast<unsigned char>(40 + x * 150 / w),    // B
-                                        static_cast<unsigned char>(200 - y * 120 / h),   // G
+      m.at<cv::Vec3b>(y, x) = cv::Vec3b(static_cast<unsigned char>(40 + x * 150 / w),              // B
+                                        static_cast<unsigned char>(200 - y * 120 / h),             // G
                                         static_cast<unsigned char>(60 + (x + y) * 90 / (w + h)));  // R
     }
   }
@@ -282,10 +286,11 @@ TEST(FakeGigECamera, OnlyOneOwnsTheLoopbackPortAndTheListShowsIt) {
   FakeGigECamera cam([](const FakeFrameRequest& r) { return numberedPattern(r.width, r.height, r.frame); },
                      fakeOptions("armcal-t10", 2430, 1984));
   EXPECT_HAS(message([] {
-    FakeGigECameraOptions o = fakeOptions("armcal-t11");
-    o.port_wait_s = 0.3;
-    FakeGigECamera second([](const FakeFrameRequest& r) { return cv::Mat(r.height, r.width, CV_8UC1); }, o);
-  }), "3956");
+               FakeGigECameraOptions o = fakeOptions("armcal-t11");
+               o.port_wait_s = 0.3;
+               FakeGigECamera second([](const FakeFrameRequest& r) { return cv::Mat(r.height, r.width, CV_8UC1); }, o);
+             }),
+             "3956");
   CameraListOptions o;
   o.v4l2 = false;
   const std::vector<CameraInfo> all = listCameras(o);

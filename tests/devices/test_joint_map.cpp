@@ -5,8 +5,8 @@
 #include <cmath>
 
 #include "armcal/core/error.hpp"
-#include "armcal/devices/joint_map.hpp"
 #include "armcal/core/units.hpp"
+#include "armcal/devices/joint_map.hpp"
 
 namespace {
 
@@ -25,9 +25,11 @@ std::string errorOf(const std::string& yaml) {
 }
 
 TEST(JointMap, Ax12ConversionBothWays) {
-  const JointMap m = parseJointMap(kHead + "joints:\n  - {name: waist, id: 1, model: AX-12A, zero_tick: 512, direction: 1}\n"
-                                           "  - {name: elbow, id: 2, model: AX-12A, zero_tick: 500.5, direction: -1, gear_ratio: 2}\n",
-                                   "map.yaml");
+  const JointMap m =
+      parseJointMap(kHead +
+                        "joints:\n  - {name: waist, id: 1, model: AX-12A, zero_tick: 512, direction: 1}\n"
+                        "  - {name: elbow, id: 2, model: AX-12A, zero_tick: 500.5, direction: -1, gear_ratio: 2}\n",
+                    "map.yaml");
   ASSERT_EQ(m.size(), 2u);
   const ServoBinding& s = *m.joints[0].servo;
   EXPECT_EQ(s.ticks, 1024);
@@ -59,15 +61,18 @@ TEST(JointMap, ReactorExampleLoads) {
 }
 
 TEST(JointMap, XSeriesAndMxDefaults) {
-  const JointMap m = parseJointMap(kHead + "protocol: 2\njoints:\n  - {id: 1, model: XL430-W250, zero_tick: 2048, direction: 1}\n"
-                                           "  - {id: 2, model: MX-28, zero_tick: 2048, direction: 1}\n",
-                                   "map.yaml");
+  const JointMap m =
+      parseJointMap(kHead +
+                        "protocol: 2\njoints:\n  - {id: 1, model: XL430-W250, zero_tick: 2048, direction: 1}\n"
+                        "  - {id: 2, model: MX-28, zero_tick: 2048, direction: 1}\n",
+                    "map.yaml");
   EXPECT_EQ(m.joints[0].servo->table, DynamixelTable::kX);
   EXPECT_EQ(m.joints[0].servo->ticks, 4096);
   EXPECT_EQ(m.joints[0].servo->model_number, 1060);
   EXPECT_EQ(m.joints[1].servo->table, DynamixelTable::kX);  // MX(2.0) firmware
   EXPECT_EQ(m.joints[0].name, "q1");
-  const JointMap m1 = parseJointMap(kHead + "joints:\n  - {id: 1, model: MX-28, zero_tick: 2048, direction: 1}\n", "map.yaml");
+  const JointMap m1 =
+      parseJointMap(kHead + "joints:\n  - {id: 1, model: MX-28, zero_tick: 2048, direction: 1}\n", "map.yaml");
   EXPECT_EQ(m1.joints[0].servo->table, DynamixelTable::kClassic);
   EXPECT_EQ(m1.joints[0].servo->ticks, 4096);
   EXPECT_NEAR(m1.toRadians(0, 3072), 90 * kRadPerDeg, 1e-15);
@@ -88,7 +93,8 @@ TEST(JointMap, FormatRoundTrip) {
 }
 
 TEST(JointMap, LineFeedMapsNeedNoServo) {
-  const JointMap m = parseJointMap(kHead + "joints:\n  - {name: a, limits_deg: [-90, 90]}\n  - {name: b}\n", "map.yaml");
+  const JointMap m =
+      parseJointMap(kHead + "joints:\n  - {name: a, limits_deg: [-90, 90]}\n  - {name: b}\n", "map.yaml");
   EXPECT_FALSE(m.allServos());
   EXPECT_FALSE(m.joints[0].servo);
   EXPECT_DOUBLE_EQ(m.joints[0].q_max, 90 * kRadPerDeg);
@@ -107,22 +113,29 @@ TEST(JointMap, StrictValidation) {
   const std::string j = "joints:\n  - {name: waist, id: 1, model: AX-12A, zero_tick: 512, direction: 1";
   EXPECT_NE(errorOf(kHead + j + ", speed: 3}\n").find("map.yaml: joints[0]: unknown field 'speed'"), std::string::npos);
   EXPECT_NE(errorOf(kHead + "colour: red\n" + j + "}\n").find("map.yaml: unknown field 'colour'"), std::string::npos);
-  EXPECT_NE(errorOf(kHead + "joints:\n  - {name: w, model: AX-12A, zero_tick: 512, direction: 1}\n").find("missing field 'id'"),
+  EXPECT_NE(errorOf(kHead + "joints:\n  - {name: w, model: AX-12A, zero_tick: 512, direction: 1}\n")
+                .find("missing field 'id'"),
             std::string::npos);
-  EXPECT_NE(errorOf(kHead + "joints:\n  - {id: 1, zero_tick: 512, direction: 1}\n").find("missing field 'model'"), std::string::npos);
+  EXPECT_NE(errorOf(kHead + "joints:\n  - {id: 1, zero_tick: 512, direction: 1}\n").find("missing field 'model'"),
+            std::string::npos);
   EXPECT_NE(errorOf(kHead + "joints:\n  - {id: 1, model: AX-12A, zero_tick: 512, direction: 2}\n")
                 .find("joints[0] (q1): field 'direction': expected 1 or -1, got 2"),
             std::string::npos);
-  EXPECT_NE(errorOf(kHead + "joints:\n  - {id: 1, model: AX-12A, zero_tick: 1024, direction: 1}\n").find("'zero_tick': expected 0..1023"),
+  EXPECT_NE(errorOf(kHead + "joints:\n  - {id: 1, model: AX-12A, zero_tick: 1024, direction: 1}\n")
+                .find("'zero_tick': expected 0..1023"),
             std::string::npos);
-  EXPECT_NE(errorOf(kHead + "joints:\n  - {id: 300, model: AX-12A, zero_tick: 1, direction: 1}\n").find("'id': expected 0..252"),
+  EXPECT_NE(errorOf(kHead + "joints:\n  - {id: 300, model: AX-12A, zero_tick: 1, direction: 1}\n")
+                .find("'id': expected 0..252"),
             std::string::npos);
-  EXPECT_NE(errorOf(kHead + "joints:\n  - {id: 1, model: AX-12A, zero_tick: 1, direction: 1, gear_ratio: 0}\n").find("gear_ratio"),
+  EXPECT_NE(errorOf(kHead + "joints:\n  - {id: 1, model: AX-12A, zero_tick: 1, direction: 1, gear_ratio: 0}\n")
+                .find("gear_ratio"),
             std::string::npos);
   EXPECT_NE(errorOf(kHead + "protocol: 2\n" + j + "}\n").find("AX-12A speaks protocol 1.0 only"), std::string::npos);
-  EXPECT_NE(errorOf(kHead + "joints:\n  - {id: 1, model: SG90, zero_tick: 1, direction: 1}\n").find("unknown servo model 'SG90'"),
+  EXPECT_NE(errorOf(kHead + "joints:\n  - {id: 1, model: SG90, zero_tick: 1, direction: 1}\n")
+                .find("unknown servo model 'SG90'"),
             std::string::npos);
-  EXPECT_NE(errorOf(kHead + j + "}\n  - {id: 1, model: AX-12A, zero_tick: 512, direction: 1}\n").find("servo id 1 is used twice"),
+  EXPECT_NE(errorOf(kHead + j + "}\n  - {id: 1, model: AX-12A, zero_tick: 512, direction: 1}\n")
+                .find("servo id 1 is used twice"),
             std::string::npos);
   EXPECT_NE(errorOf(kHead + j + ", mirror_id: 1}\n").find("'mirror_id'"), std::string::npos);
   EXPECT_NE(errorOf(kHead + j + ", limits_deg: [10, -10]}\n").find("lower < upper"), std::string::npos);

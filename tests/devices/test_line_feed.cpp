@@ -12,10 +12,10 @@
 #include <thread>
 
 #include "armcal/core/error.hpp"
+#include "armcal/core/units.hpp"
 #include "armcal/devices/joint_map.hpp"
 #include "armcal/devices/joint_source.hpp"
 #include "armcal/devices/line_feed.hpp"
-#include "armcal/core/units.hpp"
 #include "support/test_support.hpp"
 
 namespace {
@@ -40,7 +40,9 @@ std::string errorOf(const std::function<void()>& f) {
 }
 
 TEST(LineFeed, FileInDegreesLineByLine) {
-  const std::string path = writeFeed("deg.txt", "# format: armcal.joint_feed 1\n# units: deg\n# joints: 3\n\n0.0 10 -20 30\n0.05, 11, -21, 31\r\n# note\n0.1\t12\t-22\t32\n");
+  const std::string path = writeFeed("deg.txt",
+                                     "# format: armcal.joint_feed 1\n# units: deg\n# joints: 3\n\n0.0 10 -20 30\n0.05, "
+                                     "11, -21, 31\r\n# note\n0.1\t12\t-22\t32\n");
   auto src = openJointSource("lines:" + path, plainJointMap(3));
   EXPECT_NE(src->description().find("every line"), std::string::npos);
   const JointReading a = src->read();
@@ -60,11 +62,13 @@ TEST(LineFeed, UnitsFromTheOptionAndConflicts) {
   EXPECT_NE(errorOf([&] { openJointSource("lines:" + rad, plainJointMap(2))->read(); }).find("units are not declared"),
             std::string::npos);
   const std::string hdr = writeFeed("hdr.txt", "# units: rad\n0 1 2\n");
-  EXPECT_NE(errorOf([&] { openJointSource("lines:" + hdr + "?units=deg", plainJointMap(2))->read(); })
-                .find("line 1: the header declares units rad"),
+  EXPECT_NE(errorOf([&] {
+              openJointSource("lines:" + hdr + "?units=deg", plainJointMap(2))->read();
+            }).find("line 1: the header declares units rad"),
             std::string::npos);
-  EXPECT_NE(errorOf([&] { openJointSource("lines:" + hdr + "?units=grad", plainJointMap(2)); }).find("expected deg or rad"),
-            std::string::npos);
+  EXPECT_NE(
+      errorOf([&] { openJointSource("lines:" + hdr + "?units=grad", plainJointMap(2)); }).find("expected deg or rad"),
+      std::string::npos);
 }
 
 TEST(LineFeed, MalformedLinesNameTheLine) {
@@ -76,12 +80,14 @@ TEST(LineFeed, MalformedLinesNameTheLine) {
       for (;;) s->read();
     });
   };
-  EXPECT_NE(err("0 1 2\n0.1 1\n").find("bad.txt: line 2: expected 3 numbers (t and 2 joints), got 2"), std::string::npos);
+  EXPECT_NE(err("0 1 2\n0.1 1\n").find("bad.txt: line 2: expected 3 numbers (t and 2 joints), got 2"),
+            std::string::npos);
   EXPECT_NE(err("0 1 2\n\n0.1 1 x2\n").find("line 3: value 3 'x2' is not a finite number"), std::string::npos);
   EXPECT_NE(err("0 1 nan\n").find("line 1: value 3 'nan'"), std::string::npos);
   EXPECT_NE(err("1 1 2\n0.5 1 2\n").find("line 2: time 0.500000 s goes backwards"), std::string::npos);
   EXPECT_NE(err("0 1 2\n0.1 1 2").find("line 2: the last line has no newline"), std::string::npos);
-  EXPECT_NE(err("# joints: 4\n0 1 2\n").find("line 1: the header declares 4 joints, the joint map has 2"), std::string::npos);
+  EXPECT_NE(err("# joints: 4\n0 1 2\n").find("line 1: the header declares 4 joints, the joint map has 2"),
+            std::string::npos);
   EXPECT_NE(err("0 1 2\n").find("ended after line 1"), std::string::npos);
   EXPECT_NE(err("# format: armcal.joint_feed 2\n").find("line 1: header 'format': expected 'armcal.joint_feed 1'"),
             std::string::npos);
@@ -93,7 +99,9 @@ TEST(LineFeed, LimitsAreFaults) {
   const std::string p = writeFeed("lim.txt", "0 5\n1 20\n");
   auto src = openJointSource("lines:" + p + "?units=deg", m);
   EXPECT_TRUE(src->read().faults.empty());
-  EXPECT_NE(errorOf([&] { src->read(); }).find("line 2: joint 1 'q1' at 20.00° is outside the joint limits [-10.00°, 10.00°]"),
+  EXPECT_NE(errorOf([&] {
+              src->read();
+            }).find("line 2: joint 1 'q1' at 20.00° is outside the joint limits [-10.00°, 10.00°]"),
             std::string::npos);
   JointSourceOptions report;
   report.faults = FaultPolicy::kReport;
@@ -134,7 +142,7 @@ TEST(LineFeed, PipeOnStandardInputGivesTheNewestLine) {
   auto src = openJointSource("lines:-?units=rad&timeout_ms=2000", plainJointMap(2));
   EXPECT_NE(src->description().find("standard input"), std::string::npos);
   pipe.write("0 0.1 0.2\n1 1.1 1.2\n2 2.1 2.2\n3 3.1");  // the last line is not complete yet
-  const JointReading r = src->read();                     // newest complete line: t = 2
+  const JointReading r = src->read();                    // newest complete line: t = 2
   EXPECT_DOUBLE_EQ(r.timestamp_s, 2.0);
   EXPECT_DOUBLE_EQ(r.q[1], 2.2);
   std::thread later([&] {
@@ -226,13 +234,15 @@ TEST(LineFeed, TcpErrors) {
     LocalServer server("");
     port = server.port();
   }  // closed: nobody listens there now
-  const std::string e = errorOf([&] { openJointSource("lines:tcp://127.0.0.1:" + std::to_string(port), plainJointMap(1)); });
+  const std::string e =
+      errorOf([&] { openJointSource("lines:tcp://127.0.0.1:" + std::to_string(port), plainJointMap(1)); });
   EXPECT_NE(e.find("cannot connect to 127.0.0.1:" + std::to_string(port)), std::string::npos) << e;
   EXPECT_NE(e.find("must listen on that port"), std::string::npos) << e;
   EXPECT_NE(errorOf([&] { openJointSource("lines:tcp://robot.local:5005", plainJointMap(1)); }).find("numeric IPv4"),
             std::string::npos);
-  EXPECT_NE(errorOf([&] { openJointSource("lines:tcp://127.0.0.1:99999", plainJointMap(1)); }).find("expected 1..65535"),
-            std::string::npos);
+  EXPECT_NE(
+      errorOf([&] { openJointSource("lines:tcp://127.0.0.1:99999", plainJointMap(1)); }).find("expected 1..65535"),
+      std::string::npos);
   EXPECT_NE(errorOf([&] { openJointSource("lines:/nonexistent/feed.txt", plainJointMap(1)); }).find("cannot open"),
             std::string::npos);
   EXPECT_NE(errorOf([&] { openJointSource("lines:x.txt?mode=fast", plainJointMap(1)); }).find("option 'mode'"),

@@ -35,7 +35,8 @@ TEST(PixelFormats, NamesAndCodesRoundTrip) {
     parsePixelFormat("Mono12Packed", "camera 'x'");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("camera 'x': pixel format 'Mono12Packed' is not supported"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("camera 'x': pixel format 'Mono12Packed' is not supported"),
+              std::string::npos);
   }
 }
 

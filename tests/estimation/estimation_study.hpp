@@ -5,8 +5,8 @@
 
 #include <vector>
 
-#include "armcal/calibration/simulation.hpp"
 #include "armcal/calibration/camera_on_arm.hpp"
+#include "armcal/calibration/simulation.hpp"
 #include "armcal/kinematics/forward_kinematics.hpp"
 #include "armcal/markers/marker_map_texture.hpp"
 #include "armcal/sim/renderer.hpp"
@@ -34,8 +34,8 @@ struct Study {
 /// `candidates` > poses: the samples are planned by O1 among that many (the simulator's default is
 /// 400); 0: random configurations (the estimation tests' studies). `held_out` extra random samples.
 /// `map`: the map in the world (default paper_a; a 3-D map is rendered as a scene of sheets).
-inline Study makeStudy(int poses, std::uint64_t seed, const CameraModel& camera, int candidates = 0,
-                       int held_out = 0, const MarkerMap& map = markerMapPreset("paper_a")) {
+inline Study makeStudy(int poses, std::uint64_t seed, const CameraModel& camera, int candidates = 0, int held_out = 0,
+                       const MarkerMap& map = markerMapPreset("paper_a")) {
   Study s;
   s.options.nominal = phantomxReactor();
   s.options.camera = camera;

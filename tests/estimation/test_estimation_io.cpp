@@ -4,10 +4,10 @@
 #include <fstream>
 
 #include "armcal/calibration/dataset.hpp"
-#include "armcal/core/error.hpp"
-#include "armcal/report/estimate_report.hpp"
 #include "armcal/calibration/hand_eye_file.hpp"
+#include "armcal/core/error.hpp"
 #include "armcal/estimation/line_log.hpp"
+#include "armcal/report/estimate_report.hpp"
 #include "support/test_support.hpp"
 
 namespace armcal {
@@ -78,9 +78,11 @@ TEST(HandEyeFile, ErrorsNameFileAndField) {
 
 TEST(HandEyeFile, ReadsTheIdentificationsModelCovariance) {
   const fs::path dir = test::scratchDir("he_cov");
-  const std::string poses = "ee_T_cam: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]\n"
-                            "base_T_map: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]\n";
-  std::ofstream(dir / "ok.yaml") << "format: armcal.identification\nformat_version: 2\n" << poses
+  const std::string poses =
+      "ee_T_cam: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]\n"
+      "base_T_map: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]\n";
+  std::ofstream(dir / "ok.yaml") << "format: armcal.identification\nformat_version: 2\n"
+                                 << poses
                                  << "model_covariance:\n  parameters: [q2.a, ee_T_cam.rz]\n"
                                     "  matrix: [4.0e-9, 1.0e-10, 1.0e-10, 9.0e-8]\n";
   const HandEye he = loadHandEye(dir / "ok.yaml");
@@ -94,7 +96,8 @@ TEST(HandEyeFile, ReadsTheIdentificationsModelCovariance) {
   EXPECT_TRUE(loadHandEye(dir / "none.yaml").model_covariance.empty());
   // Wrong size and asymmetric matrices are refused, naming the field.
   std::ofstream(dir / "size.yaml") << poses << "model_covariance:\n  parameters: [q2.a, q3.a]\n  matrix: [1, 0, 0]\n";
-  std::ofstream(dir / "asym.yaml") << poses << "model_covariance:\n  parameters: [q2.a, q3.a]\n  matrix: [1, 0.5, 0, 1]\n";
+  std::ofstream(dir / "asym.yaml") << poses
+                                   << "model_covariance:\n  parameters: [q2.a, q3.a]\n  matrix: [1, 0.5, 0, 1]\n";
   for (const char* f : {"size.yaml", "asym.yaml"}) {
     try {
       loadHandEye(dir / f);

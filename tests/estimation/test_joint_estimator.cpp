@@ -8,18 +8,18 @@
 #include "armcal/calibration/hand_eye.hpp"
 #include "armcal/calibration/identification.hpp"
 #include "armcal/calibration/map_observation.hpp"
+#include "armcal/core/units.hpp"
 #include "armcal/estimation/joint_estimator.hpp"
 #include "armcal/kinematics/forward_kinematics.hpp"
 #include "armcal/markers/marker_detector.hpp"
-#include "armcal/core/units.hpp"
 #include "estimation/estimation_study.hpp"
 #include "support/lens_cameras.hpp"
 
 namespace armcal {
 namespace {
 
-using armcal::units::kRadPerDeg;
 using armcal::units::kPi;
+using armcal::units::kRadPerDeg;
 
 // Exact projections of every map corner at the true configuration, plus Gaussian noise.
 std::vector<MarkerDetection> syntheticDetections(const CameraOnArm& s, const Eigen::VectorXd& q, double sigma_px,
@@ -100,8 +100,8 @@ TEST(JointEstimator, FindsEveryBranchAndChoosesTheOneNearestTheReference) {
     const JointEstimate first = estimateJoints(det, s, sample.q_true);
     ASSERT_EQ(first.status, EstimateStatus::kOk) << first.message;
     for (int j = 0; j < 5; ++j)
-      EXPECT_LT(std::abs(first.q[j] - sample.q_true[j]), 5 * first.sigma[j]) << "joint " << j + 1 << ", "
-                                                                             << det.size() << " markers";
+      EXPECT_LT(std::abs(first.q[j] - sample.q_true[j]), 5 * first.sigma[j])
+          << "joint " << j + 1 << ", " << det.size() << " markers";
     if (first.solutions.size() < 2) continue;
     ++multi;
     for (std::size_t k = 0; k < first.solutions.size(); ++k) {
@@ -129,10 +129,12 @@ TEST(JointEstimator, WithoutReferenceTheTrueConfigurationIsAmongTheSolutions) {
     const JointEstimate e = estimateJoints(det, s.truth_setup);
     ASSERT_EQ(e.status, EstimateStatus::kOk) << "sample " << k << ": " << e.message;
     double nearest = 1e9;
-    for (const JointSolution& sol : e.solutions) nearest = std::min(nearest, wrappedJointDistance(s.plan.truth, sol.q, q));
-    EXPECT_LT(nearest, std::max(0.5 * kRadPerDeg, 5 * e.sigma.norm())) << "sample " << k << " (other branches are tens of degrees away), " << det.size()
-                                   << " markers, sigma " << e.sigma.transpose() / kRadPerDeg << " deg, " << e.solutions.size()
-                                   << " solutions, chosen rms " << e.solutions[e.chosen].rms_px;
+    for (const JointSolution& sol : e.solutions)
+      nearest = std::min(nearest, wrappedJointDistance(s.plan.truth, sol.q, q));
+    EXPECT_LT(nearest, std::max(0.5 * kRadPerDeg, 5 * e.sigma.norm()))
+        << "sample " << k << " (other branches are tens of degrees away), " << det.size() << " markers, sigma "
+        << e.sigma.transpose() / kRadPerDeg << " deg, " << e.solutions.size() << " solutions, chosen rms "
+        << e.solutions[e.chosen].rms_px;
   }
 }
 
@@ -160,7 +162,8 @@ TEST(JointEstimator, ReportsAMissingMapAndAnUnreachablePose) {
     d.id = fake.map.markers[i].id;
     d.map_index = static_cast<int>(i);
     const auto corners = fake.map.cornersInMap(i);
-    for (int c = 0; c < 4; ++c) d.corners_px[c] = fake.camera.project(cam_T_map * corners[c]) + Eigen::Vector2d(noise(rng), noise(rng));
+    for (int c = 0; c < 4; ++c)
+      d.corners_px[c] = fake.camera.project(cam_T_map * corners[c]) + Eigen::Vector2d(noise(rng), noise(rng));
     d.pose = estimateSingleMarkerPose(d.corners_px, fake.map.markers[i].size, fake.camera);
     det.push_back(d);
   }
@@ -264,8 +267,8 @@ TEST(JointEstimator, AccuracyTargetOnRenderedStudy) {
     for (int j = 0; j < 5; ++j) {
       const double err = e.q[j] - sample.q_true[j];
       if (!tally.add(err, sample.q_read[j] - sample.q_true[j], e.sigma[j])) {
-        std::printf("outside 3 sigma: sample %zu joint %d: error %.4f deg, sigma %.4f deg\n", k, j + 1, err / kRadPerDeg,
-                    e.sigma[j] / kRadPerDeg);
+        std::printf("outside 3 sigma: sample %zu joint %d: error %.4f deg, sigma %.4f deg\n", k, j + 1,
+                    err / kRadPerDeg, e.sigma[j] / kRadPerDeg);
       }
     }
   }
@@ -381,21 +384,28 @@ TEST(JointEstimator, AccuracyTargetWithTheCalibratedModel) {
       msig[j] += e.covariance(j, j);
       msig_model[j] += e.model_covariance(j, j);
       if (std::abs(err) > 3 * e.sigma[j]) {
-        std::printf("outside 3 sigma: sample %zu joint %d: error %.4f deg, sigma %.4f deg\n", k, j + 1, err / kRadPerDeg,
-                    e.sigma[j] / kRadPerDeg);
+        std::printf("outside 3 sigma: sample %zu joint %d: error %.4f deg, sigma %.4f deg\n", k, j + 1,
+                    err / kRadPerDeg, e.sigma[j] / kRadPerDeg);
       }
     }
   }
   const double rms_est = tally.rmsDeg(), rms_read = tally.readingRmsDeg();
   const int n = tally.n, inside = tally.inside, inside_without = tally_without.inside;
-  std::printf("calibrated model: estimate RMS %.4f deg, reading RMS %.4f deg, within 3 sigma %d/%d "
-              "(%d/%d with the pixel noise alone)\n", rms_est, rms_read, inside, n, inside_without, n);
+  std::printf(
+      "calibrated model: estimate RMS %.4f deg, reading RMS %.4f deg, within 3 sigma %d/%d "
+      "(%d/%d with the pixel noise alone)\n",
+      rms_est, rms_read, inside, n, inside_without, n);
   RecordProperty("rms_estimate_calibrated_deg", std::to_string(rms_est));
   RecordProperty("within_3sigma_calibrated", std::to_string(inside) + "/" + std::to_string(n));
-  auto show = [&](const Eigen::VectorXd& v) { std::string t; for (int j = 0; j < 5; ++j) t += std::to_string(std::sqrt(v[j] / (n / 5)) / kRadPerDeg) + " "; return t; };
-  std::printf("per joint RMS [deg], calibrated model: %s\n  true model on the same images: %s\n"
-              "  reported sigma (RMS): %s\n  of it the model's share: %s\n",
-              show(per).c_str(), show(per_true).c_str(), show(msig).c_str(), show(msig_model).c_str());
+  auto show = [&](const Eigen::VectorXd& v) {
+    std::string t;
+    for (int j = 0; j < 5; ++j) t += std::to_string(std::sqrt(v[j] / (n / 5)) / kRadPerDeg) + " ";
+    return t;
+  };
+  std::printf(
+      "per joint RMS [deg], calibrated model: %s\n  true model on the same images: %s\n"
+      "  reported sigma (RMS): %s\n  of it the model's share: %s\n",
+      show(per).c_str(), show(per_true).c_str(), show(msig).c_str(), show(msig_model).c_str());
   EXPECT_LT(rms_est, 0.05);
   EXPECT_LT(rms_est * 1.5, 0.085) << "at least 1.5x finer than the servo's own reading error";
   EXPECT_GE(inside, static_cast<int>(std::ceil(0.99 * n))) << "sigma with the model's share are honest";

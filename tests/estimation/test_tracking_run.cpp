@@ -55,7 +55,8 @@ test::Study* TrackingRun::study_ = nullptr;
 TEST_F(TrackingRun, DisconnectMidStreamKeepsWhatWasMeasured) {
   const CameraOnArm& s = study_->truth_setup;
   const Eigen::VectorXd q = study_->plan.samples[0].q_true;
-  std::vector<cv::Mat> frames{test::renderAt(*study_, q, 1), cv::Mat(s.camera.height, s.camera.width, CV_8UC1, cv::Scalar(90)),
+  std::vector<cv::Mat> frames{test::renderAt(*study_, q, 1),
+                              cv::Mat(s.camera.height, s.camera.width, CV_8UC1, cv::Scalar(90)),
                               test::renderAt(*study_, q, 2)};
   ScriptedCamera cam(frames);
   ArmTracker tracker(s);
@@ -90,8 +91,9 @@ TEST_F(TrackingRun, AStreamOfAnotherSizeIsRefusedNamingBothSizes) {
   ScriptedCamera cam(std::vector<cv::Mat>{cv::Mat(100, 120, CV_8UC1, cv::Scalar(0))});
   ArmTracker tracker(s);
   try {
-    runTracking(cam, tracker, [](const Frame&, const TrackedFrame&) { FAIL() << "processed a wrong-size frame"; }, {}, {},
-                0, "cam.yaml");
+    runTracking(
+        cam, tracker, [](const Frame&, const TrackedFrame&) { FAIL() << "processed a wrong-size frame"; }, {}, {}, 0,
+        "cam.yaml");
     FAIL();
   } catch (const InputError& e) {
     const std::string m = e.what();
@@ -111,12 +113,14 @@ TEST_F(TrackingRun, MovingArmUsesHintsAndStaysOnItsBranch) {
   for (int k = 0; k < n; ++k) {
     Eigen::VectorXd q = q0;
     for (int j = 0; j < 5; ++j) q[j] += 0.5 * M_PI / 180 * std::sin(0.4 * k + j);
-    const TrackedFrame t = tracker.process(test::renderAt(*study_, q, 10 + k), k, k / 23.0, k == 0 ? q0 : Eigen::VectorXd());
+    const TrackedFrame t =
+        tracker.process(test::renderAt(*study_, q, 10 + k), k, k / 23.0, k == 0 ? q0 : Eigen::VectorXd());
     ASSERT_EQ(t.estimate.status, EstimateStatus::kOk) << k << ": " << t.estimate.message;
     if (k > 1) {
       EXPECT_TRUE(t.hinted) << "frame " << k << ": predicted at constant joint velocity";
     }
-    for (int j = 0; j < 5; ++j) EXPECT_LT(std::abs(t.estimate.q[j] - q[j]), 5 * t.estimate.sigma[j] + 1e-6) << k << " " << j;
+    for (int j = 0; j < 5; ++j)
+      EXPECT_LT(std::abs(t.estimate.q[j] - q[j]), 5 * t.estimate.sigma[j] + 1e-6) << k << " " << j;
   }
   EXPECT_EQ(tracker.counters().estimated, static_cast<std::size_t>(n));
   EXPECT_GE(tracker.counters().hinted, static_cast<std::size_t>(n - 2));

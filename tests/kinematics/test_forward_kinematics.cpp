@@ -7,8 +7,8 @@
 #include <random>
 
 #include "armcal/core/error.hpp"
-#include "armcal/kinematics/forward_kinematics.hpp"
 #include "armcal/core/units.hpp"
+#include "armcal/kinematics/forward_kinematics.hpp"
 
 namespace armcal {
 namespace {
@@ -38,9 +38,9 @@ TEST(ForwardKinematics, ReactorMatchesPaperClosedFormsEq16to20) {
     const double px = 3.34 * s1 + 4.71 * s234 * c1 + 14.52 * c1 * c2 + 14.37 * c1 * c23;
     const double py = 4.71 * s1 * s234 + 14.52 * s1 * c2 + 14.37 * s1 * c23 - 3.34 * c1;
     const double pz = 14.52 * s2 + 14.37 * s23 - 4.71 * c234 + 3.82;
-    Eigen::Matrix3d Q;  // eq. 20
+    Eigen::Matrix3d Q;                                                   // eq. 20
     Q << s1 * s5 + c1 * c5 * c234, s1 * c5 - s5 * c1 * c234, s234 * c1,  //
-        s1 * c5 * c234 - s5 * c1, -s1 * s5 * c234 - c1 * c5, s1 * s234,   //
+        s1 * c5 * c234 - s5 * c1, -s1 * s5 * c234 - c1 * c5, s1 * s234,  //
         s234 * c5, -s5 * s234, -c234;
     const Pose T = forwardKinematics(arm, data, q);
     EXPECT_NEAR((T.translation() - Eigen::Vector3d(px, py, pz) * 0.01).norm(), 0.0, 1e-12);
@@ -98,8 +98,7 @@ TEST(ForwardKinematics, HandSolvedPlanar2R) {
 }
 
 // Numeric Jacobian: linear part = dp/dq, angular part from (R(q+h) R(q-h)^T) / 2h.
-Eigen::Matrix<double, 6, Eigen::Dynamic> numericJacobian(const RobotModel& arm, const Eigen::VectorXd& q,
-                                                         bool tool) {
+Eigen::Matrix<double, 6, Eigen::Dynamic> numericJacobian(const RobotModel& arm, const Eigen::VectorXd& q, bool tool) {
   const int n = arm.dof();
   Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, n);
   const double h = 1e-6;

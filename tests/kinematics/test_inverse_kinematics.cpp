@@ -37,7 +37,8 @@ TEST(InverseKinematics, ReactorClassArmIsSolvedInClosedFormWithEveryBranch) {
       expectReaches(arm, s.q, target, 1e-9, 1e-8);
       found_truth = found_truth || (s.q - q_true).norm() < 1e-7;
     }
-    EXPECT_TRUE(found_truth) << "trial " << trial << ": the configuration the target came from is not among the solutions";
+    EXPECT_TRUE(found_truth) << "trial " << trial
+                             << ": the configuration the target came from is not among the solutions";
   }
 }
 

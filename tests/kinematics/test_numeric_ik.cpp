@@ -6,10 +6,10 @@
 #include <random>
 
 #include "armcal/core/error.hpp"
+#include "armcal/core/units.hpp"
 #include "armcal/kinematics/forward_kinematics.hpp"
 #include "armcal/kinematics/numeric_ik.hpp"
 #include "armcal/kinematics/reactor_ik.hpp"
-#include "armcal/core/units.hpp"
 #include "support/random_joints.hpp"
 
 namespace armcal {
@@ -23,7 +23,8 @@ using test::randomInLimits;
 RobotModel puma() {
   RobotModel m;
   m.name = "puma_like";
-  const double d[6][3] = {{0.3, 0, kPi / 2}, {0, 0.4, 0}, {0, 0.02, kPi / 2}, {0.4, 0, -kPi / 2}, {0, 0, kPi / 2}, {0.1, 0, 0}};
+  const double d[6][3] = {{0.3, 0, kPi / 2},  {0, 0.4, 0},     {0, 0.02, kPi / 2},
+                          {0.4, 0, -kPi / 2}, {0, 0, kPi / 2}, {0.1, 0, 0}};
   for (int i = 0; i < 6; ++i) {
     DhJoint j;
     j.name = "q" + std::to_string(i + 1);
@@ -46,9 +47,10 @@ TEST(NumericIk, AllTargetKindsOnReactorAndPuma) {
       for (int trial = 0; trial < n; ++trial) {
         const Eigen::VectorXd q_true = randomInLimits(arm, rng);
         const Pose T = forwardKinematics(arm, q_true);
-        NumericIkTarget t = kind == IkTargetKind::kPose       ? NumericIkTarget::pose(T)
-                            : kind == IkTargetKind::kPosition ? NumericIkTarget::position(T.translation())
-                                                              : NumericIkTarget::positionDirection(T.translation(), T.linear().col(2));
+        NumericIkTarget t = kind == IkTargetKind::kPose ? NumericIkTarget::pose(T)
+                            : kind == IkTargetKind::kPosition
+                                ? NumericIkTarget::position(T.translation())
+                                : NumericIkTarget::positionDirection(T.translation(), T.linear().col(2));
         NumericIkOptions opt;
         opt.seed = trial + 1;
         const NumericIkResult r = solveNumericIk(arm, t, Eigen::VectorXd(), opt);
@@ -76,7 +78,8 @@ TEST(NumericIk, UnreachableTargetsNeverSucceed) {
   NumericIkOptions opt;
   opt.max_restarts = 10;
   // Too far.
-  NumericIkResult r = solveNumericIk(arm, NumericIkTarget::position(Eigen::Vector3d(0.5, 0.2, 0.1)), Eigen::VectorXd(), opt);
+  NumericIkResult r =
+      solveNumericIk(arm, NumericIkTarget::position(Eigen::Vector3d(0.5, 0.2, 0.1)), Eigen::VectorXd(), opt);
   EXPECT_FALSE(r.converged);
   EXPECT_GT(r.position_error, 0.1);
   EXPECT_NE(r.message.find("not converged"), std::string::npos);

@@ -6,10 +6,10 @@
 #include <random>
 
 #include "armcal/core/error.hpp"
-#include "armcal/kinematics/forward_kinematics.hpp"
-#include "armcal/kinematics/reactor_ik.hpp"
-#include "armcal/kinematics/paper_table5.hpp"
 #include "armcal/core/units.hpp"
+#include "armcal/kinematics/forward_kinematics.hpp"
+#include "armcal/kinematics/paper_table5.hpp"
+#include "armcal/kinematics/reactor_ik.hpp"
 #include "support/random_joints.hpp"
 
 namespace armcal {
@@ -68,7 +68,8 @@ TEST(ReactorIk, RandomReachablePosesGiveAllBranchesAndTheOriginal) {
 TEST(ReactorIk, VerticalApproachHasFourSolutions) {
   const RobotModel arm = phantomxReactor();
   Eigen::VectorXd q(5);
-  q << 30 * kRadPerDeg, 40 * kRadPerDeg, 70 * kRadPerDeg, -20 * kRadPerDeg, 10 * kRadPerDeg;  // θ2+θ3+θ4 = 90° ... pointing down
+  q << 30 * kRadPerDeg, 40 * kRadPerDeg, 70 * kRadPerDeg, -20 * kRadPerDeg,
+      10 * kRadPerDeg;                    // θ2+θ3+θ4 = 90° ... pointing down
   q[3] = 180 * kRadPerDeg - q[1] - q[2];  // ψ = 180°: approach (0, 0, 1)·(−cos ψ) = +z
   q[3] = std::remainder(q[3], 2 * kPi);
   const Pose T = forwardKinematics(arm, q);
@@ -99,7 +100,8 @@ TEST(ReactorIk, Table5OnlyRow3SatisfiesThePapersOwnForwardKinematics) {
   // Rows 1 and 2 do reach the point the table prints for them, (0.0334, 0.0966, 0.1834): a
   // different point (the other θ1 root of the position, with a wrong approach).
   for (int i : {0, 1}) {
-    EXPECT_LT((forwardKinematics(arm, table5Row(i)).translation() - Eigen::Vector3d(0.0334, 0.0966, 0.1834)).norm(), 1e-4);
+    EXPECT_LT((forwardKinematics(arm, table5Row(i)).translation() - Eigen::Vector3d(0.0334, 0.0966, 0.1834)).norm(),
+              1e-4);
   }
 }
 
@@ -129,8 +131,8 @@ TEST(ReactorIk, Table5TargetAllTrueSolutions) {
   ASSERT_EQ(re.solutions.size(), 2u);
   expectAllSolutionsReach(arm, re, exact);
   // As a 5-D target (position + approach), θ5 is free and taken from the reference (0): in limits.
-  const ReactorIkResult r5 = solveReactorIk(
-      arm, IkPoseTarget::fromPositionApproach(kTable5Target, exact.linear().col(2)));
+  const ReactorIkResult r5 =
+      solveReactorIk(arm, IkPoseTarget::fromPositionApproach(kTable5Target, exact.linear().col(2)));
   ASSERT_EQ(r5.solutions.size(), 2u);
   for (const IkSolution& s : r5.solutions) {
     EXPECT_LT(s.position_error, 1e-9);
@@ -145,7 +147,8 @@ TEST(ReactorIk, FiveDTargetsFromRandomConfigurations) {
   for (int trial = 0; trial < 1000; ++trial) {
     const Eigen::VectorXd q = randomInLimits(arm, rng);
     const Pose T = forwardKinematics(arm, q);
-    const ReactorIkResult r = solveReactorIk(arm, IkPoseTarget::fromPositionApproach(T.translation(), T.linear().col(2)), q);
+    const ReactorIkResult r =
+        solveReactorIk(arm, IkPoseTarget::fromPositionApproach(T.translation(), T.linear().col(2)), q);
     ASSERT_GE(r.solutions.size(), 1u);
     bool has_original = false;
     for (const IkSolution& s : r.solutions) {
@@ -180,8 +183,9 @@ TEST(ReactorIk, UnreachableOrientationGivesClosestApproachAndResidual) {
     double best = 10;
     for (double th1 : {phi + asn, phi + kPi - asn}) {
       // Brute force over ψ: the approach of frame 1 plane, with the wrist inside the 2R annulus.
-      const Eigen::Matrix3d R01 = (Eigen::AngleAxisd(th1, Eigen::Vector3d::UnitZ()) *
-                                   Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitX())).toRotationMatrix();
+      const Eigen::Matrix3d R01 =
+          (Eigen::AngleAxisd(th1, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitX()))
+              .toRotationMatrix();
       const Eigen::Vector3d p1 = R01.transpose() * (p - Eigen::Vector3d(0, 0, 0.0382));
       for (int k = 0; k < 20000; ++k) {
         const double psi = -kPi + 2 * kPi * k / 20000;
@@ -201,7 +205,8 @@ TEST(ReactorIk, UnreachablePositionReportsResidual) {
   const RobotModel arm = phantomxReactor();
   Pose T = Pose::Identity();
   T.translation() << 0.6, 0.1, 0.2;  // far outside the ~0.33 m reach
-  const ReactorIkResult r = solveReactorIk(arm, IkPoseTarget::fromPositionApproach(T.translation(), Eigen::Vector3d(1, 0, 0)));
+  const ReactorIkResult r =
+      solveReactorIk(arm, IkPoseTarget::fromPositionApproach(T.translation(), Eigen::Vector3d(1, 0, 0)));
   ASSERT_FALSE(r.solutions.empty());
   EXPECT_GT(r.position_residual, 0.2);
   EXPECT_FALSE(r.reachable(1e-4, 1e-3));
@@ -274,10 +279,12 @@ TEST(ReactorIk, PreferenceNearestAndLowElbow) {
 }
 
 TEST(ReactorIk, RollFromReferenceAxis) {
-  const IkPoseTarget t = IkPoseTarget::fromPositionApproachRoll(Eigen::Vector3d(0.1, 0, 0.1), Eigen::Vector3d(1, 0, 0), 0.0);
+  const IkPoseTarget t =
+      IkPoseTarget::fromPositionApproachRoll(Eigen::Vector3d(0.1, 0, 0.1), Eigen::Vector3d(1, 0, 0), 0.0);
   // x0 = z × approach = (0, 1, 0).
   EXPECT_NEAR((*t.base_v_x - Eigen::Vector3d(0, 1, 0)).norm(), 0, 1e-15);
-  const IkPoseTarget t2 = IkPoseTarget::fromPositionApproachRoll(Eigen::Vector3d(0.1, 0, 0.1), Eigen::Vector3d(1, 0, 0), kPi / 2);
+  const IkPoseTarget t2 =
+      IkPoseTarget::fromPositionApproachRoll(Eigen::Vector3d(0.1, 0, 0.1), Eigen::Vector3d(1, 0, 0), kPi / 2);
   EXPECT_NEAR((*t2.base_v_x - Eigen::Vector3d(1, 0, 0).cross(Eigen::Vector3d(0, 1, 0))).norm(), 0, 1e-15);
 }
 

@@ -6,8 +6,8 @@
 #include <random>
 
 #include "armcal/core/error.hpp"
-#include "armcal/kinematics/forward_kinematics.hpp"
 #include "armcal/core/units.hpp"
+#include "armcal/kinematics/forward_kinematics.hpp"
 #include "support/test_support.hpp"
 
 namespace armcal {
@@ -46,7 +46,8 @@ TEST(RobotModel, ReactorPresetIsTable4InSi) {
 TEST(RobotModel, YamlRoundTripKeepsUnitsAndValues) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-1, 1);
-  for (const RobotFileUnits& units : {RobotFileUnits{"cm", "deg"}, RobotFileUnits{"m", "rad"}, RobotFileUnits{"mm", "deg"}}) {
+  for (const RobotFileUnits& units :
+       {RobotFileUnits{"cm", "deg"}, RobotFileUnits{"m", "rad"}, RobotFileUnits{"mm", "deg"}}) {
     for (int trial = 0; trial < 20; ++trial) {
       RobotModel m = phantomxReactor();
       m.file_units = units;
@@ -123,9 +124,7 @@ TEST(RobotModel, TransformAsTranslationRpyInFileUnits) {
 
 TEST(RobotModel, MalformedFilesNameTheField) {
   const std::string head = "name: r\nunits: {length: cm, angle: deg}\n";
-  auto has = [](const std::string& msg, const std::string& part) {
-    return msg.find(part) != std::string::npos;
-  };
+  auto has = [](const std::string& msg, const std::string& part) { return msg.find(part) != std::string::npos; };
   std::string e = errorOf(head + "joints:\n  - {b: abc, a: 0, alpha: 0}\n");
   EXPECT_TRUE(has(e, "bad.yaml: joints[0]: field 'b': expected a number, got 'abc'")) << e;
   e = errorOf(head + "joints:\n  - {b: 1, alpha: 0}\n");
@@ -146,7 +145,8 @@ TEST(RobotModel, MalformedFilesNameTheField) {
   EXPECT_TRUE(has(e, "field 'b': expected a finite number")) << e;
   e = errorOf(head + "joints:\n  - {b: 1, a: 0, alpha: 0}\nbase_T_0: {matrix: [1, 0, 0]}\n");
   EXPECT_TRUE(has(e, "field 'base_T_0': field 'matrix': expected 16 numbers, got 3")) << e;
-  e = errorOf(head + "joints:\n  - {b: 1, a: 0, alpha: 0}\n"
+  e = errorOf(head +
+              "joints:\n  - {b: 1, a: 0, alpha: 0}\n"
               "ee_T_tool: {matrix: [2,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1]}\n");
   EXPECT_TRUE(has(e, "ee_T_tool")) << e;
   e = errorOf("format: armcal.camera\n" + head + "joints:\n  - {b: 1, a: 0, alpha: 0}\n");

@@ -176,8 +176,8 @@ TEST(UrdfRobot, ReactorAndUr5eWrittenAsUrdfReadBackWithTheSameFk) {
       EXPECT_EQ(back.joints[i].q_max, dh.joints[i].q_max);
     }
     const auto [dp, dr] = fkGap(dh, back, 1000, 11);
-    std::cout << "[          ] " << dh.name << " DH vs its URDF read back, 1000 configurations: max position gap "
-              << dp << " m, rotation gap " << dr << "\n";
+    std::cout << "[          ] " << dh.name << " DH vs its URDF read back, 1000 configurations: max position gap " << dp
+              << " m, rotation gap " << dr << "\n";
     EXPECT_LT(dp, 1e-12) << dh.name;
     EXPECT_LT(dr, 1e-12) << dh.name;
   }
@@ -190,7 +190,7 @@ TEST(UrdfRobot, ReadsTheChainFoldingFixedJoints) {
   EXPECT_EQ(m.joints[2].name, "j3");
   EXPECT_EQ(m.joints[3].type, JointType::kPrismatic);
   EXPECT_NEAR(m.joints[1].axis.norm(), 1.0, 1e-15);  // "0 2 0" normalised
-  EXPECT_GT(m.joints[2].q_max, 1e299);                // continuous: unlimited
+  EXPECT_GT(m.joints[2].q_max, 1e299);               // continuous: unlimited
   EXPECT_DOUBLE_EQ(m.joints[3].q_min, -0.1);
   // Fixed joints fold into the next origin (world_joint into j1, j2_fixed into j3) and after the
   // last joint into n_T_ee (flange_joint · tool_joint); at q = 0 the ee is the product of all.
@@ -377,28 +377,36 @@ TEST(UrdfRobot, BadFilesGiveClearErrorsNamingFileAndElement) {
               HasSubstr("arm.urdf: the chain does not connect base 'l3' and tip 'camera_link'"));
   EXPECT_THAT(urdfError(good, "base_link", "gripper"), HasSubstr("arm.urdf: no link named 'gripper' (--tip; links:"));
   // Floating, planar and mimic joints on the chain.
-  EXPECT_THAT(urdfError(replaced(good, "name=\"j2_fixed\" type=\"fixed\"", "name=\"j2_fixed\" type=\"floating\""), "", "tool0"),
-              HasSubstr("arm.urdf: line 21: joint 'j2_fixed': a floating joint is on the chain world -> tool0"));
-  EXPECT_THAT(urdfError(replaced(good, "name=\"j2_fixed\" type=\"fixed\"", "name=\"j2_fixed\" type=\"planar\""), "", "tool0"),
-              HasSubstr("joint 'j2_fixed': a planar joint is on the chain"));
-  EXPECT_THAT(urdfError(replaced(good, "<axis xyz=\"0 0 -1\"/>", "<axis xyz=\"0 0 -1\"/><mimic joint=\"j1\"/>"), "", "tool0"),
-              HasSubstr("arm.urdf: line 34: joint 'j5': a mimic joint is on the chain"));
+  EXPECT_THAT(
+      urdfError(replaced(good, "name=\"j2_fixed\" type=\"fixed\"", "name=\"j2_fixed\" type=\"floating\""), "", "tool0"),
+      HasSubstr("arm.urdf: line 21: joint 'j2_fixed': a floating joint is on the chain world -> tool0"));
+  EXPECT_THAT(
+      urdfError(replaced(good, "name=\"j2_fixed\" type=\"fixed\"", "name=\"j2_fixed\" type=\"planar\""), "", "tool0"),
+      HasSubstr("joint 'j2_fixed': a planar joint is on the chain"));
+  EXPECT_THAT(
+      urdfError(replaced(good, "<axis xyz=\"0 0 -1\"/>", "<axis xyz=\"0 0 -1\"/><mimic joint=\"j1\"/>"), "", "tool0"),
+      HasSubstr("arm.urdf: line 34: joint 'j5': a mimic joint is on the chain"));
   // ... but a floating joint off the chain is fine.
-  EXPECT_NO_THROW(robotModelFromUrdf(replaced(good, "name=\"camera_joint\" type=\"fixed\"", "name=\"camera_joint\" type=\"floating\""),
-                                     "arm.urdf", "", "tool0"));
+  EXPECT_NO_THROW(robotModelFromUrdf(
+      replaced(good, "name=\"camera_joint\" type=\"fixed\"", "name=\"camera_joint\" type=\"floating\""), "arm.urdf", "",
+      "tool0"));
   // A revolute joint without a limit, or with an incomplete one.
   EXPECT_THAT(urdfError(replaced(good, "<limit lower=\"-2\" upper=\"2\" effort=\"10\" velocity=\"1\"/>", "")),
               HasSubstr("arm.urdf: line 16: joint 'j2': a revolute joint needs <limit lower=... upper="));
   EXPECT_THAT(urdfError(replaced(good, "lower=\"-2\" upper=\"2\"", "upper=\"2\"")),
               HasSubstr("arm.urdf: line 19: joint 'j2': <limit>: attribute 'lower': expected a number"));
   // Malformed values and files.
-  EXPECT_THAT(urdfError(replaced(good, "xyz=\"0 0.13 0\"", "xyz=\"0 0.13\"")),
-              HasSubstr("arm.urdf: line 18: joint 'j2': <origin> attribute 'xyz': expected three numbers, got '0 0.13'"));
-  EXPECT_THAT(urdfError(replaced(good, "<axis xyz=\"0 1 0\"/>", "<axis xyz=\"0 0 0\"/>")), HasSubstr("<axis xyz>: zero vector"));
+  EXPECT_THAT(
+      urdfError(replaced(good, "xyz=\"0 0.13 0\"", "xyz=\"0 0.13\"")),
+      HasSubstr("arm.urdf: line 18: joint 'j2': <origin> attribute 'xyz': expected three numbers, got '0 0.13'"));
+  EXPECT_THAT(urdfError(replaced(good, "<axis xyz=\"0 1 0\"/>", "<axis xyz=\"0 0 0\"/>")),
+              HasSubstr("<axis xyz>: zero vector"));
   EXPECT_THAT(urdfError(replaced(good, "type=\"continuous\"", "type=\"spherical\"")),
-              HasSubstr("joint 'j3': attribute 'type': expected revolute, continuous, prismatic, fixed, floating or planar, got 'spherical'"));
+              HasSubstr("joint 'j3': attribute 'type': expected revolute, continuous, prismatic, fixed, floating or "
+                        "planar, got 'spherical'"));
   EXPECT_THAT(urdfError(replaced(good, "</robot>", "")), HasSubstr("arm.urdf: malformed XML at line"));
-  EXPECT_THAT(urdfError("<robt name=\"x\"/>"), HasSubstr("arm.urdf: expected a URDF whose root element is <robot>, got <robt>"));
+  EXPECT_THAT(urdfError("<robt name=\"x\"/>"),
+              HasSubstr("arm.urdf: expected a URDF whose root element is <robot>, got <robt>"));
   EXPECT_THAT(urdfError(replaced(good, "<child link=\"l3\"/>", "<child link=\"l33\"/>")),
               HasSubstr("joint 'j3': child link 'l33' is not defined"));
   EXPECT_THAT(urdfError(replaced(good, "<parent link=\"l2\"/><child link=\"camera_link\"/>",
@@ -408,9 +416,10 @@ TEST(UrdfRobot, BadFilesGiveClearErrorsNamingFileAndElement) {
   // printed; an <inertial> without <mass> urdfdom only complains about (on the console, captured).
   EXPECT_THAT(urdfError(replaced(good, "<axis xyz=\"0 0 1\"/>", "<axis xyz=\"0 0 1\"/><dynamics damping=\"wet\"/>")),
               HasSubstr("arm.urdf: not a valid URDF"));
-  EXPECT_EQ(urdfError(replaced(good, "<link name=\"l1\"/>", "<link name=\"l1\"><inertial><origin xyz=\"0 0 0\"/></inertial></link>"),
-                        "", "tool0"),
-              "");
+  EXPECT_EQ(urdfError(replaced(good, "<link name=\"l1\"/>",
+                               "<link name=\"l1\"><inertial><origin xyz=\"0 0 0\"/></inertial></link>"),
+                      "", "tool0"),
+            "");
 }
 
 TEST(UrdfRobot, RobotByNameTakesUrdfFilesWithBaseAndTip) {

@@ -79,14 +79,14 @@ inline std::size_t markersInView(const MarkerMap& map, const CameraModel& cam, c
 }
 
 struct Errors {
-  double corner_px = 0;      // mean |detected − truth| over corners
+  double corner_px = 0;  // mean |detected − truth| over corners
   int corners = 0;
-  double edge_bias_px = 0;   // mean signed edge displacement along the outward normal
-  double edge_spread_px = 0; // its standard deviation
+  double edge_bias_px = 0;    // mean signed edge displacement along the outward normal
+  double edge_spread_px = 0;  // its standard deviation
   int edges = 0;
   double neighbour_pct = 0;  // mean |measured − true| / true · 100 over neighbour pairs and views
   int pairs = 0;
-  double position_mm = 0;    // mean |map_p_cam − truth| over views
+  double position_mm = 0;  // mean |map_p_cam − truth| over views
   int views = 0;
   int markers_found = 0;
   int markers_in_view = 0;
@@ -208,18 +208,44 @@ inline std::vector<Model> studyModels() {
     m.push_back({name, r});
   };
   add("plain (armcal's area sampling)", [](RenderOptions&) {});
-  add("grid sampling 4x4", [](RenderOptions& r) { r.sampling = TextureSampling::kGridArea; r.edge_samples = 4; });
+  add("grid sampling 4x4", [](RenderOptions& r) {
+    r.sampling = TextureSampling::kGridArea;
+    r.edge_samples = 4;
+  });
   add("point sampling", [](RenderOptions& r) { r.sampling = TextureSampling::kPoint; });
-  add("raster texture 0.2 mm, point", [](RenderOptions& r) { r.sampling = TextureSampling::kPoint; r.raster_texel_m = 2e-4; });
-  add("defocus disk r 1.5 px", [](RenderOptions& r) { r.psf.kind = PsfKind::kDisk; r.psf.radius_px = 1.5; });
-  add("motion 3 px at 30 deg", [](RenderOptions& r) { r.psf.kind = PsfKind::kMotion; r.psf.length_px = 3; r.psf.angle_rad = M_PI / 6; });
+  add("raster texture 0.2 mm, point", [](RenderOptions& r) {
+    r.sampling = TextureSampling::kPoint;
+    r.raster_texel_m = 2e-4;
+  });
+  add("defocus disk r 1.5 px", [](RenderOptions& r) {
+    r.psf.kind = PsfKind::kDisk;
+    r.psf.radius_px = 1.5;
+  });
+  add("motion 3 px at 30 deg", [](RenderOptions& r) {
+    r.psf.kind = PsfKind::kMotion;
+    r.psf.length_px = 3;
+    r.psf.angle_rad = M_PI / 6;
+  });
   add("vignetting 0.4", [](RenderOptions& r) { r.vignetting.strength = 0.4; });
   add("Bayer RGGB, bilinear", [](RenderOptions& r) { r.bayer.pattern = BayerPattern::kRGGB; });
-  add("Bayer RGGB, VNG", [](RenderOptions& r) { r.bayer.pattern = BayerPattern::kRGGB; r.bayer.demosaic = Demosaic::kVng; });
-  add("shot noise 0.05 DN/e, read 5 e", [](RenderOptions& r) { r.noise_sigma = -1; r.shot_noise.gain = 0.05; r.shot_noise.read_noise_e = 5; });
+  add("Bayer RGGB, VNG", [](RenderOptions& r) {
+    r.bayer.pattern = BayerPattern::kRGGB;
+    r.bayer.demosaic = Demosaic::kVng;
+  });
+  add("shot noise 0.05 DN/e, read 5 e", [](RenderOptions& r) {
+    r.noise_sigma = -1;
+    r.shot_noise.gain = 0.05;
+    r.shot_noise.read_noise_e = 5;
+  });
   add("gamma 2.2", [](RenderOptions& r) { r.response.gamma = 2.2; });
-  add("gain 1.15, saturation 240", [](RenderOptions& r) { r.response.gain = 1.15; r.response.saturation = 240; });
-  add("shift (0.5, 0.25) px", [](RenderOptions& r) { r.shift_u_px = 0.5; r.shift_v_px = 0.25; });
+  add("gain 1.15, saturation 240", [](RenderOptions& r) {
+    r.response.gain = 1.15;
+    r.response.saturation = 240;
+  });
+  add("shift (0.5, 0.25) px", [](RenderOptions& r) {
+    r.shift_u_px = 0.5;
+    r.shift_v_px = 0.25;
+  });
   add("JPEG q 95", [](RenderOptions& r) { r.jpeg.quality = 95; });
   add("JPEG q 90", [](RenderOptions& r) { r.jpeg.quality = 90; });
   add("mixed: defocus 1 + vignetting 0.3 + Bayer + shot + gamma 2.2", [](RenderOptions& r) {

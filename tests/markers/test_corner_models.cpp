@@ -20,7 +20,7 @@ namespace armcal {
 namespace {
 
 struct Case {
-  const char* model;   // study::studyModels() name
+  const char* model;     // study::studyModels() name
   double max_corner_px;  // the asserted bound on armcal's mean corner error; 0 = report only
 };
 
@@ -45,9 +45,8 @@ TEST_P(CornerModels, HoldWhereTheProfileStaysSymmetric) {
   EXPECT_EQ(ours.markers_found, ours.markers_in_view);
   study::finish(&ours);
   study::finish(&opencv);
-  std::cout << "  " << c.model << ": armcal " << ours.corner_px << " px (edge bias " << ours.edge_bias_px
-            << ", spread " << ours.edge_spread_px << "), OpenCV " << opencv.corner_px << " px (bias "
-            << opencv.edge_bias_px << ")\n";
+  std::cout << "  " << c.model << ": armcal " << ours.corner_px << " px (edge bias " << ours.edge_bias_px << ", spread "
+            << ours.edge_spread_px << "), OpenCV " << opencv.corner_px << " px (bias " << opencv.edge_bias_px << ")\n";
   RecordProperty("armcal_corner_px", std::to_string(ours.corner_px));
   RecordProperty("armcal_edge_bias_px", std::to_string(ours.edge_bias_px));
   RecordProperty("opencv_corner_px", std::to_string(opencv.corner_px));
@@ -59,12 +58,12 @@ TEST_P(CornerModels, HoldWhereTheProfileStaysSymmetric) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Study, CornerModels,
-    ::testing::Values(Case{"plain (armcal's area sampling)", 0.02}, Case{"defocus disk r 1.5 px", 0.02},
-                      Case{"motion 3 px at 30 deg", 0.02}, Case{"vignetting 0.4", 0.02},
-                      Case{"shot noise 0.05 DN/e, read 5 e", 0.02}, Case{"shift (0.5, 0.25) px", 0.02},
-                      Case{"JPEG q 90", 0.04}, Case{"gamma 2.2", 0}, Case{"Bayer RGGB, bilinear", 0}));
+INSTANTIATE_TEST_SUITE_P(Study, CornerModels,
+                         ::testing::Values(Case{"plain (armcal's area sampling)", 0.02},
+                                           Case{"defocus disk r 1.5 px", 0.02}, Case{"motion 3 px at 30 deg", 0.02},
+                                           Case{"vignetting 0.4", 0.02}, Case{"shot noise 0.05 DN/e, read 5 e", 0.02},
+                                           Case{"shift (0.5, 0.25) px", 0.02}, Case{"JPEG q 90", 0.04},
+                                           Case{"gamma 2.2", 0}, Case{"Bayer RGGB, bilinear", 0}));
 
 }  // namespace
 }  // namespace armcal

@@ -45,9 +45,9 @@ TEST_P(DetectAccuracy, BeatsOpenCvOnRenderedPaperViews) {
   study::finish(&ours);
   study::finish(&cv_plain);
   std::cout << "  " << GetParam() << " corner error: armcal " << ours.corner_px << " px, OpenCV subpix "
-            << cv_plain.corner_px << " px\n  neighbour distance error: armcal " << ours.neighbour_pct
-            << " %, OpenCV " << cv_plain.neighbour_pct << " %\n  camera position error: armcal "
-            << ours.position_mm << " mm, OpenCV " << cv_plain.position_mm << " mm\n";
+            << cv_plain.corner_px << " px\n  neighbour distance error: armcal " << ours.neighbour_pct << " %, OpenCV "
+            << cv_plain.neighbour_pct << " %\n  camera position error: armcal " << ours.position_mm << " mm, OpenCV "
+            << cv_plain.position_mm << " mm\n";
   EXPECT_LE(ours.corner_px, 0.05);
   EXPECT_LE(ours.neighbour_pct, 0.25 * cv_plain.neighbour_pct);
   EXPECT_LE(ours.position_mm, 0.25 * cv_plain.position_mm);

@@ -3,8 +3,8 @@
 // path on a rendered frame.
 #include <gtest/gtest.h>
 
-#include <opencv2/imgproc.hpp>
 #include <iostream>
+#include <opencv2/imgproc.hpp>
 #include <random>
 
 #include "armcal/core/error.hpp"
@@ -94,8 +94,10 @@ TEST(MapPose, ExactCornersGiveTheTruthAndEq14) {
     // Paper eq. 14: P_c = -R^T t, R_c = R^T.
     const Eigen::Vector3d pc = -truth.rotation().transpose() * truth.translation();
     EXPECT_LT((mp.map_p_cam - pc).norm(), 1e-7);
-    EXPECT_LT((fromRollPitchYaw(mp.map_rpy_cam.x(), mp.map_rpy_cam.y(), mp.map_rpy_cam.z()) -
-               truth.rotation().transpose()).norm(), 1e-7);
+    EXPECT_LT(
+        (fromRollPitchYaw(mp.map_rpy_cam.x(), mp.map_rpy_cam.y(), mp.map_rpy_cam.z()) - truth.rotation().transpose())
+            .norm(),
+        1e-7);
     EXPECT_EQ(mp.used_ids.size(), 6u);
     EXPECT_EQ(mp.residuals.size(), 24u);
     EXPECT_LT(mp.max_px, 1e-4);
@@ -205,9 +207,9 @@ TEST(LensMapPose, FisheyeRenderedMapPoseWithinATenthOfAMillimetreAtOneMetre) {
     ASSERT_EQ(det.markers.size(), map.markers.size()) << q.transpose();
     const MapPose mp = estimateMapPose(det.markers, map, cam);
     const double err_mm = 1e3 * (mp.cam_T_map.translation() - truth.translation()).norm();
-    std::cout << "fisheye map pose at 1 m, centre at (" << q.x() << ", " << q.y() << ") px: error " << err_mm
-              << " mm, " << rotationAngleBetween(mp.cam_T_map.rotation(), truth.rotation()) * 180 / M_PI
-              << " deg, rms " << mp.rms_px << " px\n";
+    std::cout << "fisheye map pose at 1 m, centre at (" << q.x() << ", " << q.y() << ") px: error " << err_mm << " mm, "
+              << rotationAngleBetween(mp.cam_T_map.rotation(), truth.rotation()) * 180 / M_PI << " deg, rms "
+              << mp.rms_px << " px\n";
     EXPECT_LT(err_mm, 0.1) << q.transpose();
   }
 }
@@ -215,11 +217,13 @@ TEST(LensMapPose, FisheyeRenderedMapPoseWithinATenthOfAMillimetreAtOneMetre) {
 TEST(MarkerDetector, HintsGiveTheSameCornersAndFallBackWhenWrong) {
   const CameraModel cam = paperBaslerCamera();
   const MarkerMap map = markerMapPreset("paper_c");
-  const Pose truth = targetPoseAt(cam, Eigen::Vector3d::Zero(), {1200, 1000}, 1.1, fromRollPitchYaw(M_PI + 0.1, 0.05, 0.1));
+  const Pose truth =
+      targetPoseAt(cam, Eigen::Vector3d::Zero(), {1200, 1000}, 1.1, fromRollPitchYaw(M_PI + 0.1, 0.05, 0.1));
   RenderOptions ro;
   ro.blur_sigma_px = 1.0;
   ro.noise_sigma = 2;
-  const cv::Mat img = renderPlanarTarget(cam, MarkerMapTexture(map, MarkerMapTexture::sheetBounds(0.21, 0.297)), truth, ro);
+  const cv::Mat img =
+      renderPlanarTarget(cam, MarkerMapTexture(map, MarkerMapTexture::sheetBounds(0.21, 0.297)), truth, ro);
   const MarkerDetections plain = detectMapMarkers(img, map, cam);
   ASSERT_EQ(plain.markers.size(), 9u);
   EXPECT_FALSE(plain.used_hints);
@@ -246,7 +250,6 @@ TEST(MarkerDetector, HintsGiveTheSameCornersAndFallBackWhenWrong) {
   EXPECT_THROW(detectMapMarkers(cv::Mat(480, 640, CV_8UC1, cv::Scalar(0)), map, cam), InputError);
 }
 
-
 // The fast search (quadrilaterals on the 1/8 level, bits and corners at full resolution) against
 // the thorough one (OpenCV's detector on the 1/4 level), and its fall-backs: an occluded marker
 // that the map predicts in view, markers too small for the coarse level, and markers too small for
@@ -262,7 +265,8 @@ TEST(MarkerDetector, CoarseSearchMatchesTheThoroughSearchAndFallsBack) {
   ro.noise_sigma = 2;
   auto render = [&](double distance, const Pose** truth_out = nullptr) {
     static Pose truth;
-    truth = targetPoseAt(cam, Eigen::Vector3d::Zero(), {1100, 1050}, distance, fromRollPitchYaw(M_PI + 0.15, -0.1, 0.3));
+    truth =
+        targetPoseAt(cam, Eigen::Vector3d::Zero(), {1100, 1050}, distance, fromRollPitchYaw(M_PI + 0.15, -0.1, 0.3));
     if (truth_out) *truth_out = &truth;
     return renderPlanarTarget(cam, texture, truth, ro);
   };
@@ -287,7 +291,8 @@ TEST(MarkerDetector, CoarseSearchMatchesTheThoroughSearchAndFallsBack) {
   ASSERT_EQ(thorough.markers.size(), 9u);
   for (std::size_t i = 0; i < 9; ++i) {
     EXPECT_EQ(fast.markers[i].id, thorough.markers[i].id);
-    for (int k = 0; k < 4; ++k) EXPECT_LT((fast.markers[i].corners_px[k] - thorough.markers[i].corners_px[k]).norm(), 0.02);
+    for (int k = 0; k < 4; ++k)
+      EXPECT_LT((fast.markers[i].corners_px[k] - thorough.markers[i].corners_px[k]).norm(), 0.02);
   }
   EXPECT_LT(cornerError(fast, *truth), 0.1);
 

@@ -25,7 +25,6 @@
 namespace armcal {
 namespace {
 
-
 using CornerMap = std::map<int, MarkerCorners>;
 
 // OpenCV 4.6's GridBoard frame in the 5×7 map of makeGridMap: origin at the board's top-left
@@ -269,7 +268,8 @@ TEST(DetectReal, GridboardCustomDictionary) {
     const auto dev = checkImage(img, map, cam, gold, &ours);
     ASSERT_EQ(ours.size(), 35u);
     const BoardFit our_fit = fitGridBoard(ours, 5);
-    std::cout << "  board fit: default corners " << our_fit.rms_px << " px RMS, gold " << gold_fit.rms_px << " px RMS\n";
+    std::cout << "  board fit: default corners " << our_fit.rms_px << " px RMS, gold " << gold_fit.rms_px
+              << " px RMS\n";
     EXPECT_LT(our_fit.rms_px, 0.6 * gold_fit.rms_px) << "the refined corners should fit the board better than the gold";
     int off_board_gold = 0;
     for (const auto& x : dev) {
@@ -306,7 +306,8 @@ TEST(DetectReal, GridboardCustomDictionary) {
 TEST(DetectReal, ContourCornersSitInsideTheEdges) {
   ARMCAL_REQUIRE_SHARED_DATA(data);
   const auto dir = data / "aruco-gridboard";
-  const MarkerMap map = makeGridMap("gridboard", (dir / "tutorial_dict.yml").string(), 5, 7, 0, 0.04, 0.05, 0.05, false);
+  const MarkerMap map =
+      makeGridMap("gridboard", (dir / "tutorial_dict.yml").string(), 5, 7, 0, 0.04, 0.05, 0.05, false);
   const CameraModel cam = readTutorialCamera(dir / "tutorial_camera_params.yml", 640, 480);
   const Pose cv_pose = fromRvecTvec(cv::Vec3d(-0.7045, 0.0994, 0.2947), cv::Vec3d(-0.0799, -0.2111, 0.7216));
   const Pose cam_T_map = cv_pose * gridboardMapTBoard().inverse();

@@ -89,7 +89,8 @@ TEST(FreeMarkers, BadInput) {
   EXPECT_NE(why.find("id 3"), std::string::npos);
   s.per_id.clear();
   EXPECT_THROW(detectFreeMarkers(cv::Mat(10, 10, CV_8UC1), *dict, s, cam), InputError);
-  EXPECT_TRUE(detectFreeMarkers(cv::Mat(cam.height, cam.width, CV_8UC1, cv::Scalar(128)), *dict, s, cam).markers.empty());
+  EXPECT_TRUE(
+      detectFreeMarkers(cv::Mat(cam.height, cam.width, CV_8UC1, cv::Scalar(128)), *dict, s, cam).markers.empty());
 }
 
 }  // namespace

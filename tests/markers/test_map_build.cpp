@@ -93,7 +93,8 @@ Alignment align(const std::map<int, Pose>& built, const MarkerMap& truth) {
     const Eigen::Vector3d p = scale * R * T.translation() + S.topRightCorner<3, 1>();
     s2 += (p - b.col(c)).squaredNorm();
     const double ang =
-        rotationAngleBetween(R * T.linear(), truth.mapTMarker(static_cast<std::size_t>(truth.indexOf(id))).linear()) * 180 / M_PI;
+        rotationAngleBetween(R * T.linear(), truth.mapTMarker(static_cast<std::size_t>(truth.indexOf(id))).linear()) *
+        180 / M_PI;
     out.max_angle_deg = std::max(out.max_angle_deg, ang);
     a2 += ang * ang;
     ++c;
@@ -121,7 +122,8 @@ std::map<int, Pose> chainedPnp(const std::vector<MapBuildView>& views, int refer
       if (!mi) continue;
       for (const auto& m : v.detections.markers) {
         if (m.id == i || placed.count(m.id)) continue;
-        const double score = 1.0 / (mi->pose.cam_T_marker[0].translation().z() * m.pose.cam_T_marker[0].translation().z());
+        const double score =
+            1.0 / (mi->pose.cam_T_marker[0].translation().z() * m.pose.cam_T_marker[0].translation().z());
         const Pose map_T_j = placed[i] * mi->pose.cam_T_marker[0].inverse() * m.pose.cam_T_marker[0];
         if (!best.count(m.id) || score > best[m.id].first) best[m.id] = {score, map_T_j};
       }
@@ -151,10 +153,11 @@ TEST(MapBuild, BoxAndWallMeetsTheAccuracyTargets) {
   double max_sigma = 0;
   for (const auto& m : r.markers) max_sigma = std::max(max_sigma, m.position_sigma.norm());
   std::cout << "[ map build ] " << r.markers.size() << " markers, " << used << "/" << views.size() << " views, rms "
-            << r.rms_px << " px (sigma " << r.sigma_px << " px); centre error " << a.rms_m * 1e3 << " mm RMS, orientation "
-            << a.rms_angle_deg << " deg RMS (max " << a.max_angle_deg << "); chained PnP: " << chain.rms_m * 1e3
-            << " mm, " << chain.rms_angle_deg << " deg RMS; largest position sigma " << max_sigma * 1e3 << " mm; init "
-            << r.init_seconds << " s, solve " << r.solve_seconds << " s\n";
+            << r.rms_px << " px (sigma " << r.sigma_px << " px); centre error " << a.rms_m * 1e3
+            << " mm RMS, orientation " << a.rms_angle_deg << " deg RMS (max " << a.max_angle_deg
+            << "); chained PnP: " << chain.rms_m * 1e3 << " mm, " << chain.rms_angle_deg
+            << " deg RMS; largest position sigma " << max_sigma * 1e3 << " mm; init " << r.init_seconds << " s, solve "
+            << r.solve_seconds << " s\n";
   EXPECT_EQ(used, 40);
   EXPECT_LT(a.rms_m, 0.1e-3);
   EXPECT_LT(a.rms_angle_deg, 0.05);
@@ -247,7 +250,8 @@ TEST(MapBuild, BadInputIsNamed) {
   const MapBuildResult r1 = buildMarkerMap(once, cam, "DICT_6X6_250", "once", o);
   ASSERT_EQ(r1.single_view_ids, std::vector<int>{18});
   bool warned = false;
-  for (const auto& w : r1.warnings) warned = warned || (w.find("marker 18") != std::string::npos && w.find(where) != std::string::npos);
+  for (const auto& w : r1.warnings)
+    warned = warned || (w.find("marker 18") != std::string::npos && w.find(where) != std::string::npos);
   EXPECT_TRUE(warned);
   // A marker declared with the wrong side (7 cm declared for a printed 6 cm marker): warned.
   std::vector<MapBuildView> wrong = all;
@@ -275,7 +279,8 @@ TEST(MapBuild, BadInputIsNamed) {
   dup[0].detections.rejected.push_back({3, {}, "id 3 seen 2 times in the image; ..."});
   const MapBuildResult rd = buildMarkerMap(dup, cam, "DICT_6X6_250", "dup", o);
   bool dup_named = false;
-  for (const auto& w : rd.warnings) dup_named = dup_named || w.find(dup[0].image + ": id 3 seen 2 times") != std::string::npos;
+  for (const auto& w : rd.warnings)
+    dup_named = dup_named || w.find(dup[0].image + ": id 3 seen 2 times") != std::string::npos;
   EXPECT_TRUE(dup_named);
   // No image with two markers; an unseen reference.
   std::vector<MapBuildView> lonely(1);

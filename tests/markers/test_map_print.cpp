@@ -4,19 +4,19 @@
 // raster against their nominal size.
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <array>
+#include <cmath>
 #include <cstdlib>
-#include <limits>
-#include <map>
 #include <fstream>
 #include <iostream>
 #include <iterator>
+#include <limits>
+#include <map>
 #include <opencv2/aruco.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "armcal/core/error.hpp"
 #include "armcal/camera/camera_model.hpp"
+#include "armcal/core/error.hpp"
 #include "armcal/markers/map_printer.hpp"
 #include "armcal/markers/marker_detector.hpp"
 #include "armcal/markers/marker_map.hpp"
@@ -54,7 +54,9 @@ struct Measured {
 /// edges make this the edge itself, as a vernier's jaw would find it.
 double edgeAlong(const cv::Mat& img, bool along_row, int line, int from, int to) {
   const int step = to > from ? 1 : -1;
-  const auto at = [&](int i) { return static_cast<double>(along_row ? img.at<uchar>(line, i) : img.at<uchar>(i, line)); };
+  const auto at = [&](int i) {
+    return static_cast<double>(along_row ? img.at<uchar>(line, i) : img.at<uchar>(i, line));
+  };
   for (int i = from; i != to; i += step) {
     const double a = at(i), b = at(i + step);
     if (a >= 127.5 && b < 127.5) return i + step * (a - 127.5) / (a - b);
@@ -66,12 +68,18 @@ double edgeAlong(const cv::Mat& img, bool along_row, int line, int from, int to)
 /// located by its detected corners, each averaged over 21 scan lines through the marker.
 std::array<double, 4> markerEdges(const cv::Mat& img, const std::vector<cv::Point2f>& c) {
   double l = 1e9, r = -1e9, t = 1e9, b = -1e9;  // any corner order: the marker may be rotated by k·90°
-  for (const auto& p : c) { l = std::min<double>(l, p.x); r = std::max<double>(r, p.x); t = std::min<double>(t, p.y); b = std::max<double>(b, p.y); }
+  for (const auto& p : c) {
+    l = std::min<double>(l, p.x);
+    r = std::max<double>(r, p.x);
+    t = std::min<double>(t, p.y);
+    b = std::max<double>(b, p.y);
+  }
   std::array<double, 4> e{0, 0, 0, 0};
   constexpr int kLines = 21;
   for (int k = 0; k < kLines; ++k) {
     const double f = 0.1 + 0.8 * k / (kLines - 1);
-    const int row = static_cast<int>(std::lround(t + f * (b - t))), col = static_cast<int>(std::lround(l + f * (r - l)));
+    const int row = static_cast<int>(std::lround(t + f * (b - t))),
+              col = static_cast<int>(std::lround(l + f * (r - l)));
     e[0] += edgeAlong(img, true, row, static_cast<int>(l) - 6, static_cast<int>(l) + 6) / kLines;
     e[1] += edgeAlong(img, true, row, static_cast<int>(r) + 6, static_cast<int>(r) - 6) / kLines;
     e[2] += edgeAlong(img, false, col, static_cast<int>(t) - 6, static_cast<int>(t) + 6) / kLines;
@@ -127,7 +135,8 @@ Measured measure(const MarkerMap& map, const PrintLayout& layout, const cv::Mat&
     for (int c = 0; c < 4; ++c) {
       const Eigen::Vector2d q = d.corners_px[c];
       const Eigen::Vector2d q_next = d.corners_px[(c + 1) % 4];
-      m.ours_side_rel = std::max(m.ours_side_rel, std::abs((q_next - q).norm() / px_per_metre - placed.size) / placed.size);
+      m.ours_side_rel =
+          std::max(m.ours_side_rel, std::abs((q_next - q).norm() / px_per_metre - placed.size) / placed.size);
       if (!check_positions) continue;
       const cv::Point2d t = toPx({layout.map_origin.x() + truth[c].x(), layout.map_origin.y() - truth[c].y()});
       m.ours_position_px = std::max(m.ours_position_px, std::hypot(q.x() - t.x, q.y() - t.y));
@@ -200,20 +209,21 @@ TEST(MapPrint, PdfOfEveryPresetPrintsAtExactSize) {
       const double probe = 0.0022;  // across the ruler from the baseline: only cm ticks reach here
       const cv::Point2d p = toPx(base + (horizontal ? Eigen::Vector2d(0, probe) : Eigen::Vector2d(probe, 0)));
       const double len = (horizontal ? ruler->max.x() - ruler->min.x() : ruler->max.y() - ruler->min.y()) - 0.002;
-      const auto ticks = horizontal ? darkRuns(img, true, static_cast<int>(std::lround(p.y)), static_cast<int>(p.x) - 3,
-                                               static_cast<int>(p.x + len * kPxPerMetre) + 3)
-                                    : darkRuns(img, false, static_cast<int>(std::lround(p.x)), static_cast<int>(p.y) - 3,
-                                               static_cast<int>(p.y + len * kPxPerMetre) + 3);
+      const auto ticks = horizontal
+                             ? darkRuns(img, true, static_cast<int>(std::lround(p.y)), static_cast<int>(p.x) - 3,
+                                        static_cast<int>(p.x + len * kPxPerMetre) + 3)
+                             : darkRuns(img, false, static_cast<int>(std::lround(p.x)), static_cast<int>(p.y) - 3,
+                                        static_cast<int>(p.y + len * kPxPerMetre) + 3);
       ASSERT_GE(ticks.size(), 5u) << name;
       EXPECT_EQ(ticks.size(), static_cast<std::size_t>(std::floor(len * 100 + 1e-6)) + 1) << name;
       const double span_m = (ticks.back() - ticks.front()) / kPxPerMetre;
       const double nominal = 0.01 * static_cast<double>(ticks.size() - 1);
       EXPECT_LT(std::abs(span_m - nominal) / nominal, 0.001) << name << (horizontal ? " horizontal" : " vertical");
-      std::cout << name << (horizontal ? " horizontal" : " vertical") << " ruler: " << nominal * 100 << " cm span, error "
-                << std::abs(span_m - nominal) / nominal * 100 << " %\n";
+      std::cout << name << (horizontal ? " horizontal" : " vertical") << " ruler: " << nominal * 100
+                << " cm span, error " << std::abs(span_m - nominal) / nominal * 100 << " %\n";
       // The ruler's zero is the map's left (top) edge.
-      const double zero = horizontal ? layout.map_origin.x() + map.extent().min().x()
-                                     : layout.map_origin.y() - map.extent().max().y();
+      const double zero =
+          horizontal ? layout.map_origin.x() + map.extent().min().x() : layout.map_origin.y() - map.extent().max().y();
       EXPECT_NEAR(ticks.front(), zero * kPxPerMetre - 0.5, 1.0) << name;
     }
     // Scale bar: its dark extent along its middle is its length.
@@ -221,11 +231,16 @@ TEST(MapPrint, PdfOfEveryPresetPrintsAtExactSize) {
     ASSERT_NE(bar, nullptr) << name;
     const cv::Point2d mid = toPx({bar->min.x(), (bar->min.y() + bar->max.y()) / 2 - 0.0003});
     int first = -1, last = -1;
-    for (int u = static_cast<int>(mid.x) - 5; u <= static_cast<int>(mid.x + (bar->length + 0.0005) * kPxPerMetre); ++u) {
-      if (img.at<uchar>(static_cast<int>(std::lround(mid.y)), u) < 128) { if (first < 0) first = u; last = u; }
+    for (int u = static_cast<int>(mid.x) - 5; u <= static_cast<int>(mid.x + (bar->length + 0.0005) * kPxPerMetre);
+         ++u) {
+      if (img.at<uchar>(static_cast<int>(std::lround(mid.y)), u) < 128) {
+        if (first < 0) first = u;
+        last = u;
+      }
     }
     EXPECT_NEAR((last - first + 1) / kPxPerMetre, bar->length, 1.5 / kPxPerMetre) << name;
-    std::cout << name << " scale bar: " << (last - first + 1) / kPxPerMetre * 1000 << " mm for " << bar->length * 1000 << " mm\n";
+    std::cout << name << " scale bar: " << (last - first + 1) / kPxPerMetre * 1000 << " mm for " << bar->length * 1000
+              << " mm\n";
 
     // Quiet zone: nothing printed from 0.3 mm to 1.7 mm around every marker.
     for (std::size_t i = 0; i < map.markers.size(); ++i) {
@@ -247,7 +262,8 @@ TEST(MapPrint, PdfOfEveryPresetPrintsAtExactSize) {
 
 TEST(MapPrint, CustomDictionaryBoardOnFitPaper) {
   // The OpenCV tutorial GridBoard with its custom dictionary (tests/data/markers), 35 markers.
-  const MarkerMap map = loadMarkerMap(std::filesystem::path(ARMCAL_SOURCE_DIR) / "tests/data/markers/aruco_gridboard_map.yaml");
+  const MarkerMap map =
+      loadMarkerMap(std::filesystem::path(ARMCAL_SOURCE_DIR) / "tests/data/markers/aruco_gridboard_map.yaml");
   const auto dir = test::scratchDir("gridboard");
   PrintOptions opts;
   opts.paper = "fit";
@@ -261,7 +277,8 @@ TEST(MapPrint, CustomDictionaryBoardOnFitPaper) {
   EXPECT_LT(m.worst_side_rel, 0.001);
   EXPECT_LT(m.worst_pitch_rel, 0.001);
   EXPECT_LT(m.worst_position_px, 1.0);
-  std::cout << "  armcal detector: side error " << m.ours_side_rel * 100 << " %, corner position " << m.ours_position_px << " px\n";
+  std::cout << "  armcal detector: side error " << m.ours_side_rel * 100 << " %, corner position " << m.ours_position_px
+            << " px\n";
   EXPECT_LT(m.ours_side_rel, 0.001);
   EXPECT_LT(m.ours_position_px, 0.5);
 }
@@ -269,8 +286,10 @@ TEST(MapPrint, CustomDictionaryBoardOnFitPaper) {
 TEST(MapPrint, RotatedMarkersPrintInTheirCornerOrder) {
   // Rotations of 0, 90, 180, -90 and 30 degrees: each corner must land where map_T_marker puts it.
   const MarkerMap map = parseMarkerMap(
-      "format: armcal.marker_map\nformat_version: 1\nname: rotated\ndictionary: DICT_5X5_100\nunits: cm\nmarker_size: 4\n"
-      "markers:\n  - {id: 7, x: 0, y: 0}\n  - {id: 8, x: 7, y: 0, rotation_deg: 90}\n  - {id: 9, x: 0, y: -7, rotation_deg: 180}\n"
+      "format: armcal.marker_map\nformat_version: 1\nname: rotated\ndictionary: DICT_5X5_100\nunits: cm\nmarker_size: "
+      "4\n"
+      "markers:\n  - {id: 7, x: 0, y: 0}\n  - {id: 8, x: 7, y: 0, rotation_deg: 90}\n  - {id: 9, x: 0, y: -7, "
+      "rotation_deg: 180}\n"
       "  - {id: 10, x: 7, y: -7, rotation_deg: -90}\n  - {id: 11, x: 14, y: -3.5, rotation_deg: 30}\n",
       "rotated.yaml", ".");
   const auto dir = test::scratchDir("rotated");
@@ -324,7 +343,9 @@ TEST(MapPrint, SvgDeclaresThePhysicalPageSize) {
   // 1 user unit = 1 pt = 1/72 inch: A4 is 595.2756 x 841.8898 pt.
   const auto attr = [&](const std::string& name) {
     const std::size_t at = svg.find(name + "=\"");
-    return at == std::string::npos ? std::string() : svg.substr(at + name.size() + 2, svg.find('"', at + name.size() + 2) - at - name.size() - 2);
+    return at == std::string::npos
+               ? std::string()
+               : svg.substr(at + name.size() + 2, svg.find('"', at + name.size() + 2) - at - name.size() - 2);
   };
   ASSERT_EQ(attr("width").substr(attr("width").size() - 2), "pt") << svg.substr(0, 300);
   EXPECT_NEAR(std::stod(attr("width")), 0.210 / 0.0254 * 72, 1e-4);
@@ -338,10 +359,12 @@ TEST(MapPrint, SvgRenderedByChromiumHasExactSize) {
   const MarkerMap map = markerMapPreset("paper_a");
   const auto dir = test::scratchDir("svg_chromium");
   const PrintLayout layout = printMarkerMap(map, dir / "a.svg", PrintOptions{}, Overwrite::kRefuse);
-  const std::string cmd = "timeout 120 chromium --headless --no-sandbox --disable-gpu --hide-scrollbars "
-                          "--force-device-scale-factor=3 --window-size=794,1123 --screenshot='" + (dir / "a.png").string() +
-                          "' 'file://" + (dir / "a.svg").string() + "' > /dev/null 2>&1";
-  if (std::system(cmd.c_str()) != 0 || !std::filesystem::exists(dir / "a.png")) GTEST_SKIP() << "chromium could not render";
+  const std::string cmd =
+      "timeout 120 chromium --headless --no-sandbox --disable-gpu --hide-scrollbars "
+      "--force-device-scale-factor=3 --window-size=794,1123 --screenshot='" +
+      (dir / "a.png").string() + "' 'file://" + (dir / "a.svg").string() + "' > /dev/null 2>&1";
+  if (std::system(cmd.c_str()) != 0 || !std::filesystem::exists(dir / "a.png"))
+    GTEST_SKIP() << "chromium could not render";
   const cv::Mat img = cv::imread((dir / "a.png").string(), cv::IMREAD_GRAYSCALE);
   const double px_per_metre = 3 * 96 / 0.0254;
   const Measured m = measure(map, layout, img, px_per_metre, false);
@@ -391,7 +414,8 @@ TEST(MapPrint, PaperChoiceAndBadInput) {
   huge.dpi = 2400;
   huge.paper = "fit";
   try {  // 1.02 m at 2400 dpi is 96 000 px: refused before anything is drawn
-    printMarkerMap(makeGridMap("big", "DICT_4X4_250", 10, 10, 0, 0.08, 0.1, 0.1, true), dir / "big.png", huge, Overwrite::kRefuse);
+    printMarkerMap(makeGridMap("big", "DICT_4X4_250", 10, 10, 0, 0.08, 0.1, 0.1, true), dir / "big.png", huge,
+                   Overwrite::kRefuse);
     ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("use --dpi"), std::string::npos) << e.what();

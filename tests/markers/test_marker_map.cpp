@@ -46,14 +46,22 @@ TEST(MarkerMapPreset, PaperAHasTheTable2Layout) {
   EXPECT_NEAR(at(17).y, at(14).y, 1e-15);
   // Origin at the grid centre.
   double sx = 0, sy = 0;
-  for (const auto& m : map.markers) { sx += m.x; sy += m.y; EXPECT_EQ(m.size, 0.08); }
+  for (const auto& m : map.markers) {
+    sx += m.x;
+    sy += m.y;
+    EXPECT_EQ(m.size, 0.08);
+  }
   EXPECT_NEAR(sx, 0, 1e-15);
   EXPECT_NEAR(sy, 0, 1e-15);
   EXPECT_EQ(map.indexOf(13), -1);
 }
 
 TEST(MarkerMapPreset, NeighboursAreThePaperTruthValues) {
-  struct Expect { const char* name; double h, v; std::size_t nh, nv; };
+  struct Expect {
+    const char* name;
+    double h, v;
+    std::size_t nh, nv;
+  };
   for (const Expect& e : {Expect{"paper_a", 0.1135, 0.0945, 3, 4}, Expect{"paper_b", 0.1134, 0.0958, 3, 4},
                           Expect{"paper_c", 0.0718, 0.0686, 6, 6}}) {
     const auto ns = markerNeighbours(markerMapPreset(e.name));
@@ -99,10 +107,10 @@ TEST(MarkerMapGeometry, CornersFollowTheConventionUnderRandomPlacements) {
     MarkerPlacement m{k, pos(rng), pos(rng), k < 4 ? k * M_PI / 2 : ang(rng), size(rng)};
     map.markers = {m};
     const auto c = map.cornersInMap(0);
-    const Eigen::Vector3d u(std::cos(m.rotation), std::sin(m.rotation), 0);  // marker x in map
+    const Eigen::Vector3d u(std::cos(m.rotation), std::sin(m.rotation), 0);   // marker x in map
     const Eigen::Vector3d v(-std::sin(m.rotation), std::cos(m.rotation), 0);  // marker y in map
-    EXPECT_NEAR(((c[1] - c[0]) - m.size * u).norm(), 0, 1e-12);  // top edge runs along marker +x
-    EXPECT_NEAR(((c[0] - c[3]) - m.size * v).norm(), 0, 1e-12);  // left edge runs up marker +y
+    EXPECT_NEAR(((c[1] - c[0]) - m.size * u).norm(), 0, 1e-12);               // top edge runs along marker +x
+    EXPECT_NEAR(((c[0] - c[3]) - m.size * v).norm(), 0, 1e-12);               // left edge runs up marker +y
     EXPECT_NEAR(((c[0] + c[2]) / 2 - Eigen::Vector3d(m.x, m.y, 0)).norm(), 0, 1e-12);
     const Pose map_T_marker = map.mapTMarker(0);
     EXPECT_NEAR((map_T_marker * Eigen::Vector3d(m.size / 2, -m.size / 2, 0) - c[2]).norm(), 0, 1e-12);
@@ -149,7 +157,8 @@ TEST(MarkerMapFile, UnitsGridAndDegrees) {
   EXPECT_DOUBLE_EQ(cm.markers[0].size, 0.08);
   EXPECT_DOUBLE_EQ(cm.markers[0].rotation, M_PI / 2);
   const MarkerMap grid = parse(
-      "name: g\nunits: cm\nmarker_size: 8\ngrid: {cols: 2, rows: 3, first_id: 14, pitch: [11.35, 9.45], order: column}\n");
+      "name: g\nunits: cm\nmarker_size: 8\ngrid: {cols: 2, rows: 3, first_id: 14, pitch: [11.35, 9.45], order: "
+      "column}\n");
   const MarkerMap preset = markerMapPreset("paper_a");
   ASSERT_EQ(grid.markers.size(), preset.markers.size());
   for (std::size_t i = 0; i < grid.markers.size(); ++i) {
@@ -160,13 +169,11 @@ TEST(MarkerMapFile, UnitsGridAndDegrees) {
   const MarkerMap rows = parse("marker_size: 0.04\ngrid: {cols: 5, rows: 7, pitch: [0.05, 0.05], order: row}\n");
   EXPECT_EQ(rows.markers[1].id, 1);
   EXPECT_GT(rows.markers[1].x, rows.markers[0].x);  // row-major: id 1 right of id 0
-  EXPECT_EQ(rows.dictionary_name, "DICT_6X6_250");   // the default dictionary
+  EXPECT_EQ(rows.dictionary_name, "DICT_6X6_250");  // the default dictionary
 }
 
 TEST(MarkerMapFile, BadInputNamesTheField) {
-  const auto has = [](const std::string& msg, const std::string& part) {
-    return msg.find(part) != std::string::npos;
-  };
+  const auto has = [](const std::string& msg, const std::string& part) { return msg.find(part) != std::string::npos; };
   std::string e;
   e = errorOf("marker_size: 0.05\nmarkers:\n  - {id: 1, x: 0, y: 0}\n  - {id: 1, x: 0.1, y: 0}\n");
   EXPECT_TRUE(has(e, "test.yaml") && has(e, "markers[1]") && has(e, "duplicate id 1")) << e;
@@ -202,7 +209,8 @@ TEST(MarkerMapFile, BadInputNamesTheField) {
 }
 
 TEST(Dictionary, BitsMatchOpenCvDrawMarker) {
-  for (const char* name : {"DICT_4X4_50", "DICT_6X6_250", "DICT_7X7_1000", "DICT_ARUCO_ORIGINAL", "DICT_APRILTAG_36h11"}) {
+  for (const char* name :
+       {"DICT_4X4_50", "DICT_6X6_250", "DICT_7X7_1000", "DICT_ARUCO_ORIGINAL", "DICT_APRILTAG_36h11"}) {
     const auto dict = loadDictionary(name);
     const int n = dict->markerSize;
     for (int id : {0, 1, 17, dictionarySize(*dict) - 1}) {
@@ -253,7 +261,8 @@ TEST(Dictionary, MalformedCustomFilesAreRejected) {
   check("markersize: 3\nmarker_0: \"101010101\"\n", "missing field 'nmarkers'");
   check("nmarkers: 1\nmarkersize: 1\nmarker_0: \"1\"\n", "field 'markersize'");
   // A custom dictionary referenced relative to the map file's directory.
-  writeFile(dir / "ok.yml", "%YAML:1.0\nnmarkers: 2\nmarkersize: 3\nmarker_0: \"101010101\"\nmarker_1: \"110011001\"\n");
+  writeFile(dir / "ok.yml",
+            "%YAML:1.0\nnmarkers: 2\nmarkersize: 3\nmarker_0: \"101010101\"\nmarker_1: \"110011001\"\n");
   std::filesystem::create_directories(dir / "maps");
   writeFile(dir / "maps" / "m.yaml",
             "format: armcal.marker_map\nformat_version: 1\ndictionary: ../ok.yml\nmarker_size: 0.05\n"

@@ -32,7 +32,8 @@ Pose randomPose(std::mt19937& rng, double reach) {
 
 std::string errorOf(const std::string& body, int version = 2) {
   try {
-    parseMarkerMap("format: armcal.marker_map\nformat_version: " + std::to_string(version) + "\n" + body, "test.yaml", ".");
+    parseMarkerMap("format: armcal.marker_map\nformat_version: " + std::to_string(version) + "\n" + body, "test.yaml",
+                   ".");
   } catch (const InputError& e) {
     return e.what();
   }
@@ -83,7 +84,8 @@ TEST(MarkerMap3d, RoundTripKeepsEveryMarkerPose) {
       const auto& bs = back.markers[static_cast<std::size_t>(j)];
       ASSERT_EQ(ms.sheet < 0, bs.sheet < 0);
       if (ms.sheet >= 0) {
-        EXPECT_EQ(back.sheets[static_cast<std::size_t>(bs.sheet)].name, map.sheets[static_cast<std::size_t>(ms.sheet)].name);
+        EXPECT_EQ(back.sheets[static_cast<std::size_t>(bs.sheet)].name,
+                  map.sheets[static_cast<std::size_t>(ms.sheet)].name);
       }
     }
   }
@@ -100,7 +102,8 @@ TEST(MarkerMap3d, FlatMapsStayVersion1AndOldFilesReadAsBefore) {
   EXPECT_NE(markerMapYaml(box, ".").find("format_version: 2\n"), std::string::npos);
   // A version-1 file reads exactly as it did: no sheets, every marker on the map's plane.
   const MarkerMap v1 = parseMarkerMap(
-      "format: armcal.marker_map\nformat_version: 1\nmarker_size: 0.05\nmarkers:\n  - {id: 1, x: 0.1, y: 0.2, rotation: 0.5}\n",
+      "format: armcal.marker_map\nformat_version: 1\nmarker_size: 0.05\nmarkers:\n  - {id: 1, x: 0.1, y: 0.2, "
+      "rotation: 0.5}\n",
       "v1.yaml", ".");
   EXPECT_TRUE(v1.sheets.empty());
   EXPECT_EQ(v1.markers[0].sheet, -1);
@@ -125,7 +128,7 @@ TEST(MarkerMap3d, SheetsAndPosesInFileUnits) {
   // Roll -90°: the sheet's y runs along map -z... its face (z) looks along map +y.
   EXPECT_LT((m.mapTMarker(static_cast<std::size_t>(i10)).linear().col(2) - Eigen::Vector3d::UnitY()).norm(), 1e-12);
   EXPECT_LT((m.mapTMarker(static_cast<std::size_t>(i11)).translation() - Eigen::Vector3d(0.03, 0.5, 0)).norm(), 1e-12);
-  EXPECT_EQ(m.sheets.size(), 3u);  // two markers placed alone + "top"
+  EXPECT_EQ(m.sheets.size(), 3u);             // two markers placed alone + "top"
   EXPECT_EQ(markerNeighbours(m).size(), 1u);  // 10-11 on "top"; nothing across sheets
 }
 
@@ -142,20 +145,27 @@ TEST(MarkerMap3d, BadInputNamesTheFileAndField) {
   EXPECT_TRUE(has(e, "sheets[0]") && has(e, "missing field 'position'")) << e;
   e = errorOf("marker_size: 0.05\nsheets:\n  - {name: a, position: [0, 0], markers: [{id: 1, x: 0, y: 0}]}\n");
   EXPECT_TRUE(has(e, "field 'position'") && has(e, "expected 3 numbers")) << e;
-  e = errorOf("marker_size: 0.05\nsheets:\n  - {name: a, position: [0, 0, 0], markers: [{id: 1, position: [0, 0, 0]}]}\n");
+  e = errorOf(
+      "marker_size: 0.05\nsheets:\n  - {name: a, position: [0, 0, 0], markers: [{id: 1, position: [0, 0, 0]}]}\n");
   EXPECT_TRUE(has(e, "sheets[0]: markers[0]") && has(e, "a sheet is flat")) << e;
   e = errorOf("marker_size: 0.05\nmarkers:\n  - {id: 1, position: [0, 0, 0], rpy: [0, 0, 0], rpy_deg: [0, 0, 0]}\n");
   EXPECT_TRUE(has(e, "markers[0]") && has(e, "'rpy' (rad) or 'rpy_deg'")) << e;
   e = errorOf("marker_size: 0.05\nmarkers:\n  - {id: 1, position: [0, 0, 0], x: 0}\n");
   EXPECT_TRUE(has(e, "markers[0]") && has(e, "unknown field 'x'")) << e;
-  e = errorOf("marker_size: 0.05\nmarkers:\n  - {id: 1, map_T_marker: [2, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]}\n");
+  e = errorOf(
+      "marker_size: 0.05\nmarkers:\n  - {id: 1, map_T_marker: [2, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]}\n");
   EXPECT_TRUE(has(e, "markers[0]") && has(e, "map_T_marker")) << e;
-  e = errorOf("marker_size: 0.05\nmarkers:\n  - {id: 1, position: [0, 0, 0]}\n  - {id: 2, position: [0.01, 0, 0], rpy: [1, 0, 0]}\n");
+  e = errorOf(
+      "marker_size: 0.05\nmarkers:\n  - {id: 1, position: [0, 0, 0]}\n  - {id: 2, position: [0.01, 0, 0], rpy: [1, 0, "
+      "0]}\n");
   EXPECT_TRUE(has(e, "id 1") && has(e, "id 2") && has(e, "different sheets")) << e;
-  e = errorOf("marker_size: 0.05\nsheets:\n  - {name: a, position: [0, 0, 0], markers: [{id: 1, x: 0, y: 0}]}\n"
-              "  - {name: a, position: [1, 0, 0], markers: [{id: 2, x: 0, y: 0}]}\n");
+  e = errorOf(
+      "marker_size: 0.05\nsheets:\n  - {name: a, position: [0, 0, 0], markers: [{id: 1, x: 0, y: 0}]}\n"
+      "  - {name: a, position: [1, 0, 0], markers: [{id: 2, x: 0, y: 0}]}\n");
   EXPECT_TRUE(has(e, "sheets[1]") && has(e, "duplicate sheet name")) << e;
-  e = errorOf("marker_size: 0.05\nsheets:\n  - {name: a, position: [0, 0, 0], markers: [{id: 1, x: 0, y: 0}, {id: 2, x: 0.01, y: 0}]}\n");
+  e = errorOf(
+      "marker_size: 0.05\nsheets:\n  - {name: a, position: [0, 0, 0], markers: [{id: 1, x: 0, y: 0}, {id: 2, x: 0.01, "
+      "y: 0}]}\n");
   EXPECT_TRUE(has(e, "overlaps") && has(e, "id 2")) << e;
   e = errorOf("marker_size: 0.05\nsheets:\n  - {name: a, position: [0, 0, 1e9], markers: [{id: 1, x: 0, y: 0}]}\n");
   EXPECT_TRUE(has(e, "sheets[0]") && has(e, "1 km")) << e;

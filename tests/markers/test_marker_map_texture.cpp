@@ -9,9 +9,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <random>
 
-#include "armcal/markers/marker_map.hpp"
 #include "armcal/camera/camera_model.hpp"
 #include "armcal/markers/dictionary.hpp"
+#include "armcal/markers/marker_map.hpp"
 #include "armcal/markers/marker_map_texture.hpp"
 #include "armcal/sim/renderer.hpp"
 #include "support/test_support.hpp"
@@ -148,7 +148,8 @@ TEST(MarkerMapTexture, CellEdgesAreExact) {
   for (int r = 0; r < 6; ++r) {
     for (int c = 0; c < 6; ++c) {
       const double x0 = m.x - h + (c + 1) * cell, y0 = m.y + h - (r + 1) * cell;
-      for (const auto& [dx, dy] : {std::pair{eps, -eps}, {cell - eps, -eps}, {eps, -cell + eps}, {cell - eps, -cell + eps}}) {
+      for (const auto& [dx, dy] :
+           {std::pair{eps, -eps}, {cell - eps, -eps}, {eps, -cell + eps}, {cell - eps, -cell + eps}}) {
         EXPECT_EQ(t.reflectance(x0 + dx, y0 + dy), bits.at<uchar>(r, c) ? 1.0 : 0.0) << r << "," << c;
       }
     }

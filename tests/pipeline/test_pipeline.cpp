@@ -201,13 +201,13 @@ void reportHasEveryTableAndPlot() {
   SCOPED_TRACE("ReportHasEveryTableAndPlot");
   const fs::path out = fullRun();
   for (const char* f : {"report.html", "report.md", "report.xlsx", "run.json"}) EXPECT_TRUE(fs::exists(out / f)) << f;
-  for (const char* t : {"table1-marker-poses", "table2-neighbour-distances", "table3-summary", "table5-paper-target",
-                        "table5-printed", "table5-corrected",
-                        "camera-intrinsics", "identified-parameters", "joint-estimates", "fk-vs-vision"}) {
+  for (const char* t :
+       {"table1-marker-poses", "table2-neighbour-distances", "table3-summary", "table5-paper-target", "table5-printed",
+        "table5-corrected", "camera-intrinsics", "identified-parameters", "joint-estimates", "fk-vs-vision"}) {
     EXPECT_TRUE(fs::exists(out / "tables" / (std::string(t) + ".csv"))) << t;
   }
-  for (const char* p : {"reprojection-per-view", "residuals-over-image", "map-distances", "arm-3d", "parameter-estimates",
-                        "joints-estimated-vs-read"}) {
+  for (const char* p : {"reprojection-per-view", "residuals-over-image", "map-distances", "arm-3d",
+                        "parameter-estimates", "joints-estimated-vs-read"}) {
     EXPECT_TRUE(fs::exists(out / "plots" / (std::string(p) + ".svg"))) << p;
   }
   std::ifstream in(out / "report.html");

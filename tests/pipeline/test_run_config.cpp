@@ -38,8 +38,9 @@ std::string errorOf(const fs::path& cfg) {
 
 TEST(RunConfig, ResolvesPathsRelativeToTheConfig) {
   const fs::path d = layout("resolve");
-  touch(d / "run.yaml", kHead + "camera:\n  chessboard: {images: [calib/], cols: 9, rows: 6, square: 0.025}\n"
-                                "map: paper_a\nrobot: phantomx_reactor\ndataset: dataset\n");
+  touch(d / "run.yaml", kHead +
+                            "camera:\n  chessboard: {images: [calib/], cols: 9, rows: 6, square: 0.025}\n"
+                            "map: paper_a\nrobot: phantomx_reactor\ndataset: dataset\n");
   const armcal::RunConfig c = armcal::loadRunConfig(d / "run.yaml");
   EXPECT_EQ(c.name, "run");
   EXPECT_TRUE(c.camera.calibrate());
@@ -55,21 +56,24 @@ TEST(RunConfig, ResolvesPathsRelativeToTheConfig) {
 
 TEST(RunConfig, LensModelAndImageSizeOfTheCamera) {
   const fs::path d = layout("lens");
-  touch(d / "run.yaml", kHead + "camera:\n  chessboard: {images: [calib/], model: fisheye}\n"
-                                "map: paper_a\nrobot: phantomx_reactor\ndataset: dataset\n");
+  touch(d / "run.yaml", kHead +
+                            "camera:\n  chessboard: {images: [calib/], model: fisheye}\n"
+                            "map: paper_a\nrobot: phantomx_reactor\ndataset: dataset\n");
   const armcal::RunConfig c = armcal::loadRunConfig(d / "run.yaml");
   EXPECT_EQ(c.camera.model, armcal::LensModel::kFisheye);
   EXPECT_FALSE(c.camera.image_size);
   EXPECT_EQ(c.resolved["camera"]["chessboard"]["model"], "fisheye");
-  touch(d / "run2.yaml", kHead + "camera: {file: camera.yaml, image_size: [640, 480]}\n"
-                                 "map: paper_a\nrobot: phantomx_reactor\ndataset: dataset\n");
+  touch(d / "run2.yaml", kHead +
+                             "camera: {file: camera.yaml, image_size: [640, 480]}\n"
+                             "map: paper_a\nrobot: phantomx_reactor\ndataset: dataset\n");
   const armcal::RunConfig f = armcal::loadRunConfig(d / "run2.yaml");
   ASSERT_TRUE(f.camera.image_size);
   EXPECT_EQ(*f.camera.image_size, cv::Size(640, 480));
   EXPECT_EQ(f.camera.model, armcal::LensModel::kBrown);
   EXPECT_EQ(f.resolved["camera"]["image_size"], nlohmann::json::array({640, 480}));
   // A config without the new keys resolves as before (the camera stage's hash does not move).
-  touch(d / "run3.yaml", kHead + "camera: {file: camera.yaml}\nmap: paper_a\nrobot: phantomx_reactor\ndataset: dataset\n");
+  touch(d / "run3.yaml",
+        kHead + "camera: {file: camera.yaml}\nmap: paper_a\nrobot: phantomx_reactor\ndataset: dataset\n");
   const nlohmann::json plain = armcal::loadRunConfig(d / "run3.yaml").resolved["camera"];
   EXPECT_EQ(plain.size(), 1u) << plain.dump();
   EXPECT_TRUE(plain.contains("file"));

@@ -82,10 +82,12 @@ inline Report sampleReport() {
   Figure f4("Marker distances vs truth");
   f4.yLabel("distance", "cm");
   f4.bars({"14–15", "14–16", "14–17", "15–18", "16–19"},
-          {{"truth", {9.45, 18.90, 11.35, 11.35, 11.35}, {}}, {"measured", {9.43, 18.94, 11.31, 11.38, 11.36}, {}}}, true, 2);
+          {{"truth", {9.45, 18.90, 11.35, 11.35, 11.35}, {}}, {"measured", {9.43, 18.94, 11.31, 11.38, 11.36}, {}}},
+          true, 2);
   r.figure(f4, "map-distances");
   for (int k = 0; k < 3; ++k) {
-    r.image(sampleOverlay(1224, 1024, k), "overlay-" + std::to_string(k + 1), "view " + std::to_string(k + 1) + ": detected markers");
+    r.image(sampleOverlay(1224, 1024, k), "overlay-" + std::to_string(k + 1),
+            "view " + std::to_string(k + 1) + ": detected markers");
   }
 
   r.section("Arm kinematics");
@@ -93,9 +95,12 @@ inline Report sampleReport() {
   std::vector<Eigen::Vector3d> cam_map, cam_fk, cam_nom;
   for (int p = 0; p < 6; ++p) {
     const double a = 0.3 * p;
-    std::vector<Eigen::Vector3d> arm = {{0, 0, 0}, {0, 0, 0.33}, {0.26 * std::cos(a), 0.26 * std::sin(a), 0.52},
+    std::vector<Eigen::Vector3d> arm = {{0, 0, 0},
+                                        {0, 0, 0.33},
+                                        {0.26 * std::cos(a), 0.26 * std::sin(a), 0.52},
                                         {0.42 * std::cos(a), 0.42 * std::sin(a), 0.46}};
-    scene.polyline(p == 0 ? "arm (calibrated FK)" : "", arm, Style().withColor(Color::hex(0x888888)).withWidth(2.2).withMarker(Marker::kCircle, 5));
+    scene.polyline(p == 0 ? "arm (calibrated FK)" : "", arm,
+                   Style().withColor(Color::hex(0x888888)).withWidth(2.2).withMarker(Marker::kCircle, 5));
     cam_fk.push_back(arm.back());
     cam_map.push_back(arm.back() + Eigen::Vector3d(0.002, -0.001, 0.0015));
     cam_nom.push_back(arm.back() + Eigen::Vector3d(0.012, 0.008, -0.01));
@@ -106,15 +111,19 @@ inline Report sampleReport() {
   scene.groundGrid();
   r.figure(scene.toFigure("Arm poses and camera positions"), "arm-3d");
   Table dh("Identified DH parameters");
-  dh.addColumn("joint").addColumn("a", "mm", 2).addColumn("σ(a)", "mm", 2).addColumn("b", "mm", 2).addColumn("α", "deg", 3);
+  dh.addColumn("joint")
+      .addColumn("a", "mm", 2)
+      .addColumn("σ(a)", "mm", 2)
+      .addColumn("b", "mm", 2)
+      .addColumn("α", "deg", 3);
   dh.addRow({std::string("1"), 0.12, 0.05, 330.4, 90.012});
   dh.addRow({std::string("2"), 259.7, 0.09, 0.31, 0.004});
   dh.addRow({std::string("3"), 160.2, 0.11, -0.2, 89.97});
   r.table(dh, "dh");
   Figure f6("Parameter estimates vs truth");
   f6.xLabel("deviation from nominal", "mm");
-  f6.estimates({"a1", "b1", "a2", "b2", "a3", "b3"}, {0.12, 0.4, -0.3, 0.31, 0.2, -0.2}, {0.05, 0.1, 0.09, 0.08, 0.11, 0.1},
-               {0.1, 0.45, -0.25, 0.3, 0.15, -0.1});
+  f6.estimates({"a1", "b1", "a2", "b2", "a3", "b3"}, {0.12, 0.4, -0.3, 0.31, 0.2, -0.2},
+               {0.05, 0.1, 0.09, 0.08, 0.11, 0.1}, {0.1, 0.45, -0.25, 0.3, 0.15, -0.1});
   r.figure(f6, "estimates");
   Figure f7("Estimated vs read joint angles", 620, 520);
   std::vector<double> read, est, sd;

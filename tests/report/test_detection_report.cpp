@@ -24,8 +24,8 @@ TEST(DetectionReport, StatusesPoseBlockAndConsoleLine) {
   EXPECT_EQ(jn.at("status"), "map_not_found");
   EXPECT_TRUE(jn.at("cam_T_map").is_null());
   EXPECT_FALSE(jn.contains("map_pose_error"));
-  EXPECT_EQ(mapDetectionText("a.png", none, map), "a.png: 0/" + std::to_string(map.markers.size()) +
-                                                        " markers of map " + map.name);
+  EXPECT_EQ(mapDetectionText("a.png", none, map),
+            "a.png: 0/" + std::to_string(map.markers.size()) + " markers of map " + map.name);
 
   MapDetection failed;
   failed.detections.markers.push_back(oneMarker(map.markers[0].id));
@@ -50,9 +50,11 @@ TEST(DetectionReport, StatusesPoseBlockAndConsoleLine) {
   const nlohmann::json jo = mapDetectionJson("c.png", ok);
   EXPECT_EQ(jo.at("status"), "ok");
   const nlohmann::json& p = jo.at("cam_T_map");
-  EXPECT_EQ(p.at("matrix"), nlohmann::json({1.0, 0.0, 0.0, 0.1, 0.0, 1.0, 0.0, -0.2, 0.0, 0.0, 1.0, 1.5, 0.0, 0.0, 0.0, 1.0}));
+  EXPECT_EQ(p.at("matrix"),
+            nlohmann::json({1.0, 0.0, 0.0, 0.1, 0.0, 1.0, 0.0, -0.2, 0.0, 0.0, 1.0, 1.5, 0.0, 0.0, 0.0, 1.0}));
   EXPECT_DOUBLE_EQ(p.at("distance_m").get<double>(), 1.3);
-  EXPECT_NE(mapDetectionText("c.png", ok, map).find("camera at (30.00, 40.00, 120.00) cm in the map frame, distance 130.00 cm"),
+  EXPECT_NE(mapDetectionText("c.png", ok, map)
+                .find("camera at (30.00, 40.00, 120.00) cm in the map frame, distance 130.00 cm"),
             std::string::npos);
 
   DetectionsDocument doc{"cam.yaml", "paper_a", &map, "edges", 2.0, {{"a.png", none}, {"c.png", ok}}, {"a.png"}};

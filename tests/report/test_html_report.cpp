@@ -3,10 +3,10 @@
 
 #include <cstdint>
 
+#include <cctype>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <cctype>
 #include <set>
 
 #include "armcal/core/error.hpp"
@@ -23,12 +23,18 @@ std::string base64Decode(const std::string& s) {
   int bits = -8;
   for (char c : s) {
     std::uint32_t d;
-    if (c >= 'A' && c <= 'Z') d = static_cast<std::uint32_t>(c - 'A');
-    else if (c >= 'a' && c <= 'z') d = static_cast<std::uint32_t>(c - 'a' + 26);
-    else if (c >= '0' && c <= '9') d = static_cast<std::uint32_t>(c - '0' + 52);
-    else if (c == '+') d = 62;
-    else if (c == '/') d = 63;
-    else break;  // '=' padding
+    if (c >= 'A' && c <= 'Z')
+      d = static_cast<std::uint32_t>(c - 'A');
+    else if (c >= 'a' && c <= 'z')
+      d = static_cast<std::uint32_t>(c - 'a' + 26);
+    else if (c >= '0' && c <= '9')
+      d = static_cast<std::uint32_t>(c - '0' + 52);
+    else if (c == '+')
+      d = 62;
+    else if (c == '/')
+      d = 63;
+    else
+      break;  // '=' padding
     val = ((val << 6) | d) & 0xFFFFFFu;
     bits += 6;
     if (bits >= 0) {
@@ -99,7 +105,8 @@ TEST(HtmlReport, PageIsSelfContainedWithUniqueIds) {
   EXPECT_NE(html.find("<h2 id=\"sec-3\"><span class=\"no\">3</span>Arm kinematics</h2>"), std::string::npos);
   EXPECT_NE(html.find("<h3 id=\"sec-1-1\"><span class=\"no\">1.1</span>Residuals</h3>"), std::string::npos);
   EXPECT_NE(html.find("<span class=\"lbl\">Figure 7.</span>"), std::string::npos);
-  EXPECT_NE(html.find("<caption><span class=\"lbl\">Table 2.</span>Identified DH parameters</caption>"), std::string::npos);
+  EXPECT_NE(html.find("<caption><span class=\"lbl\">Table 2.</span>Identified DH parameters</caption>"),
+            std::string::npos);
   // The CSV download link carries exactly the table's CSV.
   const auto csv_links = attrValues(html, "href=\"data:text/csv;charset=utf-8;base64,");
   ASSERT_EQ(csv_links.size(), 3u);
@@ -141,7 +148,8 @@ TEST(HtmlReport, WritesTheFolderAndRefusesToOverwrite) {
   // html, md, xlsx, 3 csv, 7 × (svg + png), 3 jpg.
   EXPECT_EQ(written.size(), 2u + 1u + 3u + 14u + 3u);
   for (const auto& p : written) EXPECT_GT(std::filesystem::file_size(p), 0u) << p;
-  EXPECT_EQ(readFile(dir / "tables" / "intrinsics.csv").substr(0, 49), "parameter,estimate [px],sigma [px],truth [px]\nfx,");
+  EXPECT_EQ(readFile(dir / "tables" / "intrinsics.csv").substr(0, 49),
+            "parameter,estimate [px],sigma [px],truth [px]\nfx,");
   EXPECT_EQ(readFile(dir / "tables" / "dh.csv").substr(0, 5), "joint");
   EXPECT_TRUE(std::filesystem::exists(dir / "tables" / "summary.csv"));  // stem from the title
   const cv::Mat png = cv::imread((dir / "plots" / "reprojection.png").string());

@@ -121,8 +121,8 @@ TEST(NiceTicks, RandomRangesAreNiceAndEnclosing) {
 
 TEST(NiceTicks, DegenerateRanges) {
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
-  for (auto [a, b] : std::vector<std::pair<double, double>>{{5, 5}, {0, 0}, {nan, nan}, {nan, 3}, {-inf, inf},
-                                                           {1e-300, 1e-300}, {-2, -2}}) {
+  for (auto [a, b] : std::vector<std::pair<double, double>>{
+           {5, 5}, {0, 0}, {nan, nan}, {nan, 3}, {-inf, inf}, {1e-300, 1e-300}, {-2, -2}}) {
     SCOPED_TRACE(::testing::Message() << a << ", " << b);
     const NiceTicks t = niceTicks(a, b);
     EXPECT_TRUE(std::isfinite(t.lo) && std::isfinite(t.hi));

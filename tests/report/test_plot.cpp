@@ -54,14 +54,23 @@ bool wellFormedXml(const std::string& s, std::string* why) {
   std::size_t i = 0;
   while ((i = s.find('<', i)) != std::string::npos) {
     const std::size_t j = s.find('>', i);
-    if (j == std::string::npos) { *why = "unterminated tag"; return false; }
+    if (j == std::string::npos) {
+      *why = "unterminated tag";
+      return false;
+    }
     std::string tag = s.substr(i + 1, j - i - 1);
     i = j + 1;
-    if (tag.empty()) { *why = "empty tag"; return false; }
+    if (tag.empty()) {
+      *why = "empty tag";
+      return false;
+    }
     if (tag[0] == '?' || tag[0] == '!') continue;
     if (tag[0] == '/') {
       const std::string name = tag.substr(1, tag.find_first_of(" \t\n") - 1);
-      if (stack.empty() || stack.back() != name) { *why = "mismatched </" + name + ">"; return false; }
+      if (stack.empty() || stack.back() != name) {
+        *why = "mismatched </" + name + ">";
+        return false;
+      }
       stack.pop_back();
       continue;
     }
@@ -69,7 +78,10 @@ bool wellFormedXml(const std::string& s, std::string* why) {
     const std::string name = tag.substr(0, tag.find_first_of(" \t\n/"));
     if (!self) stack.push_back(name);
   }
-  if (!stack.empty()) { *why = "unclosed <" + stack.back() + ">"; return false; }
+  if (!stack.empty()) {
+    *why = "unclosed <" + stack.back() + ">";
+    return false;
+  }
   return true;
 }
 
@@ -210,7 +222,8 @@ TEST(Plot, QuiverOverImageHasYDownAndScaleArrow) {
 TEST(Plot, HeatMapCellsAndColourBar) {
   // 4 rows × 6 cols over a 600 × 400 px image; value = column index; one NaN cell.
   std::vector<double> v;
-  for (int r = 0; r < 4; ++r) for (int c = 0; c < 6; ++c) v.push_back(c);
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 6; ++c) v.push_back(c);
   v[2 * 6 + 3] = kNaN;
   Figure f("RMS residual over the image", 700, 420);
   f.imageAxes(600, 400).heatMap(v, 4, 6, -0.5, 599.5, -0.5, 399.5, "RMS residual", "px");
@@ -283,7 +296,7 @@ TEST(Plot, SvgIsWellFormedWithPrefixedIdsAndTitle) {
     EXPECT_EQ((*it)[1].str().rfind("fig7-", 0), 0u) << (*it)[1];
   }
   EXPECT_GT(ids, 0);  // glyph symbols
-  EXPECT_EQ(countOf(svg, "href=\"#") , countOf(svg, "href=\"#fig7-"));
+  EXPECT_EQ(countOf(svg, "href=\"#"), countOf(svg, "href=\"#fig7-"));
   // 4 markers + error bars + reference line + legend + frame: many paths.
   EXPECT_GT(countOf(svg, "<path"), 10u);
   const auto dir = armcal::test::scratchDir("svg");

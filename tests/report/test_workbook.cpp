@@ -17,7 +17,8 @@ namespace {
 
 std::uint32_t le32(const std::string& b, std::size_t i) {
   return static_cast<std::uint8_t>(b.at(i)) | static_cast<std::uint8_t>(b.at(i + 1)) << 8 |
-         static_cast<std::uint8_t>(b.at(i + 2)) << 16 | static_cast<std::uint32_t>(static_cast<std::uint8_t>(b.at(i + 3))) << 24;
+         static_cast<std::uint8_t>(b.at(i + 2)) << 16 |
+         static_cast<std::uint32_t>(static_cast<std::uint8_t>(b.at(i + 3))) << 24;
 }
 std::uint16_t le16(const std::string& b, std::size_t i) {
   return static_cast<std::uint16_t>(static_cast<std::uint8_t>(b.at(i)) | static_cast<std::uint8_t>(b.at(i + 1)) << 8);
@@ -30,7 +31,10 @@ std::map<std::string, std::string> readZip(const std::filesystem::path& path) {
   // End of central directory: signature 0x06054b50 within the last 64 KiB + 22 bytes.
   std::size_t eocd = std::string::npos;
   for (std::size_t i = b.size() >= 22 ? b.size() - 22 : 0; i + 1 > 0 && i + 4 <= b.size(); --i) {
-    if (le32(b, i) == 0x06054b50) { eocd = i; break; }
+    if (le32(b, i) == 0x06054b50) {
+      eocd = i;
+      break;
+    }
     if (i == 0) break;
   }
   if (eocd == std::string::npos) throw std::runtime_error("no end of central directory");
@@ -85,7 +89,8 @@ std::map<std::string, std::string> cells(const std::string& sheet_xml) {
 std::vector<std::string> sharedStrings(const std::string& xml) {
   std::vector<std::string> out;
   const std::regex si_re("<si><t[^>]*>(.*?)</t></si>");
-  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), si_re); it != std::sregex_iterator(); ++it) out.push_back((*it)[1]);
+  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), si_re); it != std::sregex_iterator(); ++it)
+    out.push_back((*it)[1]);
   return out;
 }
 
@@ -118,7 +123,8 @@ TEST(Workbook, SheetNamesFollowExcelRules) {
   EXPECT_EQ(n2.substr(n2.size() - 4), " (2)");
   EXPECT_EQ(armcal::excelSheetName("intrinsics", {"Intrinsics"}), "intrinsics (2)");  // case-insensitive
   // Cut at a word boundary, not mid-word.
-  EXPECT_EQ(armcal::excelSheetName("Distances between neighbouring marker centres", {}), "Distances between neighbouring");
+  EXPECT_EQ(armcal::excelSheetName("Distances between neighbouring marker centres", {}),
+            "Distances between neighbouring");
   EXPECT_EQ(armcal::excelSheetName("Supercalifragilisticexpialidocious words", {}), "Supercalifragilisticexpialidoci");
   // UTF-8 is cut on code points: 40 × "σ" (2 bytes each) → 31 code points, 62 bytes.
   std::string sigmas;
@@ -155,8 +161,8 @@ TEST(Workbook, WritesValidZipWithCellValues) {
 
   const auto sst = sharedStrings(zip.count("xl/sharedStrings.xml") ? zip.at("xl/sharedStrings.xml") : "");
   const auto c1 = cells(zip.at("xl/worksheets/sheet1.xml"));
-  EXPECT_EQ(cellValue(c1, sst, "A1"), "Camera intrinsics");    // title row
-  EXPECT_EQ(cellValue(c1, sst, "B2"), "estimate [px]");        // header with unit
+  EXPECT_EQ(cellValue(c1, sst, "A1"), "Camera intrinsics");  // title row
+  EXPECT_EQ(cellValue(c1, sst, "B2"), "estimate [px]");      // header with unit
   EXPECT_EQ(cellValue(c1, sst, "A3"), "fx");
   // Numbers are numbers (no t="s"), at full precision.
   ASSERT_TRUE(c1.count("B3"));

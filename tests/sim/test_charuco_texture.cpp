@@ -30,7 +30,8 @@ TEST(CharucoTexture, OpenCVDetectsRenderedBoardAtTruth) {
   double sum = 0, mean_dx = 0, mean_dy = 0;
   int n = 0;
   // OpenCV 4.6's board frame: y down the board, z into it (printed face toward -z).
-  for (const auto& rpy : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.4, 0.2, 0.3), Eigen::Vector3d(-0.3, -0.35, -0.5)}) {
+  for (const auto& rpy :
+       {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.4, 0.2, 0.3), Eigen::Vector3d(-0.3, -0.35, -0.5)}) {
     const Pose pose = targetPoseAt(cam, centre, {660, 470}, 0.55, fromRollPitchYaw(rpy[0], rpy[1], rpy[2]));
     const cv::Mat img = renderPlanarTarget(cam, board, pose, opt);
     const RenderTruth truth = computeRenderTruth(cam, pose, board.corners());

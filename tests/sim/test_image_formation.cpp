@@ -275,7 +275,8 @@ TEST(ColorFilter, DemosaicKeepsEdgesInPlace) {
       cv::Mat mosaic;
       lin.convertTo(mosaic, CV_8U);
       const cv::Mat rows = demosaicToGrey(mosaic, o.bayer).t();
-      EXPECT_NEAR(meanEdgeColumn(rows, lo, hi, 8, 56), e_mono, 0.05) << "horizontal edge " << toString(p) << " " << toString(d);
+      EXPECT_NEAR(meanEdgeColumn(rows, lo, hi, 8, 56), e_mono, 0.05)
+          << "horizontal edge " << toString(p) << " " << toString(d);
     }
   }
 }

@@ -35,8 +35,8 @@ TEST(RenderGolden, DefaultModelsReproduceThePlainRenderer) {
   a.blur_sigma_px = 1.2;
   a.noise_sigma = 2;
   a.noise_seed = 5;
-  const Pose board_pose = targetPoseAt(cam, Eigen::Vector3d(0.05, 0.07, 0), {1100, 900}, 1.1,
-                                       fromRollPitchYaw(0.45, -0.1, 0.2));
+  const Pose board_pose =
+      targetPoseAt(cam, Eigen::Vector3d(0.05, 0.07, 0), {1100, 900}, 1.1, fromRollPitchYaw(0.45, -0.1, 0.2));
   const std::uint64_t h_board = fnv1a(renderPlanarTarget(cam, board, board_pose, a));
 
   const MarkerMap map = markerMapPreset("paper_c");

@@ -31,8 +31,9 @@ inline int runChromium(const std::string& exe, const std::filesystem::path& prof
   const std::string cmd = "timeout 120 " + exe +
                           " --headless --no-sandbox --disable-gpu --disable-quic --no-first-run"
                           " --disable-background-networking --disable-component-update --disable-sync"
-                          " --disable-extensions --hide-scrollbars --user-data-dir='" + profile.string() + "' " + args +
-                          " '" + url + "' >'" + out.string() + "' 2>'" + err.string() + "'";
+                          " --disable-extensions --hide-scrollbars --user-data-dir='" +
+                          profile.string() + "' " + args + " '" + url + "' >'" + out.string() + "' 2>'" + err.string() +
+                          "'";
   const int rc = std::system(cmd.c_str());
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
@@ -40,10 +41,10 @@ inline int runChromium(const std::string& exe, const std::filesystem::path& prof
 /// A width × height screenshot of the page at `html` into `png`; returns Chromium's exit code.
 inline int screenshot(const std::string& exe, const std::filesystem::path& html, const std::filesystem::path& png,
                       int width, int height, const std::filesystem::path& profile) {
-  return runChromium(exe, profile,
-                     "--window-size=" + std::to_string(width) + "," + std::to_string(height) + " --screenshot='" +
-                         png.string() + "'",
-                     "file://" + std::filesystem::absolute(html).string(), png.string() + ".out", png.string() + ".err");
+  return runChromium(
+      exe, profile,
+      "--window-size=" + std::to_string(width) + "," + std::to_string(height) + " --screenshot='" + png.string() + "'",
+      "file://" + std::filesystem::absolute(html).string(), png.string() + ".out", png.string() + ".err");
 }
 
 /// Pixels of an 8-bit BGR image within 40 levels of an sRGB colour 0xRRGGBB.
@@ -102,8 +103,9 @@ inline nlohmann::json probePage(const std::string& exe, const std::filesystem::p
   page.insert(head + 6, kBrowserProbe);
   const auto probed = html.parent_path() / "probe.html";
   { std::ofstream(probed, std::ios::binary) << page; }
-  const int rc = runChromium(exe, work / "probe-profile", "--virtual-time-budget=10000 --dump-dom",
-                             "file://" + std::filesystem::absolute(probed).string(), work / "dom.html", work / "dom.err");
+  const int rc =
+      runChromium(exe, work / "probe-profile", "--virtual-time-budget=10000 --dump-dom",
+                  "file://" + std::filesystem::absolute(probed).string(), work / "dom.html", work / "dom.err");
   std::filesystem::remove(probed);
   if (rc != 0) {
     ADD_FAILURE() << "chromium exited with " << rc;

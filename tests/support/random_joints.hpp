@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <random>
 
-#include "armcal/kinematics/robot_model.hpp"
 #include "armcal/core/units.hpp"
+#include "armcal/kinematics/robot_model.hpp"
 
 namespace armcal::test {
 

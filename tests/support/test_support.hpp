@@ -43,7 +43,7 @@ inline std::string readFile(const std::filesystem::path& p) {
 }  // namespace armcal::test
 
 /// Skips the current test when ../shared/data is absent (a user's clone has none).
-#define ARMCAL_REQUIRE_SHARED_DATA(var)                                              \
-  const auto var##_opt = ::armcal::test::sharedDataDir();                           \
+#define ARMCAL_REQUIRE_SHARED_DATA(var)                                                  \
+  const auto var##_opt = ::armcal::test::sharedDataDir();                                \
   if (!var##_opt) GTEST_SKIP() << "../shared/data not present; real-photo test skipped"; \
   const std::filesystem::path var = *var##_opt

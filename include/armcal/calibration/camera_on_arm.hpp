@@ -17,9 +17,9 @@
 #include <optional>
 #include <string>
 
+#include "armcal/calibration/hand_eye_file.hpp"
 #include "armcal/camera/camera_model.hpp"
 #include "armcal/core/transform.hpp"
-#include "armcal/calibration/hand_eye_file.hpp"
 #include "armcal/kinematics/robot_model.hpp"
 #include "armcal/markers/marker_map.hpp"
 

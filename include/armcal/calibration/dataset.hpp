@@ -28,10 +28,10 @@ namespace armcal {
 
 /// One sample: the arm at one joint configuration, one image of the map.
 struct DatasetSample {
-  std::string name;                 ///< Sample name (unique in the dataset), e.g. "s007".
-  std::filesystem::path image;      ///< Image file, relative to the dataset folder.
-  std::vector<double> q;            ///< Joint readings, radians (metres for prismatic joints).
-  bool held_out = false;            ///< Reserved for validation (`role: held_out`), not fitted.
+  std::string name;                           ///< Sample name (unique in the dataset), e.g. "s007".
+  std::filesystem::path image;                ///< Image file, relative to the dataset folder.
+  std::vector<double> q;                      ///< Joint readings, radians (metres for prismatic joints).
+  bool held_out = false;                      ///< Reserved for validation (`role: held_out`), not fitted.
   std::optional<std::vector<double>> q_true;  ///< Ground truth joint angles (simulation), radians.
   std::optional<Pose> base_T_cam_true;        ///< Ground truth camera pose in the (true) base frame.
   /// Captured datasets: the camera's own timestamp of the image (device clock), nanoseconds.
@@ -43,19 +43,19 @@ struct DatasetSample {
 
 /// A dataset folder as described by its dataset.yaml.
 struct Dataset {
-  std::filesystem::path folder;       ///< The dataset folder (absolute or as given).
-  std::filesystem::path robot_file;   ///< Robot model file, relative to `folder`.
-  std::filesystem::path camera_file;  ///< Camera file, relative to `folder`.
-  std::filesystem::path map_file;     ///< Marker map file, relative to `folder`.
-  std::filesystem::path truth_file;   ///< Simulation truth file (empty for real captures).
-  std::filesystem::path joints_csv;   ///< CSV the joint readings came from (empty: inline).
-  std::string joint_units = "rad";    ///< Units of joint values in the files: "rad" or "deg".
-  double joint_resolution = 0;        ///< Step of the joint readings (encoder resolution), radians;
-                                      ///< 0 = not stated. File field `joint_resolution` (joint_units).
-  std::string description;            ///< Free text (how it was captured / simulated).
-  std::string camera_source;          ///< Captured datasets: the camera's source spec (e.g. "aravis:…").
-  std::string joint_source;           ///< Captured datasets: the joint source's spec (e.g. "dynamixel:…").
-  std::vector<DatasetSample> samples; ///< The samples, in capture order.
+  std::filesystem::path folder;        ///< The dataset folder (absolute or as given).
+  std::filesystem::path robot_file;    ///< Robot model file, relative to `folder`.
+  std::filesystem::path camera_file;   ///< Camera file, relative to `folder`.
+  std::filesystem::path map_file;      ///< Marker map file, relative to `folder`.
+  std::filesystem::path truth_file;    ///< Simulation truth file (empty for real captures).
+  std::filesystem::path joints_csv;    ///< CSV the joint readings came from (empty: inline).
+  std::string joint_units = "rad";     ///< Units of joint values in the files: "rad" or "deg".
+  double joint_resolution = 0;         ///< Step of the joint readings (encoder resolution), radians;
+                                       ///< 0 = not stated. File field `joint_resolution` (joint_units).
+  std::string description;             ///< Free text (how it was captured / simulated).
+  std::string camera_source;           ///< Captured datasets: the camera's source spec (e.g. "aravis:…").
+  std::string joint_source;            ///< Captured datasets: the joint source's spec (e.g. "dynamixel:…").
+  std::vector<DatasetSample> samples;  ///< The samples, in capture order.
 
   /// `folder / relative` (an absolute path is returned unchanged).
   std::filesystem::path resolve(const std::filesystem::path& relative) const;
@@ -86,24 +86,22 @@ void saveJointCsv(const std::filesystem::path& csv, const std::vector<std::vecto
 
 /// Ground truth of a simulated dataset (format armcal.simulation_truth v1).
 struct SimulationTruth {
-  std::filesystem::path robot_file;   ///< True robot model file, relative to the dataset folder.
-  Pose ee_T_cam = Pose::Identity();   ///< True camera mount on the end-effector.
-  Pose base_T_map = Pose::Identity(); ///< True map placement in the (true) base frame.
-  double joint_quantum = 0;           ///< Joint reading quantisation step, radians (0: none).
-  double floor_mean_m = 0;            ///< Quantisation floor on held-out samples: mean camera
-                                      ///< position error of the true model at the readings, metres.
-  double floor_max_m = 0;             ///< ... and its maximum, metres.
-  double floor_all_mean_m = 0;        ///< The same mean over all samples, metres.
+  std::filesystem::path robot_file;    ///< True robot model file, relative to the dataset folder.
+  Pose ee_T_cam = Pose::Identity();    ///< True camera mount on the end-effector.
+  Pose base_T_map = Pose::Identity();  ///< True map placement in the (true) base frame.
+  double joint_quantum = 0;            ///< Joint reading quantisation step, radians (0: none).
+  double floor_mean_m = 0;             ///< Quantisation floor on held-out samples: mean camera
+                                       ///< position error of the true model at the readings, metres.
+  double floor_max_m = 0;              ///< ... and its maximum, metres.
+  double floor_all_mean_m = 0;         ///< The same mean over all samples, metres.
 };
 
 /// Reads a truth file; errors name file and field.
 SimulationTruth loadSimulationTruth(const std::filesystem::path& path);
 /// Writes a truth file atomically.
-void saveSimulationTruth(const std::filesystem::path& path, const SimulationTruth& truth,
-                         Overwrite policy);
+void saveSimulationTruth(const std::filesystem::path& path, const SimulationTruth& truth, Overwrite policy);
 
 /// Factor from the named joint unit to radians ("rad" → 1, "deg" → π/180); InputError otherwise.
 double jointUnitToRadians(const std::string& units, const std::string& where);
-
 
 }  // namespace armcal

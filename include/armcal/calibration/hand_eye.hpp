@@ -36,12 +36,12 @@ namespace armcal {
 
 /// One method's solution of AX = ZB.
 struct HandEyeSolution {
-  std::string method;                 ///< "SHAH", "LI", "TSAI", "PARK", "HORAUD", "ANDREFF", "DANIILIDIS".
-  Pose ee_T_cam = Pose::Identity();   ///< Camera in the end-effector frame.
-  Pose base_T_map = Pose::Identity(); ///< Map in the base frame.
-  double rms_position = 0;            ///< RMS |base_T_ee·ee_T_cam·cam_T_map − base_T_map| position, metres.
-  double rms_rotation = 0;            ///< RMS rotation angle of the same residual, radians.
-  bool valid = false;                 ///< False when OpenCV failed or returned non-finite values.
+  std::string method;                  ///< "SHAH", "LI", "TSAI", "PARK", "HORAUD", "ANDREFF", "DANIILIDIS".
+  Pose ee_T_cam = Pose::Identity();    ///< Camera in the end-effector frame.
+  Pose base_T_map = Pose::Identity();  ///< Map in the base frame.
+  double rms_position = 0;             ///< RMS |base_T_ee·ee_T_cam·cam_T_map − base_T_map| position, metres.
+  double rms_rotation = 0;             ///< RMS rotation angle of the same residual, radians.
+  bool valid = false;                  ///< False when OpenCV failed or returned non-finite values.
   /// Valid, and neither consistency RMS above kHandEyeConsistencyFactor × the best valid method's
   /// (nor above the floors kHandEyeConsistencyFloorM / …Rad):
   /// the methods whose agreement the spread measures.
@@ -61,10 +61,10 @@ struct HandEyeResult {
   std::vector<HandEyeSolution> solutions;  ///< One per method, in the order listed above.
   std::size_t best_index = 0;              ///< The valid solution with the smallest rms_position.
   /// Spreads over the consistent methods only:
-  double ee_T_cam_spread_m = 0;     ///< Largest distance between two methods' ee_T_cam translations, m.
-  double ee_T_cam_spread_rad = 0;   ///< Largest angle between two methods' ee_T_cam rotations, rad.
-  double base_T_map_spread_m = 0;   ///< The same for base_T_map, m.
-  double base_T_map_spread_rad = 0; ///< ... rad.
+  double ee_T_cam_spread_m = 0;      ///< Largest distance between two methods' ee_T_cam translations, m.
+  double ee_T_cam_spread_rad = 0;    ///< Largest angle between two methods' ee_T_cam rotations, rad.
+  double base_T_map_spread_m = 0;    ///< The same for base_T_map, m.
+  double base_T_map_spread_rad = 0;  ///< ... rad.
   const HandEyeSolution& best() const { return solutions.at(best_index); }
   /// Names of the valid but inconsistent methods, in order ("LI, ANDREFF"; empty when none).
   std::string inconsistentMethods() const;

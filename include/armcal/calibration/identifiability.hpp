@@ -26,9 +26,9 @@ struct Observability {
   /// √eigenvalues of the scaled marginal information (1 mm, 1 mrad, 1 px; residuals in σ units),
   /// i.e. the singular values of the scaled Jacobian when readings are exact; descending.
   Eigen::VectorXd singular_values;
-  double condition_number = 0;      ///< σ_max / σ_min.
-  double o1 = 0;                    ///< (σ1⋯σL)^(1/L) / √N.
-  std::string weakest_direction;    ///< Largest components of the last right singular vector.
+  double condition_number = 0;    ///< σ_max / σ_min.
+  double o1 = 0;                  ///< (σ1⋯σL)^(1/L) / √N.
+  std::string weakest_direction;  ///< Largest components of the last right singular vector.
 };
 
 /// Scaled Jacobian (rows: 2 per corner; columns: all unknowns in the documented order; scale
@@ -49,8 +49,8 @@ Eigen::MatrixXd sampleInformation(const Eigen::MatrixXd& Jm, const Eigen::Matrix
 
 /// O1 (√N-normalised geometric mean of √eigenvalues), condition number and weakest direction of an
 /// information matrix over `names`, N samples.
-Observability observabilityFromInformation(const Eigen::MatrixXd& information,
-                                           const std::vector<std::string>& names, std::size_t samples);
+Observability observabilityFromInformation(const Eigen::MatrixXd& information, const std::vector<std::string>& names,
+                                           std::size_t samples);
 
 /// Result of the prioritised Gram–Schmidt identifiability test on a scaled Jacobian.
 struct IdentifiabilityAnalysis {
@@ -59,9 +59,8 @@ struct IdentifiabilityAnalysis {
 };
 /// Columns are visited in `order` (default: natural order); `excluded` columns are skipped (not
 /// estimated, not reported as unidentifiable).
-IdentifiabilityAnalysis analyseIdentifiability(const Eigen::MatrixXd& J_scaled,
-                                               const std::vector<std::string>& names, double rank_tolerance,
-                                               const std::vector<bool>& excluded = {},
+IdentifiabilityAnalysis analyseIdentifiability(const Eigen::MatrixXd& J_scaled, const std::vector<std::string>& names,
+                                               double rank_tolerance, const std::vector<bool>& excluded = {},
                                                const std::vector<std::size_t>& order = {});
 
 /// The documented priority order of the unknowns for a model with n joints (base_T_map, ee_T_cam,

@@ -82,16 +82,15 @@ namespace armcal {
 /// Solves the identification. Throws InputError on inconsistent input (joint vector sizes, empty
 /// observations, too few samples — saying how many are needed) or invalid options. Does not throw
 /// when the solver fails to converge: check `converged`.
-IdentificationResult identifyKinematics(const IdentificationProblem& problem,
-                                        const IdentificationOptions& options);
+IdentificationResult identifyKinematics(const IdentificationProblem& problem, const IdentificationOptions& options);
 
 /// base_T_cam(q) = base_T_0 · 0_T_n(q) · ee_T_cam for a model.
 Pose baseTCam(const RobotModel& model, const Eigen::VectorXd& q, const Pose& ee_T_cam);
 
 /// Per-sample prediction error of a model against reference camera poses.
 struct PoseErrors {
-  std::vector<double> position_m;   ///< |Δ position| per sample, metres.
-  std::vector<double> rotation_rad; ///< Rotation angle per sample, radians.
+  std::vector<double> position_m;    ///< |Δ position| per sample, metres.
+  std::vector<double> rotation_rad;  ///< Rotation angle per sample, radians.
   double mean_position_m() const;
   double max_position_m() const;
   double mean_rotation_rad() const;
@@ -105,8 +104,8 @@ PoseErrors predictionErrors(const RobotModel& model, const Pose& ee_T_cam, const
                             const std::vector<Eigen::VectorXd>& q, const std::vector<Pose>& map_T_cam_ref);
 
 /// RMS reprojection error (px) of samples under a model (e.g. held-out samples).
-double reprojectionRms(const RobotModel& model, const CameraModel& camera, const Pose& ee_T_cam,
-                       const Pose& base_T_map, const std::vector<IdentificationSample>& samples);
+double reprojectionRms(const RobotModel& model, const CameraModel& camera, const Pose& ee_T_cam, const Pose& base_T_map,
+                       const std::vector<IdentificationSample>& samples);
 
 /// k-fold cross-validation over the problem's samples (folds = contiguous blocks of a seeded
 /// shuffle): fit on k−1 folds, predict the left-out one.
@@ -123,7 +122,7 @@ struct CrossValidation {
   /// model). 0 when the readings are taken as exact (joint_sigma = 0).
   double expected_rms_px = 0;
 };
-CrossValidation crossValidate(const IdentificationProblem& problem, const IdentificationOptions& options,
-                              int folds, unsigned seed = 1);
+CrossValidation crossValidate(const IdentificationProblem& problem, const IdentificationOptions& options, int folds,
+                              unsigned seed = 1);
 
 }  // namespace armcal

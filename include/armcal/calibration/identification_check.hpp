@@ -27,9 +27,9 @@ namespace armcal {
 
 /// One sample's fit (see the header comment).
 struct SampleFit {
-  std::string name;          ///< Sample name.
-  double model_rms_px = 0;   ///< Corner RMS under the identified model at the readings, px.
-  double free_rms_px = 0;    ///< Corner RMS of the image's own map pose (PnP), px.
+  std::string name;         ///< Sample name.
+  double model_rms_px = 0;  ///< Corner RMS under the identified model at the readings, px.
+  double free_rms_px = 0;   ///< Corner RMS of the image's own map pose (PnP), px.
 };
 
 /// Outcome of checkIdentification.

@@ -33,11 +33,11 @@ struct IdentificationSample {
 
 /// The data and the starting point.
 struct IdentificationProblem {
-  RobotModel nominal;                      ///< Nominal model (its DH is the starting point).
-  CameraModel camera;                      ///< Calibrated camera.
+  RobotModel nominal;                         ///< Nominal model (its DH is the starting point).
+  CameraModel camera;                         ///< Calibrated camera.
   std::vector<IdentificationSample> samples;  ///< Samples to fit.
-  Pose ee_T_cam = Pose::Identity();        ///< Starting ee_T_cam (e.g. from solveHandEye).
-  Pose base_T_map = Pose::Identity();      ///< Starting base_T_map.
+  Pose ee_T_cam = Pose::Identity();           ///< Starting ee_T_cam (e.g. from solveHandEye).
+  Pose base_T_map = Pose::Identity();         ///< Starting base_T_map.
 };
 
 /// Robust loss on each marker's 8 corner residuals.
@@ -58,16 +58,16 @@ struct IdentificationOptions {
   /// σ is known, the corners' is not, and a wrong guess mis-weights one against the other.
   /// Default true.
   bool estimate_pixel_sigma = true;
-  double rank_tolerance = 1e-6;          ///< Relative residual below which a column is dependent. Default 1e-6.
-  std::vector<std::string> fixed;        ///< More parameter names to hold at their start values.
+  double rank_tolerance = 1e-6;    ///< Relative residual below which a column is dependent. Default 1e-6.
+  std::vector<std::string> fixed;  ///< More parameter names to hold at their start values.
   /// Accuracy targets of the statistical identifiability test: an estimated parameter is
   /// *identified to the target* when 3σ ≤ its target; directions of the target-normalised
   /// covariance with 3σ > 1 are reported as weakly identifiable combinations.
-  double target_length_m = 0.2e-3;               ///< Lengths. Default 0.2 mm.
-  double target_angle_rad = 0.05 * M_PI / 180;   ///< Angles. Default 0.05°.
-  double target_px = 1.0;                        ///< Intrinsics. Default 1 px.
-  int max_iterations = 100;              ///< Levenberg–Marquardt iterations. Default 100.
-  int threads = 1;                       ///< Ceres threads. Default 1.
+  double target_length_m = 0.2e-3;              ///< Lengths. Default 0.2 mm.
+  double target_angle_rad = 0.05 * M_PI / 180;  ///< Angles. Default 0.05°.
+  double target_px = 1.0;                       ///< Intrinsics. Default 1 px.
+  int max_iterations = 100;                     ///< Levenberg–Marquardt iterations. Default 100.
+  int threads = 1;                              ///< Ceres threads. Default 1.
   /// False with the reason in *error for out-of-range values.
   bool IsValid(std::string* error) const;
 };

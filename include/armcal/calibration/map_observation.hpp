@@ -28,9 +28,9 @@ namespace armcal {
 
 /// The map corners found in one image, in groups of 4 per marker (conventions' corner order).
 struct MapObservation {
-  std::vector<int> marker_ids;          ///< Ids of the detected markers (one per group of 4).
-  std::vector<Eigen::Vector3d> map_p;   ///< Corner positions in the map frame, metres (4 per marker).
-  std::vector<Eigen::Vector2d> q_px;    ///< Detected corner pixels (4 per marker).
+  std::vector<int> marker_ids;         ///< Ids of the detected markers (one per group of 4).
+  std::vector<Eigen::Vector3d> map_p;  ///< Corner positions in the map frame, metres (4 per marker).
+  std::vector<Eigen::Vector2d> q_px;   ///< Detected corner pixels (4 per marker).
   /// Number of markers observed.
   std::size_t markers() const { return marker_ids.size(); }
 };
@@ -67,8 +67,7 @@ double observationRms(const MapObservation& obs, const CameraModel& camera, cons
 /// whose printed face looks toward the camera (a 3-D map's markers facing away are left out;
 /// occlusion by other sheets is not modelled) and whose 4 corners lie in front of the camera and
 /// inside the image shrunk by `margin_px`.
-MapObservation projectMap(const MarkerMap& map, const CameraModel& camera, const Pose& cam_T_map,
-                          double margin_px = 0);
+MapObservation projectMap(const MarkerMap& map, const CameraModel& camera, const Pose& cam_T_map, double margin_px = 0);
 
 /// Requirements for a usable view of the map (simulation and pose planning).
 struct ViewCriteria {
@@ -76,16 +75,16 @@ struct ViewCriteria {
   double margin_px = 20;             ///< Corners must be this far inside the image border. Default 20 px.
   double min_distance = 0.3;         ///< Camera–map-origin distance range, metres. Default 0.3–1.2 m.
   double max_distance = 1.2;
-  double max_view_angle = 1.0;       ///< Largest angle between the line of sight and the map normal,
-                                     ///< radians. Default 1.0 rad (57°).
+  double max_view_angle = 1.0;  ///< Largest angle between the line of sight and the map normal,
+                                ///< radians. Default 1.0 rad (57°).
 };
 
 /// How the map appears from one camera pose.
 struct MapView {
-  int markers_inside = 0;    ///< Markers with all corners inside the image (with margin).
-  double distance = 0;       ///< Distance camera centre → map origin, metres.
-  double view_angle = 0;     ///< Angle between the map normal and the direction map → camera, radians.
-  bool usable = false;       ///< All ViewCriteria met.
+  int markers_inside = 0;  ///< Markers with all corners inside the image (with margin).
+  double distance = 0;     ///< Distance camera centre → map origin, metres.
+  double view_angle = 0;   ///< Angle between the map normal and the direction map → camera, radians.
+  bool usable = false;     ///< All ViewCriteria met.
 };
 
 /// Predicts the view of `map` from cam_T_map against `criteria`.

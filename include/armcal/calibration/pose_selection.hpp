@@ -27,13 +27,13 @@ namespace armcal {
 
 /// Settings of selectPoses.
 struct PoseSelectionOptions {
-  std::size_t count = 40;         ///< N configurations to choose. Default 40.
-  int exchange_passes = 4;        ///< Maximum exchange passes after the greedy phase. Default 4.
-  double rank_tolerance = 1e-6;   ///< As IdentificationOptions::rank_tolerance.
-  unsigned random_trials = 20;    ///< Random N-subsets drawn to compare against. Default 20.
-  unsigned seed = 1;              ///< Seed of the random comparison. Default 1.
-  double pixel_sigma = 0.2;       ///< Corner noise σ, px (as IdentificationOptions). Default 0.2 px.
-  double joint_sigma = 0;         ///< Joint reading noise σ, rad (as IdentificationOptions). Default 0.
+  std::size_t count = 40;        ///< N configurations to choose. Default 40.
+  int exchange_passes = 4;       ///< Maximum exchange passes after the greedy phase. Default 4.
+  double rank_tolerance = 1e-6;  ///< As IdentificationOptions::rank_tolerance.
+  unsigned random_trials = 20;   ///< Random N-subsets drawn to compare against. Default 20.
+  unsigned seed = 1;             ///< Seed of the random comparison. Default 1.
+  double pixel_sigma = 0.2;      ///< Corner noise σ, px (as IdentificationOptions). Default 0.2 px.
+  double joint_sigma = 0;        ///< Joint reading noise σ, rad (as IdentificationOptions). Default 0.
 };
 
 /// Chosen configurations and their quality.
@@ -49,7 +49,7 @@ struct PoseSelection {
 /// Picks options.count of `candidates` (joint vectors, radians) maximising O1. Throws InputError
 /// when there are fewer candidates than requested or a candidate does not see the map.
 PoseSelection selectPoses(const RobotModel& model, const CameraModel& camera, const MarkerMap& map,
-                          const Pose& ee_T_cam, const Pose& base_T_map,
-                          const std::vector<Eigen::VectorXd>& candidates, const PoseSelectionOptions& options);
+                          const Pose& ee_T_cam, const Pose& base_T_map, const std::vector<Eigen::VectorXd>& candidates,
+                          const PoseSelectionOptions& options);
 
 }  // namespace armcal

@@ -58,25 +58,25 @@ MarkerMapTexture simulationSheet(const MarkerMap& map);
 
 /// What to simulate.
 struct SimulationOptions {
-  RobotModel nominal;              ///< Nominal arm (the model a user would start from).
-  CameraModel camera;              ///< Camera (intrinsics are exact: no camera error is simulated).
-  MarkerMap map;                   ///< The map on the floor.
-  int poses = 40;                  ///< Calibration samples. Default 40.
-  int held_out = 0;                ///< Extra samples marked `held_out` (validation). Default 0.
-  std::uint64_t seed = 1;          ///< Seeds the true model, the configurations and the noise. Default 1.
-  double length_deviation = 0.002; ///< True b, a = nominal ± U(length_deviation), metres. Default 2 mm.
+  RobotModel nominal;                   ///< Nominal arm (the model a user would start from).
+  CameraModel camera;                   ///< Camera (intrinsics are exact: no camera error is simulated).
+  MarkerMap map;                        ///< The map on the floor.
+  int poses = 40;                       ///< Calibration samples. Default 40.
+  int held_out = 0;                     ///< Extra samples marked `held_out` (validation). Default 0.
+  std::uint64_t seed = 1;               ///< Seeds the true model, the configurations and the noise. Default 1.
+  double length_deviation = 0.002;      ///< True b, a = nominal ± U(length_deviation), metres. Default 2 mm.
   double angle_deviation = M_PI / 180;  ///< True θ offset, α = nominal ± U(·), radians. Default 1°.
   Pose ee_T_cam = defaultEeTCam();      ///< True camera mount.
   Pose base_T_map = defaultBaseTMap();  ///< True map placement.
   double joint_quantum = 300.0 / 1024.0 * M_PI / 180.0;  ///< Reading step, radians (AX-12); 0 = none.
-  ViewCriteria view;               ///< Which views are accepted.
+  ViewCriteria view;                                     ///< Which views are accepted.
   RenderOptions render = [] {
     RenderOptions r;
     r.blur_sigma_px = 0.8;
     r.noise_sigma = 2.0;
     return r;
-  }();                             ///< Rendering (blur 0.8 px, noise σ 2 grey levels by default).
-  long max_trials = 5000000;       ///< Give up after this many rejected configurations.
+  }();                        ///< Rendering (blur 0.8 px, noise σ 2 grey levels by default).
+  long max_trials = 5000000;  ///< Give up after this many rejected configurations.
   /// Planned capture (issue item 5): draw this many visible candidate configurations and choose the
   /// `poses` calibration samples among them by O1 (selectPoses, with the *nominal* model, the
   /// mount and map placement above, σ_px 0.2 and the readings' σ_q = joint_quantum/√12), as a user
@@ -87,10 +87,10 @@ struct SimulationOptions {
 
 /// One simulated sample.
 struct SimulatedSample {
-  Eigen::VectorXd q_true;          ///< True joint angles, radians.
-  Eigen::VectorXd q_read;          ///< Quantised readings, radians.
+  Eigen::VectorXd q_true;              ///< True joint angles, radians.
+  Eigen::VectorXd q_read;              ///< Quantised readings, radians.
   Pose base_T_cam = Pose::Identity();  ///< True camera pose (true base frame).
-  bool held_out = false;           ///< Validation sample.
+  bool held_out = false;               ///< Validation sample.
 };
 
 /// The simulated world before rendering.
@@ -98,10 +98,10 @@ struct SimulationPlan {
   RobotModel truth;                      ///< The true arm.
   std::vector<SimulatedSample> samples;  ///< Calibration samples first, then held-out ones.
   long trials = 0;                       ///< Configurations drawn to find them.
-  double floor_mean_m = 0;   ///< Held-out (or all, when none) mean |true model at readings − truth|, m.
-  double floor_max_m = 0;    ///< ... max, m.
-  double floor_all_mean_m = 0;  ///< Mean over all samples, m.
-  double planned_o1 = 0;     ///< O1 of the chosen calibration samples (0 when not planned).
+  double floor_mean_m = 0;               ///< Held-out (or all, when none) mean |true model at readings − truth|, m.
+  double floor_max_m = 0;                ///< ... max, m.
+  double floor_all_mean_m = 0;           ///< Mean over all samples, m.
+  double planned_o1 = 0;                 ///< O1 of the chosen calibration samples (0 when not planned).
 };
 
 /// A copy of `nominal` with every θ offset and α moved by U(−angle, angle) and every b and a by
@@ -117,8 +117,8 @@ Eigen::VectorXd quantiseJoints(const Eigen::VectorXd& q, double quantum);
 std::vector<Eigen::VectorXd> sampleVisibleConfigurations(const RobotModel& model, const CameraModel& camera,
                                                          const MarkerMap& map, const Pose& ee_T_cam,
                                                          const Pose& base_T_map, const ViewCriteria& view,
-                                                         std::size_t count, std::mt19937_64& rng,
-                                                         long max_trials, long* trials = nullptr);
+                                                         std::size_t count, std::mt19937_64& rng, long max_trials,
+                                                         long* trials = nullptr);
 
 /// Builds the true arm and the samples. Throws InputError on invalid options and NotFoundError when
 /// not enough configurations see the map within max_trials (naming how many were found).

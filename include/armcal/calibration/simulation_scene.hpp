@@ -37,8 +37,8 @@ class SimulationScene {
   bool isScene() const { return scene_ != nullptr; }
 
  private:
-  std::optional<MarkerMapTexture> sheet_;   // flat map without sheets
-  std::unique_ptr<MarkerMapScene> scene_;   // map with sheets
+  std::optional<MarkerMapTexture> sheet_;  // flat map without sheets
+  std::unique_ptr<MarkerMapScene> scene_;  // map with sheets
 };
 
 }  // namespace armcal

@@ -47,8 +47,8 @@ struct CameraCalibrationOptions {
                   ///< model takes none of these flags (InputError). Default 0.
   LensModel model = LensModel::kBrown;  ///< Lens model to calibrate. Default brown (5 coefficients).
   cv::TermCriteria criteria{cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-10};
-                  ///< Levenberg–Marquardt stopping rule: at most 100 iterations, or a step that changes the
-                  ///< parameter vector by less than 1e-10 of its norm (OpenCV's relative-L2 test). Default.
+  ///< Levenberg–Marquardt stopping rule: at most 100 iterations, or a step that changes the
+  ///< parameter vector by less than 1e-10 of its norm (OpenCV's relative-L2 test). Default.
   bool lu_solver = true;  ///< Solve each Levenberg–Marquardt step with LU (CALIB_USE_LU, as OpenCV's own
                           ///< calibration samples do) instead of OpenCV's default SVD. The SVD drops the
                           ///< weakly determined k2–k3 direction of a long lens (its step leaves ~99 % of the
@@ -56,24 +56,24 @@ struct CameraCalibrationOptions {
                           ///< iterations at ~10 ms each for 24 views; LU takes the full Gauss–Newton step
                           ///< (~0.5 ms) and converges. false = OpenCV's default. Default true.
   ChessboardDetectorOptions detector;  ///< Chessboard detector settings (cols/rows come from the pattern).
-  bool refine_markers = false;  ///< ChArUco: recover missed markers with refineDetectedMarkers. Default false.
-  int min_charuco_corners = 6;  ///< A ChArUco view needs at least this many corners. Default 6.
-  int min_views = 3;            ///< Fewest usable views to solve. Default 3.
-  double outlier_factor = 2.5;  ///< A view is an outlier when its RMS > factor × median view RMS
-                                ///< and > median + 5·σ_MAD. Default 2.5.
-  double edge_band = 0.10;      ///< Width of the image border bands checked for corners, fraction. Default 0.1.
-  int threads = 0;              ///< Detection threads; 0 = armcal::defaultThreadCount(). Default 0.
+  bool refine_markers = false;         ///< ChArUco: recover missed markers with refineDetectedMarkers. Default false.
+  int min_charuco_corners = 6;         ///< A ChArUco view needs at least this many corners. Default 6.
+  int min_views = 3;                   ///< Fewest usable views to solve. Default 3.
+  double outlier_factor = 2.5;         ///< A view is an outlier when its RMS > factor × median view RMS
+                                       ///< and > median + 5·σ_MAD. Default 2.5.
+  double edge_band = 0.10;             ///< Width of the image border bands checked for corners, fraction. Default 0.1.
+  int threads = 0;                     ///< Detection threads; 0 = armcal::defaultThreadCount(). Default 0.
 };
 
 /// The pattern found (or not) in one image.
 struct ViewObservation {
-  std::string name;                       ///< File name or label.
-  cv::Size image_size;                    ///< Image size, px.
-  bool usable = false;                    ///< Enough corners found.
-  std::string rejection;                  ///< Why not usable (empty when usable).
-  std::vector<cv::Point2f> image_points;  ///< Corners, px (pixel-centre convention).
-  std::vector<cv::Point3f> object_points; ///< The same corners in the target frame, metres.
-  std::vector<int> ids;                   ///< ChArUco corner ids (empty for a chessboard).
+  std::string name;                        ///< File name or label.
+  cv::Size image_size;                     ///< Image size, px.
+  bool usable = false;                     ///< Enough corners found.
+  std::string rejection;                   ///< Why not usable (empty when usable).
+  std::vector<cv::Point2f> image_points;   ///< Corners, px (pixel-centre convention).
+  std::vector<cv::Point3f> object_points;  ///< The same corners in the target frame, metres.
+  std::vector<int> ids;                    ///< ChArUco corner ids (empty for a chessboard).
 };
 
 /// Finds the pattern in one 8-bit grey image.
@@ -90,13 +90,13 @@ std::vector<ViewObservation> detectPatternInFiles(const std::vector<std::filesys
 
 /// One view in the calibration report.
 struct ViewReport {
-  std::string name;          ///< File name or label.
-  bool used = false;         ///< Part of the solve.
-  std::string rejection;     ///< Why it was not used.
-  int corners = 0;           ///< Corners found.
-  double rms_px = 0;         ///< RMS reprojection error of this view, px.
-  double worst_px = 0;       ///< Largest residual in this view, px.
-  bool outlier = false;      ///< RMS far above the other views' (see outlier_factor).
+  std::string name;                      ///< File name or label.
+  bool used = false;                     ///< Part of the solve.
+  std::string rejection;                 ///< Why it was not used.
+  int corners = 0;                       ///< Corners found.
+  double rms_px = 0;                     ///< RMS reprojection error of this view, px.
+  double worst_px = 0;                   ///< Largest residual in this view, px.
+  bool outlier = false;                  ///< RMS far above the other views' (see outlier_factor).
   Pose cam_T_target = Pose::Identity();  ///< Estimated target pose.
 };
 
@@ -108,10 +108,10 @@ struct CoverageReport {
 
 /// A calibration and its quality.
 struct CameraCalibrationResult {
-  CameraModel camera;                ///< The calibrated camera.
-  double rms_px = 0;                 ///< RMS reprojection error over every corner, px.
-  double worst_px = 0;               ///< Largest single residual, px.
-  std::string worst_view;            ///< View holding the largest residual.
+  CameraModel camera;      ///< The calibrated camera.
+  double rms_px = 0;       ///< RMS reprojection error over every corner, px.
+  double worst_px = 0;     ///< Largest single residual, px.
+  std::string worst_view;  ///< View holding the largest residual.
   /// Standard deviations of fx, fy, cx, cy (px) and dist[0..4] (brown: k1, k2, p1, p2, k3) from the Gauss–Newton
   /// covariance σ²(JᵀJ)⁻¹ at the solution, σ² = SSE / (2·corners − unknowns), computed by armcal
   /// (OpenCV 4.6's own are ≈ √2 too large and truncate the weak k2–k3 direction); 0 for a parameter
@@ -120,12 +120,12 @@ struct CameraCalibrationResult {
   /// Standard deviations of the lens model's coefficients (CameraModel::coefficients() order: 5
   /// brown — std_dev[4..8] again —, 8 rational, 12 rational+prism, 4 fisheye), same covariance.
   std::vector<double> lens_std_dev;
-  std::vector<ViewReport> views;     ///< Every view, in input order.
-  int views_used = 0;                ///< Views in the solve.
-  int corners_used = 0;              ///< Corners in the solve.
-  CoverageReport coverage;           ///< Image coverage.
-  std::vector<std::string> warnings; ///< Human-readable warnings (edges not covered, outliers, few views).
-  std::string pattern;               ///< CalibrationPattern::describe().
+  std::vector<ViewReport> views;      ///< Every view, in input order.
+  int views_used = 0;                 ///< Views in the solve.
+  int corners_used = 0;               ///< Corners in the solve.
+  CoverageReport coverage;            ///< Image coverage.
+  std::vector<std::string> warnings;  ///< Human-readable warnings (edges not covered, outliers, few views).
+  std::string pattern;                ///< CalibrationPattern::describe().
 
   /// Metadata for saveCamera (avg_reprojection_error, views_used).
   CameraFileInfo fileInfo() const;

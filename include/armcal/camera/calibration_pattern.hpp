@@ -23,14 +23,14 @@ enum class PatternKind { kChessboard, kCharuco };
 /// A calibration target: chessboard or ChArUco board.
 struct CalibrationPattern {
   PatternKind kind = PatternKind::kChessboard;  ///< Chessboard or ChArUco.
-  int cols = 0;            ///< Chessboard: inner corners along a row.
-  int rows = 0;            ///< Chessboard: inner corners along a column.
-  int squares_x = 0;       ///< ChArUco: squares along x.
-  int squares_y = 0;       ///< ChArUco: squares along y.
-  double square = 0;       ///< Square side, metres.
-  double marker = 0;       ///< ChArUco: marker side, metres (< square).
-  std::string dictionary_name;                ///< ChArUco: dictionary name as the user gave it, e.g. "DICT_6X6_250".
-  cv::Ptr<cv::aruco::Dictionary> dictionary;  ///< ChArUco: the dictionary (armcal::loadDictionary resolves names).
+  int cols = 0;                                 ///< Chessboard: inner corners along a row.
+  int rows = 0;                                 ///< Chessboard: inner corners along a column.
+  int squares_x = 0;                            ///< ChArUco: squares along x.
+  int squares_y = 0;                            ///< ChArUco: squares along y.
+  double square = 0;                            ///< Square side, metres.
+  double marker = 0;                            ///< ChArUco: marker side, metres (< square).
+  std::string dictionary_name;                  ///< ChArUco: dictionary name as the user gave it, e.g. "DICT_6X6_250".
+  cv::Ptr<cv::aruco::Dictionary> dictionary;    ///< ChArUco: the dictionary (armcal::loadDictionary resolves names).
 
   /// A chessboard pattern (inner corners, metres).
   static CalibrationPattern chessboard(int cols, int rows, double square);

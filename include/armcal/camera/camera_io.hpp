@@ -32,7 +32,7 @@ namespace armcal {
 /// Optional metadata stored beside the model in a camera file.
 struct CameraFileInfo {
   std::optional<double> avg_reprojection_error;  ///< RMS reprojection error of the calibration, px.
-  std::optional<int> views_used;                  ///< Number of views in the calibration.
+  std::optional<int> views_used;                 ///< Number of views in the calibration.
   std::string camera_name = "camera";            ///< Name written to ROS camera_info.
 };
 
@@ -49,8 +49,8 @@ CameraModel loadCamera(const std::filesystem::path& path, CameraFileInfo* info,
                        const std::optional<cv::Size>& image_size);
 
 /// Writes the camera as OpenCV FileStorage YAML (readable by cv::FileStorage), atomically.
-void saveCamera(const std::filesystem::path& path, const CameraModel& camera,
-                const CameraFileInfo& info, Overwrite policy);
+void saveCamera(const std::filesystem::path& path, const CameraModel& camera, const CameraFileInfo& info,
+                Overwrite policy);
 
 /// ROS camera_info's distortion_model of a lens: plumb_bob, rational_polynomial, equidistant;
 /// InputError for rational+prism (ROS has no thin prism model).

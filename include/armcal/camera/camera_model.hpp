@@ -116,8 +116,8 @@ inline void distortFisheye(const T* dist, const T& x, const T& y, T* xd, T* yd) 
 template <typename T>
 inline void distortRational(const T* dist, bool prism, const T& x, const T& y, T* xd, T* yd) {
   const T r2 = x * x + y * y;
-  const T radial = (T(1) + r2 * (dist[0] + r2 * (dist[1] + r2 * dist[4]))) /
-                   (T(1) + r2 * (dist[5] + r2 * (dist[6] + r2 * dist[7])));
+  const T radial =
+      (T(1) + r2 * (dist[0] + r2 * (dist[1] + r2 * dist[4]))) / (T(1) + r2 * (dist[5] + r2 * (dist[6] + r2 * dist[7])));
   radialTangential(dist, x, y, r2, radial, xd, yd);
   if (prism) {
     const T r4 = r2 * r2;
@@ -175,11 +175,11 @@ struct Unprojection {
 
 /// A calibrated camera: image size, intrinsics, lens model and its distortion coefficients.
 struct CameraModel {
-  int width = 0;                          ///< Image width, pixels.
-  int height = 0;                         ///< Image height, pixels.
-  double fx = 0, fy = 0;                  ///< Focal lengths, pixels.
-  double cx = 0, cy = 0;                  ///< Principal point, pixels (pixel-centre convention).
-  LensModel lens = LensModel::kBrown;     ///< Lens model; decides what `dist` means. Default brown.
+  int width = 0;                       ///< Image width, pixels.
+  int height = 0;                      ///< Image height, pixels.
+  double fx = 0, fy = 0;               ///< Focal lengths, pixels.
+  double cx = 0, cy = 0;               ///< Principal point, pixels (pixel-centre convention).
+  LensModel lens = LensModel::kBrown;  ///< Lens model; decides what `dist` means. Default brown.
   /// Distortion coefficients, OpenCV order: brown k1 k2 p1 p2 k3; rational + k4 k5 k6; prism
   /// + s1 s2 s3 s4; fisheye k1 k2 k3 k4 in the first four. Entries the model does not use are 0.
   std::array<double, kMaxLensCoefficients> dist{};
@@ -191,7 +191,8 @@ struct CameraModel {
   template <typename T>
   std::array<T, kMaxLensCoefficients> distAs() const {
     std::array<T, kMaxLensCoefficients> d;
-    for (int i = 0; i < kMaxLensCoefficients; ++i) d[static_cast<std::size_t>(i)] = T(dist[static_cast<std::size_t>(i)]);
+    for (int i = 0; i < kMaxLensCoefficients; ++i)
+      d[static_cast<std::size_t>(i)] = T(dist[static_cast<std::size_t>(i)]);
     return d;
   }
 
@@ -212,8 +213,7 @@ struct CameraModel {
 
   /// As unproject(q_px), but Newton starts from `xy_guess` (undistorted normalised coordinates),
   /// e.g. the solution of a neighbouring pixel: converges in 1–2 iterations when the guess is close.
-  Unprojection unproject(const Eigen::Vector2d& q_px, const Eigen::Vector2d& xy_guess,
-                         int max_iterations = 50) const;
+  Unprojection unproject(const Eigen::Vector2d& q_px, const Eigen::Vector2d& xy_guess, int max_iterations = 50) const;
 
   /// ∂(xd, yd)/∂(x, y): Jacobian of the distortion (normalised units) at undistorted `xy`;
   /// analytic for brown, forward-mode automatic differentiation (Jets) for the other models.
@@ -230,8 +230,7 @@ struct CameraModel {
   /// Builds a model from OpenCV matrices, the model told by the number of coefficients as OpenCV
   /// does: 4 or 5 brown, 8 rational, 12 rational+prism, 14 accepted when the tilt terms are zero.
   /// Throws InputError naming `what` on wrong shapes (K must be 3×3).
-  static CameraModel fromOpenCV(const cv::Mat& K, const cv::Mat& dist, int width, int height,
-                                const std::string& what);
+  static CameraModel fromOpenCV(const cv::Mat& K, const cv::Mat& dist, int width, int height, const std::string& what);
 
   /// As fromOpenCV(K, dist, …) with the model given: `dist` must hold that model's count (brown
   /// also 4, k3 = 0; fisheye exactly 4), else InputError naming `what` and the model.

@@ -33,27 +33,27 @@ namespace armcal {
 
 /// Options of detectChessboard.
 struct ChessboardDetectorOptions {
-  int cols = 0;                 ///< Inner corners along a row (OpenCV patternSize.width).
-  int rows = 0;                 ///< Inner corners along a column (patternSize.height).
-  int max_search_side = 640;    ///< The image is halved until its longer side is at most this, px, and
-                                ///< searched there first; 0 = search at full size. Default 640.
+  int cols = 0;                          ///< Inner corners along a row (OpenCV patternSize.width).
+  int rows = 0;                          ///< Inner corners along a column (patternSize.height).
+  int max_search_side = 640;             ///< The image is halved until its longer side is at most this, px, and
+                                         ///< searched there first; 0 = search at full size. Default 640.
   bool full_resolution_fallback = true;  ///< When the board is not found on the first level, search each
                                          ///< finer level down to the full image. Default true.
   int find_flags = cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_FAST_CHECK;
-                                ///< cv::findChessboardCorners flags. Default ADAPTIVE_THRESH|NORMALIZE_IMAGE|FAST_CHECK.
+  ///< cv::findChessboardCorners flags. Default ADAPTIVE_THRESH|NORMALIZE_IMAGE|FAST_CHECK.
   int subpix_half_window = 11;  ///< Largest cornerSubPix half window, px (window 2·h+1). Default 11.
   bool adaptive_window = true;  ///< Clamp the half window to 40 % of the corner spacing (false: always
                                 ///< subpix_half_window, as OpenCV's calibration sample). Default true.
   cv::TermCriteria subpix_criteria{cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 30, 1e-4};
-                                ///< cornerSubPix stopping rule. Default 30 iterations or 1e-4 px.
+  ///< cornerSubPix stopping rule. Default 30 iterations or 1e-4 px.
 };
 
 /// Result of detectChessboard.
 struct ChessboardDetection {
-  bool found = false;               ///< All cols·rows corners were found.
-  std::vector<cv::Point2f> corners; ///< Sub-pixel corners, full-resolution pixels, OpenCV's order.
-  double search_scale = 1;          ///< Scale of the pyramid level the board was found on (1, 1/2, 1/4, ...).
-  int half_window = 0;              ///< cornerSubPix half window used, px.
+  bool found = false;                ///< All cols·rows corners were found.
+  std::vector<cv::Point2f> corners;  ///< Sub-pixel corners, full-resolution pixels, OpenCV's order.
+  double search_scale = 1;           ///< Scale of the pyramid level the board was found on (1, 1/2, 1/4, ...).
+  int half_window = 0;               ///< cornerSubPix half window used, px.
 };
 
 /// Pyramid level (0 = full image) whose longer side is first at most max_search_side px when the

@@ -13,8 +13,8 @@
 //   armcal::CameraModel pinhole = u.outputCamera();   // dist = 0
 #pragma once
 
-#include <optional>
 #include <opencv2/core.hpp>
+#include <optional>
 
 #include "armcal/camera/camera_model.hpp"
 

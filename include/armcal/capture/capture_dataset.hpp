@@ -35,14 +35,14 @@ namespace armcal {
 
 /// What a new capture records besides its samples.
 struct CaptureSetup {
-  RobotModel robot;                ///< Nominal robot model (written as robot.yaml, in its file units).
-  CameraModel camera;              ///< Calibrated camera (camera.yaml).
-  MarkerMap map;                   ///< The marker map the camera sees (map.yaml).
-  std::string joint_units = "deg"; ///< Units of joint values in dataset.yaml: "deg" or "rad".
-  double joint_resolution = 0;     ///< Step of the readings (encoder resolution), radians; 0 = unknown.
-  std::string description;         ///< Free text, e.g. "captured by armcal capture (planned, plan.csv)".
-  std::string camera_source;       ///< Camera source spec.
-  std::string joint_source;        ///< Joint source spec.
+  RobotModel robot;                 ///< Nominal robot model (written as robot.yaml, in its file units).
+  CameraModel camera;               ///< Calibrated camera (camera.yaml).
+  MarkerMap map;                    ///< The marker map the camera sees (map.yaml).
+  std::string joint_units = "deg";  ///< Units of joint values in dataset.yaml: "deg" or "rad".
+  double joint_resolution = 0;      ///< Step of the readings (encoder resolution), radians; 0 = unknown.
+  std::string description;          ///< Free text, e.g. "captured by armcal capture (planned, plan.csv)".
+  std::string camera_source;        ///< Camera source spec.
+  std::string joint_source;         ///< Joint source spec.
 };
 
 /// A capture folder that grows one complete sample at a time (see the header comment).

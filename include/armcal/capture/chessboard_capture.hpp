@@ -29,13 +29,13 @@ namespace armcal {
 
 /// Options of runChessboardCapture (defaults in brackets).
 struct ChessboardCaptureOptions {
-  CoverageStopRule stop_rule;   ///< Enough: 80 % of the grid and 15 views.
-  int grid_cols = 8;            ///< Coverage grid [8 × 6].
+  CoverageStopRule stop_rule;  ///< Enough: 80 % of the grid and 15 views.
+  int grid_cols = 8;           ///< Coverage grid [8 × 6].
   int grid_rows = 6;
-  double still_px = 1.0;        ///< Largest corner motion from the previous frame, px [1].
-  int min_new_cells = 1;        ///< New grid cells a view must cover while the grid is incomplete [1].
-  double min_move_px = 20;      ///< Some corner must have moved this far from the last saved view [20 px].
-  long max_frames = 0;          ///< Give up after this many frames [0: never].
+  double still_px = 1.0;               ///< Largest corner motion from the previous frame, px [1].
+  int min_new_cells = 1;               ///< New grid cells a view must cover while the grid is incomplete [1].
+  double min_move_px = 20;             ///< Some corner must have moved this far from the last saved view [20 px].
+  long max_frames = 0;                 ///< Give up after this many frames [0: never].
   ChessboardDetectorOptions detector;  ///< cols/rows are set from the pattern.
   /// Throws InputError naming the option.
   void validate() const;
@@ -43,21 +43,20 @@ struct ChessboardCaptureOptions {
 
 /// What the terminal shows after each frame.
 struct ChessboardCaptureStatus {
-  bool found = false;       ///< The board is in the current frame.
-  int views = 0;            ///< Views saved.
-  double coverage = 0;      ///< Share of the grid covered.
-  std::string grid;         ///< The grid, '#' covered, '.' not (ImageCoverage::toText).
-  std::string uncovered;    ///< Where the gaps are ("top-left, bottom-right").
-  std::string last_event;   ///< "view 7 saved (+3 cells)" / "hold still" / "".
+  bool found = false;      ///< The board is in the current frame.
+  int views = 0;           ///< Views saved.
+  double coverage = 0;     ///< Share of the grid covered.
+  std::string grid;        ///< The grid, '#' covered, '.' not (ImageCoverage::toText).
+  std::string uncovered;   ///< Where the gaps are ("top-left, bottom-right").
+  std::string last_event;  ///< "view 7 saved (+3 cells)" / "hold still" / "".
 };
 
 /// Runs the capture (see the header comment); returns the saved image files, in order
 /// (`image_dir`/view_000.png …). Throws InputError for a non-chessboard pattern, DeviceError when
 /// the camera stops delivering frames.
-std::vector<std::filesystem::path> runChessboardCapture(FrameSource& source, const CalibrationPattern& pattern,
-                                                        const std::filesystem::path& image_dir,
-                                                        const ChessboardCaptureOptions& options,
-                                                        const std::function<void(const ChessboardCaptureStatus&)>& status,
-                                                        const std::function<bool()>& stop);
+std::vector<std::filesystem::path> runChessboardCapture(
+    FrameSource& source, const CalibrationPattern& pattern, const std::filesystem::path& image_dir,
+    const ChessboardCaptureOptions& options, const std::function<void(const ChessboardCaptureStatus&)>& status,
+    const std::function<bool()>& stop);
 
 }  // namespace armcal

@@ -27,26 +27,30 @@ namespace armcal {
 
 /// Options of runManualCapture (defaults in brackets).
 struct ManualCaptureOptions {
-  double auto_still_s = 0;        ///< Sample automatically when still this long, s [0: on request only].
+  double auto_still_s = 0;  ///< Sample automatically when still this long, s [0: on request only].
   double min_change_rad = 2.0 * 3.14159265358979323846 / 180;  ///< Auto: move this much between samples [2°].
-  SettleOptions settle = [] { SettleOptions s; s.timeout_s = 0; return s; }();  ///< Stillness (no timeout).
-  SampleOptions sample;           ///< How each sample is taken.
-  int count = 0;                  ///< Stop after this many new samples [0: no limit].
-  int coverage_bins = 10;         ///< Bins per joint range for the coverage figure [10].
-  bool held_out = false;          ///< Write the samples as held-out (validation) samples.
+  SettleOptions settle = [] {
+    SettleOptions s;
+    s.timeout_s = 0;
+    return s;
+  }();                     ///< Stillness (no timeout).
+  SampleOptions sample;    ///< How each sample is taken.
+  int count = 0;           ///< Stop after this many new samples [0: no limit].
+  int coverage_bins = 10;  ///< Bins per joint range for the coverage figure [10].
+  bool held_out = false;   ///< Write the samples as held-out (validation) samples.
   /// Throws InputError naming the option for negative times or changes, count < 0.
   void validate() const;
 };
 
 /// What the status line shows.
 struct ManualCaptureStatus {
-  int markers_seen = 0;        ///< Map markers detected in the current frame.
-  int markers_in_view = 0;     ///< ... fully in view with the margin.
-  double sharpness = 0;        ///< Sharpness of the current frame.
-  double still_s = 0;          ///< How long the readings have been still, s.
-  std::size_t samples = 0;     ///< Samples in the dataset.
-  std::string coverage;        ///< Joint-range coverage, "q1 40% q2 30% …".
-  std::string last_event;      ///< "s004 captured (5 markers)" / "rejected: …" / "".
+  int markers_seen = 0;     ///< Map markers detected in the current frame.
+  int markers_in_view = 0;  ///< ... fully in view with the margin.
+  double sharpness = 0;     ///< Sharpness of the current frame.
+  double still_s = 0;       ///< How long the readings have been still, s.
+  std::size_t samples = 0;  ///< Samples in the dataset.
+  std::string coverage;     ///< Joint-range coverage, "q1 40% q2 30% …".
+  std::string last_event;   ///< "s004 captured (5 markers)" / "rejected: …" / "".
 };
 
 /// Totals of a manual capture.
@@ -59,8 +63,7 @@ struct ManualCaptureSummary {
 ManualCaptureSummary runManualCapture(JointSource& joints, FrameSource& source, CaptureDataset& dataset,
                                       const ManualCaptureOptions& options,
                                       const std::function<void(const ManualCaptureStatus&)>& status,
-                                      const std::function<bool()>& sample_requested,
-                                      const std::function<bool()>& stop);
+                                      const std::function<bool()>& sample_requested, const std::function<bool()>& stop);
 
 /// The first name s000, s001, … not yet used in `dataset`.
 std::string nextSampleName(const CaptureDataset& dataset);

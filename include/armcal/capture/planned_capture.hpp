@@ -32,19 +32,19 @@ namespace armcal {
 
 /// One pose of the list.
 struct CapturePose {
-  std::string name;      ///< Sample name (from the CSV), e.g. "s007".
-  Eigen::VectorXd q;     ///< Goal, radians, model convention.
-  bool held_out = false; ///< Written with role held_out (validation only).
+  std::string name;       ///< Sample name (from the CSV), e.g. "s007".
+  Eigen::VectorXd q;      ///< Goal, radians, model convention.
+  bool held_out = false;  ///< Written with role held_out (validation only).
 };
 
 /// Options of runPlannedCapture (defaults in brackets).
 struct PlannedCaptureOptions {
-  double speed_rad_s = 0.3;          ///< Joint speed of the moves [0.3 rad/s ≈ 17°/s].
+  double speed_rad_s = 0.3;                                        ///< Joint speed of the moves [0.3 rad/s ≈ 17°/s].
   double goal_tolerance_rad = 1.5 * 3.14159265358979323846 / 180;  ///< Settled reading vs goal [1.5°].
-  SettleOptions settle;              ///< When the arm counts as at rest.
-  SampleOptions sample;              ///< How each sample is taken.
-  int attempts = 2;                  ///< Tries per pose when a sample is rejected [2].
-  double poll_s = 0.02;              ///< Pause between joint reads while waiting [20 ms].
+  SettleOptions settle;                                            ///< When the arm counts as at rest.
+  SampleOptions sample;                                            ///< How each sample is taken.
+  int attempts = 2;                                                ///< Tries per pose when a sample is rejected [2].
+  double poll_s = 0.02;                                            ///< Pause between joint reads while waiting [20 ms].
   /// Throws InputError naming the option for a non-positive speed, negative tolerances, attempts < 1.
   void validate() const;
 };
@@ -58,21 +58,21 @@ enum class PoseOutcome {
 
 /// Report of one pose, for the terminal.
 struct PoseReport {
-  std::size_t index = 0;        ///< 0-based position in the pose list.
-  std::size_t total = 0;        ///< Poses in the list.
-  std::string name;             ///< Sample name.
+  std::size_t index = 0;  ///< 0-based position in the pose list.
+  std::size_t total = 0;  ///< Poses in the list.
+  std::string name;       ///< Sample name.
   PoseOutcome outcome = PoseOutcome::kRejected;
-  std::string reason;           ///< Why rejected / a summary.
-  int markers = 0;              ///< Map markers fully in view (last attempt).
-  double sharpness = 0;         ///< Sharpness of the chosen frame.
-  double settle_s = 0;          ///< Time from the move to settled, seconds.
+  std::string reason;    ///< Why rejected / a summary.
+  int markers = 0;       ///< Map markers fully in view (last attempt).
+  double sharpness = 0;  ///< Sharpness of the chosen frame.
+  double settle_s = 0;   ///< Time from the move to settled, seconds.
 };
 
 /// Totals of a planned capture.
 struct PlannedCaptureSummary {
   std::size_t captured = 0, already_done = 0, rejected = 0;  ///< Poses per outcome.
-  bool stopped = false;                 ///< stop() ended it early.
-  std::vector<PoseReport> reports;      ///< Every pose visited.
+  bool stopped = false;                                      ///< stop() ended it early.
+  std::vector<PoseReport> reports;                           ///< Every pose visited.
 };
 
 /// Runs the planned capture (see the header comment). Throws InputError for a pose of the wrong
@@ -85,8 +85,8 @@ PlannedCaptureSummary runPlannedCapture(JointDriver& arm, FrameSource& source, C
 
 /// Waits until `joints` has settled (polling every `poll_s`); returns the last reading. Throws
 /// DeviceError "<what>: <SettleDetector::describe()>" on timeout.
-JointReading waitUntilSettled(JointSource& joints, const SettleOptions& settle, double poll_s,
-                              const std::string& what, const std::function<bool()>& stop = {});
+JointReading waitUntilSettled(JointSource& joints, const SettleOptions& settle, double poll_s, const std::string& what,
+                              const std::function<bool()>& stop = {});
 
 /// The poses of a plan CSV (`sample,image,q1..qn`, values in `units`), with the poses of
 /// `held_out_csv` (may be empty) appended as held-out. Throws InputError naming the file and line

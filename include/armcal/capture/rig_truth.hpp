@@ -36,12 +36,12 @@ double rigTickOffset(std::uint64_t seed, std::size_t joint, std::int64_t tick);
 
 /// What the rig knows and the capture does not.
 struct RigTruth {
-  std::uint64_t seed = 1;          ///< Seeds the true arm and the sub-tick offsets.
-  JointMap joint_map;              ///< Servo ticks ↔ model angles (the rig's servos).
-  RobotModel robot;                ///< The true arm.
-  Pose ee_T_cam = Pose::Identity();   ///< True camera mount.
-  Pose base_T_map = Pose::Identity(); ///< True map placement (true base frame).
-  double joint_quantum = 0;        ///< One tick of joint 1, radians (the readings' resolution).
+  std::uint64_t seed = 1;              ///< Seeds the true arm and the sub-tick offsets.
+  JointMap joint_map;                  ///< Servo ticks ↔ model angles (the rig's servos).
+  RobotModel robot;                    ///< The true arm.
+  Pose ee_T_cam = Pose::Identity();    ///< True camera mount.
+  Pose base_T_map = Pose::Identity();  ///< True map placement (true base frame).
+  double joint_quantum = 0;            ///< One tick of joint 1, radians (the readings' resolution).
 
   /// True joint angles [rad] at servo positions `ticks` (one per joint, fractional while moving:
   /// the offset of the nearest whole tick is added).

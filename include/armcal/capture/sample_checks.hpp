@@ -33,14 +33,14 @@ CheckVerdict jointsUnchanged(const Eigen::VectorXd& before, const Eigen::VectorX
 
 /// Thresholds of checkMapView (defaults in brackets).
 struct MapViewCriteria {
-  int min_markers = 3;     ///< Markers needed fully in view [3].
-  double margin_px = 10;   ///< Every corner at least this far inside the image, px [10].
+  int min_markers = 3;    ///< Markers needed fully in view [3].
+  double margin_px = 10;  ///< Every corner at least this far inside the image, px [10].
 };
 
 /// The outcome of checkMapView.
 struct MapViewCheck : CheckVerdict {
-  int detected = 0;   ///< Map markers detected.
-  int in_view = 0;    ///< ... with every corner inside the margin.
+  int detected = 0;  ///< Map markers detected.
+  int in_view = 0;   ///< ... with every corner inside the margin.
 };
 
 /// Counts the detected markers whose four corners lie at least `criteria.margin_px` inside the

@@ -39,19 +39,19 @@ namespace armcal {
 
 /// What to simulate (defaults: the `armcal simulate` study's).
 struct SimulatedRigOptions {
-  RobotModel nominal;              ///< Nominal arm [phantomxReactor()].
-  CameraModel camera;              ///< Camera [paperBaslerCamera()].
-  MarkerMap map;                   ///< Map [paper_a].
-  JointMap joint_map;              ///< The servos (ids, resolution, zero, direction); required.
-  std::uint64_t seed = 1;          ///< True arm, sub-tick truth and render noise.
-  double length_deviation = 0.002; ///< True b, a = nominal ± U(·), m [2 mm].
+  RobotModel nominal;                                     ///< Nominal arm [phantomxReactor()].
+  CameraModel camera;                                     ///< Camera [paperBaslerCamera()].
+  MarkerMap map;                                          ///< Map [paper_a].
+  JointMap joint_map;                                     ///< The servos (ids, resolution, zero, direction); required.
+  std::uint64_t seed = 1;                                 ///< True arm, sub-tick truth and render noise.
+  double length_deviation = 0.002;                        ///< True b, a = nominal ± U(·), m [2 mm].
   double angle_deviation = 3.14159265358979323846 / 180;  ///< True θ offset, α ± U(·), rad [1°].
-  Pose ee_T_cam;                   ///< True camera mount [defaultEeTCam()].
-  Pose base_T_map;                 ///< True map placement [defaultBaseTMap()].
-  RenderOptions render;            ///< Blur 0.8 px, noise σ 2 grey levels.
-  SimulatedBusOptions bus;         ///< Baud, protocol, speed scale of the servos.
-  double fps = 10;                 ///< The fake camera's frame rate when free running.
-  std::string camera_serial = "armcal-rig";  ///< Serial number the fake camera reports.
+  Pose ee_T_cam;                                          ///< True camera mount [defaultEeTCam()].
+  Pose base_T_map;                                        ///< True map placement [defaultBaseTMap()].
+  RenderOptions render;                                   ///< Blur 0.8 px, noise σ 2 grey levels.
+  SimulatedBusOptions bus;                                ///< Baud, protocol, speed scale of the servos.
+  double fps = 10;                                        ///< The fake camera's frame rate when free running.
+  std::string camera_serial = "armcal-rig";               ///< Serial number the fake camera reports.
   SimulatedRigOptions();
 };
 

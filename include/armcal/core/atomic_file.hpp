@@ -27,12 +27,10 @@ void checkWritable(const std::filesystem::path& path, Overwrite policy);
 /// format-sniffing writers such as cv::FileStorage work), then renames it onto `path`. On any
 /// exception the temporary file is removed and the exception rethrown; `path` is untouched.
 void writeAtomically(const std::filesystem::path& path,
-                     const std::function<void(const std::filesystem::path& tmp)>& writer,
-                     Overwrite policy);
+                     const std::function<void(const std::filesystem::path& tmp)>& writer, Overwrite policy);
 
 /// Writes `content` to `path` atomically (see writeAtomically).
-void writeTextAtomically(const std::filesystem::path& path, const std::string& content,
-                         Overwrite policy);
+void writeTextAtomically(const std::filesystem::path& path, const std::string& content, Overwrite policy);
 
 /// Reads a whole text file; throws InputError naming the file when it cannot be read.
 std::string readTextFile(const std::filesystem::path& path);

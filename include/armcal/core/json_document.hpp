@@ -29,7 +29,6 @@ int jsonInt(const nlohmann::json& j, const std::string& where, long long min_val
 
 /// Reads a JSON file and checks its "format" and that "format_version" ≤ `max_version`;
 /// throws InputError naming the file on any mismatch or syntax error.
-nlohmann::json readJsonDocument(const std::filesystem::path& path, const std::string& format,
-                                int max_version);
+nlohmann::json readJsonDocument(const std::filesystem::path& path, const std::string& format, int max_version);
 
 }  // namespace armcal

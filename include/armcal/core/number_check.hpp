@@ -23,10 +23,10 @@ namespace armcal {
 struct NumberRange {
   double lo = -std::numeric_limits<double>::infinity();  ///< Lower bound.
   double hi = std::numeric_limits<double>::infinity();   ///< Upper bound.
-  bool lo_open = false;                                   ///< lo itself is refused.
-  bool hi_open = false;                                   ///< hi itself is refused.
-  bool integer = false;                                   ///< Whole numbers only.
-  std::string unit;                                       ///< "px", "m", "deg", "" for none.
+  bool lo_open = false;                                  ///< lo itself is refused.
+  bool hi_open = false;                                  ///< hi itself is refused.
+  bool integer = false;                                  ///< Whole numbers only.
+  std::string unit;                                      ///< "px", "m", "deg", "" for none.
 
   /// Any finite number.
   static NumberRange finite(const std::string& unit = "");

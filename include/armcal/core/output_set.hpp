@@ -93,7 +93,7 @@ class OutputSet {
   mutable std::mutex mu_;
   std::vector<std::pair<std::filesystem::path, Identity>> inputs_;
   std::vector<std::pair<std::filesystem::path, std::filesystem::path>> staged_;  // tmp, dest
-  std::set<std::string> staged_names_;  // normalised destinations
+  std::set<std::string> staged_names_;                                           // normalised destinations
   bool done_ = false;
 };
 

@@ -23,8 +23,7 @@ constexpr int kExitImplausible = 7;
 class ImplausibleError : public Error {
  public:
   /// @param message names the suspect samples / files and the likely cause.
-  explicit ImplausibleError(const std::string& message)
-      : Error(message, static_cast<ExitCode>(kExitImplausible)) {}
+  explicit ImplausibleError(const std::string& message) : Error(message, static_cast<ExitCode>(kExitImplausible)) {}
 };
 
 }  // namespace armcal

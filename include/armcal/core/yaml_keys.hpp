@@ -7,9 +7,9 @@
 //   // InputError "dataset.yaml: unknown field 'colour_space' (expected one of: format, ...)"
 #pragma once
 
+#include <yaml-cpp/yaml.h>
 #include <string>
 #include <vector>
-#include <yaml-cpp/yaml.h>
 
 namespace armcal {
 

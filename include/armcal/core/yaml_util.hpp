@@ -42,8 +42,7 @@ YAML::Node yamlRequire(const YAML::Node& node, const std::string& key, const std
 double yamlDouble(const YAML::Node& node, const std::string& key, const std::string& where);
 
 /// As yamlDouble, but returns `fallback` when the field is absent.
-double yamlDoubleOr(const YAML::Node& node, const std::string& key, double fallback,
-                    const std::string& where);
+double yamlDoubleOr(const YAML::Node& node, const std::string& key, double fallback, const std::string& where);
 
 /// An integer in field `key`.
 int yamlInt(const YAML::Node& node, const std::string& key, const std::string& where);

@@ -20,18 +20,18 @@ namespace armcal {
 
 /// One camera found by listCameras.
 struct CameraInfo {
-  std::string spec;       ///< Source spec that opens it ("/dev/video0", "aravis:Basler-22345678").
-  std::string transport;  ///< "V4L2", "GigE Vision", "USB3 Vision".
-  std::string name;       ///< Vendor and model (V4L2: the driver's card name).
-  std::string serial;     ///< Serial number (GenICam), bus info (V4L2).
-  std::string address;    ///< IP address (GigE Vision), empty otherwise.
-  int width = 0;          ///< Current image width [px] (0 when unknown).
-  int height = 0;         ///< Current image height [px].
-  int sensor_width = 0;   ///< Full sensor width [px] (GenICam; 0 when unknown).
-  int sensor_height = 0;  ///< Full sensor height [px].
-  std::string pixel_format;                 ///< Current pixel format.
-  std::vector<std::string> pixel_formats;   ///< Formats offered (PFNC names or V4L2 fourccs).
-  std::string note;       ///< Why the details are missing, when they are.
+  std::string spec;                        ///< Source spec that opens it ("/dev/video0", "aravis:Basler-22345678").
+  std::string transport;                   ///< "V4L2", "GigE Vision", "USB3 Vision".
+  std::string name;                        ///< Vendor and model (V4L2: the driver's card name).
+  std::string serial;                      ///< Serial number (GenICam), bus info (V4L2).
+  std::string address;                     ///< IP address (GigE Vision), empty otherwise.
+  int width = 0;                           ///< Current image width [px] (0 when unknown).
+  int height = 0;                          ///< Current image height [px].
+  int sensor_width = 0;                    ///< Full sensor width [px] (GenICam; 0 when unknown).
+  int sensor_height = 0;                   ///< Full sensor height [px].
+  std::string pixel_format;                ///< Current pixel format.
+  std::vector<std::string> pixel_formats;  ///< Formats offered (PFNC names or V4L2 fourccs).
+  std::string note;                        ///< Why the details are missing, when they are.
 };
 
 /// What listCameras looks at.

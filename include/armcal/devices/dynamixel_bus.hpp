@@ -57,18 +57,16 @@ class DynamixelBus {
   /// PING with one try; false when nothing (valid) came back.
   bool answersPing(std::uint8_t id);
   /// READ of `length` bytes at `address`; `what` says what is read ("the present position").
-  dxl::StatusPacket read(std::uint8_t id, std::uint16_t address, std::uint16_t length,
-                         const std::string& what);
+  dxl::StatusPacket read(std::uint8_t id, std::uint16_t address, std::uint16_t length, const std::string& what);
   /// WRITE of `data` at `address`; waits for the status packet when `expect_status`.
-  void write(std::uint8_t id, std::uint16_t address, const std::vector<std::uint8_t>& data,
-             bool expect_status, const std::string& what);
+  void write(std::uint8_t id, std::uint16_t address, const std::vector<std::uint8_t>& data, bool expect_status,
+             const std::string& what);
   /// SYNC READ (protocol 2.0): one status packet per id, in `ids` order. Throws DeviceError naming
   /// the first id that did not answer.
   std::vector<dxl::StatusPacket> syncRead(std::uint16_t address, std::uint16_t length,
                                           const std::vector<std::uint8_t>& ids, const std::string& what);
   /// BULK READ (protocol 1.0 on MX servos, or 2.0): one status packet per item, in order.
-  std::vector<dxl::StatusPacket> bulkRead(const std::vector<dxl::BulkReadItem>& items,
-                                          const std::string& what);
+  std::vector<dxl::StatusPacket> bulkRead(const std::vector<dxl::BulkReadItem>& items, const std::string& what);
 
   /// Status packets with a bad checksum/CRC seen so far (each was retried).
   std::size_t checksumErrors() const { return checksum_errors_; }
@@ -83,13 +81,12 @@ class DynamixelBus {
     std::string detail;                      // e.g. the checksum values, the refused error
     std::size_t failed_index = 0;            // which expected answer failed
   };
-  Attempt exchange(const std::vector<std::uint8_t>& packet, const std::vector<std::uint8_t>& ids,
-                   int tries);
+  Attempt exchange(const std::vector<std::uint8_t>& packet, const std::vector<std::uint8_t>& ids, int tries);
   Attempt receive(const std::vector<std::uint8_t>& ids, std::size_t request_bytes);
-  std::vector<dxl::StatusPacket> transact(const std::vector<std::uint8_t>& packet,
-                                          const std::vector<std::uint8_t>& ids, const std::string& what);
-  [[noreturn]] void fail(const Attempt& a, const std::vector<std::uint8_t>& ids,
-                         const std::string& what, int tries) const;
+  std::vector<dxl::StatusPacket> transact(const std::vector<std::uint8_t>& packet, const std::vector<std::uint8_t>& ids,
+                                          const std::string& what);
+  [[noreturn]] void fail(const Attempt& a, const std::vector<std::uint8_t>& ids, const std::string& what,
+                         int tries) const;
 
   SerialPort port_;
   DynamixelProtocol protocol_;

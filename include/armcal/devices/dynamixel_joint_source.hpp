@@ -41,20 +41,19 @@ enum class DynamixelReadMode {
 
 /// Options of a `dynamixel:` source (the spec's query parameters, see joint_source.hpp).
 struct DynamixelSourceOptions {
-  std::string port;                                ///< Serial port path.
-  int baud = 1000000;                              ///< Bus baud rate [bit/s].
-  std::optional<DynamixelProtocol> protocol;       ///< Protocol; default: the map's.
-  int timeout_ms = 50;                             ///< Status packet timeout [ms].
-  int retries = 2;                                 ///< Retries per transaction.
+  std::string port;                                   ///< Serial port path.
+  int baud = 1000000;                                 ///< Bus baud rate [bit/s].
+  std::optional<DynamixelProtocol> protocol;          ///< Protocol; default: the map's.
+  int timeout_ms = 50;                                ///< Status packet timeout [ms].
+  int retries = 2;                                    ///< Retries per transaction.
   DynamixelReadMode read = DynamixelReadMode::kAuto;  ///< Read strategy.
-  int open_delay_ms = 0;                           ///< Wait after opening the port [ms].
-  bool probe = true;                               ///< Probe other rates/protocol when nobody answers.
+  int open_delay_ms = 0;                              ///< Wait after opening the port [ms].
+  bool probe = true;                                  ///< Probe other rates/protocol when nobody answers.
 };
 
 /// Opens the servos of `map` on the bus of `options` (see the header comment).
 /// Throws InputError (bad options, map without servos, mixed protocols) or DeviceError.
-std::unique_ptr<JointDriver> openDynamixelSource(const DynamixelSourceOptions& options,
-                                                 const JointMap& map,
+std::unique_ptr<JointDriver> openDynamixelSource(const DynamixelSourceOptions& options, const JointMap& map,
                                                  const JointSourceOptions& source_options = {});
 
 /// Parses the part of a `dynamixel:` spec after the scheme, e.g.

@@ -42,8 +42,8 @@ enum Instruction : std::uint8_t {
   kAction = 0x05,
   kFactoryReset = 0x06,
   kReboot = 0x08,
-  kStatus = 0x55,     ///< Protocol 2.0 status packets.
-  kSyncRead = 0x82,   ///< Protocol 2.0 only.
+  kStatus = 0x55,    ///< Protocol 2.0 status packets.
+  kSyncRead = 0x82,  ///< Protocol 2.0 only.
   kSyncWrite = 0x83,
   kBulkRead = 0x92,   ///< Protocol 1.0: MX and later only (AX servos do not answer it).
   kBulkWrite = 0x93,  ///< Protocol 2.0 only.
@@ -64,7 +64,7 @@ struct Packet {
   std::uint8_t id = 0;
   std::uint8_t instruction = 0;
   std::vector<std::uint8_t> payload;
-  bool check_ok = true;            ///< False when the checksum/CRC did not match.
+  bool check_ok = true;              ///< False when the checksum/CRC did not match.
   std::uint32_t check_received = 0;  ///< Checksum/CRC found in the packet.
   std::uint32_t check_expected = 0;  ///< Checksum/CRC computed over the received bytes.
 };
@@ -72,13 +72,12 @@ struct Packet {
 /// A status packet, protocol-independent.
 struct StatusPacket {
   std::uint8_t id = 0;
-  std::uint8_t error = 0;              ///< P1: error bits; P2: alert bit 0x80 | error number.
+  std::uint8_t error = 0;  ///< P1: error bits; P2: alert bit 0x80 | error number.
   std::vector<std::uint8_t> params;
 };
 
 /// Encodes an instruction packet (protocol 2.0 with byte stuffing).
-std::vector<std::uint8_t> encodeInstruction(DynamixelProtocol protocol, std::uint8_t id,
-                                            std::uint8_t instruction,
+std::vector<std::uint8_t> encodeInstruction(DynamixelProtocol protocol, std::uint8_t id, std::uint8_t instruction,
                                             const std::vector<std::uint8_t>& params);
 /// Encodes a status packet (what a servo sends; used by the simulated bus).
 std::vector<std::uint8_t> encodeStatus(DynamixelProtocol protocol, const StatusPacket& status);
@@ -89,11 +88,11 @@ std::optional<StatusPacket> toStatus(DynamixelProtocol protocol, const Packet& p
 /// PING instruction.
 std::vector<std::uint8_t> pingPacket(DynamixelProtocol protocol, std::uint8_t id);
 /// READ of `length` bytes from `address`.
-std::vector<std::uint8_t> readPacket(DynamixelProtocol protocol, std::uint8_t id,
-                                     std::uint16_t address, std::uint16_t length);
+std::vector<std::uint8_t> readPacket(DynamixelProtocol protocol, std::uint8_t id, std::uint16_t address,
+                                     std::uint16_t length);
 /// WRITE of `data` at `address`.
-std::vector<std::uint8_t> writePacket(DynamixelProtocol protocol, std::uint8_t id,
-                                      std::uint16_t address, const std::vector<std::uint8_t>& data);
+std::vector<std::uint8_t> writePacket(DynamixelProtocol protocol, std::uint8_t id, std::uint16_t address,
+                                      const std::vector<std::uint8_t>& data);
 /// SYNC READ (protocol 2.0 only): the same `length` bytes at `address` from every id, in order.
 std::vector<std::uint8_t> syncReadPacket(std::uint16_t address, std::uint16_t length,
                                          const std::vector<std::uint8_t>& ids);
@@ -103,8 +102,7 @@ struct SyncWriteItem {
   std::vector<std::uint8_t> data;  ///< Exactly `length` bytes.
 };
 /// SYNC WRITE of `length` bytes at `address` to several ids (no status packet).
-std::vector<std::uint8_t> syncWritePacket(DynamixelProtocol protocol, std::uint16_t address,
-                                          std::uint16_t length,
+std::vector<std::uint8_t> syncWritePacket(DynamixelProtocol protocol, std::uint16_t address, std::uint16_t length,
                                           const std::vector<SyncWriteItem>& items);
 /// One device's part of a BULK READ.
 struct BulkReadItem {
@@ -113,8 +111,7 @@ struct BulkReadItem {
   std::uint16_t length = 0;
 };
 /// BULK READ (protocol 1.0 on MX servos, and protocol 2.0): answers come in the items' order.
-std::vector<std::uint8_t> bulkReadPacket(DynamixelProtocol protocol,
-                                         const std::vector<BulkReadItem>& items);
+std::vector<std::uint8_t> bulkReadPacket(DynamixelProtocol protocol, const std::vector<BulkReadItem>& items);
 
 /// Splits a received byte stream into packets (see the header comment).
 class PacketParser {
@@ -146,14 +143,10 @@ std::string protocol2ErrorName(std::uint8_t error);
 std::vector<std::string> hardwareErrorNames(std::uint8_t status);
 
 /// Little-endian helpers.
-inline std::uint16_t le16(const std::uint8_t* p) {
-  return static_cast<std::uint16_t>(p[0] | (p[1] << 8));
-}
+inline std::uint16_t le16(const std::uint8_t* p) { return static_cast<std::uint16_t>(p[0] | (p[1] << 8)); }
 inline std::int32_t le32(const std::uint8_t* p) {
-  return static_cast<std::int32_t>(static_cast<std::uint32_t>(p[0]) |
-                                   (static_cast<std::uint32_t>(p[1]) << 8) |
-                                   (static_cast<std::uint32_t>(p[2]) << 16) |
-                                   (static_cast<std::uint32_t>(p[3]) << 24));
+  return static_cast<std::int32_t>(static_cast<std::uint32_t>(p[0]) | (static_cast<std::uint32_t>(p[1]) << 8) |
+                                   (static_cast<std::uint32_t>(p[2]) << 16) | (static_cast<std::uint32_t>(p[3]) << 24));
 }
 /// `value` as `size` (1, 2 or 4) little-endian bytes.
 std::vector<std::uint8_t> toLittleEndian(std::int64_t value, int size);

@@ -55,8 +55,8 @@ struct FakeFrameRequest {
   int width = 0;            ///< Image size the client set [px].
   int height = 0;
   PixelFormat format = PixelFormat::kMono8;  ///< Pixel format the client set.
-  double exposure_us = 0;   ///< ExposureTimeAbs the client set [µs].
-  int gain_raw = 0;         ///< GainRaw the client set.
+  double exposure_us = 0;                    ///< ExposureTimeAbs the client set [µs].
+  int gain_raw = 0;                          ///< GainRaw the client set.
 };
 
 /// Returns the picture for one frame (see the header comment); `width` × `height` of the request.

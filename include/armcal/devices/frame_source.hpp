@@ -32,12 +32,12 @@ namespace armcal {
 
 /// One frame of a sequence.
 struct Frame {
-  cv::Mat image;                        ///< The frame as 8-bit grey (CV_8UC1), used for detection.
-  cv::Mat colour;                       ///< BGR (CV_8UC3) for overlays when the source is colour, else empty.
-  double timestamp_s = 0;               ///< Time of the frame [s] (see openFrameSource for its origin).
-  std::int64_t device_timestamp_ns = 0; ///< The camera's own timestamp [ns] (0 when it gives none).
-  std::size_t index = 0;                ///< 0-based position in the sequence (counting dropped frames).
-  std::string name;                     ///< File name for folders, "frame N" otherwise.
+  cv::Mat image;                         ///< The frame as 8-bit grey (CV_8UC1), used for detection.
+  cv::Mat colour;                        ///< BGR (CV_8UC3) for overlays when the source is colour, else empty.
+  double timestamp_s = 0;                ///< Time of the frame [s] (see openFrameSource for its origin).
+  std::int64_t device_timestamp_ns = 0;  ///< The camera's own timestamp [ns] (0 when it gives none).
+  std::size_t index = 0;                 ///< 0-based position in the sequence (counting dropped frames).
+  std::string name;                      ///< File name for folders, "frame N" otherwise.
 };
 
 /// Outcome of FrameSource::next.

@@ -57,18 +57,18 @@ enum class GenICamTrigger {
 
 /// A parsed `aravis:` spec (see the header comment).
 struct GenICamSpec {
-  std::string spec;                  ///< The spec as given, for messages.
-  std::string device;                ///< Name, serial, id or IP after "aravis:" (empty = first found).
-  std::optional<double> exposure_us; ///< Exposure time [µs].
-  std::optional<double> gain_db;     ///< Gain [dB].
-  std::optional<long> gain_raw;      ///< Gain in the camera's raw units.
-  std::optional<double> fps;         ///< Frame rate [frames/s].
-  std::string pixel_format;          ///< PFNC name, empty = keep the camera's.
+  std::string spec;                                ///< The spec as given, for messages.
+  std::string device;                              ///< Name, serial, id or IP after "aravis:" (empty = first found).
+  std::optional<double> exposure_us;               ///< Exposure time [µs].
+  std::optional<double> gain_db;                   ///< Gain [dB].
+  std::optional<long> gain_raw;                    ///< Gain in the camera's raw units.
+  std::optional<double> fps;                       ///< Frame rate [frames/s].
+  std::string pixel_format;                        ///< PFNC name, empty = keep the camera's.
   GenICamTrigger trigger = GenICamTrigger::kNone;  ///< Trigger mode.
-  std::string line = "Line1";        ///< Trigger input for kHardware.
-  int packet_size = 0;               ///< GigE Vision packet size [bytes], 0 = negotiated.
-  int buffers = 8;                   ///< Buffers in the stream pool (2..256).
-  double timeout_s = 5.0;            ///< Silence that means "disconnected" [s].
+  std::string line = "Line1";                      ///< Trigger input for kHardware.
+  int packet_size = 0;                             ///< GigE Vision packet size [bytes], 0 = negotiated.
+  int buffers = 8;                                 ///< Buffers in the stream pool (2..256).
+  double timeout_s = 5.0;                          ///< Silence that means "disconnected" [s].
 };
 
 /// True when `spec` starts with "aravis:".

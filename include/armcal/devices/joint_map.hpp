@@ -54,25 +54,25 @@ enum class DynamixelTable {
 
 /// The servo that drives one joint.
 struct ServoBinding {
-  int id = 1;                        ///< Bus id (0–252).
-  std::string model = "AX-12A";      ///< Servo model as written in the file, e.g. "AX-12A".
+  int id = 1;                                           ///< Bus id (0–252).
+  std::string model = "AX-12A";                         ///< Servo model as written in the file, e.g. "AX-12A".
   DynamixelProtocol protocol = DynamixelProtocol::kV1;  ///< Protocol the servo answers.
   DynamixelTable table = DynamixelTable::kClassic;      ///< Control table (from model + protocol).
-  int ticks = 1024;                  ///< Number of positions spanning `range_deg` (AX-12A: 1024).
-  double range_deg = 300.0;          ///< Angle spanned by `ticks` positions [deg] (AX-12A: 300).
-  double zero_tick = 512.0;          ///< Tick at which the model's joint angle is 0.
-  int direction = 1;                 ///< +1 or −1: sign of d(q)/d(tick).
-  double gear_ratio = 1.0;           ///< Servo turns per joint turn (> 0).
-  int mirror_id = -1;                ///< Id of a second servo driving the same joint, mounted
-                                     ///< mirrored (the Reactor's shoulder and elbow), or −1.
-  double mirror_zero_tick = 512.0;   ///< The mirror servo's tick at q = 0; it turns the opposite
-                                     ///< way: tick' = mirror_zero_tick − (tick − zero_tick).
-  double mirror_tolerance_ticks = 8;  ///< Largest disagreement of the mirrored pair [ticks].
+  int ticks = 1024;                                     ///< Number of positions spanning `range_deg` (AX-12A: 1024).
+  double range_deg = 300.0;                             ///< Angle spanned by `ticks` positions [deg] (AX-12A: 300).
+  double zero_tick = 512.0;                             ///< Tick at which the model's joint angle is 0.
+  int direction = 1;                                    ///< +1 or −1: sign of d(q)/d(tick).
+  double gear_ratio = 1.0;                              ///< Servo turns per joint turn (> 0).
+  int mirror_id = -1;                                   ///< Id of a second servo driving the same joint, mounted
+                                                        ///< mirrored (the Reactor's shoulder and elbow), or −1.
+  double mirror_zero_tick = 512.0;                      ///< The mirror servo's tick at q = 0; it turns the opposite
+                                                        ///< way: tick' = mirror_zero_tick − (tick − zero_tick).
+  double mirror_tolerance_ticks = 8;                    ///< Largest disagreement of the mirrored pair [ticks].
   // Derived from `model` (not written in the file):
-  int model_number = 12;             ///< Model number the servo reports at address 0 (0 = unchecked).
-  double speed_unit_rpm = 0.111;     ///< Unit of the moving-speed / profile-velocity register [rpm].
-  int max_speed_value = 1023;        ///< Largest value of that register.
-  double max_speed_rpm = 59.0;       ///< No-load speed of the servo [rpm] (the simulator's limit).
+  int model_number = 12;          ///< Model number the servo reports at address 0 (0 = unchecked).
+  double speed_unit_rpm = 0.111;  ///< Unit of the moving-speed / profile-velocity register [rpm].
+  int max_speed_value = 1023;     ///< Largest value of that register.
+  double max_speed_rpm = 59.0;    ///< No-load speed of the servo [rpm] (the simulator's limit).
 };
 
 /// One joint of the map, in the robot model's order.
@@ -85,9 +85,9 @@ struct JointMapEntry {
 
 /// Per-joint conversion between servo ticks and model joint angles (see the header comment).
 struct JointMap {
-  std::string description;             ///< Free text from the file.
-  std::string source;                  ///< File it was loaded from ("" when built in code).
-  std::vector<JointMapEntry> joints;   ///< One per model joint, in model order.
+  std::string description;            ///< Free text from the file.
+  std::string source;                 ///< File it was loaded from ("" when built in code).
+  std::vector<JointMapEntry> joints;  ///< One per model joint, in model order.
 
   /// Number of joints.
   std::size_t size() const { return joints.size(); }
@@ -101,8 +101,7 @@ struct JointMap {
   double servoSpeed(std::size_t j, double joint_speed_rad_s) const;
   /// Sets the limits of every joint [rad] (e.g. from the robot model); sizes must match.
   /// Throws InputError naming `what` when they do not or when a lower limit exceeds its upper.
-  void setLimits(const std::vector<double>& q_min, const std::vector<double>& q_max,
-                 const std::string& what);
+  void setLimits(const std::vector<double>& q_min, const std::vector<double>& q_max, const std::string& what);
 };
 
 /// Reads an `armcal.joint_map` v1 file. Throws InputError naming the file, joint and field.
@@ -117,7 +116,6 @@ JointMap plainJointMap(std::size_t n);
 /// Default resolution and table of a servo model for a protocol, e.g. ("AX-12A", kV1) →
 /// 1024 ticks over 300°, kClassic. Throws InputError naming `what` for an unknown model or a
 /// protocol the model does not speak (AX servos have no protocol 2.0).
-ServoBinding servoModelDefaults(const std::string& model, DynamixelProtocol protocol,
-                                const std::string& what);
+ServoBinding servoModelDefaults(const std::string& model, DynamixelProtocol protocol, const std::string& what);
 
 }  // namespace armcal

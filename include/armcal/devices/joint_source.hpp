@@ -49,15 +49,15 @@ namespace armcal {
 
 /// One reading of every joint.
 struct JointReading {
-  Eigen::VectorXd q;                  ///< Joint angles [rad], model convention, size = joints.
-  double timestamp_s = 0;             ///< Time of the reading [s]: steady clock since the source
-                                      ///< opened (servos) or the feed's own `t` (line feeds).
-  bool moving = false;                ///< True when any servo reports its moving flag (line feeds:
-                                      ///< false; settle detection then uses the values).
-  std::vector<std::string> faults;    ///< Faults of this reading, each naming port/feed, servo id
-                                      ///< or joint and the fault (empty when none).
-  std::vector<std::int64_t> ticks;    ///< Raw servo positions, one per joint (empty: line feeds).
-  std::vector<bool> joint_moving;     ///< Moving flag per joint (empty: line feeds).
+  Eigen::VectorXd q;                ///< Joint angles [rad], model convention, size = joints.
+  double timestamp_s = 0;           ///< Time of the reading [s]: steady clock since the source
+                                    ///< opened (servos) or the feed's own `t` (line feeds).
+  bool moving = false;              ///< True when any servo reports its moving flag (line feeds:
+                                    ///< false; settle detection then uses the values).
+  std::vector<std::string> faults;  ///< Faults of this reading, each naming port/feed, servo id
+                                    ///< or joint and the fault (empty when none).
+  std::vector<std::int64_t> ticks;  ///< Raw servo positions, one per joint (empty: line feeds).
+  std::vector<bool> joint_moving;   ///< Moving flag per joint (empty: line feeds).
 };
 
 /// What read() does with faults (servo error bits, readings outside the joint limits).

@@ -44,7 +44,7 @@ class JointFeedEnded : public DeviceError {
 /// Opens a line feed; `rest` is the spec after "lines:" (e.g. "-", "run.txt?units=deg",
 /// "tcp://127.0.0.1:5005"), `spec` the whole spec for messages. The map gives the joint count,
 /// the names and the limits. Throws InputError for a bad spec, DeviceError when it cannot open.
-std::unique_ptr<JointSource> openLineFeed(const std::string& rest, const std::string& spec,
-                                          const JointMap& map, const JointSourceOptions& options = {});
+std::unique_ptr<JointSource> openLineFeed(const std::string& rest, const std::string& spec, const JointMap& map,
+                                          const JointSourceOptions& options = {});
 
 }  // namespace armcal

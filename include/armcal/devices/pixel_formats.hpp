@@ -34,11 +34,24 @@ namespace armcal {
 
 /// The pixel formats armcal decodes (see the header comment).
 enum class PixelFormat {
-  kMono8, kMono10, kMono12, kMono16,
-  kBayerRG8, kBayerGR8, kBayerGB8, kBayerBG8,
-  kBayerRG12, kBayerGR12, kBayerGB12, kBayerBG12,
-  kBayerRG16, kBayerGR16, kBayerGB16, kBayerBG16,
-  kRGB8, kBGR8,
+  kMono8,
+  kMono10,
+  kMono12,
+  kMono16,
+  kBayerRG8,
+  kBayerGR8,
+  kBayerGB8,
+  kBayerBG8,
+  kBayerRG12,
+  kBayerGR12,
+  kBayerGB12,
+  kBayerBG12,
+  kBayerRG16,
+  kBayerGR16,
+  kBayerGB16,
+  kBayerBG16,
+  kRGB8,
+  kBGR8,
 };
 
 /// PFNC name of `f` ("Mono8", "BayerRG12", ...).

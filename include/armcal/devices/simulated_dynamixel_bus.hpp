@@ -39,16 +39,16 @@ namespace armcal {
 
 /// One simulated servo.
 struct SimulatedServo {
-  int id = 1;                      ///< Bus id.
-  std::string model = "AX-12A";    ///< Model (servoModelDefaults): table, resolution, speed.
-  double position = 512;           ///< Initial present position [ticks].
+  int id = 1;                    ///< Bus id.
+  std::string model = "AX-12A";  ///< Model (servoModelDefaults): table, resolution, speed.
+  double position = 512;         ///< Initial present position [ticks].
 };
 
 /// Bus-wide settings.
 struct SimulatedBusOptions {
   DynamixelProtocol protocol = DynamixelProtocol::kV1;  ///< Protocol every servo speaks.
-  int baud = 1000000;            ///< The servos' baud rate; other rates get no answer.
-  double speed_scale = 1.0;      ///< Multiplies every speed (> 1 makes tests of moves quicker).
+  int baud = 1000000;                                   ///< The servos' baud rate; other rates get no answer.
+  double speed_scale = 1.0;                             ///< Multiplies every speed (> 1 makes tests of moves quicker).
 };
 
 /// Simulated servos answering on a pseudo-terminal (see the header comment).

@@ -33,22 +33,22 @@ namespace armcal {
 
 /// Parameters of ArmTracker (defaults in brackets).
 struct TrackerOptions {
-  MarkerDetectorOptions detector;     ///< Marker detection.
-  JointEstimatorOptions estimator;    ///< Per-frame estimate.
-  bool use_hints = true;              ///< Seed detection with the previous frame's pose [true].
+  MarkerDetectorOptions detector;   ///< Marker detection.
+  JointEstimatorOptions estimator;  ///< Per-frame estimate.
+  bool use_hints = true;            ///< Seed detection with the previous frame's pose [true].
 };
 
 /// One processed frame.
 struct TrackedFrame {
-  std::size_t index = 0;          ///< Frame index (as given to process()).
-  double timestamp_s = 0;         ///< Frame time [s].
-  MarkerDetections detections;    ///< The detected map markers.
-  JointEstimate estimate;         ///< The estimate (status says whether it is usable).
-  bool hinted = false;            ///< Detection was seeded by the previous pose and the hints held.
-  double detect_seconds = 0;      ///< Wall time of detection [s].
-  double pose_seconds = 0;        ///< Wall time of the map pose [s].
-  double ik_seconds = 0;          ///< Wall time of IK, refinement and covariance [s].
-  double total_seconds = 0;       ///< Wall time of process() [s].
+  std::size_t index = 0;        ///< Frame index (as given to process()).
+  double timestamp_s = 0;       ///< Frame time [s].
+  MarkerDetections detections;  ///< The detected map markers.
+  JointEstimate estimate;       ///< The estimate (status says whether it is usable).
+  bool hinted = false;          ///< Detection was seeded by the previous pose and the hints held.
+  double detect_seconds = 0;    ///< Wall time of detection [s].
+  double pose_seconds = 0;      ///< Wall time of the map pose [s].
+  double ik_seconds = 0;        ///< Wall time of IK, refinement and covariance [s].
+  double total_seconds = 0;     ///< Wall time of process() [s].
   /// CPU time of the calling thread in process() [s]: equals total_seconds on an idle core, and
   /// stays the one-core cost when other processes compete for the CPU.
   double cpu_seconds = 0;
@@ -56,14 +56,14 @@ struct TrackedFrame {
 
 /// Frame counts of a tracking run.
 struct TrackerCounters {
-  std::size_t frames = 0;        ///< Frames processed (excluding dropped ones).
-  std::size_t estimated = 0;     ///< Frames with status kOk.
-  std::size_t map_missing = 0;   ///< Frames without the map.
-  std::size_t unreachable = 0;   ///< Frames whose camera pose the arm cannot take.
-  std::size_t failed = 0;        ///< Frames whose estimate did not converge.
-  std::size_t singular = 0;      ///< Frames at a singular configuration (status kSingular).
-  std::size_t dropped = 0;       ///< Frames the source could not deliver (countDropped()).
-  std::size_t hinted = 0;        ///< Frames whose detection used the previous pose.
+  std::size_t frames = 0;       ///< Frames processed (excluding dropped ones).
+  std::size_t estimated = 0;    ///< Frames with status kOk.
+  std::size_t map_missing = 0;  ///< Frames without the map.
+  std::size_t unreachable = 0;  ///< Frames whose camera pose the arm cannot take.
+  std::size_t failed = 0;       ///< Frames whose estimate did not converge.
+  std::size_t singular = 0;     ///< Frames at a singular configuration (status kSingular).
+  std::size_t dropped = 0;      ///< Frames the source could not deliver (countDropped()).
+  std::size_t hinted = 0;       ///< Frames whose detection used the previous pose.
 };
 
 /// Estimates the arm's joints frame by frame (see the header comment). Not thread-safe.

@@ -48,8 +48,8 @@
 #include <string>
 #include <vector>
 
-#include "armcal/core/transform.hpp"
 #include "armcal/calibration/camera_on_arm.hpp"
+#include "armcal/core/transform.hpp"
 #include "armcal/kinematics/ik_seeds.hpp"
 #include "armcal/kinematics/reactor_ik.hpp"
 #include "armcal/kinematics/robot_model.hpp"
@@ -61,8 +61,8 @@ namespace armcal {
 
 /// Parameters of estimateJoints (defaults in brackets).
 struct JointEstimatorOptions {
-  MapPoseOptions map_pose;           ///< Map pose estimation (robust marker selection).
-  int max_iterations = 50;           ///< Levenberg–Marquardt iterations per seed [50].
+  MapPoseOptions map_pose;  ///< Map pose estimation (robust marker selection).
+  int max_iterations = 50;  ///< Levenberg–Marquardt iterations per seed [50].
   /// Solutions whose RMS is within this of the best explain the image equally well [0.05 px].
   double equal_fit_px = 0.05;
   /// Unreachable when the best RMS exceeds this [1.0 px] ...
@@ -112,23 +112,23 @@ struct JointSolution {
 /// The estimate from one image.
 struct JointEstimate {
   EstimateStatus status = EstimateStatus::kMapNotFound;  ///< Outcome.
-  std::string message;             ///< Human-readable detail (why not ok).
-  MapPose map_pose;                ///< The free map pose (valid unless kMapNotFound).
-  Pose base_T_ee_measured = Pose::Identity();  ///< base_T_map · cam_T_map⁻¹ · ee_T_cam⁻¹.
-  std::vector<JointSolution> solutions;        ///< Every refined IK solution, distinct.
-  int chosen = -1;                 ///< Index into `solutions`; -1 unless kOk or kSingular.
-  Eigen::VectorXd q;               ///< The chosen solution's joints (empty unless kOk or kSingular).
+  std::string message;                                   ///< Human-readable detail (why not ok).
+  MapPose map_pose;                                      ///< The free map pose (valid unless kMapNotFound).
+  Pose base_T_ee_measured = Pose::Identity();            ///< base_T_map · cam_T_map⁻¹ · ee_T_cam⁻¹.
+  std::vector<JointSolution> solutions;                  ///< Every refined IK solution, distinct.
+  int chosen = -1;                                       ///< Index into `solutions`; -1 unless kOk or kSingular.
+  Eigen::VectorXd q;  ///< The chosen solution's joints (empty unless kOk or kSingular).
   /// n×n covariance of q [rad²] (empty unless kOk or kSingular; not finite or with σ above
   /// kUndeterminedSigma for kSingular): the pixel noise's s²·(JᵀJ)⁻¹ plus, when the
   /// setup has a model covariance, the calibrated model's share `model_covariance`.
   Eigen::MatrixXd covariance;
   /// The model's share G·Σ_θ·Gᵀ, G = (JᵀJ)⁻¹Jᵀ·∂r/∂θ [rad²] (zero without a model covariance).
   Eigen::MatrixXd model_covariance;
-  Eigen::VectorXd sigma;           ///< √diag(covariance) [rad].
-  double sigma_px = 0;             ///< Corner noise s used for the covariance [px].
-  int corners = 0;                 ///< Corners used.
-  double pose_seconds = 0;         ///< Wall time of the map pose (step 1) [s].
-  double ik_seconds = 0;           ///< Wall time of IK, refinement and covariance (steps 2–5) [s].
+  Eigen::VectorXd sigma;    ///< √diag(covariance) [rad].
+  double sigma_px = 0;      ///< Corner noise s used for the covariance [px].
+  int corners = 0;          ///< Corners used.
+  double pose_seconds = 0;  ///< Wall time of the map pose (step 1) [s].
+  double ik_seconds = 0;    ///< Wall time of IK, refinement and covariance (steps 2–5) [s].
 };
 
 /// Estimates the joint angles from the detected map markers. `q_reference` (n values or empty)

@@ -33,7 +33,7 @@ class LineLog {
   LineLog& operator=(const LineLog&) = delete;
   /// Appends `line` and a newline ('\n' inside `line` is allowed: it is written as given) in one
   /// write; throws InputError naming the file on a write error (e.g. disk full), after cutting off
-/// any part of the line already written, so the file still ends with a complete line.
+  /// any part of the line already written, so the file still ends with a complete line.
   void writeLine(const std::string& line);
   /// Lines written so far.
   std::size_t lines() const { return lines_; }

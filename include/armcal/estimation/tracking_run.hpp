@@ -17,8 +17,8 @@
 #include <functional>
 #include <string>
 
-#include "armcal/estimation/arm_tracker.hpp"
 #include "armcal/devices/frame_source.hpp"
+#include "armcal/estimation/arm_tracker.hpp"
 
 namespace armcal {
 
@@ -36,7 +36,7 @@ std::string toString(TrackingStop stop);
 /// How a run ended.
 struct TrackingOutcome {
   TrackingStop stop = TrackingStop::kEndOfStream;  ///< Why it stopped.
-  std::string message;     ///< The source's explanation (disconnect, truncated video), or empty.
+  std::string message;        ///< The source's explanation (disconnect, truncated video), or empty.
   std::size_t processed = 0;  ///< Frames handed to on_frame.
 };
 

@@ -37,8 +37,7 @@ using Isometry3 = Eigen::Transform<T, 3, Eigen::Isometry>;
 /// Transform of one DH row for scalar T: standard Rz(θ)·Tz(b)·Tx(a)·Rx(α), or modified
 /// Rx(α)·Tx(a)·Rz(θ)·Tz(b). Angles in radians, lengths in metres.
 template <typename T>
-Isometry3<T> dhJointTransform(DhConvention convention, const T& theta, const T& b, const T& a,
-                              const T& alpha) {
+Isometry3<T> dhJointTransform(DhConvention convention, const T& theta, const T& b, const T& a, const T& alpha) {
   using std::cos;
   using std::sin;
   const T ct = cos(theta), st = sin(theta), ca = cos(alpha), sa = sin(alpha);
@@ -46,13 +45,31 @@ Isometry3<T> dhJointTransform(DhConvention convention, const T& theta, const T& 
   auto& M = X.matrix();
   const T zero(0.0);
   if (convention == DhConvention::kStandard) {
-    M(0, 0) = ct; M(0, 1) = -st * ca; M(0, 2) = st * sa;  M(0, 3) = a * ct;
-    M(1, 0) = st; M(1, 1) = ct * ca;  M(1, 2) = -ct * sa; M(1, 3) = a * st;
-    M(2, 0) = zero; M(2, 1) = sa;     M(2, 2) = ca;       M(2, 3) = b;
+    M(0, 0) = ct;
+    M(0, 1) = -st * ca;
+    M(0, 2) = st * sa;
+    M(0, 3) = a * ct;
+    M(1, 0) = st;
+    M(1, 1) = ct * ca;
+    M(1, 2) = -ct * sa;
+    M(1, 3) = a * st;
+    M(2, 0) = zero;
+    M(2, 1) = sa;
+    M(2, 2) = ca;
+    M(2, 3) = b;
   } else {
-    M(0, 0) = ct;      M(0, 1) = -st;     M(0, 2) = zero; M(0, 3) = a;
-    M(1, 0) = st * ca; M(1, 1) = ct * ca; M(1, 2) = -sa;  M(1, 3) = -sa * b;
-    M(2, 0) = st * sa; M(2, 1) = ct * sa; M(2, 2) = ca;   M(2, 3) = ca * b;
+    M(0, 0) = ct;
+    M(0, 1) = -st;
+    M(0, 2) = zero;
+    M(0, 3) = a;
+    M(1, 0) = st * ca;
+    M(1, 1) = ct * ca;
+    M(1, 2) = -sa;
+    M(1, 3) = -sa * b;
+    M(2, 0) = st * sa;
+    M(2, 1) = ct * sa;
+    M(2, 2) = ca;
+    M(2, 3) = ca * b;
   }
   return X;
 }
@@ -62,8 +79,7 @@ Isometry3<T> dhJointTransform(DhConvention convention, const T& theta, const T& 
 /// values `q` (n values, radians or metres; any scalar convertible to T, e.g. double).
 /// `frames`, if given, receives 0_T_i for i = 1..n (n entries). Does not apply base_T_0/ee_T_tool.
 template <typename T, typename Q>
-Isometry3<T> dhChainTransform(const RobotModel& model, const T* dh, const Q* q,
-                              Isometry3<T>* frames = nullptr) {
+Isometry3<T> dhChainTransform(const RobotModel& model, const T* dh, const Q* q, Isometry3<T>* frames = nullptr) {
   Isometry3<T> zero_T_i = Isometry3<T>::Identity();
   for (int i = 0; i < model.dof(); ++i) {
     const T* p = dh + 4 * i;
@@ -91,9 +107,15 @@ Isometry3<T> jointMotion(JointType type, const Eigen::Vector3d& axis, const T& q
   using std::sin;
   const T c = cos(q), s = sin(q), v = T(1.0) - c;
   Eigen::Matrix<T, 3, 3> R;
-  R(0, 0) = c + u[0] * u[0] * v;        R(0, 1) = u[0] * u[1] * v - u[2] * s; R(0, 2) = u[0] * u[2] * v + u[1] * s;
-  R(1, 0) = u[1] * u[0] * v + u[2] * s; R(1, 1) = c + u[1] * u[1] * v;        R(1, 2) = u[1] * u[2] * v - u[0] * s;
-  R(2, 0) = u[2] * u[0] * v - u[1] * s; R(2, 1) = u[2] * u[1] * v + u[0] * s; R(2, 2) = c + u[2] * u[2] * v;
+  R(0, 0) = c + u[0] * u[0] * v;
+  R(0, 1) = u[0] * u[1] * v - u[2] * s;
+  R(0, 2) = u[0] * u[2] * v + u[1] * s;
+  R(1, 0) = u[1] * u[0] * v + u[2] * s;
+  R(1, 1) = c + u[1] * u[1] * v;
+  R(1, 2) = u[1] * u[2] * v - u[0] * s;
+  R(2, 0) = u[2] * u[0] * v - u[1] * s;
+  R(2, 1) = u[2] * u[1] * v + u[0] * s;
+  R(2, 2) = c + u[2] * u[2] * v;
   X.linear() = R;
   return X;
 }
@@ -144,8 +166,8 @@ enum class JacobianPoint {
 /// and data.jacobian. Column i: revolute z×(p − o), z; prismatic z, 0 — with z, o the joint axis
 /// and its origin (frame i−1 for standard DH, frame i for modified DH, joint frame i with the
 /// model's axis for a joint-origin model).
-const Eigen::Matrix<double, 6, Eigen::Dynamic>& geometricJacobian(
-    const RobotModel& model, RobotData& data, const Eigen::VectorXd& q,
-    JacobianPoint point = JacobianPoint::kEe);
+const Eigen::Matrix<double, 6, Eigen::Dynamic>& geometricJacobian(const RobotModel& model, RobotData& data,
+                                                                  const Eigen::VectorXd& q,
+                                                                  JacobianPoint point = JacobianPoint::kEe);
 
 }  // namespace armcal

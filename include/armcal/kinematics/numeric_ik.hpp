@@ -29,9 +29,9 @@ enum class IkTargetKind { kPose, kPosition, kPositionDirection };
 
 /// A numeric-IK target for the ee frame, in the base frame.
 struct NumericIkTarget {
-  IkTargetKind kind = IkTargetKind::kPose;                  ///< Which equations are imposed.
-  Eigen::Vector3d base_p_ee = Eigen::Vector3d::Zero();      ///< Target position [m].
-  Eigen::Matrix3d base_R_ee = Eigen::Matrix3d::Identity();  ///< Target rotation (kPose).
+  IkTargetKind kind = IkTargetKind::kPose;                     ///< Which equations are imposed.
+  Eigen::Vector3d base_p_ee = Eigen::Vector3d::Zero();         ///< Target position [m].
+  Eigen::Matrix3d base_R_ee = Eigen::Matrix3d::Identity();     ///< Target rotation (kPose).
   Eigen::Vector3d base_v_approach = Eigen::Vector3d::UnitZ();  ///< Target ee z (kPositionDirection).
   /// A full-pose target.
   static NumericIkTarget pose(const Pose& base_T_ee);
@@ -56,18 +56,18 @@ struct NumericIkOptions {
 
 /// Result of solveNumericIk.
 struct NumericIkResult {
-  bool converged = false;        ///< Both errors below their tolerances.
-  Eigen::VectorXd q;             ///< Best joint values found [rad or m].
-  double position_error = 0.0;   ///< |p(q) − target| [m].
-  double angle_error = 0.0;      ///< Rotation angle (kPose) or approach angle (kPositionDirection) [rad].
-  int iterations = 0;            ///< LM iterations over all starts.
-  int starts = 0;                ///< Starts used (1 + restarts).
-  std::string message;           ///< "converged" or why not.
+  bool converged = false;       ///< Both errors below their tolerances.
+  Eigen::VectorXd q;            ///< Best joint values found [rad or m].
+  double position_error = 0.0;  ///< |p(q) − target| [m].
+  double angle_error = 0.0;     ///< Rotation angle (kPose) or approach angle (kPositionDirection) [rad].
+  int iterations = 0;           ///< LM iterations over all starts.
+  int starts = 0;               ///< Starts used (1 + restarts).
+  std::string message;          ///< "converged" or why not.
 };
 
 /// Solves the IK of `model`'s ee for `target` from `q_start` (n values; empty = the middle of the
 /// limits). Throws InputError on wrong sizes, non-finite values or invalid options.
-NumericIkResult solveNumericIk(const RobotModel& model, const NumericIkTarget& target,
-                               const Eigen::VectorXd& q_start, const NumericIkOptions& options = {});
+NumericIkResult solveNumericIk(const RobotModel& model, const NumericIkTarget& target, const Eigen::VectorXd& q_start,
+                               const NumericIkOptions& options = {});
 
 }  // namespace armcal

@@ -36,30 +36,30 @@ namespace armcal {
 /// An end-effector target in the base frame: position, approach axis (ee z) and, optionally, the
 /// ee x axis (a full 6-D pose); without x the roll about the approach is free (a 5-D target).
 struct IkPoseTarget {
-  Eigen::Vector3d base_p_ee = Eigen::Vector3d::Zero();           ///< ee origin [m], base frame.
-  Eigen::Vector3d base_v_approach = Eigen::Vector3d::UnitZ();    ///< ee z axis (unit), base frame.
-  std::optional<Eigen::Vector3d> base_v_x;                       ///< ee x axis (unit); empty = free roll.
+  Eigen::Vector3d base_p_ee = Eigen::Vector3d::Zero();         ///< ee origin [m], base frame.
+  Eigen::Vector3d base_v_approach = Eigen::Vector3d::UnitZ();  ///< ee z axis (unit), base frame.
+  std::optional<Eigen::Vector3d> base_v_x;                     ///< ee x axis (unit); empty = free roll.
   /// The 6-D target of a full pose base_T_ee.
   static IkPoseTarget fromPose(const Pose& base_T_ee);
   /// A 5-D target (roll free); `approach` is normalised. Throws InputError if it is ~zero.
   static IkPoseTarget fromPositionApproach(const Eigen::Vector3d& base_p, const Eigen::Vector3d& approach);
   /// A 6-D target from position, approach and a roll angle [rad] about the approach, measured from
   /// the reference x axis x0 = normalise(base z × approach) (base x when the approach is vertical).
-  static IkPoseTarget fromPositionApproachRoll(const Eigen::Vector3d& base_p,
-                                               const Eigen::Vector3d& approach, double roll);
+  static IkPoseTarget fromPositionApproachRoll(const Eigen::Vector3d& base_p, const Eigen::Vector3d& approach,
+                                               double roll);
   /// The full pose (requires base_v_x).
   Pose pose() const;
 };
 
 /// One inverse-kinematics configuration and how well it reaches the *requested* target.
 struct IkSolution {
-  Eigen::VectorXd q;             ///< Joint values [rad], wrapped into the limits when possible.
-  double position_error = 0.0;   ///< |FK(q) position − requested position| [m].
-  double angle_error = 0.0;      ///< Rotation angle FK(q) vs requested [rad] (approach angle for 5-D).
-  bool within_limits = true;     ///< All joints inside [q_min, q_max].
-  bool shoulder_front = true;    ///< θ1 from the first root (φ + asin) — "front"; else "back".
-  bool elbow_up = true;          ///< Elbow above the shoulder–wrist line (in the arm's plane).
-  double elbow_height = 0.0;     ///< z of the elbow (origin of frame 2) in the base frame [m].
+  Eigen::VectorXd q;            ///< Joint values [rad], wrapped into the limits when possible.
+  double position_error = 0.0;  ///< |FK(q) position − requested position| [m].
+  double angle_error = 0.0;     ///< Rotation angle FK(q) vs requested [rad] (approach angle for 5-D).
+  bool within_limits = true;    ///< All joints inside [q_min, q_max].
+  bool shoulder_front = true;   ///< θ1 from the first root (φ + asin) — "front"; else "back".
+  bool elbow_up = true;         ///< Elbow above the shoulder–wrist line (in the arm's plane).
+  double elbow_height = 0.0;    ///< z of the elbow (origin of frame 2) in the base frame [m].
 };
 
 /// "shoulder front, elbow up" etc.
@@ -94,8 +94,8 @@ ReactorIkResult solveReactorIk(const RobotModel& model, const IkPoseTarget& targ
 
 /// How preferredSolution picks among the solutions.
 enum class IkPreference {
-  kNearest,    ///< Smallest joint-space distance to the current configuration (default).
-  kLowElbow,   ///< The paper's choice: "links closer to the base platform" = lowest elbow.
+  kNearest,   ///< Smallest joint-space distance to the current configuration (default).
+  kLowElbow,  ///< The paper's choice: "links closer to the base platform" = lowest elbow.
 };
 
 /// Index into r.solutions of the preferred solution: among those within limits (all, if none

@@ -53,14 +53,14 @@ enum class DhConvention {
 
 /// One row of the DH table, in SI units.
 struct DhJoint {
-  std::string name;                      ///< Joint name (for messages and tables), e.g. "q1".
+  std::string name;                       ///< Joint name (for messages and tables), e.g. "q1".
   JointType type = JointType::kRevolute;  ///< Revolute (q adds to θ) or prismatic (q adds to b).
-  double theta_offset = 0.0;  ///< θ offset [rad]: θ = q + theta_offset (revolute) or θ (prismatic).
-  double b = 0.0;             ///< Joint offset b [m] along z (for prismatic joints: b = q + this).
-  double a = 0.0;             ///< Link length a [m] along x.
-  double alpha = 0.0;         ///< Twist α [rad] about x.
-  double q_min = -1e300;      ///< Lower joint limit [rad or m].
-  double q_max = 1e300;       ///< Upper joint limit [rad or m].
+  double theta_offset = 0.0;              ///< θ offset [rad]: θ = q + theta_offset (revolute) or θ (prismatic).
+  double b = 0.0;                         ///< Joint offset b [m] along z (for prismatic joints: b = q + this).
+  double a = 0.0;                         ///< Link length a [m] along x.
+  double alpha = 0.0;                     ///< Twist α [rad] about x.
+  double q_min = -1e300;                  ///< Lower joint limit [rad or m].
+  double q_max = 1e300;                   ///< Upper joint limit [rad or m].
   /// kJointOrigins only: joint frame i in frame i−1 at q = 0 (the URDF joint's <origin>, with
   /// any fixed joints before it folded in).
   Pose origin = Pose::Identity();
@@ -70,8 +70,8 @@ struct DhJoint {
 
 /// Units a robot file is written in; remembered from loading so saving writes the same units.
 struct RobotFileUnits {
-  std::string length = "m";    ///< "m", "cm" or "mm".
-  std::string angle = "rad";   ///< "rad" or "deg".
+  std::string length = "m";   ///< "m", "cm" or "mm".
+  std::string angle = "rad";  ///< "rad" or "deg".
   /// Metres per file length unit (1, 0.01, 0.001); throws InputError on an unknown unit.
   double lengthScale() const;
   /// Radians per file angle unit (1 or π/180); throws InputError on an unknown unit.
@@ -80,16 +80,16 @@ struct RobotFileUnits {
 
 /// The constant description of a serial arm (all SI). Validate with `validate()`.
 struct RobotModel {
-  std::string name;                                 ///< Model name, e.g. "phantomx_reactor".
+  std::string name;                                   ///< Model name, e.g. "phantomx_reactor".
   DhConvention convention = DhConvention::kStandard;  ///< DH convention of `joints`.
-  std::vector<DhJoint> joints;                      ///< DH rows, joint 1..n.
-  Pose base_T_0 = Pose::Identity();   ///< Frame 0 of the DH table in the robot base frame.
-  Pose ee_T_tool = Pose::Identity();  ///< Tool (e.g. camera mount) in the last DH frame (ee).
+  std::vector<DhJoint> joints;                        ///< DH rows, joint 1..n.
+  Pose base_T_0 = Pose::Identity();                   ///< Frame 0 of the DH table in the robot base frame.
+  Pose ee_T_tool = Pose::Identity();                  ///< Tool (e.g. camera mount) in the last DH frame (ee).
   /// kJointOrigins only: the ee in the last joint frame n (a URDF's fixed joints after the last
   /// moving joint, up to the tip link). DH models: identity, unused.
   Pose n_T_ee = Pose::Identity();
-  RobotFileUnits file_units;          ///< Units used when this model is saved.
-  std::string note;                   ///< Free text kept through load/save (provenance).
+  RobotFileUnits file_units;  ///< Units used when this model is saved.
+  std::string note;           ///< Free text kept through load/save (provenance).
 
   /// Number of joints n.
   int dof() const { return static_cast<int>(joints.size()); }
@@ -136,8 +136,7 @@ std::vector<std::string> robotPresetNames();
 /// robot YAML, or a URDF (a file whose text starts with '<'), whose serial chain runs from link
 /// `base` to link `tip` (empty: the root link and the single leaf link; see urdf_robot.hpp).
 /// `base`/`tip` given for a preset or a YAML file is an InputError.
-RobotModel robotModelByName(const std::string& name_or_path, const std::string& base = "",
-                            const std::string& tip = "");
+RobotModel robotModelByName(const std::string& name_or_path, const std::string& base = "", const std::string& tip = "");
 
 /// Joint-origin model with the same kinematics as `model` (a DH model is converted: joint i's
 /// origin is the constant part of DH row i−1 — base_T_0 for the first joint —, axis z, and the

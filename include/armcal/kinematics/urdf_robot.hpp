@@ -41,8 +41,7 @@ RobotModel robotModelFromUrdf(const std::string& xml, const std::string& where, 
                               const std::string& tip = "");
 
 /// robotModelFromUrdf of a file (errors name the file).
-RobotModel loadUrdfRobot(const std::filesystem::path& path, const std::string& base = "",
-                         const std::string& tip = "");
+RobotModel loadUrdfRobot(const std::filesystem::path& path, const std::string& base = "", const std::string& tip = "");
 
 /// `model` as URDF text (see the header essay); throws InputError when the model is invalid.
 std::string robotModelToUrdf(const RobotModel& model);

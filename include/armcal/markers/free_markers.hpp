@@ -35,8 +35,8 @@ namespace armcal {
 
 /// The printed side of each marker id: `per_id` where listed, otherwise `default_side` (0: unknown).
 struct MarkerSizes {
-  double default_side = 0;          ///< Side of every marker not in per_id, metres; 0 = unknown.
-  std::map<int, double> per_id;     ///< Sides of particular ids, metres.
+  double default_side = 0;       ///< Side of every marker not in per_id, metres; 0 = unknown.
+  std::map<int, double> per_id;  ///< Sides of particular ids, metres.
   /// The side of `id` (metres), 0 when unknown.
   double sideOf(int id) const;
   /// True when every side given is finite and in (0, 10] m; otherwise false with the reason.

@@ -45,8 +45,8 @@ namespace armcal {
 
 /// One image's input to the map builder.
 struct MapBuildView {
-  std::string image;              ///< Image name (used in messages and the report).
-  FreeMarkerDetections detections; ///< Its markers (only those with a known side are used).
+  std::string image;                ///< Image name (used in messages and the report).
+  FreeMarkerDetections detections;  ///< Its markers (only those with a known side are used).
 };
 
 /// Parameters of buildMarkerMap.
@@ -72,15 +72,15 @@ struct MapBuildOptions {
 
 /// One built marker.
 struct BuiltMarker {
-  int id = 0;                         ///< Marker id.
-  double side = 0;                    ///< Its printed side, metres.
-  Pose map_T_marker = Pose::Identity();  ///< Its estimated pose.
-  int views = 0;                      ///< Images whose corners of it entered the adjustment.
-  double rms_px = 0;                  ///< RMS corner residual over those images, px.
+  int id = 0;                               ///< Marker id.
+  double side = 0;                          ///< Its printed side, metres.
+  Pose map_T_marker = Pose::Identity();     ///< Its estimated pose.
+  int views = 0;                            ///< Images whose corners of it entered the adjustment.
+  double rms_px = 0;                        ///< RMS corner residual over those images, px.
   Eigen::Vector3d position_sigma{0, 0, 0};  ///< σ of the centre along map x, y, z, metres.
-  double orientation_sigma = 0;       ///< σ of its orientation, radians (RMS over the 3 axes).
-  bool reference = false;             ///< True for the gauge marker (σ = 0 by definition).
-  std::string sheet;                  ///< Name of its rigid sheet, empty when free.
+  double orientation_sigma = 0;             ///< σ of its orientation, radians (RMS over the 3 axes).
+  bool reference = false;                   ///< True for the gauge marker (σ = 0 by definition).
+  std::string sheet;                        ///< Name of its rigid sheet, empty when free.
 };
 
 /// One image's outcome.
@@ -95,16 +95,16 @@ struct BuiltView {
 
 /// The built map and how well it is determined.
 struct MapBuildResult {
-  MarkerMap map;                      ///< Every placed marker (free markers each a sheet of their own).
-  std::vector<BuiltMarker> markers;   ///< Per marker, ascending id.
-  std::vector<BuiltView> views;       ///< Per input image, in input order.
-  int reference_id = 0;               ///< The gauge marker.
-  std::vector<int> disconnected_ids;  ///< Markers never connected to the reference marker (left out).
-  std::vector<int> single_view_ids;   ///< Placed markers seen in only one image (poorly determined).
-  std::vector<std::string> warnings;  ///< Human-readable warnings (disconnected, single views, ...).
-  double rms_px = 0;                  ///< RMS corner residual over all used corners, px.
-  double sigma_px = 0;                ///< Corner noise σ estimated from the residuals, px.
-  int iterations = 0;                 ///< LM iterations, summed over the adjustments.
+  MarkerMap map;                               ///< Every placed marker (free markers each a sheet of their own).
+  std::vector<BuiltMarker> markers;            ///< Per marker, ascending id.
+  std::vector<BuiltView> views;                ///< Per input image, in input order.
+  int reference_id = 0;                        ///< The gauge marker.
+  std::vector<int> disconnected_ids;           ///< Markers never connected to the reference marker (left out).
+  std::vector<int> single_view_ids;            ///< Placed markers seen in only one image (poorly determined).
+  std::vector<std::string> warnings;           ///< Human-readable warnings (disconnected, single views, ...).
+  double rms_px = 0;                           ///< RMS corner residual over all used corners, px.
+  double sigma_px = 0;                         ///< Corner noise σ estimated from the residuals, px.
+  int iterations = 0;                          ///< LM iterations, summed over the adjustments.
   double init_seconds = 0, solve_seconds = 0;  ///< Time spent in initialisation and adjustment.
 };
 

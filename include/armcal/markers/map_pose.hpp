@@ -48,17 +48,17 @@ struct MapPoseOptions {
 
 /// One corner's reprojection residual under the map pose.
 struct CornerResidual {
-  int id = 0;                 ///< Marker id.
-  int corner = 0;             ///< Corner index 0..3 (conventions' order).
+  int id = 0;                         ///< Marker id.
+  int corner = 0;                     ///< Corner index 0..3 (conventions' order).
   Eigen::Vector2d residual_px{0, 0};  ///< Detected − projected, px.
-  bool used = true;           ///< False for corners of rejected markers.
+  bool used = true;                   ///< False for corners of rejected markers.
 };
 
 /// A marker left out of the map pose, and why.
 struct RejectedMarker {
-  int id = 0;             ///< Marker id.
-  double rms_px = 0;      ///< Its corner RMS under the final pose, px.
-  std::string reason;     ///< Human-readable reason.
+  int id = 0;          ///< Marker id.
+  double rms_px = 0;   ///< Its corner RMS under the final pose, px.
+  std::string reason;  ///< Human-readable reason.
 };
 
 /// The camera's pose w.r.t. a marker map.
@@ -66,22 +66,22 @@ struct MapPose {
   Pose cam_T_map = Pose::Identity();  ///< Map frame → camera frame.
   /// Covariance of (rvec[3], tvec[3]) of cam_T_map (rad², m²; OpenCV's rotation-vector order).
   Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
-  Eigen::Vector3d map_p_cam{0, 0, 0};    ///< Camera centre in the map frame, P_c = −Rᵀt, metres.
+  Eigen::Vector3d map_p_cam{0, 0, 0};  ///< Camera centre in the map frame, P_c = −Rᵀt, metres.
   Eigen::Matrix3d map_p_cam_covariance = Eigen::Matrix3d::Zero();  ///< Covariance of map_p_cam, m².
-  Eigen::Vector3d map_rpy_cam{0, 0, 0};  ///< Roll, pitch, yaw of map_T_cam's rotation Rᵀ, radians.
-  double sigma_px = 0;                   ///< Estimated corner noise σ from the residuals, px.
-  double rms_px = 0;                     ///< RMS residual of the used corners, px.
-  double max_px = 0;                     ///< Largest residual norm of the used corners, px.
-  std::vector<int> used_ids;             ///< Markers the pose rests on, ascending.
-  std::vector<RejectedMarker> rejected;  ///< Markers rejected as inconsistent.
-  std::vector<CornerResidual> residuals; ///< Every detected corner's residual (used or not).
-  int iterations = 0;                    ///< LM iterations of the last refinement.
+  Eigen::Vector3d map_rpy_cam{0, 0, 0};   ///< Roll, pitch, yaw of map_T_cam's rotation Rᵀ, radians.
+  double sigma_px = 0;                    ///< Estimated corner noise σ from the residuals, px.
+  double rms_px = 0;                      ///< RMS residual of the used corners, px.
+  double max_px = 0;                      ///< Largest residual norm of the used corners, px.
+  std::vector<int> used_ids;              ///< Markers the pose rests on, ascending.
+  std::vector<RejectedMarker> rejected;   ///< Markers rejected as inconsistent.
+  std::vector<CornerResidual> residuals;  ///< Every detected corner's residual (used or not).
+  int iterations = 0;                     ///< LM iterations of the last refinement.
 };
 
 /// Estimates cam_T_map from the detected markers of `map`. Throws NotFoundError when `markers` is
 /// empty, InputError when a detection's map_index does not belong to `map`, NotConvergedError
 /// when the refinement fails.
-MapPose estimateMapPose(const std::vector<MarkerDetection>& markers, const MarkerMap& map,
-                        const CameraModel& camera, const MapPoseOptions& options = {});
+MapPose estimateMapPose(const std::vector<MarkerDetection>& markers, const MarkerMap& map, const CameraModel& camera,
+                        const MapPoseOptions& options = {});
 
 }  // namespace armcal

@@ -43,10 +43,10 @@ struct PrintOptions {
 
 /// One decoration placed on the page (page frame: metres from the top-left corner, y down).
 struct PrintItem {
-  std::string kind;    ///< "ruler_h", "ruler_v", "scale_bar", "text", "id_label".
-  std::string text;    ///< The text drawn (empty for rulers and bars).
+  std::string kind;  ///< "ruler_h", "ruler_v", "scale_bar", "text", "id_label".
+  std::string text;  ///< The text drawn (empty for rulers and bars).
   Eigen::Vector2d min = Eigen::Vector2d::Zero(), max = Eigen::Vector2d::Zero();  ///< Bounding box, metres.
-  double length = 0;   ///< Scale bar length, metres (0 for other items).
+  double length = 0;  ///< Scale bar length, metres (0 for other items).
 };
 
 /// Where everything went on the page.
@@ -56,9 +56,9 @@ struct PrintLayout {
   /// Page position (metres from the top-left corner, y down) of the map origin; a map point
   /// map_p = (x, y) is printed at page (map_origin.x + x, map_origin.y − y).
   Eigen::Vector2d map_origin = Eigen::Vector2d::Zero();
-  double min_margin = 0;                   ///< Smallest distance from a marker to a sheet edge, metres.
-  std::vector<PrintItem> items;            ///< Decorations drawn.
-  std::vector<std::string> warnings;       ///< Decorations left out, margins below 5 mm.
+  double min_margin = 0;              ///< Smallest distance from a marker to a sheet edge, metres.
+  std::vector<PrintItem> items;       ///< Decorations drawn.
+  std::vector<std::string> warnings;  ///< Decorations left out, margins below 5 mm.
 };
 
 /// Computes the layout without writing anything; throws InputError when the map does not fit the
@@ -67,7 +67,7 @@ PrintLayout layoutMarkerMap(const MarkerMap& map, const PrintOptions& options);
 
 /// Writes the printable map to `path`; the format follows the extension (.pdf, .svg, .png).
 /// Written atomically; refuses to overwrite unless `policy` is kAllow.
-PrintLayout printMarkerMap(const MarkerMap& map, const std::filesystem::path& path,
-                           const PrintOptions& options, Overwrite policy);
+PrintLayout printMarkerMap(const MarkerMap& map, const std::filesystem::path& path, const PrintOptions& options,
+                           Overwrite policy);
 
 }  // namespace armcal

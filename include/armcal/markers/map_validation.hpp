@@ -30,59 +30,59 @@ namespace armcal {
 
 /// One image's detections (and, if it could be estimated, its map pose).
 struct ValidationImage {
-  std::string name;                  ///< Image name used in the outputs.
-  MarkerDetections detections;       ///< The map's markers found in it.
-  std::optional<MapPose> map_pose;   ///< Its map pose, when estimated.
+  std::string name;                 ///< Image name used in the outputs.
+  MarkerDetections detections;      ///< The map's markers found in it.
+  std::optional<MapPose> map_pose;  ///< Its map pose, when estimated.
 };
 
 /// Table 1 row: the camera w.r.t. one marker in one image (paper eq. 14).
 struct MarkerCameraPose {
-  std::string image;                      ///< Image name.
-  int id = 0;                             ///< Marker id.
-  Eigen::Vector3d cam_p_marker{0, 0, 0};  ///< Marker centre in the camera frame (X_i, Y_i, Z_i), m.
-  Eigen::Vector3d marker_p_cam{0, 0, 0};  ///< Camera centre in the marker frame, P_c = −Rᵀt, m.
+  std::string image;                        ///< Image name.
+  int id = 0;                               ///< Marker id.
+  Eigen::Vector3d cam_p_marker{0, 0, 0};    ///< Marker centre in the camera frame (X_i, Y_i, Z_i), m.
+  Eigen::Vector3d marker_p_cam{0, 0, 0};    ///< Camera centre in the marker frame, P_c = −Rᵀt, m.
   Eigen::Vector3d marker_rpy_cam{0, 0, 0};  ///< Roll, pitch, yaw of R_c = Rᵀ, radians.
-  double reprojection_rms_px = 0;         ///< RMS corner error of the chosen IPPE candidate, px.
-  bool ambiguous = false;                 ///< The marker's pose is ambiguous (marker_pose.hpp).
+  double reprojection_rms_px = 0;           ///< RMS corner error of the chosen IPPE candidate, px.
+  bool ambiguous = false;                   ///< The marker's pose is ambiguous (marker_pose.hpp).
 };
 
 /// Table 2 entry: one neighbour pair in one image.
 struct NeighbourMeasurement {
-  std::string image;        ///< Image name.
-  int id_a = 0, id_b = 0;   ///< The pair (as markerNeighbours lists it).
-  bool horizontal = true;   ///< Same row (true) or same column (false).
-  double measured_m = 0;    ///< |t_a − t_b| from the two single-marker poses, metres.
-  double true_m = 0;        ///< The map's centre-to-centre distance, metres.
-  double error_m = 0;       ///< measured − true, metres.
+  std::string image;       ///< Image name.
+  int id_a = 0, id_b = 0;  ///< The pair (as markerNeighbours lists it).
+  bool horizontal = true;  ///< Same row (true) or same column (false).
+  double measured_m = 0;   ///< |t_a − t_b| from the two single-marker poses, metres.
+  double true_m = 0;       ///< The map's centre-to-centre distance, metres.
+  double error_m = 0;      ///< measured − true, metres.
 };
 
 /// Table 3 column: averages over all pairs of one direction.
 struct DistanceSummary {
-  int pairs = 0;               ///< Number of measurements.
-  double mean_measured_m = 0;  ///< Average measured distance, m.
-  double mean_true_m = 0;      ///< Average true distance, m.
-  double error_m = 0;          ///< mean_measured − mean_true, m.
-  double percent_error = 0;    ///< 100·|error| / mean_true.
-  double mean_abs_error_m = 0; ///< Average of |measured − true| per pair, m.
+  int pairs = 0;                ///< Number of measurements.
+  double mean_measured_m = 0;   ///< Average measured distance, m.
+  double mean_true_m = 0;       ///< Average true distance, m.
+  double error_m = 0;           ///< mean_measured − mean_true, m.
+  double percent_error = 0;     ///< 100·|error| / mean_true.
+  double mean_abs_error_m = 0;  ///< Average of |measured − true| per pair, m.
 };
 
 /// The map-to-camera distance (Table 3's "Z-distance").
 struct MapDistanceSummary {
-  int images = 0;                   ///< Images with a map pose.
-  double mean_marker_depth_m = 0;   ///< Average Z_i of all marker centres (the paper's measure), m.
-  double mean_map_distance_m = 0;   ///< Average |map_p_cam| from the map poses, m.
-  std::optional<double> true_m;     ///< The true distance, when given.
-  double error_m = 0;               ///< mean_map_distance − true (0 without truth), m.
-  double percent_error = 0;         ///< 100·|error| / true (0 without truth).
+  int images = 0;                  ///< Images with a map pose.
+  double mean_marker_depth_m = 0;  ///< Average Z_i of all marker centres (the paper's measure), m.
+  double mean_map_distance_m = 0;  ///< Average |map_p_cam| from the map poses, m.
+  std::optional<double> true_m;    ///< The true distance, when given.
+  double error_m = 0;              ///< mean_map_distance − true (0 without truth), m.
+  double percent_error = 0;        ///< 100·|error| / true (0 without truth).
 };
 
 /// Everything the paper's validation reports, over a set of images.
 struct MapValidation {
-  std::vector<MarkerCameraPose> markers;          ///< Table 1 rows (every image, every marker).
-  std::vector<NeighbourMeasurement> neighbours;   ///< Table 2 entries.
-  DistanceSummary horizontal;                     ///< Table 3, horizontal.
-  DistanceSummary vertical;                       ///< Table 3, vertical.
-  MapDistanceSummary distance;                    ///< Table 3, map-to-camera distance.
+  std::vector<MarkerCameraPose> markers;         ///< Table 1 rows (every image, every marker).
+  std::vector<NeighbourMeasurement> neighbours;  ///< Table 2 entries.
+  DistanceSummary horizontal;                    ///< Table 3, horizontal.
+  DistanceSummary vertical;                      ///< Table 3, vertical.
+  MapDistanceSummary distance;                   ///< Table 3, map-to-camera distance.
 };
 
 /// Computes Tables 1–3 from the images' detections. `true_distance_m` (optional) is the measured

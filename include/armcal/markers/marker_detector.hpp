@@ -138,7 +138,7 @@ struct MarkerDetection {
   /// RMS distance (px) of the edge samples from their fitted lines (kEdgeLines); −1 when the
   /// corners were not refined by edge fitting.
   double edge_rms_px = -1;
-  SingleMarkerPose pose;     ///< Both IPPE candidates of cam_T_marker.
+  SingleMarkerPose pose;  ///< Both IPPE candidates of cam_T_marker.
 };
 
 /// A detection that was dropped, with the reason.
@@ -165,21 +165,18 @@ struct MarkerDetections {
 /// (naming both), or when the options are invalid. Finding nothing is not an error here (the
 /// result is empty; callers decide, e.g. the CLI throws NotFoundError).
 MarkerDetections detectMapMarkers(const cv::Mat& image, const MarkerMap& map, const CameraModel& camera,
-                                  const MarkerDetectorOptions& options = {},
-                                  const std::vector<MarkerHint>& hints = {});
+                                  const MarkerDetectorOptions& options = {}, const std::vector<MarkerHint>& hints = {});
 
 /// Predicted corners of every map marker that projects inside the image at `cam_T_map` (the
 /// previous frame's pose, or a pose predicted from the arm's kinematics) with its printed face
 /// toward the camera (markers of a 3-D map facing away are left out; occlusion is not modelled).
-std::vector<MarkerHint> predictMarkerHints(const MarkerMap& map, const CameraModel& camera,
-                                           const Pose& cam_T_map);
+std::vector<MarkerHint> predictMarkerHints(const MarkerMap& map, const CameraModel& camera, const Pose& cam_T_map);
 
 /// Refines the corners of one marker by edge fitting (stage 2 above) in an 8-bit grey image;
 /// `search_px` is the first pass's half-width, `cells_per_side` the marker's bit cells across
 /// (markerSize + 2; it bounds the locator window to 0.4 cell). Returns false (corners untouched)
 /// when an edge cannot be found; on success writes the RMS line-fit residual (px) to *edge_rms_px.
-bool refineCornersByEdges(const cv::Mat& gray, const CameraModel& camera, MarkerCorners& corners_px,
-                          double search_px, const MarkerDetectorOptions& options, double* edge_rms_px,
-                          int cells_per_side = 8);
+bool refineCornersByEdges(const cv::Mat& gray, const CameraModel& camera, MarkerCorners& corners_px, double search_px,
+                          const MarkerDetectorOptions& options, double* edge_rms_px, int cells_per_side = 8);
 
 }  // namespace armcal

@@ -35,11 +35,11 @@ namespace armcal {
 
 /// One marker of a map.
 struct MarkerPlacement {
-  int id = 0;            ///< Marker id in the map's dictionary.
-  double x = 0, y = 0;   ///< Centre in its sheet's frame (the map frame when sheet = -1), metres.
-  double rotation = 0;   ///< In-plane rotation ψ about the sheet's z, radians (counter-clockwise).
-  double size = 0;       ///< Side length of the black square, metres.
-  int sheet = -1;        ///< Index into MarkerMap::sheets; -1: the map's own plane (z = 0 of `map`).
+  int id = 0;           ///< Marker id in the map's dictionary.
+  double x = 0, y = 0;  ///< Centre in its sheet's frame (the map frame when sheet = -1), metres.
+  double rotation = 0;  ///< In-plane rotation ψ about the sheet's z, radians (counter-clockwise).
+  double size = 0;      ///< Side length of the black square, metres.
+  int sheet = -1;       ///< Index into MarkerMap::sheets; -1: the map's own plane (z = 0 of `map`).
 };
 
 /// A flat sheet of a 3-D map: its markers' (x, y, rotation) are in the sheet's frame (x right, y up,
@@ -53,10 +53,10 @@ struct MarkerSheet {
 
 /// A printed ArUco marker map.
 struct MarkerMap {
-  std::string name;                            ///< Map name (printed on the sheet).
-  std::string dictionary_name;                 ///< "DICT_6X6_250" or the custom dictionary file.
-  cv::Ptr<cv::aruco::Dictionary> dictionary;   ///< The dictionary's bit patterns.
-  std::vector<MarkerPlacement> markers;        ///< The markers, in file order.
+  std::string name;                           ///< Map name (printed on the sheet).
+  std::string dictionary_name;                ///< "DICT_6X6_250" or the custom dictionary file.
+  cv::Ptr<cv::aruco::Dictionary> dictionary;  ///< The dictionary's bit patterns.
+  std::vector<MarkerPlacement> markers;       ///< The markers, in file order.
   /// The sheets of a 3-D map (empty for a flat map: every marker on the map's plane).
   std::vector<MarkerSheet> sheets;
   /// Absolute path of a custom dictionary file; empty for an OpenCV predefined dictionary.
@@ -94,10 +94,10 @@ struct MarkerMap {
 /// Two neighbouring markers of a map and the true distance between their centres — the truth the
 /// paper's Table 2 compares its measured distances with.
 struct MarkerNeighbour {
-  int id_a = 0, id_b = 0;   ///< Marker ids; id_b is right of (horizontal) or below (vertical) id_a.
-  bool horizontal = true;   ///< true: same row (|Δy| < half a side), false: same column.
-  double dx = 0, dy = 0;    ///< map_p(b) − map_p(a), metres.
-  double distance = 0;      ///< |map_p(b) − map_p(a)|, metres.
+  int id_a = 0, id_b = 0;  ///< Marker ids; id_b is right of (horizontal) or below (vertical) id_a.
+  bool horizontal = true;  ///< true: same row (|Δy| < half a side), false: same column.
+  double dx = 0, dy = 0;   ///< map_p(b) − map_p(a), metres.
+  double distance = 0;     ///< |map_p(b) − map_p(a)|, metres.
 };
 
 /// For every marker, its nearest neighbour to the right in the same row and its nearest neighbour
@@ -113,8 +113,7 @@ MarkerMap loadMarkerMap(const std::filesystem::path& path);
 
 /// Parses a map from YAML text; `where` names it in errors and `base_dir` resolves a relative
 /// custom-dictionary path.
-MarkerMap parseMarkerMap(const std::string& yaml_text, const std::string& where,
-                         const std::filesystem::path& base_dir);
+MarkerMap parseMarkerMap(const std::string& yaml_text, const std::string& where, const std::filesystem::path& base_dir);
 
 /// The map file text (format armcal.marker_map, metres/radians) that saveMarkerMap writes: version
 /// 1 for a flat map without sheets (readable by older armcal), version 2 otherwise; a custom
@@ -127,8 +126,8 @@ void saveMarkerMap(const std::filesystem::path& path, const MarkerMap& map, Over
 /// A cols × rows grid of markers of side `size` (m) with centre pitch (pitch_x, pitch_y) (m),
 /// ids from `first_id`, map origin at the grid's centre. `column_major` numbers ids down each
 /// column first (as the paper's map a: 14-15-16 down the first column).
-MarkerMap makeGridMap(const std::string& name, const std::string& dictionary_name, int cols, int rows,
-                      int first_id, double size, double pitch_x, double pitch_y, bool column_major);
+MarkerMap makeGridMap(const std::string& name, const std::string& dictionary_name, int cols, int rows, int first_id,
+                      double size, double pitch_x, double pitch_y, bool column_major);
 
 /// Built-in maps: "paper_a" (2×3, ids 14–19, 8 cm, pitch 11.35 × 9.45 cm), "paper_b" (2×3, ids
 /// 20–25, 8 cm, pitch 11.34 × 9.58 cm), "paper_c" (3×3, ids 1–9, 6 cm, pitch 7.18 × 6.86 cm).

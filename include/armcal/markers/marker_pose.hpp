@@ -30,7 +30,7 @@ using MarkerCorners = std::array<Eigen::Vector2d, 4>;
 
 /// The two IPPE pose candidates of one marker, best (lowest reprojection error) first.
 struct SingleMarkerPose {
-  std::array<Pose, 2> cam_T_marker;          ///< Candidate poses cam_T_marker, best first.
+  std::array<Pose, 2> cam_T_marker;                 ///< Candidate poses cam_T_marker, best first.
   std::array<double, 2> reprojection_rms_px{0, 0};  ///< RMS corner reprojection error of each candidate, px.
   /// True when the second candidate is not clearly worse: its RMS error is below
   /// `ambiguity_ratio` × the first's, or below `ambiguity_floor_px` (both explain the corners
@@ -47,15 +47,14 @@ struct MarkerPoseOptions {
 /// Both IPPE candidates of the pose of a square marker of side `side_m` metres whose corners
 /// `corners_px` were detected in an image of `camera`. Throws InputError if side_m ≤ 0 or a corner
 /// cannot be undistorted.
-SingleMarkerPose estimateSingleMarkerPose(const MarkerCorners& corners_px, double side_m,
-                                          const CameraModel& camera,
+SingleMarkerPose estimateSingleMarkerPose(const MarkerCorners& corners_px, double side_m, const CameraModel& camera,
                                           const MarkerPoseOptions& options = {});
 
 /// The marker-frame corner positions of a marker of side `side_m` (conventions' order), metres.
 std::array<Eigen::Vector3d, 4> markerCornersInMarker(double side_m);
 
 /// RMS reprojection error (px) of `object_p` (frame `object`) seen at `cam_T_object` against `q_px`.
-double reprojectionRms(const CameraModel& camera, const Pose& cam_T_object,
-                       const Eigen::Vector3d* object_p, const Eigen::Vector2d* q_px, std::size_t n);
+double reprojectionRms(const CameraModel& camera, const Pose& cam_T_object, const Eigen::Vector3d* object_p,
+                       const Eigen::Vector2d* q_px, std::size_t n);
 
 }  // namespace armcal

@@ -41,10 +41,10 @@ struct DemoStudyOptions {
 
 /// What writeDemoStudy produced.
 struct DemoStudyResult {
-  std::filesystem::path config;        ///< inputs/run.yaml.
-  bool reused = false;                 ///< The inputs were up to date and not regenerated.
-  ChessboardStudyResult chessboard;    ///< The chessboard study (empty views when reused).
-  double seconds = 0;                  ///< Wall time of the generation.
+  std::filesystem::path config;      ///< inputs/run.yaml.
+  bool reused = false;               ///< The inputs were up to date and not regenerated.
+  ChessboardStudyResult chessboard;  ///< The chessboard study (empty views when reused).
+  double seconds = 0;                ///< Wall time of the generation.
 };
 
 /// The paper's Basler camera at `image_scale` (see DemoStudyOptions::image_scale).
@@ -53,7 +53,7 @@ CameraModel demoCamera(double image_scale);
 /// Generates the study into `folder` (see the header comment). Reuses it when `folder` holds a
 /// complete study made with the same options (its stamp matches); otherwise regenerates it, which
 /// requires `policy` kAllow when files exist. Throws InputError for invalid options.
-DemoStudyResult writeDemoStudy(const std::filesystem::path& folder, const DemoStudyOptions& options,
-                               Overwrite policy, const ProgressCallback& progress = {});
+DemoStudyResult writeDemoStudy(const std::filesystem::path& folder, const DemoStudyOptions& options, Overwrite policy,
+                               const ProgressCallback& progress = {});
 
 }  // namespace armcal

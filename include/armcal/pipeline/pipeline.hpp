@@ -45,7 +45,7 @@ const std::vector<std::string>& pipelineStageNames();
 
 /// How to run.
 struct PipelineOptions {
-  std::filesystem::path output_dir;   ///< The run folder (created if missing).
+  std::filesystem::path output_dir;  ///< The run folder (created if missing).
   /// Recompute stages whose inputs changed and overwrite earlier outputs. Default false.
   bool force = false;
   /// Recompute this stage and every later one even when up to date ("" = none).
@@ -57,7 +57,7 @@ struct PipelineOptions {
   std::function<void(const std::string& line)> log;
   /// Progress within a stage (done, total, what).
   ProgressCallback progress;
-  std::string command_line;           ///< Shown in the report's header.
+  std::string command_line;  ///< Shown in the report's header.
 };
 
 /// What happened to one stage.

@@ -68,30 +68,30 @@ struct RunValidationConfig {
 
 /// Options of the kinematic identification.
 struct RunIdentificationConfig {
-  std::string loss = "huber";       ///< "none", "huber" or "cauchy". Default huber.
-  double loss_scale_px = 1.0;       ///< Robust loss scale, px. Default 1.
-  double pixel_sigma = 0.2;         ///< Corner noise σ, px. Default 0.2.
+  std::string loss = "huber";  ///< "none", "huber" or "cauchy". Default huber.
+  double loss_scale_px = 1.0;  ///< Robust loss scale, px. Default 1.
+  double pixel_sigma = 0.2;    ///< Corner noise σ, px. Default 0.2.
   /// Joint reading noise σ, radians; < 0 = derived from the dataset's joint_resolution (step/√12),
   /// 0 = readings exact. Default −1 (derive).
   double joint_sigma = -1;
-  bool refine_intrinsics = false;   ///< Also refine fx, fy, cx, cy. Default false.
-  std::vector<std::string> fixed;   ///< Parameter names held at their nominal values.
-  int max_iterations = 100;         ///< Levenberg–Marquardt iterations. Default 100.
+  bool refine_intrinsics = false;  ///< Also refine fx, fy, cx, cy. Default false.
+  std::vector<std::string> fixed;  ///< Parameter names held at their nominal values.
+  int max_iterations = 100;        ///< Levenberg–Marquardt iterations. Default 100.
 };
 
 /// Everything `armcal run` needs.
 struct RunConfig {
-  std::filesystem::path file;          ///< The config file (absolute).
-  std::filesystem::path folder;        ///< Its folder (absolute); paths are relative to it.
-  std::string name;                    ///< Run name shown in the report (default: the file stem).
-  RunCameraConfig camera;              ///< Camera calibration or file.
-  std::string map;                     ///< Map file (absolute) or preset name; empty = the dataset's map.
-  std::string robot;                   ///< Robot file (absolute) or preset name; empty = the dataset's robot.
-  std::filesystem::path dataset_dir;   ///< Dataset folder or dataset.yaml (absolute).
-  RunValidationConfig validation;      ///< Map validation options.
+  std::filesystem::path file;              ///< The config file (absolute).
+  std::filesystem::path folder;            ///< Its folder (absolute); paths are relative to it.
+  std::string name;                        ///< Run name shown in the report (default: the file stem).
+  RunCameraConfig camera;                  ///< Camera calibration or file.
+  std::string map;                         ///< Map file (absolute) or preset name; empty = the dataset's map.
+  std::string robot;                       ///< Robot file (absolute) or preset name; empty = the dataset's robot.
+  std::filesystem::path dataset_dir;       ///< Dataset folder or dataset.yaml (absolute).
+  RunValidationConfig validation;          ///< Map validation options.
   RunIdentificationConfig identification;  ///< Identification options.
-  bool paper_ik_target = true;         ///< Include the paper's Table 5 target in the IK check. Default true.
-  int report_thumbnails = 6;           ///< Detection overlays shown in the report. Default 6.
+  bool paper_ik_target = true;             ///< Include the paper's Table 5 target in the IK check. Default true.
+  int report_thumbnails = 6;               ///< Detection overlays shown in the report. Default 6.
   /// The config as read, with every path absolute (for stamps and the report).
   nlohmann::json resolved;
 };
@@ -104,7 +104,6 @@ RunConfig loadRunConfig(const std::filesystem::path& path);
 /// a name with `*` or `?` → the matching files of its folder; a file → itself. Sorted by name
 /// within each entry. Throws InputError naming `where` for an entry that matches nothing.
 std::vector<std::filesystem::path> expandImageList(const std::vector<std::string>& entries,
-                                                   const std::filesystem::path& folder,
-                                                   const std::string& where);
+                                                   const std::filesystem::path& folder, const std::string& where);
 
 }  // namespace armcal

@@ -51,10 +51,10 @@ std::string hashFile(const std::filesystem::path& path);
 
 /// A stage's stamp.
 struct StageStamp {
-  std::string stage;                              ///< Stage name.
-  std::string input_hash;                         ///< StampHasher::hex() of its inputs.
-  std::map<std::string, std::string> outputs;     ///< Output file (relative to the stage folder) → hash.
-  std::string summary;                            ///< The stage's one-line summary (shown when reused).
+  std::string stage;                           ///< Stage name.
+  std::string input_hash;                      ///< StampHasher::hex() of its inputs.
+  std::map<std::string, std::string> outputs;  ///< Output file (relative to the stage folder) → hash.
+  std::string summary;                         ///< The stage's one-line summary (shown when reused).
   /// One hash over every output (name and hash) — what downstream stages hash as their input.
   std::string outputHash() const;
 };

@@ -26,8 +26,8 @@ namespace armcal {
 
 /// One panel: a joint configuration and its caption.
 struct ArmPlotConfiguration {
-  Eigen::VectorXd q;     ///< Joint values [rad or m].
-  std::string caption;   ///< Text under the panel (e.g. the joint values in degrees).
+  Eigen::VectorXd q;    ///< Joint values [rad or m].
+  std::string caption;  ///< Text under the panel (e.g. the joint values in degrees).
 };
 
 /// Drawing options (defaults in brackets).
@@ -37,15 +37,14 @@ struct ArmPlotOptions {
   bool perspective = false;      ///< Perspective instead of orthographic projection [false].
   int panel_width = 480;         ///< Panel size [px] [480 × 480].
   int panel_height = 480;
-  double triad_length = 0.025;   ///< Length of the frame triads [m] [0.025]; 0 hides them.
-  std::string title;             ///< Title over the panels (optional).
+  double triad_length = 0.025;  ///< Length of the frame triads [m] [0.025]; 0 hides them.
+  std::string title;            ///< Title over the panels (optional).
 };
 
 /// Writes the drawing to `path`; the format follows the extension (.svg or .png). Throws
 /// InputError for another extension, a configuration of the wrong size, or a refused overwrite.
 void writeArmPlot(const std::filesystem::path& path, const RobotModel& model,
                   const std::vector<ArmPlotConfiguration>& configurations,
-                  const std::vector<Eigen::Vector3d>& base_p_targets, const ArmPlotOptions& options,
-                  Overwrite policy);
+                  const std::vector<Eigen::Vector3d>& base_p_targets, const ArmPlotOptions& options, Overwrite policy);
 
 }  // namespace armcal

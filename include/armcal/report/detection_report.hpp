@@ -27,11 +27,11 @@ inline constexpr int kDetectionsFormatVersion = 1;
 
 /// Everything an armcal.detections file holds.
 struct DetectionsDocument {
-  std::string camera_file;     ///< The camera file as given.
-  std::string map_source;      ///< The map file or preset name as given.
-  const MarkerMap* map = nullptr;  ///< The map (name, dictionary, marker count); required.
-  std::string refinement;      ///< Corner refinement used ("edges", "subpix", "none").
-  double outlier_px = 0;       ///< The map pose's outlier threshold, px.
+  std::string camera_file;                                   ///< The camera file as given.
+  std::string map_source;                                    ///< The map file or preset name as given.
+  const MarkerMap* map = nullptr;                            ///< The map (name, dictionary, marker count); required.
+  std::string refinement;                                    ///< Corner refinement used ("edges", "subpix", "none").
+  double outlier_px = 0;                                     ///< The map pose's outlier threshold, px.
   std::vector<std::pair<std::string, MapDetection>> images;  ///< (file, result) in input order.
   std::vector<std::string> images_without_map;               ///< Files without a marker of the map.
 };

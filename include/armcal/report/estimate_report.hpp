@@ -34,12 +34,12 @@ enum class AngleUnit { kRad, kDeg };
 
 /// One image's or frame's estimate, ready for reporting.
 struct EstimateRecord {
-  std::string name;                       ///< Image file or "frame N".
-  std::optional<double> timestamp_s;      ///< Frame time [s] (tracking).
-  std::size_t markers = 0;                ///< Map markers detected.
-  JointEstimate estimate;                 ///< The estimate.
-  std::optional<Eigen::VectorXd> reading; ///< Joint reading [rad] (dataset), if known.
-  std::optional<Eigen::VectorXd> truth;   ///< True joints [rad] (simulation), if known.
+  std::string name;                        ///< Image file or "frame N".
+  std::optional<double> timestamp_s;       ///< Frame time [s] (tracking).
+  std::size_t markers = 0;                 ///< Map markers detected.
+  JointEstimate estimate;                  ///< The estimate.
+  std::optional<Eigen::VectorXd> reading;  ///< Joint reading [rad] (dataset), if known.
+  std::optional<Eigen::VectorXd> truth;    ///< True joints [rad] (simulation), if known.
   /// Timing of the stages [s] (tracking; 0 when not measured).
   double detect_seconds = 0, pose_seconds = 0, ik_seconds = 0;
 };
@@ -49,11 +49,11 @@ EstimateRecord makeEstimateRecord(const std::string& name, const JointEstimate& 
 
 /// Which optional column groups a table has.
 struct EstimateColumns {
-  bool time = false;     ///< "t [s]".
-  bool reading = false;  ///< "q_i-reading".
+  bool time = false;            ///< "t [s]".
+  bool reading = false;         ///< "q_i-reading".
   bool reading_values = false;  ///< "reading_q_i": the readings themselves (live tracking with a joint source).
-  bool truth = false;    ///< "q_i-truth".
-  bool timing = false;   ///< "detect/pose/ik [ms]".
+  bool truth = false;           ///< "q_i-truth".
+  bool timing = false;          ///< "detect/pose/ik [ms]".
   /// The groups for which at least one record has data.
   static EstimateColumns of(const std::vector<EstimateRecord>& records);
 };
@@ -78,13 +78,13 @@ Table estimateSummaryTable(const RobotModel& model, const std::vector<EstimateRe
 /// The records' accuracy pooled over all joints (the one-line summaries of `armcal run`'s estimate
 /// stage; estimateSummaryTable gives it per joint). Revolute differences wrapped into (−π, π].
 struct EstimateAccuracy {
-  std::size_t ok = 0;               ///< Records with status ok.
-  std::size_t reading_values = 0;   ///< Joint values of ok records compared with a reading.
-  double rms_vs_reading = 0;        ///< RMS of (estimate − reading) [rad; m prismatic], 0 without.
-  std::size_t truth_values = 0;     ///< Joint values of ok records compared with the truth.
-  double rms_vs_truth = 0;          ///< RMS of (estimate − truth), 0 without a truth.
-  double rms_reading_vs_truth = 0;  ///< RMS of (reading − truth): the readings' own error, 0 without.
-  double percent_within_3sigma = 0; ///< Share of joint values with |estimate − truth| ≤ 3σ [%].
+  std::size_t ok = 0;                ///< Records with status ok.
+  std::size_t reading_values = 0;    ///< Joint values of ok records compared with a reading.
+  double rms_vs_reading = 0;         ///< RMS of (estimate − reading) [rad; m prismatic], 0 without.
+  std::size_t truth_values = 0;      ///< Joint values of ok records compared with the truth.
+  double rms_vs_truth = 0;           ///< RMS of (estimate − truth), 0 without a truth.
+  double rms_reading_vs_truth = 0;   ///< RMS of (reading − truth): the readings' own error, 0 without.
+  double percent_within_3sigma = 0;  ///< Share of joint values with |estimate − truth| ≤ 3σ [%].
 };
 
 /// EstimateAccuracy of `records`.

@@ -69,8 +69,7 @@ class Report {
   /// down with area interpolation to at most `max_width_px` wide (never up) and JPEG-encoded
   /// (quality 85). Consecutive images form one gallery. Throws InputError for an empty or
   /// non-8-bit image.
-  Report& image(const cv::Mat& image, const std::string& file_stem, const std::string& caption,
-                int max_width_px = 360);
+  Report& image(const cv::Mat& image, const std::string& file_stem, const std::string& caption, int max_width_px = 360);
 
   /// The whole page (self-contained HTML5).
   std::string toHtml() const;
@@ -86,10 +85,10 @@ class Report {
  private:
   struct Block {
     enum Kind { kSection, kSubsection, kParagraph, kCallout, kTable, kFigure, kImage } kind;
-    std::string text;       // heading, paragraph, caption
-    std::string number;     // "2", "2.1", figure/table number
-    std::string anchor;     // HTML id
-    std::string stem;       // file stem
+    std::string text;    // heading, paragraph, caption
+    std::string number;  // "2", "2.1", figure/table number
+    std::string anchor;  // HTML id
+    std::string stem;    // file stem
     Callout level = Callout::kInfo;
     std::size_t index = 0;  // into tables_ / figures_ / images_
   };

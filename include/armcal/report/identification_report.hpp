@@ -43,10 +43,10 @@ inline constexpr int kIdentificationFormatVersion = 4;
 
 /// The camera pose predicted by the nominal and the calibrated model against a reference.
 struct IdentificationValidation {
-  bool held_out = false;               ///< On held-out samples (else on the calibration samples).
-  std::string reference;               ///< "truth" or "vision (PnP map_T_cam)".
-  PoseErrors nominal;                  ///< Nominal model + hand-eye start.
-  PoseErrors calibrated;               ///< The identified model.
+  bool held_out = false;                 ///< On held-out samples (else on the calibration samples).
+  std::string reference;                 ///< "truth" or "vision (PnP map_T_cam)".
+  PoseErrors nominal;                    ///< Nominal model + hand-eye start.
+  PoseErrors calibrated;                 ///< The identified model.
   std::optional<PoseErrors> true_model;  ///< The true model (simulated datasets: the floor).
 };
 
@@ -60,10 +60,10 @@ struct HeldOutReprojection {
 /// The camera pose of every compared sample (calibration and held-out, in dataset order) predicted
 /// at its joint readings by the nominal model (with the hand-eye start) and by the identified one.
 struct SampleErrors {
-  std::vector<std::string> samples;   ///< Sample names.
-  std::vector<bool> held_out;         ///< Per sample: held out of the fit.
-  PoseErrors nominal_vs_vision;       ///< Against the camera pose measured by vision (PnP map_T_cam).
-  PoseErrors calibrated_vs_vision;    ///< Same, identified model.
+  std::vector<std::string> samples;  ///< Sample names.
+  std::vector<bool> held_out;        ///< Per sample: held out of the fit.
+  PoseErrors nominal_vs_vision;      ///< Against the camera pose measured by vision (PnP map_T_cam).
+  PoseErrors calibrated_vs_vision;   ///< Same, identified model.
   /// Against the true camera pose of a simulated dataset, over the samples that have one.
   std::optional<PoseErrors> nominal_vs_truth, calibrated_vs_truth;
   /// With the truth: the simulation's quantisation floor (SimulationTruth::floor_mean_m), m.
@@ -72,10 +72,10 @@ struct SampleErrors {
 
 /// One sample that shows the map, as compareIdentification needs it.
 struct ComparedSample {
-  IdentificationSample sample;           ///< Name, joint readings (rad), observation.
-  bool held_out = false;                 ///< Held out of the fit.
-  Pose map_T_cam = Pose::Identity();     ///< The camera in the map frame measured by vision, m.
-  std::optional<Pose> map_T_cam_true;    ///< The true one (simulated datasets), m.
+  IdentificationSample sample;         ///< Name, joint readings (rad), observation.
+  bool held_out = false;               ///< Held out of the fit.
+  Pose map_T_cam = Pose::Identity();   ///< The camera in the map frame measured by vision, m.
+  std::optional<Pose> map_T_cam_true;  ///< The true one (simulated datasets), m.
 };
 
 /// The true setup of a simulated dataset: its truth file and the true robot model it names.
@@ -86,20 +86,20 @@ struct IdentificationTrueSetup {
 
 /// Everything one identification reports.
 struct IdentificationReport {
-  std::string dataset;            ///< Absolute dataset folder.
-  std::string robot_calibrated;   ///< File name of the calibrated robot model (beside the report).
-  IdentificationOptions options;  ///< The options it ran with.
-  HandEyeResult hand_eye;         ///< The hand-eye starts (nominal model).
-  IdentificationResult result;    ///< The fit.
-  std::size_t samples_fitted = 0; ///< Calibration samples in the fit.
+  std::string dataset;                     ///< Absolute dataset folder.
+  std::string robot_calibrated;            ///< File name of the calibrated robot model (beside the report).
+  IdentificationOptions options;           ///< The options it ran with.
+  HandEyeResult hand_eye;                  ///< The hand-eye starts (nominal model).
+  IdentificationResult result;             ///< The fit.
+  std::size_t samples_fitted = 0;          ///< Calibration samples in the fit.
   std::vector<double> truth_raw;           ///< True parameter values (simulated datasets), else empty.
   std::vector<double> truth_identifiable;  ///< The truth in the identifiable parametrisation, else empty.
   std::vector<std::pair<std::string, std::string>> skipped;  ///< (sample, reason) not used.
-  CrossValidation cross_validation;        ///< folds == 0 when not run.
-  IdentificationValidation validation;     ///< Camera pose errors.
-  std::size_t samples_held_out = 0;        ///< Held-out samples that show the map.
+  CrossValidation cross_validation;                          ///< folds == 0 when not run.
+  IdentificationValidation validation;                       ///< Camera pose errors.
+  std::size_t samples_held_out = 0;                          ///< Held-out samples that show the map.
   std::optional<HeldOutReprojection> held_out_reprojection;  ///< With held-out samples.
-  SampleErrors sample_errors;              ///< Every sample's camera pose error.
+  SampleErrors sample_errors;                                ///< Every sample's camera pose error.
 };
 
 /// Fills `report`'s validation (held-out samples, else the calibration ones, against the truth when

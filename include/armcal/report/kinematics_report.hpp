@@ -43,16 +43,16 @@ nlohmann::json fkJson(const RobotModel& arm, const Eigen::VectorXd& q, const Rob
 
 /// One IK query and its result, as `armcal ik` reports it.
 struct IkReport {
-  const RobotModel* arm = nullptr;   ///< The arm; required.
-  IkPoseTarget target;               ///< The requested target.
-  IkResult result;                   ///< What solveIk found.
-  bool show_other_branch = false;    ///< List the other θ1 root's configurations too.
-  bool deg = false;                  ///< Joint columns in degrees.
+  const RobotModel* arm = nullptr;                   ///< The arm; required.
+  IkPoseTarget target;                               ///< The requested target.
+  IkResult result;                                   ///< What solveIk found.
+  bool show_other_branch = false;                    ///< List the other θ1 root's configurations too.
+  bool deg = false;                                  ///< Joint columns in degrees.
   IkPreference preference = IkPreference::kNearest;  ///< How `preferred` was chosen.
-  int preferred = -1;                ///< Index into result.solutions, −1 for none.
-  double tolerance_m = 0;            ///< Largest position residual accepted as reachable [m].
-  double angle_tolerance_deg = 0;    ///< Largest angle residual accepted as reachable [deg].
-  bool reachable = false;            ///< The residuals are within the tolerances (and numeric IK converged).
+  int preferred = -1;                                ///< Index into result.solutions, −1 for none.
+  double tolerance_m = 0;                            ///< Largest position residual accepted as reachable [m].
+  double angle_tolerance_deg = 0;                    ///< Largest angle residual accepted as reachable [deg].
+  bool reachable = false;  ///< The residuals are within the tolerances (and numeric IK converged).
 };
 
 /// "closed form (Reactor class)" or "numeric (Levenberg-Marquardt, N starts)[; closed form not

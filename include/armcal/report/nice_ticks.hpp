@@ -20,11 +20,11 @@ namespace armcal::plot {
 
 /// Tick positions for one axis, in data units.
 struct NiceTicks {
-  double lo = 0.0;              ///< Lower end of the axis (data units).
-  double hi = 1.0;              ///< Upper end of the axis (data units).
-  double step = 0.2;            ///< Distance between ticks: 1, 2 or 5 × 10^k.
-  int decimals = 1;             ///< Decimals that tell neighbouring ticks apart (0 for integers).
-  std::vector<double> values;   ///< Tick values in increasing order, each a whole multiple of step.
+  double lo = 0.0;             ///< Lower end of the axis (data units).
+  double hi = 1.0;             ///< Upper end of the axis (data units).
+  double step = 0.2;           ///< Distance between ticks: 1, 2 or 5 × 10^k.
+  int decimals = 1;            ///< Decimals that tell neighbouring ticks apart (0 for integers).
+  std::vector<double> values;  ///< Tick values in increasing order, each a whole multiple of step.
 
   /// A tick label: `decimals` fixed decimals, or %g-style for very large/small magnitudes; a
   /// negative value uses the typographic minus sign (U+2212) so labels align.

@@ -71,11 +71,27 @@ struct Style {
   double marker_size = 7.0;       ///< Marker diameter, CSS px.
   bool filled = true;             ///< Filled (true) or outlined markers.
 
-  Style& withColor(Color c) { color = c; return *this; }
-  Style& withWidth(double w) { line_width = w; return *this; }
-  Style& withDash(Dash d) { dash = d; return *this; }
-  Style& withMarker(Marker m, double size = 7.0) { marker = m; marker_size = size; return *this; }
-  Style& hollow() { filled = false; return *this; }
+  Style& withColor(Color c) {
+    color = c;
+    return *this;
+  }
+  Style& withWidth(double w) {
+    line_width = w;
+    return *this;
+  }
+  Style& withDash(Dash d) {
+    dash = d;
+    return *this;
+  }
+  Style& withMarker(Marker m, double size = 7.0) {
+    marker = m;
+    marker_size = size;
+    return *this;
+  }
+  Style& hollow() {
+    filled = false;
+    return *this;
+  }
 };
 
 /// One group of a grouped bar chart: a name (legend) and one value per category.
@@ -132,8 +148,7 @@ class Figure {
 
   /// Polyline through (x[i], y[i]); a non-finite coordinate breaks the line. Sizes must match
   /// (std::invalid_argument otherwise; the name is in the message).
-  Figure& line(const std::string& name, const std::vector<double>& x, const std::vector<double>& y,
-               Style style = {});
+  Figure& line(const std::string& name, const std::vector<double>& x, const std::vector<double>& y, Style style = {});
   /// Markers at (x[i], y[i]) (default marker: circle).
   Figure& scatter(const std::string& name, const std::vector<double>& x, const std::vector<double>& y,
                   Style style = {});
@@ -154,14 +169,12 @@ class Figure {
                     Orientation orientation = Orientation::kHorizontal, const std::string& name = "estimate ± σ");
   /// Histogram of `values` with `bins` equal bins (0 = automatic, Freedman–Diaconis clamped to
   /// [5, 60]); the y axis counts samples.
-  Figure& histogram(const std::string& name, const std::vector<double>& values, int bins = 0,
-                    Style style = {});
+  Figure& histogram(const std::string& name, const std::vector<double>& values, int bins = 0, Style style = {});
   /// Vector field: an arrow from (x[i], y[i]) to (x[i] + s·dx[i], y[i] + s·dy[i]). `scale` s = 0
   /// chooses a nice factor that makes the 95th-percentile arrow ~6 % of the plot width. A scale
   /// arrow of nice length (in the x unit) is drawn in the lower-right corner with its meaning.
   Figure& quiver(const std::string& name, const std::vector<double>& x, const std::vector<double>& y,
-                 const std::vector<double>& dx, const std::vector<double>& dy, double scale = 0.0,
-                 Style style = {});
+                 const std::vector<double>& dx, const std::vector<double>& dy, double scale = 0.0, Style style = {});
   /// A heat map of a `rows` × `cols` grid of `values` (row-major; row 0 spans y ∈ [y_lo, y_lo + h],
   /// column 0 x ∈ [x_lo, x_lo + w]) covering [x_lo, x_hi] × [y_lo, y_hi] in data units, coloured
   /// with viridis from `v_lo` to `v_hi` (default, when v_lo ≥ v_hi: the finite minimum and maximum),

@@ -32,8 +32,8 @@ class CharucoTexture : public PlanarTexture {
   /// @param squares_x, squares_y squares (≥ 2 each)   @param square square side, metres (> 0)
   /// @param marker marker side, metres (0 < marker < square)   @param dictionary the markers' dictionary
   /// @param margin white border around the squares, metres (≥ 0). Throws InputError on bad values.
-  CharucoTexture(int squares_x, int squares_y, double square, double marker,
-                 cv::Ptr<cv::aruco::Dictionary> dictionary, double margin);
+  CharucoTexture(int squares_x, int squares_y, double square, double marker, cv::Ptr<cv::aruco::Dictionary> dictionary,
+                 double margin);
 
   double reflectance(double x, double y) const override;
   PlaneBounds bounds() const override;
@@ -49,17 +49,17 @@ class CharucoTexture : public PlanarTexture {
 
  private:
   struct Marker {
-    double x0, y0;           // corner 0 (plane)
-    double ux, uy, vx, vy;   // unit-cell steps: corner0 → corner1 / corner0 → corner3, divided by cells
+    double x0, y0;          // corner 0 (plane)
+    double ux, uy, vx, vy;  // unit-cell steps: corner0 → corner1 / corner0 → corner3, divided by cells
     double min_x, min_y, max_x, max_y;
-    cv::Mat1b cells;         // (markerSize + 2)², 255 = white
+    cv::Mat1b cells;  // (markerSize + 2)², 255 = white
   };
   cv::Ptr<cv::aruco::CharucoBoard> board_;
   int squares_x_, squares_y_;
   double square_, margin_;
-  double x0_, y0_;                       // board-frame origin of square (0, 0)
-  std::vector<unsigned char> white_;     // per square: 1 = white square (holds a marker)
-  std::vector<int> marker_of_square_;    // per square: marker index or -1
+  double x0_, y0_;                     // board-frame origin of square (0, 0)
+  std::vector<unsigned char> white_;   // per square: 1 = white square (holds a marker)
+  std::vector<int> marker_of_square_;  // per square: marker index or -1
   std::vector<Marker> markers_;
 };
 

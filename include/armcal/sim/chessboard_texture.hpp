@@ -34,10 +34,10 @@ class ChessboardTexture : public PlanarTexture {
   /// Inner corners in the target frame, metres, index r·cols + c (OpenCV's order).
   std::vector<Eigen::Vector3d> corners() const;
 
-  int cols() const { return cols_; }           ///< Inner corners along x.
-  int rows() const { return rows_; }           ///< Inner corners along y.
-  double square() const { return square_; }    ///< Square side, metres.
-  double margin() const { return margin_; }    ///< White margin, metres.
+  int cols() const { return cols_; }         ///< Inner corners along x.
+  int rows() const { return rows_; }         ///< Inner corners along y.
+  double square() const { return square_; }  ///< Square side, metres.
+  double margin() const { return margin_; }  ///< White margin, metres.
 
  private:
   int cols_, rows_;

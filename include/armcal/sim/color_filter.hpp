@@ -39,8 +39,8 @@ enum class Demosaic {
 
 /// A colour-filter array and its demosaic.
 struct ColorFilter {
-  BayerPattern pattern = BayerPattern::kNone;  ///< Default none (monochrome sensor).
-  Demosaic demosaic = Demosaic::kBilinear;     ///< Default bilinear.
+  BayerPattern pattern = BayerPattern::kNone;    ///< Default none (monochrome sensor).
+  Demosaic demosaic = Demosaic::kBilinear;       ///< Default bilinear.
   std::array<double, 3> gains{0.55, 1.0, 0.75};  ///< Sensitivity of R, G, B sites (0.05–20). Default 0.55, 1, 0.75.
 
   /// False with a reason in `*error` when a gain is out of range.

@@ -42,32 +42,32 @@ enum class PrintedFace {
 
 /// Truth of one 3-D point in one rendered view.
 struct PointTruth {
-  int id = 0;                        ///< Caller's id (corner index, marker id·4 + corner, ...).
-  Eigen::Vector3d target_p{0, 0, 0}; ///< The point in the target frame, metres.
-  Eigen::Vector3d cam_p{0, 0, 0};    ///< The point in the camera frame, metres.
-  Eigen::Vector2d q_px{0, 0};        ///< Exact pixel projection (meaningful when in_front).
-  bool in_front = false;             ///< cam_p.z > 0.
-  bool in_image = false;             ///< q_px within [−0.5, w − 0.5] × [−0.5, h − 0.5].
-  bool facing = false;               ///< The printed face is toward the camera.
-  bool unfolded = false;             ///< The distortion is one-to-one at q_px.
-  bool visible = false;              ///< in_front && in_image && facing && unfolded.
+  int id = 0;                         ///< Caller's id (corner index, marker id·4 + corner, ...).
+  Eigen::Vector3d target_p{0, 0, 0};  ///< The point in the target frame, metres.
+  Eigen::Vector3d cam_p{0, 0, 0};     ///< The point in the camera frame, metres.
+  Eigen::Vector2d q_px{0, 0};         ///< Exact pixel projection (meaningful when in_front).
+  bool in_front = false;              ///< cam_p.z > 0.
+  bool in_image = false;              ///< q_px within [−0.5, w − 0.5] × [−0.5, h − 0.5].
+  bool facing = false;                ///< The printed face is toward the camera.
+  bool unfolded = false;              ///< The distortion is one-to-one at q_px.
+  bool visible = false;               ///< in_front && in_image && facing && unfolded.
 };
 
 /// Truth of one rendered view.
 struct RenderTruth {
-  CameraModel camera;                 ///< The camera that rendered it.
-  Pose cam_T_target = Pose::Identity();  ///< Target pose in the camera frame.
-  RenderOptions options;              ///< The render options used.
-  std::string image_file;             ///< The image this truth belongs to (file name as written).
+  CameraModel camera;                                ///< The camera that rendered it.
+  Pose cam_T_target = Pose::Identity();              ///< Target pose in the camera frame.
+  RenderOptions options;                             ///< The render options used.
+  std::string image_file;                            ///< The image this truth belongs to (file name as written).
   nlohmann::json target = nlohmann::json::object();  ///< Free description of the target (kind, size, ...).
-  std::vector<PointTruth> points;     ///< The requested points, in request order.
+  std::vector<PointTruth> points;                    ///< The requested points, in request order.
 };
 
 /// Projects `target_p` (target frame, metres) through `camera` at `cam_T_target`; ids are the
 /// indices unless `ids` is given (same length). `face` tells which side is printed (for `facing`).
 RenderTruth computeRenderTruth(const CameraModel& camera, const Pose& cam_T_target,
-                               const std::vector<Eigen::Vector3d>& target_p,
-                               const std::vector<int>& ids = {}, PrintedFace face = PrintedFace::kNegativeZ);
+                               const std::vector<Eigen::Vector3d>& target_p, const std::vector<int>& ids = {},
+                               PrintedFace face = PrintedFace::kNegativeZ);
 
 /// The truth as a JSON document (format "armcal.render_truth", version 2).
 nlohmann::json renderTruthJson(const RenderTruth& truth);

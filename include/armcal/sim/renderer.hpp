@@ -64,24 +64,26 @@ namespace armcal {
 
 /// How to render: photometry, optics, sensor noise, anti-aliasing, threads.
 struct RenderOptions {
-  double black_level = 25;     ///< Grey level of reflectance 0 (black ink), 0–255. Default 25.
-  double white_level = 225;    ///< Grey level of reflectance 1 (white paper), 0–255. Default 225.
-  double background = 70;      ///< Grey level outside the sheet, 0–255. Default 70.
-  double blur_sigma_px = 0;    ///< Optical blur: Gaussian σ in pixels; 0 = none. Default 0.
-  double noise_sigma = 0;      ///< Sensor noise: Gaussian σ in grey levels; 0 = none. Default 0.
+  double black_level = 25;       ///< Grey level of reflectance 0 (black ink), 0–255. Default 25.
+  double white_level = 225;      ///< Grey level of reflectance 1 (white paper), 0–255. Default 225.
+  double background = 70;        ///< Grey level outside the sheet, 0–255. Default 70.
+  double blur_sigma_px = 0;      ///< Optical blur: Gaussian σ in pixels; 0 = none. Default 0.
+  double noise_sigma = 0;        ///< Sensor noise: Gaussian σ in grey levels; 0 = none. Default 0.
   std::uint64_t noise_seed = 1;  ///< Seed of the noise generator. Default 1.
-  int edge_samples = 16;       ///< N of the N×N (sheared) supersampling grid in edge pixels (1–64). Default 16.
-  int threads = 0;             ///< Worker threads; 0 = armcal::defaultThreadCount(). Default 0.
+  int edge_samples = 16;         ///< N of the N×N (sheared) supersampling grid in edge pixels (1–64). Default 16.
+  int threads = 0;               ///< Worker threads; 0 = armcal::defaultThreadCount(). Default 0.
   TextureSampling sampling = TextureSampling::kAdaptiveArea;  ///< Rays per pixel (texture_sampling.hpp). Default area.
-  double raster_texel_m = 0;   ///< > 0: read the texture from a raster of this texel size, metres (bilinear); 0 = exact. Default 0.
-  PointSpreadFunction psf;     ///< A PSF applied after the Gaussian blur (disk, motion, another Gaussian). Default none.
-  Vignetting vignetting;       ///< Radial fall-off of the irradiance. Default none.
-  ColorFilter bayer;           ///< Bayer mosaic + demosaic to grey. Default none (monochrome).
-  ShotNoise shot_noise;        ///< Poisson shot noise + read noise, electrons. Default none.
-  SensorResponse response;     ///< Gain, offset, gamma, saturation. Default identity.
-  JpegCompression jpeg;        ///< JPEG round trip at a quality. Default none.
-  double shift_u_px = 0;       ///< Whole-image shift along +u, px (|shift| ≤ 10): content at q appears at q + shift. Default 0.
-  double shift_v_px = 0;       ///< Whole-image shift along +v, px. Default 0.
+  double raster_texel_m =
+      0;  ///< > 0: read the texture from a raster of this texel size, metres (bilinear); 0 = exact. Default 0.
+  PointSpreadFunction psf;  ///< A PSF applied after the Gaussian blur (disk, motion, another Gaussian). Default none.
+  Vignetting vignetting;    ///< Radial fall-off of the irradiance. Default none.
+  ColorFilter bayer;        ///< Bayer mosaic + demosaic to grey. Default none (monochrome).
+  ShotNoise shot_noise;     ///< Poisson shot noise + read noise, electrons. Default none.
+  SensorResponse response;  ///< Gain, offset, gamma, saturation. Default identity.
+  JpegCompression jpeg;     ///< JPEG round trip at a quality. Default none.
+  double shift_u_px =
+      0;  ///< Whole-image shift along +u, px (|shift| ≤ 10): content at q appears at q + shift. Default 0.
+  double shift_v_px = 0;  ///< Whole-image shift along +v, px. Default 0.
 
   /// False with a reason in `*error` when a value is out of range (levels outside 0–255, negative
   /// σ, edge_samples outside 1–64, a model's own range).
@@ -99,8 +101,8 @@ CameraModel renderedCamera(const CameraModel& camera, const RenderOptions& optio
 /// Renders `texture` seen by `camera` at `cam_T_target` (maps target-frame points to the camera
 /// frame, metres). Returns a camera.height × camera.width CV_8UC1 image (a Bayer render is
 /// demosaiced and converted to grey). Throws InputError when the options or the camera are invalid.
-cv::Mat renderPlanarTarget(const CameraModel& camera, const PlanarTexture& texture,
-                           const Pose& cam_T_target, const RenderOptions& options = {});
+cv::Mat renderPlanarTarget(const CameraModel& camera, const PlanarTexture& texture, const Pose& cam_T_target,
+                           const RenderOptions& options = {});
 
 /// One flat textured sheet of a scene and its pose.
 struct ScenePlane {

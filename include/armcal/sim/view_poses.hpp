@@ -26,12 +26,12 @@ Pose targetPoseAt(const CameraModel& camera, const Eigen::Vector3d& target_ancho
 
 /// How to draw calibration views.
 struct ViewPoseOptions {
-  double min_distance = 1.0;   ///< Nearest anchor distance (along the optical axis), metres. Default 1.0.
-  double max_distance = 1.5;   ///< Farthest anchor distance, metres. Default 1.5.
-  double max_tilt = 0.70;      ///< Largest tilt of the target away from fronto-parallel, radians. Default 0.70 (40°).
-  double min_tilt = 0.25;      ///< Smallest tilt, radians (tilted views constrain the focal length). Default 0.25.
+  double min_distance = 1.0;  ///< Nearest anchor distance (along the optical axis), metres. Default 1.0.
+  double max_distance = 1.5;  ///< Farthest anchor distance, metres. Default 1.5.
+  double max_tilt = 0.70;     ///< Largest tilt of the target away from fronto-parallel, radians. Default 0.70 (40°).
+  double min_tilt = 0.25;     ///< Smallest tilt, radians (tilted views constrain the focal length). Default 0.25.
   double field_fraction = 0.95;  ///< Aims are spread over this fraction of the image width/height. Default 0.95.
-  std::uint64_t seed = 1;      ///< Random seed. Default 1.
+  std::uint64_t seed = 1;        ///< Random seed. Default 1.
 };
 
 /// `count` poses of a target whose printed sheet is `sheet` (target frame): the sheet's centre is
