@@ -3,6 +3,7 @@
 
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "armcal/camera/calibration.hpp"
 #include "armcal/camera/camera_io.hpp"
@@ -27,6 +28,7 @@ struct Options {
   std::string dictionary = "DICT_6X6_250";
   std::string output;
   std::string json;
+  std::string truth;
   std::vector<std::string> images;
   bool fix_aspect = false, fix_k3 = false, zero_tangent = false;
   std::string model = "brown";
@@ -102,6 +104,7 @@ int run(const Options& o) {
   pattern.validate();
   const Overwrite policy = o.force ? Overwrite::kAllow : Overwrite::kRefuse;
   armcal::cli::requireInputFiles(o.images);
+  if (!o.truth.empty()) armcal::cli::requireInputFiles(std::vector<std::string>{o.truth});
   armcal::cli::requireDistinctOutputs({o.output, o.json});
   checkWritable(o.output, policy);
   if (!o.json.empty()) checkWritable(o.json, policy);
@@ -131,14 +134,17 @@ int run(const Options& o) {
       });
   if (armcal::cli::interrupted()) throw Error("interrupted; nothing written", ExitCode::kInterrupted);
   const CameraCalibrationResult r = calibrateCameraFromViews(views, pattern, opt);
+  std::optional<CameraModel> truth;
+  if (!o.truth.empty()) truth = loadCamera(o.truth);
+  const CameraModel* true_camera = truth ? &*truth : nullptr;
 
   std::cout << calibrationSummaryTable(r).toText() << "\n"
-            << intrinsicsTable(r).toText() << "\n"
+            << intrinsicsTable(r, true_camera).toText() << "\n"
             << calibrationViewsTable(r).toText();
   saveCamera(o.output, r.camera, r.fileInfo(), policy);
   std::cout << "wrote " << o.output << "\n";
   if (!o.json.empty()) {
-    writeJsonAtomically(o.json, calibrationReportJson(r), policy);
+    writeJsonAtomically(o.json, calibrationReportJson(r, true_camera), policy);
     std::cout << "wrote " << o.json << "\n";
   }
   return 0;
@@ -198,7 +204,10 @@ const bool registered = armcal::cli::registerCommand(
       app.add_option("--dictionary", o->dictionary, "ChArUco: ArUco dictionary (OpenCV name or custom file)")
           ->capture_default_str();
       app.add_option("-o,--output", o->output, "Camera file to write (OpenCV YAML)")->required();
-      app.add_option("--json", o->json, "Also write the full report as JSON");
+      app.add_option("--json", o->json, "Also write the full report as JSON (armcal.calibration_report v2)");
+      app.add_option("--truth", o->truth,
+                     "A simulation's true camera file: the intrinsics table and the --json report add its values "
+                     "and the errors (as `armcal run` with camera.truth)");
       app.add_option("--model", o->model, "Lens model: brown, rational, rational+prism or fisheye")
           ->capture_default_str();
       app.add_flag("--fix-aspect-ratio", o->fix_aspect, "Keep fx/fy fixed (CALIB_FIX_ASPECT_RATIO)");

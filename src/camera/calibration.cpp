@@ -462,6 +462,13 @@ CameraCalibrationResult calibrateCameraFromViews(const std::vector<ViewObservati
     vr.rms_px = std::sqrt(sum / std::max<std::size_t>(1, projected.size()));
     vr.worst_px = worst;
     vr.cam_T_target = fromRvecTvec(cv::Vec3d(rvecs[k]), cv::Vec3d(tvecs[k]));
+    for (std::size_t j = 0; j < image_points[k].size(); ++j) {
+      const cv::Point3f& P = object_points[k][j];
+      const cv::Point2f& p = image_points[k][j];
+      const Eigen::Vector2d q = result.camera.project(vr.cam_T_target * Eigen::Vector3d(P.x, P.y, P.z));
+      vr.corners_px.emplace_back(p.x, p.y);
+      vr.residuals_px.emplace_back(p.x - q.x(), p.y - q.y());
+    }
     result.corners_used += static_cast<int>(projected.size());
     view_rms.push_back(vr.rms_px);
     if (worst > result.worst_px) {

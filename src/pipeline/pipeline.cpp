@@ -49,10 +49,6 @@ void writeStageResult(const fs::path& dir, const std::string& stage, nlohmann::j
 
 nlohmann::json toJson(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 nlohmann::json toJson(const Eigen::Vector3d& v) { return std::vector<double>{v.x(), v.y(), v.z()}; }
-Eigen::VectorXd vectorFromJson(const nlohmann::json& j) {
-  const auto v = j.get<std::vector<double>>();
-  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
-}
 Pose poseFromJson(const nlohmann::json& j, const std::string& what) {
   // Checked as a rigid transform, then taken bit for bit: the stage wrote it from a Pose, and the
   // later stages compute with exactly the pose the command line's path would (no re-orthonormalising).
@@ -293,12 +289,13 @@ PipelineResult runPipeline(const RunConfig& config, const PipelineOptions& optio
     StageOutcome outcome;
     outcome.name = def.name;
     if (const int v = storedStampVersion(dir); v != 0 && v != kStageStampVersion && !forced && !options.force) {
-      throw InputError("stage '" + def.name + "': " + (dir / "stamp.json").string() + " is a stage record of version " +
-                       std::to_string(v) + ", made by another armcal (this one reads version " +
-                       std::to_string(kStageStampVersion) +
-                       ": the validate, identify and estimate stages write validation.json, identification.json and "
-                       "estimates.json instead of result.json); its results are not read. Pass --force to recompute "
-                       "them, or choose another -o folder");
+      throw InputError(
+          "stage '" + def.name + "': " + (dir / "stamp.json").string() + " is a stage record of version " +
+          std::to_string(v) + ", made by another armcal (this one reads version " + std::to_string(kStageStampVersion) +
+          ": the camera, validate, poses, identify and estimate stages write the files of `armcal "
+          "calibrate`, `validate`, `detect`, `identify` and `estimate`, the fk stage fk_check.json, instead "
+          "of result.json); its results are not read. Pass --force to recompute them, or choose another -o "
+          "folder");
     }
     if (!forced && stampIsFresh(dir, input_hash)) {
       const auto stamp = readStageStamp(dir);

@@ -2,9 +2,11 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <ctime>
 #include <map>
+#include <optional>
 
 #include "armcal/calibration/dataset.hpp"
 #include "armcal/calibration/hand_eye_file.hpp"
@@ -13,6 +15,8 @@
 #include "armcal/core/units.hpp"
 #include "armcal/kinematics/forward_kinematics.hpp"
 #include "armcal/pipeline/stage_stamp.hpp"
+#include "armcal/report/calibration_report.hpp"
+#include "armcal/report/fk_check_report.hpp"
 #include "armcal/report/html_report.hpp"
 #include "armcal/report/identification_report.hpp"
 #include "armcal/report/plot3d.hpp"
@@ -80,15 +84,27 @@ double jointsVsReadingRmsDeg(const json& est) {
   return n ? std::sqrt(sum2 / n) : std::nan("");
 }
 
-std::vector<PartVerdict> verdicts(const json& cam, const json& val, const json& id, const json& est) {
+// The camera stage's result: its camera and, when it calibrated, its calibration report.
+struct StageCameraResult {
+  CameraModel camera;
+  std::optional<CalibrationReportFile> calibration;
+};
+
+StageCameraResult readStageCamera(const Context& c) {
+  StageCameraResult r{stageCamera(c), std::nullopt};
+  if (c.cfg.camera.calibrate()) r.calibration = readCalibrationReport(c.stageDir("camera") / kCalibrationReportFile);
+  return r;
+}
+
+std::vector<PartVerdict> verdicts(const Context& c, const StageCameraResult& cam, const json& val, const json& id,
+                                  const json& est) {
   std::vector<PartVerdict> v;
-  if (cam.at("source") == "file") {
+  if (!cam.calibration) {
     v.push_back({"camera", Grade::kNotChecked,
-                 "taken from " + fs::path(cam.at("file").get<std::string>()).filename().string() +
-                     " (not calibrated in this run)",
+                 "taken from " + c.cfg.camera.file.filename().string() + " (not calibrated in this run)",
                  thresholdText(kCameraRmsPx)});
   } else {
-    const double rms = cam.at("rms_px").get<double>();
+    const double rms = cam.calibration->result.rms_px;
     v.push_back(graded("camera", rms, kCameraRmsPx, "calibration RMS " + fmt("%.3f px", rms)));
   }
   const double worst = std::max(val.at("horizontal").at("percent_error").get<double>(),
@@ -131,61 +147,67 @@ void verdictSection(Report& rep, const std::vector<PartVerdict>& parts) {
   rep.table(t, "verdict");
 }
 
-void cameraSection(Report& rep, const json& cam) {
+// σ of fx fy cx cy and the lens coefficients, as the intrinsics table lists them.
+std::vector<double> intrinsicsStdDev(const CameraCalibrationResult& r) {
+  std::vector<double> sd(r.std_dev.begin(), r.std_dev.end());
+  if (r.camera.lens != LensModel::kBrown) {  // fx fy cx cy and every coefficient of the model
+    sd.resize(4);
+    sd.insert(sd.end(), r.lens_std_dev.begin(), r.lens_std_dev.end());
+  }
+  return sd;
+}
+
+void cameraSection(Report& rep, const Context& c, const StageCameraResult& cam) {
   rep.section("Camera calibration");
-  const json& m = cam.at("camera");
-  if (cam.at("source") == "file") {
-    rep.paragraph("The camera was taken from " + cam.at("file").get<std::string>() + " (not calibrated in this run).");
+  const CameraCalibrationResult* r = cam.calibration ? &cam.calibration->result : nullptr;
+  const CameraModel& m = r ? r->camera : cam.camera;
+  const CameraModel* truth = cam.calibration && cam.calibration->truth ? &*cam.calibration->truth : nullptr;
+  if (!r) {
+    rep.paragraph("The camera was taken from " + c.cfg.camera.file.string() + " (not calibrated in this run).");
   } else {
     rep.paragraph(
         "Calibrated from chessboard images with OpenCV (Zhang's method; pinhole + k1 k2 p1 p2 k3, the paper's "
         "eqs. 2, 4–8). " +
-        std::to_string(cam.at("views_used").get<int>()) + " of " + std::to_string(cam.at("views").size()) +
-        " views used, " + std::to_string(cam.at("corners_used").get<int>()) + " corners; corners cover " +
-        fmt("%.0f %%", 100 * cam.at("coverage").get<double>()) + " of the image.");
-    const double rms = cam.at("rms_px").get<double>();
-    rep.callout(rms < 0.5 ? Callout::kSuccess : Callout::kWarning,
-                "RMS reprojection error " + fmt("%.3f px", rms) + ", worst residual " +
-                    fmt("%.2f px", cam.at("worst_px").get<double>()) + " (" + cam.at("worst_view").get<std::string>() +
-                    "). The paper reports 0.38 px.");
-    for (const auto& w : cam.at("warnings")) rep.callout(Callout::kWarning, w.get<std::string>());
+        std::to_string(r->views_used) + " of " + std::to_string(r->views.size()) + " views used, " +
+        std::to_string(r->corners_used) + " corners; corners cover " + fmt("%.0f %%", 100 * r->coverage.fraction) +
+        " of the image.");
+    rep.callout(r->rms_px < 0.5 ? Callout::kSuccess : Callout::kWarning,
+                "RMS reprojection error " + fmt("%.3f px", r->rms_px) + ", worst residual " +
+                    fmt("%.2f px", r->worst_px) + " (" + r->worst_view + "). The paper reports 0.38 px.");
+    for (const auto& w : r->warnings) rep.callout(Callout::kWarning, w);
   }
   Table t("Camera intrinsics");
-  const bool has_sd = cam.contains("std_dev"), has_truth = cam.contains("truth");
   t.addColumn("parameter").addColumn("estimate", "", 6);
-  if (has_sd) t.addColumn("σ", "", 6);
-  if (has_truth) t.addColumn("truth", "", 6).addColumn("error", "", 6);
+  if (r) t.addColumn("σ", "", 6);
+  if (truth) t.addColumn("truth", "", 6).addColumn("error", "", 6);
   std::vector<std::string> names = {"fx [px]", "fy [px]", "cx [px]", "cy [px]"};
-  const auto model = lensModelFromName(m.value("distortion_model", std::string("brown")));
-  for (const auto& n : lensCoefficientNames(model.value_or(LensModel::kBrown))) names.push_back(n);
-  std::vector<double> est = {m.at("fx"), m.at("fy"), m.at("cx"), m.at("cy")};
-  for (const auto& d : m.at("dist")) est.push_back(d.get<double>());
+  for (const auto& n : lensCoefficientNames(m.lens)) names.push_back(n);
+  std::vector<double> est = {m.fx, m.fy, m.cx, m.cy};
+  for (double d : m.coefficients()) est.push_back(d);
   std::vector<double> tru;
-  if (has_truth) {
-    const json& tj = cam.at("truth");
-    tru = {tj.at("fx"), tj.at("fy"), tj.at("cx"), tj.at("cy")};
-    for (const auto& d : tj.at("dist")) tru.push_back(d.get<double>());
+  if (truth) {
+    tru = {truth->fx, truth->fy, truth->cx, truth->cy};
+    for (double d : truth->coefficients()) tru.push_back(d);
   }
+  const std::vector<double> sd = r ? intrinsicsStdDev(*r) : std::vector<double>{};
   names.resize(std::min(names.size(), est.size()));
   for (std::size_t i = 0; i < names.size(); ++i) {
     std::vector<Cell> row = {names[i], est[i]};
-    if (has_sd) row.push_back(i < cam.at("std_dev").size() ? Cell(cam.at("std_dev")[i].get<double>()) : Cell());
-    if (has_truth && i < tru.size()) row.push_back(tru[i]), row.push_back(est[i] - tru[i]);
+    if (r) row.push_back(i < sd.size() ? Cell(sd[i]) : Cell());
+    if (truth && i < tru.size()) row.push_back(tru[i]), row.push_back(est[i] - tru[i]);
     t.addRow(row);
   }
-  t.addNote("Image " + std::to_string(m.at("width").get<int>()) + " x " + std::to_string(m.at("height").get<int>()) +
+  t.addNote("Image " + std::to_string(m.width) + " x " + std::to_string(m.height) +
             " px. σ from OpenCV's covariance of the solve.");
   rep.table(t, "camera_intrinsics");
-  if (cam.at("source") == "file") return;
+  if (!r) return;
 
-  const json& views = cam.at("views");
   std::vector<double> x, rms, worst;
-  std::vector<std::string> labels;
-  for (std::size_t i = 0; i < views.size(); ++i) {
-    if (!views[i].at("used").get<bool>()) continue;
+  for (std::size_t i = 0; i < r->views.size(); ++i) {
+    if (!r->views[i].used) continue;
     x.push_back(static_cast<double>(i));
-    rms.push_back(views[i].at("rms_px"));
-    worst.push_back(views[i].at("worst_px"));
+    rms.push_back(r->views[i].rms_px);
+    worst.push_back(r->views[i].worst_px);
   }
   plot::Figure f("Reprojection error per view");
   f.xLabel("view (index in input order)").yLabel("reprojection error", "px").yFromZero();
@@ -194,14 +216,20 @@ void cameraSection(Report& rep, const json& cam) {
   rep.figure(f, "reprojection_per_view",
              "RMS (solid) and worst (dashed) corner reprojection error of every used view.");
 
+  // Every used corner's residual at its pixel: [u, v, du, dv] px, views in input order.
+  std::vector<std::array<double, 4>> res;
+  for (const ViewReport& v : r->views) {
+    for (std::size_t k = 0; k < v.corners_px.size(); ++k) {
+      res.push_back({v.corners_px[k].x(), v.corners_px[k].y(), v.residuals_px[k].x(), v.residuals_px[k].y()});
+    }
+  }
   std::vector<double> u, v, du, dv;
-  const json& res = cam.at("residuals");
   const std::size_t step = std::max<std::size_t>(1, res.size() / 2500);
   for (std::size_t i = 0; i < res.size(); i += step) {
     u.push_back(res[i][0]), v.push_back(res[i][1]), du.push_back(res[i][2]), dv.push_back(res[i][3]);
   }
   plot::Figure q("Residuals over the image");
-  q.imageAxes(m.at("width").get<int>(), m.at("height").get<int>());
+  q.imageAxes(m.width, m.height);
   q.quiver("residual (observed − predicted)", u, v, du, dv);
   rep.figure(q, "residuals_over_image",
              "Each arrow is one chessboard corner's residual at its pixel, magnified (key, lower right). "
@@ -221,11 +249,9 @@ void cameraSection(Report& rep, const json& cam) {
       .addColumn("RMS", "px", 3)
       .addColumn("worst", "px", 3)
       .addColumn("note");
-  for (const auto& w : views) {
-    vt.addRow({w.at("name").get<std::string>(), std::string(w.at("used").get<bool>() ? "yes" : "no"),
-               static_cast<double>(w.at("corners").get<int>()), w.at("rms_px").get<double>(),
-               w.at("worst_px").get<double>(),
-               w.at("outlier").get<bool>() ? std::string("outlier") : w.at("rejection").get<std::string>()});
+  for (const ViewReport& w : r->views) {
+    vt.addRow({fs::path(w.name).filename().string(), std::string(w.used ? "yes" : "no"), static_cast<double>(w.corners),
+               w.rms_px, w.worst_px, w.outlier ? std::string("outlier") : w.rejection});
   }
   rep.table(vt, "chessboard_views");
 }
@@ -329,7 +355,7 @@ void validationSection(Report& rep, const Context& c, const json& val, const fs:
   }
 }
 
-void posesSection(Report& rep, const json& poses, const json& fk) {
+void posesSection(Report& rep, const std::vector<DetectionRecord>& poses, const FkVisionCheck& fk) {
   rep.section("Camera pose per sample and nominal forward kinematics");
   rep.paragraph(
       "Every dataset image gives the camera's pose in the map frame from all detected corners (robust "
@@ -338,30 +364,27 @@ void posesSection(Report& rep, const json& poses, const json& fk) {
       "readings predicts the camera position P, which the paper compares with the measured P_c.");
   Table hm("Hand-eye initialisation methods");
   hm.addColumn("method").addColumn("valid").addColumn("RMS position", "mm", 2).addColumn("RMS rotation", "deg", 3);
-  for (const auto& m : fk.at("methods")) {
-    hm.addRow({m.at("method").get<std::string>(), std::string(m.at("valid").get<bool>() ? "yes" : "no"),
-               m.at("rms_position_m").get<double>() * kMmPerM, m.at("rms_rotation_rad").get<double>() * kDegPerRad});
+  const HandEyeResult& he = fk.hand_eye;
+  for (const HandEyeSolution& m : he.solutions) {
+    hm.addRow({m.method, std::string(m.valid ? "yes" : "no"), m.rms_position * kMmPerM, m.rms_rotation * kDegPerRad});
   }
-  hm.addNote("Chosen: " + fk.at("best").get<std::string>() + ". Spread of ee_T_cam between methods " +
-             fmt("%.1f mm", fk.at("ee_T_cam_spread_m").get<double>() * kMmPerM) + ", of base_T_map " +
-             fmt("%.1f mm", fk.at("base_T_map_spread_m").get<double>() * kMmPerM) + ".");
+  hm.addNote("Chosen: " + he.best().method + ". Spread of ee_T_cam between methods " +
+             fmt("%.1f mm", he.ee_T_cam_spread_m * kMmPerM) + ", of base_T_map " +
+             fmt("%.1f mm", he.base_T_map_spread_m * kMmPerM) + ".");
   rep.table(hm, "hand_eye_methods");
   Table t("Nominal FK vs vision (P vs P_c, base frame)");
   t.addColumn("sample").addColumn("role").addColumn("P_x", "cm", 2).addColumn("P_y", "cm", 2).addColumn("P_z", "cm", 2);
   t.addColumn("P_c,x", "cm", 2).addColumn("P_c,y", "cm", 2).addColumn("P_c,z", "cm", 2).addColumn("|P − P_c|", "mm", 2);
-  std::map<std::string, json> by_name;
-  for (const auto& s : poses.at("samples")) by_name[s.at("name").get<std::string>()] = s;
-  for (const auto& s : fk.at("samples")) {
-    const Eigen::Vector3d P = vec3(s.at("P")) * kCm, Pc = vec3(s.at("P_c")) * kCm;
-    t.addRow({s.at("name").get<std::string>(), std::string(s.at("held_out").get<bool>() ? "held out" : "fit"), P.x(),
-              P.y(), P.z(), Pc.x(), Pc.y(), Pc.z(), s.at("error_m").get<double>() * kMmPerM});
+  for (const FkVisionSample& s : fk.samples) {
+    const Eigen::Vector3d P = s.base_p_cam_fk * kCm, Pc = s.base_p_cam_vision * kCm;
+    t.addRow({s.name, std::string(s.held_out ? "held out" : "fit"), P.x(), P.y(), P.z(), Pc.x(), Pc.y(), Pc.z(),
+              s.position_error_m * kMmPerM});
   }
-  t.addNote("Mean " + fmt("%.2f mm", fk.at("mean_error_m").get<double>() * kMmPerM) + ", max " +
-            fmt("%.2f mm", fk.at("max_error_m").get<double>() * kMmPerM) +
+  t.addNote("Mean " + fmt("%.2f mm", fk.mean_error_m * kMmPerM) + ", max " + fmt("%.2f mm", fk.max_error_m * kMmPerM) +
             ". Samples without a map pose are not listed.");
   rep.table(t, "fk_vs_vision");
   int missing = 0;
-  for (const auto& s : poses.at("samples")) missing += s.at("status") != "ok";
+  for (const DetectionRecord& d : poses) missing += !d.cam_T_map;
   if (missing) {
     rep.callout(Callout::kWarning, std::to_string(missing) +
                                        " sample(s) without a map pose (map not found or pose failed); "
@@ -378,7 +401,8 @@ std::vector<Eigen::Vector3d> armPolyline(const RobotModel& model, const Eigen::V
   return pts;
 }
 
-void identificationSection(Report& rep, const Context& c, const json& id, const json& fk, const json& poses) {
+void identificationSection(Report& rep, const Context& c, const json& id, const FkVisionCheck& fk,
+                           const std::vector<DetectionRecord>& poses) {
   rep.section("Kinematic identification");
   rep.paragraph(
       "One least-squares problem over every corner of every fitted sample estimates the DH parameters, the camera "
@@ -506,16 +530,17 @@ void identificationSection(Report& rep, const Context& c, const json& id, const 
   const RobotModel cal = loadRobotModel(c.stageDir("identify") / "robot_calibrated.yaml");
   const Pose ee_T_cam_c = poseFromJson(id.at("ee_T_cam"), "ee_T_cam"),
              base_T_map_c = poseFromJson(id.at("base_T_map"), "base_T_map");
-  const Pose ee_T_cam_n = poseFromJson(fk.at("ee_T_cam"), "ee_T_cam"),
-             base_T_map_n = poseFromJson(fk.at("base_T_map"), "base_T_map");
+  const Pose &ee_T_cam_n = fk.hand_eye.best().ee_T_cam, &base_T_map_n = fk.hand_eye.best().base_T_map;
   const Pose cal_T_nom =
       base_T_map_c * base_T_map_n.inverse();  // nominal base frame → calibrated base frame (via the map)
   std::vector<Eigen::Vector3d> meas, nomp, calp;
   std::vector<Eigen::VectorXd> qs;
-  for (const auto& sj : poses.at("samples")) {
-    if (sj.at("status") != "ok") continue;
-    const Eigen::VectorXd q = vectorFromJson(sj.at("q"));
-    const Pose cam_T_map = poseFromJson(sj.at("cam_T_map"), "cam_T_map");
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    if (!poses[i].cam_T_map) continue;
+    const std::vector<double>& reading = c.dataset.samples[i].q;
+    const Eigen::VectorXd q =
+        Eigen::Map<const Eigen::VectorXd>(reading.data(), static_cast<Eigen::Index>(reading.size()));
+    const Pose& cam_T_map = *poses[i].cam_T_map;
     meas.push_back((base_T_map_c * cam_T_map.inverse()).translation());
     calp.push_back((forwardKinematics(cal, q) * ee_T_cam_c).translation());
     nomp.push_back((cal_T_nom * forwardKinematics(c.nominal, q) * ee_T_cam_n).translation());
@@ -762,8 +787,10 @@ void estimationSection(Report& rep, const Context& c, const json& est) {
 }  // namespace
 
 StageRun runReportStage(const Context& c, const fs::path& dir) {
-  const json cam = readStageResult(c, "camera"), poses = readStageResult(c, "poses"), fk = readStageResult(c, "fk"),
-             ik = readStageResult(c, "ik");
+  const StageCameraResult cam = readStageCamera(c);
+  const std::vector<DetectionRecord> poses = stageDetections(c);
+  const FkVisionCheck fk = readFkCheck(c.stageDir("fk") / kFkCheckFile);
+  const json ik = readStageResult(c, "ik");
   // The validate, identify and estimate stages write the documents of `armcal validate`,
   // `armcal identify` and `armcal estimate`.
   const json est = readJsonDocument(c.stageDir("estimate") / "estimates.json", "armcal.estimates", 1);
@@ -782,7 +809,7 @@ StageRun runReportStage(const Context& c, const fs::path& dir) {
   if (!c.opt.command_line.empty()) rep.meta("command", c.opt.command_line);
   if (!c.dataset.description.empty()) rep.paragraph(c.dataset.description);
 
-  verdictSection(rep, verdicts(cam, val, id, est));
+  verdictSection(rep, verdicts(c, cam, val, id, est));
   rep.section("Summary");
   Table st("Stages");
   st.addColumn("stage").addColumn("result");
@@ -792,11 +819,12 @@ StageRun runReportStage(const Context& c, const fs::path& dir) {
     st.addRow({name, stamp ? stamp->summary : std::string("")});
   }
   st.addNote(
-      "Outputs of every stage are in stages/<stage>/ (validation.json, identification.json, estimates.json, "
-      "result.json, camera.yaml, robot_calibrated.yaml, identification.yaml).");
+      "Outputs of every stage are in stages/<stage>/ (camera.yaml, calibration_report.json, validation.json, "
+      "detections.json, fk_check.json, identification.json, estimates.json, result.json, robot_calibrated.yaml, "
+      "identification.yaml).");
   rep.table(st, "stages");
 
-  cameraSection(rep, cam);
+  cameraSection(rep, c, cam);
   validationSection(rep, c, val, c.stageDir("validate"));
   posesSection(rep, poses, fk);
   identificationSection(rep, c, id, fk, poses);

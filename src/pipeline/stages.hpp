@@ -13,6 +13,7 @@
 #include "armcal/kinematics/robot_model.hpp"
 #include "armcal/markers/marker_map.hpp"
 #include "armcal/pipeline/pipeline.hpp"
+#include "armcal/report/detection_report.hpp"
 
 namespace armcal::pipeline_detail {
 
@@ -57,7 +58,7 @@ StageRun runIkStage(const Context& c, const std::filesystem::path& dir);
 StageRun runEstimateStage(const Context& c, const std::filesystem::path& dir);
 StageRun runReportStage(const Context& c, const std::filesystem::path& dir);
 
-/// Reads OUTPUT/stages/<stage>/result.json.
+/// Reads OUTPUT/stages/<stage>/result.json (the ik stage's).
 nlohmann::json readStageResult(const Context& c, const std::string& stage);
 /// Writes `dir`/result.json (format armcal.stage_result v1, with the stage name).
 void writeStageResult(const std::filesystem::path& dir, const std::string& stage, nlohmann::json data);
@@ -65,11 +66,18 @@ void writeStageResult(const std::filesystem::path& dir, const std::string& stage
 std::string validationOverlayName(const std::string& image);
 /// The calibrated (or given) camera of the camera stage.
 CameraModel stageCamera(const Context& c);
+/// The camera stage's calibration report (armcal.calibration_report), written when it calibrated.
+inline constexpr const char* kCalibrationReportFile = "calibration_report.json";
+/// The poses stage's map detections of every sample (armcal.detections, the document of `armcal detect`).
+inline constexpr const char* kDetectionsFile = "detections.json";
+/// The poses stage's detections, one per dataset sample in the dataset's order (checked).
+std::vector<DetectionRecord> stageDetections(const Context& c);
+/// The fk stage's hand-eye initialisation and nominal FK vs vision check (armcal.fk_check).
+inline constexpr const char* kFkCheckFile = "fk_check.json";
 
-/// JSON of a vector / pose and back.
+/// JSON of a vector; a pose from JSON (16 row-major numbers, checked, bit for bit).
 nlohmann::json toJson(const Eigen::VectorXd& v);
 nlohmann::json toJson(const Eigen::Vector3d& v);
-Eigen::VectorXd vectorFromJson(const nlohmann::json& j);
 Pose poseFromJson(const nlohmann::json& j, const std::string& what);
 
 }  // namespace armcal::pipeline_detail

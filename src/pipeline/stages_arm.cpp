@@ -5,6 +5,7 @@
 #include <mutex>
 
 #include "armcal/calibration/camera_on_arm.hpp"
+#include "armcal/calibration/fk_vision_check.hpp"
 #include "armcal/calibration/hand_eye.hpp"
 #include "armcal/calibration/hand_eye_file.hpp"
 #include "armcal/calibration/identification.hpp"
@@ -26,6 +27,7 @@
 #include "armcal/kinematics/reactor_ik.hpp"
 #include "armcal/markers/marker_detector.hpp"
 #include "armcal/report/estimate_report.hpp"
+#include "armcal/report/fk_check_report.hpp"
 #include "armcal/report/identification_report.hpp"
 #include "stages.hpp"
 
@@ -45,49 +47,45 @@ struct PosedSample {
   Eigen::VectorXd q;
   Pose cam_T_map;
   MapObservation observation;
-  json raw;
   /// Why the identification leaves it out ("" when it fits it): identificationSkipReason.
   std::string skip_reason;
 };
 
 // Why the identification leaves a sample of the poses stage out, "" when it does not.
-std::string skipReason(const json& e) {
-  const bool ok = e.at("status") == "ok";
-  const std::string pose_error = e.at("status") == "pose_failed" ? e.at("message").get<std::string>() : std::string();
-  return identificationSkipReason(e.at("detected").get<std::size_t>(), pose_error, ok ? e.at("used_ids").size() : 0);
+std::string skipReason(const DetectionRecord& d) {
+  return identificationSkipReason(d.markers.size(), d.map_pose_error, d.cam_T_map ? d.used_ids.size() : 0);
+}
+
+// The corners of the markers the map pose rests on, with their map points (as `armcal identify`
+// takes them: observationOfUsedMarkers).
+MapObservation usedObservation(const Context& c, const DetectionRecord& d) {
+  std::vector<MarkerDetection> markers(d.markers.size());
+  for (std::size_t i = 0; i < d.markers.size(); ++i) {
+    markers[i].id = d.markers[i].first;
+    markers[i].corners_px = d.markers[i].second;
+  }
+  return observationOfUsedMarkers(markers, c.map, d.used_ids);
 }
 
 // Samples of the poses stage with a map pose; `skipped` (when given) gets every sample the
 // identification leaves out, with the reason `armcal identify` gives.
 std::vector<PosedSample> posedSamples(const Context& c,
                                       std::vector<std::pair<std::string, std::string>>* skipped = nullptr) {
-  const json poses = readStageResult(c, "poses");
+  const std::vector<DetectionRecord> poses = stageDetections(c);
   std::vector<PosedSample> out;
-  const auto& arr = poses.at("samples");
-  for (std::size_t i = 0; i < arr.size(); ++i) {
-    const json& e = arr[i];
-    const std::string skip = skipReason(e);
-    if (skipped && !skip.empty()) skipped->emplace_back(e.at("name").get<std::string>(), skip);
-    if (e.at("status") != "ok") continue;
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const DetectionRecord& d = poses[i];
+    const DatasetSample& ds = c.dataset.samples[i];
+    const std::string skip = skipReason(d);
+    if (skipped && !skip.empty()) skipped->emplace_back(ds.name, skip);
+    if (!d.cam_T_map) continue;
     PosedSample s;
     s.index = i;
-    s.name = e.at("name").get<std::string>();
-    s.held_out = e.at("held_out").get<bool>();
-    s.q = vectorFromJson(e.at("q"));
-    s.cam_T_map = poseFromJson(e.at("cam_T_map"), "poses: " + s.name + ": cam_T_map");
-    for (const auto& m : e.at("markers")) {
-      const int id = m.at("id").get<int>();
-      const int idx = c.map.indexOf(id);
-      if (idx < 0) continue;
-      const auto corners = c.map.cornersInMap(static_cast<std::size_t>(idx));
-      s.observation.marker_ids.push_back(id);
-      for (int k = 0; k < 4; ++k) {
-        s.observation.map_p.push_back(corners[k]);
-        const auto& q = m.at("corners_px")[k];
-        s.observation.q_px.emplace_back(q[0].get<double>(), q[1].get<double>());
-      }
-    }
-    s.raw = e;
+    s.name = ds.name;
+    s.held_out = ds.held_out;
+    s.q = Eigen::Map<const Eigen::VectorXd>(ds.q.data(), static_cast<Eigen::Index>(ds.q.size()));
+    s.cam_T_map = *d.cam_T_map;
+    s.observation = usedObservation(c, d);
     s.skip_reason = skip;
     out.push_back(std::move(s));
   }
@@ -210,45 +208,21 @@ std::optional<IdentificationTrueSetup> trueSetup(const Context& c) {
 
 StageRun runFkStage(const Context& c, const fs::path& dir) {
   const std::vector<PosedSample> samples = posedSamples(c);
-  const HandEyeResult he = initialHandEye(c, samples);
-  const HandEyeSolution& best = he.best();
-  const json methods = handEyeMethodsJson(he);
-  // The paper's check: P (FK at the readings, with the camera mount) against P_c (vision), base frame.
-  json rows = json::array();
-  double sum = 0, worst = 0;
-  for (const auto& s : samples) {
-    const Pose base_T_cam_fk = forwardKinematics(c.nominal, s.q) * best.ee_T_cam;
-    const Pose base_T_cam_vis = best.base_T_map * s.cam_T_map.inverse();
-    const double err = (base_T_cam_fk.translation() - base_T_cam_vis.translation()).norm();
-    const double ang = rotationAngleBetween(base_T_cam_fk.linear(), base_T_cam_vis.linear());
-    rows.push_back({{"name", s.name},
-                    {"held_out", s.held_out},
-                    {"P", toJson(Eigen::Vector3d(base_T_cam_fk.translation()))},
-                    {"P_c", toJson(Eigen::Vector3d(base_T_cam_vis.translation()))},
-                    {"error_m", err},
-                    {"angle_rad", ang}});
-    sum += err;
-    worst = std::max(worst, err);
-  }
-  json data = {{"methods", methods},
-               {"best", best.method},
-               {"ee_T_cam", poseToRowMajor(best.ee_T_cam)},
-               {"base_T_map", poseToRowMajor(best.base_T_map)},
-               {"ee_T_cam_spread_m", he.ee_T_cam_spread_m},
-               {"ee_T_cam_spread_rad", he.ee_T_cam_spread_rad},
-               {"base_T_map_spread_m", he.base_T_map_spread_m},
-               {"base_T_map_spread_rad", he.base_T_map_spread_rad},
-               {"samples", rows},
-               {"mean_error_m", sum / samples.size()},
-               {"max_error_m", worst}};
+  // The paper's check: P (FK at the readings, with the camera mount) against P_c (vision), base frame,
+  // under the hand-eye initialisation (calibration/fk_vision_check.hpp); every sample with a map pose.
+  std::vector<FkVisionInput> inputs;
+  for (const auto& s : samples) inputs.push_back({s.name, s.held_out, s.q, s.cam_T_map});
+  const FkVisionCheck check = checkFkAgainstVision(c.nominal, initialHandEye(c, samples), inputs);
+  const HandEyeSolution& best = check.hand_eye.best();
   HandEye h;
   h.ee_T_cam = best.ee_T_cam;
   h.base_T_map = best.base_T_map;
   saveHandEye(dir / "hand_eye_initial.yaml", h, Overwrite::kAllow);
-  writeStageResult(dir, "fk", data);
-  return {{"hand_eye_initial.yaml", "result.json"},
-          "hand-eye " + best.method + "; nominal FK vs vision |P - P_c| mean " + mm(sum / samples.size()) + ", max " +
-              mm(worst)};
+  // fk_check.json (armcal.fk_check, one writer: report/fk_check_report.hpp), which the report reads.
+  writeJsonAtomically(dir / kFkCheckFile, fkCheckJson(check), Overwrite::kAllow);
+  return {{"hand_eye_initial.yaml", kFkCheckFile},
+          "hand-eye " + best.method + "; nominal FK vs vision |P - P_c| mean " + mm(check.mean_error_m) + ", max " +
+              mm(check.max_error_m)};
 }
 
 StageRun runIdentifyStage(const Context& c, const fs::path& dir) {

@@ -13,10 +13,12 @@
 #include "armcal/core/error.hpp"
 #include "armcal/core/json_document.hpp"
 #include "armcal/core/parallel.hpp"
+#include "armcal/markers/map_detection.hpp"
 #include "armcal/markers/map_pose.hpp"
 #include "armcal/markers/map_validation.hpp"
 #include "armcal/markers/marker_detector.hpp"
 #include "armcal/report/calibration_report.hpp"
+#include "armcal/report/detection_report.hpp"
 #include "armcal/report/validation_report.hpp"
 #include "stages.hpp"
 
@@ -150,10 +152,11 @@ CameraModel stageCamera(const Context& c) { return loadCamera(c.stageDir("camera
 
 StageRun runCameraStage(const Context& c, const fs::path& dir) {
   const RunCameraConfig& cc = c.cfg.camera;
-  json data;
   CameraModel cam;
   CameraFileInfo info;
   std::string summary, what;
+  std::optional<CameraCalibrationResult> calibration;
+  std::optional<CameraModel> truth;
   if (cc.calibrate()) {
     const CalibrationPattern pattern = CalibrationPattern::chessboard(cc.cols, cc.rows, cc.square);
     pattern.validate();
@@ -165,51 +168,11 @@ StageRun runCameraStage(const Context& c, const fs::path& dir) {
           c.progress(d, t, "chessboard " + w);
         });
     c.checkCancelled();
-    const CameraCalibrationResult r = calibrateCameraFromViews(views, pattern, o);
+    calibration = calibrateCameraFromViews(views, pattern, o);
+    const CameraCalibrationResult& r = *calibration;
     cam = r.camera;
     info = r.fileInfo();
-    std::optional<CameraModel> truth;
     if (!cc.truth_file.empty()) truth = loadCamera(cc.truth_file);
-    data["source"] = "chessboard";
-    data["calibration"] = calibrationReportJson(r, truth ? &*truth : nullptr);
-    if (truth) {
-      data["truth"] = {
-          {"fx", truth->fx}, {"fy", truth->fy}, {"cx", truth->cx}, {"cy", truth->cy}, {"dist", truth->coefficients()}};
-    }
-    std::vector<double> sd(r.std_dev.begin(), r.std_dev.end());
-    if (r.camera.lens != LensModel::kBrown) {  // fx fy cx cy and every coefficient of the model
-      sd.resize(4);
-      sd.insert(sd.end(), r.lens_std_dev.begin(), r.lens_std_dev.end());
-    }
-    data["std_dev"] = sd;
-    data["rms_px"] = r.rms_px;
-    data["worst_px"] = r.worst_px;
-    data["worst_view"] = r.worst_view;
-    data["views_used"] = r.views_used;
-    data["corners_used"] = r.corners_used;
-    data["coverage"] = r.coverage.fraction;
-    data["warnings"] = r.warnings;
-    json vj = json::array(), res = json::array();
-    for (std::size_t i = 0; i < r.views.size(); ++i) {
-      const ViewReport& v = r.views[i];
-      vj.push_back({{"name", fs::path(v.name).filename().string()},
-                    {"used", v.used},
-                    {"rejection", v.rejection},
-                    {"corners", v.corners},
-                    {"rms_px", v.rms_px},
-                    {"worst_px", v.worst_px},
-                    {"outlier", v.outlier}});
-      if (!v.used || i >= views.size()) continue;
-      const ViewObservation& ob = views[i];
-      for (std::size_t k = 0; k < ob.image_points.size(); ++k) {
-        const cv::Point3f& P = ob.object_points[k];
-        const Eigen::Vector2d q = cam.project(v.cam_T_target * Eigen::Vector3d(P.x, P.y, P.z));
-        res.push_back(
-            {ob.image_points[k].x, ob.image_points[k].y, ob.image_points[k].x - q.x(), ob.image_points[k].y - q.y()});
-      }
-    }
-    data["views"] = vj;
-    data["residuals"] = res;  // [u, v, du, dv] px
     char buf[200];
     std::snprintf(buf, sizeof buf, "%d of %zu views, RMS %.3f px (worst %.2f px), fx %.1f px, fy %.1f px", r.views_used,
                   views.size(), r.rms_px, r.worst_px, cam.fx, cam.fy);
@@ -217,20 +180,20 @@ StageRun runCameraStage(const Context& c, const fs::path& dir) {
     what = "calibrated from " + std::to_string(views.size()) + " chessboard images";
   } else {
     cam = loadCamera(cc.file, &info, cc.image_size);
-    data["source"] = "file";
-    data["file"] = cc.file.string();
     summary = "camera from " + cc.file.filename().string() + " (" + sizeText(cam.width, cam.height) + ")";
     what = cc.file.string();
   }
   // The arm's images must come from this camera at this resolution.
   const fs::path first = c.dataset.resolve(c.dataset.samples.front().image);
   checkImageSize(readGrayImage(first), cam, first, what);
-  data["camera"] = {{"width", cam.width}, {"height", cam.height},      {"fx", cam.fx}, {"fy", cam.fy}, {"cx", cam.cx},
-                    {"cy", cam.cy},       {"dist", cam.coefficients()}};
-  if (cam.lens != LensModel::kBrown) data["camera"]["distortion_model"] = lensModelName(cam.lens);
+  // camera.yaml and calibration_report.json: the files of `armcal calibrate -o camera.yaml --json
+  // calibration_report.json [--truth T]` on the same images (one writer, calibration_report.hpp). A
+  // camera given as a file is written as the camera file alone.
   saveCamera(dir / "camera.yaml", cam, info, Overwrite::kAllow);
-  writeStageResult(dir, "camera", data);
-  return {{"camera.yaml", "result.json"}, summary};
+  if (!calibration) return {{"camera.yaml"}, summary};
+  writeJsonAtomically(dir / kCalibrationReportFile, calibrationReportJson(*calibration, truth ? &*truth : nullptr),
+                      Overwrite::kAllow);
+  return {{"camera.yaml", kCalibrationReportFile}, summary};
 }
 
 StageRun runValidateStage(const Context& c, const fs::path& dir) {
@@ -297,65 +260,47 @@ StageRun runValidateStage(const Context& c, const fs::path& dir) {
 StageRun runPosesStage(const Context& c, const fs::path& dir) {
   const CameraModel cam = stageCamera(c);
   const auto& samples = c.dataset.samples;
-  std::vector<json> out(samples.size());
-  std::vector<std::vector<int>> foreign(samples.size());
+  std::vector<MapDetection> found(samples.size());
   std::atomic<std::size_t> done{0};
   std::mutex mu;
   parallelFor(samples.size(), [&](std::size_t i) {
     c.checkCancelled();
-    const DatasetSample& s = samples[i];
-    const fs::path file = c.dataset.resolve(s.image);
+    const fs::path file = c.dataset.resolve(samples[i].image);
     const cv::Mat gray = readGrayImage(file);
     checkImageSize(gray, cam, file, "stages/camera/camera.yaml");
-    const MarkerDetections d = detectMapMarkers(gray, c.map, cam);
-    foreign[i] = d.foreign_ids;
-    json e = {{"name", s.name},
-              {"image", s.image.string()},
-              {"held_out", s.held_out},
-              {"q", std::vector<double>(s.q.begin(), s.q.end())},
-              {"detected", d.markers.size()}};
-    if (s.q_true) e["q_true"] = *s.q_true;
-    if (s.base_T_cam_true) e["base_T_cam_true"] = poseToRowMajor(*s.base_T_cam_true);
-    if (d.markers.empty()) {
-      e["status"] = "map_not_found";
-    } else {
+    MapDetection& d = found[i];
+    d.detections = detectMapMarkers(gray, c.map, cam);
+    if (!d.detections.markers.empty()) {
+      // Any failure of the pose leaves the sample without one, as `armcal identify` takes it.
       try {
-        const MapPose mp = estimateMapPose(d.markers, c.map, cam);
-        e["status"] = "ok";
-        e["cam_T_map"] = poseToRowMajor(mp.cam_T_map);
-        e["map_p_cam"] = toJson(mp.map_p_cam);
-        e["map_p_cam_sigma"] = toJson(Eigen::Vector3d(mp.map_p_cam_covariance.diagonal().cwiseSqrt()));
-        e["rms_px"] = mp.rms_px;
-        e["max_px"] = mp.max_px;
-        e["used_ids"] = mp.used_ids;
-        json markers = json::array();
-        for (const auto& m : d.markers) {
-          if (std::find(mp.used_ids.begin(), mp.used_ids.end(), m.id) == mp.used_ids.end()) continue;
-          json corners = json::array();
-          for (const auto& q : m.corners_px) corners.push_back({q.x(), q.y()});
-          markers.push_back({{"id", m.id}, {"corners_px", corners}});
-        }
-        e["markers"] = markers;
-        json res = json::array();
-        for (const auto& r : mp.residuals) {
-          if (r.used) res.push_back({r.residual_px.x(), r.residual_px.y()});
-        }
-        e["residuals_px"] = res;
+        d.map_pose = estimateMapPose(d.detections.markers, c.map, cam);
       } catch (const Error& err) {
-        e["status"] = "pose_failed";
-        e["message"] = err.what();
+        d.map_pose_error = err.what();
       }
     }
-    out[i] = e;
     const std::size_t n = ++done;
     std::lock_guard<std::mutex> lock(mu);
-    c.progress(n, samples.size(), s.name);
+    c.progress(n, samples.size(), samples[i].name);
   });
+  // detections.json: the document `armcal detect --camera stages/camera/camera.yaml --map M --json
+  // detections.json IMAGES` writes for the dataset's images in the dataset's order (one writer,
+  // detection_report.hpp); the later stages and the report read it back with readDetections.
+  DetectionsDocument doc{(c.stageDir("camera") / "camera.yaml").string(),
+                         c.map_source,
+                         &c.map,
+                         toString(MarkerDetectorOptions{}.refinement),
+                         MapPoseOptions{}.outlier_threshold_px,
+                         {},
+                         {}};
   std::size_t ok = 0;
   std::vector<int> all_foreign;
-  for (std::size_t i = 0; i < out.size(); ++i) {
-    ok += out[i]["status"] == "ok";
-    all_foreign.insert(all_foreign.end(), foreign[i].begin(), foreign[i].end());
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const std::string file = c.dataset.resolve(samples[i].image).string();
+    ok += found[i].map_pose.has_value();
+    if (found[i].detections.markers.empty()) doc.images_without_map.push_back(file);
+    all_foreign.insert(all_foreign.end(), found[i].detections.foreign_ids.begin(),
+                       found[i].detections.foreign_ids.end());
+    doc.images.emplace_back(file, std::move(found[i]));
   }
   if (ok == 0) {
     std::vector<fs::path> files;
@@ -368,11 +313,23 @@ StageRun runPosesStage(const Context& c, const fs::path& dir) {
     throw NotFoundError("the map was found in only " + std::to_string(ok) + " of " + std::to_string(samples.size()) +
                         " dataset images; the hand-eye initialisation needs at least 3");
   }
-  json data;
-  data["samples"] = out;
-  data["ok"] = ok;
-  writeStageResult(dir, "poses", data);
-  return {{"result.json"}, std::to_string(ok) + " of " + std::to_string(samples.size()) + " samples with a map pose"};
+  writeJsonAtomically(dir / kDetectionsFile, detectionsJson(doc), Overwrite::kAllow);
+  return {{kDetectionsFile}, std::to_string(ok) + " of " + std::to_string(samples.size()) + " samples with a map pose"};
+}
+
+std::vector<DetectionRecord> stageDetections(const Context& c) {
+  const fs::path file = c.stageDir("poses") / kDetectionsFile;
+  DetectionsFile d = readDetections(file);
+  const auto& samples = c.dataset.samples;
+  bool same = d.images.size() == samples.size();
+  for (std::size_t i = 0; same && i < samples.size(); ++i) {
+    same = d.images[i].file == c.dataset.resolve(samples[i].image).string();
+  }
+  if (!same) {
+    throw InputError(file.string() + ": its images are not the dataset's samples in order; rerun the poses stage (" +
+                     "--from poses)");
+  }
+  return std::move(d.images);
 }
 
 }  // namespace armcal::pipeline_detail

@@ -2,11 +2,16 @@
 
 #include <cmath>
 
+#include "armcal/core/error.hpp"
 #include "armcal/core/json_document.hpp"
+#include "json_read.hpp"
 
 namespace armcal {
 
 namespace {
+
+using report_detail::field;
+using report_detail::pointsFromJson;
 
 // fx fy cx cy and the lens model's coefficients, their names and standard deviations.
 std::vector<double> params(const CameraModel& c) {
@@ -28,6 +33,103 @@ std::vector<double> paramStdDev(const CameraCalibrationResult& r) {
   }
   sd.resize(params(r.camera).size(), 0.0);
   return sd;
+}
+
+nlohmann::json pointsJson(const std::vector<Eigen::Vector2d>& points) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& p : points) a.push_back({p.x(), p.y()});
+  return a;
+}
+
+cv::Vec3d vec3FromJson(const nlohmann::json& j, const std::string& where) {
+  const Eigen::Vector3d v = report_detail::vector3FromJson(j, where);
+  return {v.x(), v.y(), v.z()};
+}
+
+// fx fy cx cy, the lens model (distortion_model, brown when absent) and its coefficients (dist).
+void intrinsicsFromJson(const nlohmann::json& c, const std::string& where, CameraModel& cam) {
+  cam.fx = field(c, "fx", where).get<double>();
+  cam.fy = field(c, "fy", where).get<double>();
+  cam.cx = field(c, "cx", where).get<double>();
+  cam.cy = field(c, "cy", where).get<double>();
+  const std::string model = c.value("distortion_model", std::string("brown"));
+  const auto lens = lensModelFromName(model);
+  if (!lens) {
+    throw InputError(where + ": field 'distortion_model': expected brown, rational, rational+prism or fisheye, got '" +
+                     model + "'");
+  }
+  cam.lens = *lens;
+  const nlohmann::json& d = field(c, "dist", where);
+  const std::size_t n = static_cast<std::size_t>(lensCoefficientCount(cam.lens));
+  if (!d.is_array() || d.size() != n) {
+    throw InputError(where + ": field 'dist': expected " + std::to_string(n) + " numbers (" + lensModelName(cam.lens) +
+                     " model)");
+  }
+  for (std::size_t i = 0; i < n; ++i) cam.dist[i] = d[i].get<double>();
+}
+
+ViewReport viewFromJson(const nlohmann::json& j, const std::string& where) {
+  ViewReport v;
+  v.name = field(j, "name", where).get<std::string>();
+  v.used = field(j, "used", where).get<bool>();
+  v.corners = jsonInt(field(j, "corners", where), where + ": field 'corners'", 0);
+  v.outlier = field(j, "outlier", where).get<bool>();
+  if (!v.used) {
+    v.rejection = field(j, "rejection", where).get<std::string>();
+    return v;
+  }
+  v.rms_px = field(j, "rms_px", where).get<double>();
+  v.worst_px = field(j, "worst_px", where).get<double>();
+  const nlohmann::json& T = field(j, "cam_T_target", where);
+  v.cam_T_target =
+      fromRvecTvec(vec3FromJson(field(T, "rvec", where + ": cam_T_target"), where + ": cam_T_target.rvec"),
+                   vec3FromJson(field(T, "tvec", where + ": cam_T_target"), where + ": cam_T_target.tvec"));
+  if (j.contains("corners_px")) v.corners_px = pointsFromJson(j["corners_px"], where + ": corners_px");
+  if (j.contains("residuals_px")) v.residuals_px = pointsFromJson(j["residuals_px"], where + ": residuals_px");
+  if (v.residuals_px.size() != v.corners_px.size()) {
+    throw InputError(where + ": corners_px and residuals_px: expected as many residuals as corners");
+  }
+  return v;
+}
+
+CalibrationReportFile calibrationReportFromJson(const nlohmann::json& doc, const std::string& where) {
+  CalibrationReportFile f;
+  CameraCalibrationResult& r = f.result;
+  r.pattern = field(doc, "pattern", where).get<std::string>();
+  const nlohmann::json& c = field(doc, "camera", where);
+  r.camera.width = jsonInt(field(c, "image_width", where + ": camera"), where + ": camera: field 'image_width'", 1);
+  r.camera.height = jsonInt(field(c, "image_height", where + ": camera"), where + ": camera: field 'image_height'", 1);
+  intrinsicsFromJson(c, where + ": camera", r.camera);
+  const nlohmann::json& sd = field(doc, "std_dev", where);
+  const auto names = paramNames(r.camera.lens);
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const double v = field(sd, names[i].c_str(), where + ": std_dev").get<double>();
+    if (i < r.std_dev.size()) r.std_dev[i] = v;
+    if (i >= 4) r.lens_std_dev.push_back(v);
+  }
+  r.rms_px = field(doc, "rms_px", where).get<double>();
+  r.worst_px = field(doc, "worst_px", where).get<double>();
+  r.worst_view = field(doc, "worst_view", where).get<std::string>();
+  r.views_used = jsonInt(field(doc, "views_used", where), where + ": field 'views_used'", 0);
+  r.corners_used = jsonInt(field(doc, "corners_used", where), where + ": field 'corners_used'", 0);
+  const nlohmann::json& cov = field(doc, "coverage", where);
+  r.coverage.fraction = field(cov, "fraction", where + ": coverage").get<double>();
+  r.coverage.left = field(cov, "left", where + ": coverage").get<bool>();
+  r.coverage.right = field(cov, "right", where + ": coverage").get<bool>();
+  r.coverage.top = field(cov, "top", where + ": coverage").get<bool>();
+  r.coverage.bottom = field(cov, "bottom", where + ": coverage").get<bool>();
+  const nlohmann::json& views = field(doc, "views", where);
+  if (!views.is_array()) throw InputError(where + ": field 'views': expected an array");
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    r.views.push_back(viewFromJson(views[i], where + ": views[" + std::to_string(i) + "]"));
+  }
+  r.warnings = field(doc, "warnings", where).get<std::vector<std::string>>();
+  if (doc.contains("truth")) {
+    CameraModel t;
+    intrinsicsFromJson(doc["truth"], where + ": truth", t);
+    f.truth = t;
+  }
+  return f;
 }
 
 }  // namespace
@@ -115,7 +217,7 @@ Table calibrationViewsTable(const CameraCalibrationResult& r) {
 }
 
 nlohmann::json calibrationReportJson(const CameraCalibrationResult& r, const CameraModel* truth) {
-  nlohmann::json doc = jsonDocument("armcal.calibration_report", 1);
+  nlohmann::json doc = jsonDocument("armcal.calibration_report", kCalibrationReportFormatVersion);
   doc["pattern"] = r.pattern;
   const CameraModel& c = r.camera;
   doc["camera"] = {
@@ -146,6 +248,8 @@ nlohmann::json calibrationReportJson(const CameraCalibrationResult& r, const Cam
       cv::Vec3d rvec, tvec;
       toRvecTvec(v.cam_T_target, rvec, tvec);
       j["cam_T_target"] = {{"rvec", {rvec[0], rvec[1], rvec[2]}}, {"tvec", {tvec[0], tvec[1], tvec[2]}}};
+      j["corners_px"] = pointsJson(v.corners_px);
+      j["residuals_px"] = pointsJson(v.residuals_px);
     } else {
       j["rejection"] = v.rejection;
     }
@@ -161,6 +265,11 @@ nlohmann::json calibrationReportJson(const CameraCalibrationResult& r, const Cam
   doc["tables"] = {calibrationSummaryTable(r).toJson(), intrinsicsTable(r, truth).toJson(),
                    calibrationViewsTable(r).toJson()};
   return doc;
+}
+
+CalibrationReportFile readCalibrationReport(const std::filesystem::path& file) {
+  return report_detail::readDocument(file, "armcal.calibration_report", kCalibrationReportFormatVersion,
+                                     "calibration report", "docs/calibration.md", calibrationReportFromJson);
 }
 
 }  // namespace armcal

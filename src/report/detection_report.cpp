@@ -6,10 +6,13 @@
 #include "armcal/core/error.hpp"
 #include "armcal/core/json_document.hpp"
 #include "armcal/core/transform.hpp"
+#include "json_read.hpp"
 
 namespace armcal {
 
 namespace {
+
+using report_detail::field;
 
 nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
@@ -69,6 +72,58 @@ nlohmann::json mapPoseJson(const MapPose& mp) {
                    {"used", c.used}});
   p["residuals"] = res;
   return p;
+}
+
+MarkerCorners cornersFromJson(const nlohmann::json& j, const std::string& where) {
+  if (!j.is_array() || j.size() != 4) throw InputError(where + ": expected 4 corners [u, v]");
+  MarkerCorners c;
+  for (std::size_t k = 0; k < 4; ++k) {
+    if (!j[k].is_array() || j[k].size() != 2) throw InputError(where + ": expected 4 corners [u, v]");
+    c[k] = Eigen::Vector2d(j[k][0].get<double>(), j[k][1].get<double>());
+  }
+  return c;
+}
+
+DetectionRecord detectionRecordFromJson(const nlohmann::json& j, const std::string& where) {
+  DetectionRecord r;
+  r.file = field(j, "file", where).get<std::string>();
+  r.status = field(j, "status", where).get<std::string>();
+  const nlohmann::json& markers = field(j, "markers", where);
+  if (!markers.is_array()) throw InputError(where + ": field 'markers': expected an array");
+  for (std::size_t i = 0; i < markers.size(); ++i) {
+    const std::string mw = where + ": markers[" + std::to_string(i) + "]";
+    r.markers.emplace_back(jsonInt(field(markers[i], "id", mw), mw + ": field 'id'"),
+                           cornersFromJson(field(markers[i], "corners_px", mw), mw + ": corners_px"));
+  }
+  r.foreign_ids = field(j, "foreign_ids", where).get<std::vector<int>>();
+  const nlohmann::json& pose = field(j, "cam_T_map", where);
+  if (!pose.is_null()) {
+    r.cam_T_map =
+        report_detail::poseBitForBit(field(pose, "matrix", where + ": cam_T_map"), where + ": cam_T_map.matrix");
+    r.used_ids = field(pose, "used_ids", where + ": cam_T_map").get<std::vector<int>>();
+  }
+  r.map_pose_error = j.value("map_pose_error", std::string());
+  const bool ok = r.status == "ok";
+  if (r.status != "ok" && r.status != "map_not_found" && r.status != "no_map_pose") {
+    throw InputError(where + ": field 'status': expected ok, map_not_found or no_map_pose, got '" + r.status + "'");
+  }
+  if (ok != r.cam_T_map.has_value() || (r.status == "map_not_found") != r.markers.empty()) {
+    throw InputError(where + ": field 'status' '" + r.status + "' does not match its markers and cam_T_map");
+  }
+  return r;
+}
+
+DetectionsFile detectionsFromJson(const nlohmann::json& doc, const std::string& where) {
+  DetectionsFile f;
+  f.camera_file = field(doc, "camera_file", where).get<std::string>();
+  f.map_source = field(field(doc, "map", where), "source", where + ": map").get<std::string>();
+  const nlohmann::json& images = field(doc, "images", where);
+  if (!images.is_array()) throw InputError(where + ": field 'images': expected an array");
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    f.images.push_back(detectionRecordFromJson(images[i], where + ": images[" + std::to_string(i) + "]"));
+  }
+  f.images_without_map = field(doc, "images_without_map", where).get<std::vector<std::string>>();
+  return f;
 }
 
 }  // namespace
@@ -135,6 +190,11 @@ nlohmann::json detectionsJson(const DetectionsDocument& doc) {
   j["images"] = images;
   j["images_without_map"] = doc.images_without_map;
   return j;
+}
+
+DetectionsFile readDetections(const std::filesystem::path& file) {
+  return report_detail::readDocument(file, "armcal.detections", kDetectionsFormatVersion, "detections",
+                                     "docs/formats/detections.md", detectionsFromJson);
 }
 
 }  // namespace armcal

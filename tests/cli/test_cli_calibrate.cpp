@@ -15,6 +15,7 @@
 #include "armcal/camera/calibration.hpp"
 #include "armcal/camera/camera_io.hpp"
 #include "armcal/core/json_document.hpp"
+#include "armcal/report/calibration_report.hpp"
 #include "support/test_support.hpp"
 
 namespace fs = std::filesystem;
@@ -100,9 +101,21 @@ TEST_F(CliCalibrate, CalibratesRenderedViewsAndRefusesToOverwrite) {
   EXPECT_NEAR(cam.cx, 319.5, 3);
   ASSERT_TRUE(info.avg_reprojection_error.has_value());
   EXPECT_LT(*info.avg_reprojection_error, 0.1);
-  const auto doc = armcal::readJsonDocument(json, "armcal.calibration_report", 1);
+  const auto doc = armcal::readJsonDocument(json, "armcal.calibration_report", armcal::kCalibrationReportFormatVersion);
   EXPECT_EQ(doc["views"].size(), 8u);
   EXPECT_TRUE(doc["std_dev"].contains("k3"));
+  EXPECT_FALSE(doc.contains("truth"));
+  // Every used view's corners and residuals: as many as its corners, and their RMS is the view's.
+  const armcal::CalibrationReportFile back = armcal::readCalibrationReport(json);
+  EXPECT_EQ(back.result.rms_px, doc["rms_px"].get<double>());
+  for (const armcal::ViewReport& v : back.result.views) {
+    ASSERT_TRUE(v.used) << v.name;
+    ASSERT_EQ(v.corners_px.size(), static_cast<std::size_t>(v.corners)) << v.name;
+    ASSERT_EQ(v.residuals_px.size(), v.corners_px.size()) << v.name;
+    double sum2 = 0;
+    for (const auto& e : v.residuals_px) sum2 += e.squaredNorm();
+    EXPECT_NEAR(std::sqrt(sum2 / static_cast<double>(v.residuals_px.size())), v.rms_px, 1e-4) << v.name;
+  }
   // The truth files beside the renders agree with the pixel convention and the camera.
   const auto truth = armcal::readJsonDocument(dir_ / "views" / "view_000.json", "armcal.render_truth", 2);
   EXPECT_EQ(truth["points"].size(), 54u);
@@ -113,6 +126,20 @@ TEST_F(CliCalibrate, CalibratesRenderedViewsAndRefusesToOverwrite) {
   EXPECT_TRUE(contains(r.output, "--force")) << r.output;
   r = runArmcal(args + " --force");
   EXPECT_EQ(r.code, 0) << r.output;
+  // --truth: the true camera's values and the errors in the intrinsics table and the report.
+  fs::copy_file(out, dir_ / "truth.yaml", fs::copy_options::overwrite_existing);
+  r = runArmcal(args + " --force --truth " + (dir_ / "truth.yaml").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "error_in_sigma")) << r.output;
+  const auto with_truth =
+      armcal::readJsonDocument(json, "armcal.calibration_report", armcal::kCalibrationReportFormatVersion);
+  ASSERT_TRUE(with_truth.contains("truth"));
+  EXPECT_EQ(with_truth["truth"]["fx"].get<double>(), cam.fx);
+  ASSERT_TRUE(armcal::readCalibrationReport(json).truth.has_value());
+  EXPECT_EQ(armcal::readCalibrationReport(json).truth->cy, cam.cy);
+  r = runArmcal(args + " --force --truth " + (dir_ / "missing.yaml").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "missing.yaml")) << r.output;
 
   // undistort the views with the result
   r = runArmcal("undistort --camera " + out.string() + " -o " + (dir_ / "undist").string() + views(dir_ / "views", 2));

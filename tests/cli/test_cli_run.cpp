@@ -219,29 +219,52 @@ void killedMidStageResumesWithIntactOutputs() {
 
 }  // namespace
 
-// One result, one writer: the run's camera stage writes stages/camera/camera.yaml through the same
-// calibration and camera writer as `armcal calibrate`, so on the same chessboard images the two
-// files are byte for byte the same.
-void cameraStageFileIsTheCalibrateCommandsFile() {
-  SCOPED_TRACE("CameraStageFileIsTheCalibrateCommandsFile");
+// One result, one writer: the run's camera stage writes stages/camera/camera.yaml and
+// calibration_report.json through the same calibration and writers as `armcal calibrate -o --json`
+// (with --truth for the config's camera.truth), so on the same chessboard images the files are byte
+// for byte the same.
+void cameraStageFilesAreTheCalibrateCommandsFiles() {
+  SCOPED_TRACE("CameraStageFilesAreTheCalibrateCommandsFiles");
   const fs::path d = quickDemo();
-  const YAML::Node cfg = YAML::LoadFile((d / "inputs" / "run.yaml").string());
-  const YAML::Node cb = cfg["camera"]["chessboard"];
-  ASSERT_TRUE(cb) << "the quick demo calibrates from a chessboard";
-  std::vector<fs::path> images;
-  for (const auto& f : fs::directory_iterator(d / "inputs" / cb["images"][0].as<std::string>())) {
-    if (f.path().extension() == ".png") images.push_back(f.path());
-  }
-  std::sort(images.begin(), images.end());
-  ASSERT_GE(images.size(), 3u);
-  const fs::path out = d / "calibrate-command.yaml";
-  fs::remove(out);
-  std::string args = "calibrate --cols " + cb["cols"].as<std::string>() + " --rows " + cb["rows"].as<std::string>() +
-                     " --square " + cb["square"].as<std::string>() + " -o " + q(out);
-  for (const auto& f : images) args += " " + q(f);
+  const nlohmann::json cfg = nlohmann::json::parse(readFile(d / "run.json")).at("config").at("camera");
+  ASSERT_TRUE(cfg.contains("chessboard")) << "the quick demo calibrates from a chessboard";
+  const nlohmann::json& cb = cfg.at("chessboard");
+  ASSERT_GE(cb.at("images").size(), 3u);
+  const fs::path out = armcal::test::scratchDir("calibrate-command");
+  std::string args = "calibrate --cols " + std::to_string(cb.at("cols").get<int>()) + " --rows " +
+                     std::to_string(cb.at("rows").get<int>());
+  char square[64];
+  std::snprintf(square, sizeof square, " --square %.17g", cb.at("square").get<double>());
+  args += square + std::string(" -o ") + q(out / "camera.yaml") + " --json " + q(out / "calibration_report.json");
+  if (cb.contains("model")) args += " --model " + cb.at("model").get<std::string>();
+  ASSERT_TRUE(cfg.contains("truth")) << "the quick demo gives the true camera";
+  args += " --truth " + q(cfg.at("truth").get<std::string>());
+  for (const auto& f : cb.at("images")) args += " " + q(f.get<std::string>());
   const CliRun r = ::armcal::test::runArmcalCli(args);
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_EQ(readFile(out), readFile(d / "stages" / "camera" / "camera.yaml"));
+  const fs::path stage = d / "stages" / "camera";
+  EXPECT_EQ(readFile(out / "camera.yaml"), readFile(stage / "camera.yaml"));
+  ASSERT_TRUE(fs::exists(stage / "calibration_report.json")) << "the camera stage writes no calibration_report.json";
+  EXPECT_EQ(readFile(out / "calibration_report.json"), readFile(stage / "calibration_report.json"));
+  EXPECT_FALSE(fs::exists(stage / "result.json"));
+}
+
+// The run's poses stage writes detections.json through the writer `armcal detect --json` uses: for
+// the camera, map and images the document records, the command's document is byte for byte the stage's.
+void posesStageDocumentIsTheDetectCommandsDocument() {
+  SCOPED_TRACE("PosesStageDocumentIsTheDetectCommandsDocument");
+  const fs::path stage = quickDemo() / "stages" / "poses";
+  ASSERT_TRUE(fs::exists(stage / "detections.json")) << "the poses stage writes no detections.json";
+  EXPECT_FALSE(fs::exists(stage / "result.json"));
+  const nlohmann::json doc = nlohmann::json::parse(readFile(stage / "detections.json"));
+  const fs::path out = armcal::test::scratchDir("detect-command") / "detections.json";
+  std::string args = "detect --camera " + q(doc.at("camera_file").get<std::string>()) + " --map " +
+                     q(doc.at("map").at("source").get<std::string>()) + " --json " + q(out);
+  ASSERT_GE(doc.at("images").size(), 3u);
+  for (const auto& im : doc.at("images")) args += " " + q(im.at("file").get<std::string>());
+  const CliRun r = ::armcal::test::runArmcalCli(args);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(readFile(out), readFile(stage / "detections.json"));
 }
 
 // The run's estimate stage writes estimates.csv / estimates.json through the writer `armcal estimate`
@@ -341,7 +364,8 @@ void identifyStageFilesAreTheIdentifyCommandsFiles() {
 // each check is a step of it.
 TEST(CliRun, DemoReportBadInputAndResume) {
   quickDemoPrintsTheReportAndEveryStage();
-  cameraStageFileIsTheCalibrateCommandsFile();
+  cameraStageFilesAreTheCalibrateCommandsFiles();
+  posesStageDocumentIsTheDetectCommandsDocument();
   estimateStageFilesAreTheEstimateCommandsFiles();
   validateStageDocumentIsTheValidateCommandsDocument();
   identifyStageFilesAreTheIdentifyCommandsFiles();

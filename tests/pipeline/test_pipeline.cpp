@@ -6,14 +6,22 @@
 
 #include <fstream>
 
+#include "armcal/calibration/dataset.hpp"
+#include "armcal/calibration/fk_vision_check.hpp"
+#include "armcal/calibration/hand_eye.hpp"
+#include "armcal/calibration/map_observation.hpp"
 #include "armcal/camera/camera_io.hpp"
 #include "armcal/core/atomic_file.hpp"
 #include "armcal/core/error.hpp"
 #include "armcal/core/json_document.hpp"
+#include "armcal/kinematics/forward_kinematics.hpp"
 #include "armcal/pipeline/demo_study.hpp"
 #include "armcal/pipeline/pipeline.hpp"
 #include "armcal/pipeline/run_config.hpp"
 #include "armcal/pipeline/stage_stamp.hpp"
+#include "armcal/report/calibration_report.hpp"
+#include "armcal/report/detection_report.hpp"
+#include "armcal/report/fk_check_report.hpp"
 #include "support/test_support.hpp"
 
 namespace {
@@ -72,7 +80,55 @@ void cameraCalibrationRecoversTheRenderedCamera() {
   EXPECT_NEAR(cam.fy, truth.fy, 0.01 * truth.fy);
   EXPECT_NEAR(cam.cx, truth.cx, 25);
   EXPECT_NEAR(cam.cy, truth.cy, 25);
-  EXPECT_LT(stageData(out, "camera").at("rms_px").get<double>(), 0.5);
+  // The calibration report `armcal calibrate --json` writes, read back through the library's reader.
+  const armcal::CalibrationReportFile report =
+      armcal::readCalibrationReport(out / "stages" / "camera" / "calibration_report.json");
+  EXPECT_LT(report.result.rms_px, 0.5);
+  EXPECT_EQ(report.result.camera.fx, cam.fx);
+  ASSERT_FALSE(report.result.views.empty());
+  EXPECT_EQ(report.result.views.front().corners_px.size(), report.result.views.front().residuals_px.size());
+  EXPECT_FALSE(fs::exists(out / "stages" / "camera" / "result.json"));
+}
+
+// The poses stage's detections.json reads back as one record per dataset sample; the fk stage has no
+// command of its own: its fk_check.json is the library's check (checkFkAgainstVision on the hand-eye
+// of the samples the identification fits, every sample with a map pose) on those detections,
+// written by fkCheckJson, and reads back through readFkCheck to the same document.
+void fkStageDocumentIsTheLibrarysCheck() {
+  SCOPED_TRACE("FkStageDocumentIsTheLibrarysCheck");
+  const fs::path out = fullRun();
+  const armcal::RunConfig cfg = armcal::loadRunConfig(studyDir() / "inputs" / "run.yaml");
+  const armcal::Dataset ds = armcal::loadDataset(cfg.dataset_dir);
+  const armcal::RobotModel nominal = armcal::robotModelByName(cfg.robot);
+  const armcal::DetectionsFile poses = armcal::readDetections(out / "stages" / "poses" / "detections.json");
+  ASSERT_EQ(poses.images.size(), ds.samples.size());
+  EXPECT_FALSE(fs::exists(out / "stages" / "poses" / "result.json"));
+  std::vector<armcal::Pose> base_T_ee, cam_T_map;
+  std::vector<armcal::FkVisionInput> inputs;
+  for (std::size_t i = 0; i < ds.samples.size(); ++i) {
+    const armcal::DetectionRecord& d = poses.images[i];
+    EXPECT_EQ(d.file, ds.resolve(ds.samples[i].image).string());
+    if (!d.cam_T_map) continue;
+    const armcal::DatasetSample& s = ds.samples[i];
+    const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(s.q.data(), static_cast<Eigen::Index>(s.q.size()));
+    inputs.push_back({s.name, s.held_out, q, *d.cam_T_map});
+    if (s.held_out || !armcal::identificationSkipReason(d.markers.size(), d.map_pose_error, d.used_ids.size()).empty())
+      continue;
+    base_T_ee.push_back(armcal::forwardKinematics(nominal, q));
+    cam_T_map.push_back(*d.cam_T_map);
+  }
+  const armcal::FkVisionCheck check =
+      armcal::checkFkAgainstVision(nominal, armcal::solveHandEye(base_T_ee, cam_T_map), inputs);
+  const fs::path file = out / "stages" / "fk" / "fk_check.json";
+  ASSERT_TRUE(fs::exists(file)) << "the fk stage writes no fk_check.json";
+  EXPECT_FALSE(fs::exists(out / "stages" / "fk" / "result.json"));
+  const json doc = json::parse(armcal::readTextFile(file));
+  EXPECT_EQ(armcal::fkCheckJson(check), doc);
+  EXPECT_EQ(armcal::fkCheckJson(armcal::readFkCheck(file)), doc);
+  EXPECT_EQ(check.samples.size(), inputs.size());
+  // The nominal model is off by millimetres (the paper's premise), not by nothing or by metres.
+  EXPECT_GT(check.mean_error_m, 1e-4);
+  EXPECT_LT(check.mean_error_m, 0.05);
 }
 
 void mapValidationMeasuresThePrintedDistances() {
@@ -306,7 +362,7 @@ void refusesStagesOfAnOlderLayout() {
   fs::copy(fullRun() / "stages" / "camera", out / "stages" / "camera", fs::copy_options::recursive);
   json stamp = json::parse(armcal::readTextFile(out / "stages" / "camera" / "stamp.json"));
   ASSERT_EQ(stamp.at("format_version").get<int>(), armcal::kStageStampVersion);
-  stamp["format_version"] = 1;
+  stamp["format_version"] = armcal::kStageStampVersion - 1;  // the layout before this one
   std::ofstream(out / "stages" / "camera" / "stamp.json") << stamp.dump();
   const armcal::RunConfig cfg = armcal::loadRunConfig(studyDir() / "inputs" / "run.yaml");
   try {
@@ -315,7 +371,8 @@ void refusesStagesOfAnOlderLayout() {
   } catch (const armcal::InputError& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("stage 'camera'"), std::string::npos) << m;
-    EXPECT_NE(m.find("stage record of version 1"), std::string::npos) << m;
+    EXPECT_NE(m.find("stage record of version " + std::to_string(armcal::kStageStampVersion - 1)), std::string::npos)
+        << m;
     EXPECT_NE(m.find("--force"), std::string::npos) << m;
   }
   EXPECT_FALSE(fs::exists(out / "stages" / "validate"));
@@ -340,6 +397,7 @@ void refusesAFolderThatIsNotARun() {
 // each check is a step of it.
 TEST(Pipeline, SimulatedStudyEndToEnd) {
   cameraCalibrationRecoversTheRenderedCamera();
+  fkStageDocumentIsTheLibrarysCheck();
   mapValidationMeasuresThePrintedDistances();
   identificationBeatsTheNominalModelAgainstTruth();
   ikReachesThePapersTargetWithEverySolution();

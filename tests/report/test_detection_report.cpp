@@ -2,7 +2,10 @@
 // hand-made detections (every expected value is stated here, not taken from the writer).
 #include <gtest/gtest.h>
 
+#include "armcal/core/error.hpp"
+#include "armcal/core/json_document.hpp"
 #include "armcal/report/detection_report.hpp"
+#include "support/test_support.hpp"
 
 namespace armcal {
 namespace {
@@ -64,6 +67,61 @@ TEST(DetectionReport, StatusesPoseBlockAndConsoleLine) {
   EXPECT_EQ(all.at("map").at("dictionary"), map.dictionary_name);
   EXPECT_EQ(all.at("images").size(), 2u);
   EXPECT_EQ(all.at("images_without_map"), nlohmann::json({"a.png"}));
+}
+
+// readDetections gives back what detectionsJson wrote: statuses, every marker's corners, the map
+// pose bit for bit (an irrational rotation), used ids and the pose error; a malformed file is
+// refused naming the file and the field.
+TEST(DetectionReport, ReadsBackWhatItWrote) {
+  const MarkerMap map = markerMapPreset("paper_a");
+  MapDetection none, failed, ok;
+  failed.detections.markers.push_back(oneMarker(map.markers[0].id));
+  failed.map_pose_error = "did not converge";
+  ok.detections.markers = {oneMarker(map.markers[0].id), oneMarker(map.markers[1].id)};
+  ok.detections.markers[1].corners_px[3] = Eigen::Vector2d(1.0 / 3.0, 2.0 / 7.0);
+  ok.detections.foreign_ids = {99};
+  MapPose mp;
+  mp.cam_T_map = Pose(Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()));
+  mp.cam_T_map.translation() = Eigen::Vector3d(0.1, -0.2, 1.5);
+  mp.used_ids = {map.markers[1].id};
+  ok.map_pose = mp;
+  DetectionsDocument doc{"cam.yaml", "paper_a", &map, "edges", 2.0, {{"a.png", none}, {"b.png", failed}, {"c.png", ok}},
+                         {"a.png"}};
+  const std::filesystem::path file = test::scratchDir("detections_reader") / "det.json";
+  writeJsonAtomically(file, detectionsJson(doc), Overwrite::kAllow);
+  const DetectionsFile back = readDetections(file);
+  EXPECT_EQ(back.camera_file, "cam.yaml");
+  EXPECT_EQ(back.map_source, "paper_a");
+  EXPECT_EQ(back.images_without_map, std::vector<std::string>({"a.png"}));
+  ASSERT_EQ(back.images.size(), 3u);
+  EXPECT_EQ(back.images[0].status, "map_not_found");
+  EXPECT_TRUE(back.images[0].markers.empty());
+  EXPECT_FALSE(back.images[0].cam_T_map);
+  EXPECT_EQ(back.images[1].status, "no_map_pose");
+  EXPECT_EQ(back.images[1].map_pose_error, "did not converge");
+  EXPECT_FALSE(back.images[1].cam_T_map);
+  const DetectionRecord& c = back.images[2];
+  EXPECT_EQ(c.file, "c.png");
+  EXPECT_EQ(c.status, "ok");
+  ASSERT_EQ(c.markers.size(), 2u);
+  EXPECT_EQ(c.markers[1].first, map.markers[1].id);
+  EXPECT_EQ(c.markers[1].second[3], Eigen::Vector2d(1.0 / 3.0, 2.0 / 7.0));  // exact
+  EXPECT_EQ(c.foreign_ids, std::vector<int>({99}));
+  ASSERT_TRUE(c.cam_T_map);
+  EXPECT_TRUE(c.cam_T_map->matrix() == mp.cam_T_map.matrix());  // bit for bit
+  EXPECT_EQ(c.used_ids, mp.used_ids);
+
+  nlohmann::json broken = detectionsJson(doc);
+  broken["images"][2]["cam_T_map"].erase("used_ids");
+  writeJsonAtomically(file, broken, Overwrite::kAllow);
+  try {
+    (void)readDetections(file);
+    ADD_FAILURE() << "a detections file without used_ids was read";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(file.string()), std::string::npos) << m;
+    EXPECT_NE(m.find("images[2]: cam_T_map: field 'used_ids' missing"), std::string::npos) << m;
+  }
 }
 
 }  // namespace

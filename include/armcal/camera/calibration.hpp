@@ -98,6 +98,12 @@ struct ViewReport {
   double worst_px = 0;                   ///< Largest residual in this view, px.
   bool outlier = false;                  ///< RMS far above the other views' (see outlier_factor).
   Pose cam_T_target = Pose::Identity();  ///< Estimated target pose.
+  /// The used view's corners as detected, px (pixel-centre convention), in detection order; empty
+  /// for a view not used.
+  std::vector<Eigen::Vector2d> corners_px;
+  /// Each corner's residual, detected − projected (CameraModel::project of cam_T_target · the
+  /// corner), px; same order as corners_px.
+  std::vector<Eigen::Vector2d> residuals_px;
 };
 
 /// How much of the image the corners of the used views reach.

@@ -26,10 +26,11 @@ namespace armcal {
 /// Version of the stage stamp, which is also the version of the stage folders' layout (1: every
 /// stage wrote a private result.json; 2: the validate and identify stages write the documents of
 /// `armcal validate` and `armcal identify`, validation.json and identification.json; 3: the
-/// estimate stage's estimates.json, the file of `armcal estimate`, is its only result). A stamp of
-/// another version is not read: runPipeline refuses such a folder (unless forced) instead of
+/// estimate stage's estimates.json, the file of `armcal estimate`, is its only result; 4: the camera
+/// stage writes the files of `armcal calibrate`, camera.yaml and calibration_report.json). A stamp
+/// of another version is not read: runPipeline refuses such a folder (unless forced) instead of
 /// misreading it.
-inline constexpr int kStageStampVersion = 3;
+inline constexpr int kStageStampVersion = 4;
 
 /// Incremental FNV-1a (64 bit) over labelled strings and file contents.
 class StampHasher {

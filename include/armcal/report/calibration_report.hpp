@@ -7,9 +7,12 @@
 //   armcal::CameraCalibrationResult r = armcal::calibrateCameraFromViews(views, pattern, {});
 //   std::cout << armcal::calibrationSummaryTable(r).toText() << armcal::intrinsicsTable(r).toText();
 //   armcal::writeJsonAtomically("report.json", armcal::calibrationReportJson(r), armcal::Overwrite::kRefuse);
+//   const armcal::CalibrationReportFile back = armcal::readCalibrationReport("report.json");
 #pragma once
 
+#include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "armcal/camera/calibration.hpp"
 #include "armcal/report/table.hpp"
@@ -26,8 +29,27 @@ Table intrinsicsTable(const CameraCalibrationResult& result, const CameraModel* 
 /// One row per view: used, corners, RMS, worst residual, outlier flag, rejection reason.
 Table calibrationViewsTable(const CameraCalibrationResult& result);
 
-/// The whole report as a JSON document (format "armcal.calibration_report", version 1):
-/// camera, rms_px, worst_px, std_dev, views[], coverage, warnings, and the three tables.
+/// Version of the armcal.calibration_report format written here (2: every used view's corners and
+/// residuals).
+inline constexpr int kCalibrationReportFormatVersion = 2;
+
+/// The whole report as a JSON document (format "armcal.calibration_report", version
+/// kCalibrationReportFormatVersion; docs/calibration.md): camera, rms_px, worst_px, std_dev, views[]
+/// (a used view with its corners_px and residuals_px), coverage, warnings, with `truth` the true
+/// camera, and the three tables.
 nlohmann::json calibrationReportJson(const CameraCalibrationResult& result, const CameraModel* truth = nullptr);
+
+/// A calibration report read back: the calibration and the true camera when the report has one.
+struct CalibrationReportFile {
+  /// The calibration: camera (size, intrinsics, lens), RMS and worst residual, standard deviations,
+  /// every view (with cam_T_target, corners and residuals of a used one), coverage, warnings,
+  /// pattern. Read bit for bit except cam_T_target (from its rvec/tvec, to rounding).
+  CameraCalibrationResult result;
+  std::optional<CameraModel> truth;  ///< The report's `truth` (intrinsics and lens; no image size).
+};
+
+/// Reads a file written from calibrationReportJson (version 1 or 2; a version 1 report has no
+/// corners or residuals). Throws InputError naming the file when it is not such a report.
+CalibrationReportFile readCalibrationReport(const std::filesystem::path& file);
 
 }  // namespace armcal

@@ -10,15 +10,20 @@
 //   std::cout << armcal::mapDetectionText("img.png", d, map) << "\n";
 //   armcal::DetectionsDocument doc{"cam.yaml", "paper_a", &map, "edges", 2.0, {{"img.png", d}}, {}};
 //   armcal::writeJsonAtomically("det.json", armcal::detectionsJson(doc), armcal::Overwrite::kRefuse);
+//   for (const armcal::DetectionRecord& im : armcal::readDetections("det.json").images) use(im.cam_T_map);
 #pragma once
 
+#include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "armcal/core/transform.hpp"
 #include "armcal/markers/map_detection.hpp"
 #include "armcal/markers/marker_map.hpp"
+#include "armcal/markers/marker_pose.hpp"
 
 namespace armcal {
 
@@ -47,5 +52,31 @@ nlohmann::json mapDetectionJson(const std::string& file, const MapDetection& d);
 
 /// The whole armcal.detections document.
 nlohmann::json detectionsJson(const DetectionsDocument& doc);
+
+/// One image of an armcal.detections file as read back: what later steps compute with.
+struct DetectionRecord {
+  std::string file;    ///< The image, as given.
+  std::string status;  ///< "ok", "map_not_found" or "no_map_pose" (MapDetection::status).
+  /// Every detected marker of the map: id and corners (TL, TR, BR, BL), px, in the file's order
+  /// (ascending id).
+  std::vector<std::pair<int, MarkerCorners>> markers;
+  std::vector<int> foreign_ids;   ///< Ids of the dictionary that are not in the map.
+  std::optional<Pose> cam_T_map;  ///< The map pose (status "ok"): the row-major matrix bit for bit.
+  std::vector<int> used_ids;      ///< Markers the map pose rests on, ascending (status "ok").
+  std::string map_pose_error;     ///< Why there is no map pose although markers were found.
+};
+
+/// An armcal.detections file as read back.
+struct DetectionsFile {
+  std::string camera_file;                      ///< The camera file as given.
+  std::string map_source;                       ///< The map file or preset name as given.
+  std::vector<DetectionRecord> images;          ///< In the file's (input) order.
+  std::vector<std::string> images_without_map;  ///< Files without a marker of the map.
+};
+
+/// Reads a file written from detectionsJson. Throws InputError naming the file and field when it is
+/// not an armcal.detections document (version ≤ kDetectionsFormatVersion) or a field is missing or
+/// malformed; a map pose whose matrix is not a rigid transform is refused.
+DetectionsFile readDetections(const std::filesystem::path& file);
 
 }  // namespace armcal
