@@ -16,6 +16,7 @@
 #include "armcal/report/calibration_report.hpp"
 #include "command.hpp"
 #include "entry_checks.hpp"
+#include "json_output.hpp"
 #include "option_checks.hpp"
 
 namespace {
@@ -107,7 +108,7 @@ int run(const Options& o) {
   if (!o.truth.empty()) armcal::cli::requireInputFiles(std::vector<std::string>{o.truth});
   armcal::cli::requireDistinctOutputs({o.output, o.json});
   checkWritable(o.output, policy);
-  if (!o.json.empty()) checkWritable(o.json, policy);
+  armcal::cli::checkJsonOutput(o.json, policy);
 
   CameraCalibrationOptions opt;
   const auto model = lensModelFromName(o.model);
@@ -144,8 +145,7 @@ int run(const Options& o) {
   saveCamera(o.output, r.camera, r.fileInfo(), policy);
   std::cout << "wrote " << o.output << "\n";
   if (!o.json.empty()) {
-    writeJsonAtomically(o.json, calibrationReportJson(r, true_camera), policy);
-    std::cout << "wrote " << o.json << "\n";
+    armcal::cli::writeJsonOutput(o.json, calibrationReportJson(r, true_camera), policy);
   }
   return 0;
 }
@@ -204,7 +204,7 @@ const bool registered = armcal::cli::registerCommand(
       app.add_option("--dictionary", o->dictionary, "ChArUco: ArUco dictionary (OpenCV name or custom file)")
           ->capture_default_str();
       app.add_option("-o,--output", o->output, "Camera file to write (OpenCV YAML)")->required();
-      app.add_option("--json", o->json, "Also write the full report as JSON (armcal.calibration_report v2)");
+      armcal::cli::addJsonOption(app, o->json, "Also write the full report as JSON (armcal.calibration_report v2)");
       app.add_option("--truth", o->truth,
                      "A simulation's true camera file: the intrinsics table and the --json report add its values "
                      "and the errors (as `armcal run` with camera.truth)");

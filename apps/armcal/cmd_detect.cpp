@@ -17,6 +17,7 @@
 #include "armcal/report/table.hpp"
 #include "command.hpp"
 #include "entry_checks.hpp"
+#include "json_output.hpp"
 #include "marker_run.hpp"
 #include "option_checks.hpp"
 
@@ -38,7 +39,10 @@ struct Options {
 armcal::MarkerSizes parseSizes(const Options& o) {
   if (o.marker_size == 0 && o.marker_sizes.empty())
     throw armcal::InputError("without --map, give --marker-size SIDE (metres) and/or --marker-sizes ID=SIDE,...");
-  return armcal::MarkerSizes::parse(o.marker_size, o.marker_sizes, "--marker-size/--marker-sizes");
+  const armcal::MarkerSizes sizes =
+      armcal::MarkerSizes::parse(o.marker_size, o.marker_sizes, "--marker-size/--marker-sizes");
+  armcal::cli::warnMarkerSidesIfMillimetres(sizes.per_id);
+  return sizes;
 }
 
 fs::path overlayPath(const std::string& overlay_dir, const std::string& image) {
@@ -100,7 +104,7 @@ int runWithoutMap(const Options& o) {
   const Overwrite policy = o.run.force ? Overwrite::kAllow : Overwrite::kRefuse;
   if (!o.overlay_dir.empty()) throw InputError("--overlay needs --map (without a map there is no map pose to draw)");
   cli::requireInputFiles(o.run.images);
-  if (!o.json.empty()) checkWritable(o.json, policy);
+  armcal::cli::checkJsonOutput(o.json, policy);
   const MarkerSizes sizes = parseSizes(o);
   const CameraModel camera = loadCamera(o.run.camera_file, nullptr, cli::parseImageSize(o.run.image_size));
   const cv::Ptr<cv::aruco::Dictionary> dictionary = loadDictionary(o.dictionary);
@@ -162,8 +166,7 @@ int runWithoutMap(const Options& o) {
     doc["refinement"] = o.run.refinement;
     doc["images"] = images;
     doc["images_without_markers"] = without;
-    writeJsonAtomically(o.json, doc, policy);
-    std::cout << "wrote " << o.json << "\n";
+    armcal::cli::writeJsonOutput(o.json, doc, policy);
   }
   for (const auto& f : without)
     std::cerr << "armcal detect: warning: no marker of " << o.dictionary << " found in " << f << "\n";
@@ -190,11 +193,11 @@ int run(const Options& o) {
   }
   const Overwrite policy = o.run.force ? Overwrite::kAllow : Overwrite::kRefuse;
   cli::requireInputFiles(o.run.images);
-  if (!o.json.empty()) checkWritable(o.json, policy);
+  armcal::cli::checkJsonOutput(o.json, policy);
   if (!o.overlay_dir.empty()) {
     std::vector<std::pair<std::string, fs::path>> derived;
     for (const auto& img : o.run.images) derived.emplace_back(img, overlayPath(o.overlay_dir, img));
-    derived.emplace_back("--json", o.json.empty() ? fs::path() : fs::path(o.json));
+    if (!o.json.empty() && o.json != cli::kJsonStdout) derived.emplace_back("--json", fs::path(o.json));
     cli::requireDistinctDerivedOutputs(derived);
     std::error_code ec;
     fs::create_directories(o.overlay_dir, ec);
@@ -214,8 +217,7 @@ int run(const Options& o) {
     DetectionsDocument doc{o.run.camera_file, o.run.map_file, &run.map, o.run.refinement, o.run.outlier_px, {},
                            run.without_map};
     for (const auto& r : run.results) doc.images.emplace_back(r.file, r);
-    writeJsonAtomically(o.json, detectionsJson(doc), policy);
-    std::cout << "wrote " << o.json << "\n";
+    armcal::cli::writeJsonOutput(o.json, detectionsJson(doc), policy);
   }
   cli::reportImagesWithoutMap(run, "detect");
   return 0;
@@ -246,9 +248,9 @@ const bool registered = armcal::cli::registerCommand(
       app.add_option("--dictionary", o->dictionary,
                      "Without --map: the markers' dictionary (DICT_6X6_250, ... or a dictionary file)");
       app.add_option("--marker-size", o->marker_size, "Without --map: the printed marker side, metres")
-          ->check(armcal::cli::inRange(armcal::NumberRange::positive("m").upTo(10)));
+          ->check(armcal::cli::metresInRange("--marker-size", armcal::NumberRange::positive("m").upTo(10), 0.5));
       app.add_option("--marker-sizes", o->marker_sizes, "Without --map: sides of particular ids, ID=SIDE,... (metres)");
-      app.add_option("--json", o->json, "Write the detections as JSON (armcal.detections v1)");
+      armcal::cli::addJsonOption(app, o->json, "Write the detections as JSON (armcal.detections v1)");
       app.add_option("--overlay", o->overlay_dir, "Write <image>_detect.png overlays (markers, ids, axes) into DIR");
       return [o]() { return run(*o); };
     },

@@ -15,6 +15,7 @@
 #include "command.hpp"
 #include "entry_checks.hpp"
 #include "estimation_args.hpp"
+#include "json_output.hpp"
 
 namespace {
 
@@ -49,7 +50,7 @@ int run(const Options& o) {
   cli::requireInputFiles(o.images);
   cli::requireDistinctOutputs({o.csv, o.json});
   if (!o.csv.empty()) checkWritable(o.csv, policy);
-  if (!o.json.empty()) checkWritable(o.json, policy);
+  armcal::cli::checkJsonOutput(o.json, policy);
 
   std::vector<Item> items;
   std::string robot = o.setup.robot, camera = o.setup.camera, map = o.setup.map;
@@ -120,8 +121,7 @@ int run(const Options& o) {
   if (!o.json.empty()) {
     nlohmann::json inputs = {{"robot", robot}, {"camera", camera}, {"map", map}, {"hand_eye", o.setup.hand_eye}};
     if (!o.dataset.empty()) inputs["dataset"] = o.dataset;
-    writeJsonAtomically(o.json, estimatesJson(setup.robot, records, inputs), policy);
-    std::cout << "wrote " << o.json << "\n";
+    armcal::cli::writeJsonOutput(o.json, estimatesJson(setup.robot, records, inputs), policy);
   }
   if (cli::interrupted()) return static_cast<int>(ExitCode::kInterrupted);
   // Exit code: the worst per-image failure (outputs are written either way).
@@ -176,7 +176,7 @@ const bool registered = armcal::cli::registerCommand(
           ->expected(-1);
       app.add_flag("--deg", o->deg, "--reading in degrees, and CSV joint columns in degrees (default radians)");
       app.add_option("-o,--csv", o->csv, "Write the per-image table as CSV");
-      app.add_option("--json", o->json, "Write everything (all solutions, covariances) as JSON");
+      armcal::cli::addJsonOption(app, o->json, "Write everything (all solutions, covariances) as JSON");
       app.add_flag("--force", o->force, "Overwrite existing output files");
       return [o]() { return run(*o); };
     },

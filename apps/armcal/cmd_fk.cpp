@@ -5,6 +5,7 @@
 #include "armcal/kinematics/forward_kinematics.hpp"
 #include "armcal/report/kinematics_report.hpp"
 #include "command.hpp"
+#include "json_output.hpp"
 #include "robot_args.hpp"
 
 namespace {
@@ -14,7 +15,8 @@ struct Options {
   std::string base, tip;
   std::vector<double> q;
   bool deg = false;
-  bool json = false;
+  std::string json;
+  bool force = false;
   bool frames = false;
   bool allow_outside = false;
 };
@@ -22,18 +24,17 @@ struct Options {
 int run(const Options& o) {
   using namespace armcal;
   using namespace armcal::cli;
+  const Overwrite policy = o.force ? Overwrite::kAllow : Overwrite::kRefuse;
+  checkJsonOutput(o.json, policy);
   const RobotModel arm = robotModelByName(o.robot, o.base, o.tip);
   const Eigen::VectorXd q = jointVectorFromCli(arm, o.q, o.deg, "joint values");
   enforceLimits(arm, q, o.allow_outside, "fk", "joint values");
   RobotData data(arm);
   const Pose base_T_ee = forwardKinematics(arm, data, q);
-  if (o.json) {
-    std::cout << fkJson(arm, q, data, base_T_ee).dump(2) << "\n";
-    return 0;
-  }
   std::cout << "robot " << robotDescription(arm) << "\n\n";
   std::cout << fkTransformTable(base_T_ee).toText() << "\n"
             << fkFramesTable(arm, data, base_T_ee, o.deg, o.frames).toText();
+  writeJsonOutput(o.json, fkJson(arm, q, data, base_T_ee), policy);
   return 0;
 }
 
@@ -53,7 +54,7 @@ const bool registered = armcal::cli::registerCommand(
           "Examples:\n"
           "  armcal fk --robot phantomx_reactor --deg 0 0 0 0 0\n"
           "  armcal fk --robot phantomx_reactor --deg -- -70.14 0.59 90 -0.59 -150   # '--' before negative values\n"
-          "  armcal fk --robot my_arm.yaml --frames --json 0.1 0.2 0.3 0.4 0.5\n"
+          "  armcal fk --robot my_arm.yaml --frames --json - 0.1 0.2 0.3 0.4 0.5   # JSON on stdout, tables on stderr\n"
           "  armcal fk --robot ur5e.urdf --base base_link --tip tool0 --deg 0 -90 90 0 90 0\n"
           "Exit codes: 0 ok, 2 bad input (wrong number of joints, NaN, outside limits, bad robot file).\n"
           "JSON output: docs/kinematics.md (format armcal.fk, version 1).");
@@ -62,7 +63,8 @@ const bool registered = armcal::cli::registerCommand(
       app.add_option("q", o->q, "Joint values q1 ... qn")->required()->expected(-1)->allow_extra_args();
       app.add_flag("--deg", o->deg, "Joint values and printed angles in degrees");
       app.add_flag("--frames", o->frames, "Also print every intermediate DH frame");
-      app.add_flag("--json", o->json, "Print JSON (format armcal.fk) instead of tables");
+      armcal::cli::addJsonOption(app, o->json, "Write the result as JSON (format armcal.fk)");
+      app.add_flag("--force", o->force, "Overwrite an existing --json file");
       app.add_flag("--allow-outside-limits", o->allow_outside,
                    "Compute even when a joint is outside its limits (warns)");
       return [o]() { return run(*o); };

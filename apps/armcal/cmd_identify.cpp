@@ -252,9 +252,11 @@ int run(const Options& o) {
     info.avg_reprojection_error = r.rms_px;
     saveCamera(camera_out, r.camera, info, policy);
   }
-  std::cout << "wrote " << robot_out.string() << ", identification.yaml, identification.json, parameters.csv, "
-            << "validation.csv" << (o.refine_intrinsics ? ", camera_refined.yaml (use it with this model)" : "")
-            << " in " << out.string() << "\n";
+  const std::string wrote = "wrote " + robot_out.string() + ", identification.yaml, identification.json, " +
+                            "parameters.csv, validation.csv" +
+                            (o.refine_intrinsics ? ", camera_refined.yaml (use it with this model)" : "") + " in " +
+                            out.string();
+  std::cout << wrapText(wrote, kConsoleColumns, "  ") << "\n";
   return 0;
 }
 

@@ -9,7 +9,9 @@
 #include "armcal/kinematics/inverse_kinematics.hpp"
 #include "armcal/report/kinematics_report.hpp"
 #include "command.hpp"
+#include "json_output.hpp"
 #include "option_checks.hpp"
+#include "renamed_option.hpp"
 #include "robot_args.hpp"
 
 namespace {
@@ -21,7 +23,8 @@ struct Options {
   double roll = 0;
   bool has_roll = false;
   bool deg = false;
-  bool json = false;
+  std::string json;
+  bool force = false;
   bool numeric = false;
   bool all = false;
   bool allow_outside = false;
@@ -40,10 +43,12 @@ std::string fmtG(double v, int prec = 3) {
 int run(const Options& o, bool roll_given) {
   using namespace armcal;
   using namespace armcal::cli;
+  const Overwrite policy = o.force ? Overwrite::kAllow : Overwrite::kRefuse;
+  checkJsonOutput(o.json, policy);
   const RobotModel arm = robotModelByName(o.robot, o.base, o.tip);
   const int n = arm.dof();
   if (!(o.tolerance > 0) || !(o.angle_tolerance_deg > 0))
-    throw InputError("--tolerance and --angle-tolerance must be > 0");
+    throw InputError("--tolerance and --angle-tolerance-deg must be > 0");
   const double angle_tol = o.angle_tolerance_deg * kRadPerDeg;
 
   // The target.
@@ -98,11 +103,7 @@ int run(const Options& o, bool roll_given) {
   report.reachable = pos_res <= o.tolerance && ang_res <= angle_tol && numeric_converged;
   const bool reachable = report.reachable;
   const int preferred_in_limits = report.preferred >= 0 && sols[report.preferred].within_limits ? report.preferred : -1;
-  if (o.json) {
-    std::cout << ikJson(report).dump(2) << "\n";
-  } else {
-    std::cout << ikSolutionsTable(report).toText();
-  }
+  std::cout << ikSolutionsTable(report).toText();
   if (!numeric_converged) {
     throw NotConvergedError("numeric IK did not converge: closest pose found is " + fmtG(pos_res) + " m and " +
                             fmtG(ang_res / kRadPerDeg) + " deg away (the target may be unreachable)");
@@ -117,6 +118,7 @@ int run(const Options& o, bool roll_given) {
                            describeLimitViolations(arm, sols.empty() ? q_current : sols[0].q) +
                            "); pass --allow-outside-limits to accept");
   }
+  writeJsonOutput(o.json, ikJson(report), policy);  // only when the command succeeds, as every output
   return 0;
 }
 
@@ -134,7 +136,7 @@ const bool registered = armcal::cli::registerCommand(
           "x elbow up/down) is printed with its FK error. A 5-DOF arm cannot take an arbitrary 6-D pose:\n"
           "then the solutions of the closest reachable pose are printed (position kept, approach projected\n"
           "onto the arm's plane, best roll) with the residual; if the residual exceeds --tolerance /\n"
-          "--angle-tolerance the command fails with exit 4 ('unreachable: closest pose is ... away').\n"
+          "--angle-tolerance-deg the command fails with exit 4 ('unreachable: closest pose is ... away').\n"
           "Other arms (or --numeric) use Levenberg-Marquardt with seeded random restarts (exit 5 if it\n"
           "does not converge). Solutions outside the joint limits are listed but not preferred; if none is\n"
           "inside, exit 4 unless --allow-outside-limits.\n\n"
@@ -145,7 +147,7 @@ const bool registered = armcal::cli::registerCommand(
           "  armcal ik --robot phantomx_reactor --deg --position 0.0334 -0.1908 0.1834 --approach 0.33983 -0.94049 0 "
           "\\\n"
           "            --roll -90 --allow-outside-limits --all\n"
-          "  armcal ik --robot arm.yaml --htm 1 0 0 0.2  0 1 0 0  0 0 1 0.1  0 0 0 1 --json\n"
+          "  armcal ik --robot arm.yaml --htm 1 0 0 0.2  0 1 0 0  0 0 1 0.1  0 0 0 1 --json -   # JSON on stdout\n"
           "Exit codes: 0 ok, 2 bad input, 4 unreachable, 5 numeric solver did not converge.\n"
           "JSON output: docs/kinematics.md (format armcal.ik, version 1).");
       app.add_option("--robot", o->robot, armcal::cli::robotOptionHelp())->capture_default_str();
@@ -167,15 +169,19 @@ const bool registered = armcal::cli::registerCommand(
       app.add_option("--tolerance", o->tolerance, "Largest position residual accepted as reachable [m]")
           ->check(armcal::cli::inRange(armcal::NumberRange::positive("m").upTo(1)))
           ->capture_default_str();
-      app.add_option("--angle-tolerance", o->angle_tolerance_deg, "Largest angle residual accepted as reachable [deg]")
+      app.add_option("--angle-tolerance-deg", o->angle_tolerance_deg,
+                     "Largest angle residual accepted as reachable, degrees (whatever --deg says)")
           ->check(armcal::cli::inRange(armcal::NumberRange::positive("deg").upTo(180)))
           ->capture_default_str();
+      armcal::cli::addRenamedOption(app, "--angle-tolerance", "--angle-tolerance-deg",
+                                    "an option named ...-deg is in degrees whatever --deg says; docs/cli.md");
       app.add_flag("--deg", o->deg, "Angles (--roll, --current, printed joints) in degrees");
       app.add_flag("--numeric", o->numeric, "Use the numeric solver even for Reactor-class arms");
       app.add_flag("--all", o->all, "Also list the other shoulder root's configurations (they reach another pose)");
       app.add_flag("--allow-outside-limits", o->allow_outside, "Accept solutions outside the joint limits");
       app.add_option("--seed", o->seed, "Seed of the numeric solver's random restarts")->capture_default_str();
-      app.add_flag("--json", o->json, "Print JSON (format armcal.ik) instead of a table");
+      armcal::cli::addJsonOption(app, o->json, "Write the solutions as JSON (format armcal.ik)");
+      app.add_flag("--force", o->force, "Overwrite an existing --json file");
       return [o, roll]() { return run(*o, roll->count() > 0); };
     },
     41);

@@ -91,6 +91,9 @@ int runMake(const Options& o) {
     if (pitch.size() == 1) pitch.push_back(pitch[0]);
     if (pitch.size() != 2) throw InputError("--pitch: expected PX,PY (or one value for both), got '" + o.pitch + "'");
     const double unit = o.cm ? 0.01 : 1.0;
+    std::ostringstream size_text;
+    size_text << o.size << (o.cm ? " (--cm)" : "");
+    cli::warnIfMillimetres("--size", size_text.str(), o.size * unit);
     const std::string name = o.name.empty() ? std::filesystem::path(o.output).stem().string() : o.name;
     map = makeGridMap(name, o.dictionary, static_cast<int>(dims[0]), static_cast<int>(dims[1]), o.first_id,
                       o.size * unit, pitch[0] * unit, pitch[1] * unit, o.order == "column");
@@ -116,17 +119,20 @@ void printOne(const armcal::MarkerMap& map, const std::string& output, const Opt
   std::cout << "wrote " << output << ": map '" << map.name << "' on " << layout.paper << " ("
             << layout.page_width * 1000 << " x " << layout.page_height * 1000 << " mm), smallest margin "
             << layout.min_margin * 1000 << " mm\n";
-  std::cout.precision(2);
-  std::cout << "print it at 100 % (\"actual size\"), then check with a vernier: marker side "
-            << map.markers.front().size * 1000 << " mm";
+  std::ostringstream check;
+  check.setf(std::ios::fixed);
+  check.precision(2);
+  check << "print it at 100 % (\"actual size\"), then check with a vernier: marker side "
+        << map.markers.front().size * 1000 << " mm";
   bool said_h = false, said_v = false;
   for (const auto& n : markerNeighbours(map)) {
     bool& said = n.horizontal ? said_h : said_v;
     if (said) continue;
     said = true;
-    std::cout << (n.horizontal ? ", horizontal pitch " : ", vertical pitch ") << n.distance * 1000 << " mm";
+    check << (n.horizontal ? ", horizontal pitch " : ", vertical pitch ") << n.distance * 1000 << " mm";
   }
-  std::cout << " (armcal map show lists every pair)\n";
+  check << " (armcal map show lists every pair)";
+  std::cout << wrapText(check.str(), kConsoleColumns, "  ") << "\n";
   for (const auto& w : layout.warnings) std::cerr << "armcal map print: warning: " << w << "\n";
 }
 
@@ -251,6 +257,7 @@ int runBuild(const Options& o) {
   if (o.marker_size == 0 && o.marker_sizes.empty())
     throw InputError("give --marker-size SIDE (metres) and/or --marker-sizes ID=SIDE,...");
   const MarkerSizes sizes = MarkerSizes::parse(o.marker_size, o.marker_sizes, "--marker-size/--marker-sizes");
+  cli::warnMarkerSidesIfMillimetres(sizes.per_id);
   const CameraModel camera = loadCamera(o.camera_file, nullptr, cli::parseImageSize(o.image_size));
   const auto dictionary = loadDictionary(o.dictionary);
   MapBuildOptions bo;
@@ -386,7 +393,7 @@ const bool registered = armcal::cli::registerCommand(
       armcal::cli::imageSizeOption(*build, o->image_size);
       build->add_option("--dictionary", o->dictionary, "The markers' dictionary")->capture_default_str();
       build->add_option("--marker-size", o->marker_size, "Printed marker side, metres")
-          ->check(armcal::cli::inRange(armcal::NumberRange::positive("m").upTo(10)));
+          ->check(armcal::cli::metresInRange("--marker-size", armcal::NumberRange::positive("m").upTo(10), 0.5));
       build->add_option("--marker-sizes", o->marker_sizes, "Sides of particular ids, ID=SIDE,... (metres)");
       build->add_option("--reference", o->reference, "Marker that defines the map frame (default: the one seen most)");
       build->add_option("--sheets", o->sheets, "Map file whose sheets are kept rigid (markers printed on one sheet)");

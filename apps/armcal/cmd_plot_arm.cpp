@@ -8,6 +8,7 @@
 #include "armcal/report/arm_plot.hpp"
 #include "command.hpp"
 #include "option_checks.hpp"
+#include "renamed_option.hpp"
 #include "robot_args.hpp"
 
 namespace {
@@ -80,14 +81,14 @@ const bool registered = armcal::cli::registerCommand(
           "Draws each --q configuration in its own panel, side by side at a common scale: links (grey;\n"
           "for standard DH along the joint offset b, then along the link length a), joints (orange dots\n"
           "with their axis), frame triads (x red, y green, z blue) and the --target point (magenta x),\n"
-          "seen from --azimuth/--elevation (degrees) in orthographic or --perspective projection.\n"
+          "seen from --azimuth-deg/--elevation-deg in orthographic or --perspective projection.\n"
           "The format follows the file name: .svg or .png (give -o twice for both).\n\n"
           "Examples:\n"
           "  # the paper's Fig. 8: the two true solutions of the Table 5 target\n"
           "  armcal plot-arm --robot phantomx_reactor --deg -o table5.svg -o table5.png \\\n"
           "      --q \"-70.14 0.59 90 -0.59 -180\" --q \"-70.14 90.59 -90 89.41 -180\" \\\n"
           "      --target 0.0334 -0.1908 0.1834 --allow-outside-limits\n"
-          "  armcal plot-arm --robot arm.yaml -o home.png --q \"0 0 0 0 0\" --perspective --azimuth 60\n"
+          "  armcal plot-arm --robot arm.yaml -o home.png --q \"0 0 0 0 0\" --perspective --azimuth-deg 60\n"
           "Outputs are never overwritten without --force. Exit codes: 0 ok, 2 bad input.");
       app.add_option("--robot", o->robot, armcal::cli::robotOptionHelp())->capture_default_str();
       armcal::cli::addChainOptions(app, o->base, o->tip);
@@ -98,12 +99,17 @@ const bool registered = armcal::cli::registerCommand(
       app.add_option("--target", o->target, "A target point x y z [m] to mark")->expected(3);
       app.add_flag("--deg", o->deg, "Joint values in degrees");
       app.add_flag("--perspective", o->perspective, "Perspective projection (default orthographic)");
-      app.add_option("--azimuth", o->azimuth_deg, "View azimuth about base z [deg]")
+      app.add_option("--azimuth-deg", o->azimuth_deg, "View azimuth about base z, degrees (whatever --deg says)")
           ->check(armcal::cli::inRange(armcal::NumberRange::finite("deg")))
           ->capture_default_str();
-      app.add_option("--elevation", o->elevation_deg, "View elevation above the base xy plane [deg]")
+      app.add_option("--elevation-deg", o->elevation_deg,
+                     "View elevation above the base xy plane, degrees (whatever --deg says)")
           ->check(armcal::cli::inRange(armcal::NumberRange::between(-90, 90, "deg")))
           ->capture_default_str();
+      for (const char* name : {"azimuth", "elevation"}) {
+        armcal::cli::addRenamedOption(app, std::string("--") + name, std::string("--") + name + "-deg",
+                                      "an option named ...-deg is in degrees whatever --deg says; docs/cli.md");
+      }
       app.add_option("--width", o->width, "Panel width [px]")
           ->check(armcal::cli::inRange(armcal::NumberRange::count(16, 20000)))
           ->capture_default_str();

@@ -1,10 +1,12 @@
 // `armcal simulate`: a simulated camera-on-arm dataset with ground truth (see calibration/simulation.hpp).
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 #include "arm_options.hpp"
 #include "armcal/calibration/simulation.hpp"
 #include "armcal/kinematics/robot_model.hpp"
+#include "armcal/report/table.hpp"
 #include "command.hpp"
 #include "image_formation_args.hpp"
 #include "option_checks.hpp"
@@ -54,24 +56,26 @@ int run(const Options& o) {
   checkWritable(std::filesystem::path(o.output) / "dataset.yaml", policy);
 
   const SimulationPlan plan = planSimulation(s);
-  std::cerr << "simulate: " << plan.samples.size() << " configurations see the map (" << plan.trials
-            << " drawn within the joint limits)";
+  std::ostringstream planned;
+  planned << "simulate: " << plan.samples.size() << " configurations see the map (" << plan.trials
+          << " drawn within the joint limits)";
   if (plan.planned_o1 > 0)
-    std::cerr << "; calibration samples chosen among " << o.candidates << " candidates by O1 (" << plan.planned_o1
-              << ")";
-  std::cerr << "\n";
+    planned << "; calibration samples chosen among " << o.candidates << " candidates by O1 (" << plan.planned_o1 << ")";
+  std::cerr << wrapText(planned.str(), kConsoleColumns, "  ") << "\n";
   writeSimulatedDataset(o.output, s, plan, policy, [](std::size_t done, std::size_t total, const std::string& what) {
     cli::printProgress("render", done, total, what);
   });
-  std::cout.precision(4);
-  std::cout << "wrote " << o.output << "/dataset.yaml (" << o.poses << " calibration + " << o.held_out
-            << " held-out samples), truth.yaml, robot_true.yaml, images/\n"
-            << "camera " << s.camera.width << "x" << s.camera.height << " px, map " << s.map.name << ", base_T_map "
-            << cli::poseOptionText(s.base_T_map) << ", ee_T_cam " << cli::poseOptionText(s.ee_T_cam) << " (m, deg)\n"
-            << "quantisation floor (true model at the " << o.joint_step_deg
-            << " deg readings vs true camera position): " << (o.held_out > 0 ? "held-out" : "all") << " mean "
-            << plan.floor_mean_m * 1e3 << " mm, max " << plan.floor_max_m * 1e3 << " mm (all samples mean "
-            << plan.floor_all_mean_m * 1e3 << " mm)\n";
+  std::ostringstream wrote;
+  wrote.precision(4);
+  wrote << "wrote " << o.output << "/dataset.yaml (" << o.poses << " calibration + " << o.held_out
+        << " held-out samples), truth.yaml, robot_true.yaml, images/\n"
+        << "camera " << s.camera.width << "x" << s.camera.height << " px, map " << s.map.name << ", base_T_map "
+        << cli::poseOptionText(s.base_T_map) << ", ee_T_cam " << cli::poseOptionText(s.ee_T_cam) << " (m, deg)\n"
+        << "quantisation floor (true model at the " << o.joint_step_deg
+        << " deg readings vs true camera position): " << (o.held_out > 0 ? "held-out" : "all") << " mean "
+        << plan.floor_mean_m * 1e3 << " mm, max " << plan.floor_max_m * 1e3 << " mm (all samples mean "
+        << plan.floor_all_mean_m * 1e3 << " mm)";
+  std::cout << wrapText(wrote.str(), kConsoleColumns, "  ") << "\n";
   return 0;
 }
 

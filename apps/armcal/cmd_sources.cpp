@@ -8,6 +8,7 @@
 #include "armcal/devices/camera_list.hpp"
 #include "armcal/report/table.hpp"
 #include "command.hpp"
+#include "json_output.hpp"
 
 namespace {
 
@@ -48,7 +49,7 @@ int run(const Options& o) {
   using namespace armcal;
   if (o.no_v4l2 && o.no_aravis) throw InputError("--no-v4l2 and --no-aravis together leave nothing to look at");
   const Overwrite policy = o.force ? Overwrite::kAllow : Overwrite::kRefuse;
-  if (!o.json.empty()) checkWritable(o.json, policy);
+  armcal::cli::checkJsonOutput(o.json, policy);
   CameraListOptions lo;
   lo.v4l2 = !o.no_v4l2;
   lo.aravis = !o.no_aravis;
@@ -76,8 +77,7 @@ int run(const Options& o) {
                                 {"pixel_formats", c.pixel_formats},
                                 {"note", c.note}});
     }
-    writeJsonAtomically(o.json, doc, policy);
-    std::cout << "wrote " << o.json << "\n";
+    armcal::cli::writeJsonOutput(o.json, doc, policy);
   }
   return 0;
 }
@@ -106,7 +106,7 @@ const bool registered = armcal::cli::registerCommand(
           "  armcal sources --no-v4l2 --json cameras.json");
       app.add_flag("--no-v4l2", o->no_v4l2, "Do not look at /dev/video*");
       app.add_flag("--no-aravis", o->no_aravis, "Do not run GenICam discovery");
-      app.add_option("--json", o->json, "Also write the list as JSON (armcal.sources v1)");
+      armcal::cli::addJsonOption(app, o->json, "Also write the list as JSON (armcal.sources v1)");
       app.add_flag("--force", o->force, "Overwrite an existing --json file");
       return [o]() { return run(*o); };
     },

@@ -24,6 +24,7 @@
 #include "command.hpp"
 #include "entry_checks.hpp"
 #include "estimation_args.hpp"
+#include "json_output.hpp"
 #include "option_checks.hpp"
 
 namespace {
@@ -189,7 +190,7 @@ int run(const Options& o) {
                                       o.setup.tip, armcal::cli::parseImageSize(o.setup.image_size));
   if (fs::is_regular_file(o.source)) cli::requireInputFiles(std::vector<std::string>{o.source});  // a video
   cli::requireDistinctOutputs({o.csv, o.overlay, o.json});
-  if (!o.json.empty()) checkWritable(o.json, policy);
+  armcal::cli::checkJsonOutput(o.json, policy);
   if (setup.camera.width * o.overlay_scale < 16 || setup.camera.height * o.overlay_scale < 16)
     throw InputError("--overlay-scale: " + std::to_string(o.overlay_scale) +
                      " makes the overlay smaller than 16x16 px");
@@ -326,8 +327,7 @@ int run(const Options& o) {
                              {"source", o.source}};
     nlohmann::json doc = estimatesJson(setup.robot, kept, inputs);
     doc["summary"] = summary.toJson();
-    writeJsonAtomically(o.json, doc, policy);
-    std::cout << "wrote " << o.json << "\n";
+    armcal::cli::writeJsonOutput(o.json, doc, policy);
   }
   if (code == 0 && c.estimated == 0) {  // the outputs are complete (they list the failures): kept
     std::cerr << "armcal track: error: no frame of " << source->description() << " could be estimated ("
@@ -379,7 +379,7 @@ const bool registered = armcal::cli::registerCommand(
                      "Write an overlay video (MJPG .avi): markers, map axes, the estimated arm");
       app.add_option("--overlay-scale", o->overlay_scale, "Scale of the overlay video frames, (0, 1] (default 0.5)")
           ->check(armcal::cli::inRange(armcal::NumberRange::between(0.01, 1)));
-      app.add_option("--json", o->json, "Also write every frame's full estimate as JSON at the end");
+      armcal::cli::addJsonOption(app, o->json, "Also write every frame's full estimate as JSON at the end");
       app.add_option("--fps", o->fps, "Frame rate for image folders and the overlay video (default 23)")
           ->check(armcal::cli::inRange(armcal::NumberRange::positive("frames/s").upTo(10000)));
       app.add_option("--max-frames", o->max_frames, "Stop after this many frames (0 = all)")

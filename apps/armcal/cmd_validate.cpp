@@ -11,6 +11,7 @@
 #include "armcal/markers/map_validation.hpp"
 #include "armcal/report/validation_report.hpp"
 #include "command.hpp"
+#include "json_output.hpp"
 #include "marker_run.hpp"
 
 namespace {
@@ -34,7 +35,7 @@ int run(const Options& o) {
     if (!fs::is_directory(o.csv_dir)) throw InputError("--csv " + o.csv_dir + ": cannot create the directory");
     for (const auto& n : csv_names) checkWritable(fs::path(o.csv_dir) / n, policy);
   }
-  if (!o.json.empty()) checkWritable(o.json, policy);
+  armcal::cli::checkJsonOutput(o.json, policy);
   if (o.true_distance < 0 || !std::isfinite(o.true_distance)) throw InputError("--true-distance must be >= 0 metres");
 
   cli::MarkerRun run = cli::runMarkerPipeline(o.run, false);
@@ -54,8 +55,7 @@ int run(const Options& o) {
   }
   if (!o.json.empty()) {
     const nlohmann::json doc = validationJson(v, imgs, run.map.name, {o.run.camera_file, o.run.map_file});
-    writeJsonAtomically(o.json, doc, policy);
-    std::cout << "wrote " << o.json << "\n";
+    armcal::cli::writeJsonOutput(o.json, doc, policy);
   }
   return 0;
 }
@@ -76,7 +76,7 @@ const bool registered = armcal::cli::registerCommand(
           "Formats: docs/formats/validation.md.");
       armcal::cli::addMarkerRunOptions(app, o->run);
       app.add_option("--csv", o->csv_dir, "Write the three tables as CSV into DIR");
-      app.add_option("--json", o->json, "Write the validation as JSON (armcal.validation v2)");
+      armcal::cli::addJsonOption(app, o->json, "Write the validation as JSON (armcal.validation v2)");
       app.add_option("--true-distance", o->true_distance,
                      "Measured distance from the camera to the map origin, metres (for the distance error)");
       return [o]() { return run(*o); };

@@ -10,6 +10,9 @@
 //    (SIGTERM); a second signal at least one second after the first ends the process at once
 //    (copies that arrive together — `timeout` and process-group kills deliver the same signal to
 //    the process and to its group — count as one);
+//  - `--json -`: the command's console output goes to stderr while it runs and stdout carries the
+//    JSON document alone, printed when the outputs are committed (json_output.hpp); `--json`
+//    without a FILE and the old names of renamed options (renamed_option.hpp) are refused, exit 2;
 //  - the error translation: armcal errors print as "armcal <cmd>: error: <message>" with their exit
 //    code; anything else is an internal error (exit 1) with the detail and a request to report it.
 //    Lines that OpenCV's codecs and video back-ends print on stderr (libpng, libjpeg, GStreamer,
@@ -28,13 +31,17 @@
 #include <new>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
+#include <string>
+#include <vector>
 
 #include "armcal/core/error.hpp"
 #include "armcal/core/output_set.hpp"
 #include "armcal/core/resource_limits.hpp"
 #include "armcal/core/version.hpp"
 #include "command.hpp"
+#include "json_output.hpp"
 #include "option_checks.hpp"
+#include "renamed_option.hpp"
 #include "stderr_filter.hpp"
 
 namespace armcal::cli {
@@ -90,8 +97,22 @@ bool interrupted() { return g_signal.load() != 0; }
 
 int interruptedExitCode() { return g_signal.load() == SIGTERM ? 143 : 130; }
 
-void printProgress(const std::string& task, std::size_t done, std::size_t total, const std::string& what) {
+namespace {
+/// `what` (a file path, most often) cut at the front to `width` characters: "...images/s000.png".
+std::string shortenedFront(const std::string& what, std::size_t width) {
+  std::vector<std::size_t> starts;  // where each UTF-8 code point starts
+  for (std::size_t i = 0; i < what.size(); ++i)
+    if ((static_cast<unsigned char>(what[i]) & 0xC0) != 0x80) starts.push_back(i);
+  if (starts.size() <= width || width <= 3) return what;
+  return "..." + what.substr(starts[starts.size() - (width - 3)]);
+}
+}  // namespace
+
+void printProgress(const std::string& task, std::size_t done, std::size_t total, const std::string& what_in) {
   static std::mutex mu;
+  // The line fits the console's 120 columns (docs/cli.md): a long path loses its front.
+  const std::size_t head = task.size() + 2 * std::to_string(total).size() + 5;  // "task [d/t] "
+  const std::string what = shortenedFront(what_in, head < 100 ? 120 - head : 20);
   std::lock_guard<std::mutex> lock(mu);
   if (g_stderr_tty) {
     std::cerr << "\r\033[K" << task << " [" << done << "/" << total << "] " << what;
@@ -115,9 +136,31 @@ int internalError(const std::string& name, const std::string& detail) {
   return static_cast<int>(ExitCode::kFailure);
 }
 
+/// With `--json -`: std::cout (the console tables) goes to stderr while the command runs; publish()
+/// restores it and prints the JSON document kept by writeJsonOutput, alone, on stdout.
+class StdoutForJson {
+ public:
+  explicit StdoutForJson(bool on) : saved_(on ? std::cout.rdbuf(std::cerr.rdbuf()) : nullptr) {}
+  ~StdoutForJson() { release(); }
+  StdoutForJson(const StdoutForJson&) = delete;
+  StdoutForJson& operator=(const StdoutForJson&) = delete;
+  void publish() {
+    release();
+    std::cout << takeStdoutJson() << std::flush;
+  }
+
+ private:
+  void release() {
+    if (saved_) std::cout.rdbuf(saved_);
+    saved_ = nullptr;
+  }
+  std::streambuf* saved_;
+};
+
 /// Runs one command and translates whatever it throws (see the file comment).
-int runCommand(const std::string& name, const Runner& run) {
+int runCommand(const std::string& name, const Runner& run, bool json_to_stdout) {
   try {
+    StdoutForJson json_stdout(json_to_stdout);
     std::unique_ptr<OutputSet> outputs;
     // run/demo keep stage records of their own; capture/sim-rig write a resumable dataset sample by sample.
     static const char* const kStaged[] = {"run", "demo", "capture", "sim-rig"};
@@ -129,9 +172,11 @@ int runCommand(const std::string& name, const Runner& run) {
     } catch (const Error& e) {
       if (e.code() != ExitCode::kInterrupted || !outputs) throw;
       outputs->commit();  // interrupted: what was completed is kept
+      json_stdout.publish();
       throw;
     }
     if (outputs) outputs->commit();
+    json_stdout.publish();
     if (interrupted() && (code == 0 || code == static_cast<int>(ExitCode::kInterrupted))) {
       return interruptedExitCode();
     }
@@ -229,8 +274,14 @@ int main(int argc, char** argv) {
   for (auto& [sub, run] : subs) {
     if (!sub->parsed()) continue;
     const std::string name = sub->get_name();
+    std::string why = renamedOptionError();
+    if (why.empty()) why = checkJsonUsage(*sub);
+    if (!why.empty()) {
+      std::cerr << "armcal " << name << ": error: " << why << "\n";
+      return static_cast<int>(armcal::ExitCode::kBadInput);
+    }
     StderrFilter filter("armcal " + name);  // codec / back-end chatter becomes armcal warnings
-    return runCommand(name, run);
+    return runCommand(name, run, jsonToStdout(*sub));
   }
   return static_cast<int>(armcal::ExitCode::kBadInput);
 }

@@ -26,17 +26,32 @@ inline CLI::Validator inRange(const NumberRange& range) {
       range.describe(), "");
 }
 
-/// As inRange for a length in metres, and a warning on stderr when the value is above
-/// `plausible_max_m`: "--square 25" is most likely 25 mm meant as metres (docs/cli.md, units).
+/// The side of a printed square or marker above which a length in metres most likely is
+/// millimetres typed as metres (docs/cli.md, units).
+inline constexpr double kPlausibleMaxSideM = 0.5;
+
+/// Warns on stderr when the length `value_m` of `option` (as typed: `text`) is above
+/// `plausible_max_m`: "--square 25" is most likely 25 mm meant as metres.
+inline void warnIfMillimetres(const std::string& option, const std::string& text, double value_m,
+                              double plausible_max_m = kPlausibleMaxSideM) {
+  if (value_m > plausible_max_m) {
+    std::cerr << "armcal: warning: " << option << " " << text << " means " << value_m
+              << " metres; lengths are in metres (" << value_m << " mm would be " << value_m / 1000 << ")\n";
+  }
+}
+
+/// warnIfMillimetres for every side of `--marker-sizes ID=SIDE,...` (a MarkerSizes' per_id map).
+template <class PerIdSides>
+void warnMarkerSidesIfMillimetres(const PerIdSides& per_id) {
+  for (const auto& [id, side] : per_id) warnIfMillimetres("--marker-sizes", "(id " + std::to_string(id) + ")", side);
+}
+
+/// As inRange for a length in metres, and warnIfMillimetres above `plausible_max_m`.
 inline CLI::Validator metresInRange(const std::string& option, const NumberRange& range, double plausible_max_m) {
   return CLI::Validator(
       [range, option, plausible_max_m](std::string& text) -> std::string {
         if (const auto why = checkNumberText(text, range)) return *why;
-        const double v = std::stod(text);
-        if (v > plausible_max_m) {
-          std::cerr << "armcal: warning: " << option << " " << text << " means " << text
-                    << " metres; lengths are in metres (" << text << " mm would be " << v / 1000 << ")\n";
-        }
+        warnIfMillimetres(option, text, std::stod(text), plausible_max_m);
         return std::string();
       },
       range.describe(), "");

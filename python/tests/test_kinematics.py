@@ -13,7 +13,7 @@ from conftest import TOL, assert_close, run_cli
 
 def test_fk_equals_cli():
     q = [0.1, 0.2, 0.3, 0.4, 0.5]
-    cli = json.loads(run_cli("fk", "--json", "--", *q).stdout)
+    cli = json.loads(run_cli("fk", "--json", "-", "--", *q).stdout)
     r = armcal.robot_by_name("phantomx_reactor")
     assert_close(r.fk(np.array(q)), np.reshape(cli["base_T_ee"], (4, 4)), TOL, "base_T_ee")
     frames = r.fk_frames(np.array(q))
@@ -35,7 +35,7 @@ def test_jacobian_against_finite_differences_of_fk():
 
 def test_ik_equals_cli_and_every_solution_reaches_the_target():
     p, a = [0.0334, -0.1908, 0.1834], [0.33983, -0.94049, 0]
-    cli = json.loads(run_cli("ik", "--position", *p, "--approach", *a, "--all", "--json").stdout)
+    cli = json.loads(run_cli("ik", "--position", *p, "--approach", *a, "--all", "--json", "-").stdout)
     r = armcal.phantomx_reactor()
     ik = r.ik(position=np.array(p), approach=np.array(a))
     assert ik.method == "closed form" and len(ik.solutions) == len(cli["solutions"]) >= 2

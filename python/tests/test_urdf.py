@@ -19,7 +19,7 @@ def test_urdf_round_trip_and_fk_equals_cli(tmp_path: Path):
     assert not back.is_dh() and back.dof == ur.dof
     q = np.linspace(-0.9, 1.1, ur.dof)
     assert_close(back.fk(q), ur.fk(q), 1e-12, "URDF round trip")
-    cli = json.loads(run_cli("fk", "--robot", path, "--json", "--", *q).stdout)
+    cli = json.loads(run_cli("fk", "--robot", path, "--json", "-", "--", *q).stdout)
     assert_close(back.fk(q), np.reshape(cli["base_T_ee"], (4, 4)), TOL, "fk vs CLI")
 
 

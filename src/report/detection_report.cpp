@@ -6,6 +6,7 @@
 #include "armcal/core/error.hpp"
 #include "armcal/core/json_document.hpp"
 #include "armcal/core/transform.hpp"
+#include "armcal/report/table.hpp"
 #include "json_read.hpp"
 
 namespace armcal {
@@ -147,7 +148,7 @@ std::string mapDetectionText(const std::string& file, const MapDetection& d, con
     for (int id : d.detections.foreign_ids) line << " " << id;
     line << ")";
   }
-  return line.str();
+  return wrapText(line.str(), kConsoleColumns, "    ");
 }
 
 nlohmann::json mapDetectionJson(const std::string& file, const MapDetection& d) {

@@ -305,7 +305,7 @@ std::string identificationSummaryText(const IdentificationReport& rep) {
             ? "noisy, sigma " + std::to_string(opt.joint_sigma / kRadPerDeg) + " deg (errors in variables)"
             : std::string("taken as exact"))
     << "\n\n";
-  return s.str();
+  return wrapText(s.str(), kConsoleColumns, "  ");
 }
 
 std::string crossValidationText(const CrossValidation& cv) {
@@ -329,7 +329,7 @@ std::string crossValidationText(const CrossValidation& cv) {
     std::snprintf(b + n, sizeof(b) - static_cast<std::size_t>(n),
                   "  (joint readings taken as exact: the left-out RMS should be near the fit RMS)\n\n");
   }
-  return b;
+  return wrapText(b, kConsoleColumns, "  ");
 }
 
 std::string identificationYaml(const IdentificationReport& rep) {

@@ -148,7 +148,7 @@ Table ikSolutionsTable(const IkReport& rep) {
   std::ostringstream res;
   res << "closest reachable pose: " << fmtG(ik.position_residual) << " m and " << fmtG(ik.angle_residual / kRadPerDeg)
       << " deg from the target"
-      << (rep.reachable ? " (within --tolerance " + fmtG(rep.tolerance_m) + " m / --angle-tolerance " +
+      << (rep.reachable ? " (within --tolerance " + fmtG(rep.tolerance_m) + " m / --angle-tolerance-deg " +
                               fmtG(rep.angle_tolerance_deg) + " deg)"
                         : "");
   table.addNote(res.str());

@@ -70,33 +70,145 @@ std::string Table::cellText(std::size_t row, std::size_t col) const {
   return "";
 }
 
-std::string Table::toText() const {
+std::size_t displayWidth(const std::string& s) {
+  return static_cast<std::size_t>(
+      std::count_if(s.begin(), s.end(), [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; }));
+}
+
+std::string wrapText(const std::string& text, std::size_t width, const std::string& indent) {
+  std::string out;
+  for (std::size_t start = 0; start <= text.size();) {  // every line, the empty ones too
+    const std::size_t end = std::min(text.find('\n', start), text.size());
+    const std::string paragraph = text.substr(start, end - start);
+    if (start) out += "\n";
+    start = end + 1;
+    if (displayWidth(paragraph) <= width) {  // fits: kept as written (its own spacing)
+      out += paragraph;
+      continue;
+    }
+    // The paragraph's own leading blanks are kept; its continuation lines start with `indent`.
+    std::string line = paragraph.substr(0, paragraph.find_first_not_of(' '));
+    std::istringstream words(paragraph);
+    bool fresh = true;  // nothing but blanks on the line yet
+    for (std::string word; words >> word;) {
+      if (!fresh && displayWidth(line) + 1 + displayWidth(word) > width) {
+        out += line + "\n";
+        line = indent;
+        fresh = true;
+      }
+      line += (fresh ? "" : " ") + word;
+      fresh = false;
+    }
+    out += line;
+  }
+  return out;
+}
+
+namespace {
+
+/// Columns [first, last) of the blocks a table of `width`s is cut into: column 0 is repeated in
+/// every block; a block takes as many of the next columns as fit in `max_columns`.
+std::vector<std::pair<std::size_t, std::size_t>> columnBlocks(const std::vector<std::size_t>& width,
+                                                              std::size_t max_columns) {
+  std::vector<std::pair<std::size_t, std::size_t>> blocks;
+  std::size_t c = 1;
+  while (c < width.size()) {
+    std::size_t used = width[0] + 2 + width[c], last = c + 1;
+    while (last < width.size() && used + 2 + width[last] <= max_columns) used += 2 + width[last++];
+    blocks.emplace_back(c, last);
+    c = last;
+  }
+  if (blocks.empty()) blocks.emplace_back(1, 1);
+  return blocks;
+}
+
+}  // namespace
+
+std::vector<std::size_t> Table::textWidths(bool units_below) const {
   std::vector<std::size_t> width(columns_.size());
   for (std::size_t c = 0; c < columns_.size(); ++c) {
-    width[c] = headerText(c).size();
-    for (std::size_t r = 0; r < rows_.size(); ++r) width[c] = std::max(width[c], cellText(r, c).size());
+    const Column& col = columns_[c];
+    width[c] = units_below ? std::max(displayWidth(col.header), col.unit.empty() ? 0 : displayWidth(col.unit) + 2)
+                           : displayWidth(headerText(c));
+    for (std::size_t r = 0; r < rows_.size(); ++r) width[c] = std::max(width[c], displayWidth(cellText(r, c)));
   }
-  std::ostringstream o;
-  if (!title_.empty()) o << title_ << "\n";
+  return width;
+}
+
+void Table::textBlock(std::ostream& o, const std::vector<std::size_t>& cols, const TextLayout& layout) const {
+  auto numeric = [&](std::size_t c) { return !rows_.empty() && std::holds_alternative<double>(rows_[0][c]); };
+  const std::vector<std::size_t>& width = layout.width;
+  std::size_t offset = 0;  // where the last column starts
+  for (std::size_t k = 0; k + 1 < cols.size(); ++k) offset += width[cols[k]] + 2;
   auto line = [&](auto cellOf) {
-    for (std::size_t c = 0; c < columns_.size(); ++c) {
-      const std::string s = cellOf(c);
-      const bool numeric_col = !rows_.empty() && std::holds_alternative<double>(rows_[0][c]);
-      if (c) o << "  ";
-      if (numeric_col) {
-        o << std::string(width[c] - s.size(), ' ') << s;
+    std::string text;
+    for (std::size_t k = 0; k < cols.size(); ++k) {
+      const std::size_t c = cols[k];
+      const bool last = k + 1 == cols.size();
+      const std::string s = last && layout.wrap_last ? wrapText(cellOf(c), layout.wrap_last) : cellOf(c);
+      if (k) text += "  ";
+      if (last && !numeric(c)) {  // wrapped lines start under the column
+        for (char ch : s) text += ch == '\n' ? "\n" + std::string(offset, ' ') : std::string(1, ch);
       } else {
-        o << s << std::string(width[c] - s.size(), ' ');
+        const std::string pad(width[c] - displayWidth(s), ' ');
+        text += numeric(c) ? pad + s : s + pad;
       }
     }
-    o << "\n";
+    o << text.substr(0, text.find_last_not_of(' ') + 1) << "\n";  // no trailing blanks
   };
-  line([&](std::size_t c) { return headerText(c); });
-  std::size_t total = 0;
-  for (std::size_t c = 0; c < width.size(); ++c) total += width[c] + (c ? 2 : 0);
-  o << std::string(total, '-') << "\n";
+  const bool any_unit = std::any_of(cols.begin(), cols.end(), [&](std::size_t c) { return !columns_[c].unit.empty(); });
+  if (layout.units_below) {
+    line([&](std::size_t c) { return columns_[c].header; });
+    if (any_unit)
+      line([&](std::size_t c) { return columns_[c].unit.empty() ? std::string() : "[" + columns_[c].unit + "]"; });
+  } else {
+    line([&](std::size_t c) { return headerText(c); });
+  }
+  const std::size_t last_width = layout.wrap_last ? layout.wrap_last : width[cols.back()];
+  o << std::string(offset + last_width, '-') << "\n";
   for (std::size_t r = 0; r < rows_.size(); ++r) line([&](std::size_t c) { return cellText(r, c); });
-  for (const auto& n : notes_) o << "  " << n << "\n";
+}
+
+Table::TextLayout Table::textLayout(std::size_t max_columns) const {
+  // Narrowest a wrapped last text column may be (narrower, the table is cut into blocks instead).
+  constexpr std::size_t kMinWrappedColumn = 24;
+  TextLayout layout;
+  for (const bool below : {false, true}) {  // units on the header line, then on a line of their own
+    layout.units_below = below;
+    layout.width = textWidths(below);
+    std::size_t total = 0;
+    for (std::size_t c = 0; c < layout.width.size(); ++c) total += layout.width[c] + (c ? 2 : 0);
+    if (total <= max_columns) return layout;
+    const std::size_t last = columns_.size() - 1;
+    const std::size_t before_last = total - layout.width[last];  // with the gap before the last column
+    const bool text_last = last > 0 && !(!rows_.empty() && std::holds_alternative<double>(rows_[0][last]));
+    const std::size_t header_last = displayWidth(below ? columns_[last].header : headerText(last));
+    if (below && text_last && before_last + std::max(kMinWrappedColumn, header_last) <= max_columns) {
+      layout.wrap_last = max_columns - before_last;  // the last (text) column word-wrapped
+      return layout;
+    }
+  }
+  layout.blocks = columnBlocks(layout.width, max_columns);
+  return layout;
+}
+
+std::string Table::toText(std::size_t max_columns) const {
+  std::ostringstream o;
+  if (!title_.empty()) o << wrapText(title_, max_columns, "  ") << "\n";
+  if (columns_.empty()) return o.str();
+  const TextLayout layout = textLayout(max_columns);
+  if (layout.blocks.empty()) {
+    std::vector<std::size_t> all(columns_.size());
+    for (std::size_t c = 0; c < all.size(); ++c) all[c] = c;
+    textBlock(o, all, layout);
+  }
+  for (std::size_t b = 0; b < layout.blocks.size(); ++b) {
+    std::vector<std::size_t> cols{0};
+    for (std::size_t c = layout.blocks[b].first; c < layout.blocks[b].second; ++c) cols.push_back(c);
+    if (b) o << "\n";
+    textBlock(o, cols, layout);
+  }
+  for (const auto& n : notes_) o << "  " << wrapText(n, max_columns - 2, "    ") << "\n";
   return o.str();
 }
 

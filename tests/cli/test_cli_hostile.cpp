@@ -161,9 +161,9 @@ TEST(Hostile, ImageFormationOptionsAreCheckedBeforeAnythingIsWritten) {
 
 TEST(Hostile, PlotArmAzimuthNanIsRefused) {
   const fs::path dir = test::scratchDir("h");
-  const Result r = armcal("plot-arm --q \"0 0 0 0 0\" --azimuth nan -o arm.svg", dir);
+  const Result r = armcal("plot-arm --q \"0 0 0 0 0\" --azimuth-deg nan -o arm.svg", dir);
   EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_TRUE(has(r.out, "--azimuth: expected a finite number")) << r.out;
+  EXPECT_TRUE(has(r.out, "--azimuth-deg: expected a finite number")) << r.out;
   EXPECT_FALSE(fs::exists(dir / "arm.svg"));
 }
 

@@ -50,7 +50,7 @@ TEST(CliKinematics, FkPrintsHtmPositionRpyAndJson) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(contains(r.out, "base_T_ee")) << r.out;
   EXPECT_TRUE(contains(r.out, "roll [deg]")) << r.out;
-  r = armcalRun("fk --robot phantomx_reactor --json --frames 0.1 -0.2 0.3 0.4 -0.5", dir);
+  r = armcalRun("fk --robot phantomx_reactor --json - --frames 0.1 -0.2 0.3 0.4 -0.5", dir);
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["format"], "armcal.fk");
@@ -104,7 +104,7 @@ TEST(CliKinematics, IkTable5TargetPrintsEveryTrueSolution) {
   const auto dir = armcal::test::scratchDir("ik5");
   const std::string target = "--position 0.0334 -0.1908 0.1834 --approach 0.33983 -0.94049 0";
   // 5-D (roll free): both elbows, in limits.
-  CmdResult r = armcalRun("ik --robot phantomx_reactor --deg " + target + " --json", dir);
+  CmdResult r = armcalRun("ik --robot phantomx_reactor --deg " + target + " --json -", dir);
   ASSERT_EQ(r.code, 0) << r.err << r.out;
   nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["format"], "armcal.ik");
@@ -130,7 +130,7 @@ TEST(CliKinematics, IkTable5TargetPrintsEveryTrueSolution) {
   EXPECT_TRUE(contains(r.out, "shoulder front, elbow down")) << r.out;
   EXPECT_TRUE(contains(r.out, "other 1")) << r.out;
   EXPECT_TRUE(contains(r.err, "unreachable within the joint limits")) << r.err;
-  r = armcalRun("ik --robot phantomx_reactor --deg " + target + " --roll -90 --allow-outside-limits --json", dir);
+  r = armcalRun("ik --robot phantomx_reactor --deg " + target + " --roll -90 --allow-outside-limits --json -", dir);
   ASSERT_EQ(r.code, 0) << r.err;
   j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["solutions"].size(), 2u);
@@ -149,7 +149,7 @@ TEST(CliKinematics, IkHtmNumericAndUnreachable) {
   htm.precision(17);
   for (int k = 0; k < 16; ++k) htm << T.matrix()(k / 4, k % 4) << " ";
   for (const std::string extra : {"", " --numeric"}) {
-    CmdResult r = armcalRun("ik --htm " + htm.str() + "--json" + extra, dir);
+    CmdResult r = armcalRun("ik --htm " + htm.str() + "--json -" + extra, dir);
     ASSERT_EQ(r.code, 0) << r.err;
     const nlohmann::json j = nlohmann::json::parse(r.out);
     bool found = false;
@@ -201,7 +201,7 @@ TEST(CliKinematics, PlotArmWritesSvgAndPngAndRefusesOverwrite) {
   r = armcalRun(args, dir);
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(contains(r.err, "exist")) << r.err;
-  r = armcalRun(args + " --force --perspective --azimuth 80", dir);
+  r = armcalRun(args + " --force --perspective --azimuth-deg 80", dir);
   EXPECT_EQ(r.code, 0) << r.err;
   r = armcalRun("plot-arm -o " + (dir / "x.jpg").string() + " --q \"0 0 0 0 0\"", dir);
   EXPECT_EQ(r.code, 2);
@@ -221,7 +221,7 @@ TEST(CliKinematics, UrdfRobotExportAndUse) {
   r = armcalRun("robot export --robot ur5e --urdf " + urdf, dir);
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(contains(r.err, "already exists")) << r.err;
-  r = armcalRun("fk --robot " + urdf + " --json 0.1 -1.2 1.5 -0.3 1.0 0.4", dir);
+  r = armcalRun("fk --robot " + urdf + " --json - 0.1 -1.2 1.5 -0.3 1.0 0.4", dir);
   ASSERT_EQ(r.code, 0) << r.err;
   Eigen::VectorXd q(6);
   q << 0.1, -1.2, 1.5, -0.3, 1.0, 0.4;
@@ -232,7 +232,7 @@ TEST(CliKinematics, UrdfRobotExportAndUse) {
   std::ostringstream htm;
   htm.precision(17);
   for (int k = 0; k < 16; ++k) htm << " " << T.matrix()(k / 4, k % 4);
-  r = armcalRun("ik --robot " + urdf + " --json --htm" + htm.str(), dir);
+  r = armcalRun("ik --robot " + urdf + " --json - --htm" + htm.str(), dir);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(contains(r.out, "numeric")) << r.out;
   // A sub-chain by --tip, written as robot YAML (joint origins) and read back by fk.

@@ -43,7 +43,8 @@ struct DetectionsDocument {
 
 /// The console text of one image: "FILE: n/N markers of map NAME, camera at (x, y, z) cm in the
 /// map frame, distance d cm, reprojection RMS r px, max m px", then one indented line per marker
-/// rejected from the map pose, dropped detection and the ignored foreign ids. No final newline.
+/// rejected from the map pose, dropped detection and the ignored foreign ids, each word-wrapped
+/// to kConsoleColumns. No final newline.
 std::string mapDetectionText(const std::string& file, const MapDetection& d, const MarkerMap& map);
 
 /// One entry of "images" (docs/formats/detections.md): status, search, markers with both IPPE

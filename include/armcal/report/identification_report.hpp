@@ -121,9 +121,11 @@ Table identifiedParametersTable(const IdentificationReport& report);
 Table weakCombinationsTable(const IdentificationResult& result);
 /// "Camera pose error on …": nominal, calibrated (and true) model vs the reference.
 Table identificationValidationTable(const IdentificationValidation& validation);
-/// The fit, observability, corner-noise and joint-reading lines printed after the tables.
+/// The fit, observability, corner-noise and joint-reading lines printed after the tables,
+/// word-wrapped to kConsoleColumns.
 std::string identificationSummaryText(const IdentificationReport& report);
-/// The cross-validation line ("5-fold cross-validation: …"), empty when none ran.
+/// The cross-validation lines ("5-fold cross-validation: …", word-wrapped to kConsoleColumns),
+/// empty when none ran.
 std::string crossValidationText(const CrossValidation& cv);
 
 /// The hand-eye starts as JSON: per method its validity, consistency (rms_position_m,

@@ -1,0 +1,206 @@
+// docs/cli.md's console and output conventions, checked on every command a user runs on small
+// inputs (a simulated study at 0.4 of the paper camera, rendered chessboard views):
+//  - no line a command prints, on stdout or stderr, is wider than 120 columns (UTF-8 code points);
+//  - `--json -` puts the command's JSON document, alone, on stdout (the console tables go to
+//    stderr) and writes no file named `-`; `--json FILE` writes FILE;
+//  - the old `fk --json q...` / `ik ... --json` flag form and renamed options are refused (exit 2)
+//    with the new form in the message.
+// The study is made once inside one TEST (ctest runs every TEST in its own process).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "armcal/camera/camera_io.hpp"
+#include "armcal/core/atomic_file.hpp"
+#include "support/pinhole_camera.hpp"
+#include "support/test_support.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Output {
+  int code = -1;
+  std::string out, err;
+};
+
+/// Runs `armcal <args>` in `dir`; stdout and stderr captured apart.
+Output runArmcal(const std::string& args, const fs::path& dir) {
+  const fs::path out = dir / ".stdout.txt", err = dir / ".stderr.txt";
+  const std::string cmd =
+      "cd '" + dir.string() + "' && '" + ARMCAL_EXE + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
+  const int status = std::system(cmd.c_str());
+  Output r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = armcal::readTextFile(out);
+  r.err = armcal::readTextFile(err);
+  return r;
+}
+
+/// Columns of a terminal line: UTF-8 code points (continuation bytes 10xxxxxx do not count).
+std::size_t columns(const std::string& line) {
+  std::size_t n = 0;
+  for (char c : line) n += (static_cast<unsigned char>(c) & 0xC0) != 0x80;
+  return n;
+}
+
+/// The widest line of `text` (lines end at '\n'; a progress line's '\r' starts a new one).
+std::string widestLine(const std::string& text) {
+  std::string widest, line;
+  for (char c : text + "\n") {
+    if (c == '\n' || c == '\r') {
+      if (columns(line) > columns(widest)) widest = line;
+      line.clear();
+    } else {
+      line += c;
+    }
+  }
+  return widest;
+}
+
+constexpr std::size_t kMaxColumns = 120;
+
+/// Runs `args` and checks that it succeeds and that no console line of it exceeds 120 columns
+/// (stdout is not console output when it carries the JSON document: `json_on_stdout`).
+Output fits(const std::string& args, const fs::path& dir, int expected_code = 0, bool json_on_stdout = false) {
+  const Output r = runArmcal(args, dir);
+  EXPECT_EQ(r.code, expected_code) << "armcal " << args << "\n" << r.out << r.err;
+  for (const std::string* s : {&r.out, &r.err}) {
+    if (s == &r.out && json_on_stdout) continue;
+    const std::string w = widestLine(*s);
+    EXPECT_LE(columns(w), kMaxColumns) << "armcal " << args << (s == &r.out ? ": stdout" : ": stderr")
+                                       << " has a line of " << columns(w) << " columns:\n"
+                                       << w;
+  }
+  return r;
+}
+
+/// `args` with `--json -`: valid JSON of `format` alone on stdout, no file named '-', and lines
+/// within 120 columns; then with `--json FILE` (+ `force`): FILE holds the same kind of document.
+nlohmann::json jsonToStdout(const std::string& args, const std::string& format, const fs::path& dir,
+                            const std::string& stderr_part, int expected_code = 0) {
+  const Output r = fits(args + " --json -", dir, expected_code, true);
+  EXPECT_FALSE(fs::exists(dir / "-")) << "armcal " << args << " --json - wrote a file named '-'";
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(r.out);
+  } catch (const nlohmann::json::exception& e) {
+    ADD_FAILURE() << "armcal " << args << " --json -: stdout is not one JSON document (" << e.what() << "):\n"
+                  << r.out.substr(0, 400);
+  }
+  EXPECT_EQ(doc.value("format", std::string()), format) << args;
+  EXPECT_NE(r.err.find(stderr_part), std::string::npos)
+      << "armcal " << args << " --json -: the console output belongs on stderr:\n"
+      << r.err;
+  const fs::path file = dir / ("out_" + format + ".json");
+  const Output f = runArmcal(args + " --force --json '" + file.string() + "'", dir);
+  EXPECT_EQ(f.code, expected_code) << args << "\n" << f.err;
+  EXPECT_TRUE(fs::exists(file)) << "armcal " << args << " --json FILE did not write FILE";
+  if (fs::exists(file)) {
+    EXPECT_EQ(nlohmann::json::parse(armcal::readTextFile(file)).value("format", ""), format);
+  }
+  EXPECT_NE(f.out.find("wrote " + file.string()), std::string::npos) << f.out;
+  return doc;
+}
+
+/// The first `n` sample images of a dataset folder, relative to the test folder as a user types
+/// them (a single word wider than 120 columns, a long absolute path, is printed whole: docs/cli.md).
+std::string images(const fs::path& folder, int n) {
+  std::string s;
+  for (int k = 0; k < n; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "s%03d.png", k);
+    s += " '" + (folder / name).string() + "'";
+  }
+  return s;
+}
+
+const char* const kTable5 = "--deg --position 0.0334 -0.1908 0.1834 --approach 0.33983 -0.94049 0";
+
+}  // namespace
+
+TEST(CliConsole, EveryCommandFits120ColumnsAndJsonDashIsStdout) {
+  const fs::path dir = armcal::test::scratchDir("console");
+  // The study: simulate -> identify -> estimate / track / detect / validate / map build.
+  fits(
+      "simulate --robot phantomx_reactor --camera-preset paper --camera-scale 0.4 --map-preset paper_a "
+      "--poses 24 --held-out 6 --seed 5 -o sim",
+      dir);
+  ASSERT_TRUE(fs::exists(dir / "sim" / "truth.yaml"));
+  fits("identify sim -o sim/cal", dir);
+  ASSERT_TRUE(fs::exists(dir / "sim" / "cal" / "identification.yaml"));
+  const std::string setup =
+      "--robot sim/cal/robot_calibrated.yaml --camera sim/camera.yaml --map sim/map.yaml "
+      "--hand-eye sim/cal/identification.yaml";
+  jsonToStdout(
+      "estimate --dataset sim --robot sim/cal/robot_calibrated.yaml --hand-eye sim/cal/identification.yaml "
+      "-o est.csv --force",
+      "armcal.estimates", dir, "wrote est.csv");
+  jsonToStdout("track " + setup + " sim/images -o joints.csv --force", "armcal.estimates", dir, "Tracking summary");
+  const std::string shots = images("sim/images", 4);
+  jsonToStdout("detect --camera sim/camera.yaml --map sim/map.yaml --overlay ov --force" + shots, "armcal.detections",
+               dir, "wrote");
+  jsonToStdout("detect --camera sim/camera.yaml --dictionary DICT_6X6_250 --marker-size 0.08" + shots, "armcal.markers",
+               dir, "markers of DICT_6X6_250");
+  jsonToStdout("validate --camera sim/camera.yaml --map sim/map.yaml --csv tables --force" + shots, "armcal.validation",
+               dir, "");
+  fits("map show sim/map.yaml", dir);
+  fits("map build --camera sim/camera.yaml --marker-size 0.08 -o built.yaml --report build.json" + shots, dir);
+  fits("camera sim/camera.yaml", dir);
+  fits("undistort --camera sim/camera.yaml -o und" + images("sim/images", 2), dir);
+  fits("plan-poses --camera-preset paper --camera-scale 0.4 --map-preset paper_a --poses 8 --candidates 40 -o plan.csv",
+       dir);
+
+  // Camera calibration on rendered chessboard views of a small camera.
+  armcal::CameraModel cam = armcal::test::pinholeCamera(640, 480, 600);
+  cam.dist = {-0.12, 0.05, 0.0005, -0.0003, 0};
+  armcal::saveCamera(dir / "small.yaml", cam, {}, armcal::Overwrite::kAllow);
+  fits("render --camera small.yaml --cols 9 --rows 6 --square 0.025 --random 8 --distance 0.5 0.8 -o views", dir);
+  jsonToStdout("calibrate --cols 9 --rows 6 --square 0.025 -o cam.yaml views/*.png", "armcal.calibration_report", dir,
+               "wrote cam.yaml");
+
+  // Kinematics.
+  jsonToStdout("fk --robot phantomx_reactor --frames --deg 70.14 0.59 90 0.59 140", "armcal.fk", dir, "base_T_ee");
+  jsonToStdout(std::string("ik --robot phantomx_reactor ") + kTable5, "armcal.ik", dir, "Inverse kinematics");
+  jsonToStdout(std::string("ik --robot phantomx_reactor ") + kTable5 + " --roll -90 --allow-outside-limits --all",
+               "armcal.ik", dir, "other 1");
+  fits("fk --robot ur5e --frames 0.1 -1.2 1.5 -0.3 1.0 0.4", dir);
+  fits("plot-arm --robot phantomx_reactor --deg -o arm.svg --q \"-70.14 0.59 90 -0.59 -150\" --force", dir);
+  jsonToStdout("sources --no-aravis", "armcal.sources", dir, "");
+
+  // The old flag form and the renamed options: refused, exit 2, naming the new form.
+  for (const std::string& old :
+       {std::string("fk --json 0.1 0.2 0.3 0.4 0.5"), std::string("fk --json -- 0.1 0.2 0.3 0.4 0.5"),
+        std::string("ik ") + kTable5 + " --json"}) {
+    const Output r = runArmcal(old, dir);
+    EXPECT_EQ(r.code, 2) << old << "\n" << r.out << r.err;
+    EXPECT_NE(r.err.find("write '--json -' to print the JSON on stdout"), std::string::npos) << old << "\n" << r.err;
+    EXPECT_TRUE(r.out.empty()) << old << "\n" << r.out;
+    EXPECT_FALSE(fs::exists(dir / "0.1")) << old;
+  }
+  Output r = runArmcal(std::string("ik ") + kTable5 + " --angle-tolerance 0.5", dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--angle-tolerance is now --angle-tolerance-deg 0.5"), std::string::npos) << r.err;
+  r = runArmcal(std::string("ik ") + kTable5 + " --angle-tolerance-deg 0.5", dir);
+  EXPECT_EQ(r.code, 0) << r.err;
+  r = runArmcal("plot-arm -o a2.svg --q \"0 0 0 0 0\" --azimuth 60", dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--azimuth is now --azimuth-deg 60"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "a2.svg"));
+  // An unreachable target (exit 4): the table of the closest solutions, and no JSON (nothing written).
+  r = runArmcal(std::string("ik ") + kTable5 + " --roll -90 --json -", dir);
+  EXPECT_EQ(r.code, 4) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_NE(r.err.find("Inverse kinematics"), std::string::npos) << r.err;
+  // Millimetres typed as metres: a warning naming the option.
+  r = runArmcal("detect --camera sim/camera.yaml --dictionary DICT_6X6_250 --marker-size 8 --json m80.json" + shots,
+                dir);
+  EXPECT_NE(r.err.find("warning: --marker-size 8 means 8 metres"), std::string::npos) << r.err;
+  r = runArmcal("map make --grid 2x3 --size 80 --pitch 0.1,0.1 -o big.yaml", dir);
+  EXPECT_NE(r.err.find("warning: --size 80 means 80 metres"), std::string::npos) << r.err;
+}
