@@ -56,7 +56,7 @@ int run(const Options& o) {
   std::string robot = o.setup.robot, camera = o.setup.camera, map = o.setup.map;
   if (!o.dataset.empty()) {
     const Dataset ds = loadDataset(o.dataset);
-    if (robot.empty()) robot = ds.resolve(ds.robot_file).string();
+    if (robot.empty()) robot = ds.robotPath().string();
     if (camera.empty()) camera = ds.resolve(ds.camera_file).string();
     if (map.empty()) map = ds.resolve(ds.map_file).string();
     for (const DatasetSample& s : ds.samples) {

@@ -75,7 +75,7 @@ Inputs loadInputs(const Options& o) {
     for (const auto& s : in.ds.samples) images.push_back(in.ds.resolve(s.image));
     armcal::cli::requireInputFiles(images);  // a missing image is found now, not after the others
   }
-  in.nominal = loadRobotModel(in.ds.resolve(in.ds.robot_file));
+  in.nominal = loadRobotModel(in.ds.robotPath());
   in.camera = loadCamera(in.ds.resolve(in.ds.camera_file), nullptr, armcal::cli::parseImageSize(o.image_size));
   in.map = loadMarkerMap(in.ds.resolve(in.ds.map_file));
   validateJointCount(in.ds, static_cast<std::size_t>(in.nominal.dof()));

@@ -5,6 +5,7 @@
 
 #include "arm_options.hpp"
 #include "armcal/calibration/simulation.hpp"
+#include "armcal/core/units.hpp"
 #include "armcal/kinematics/robot_model.hpp"
 #include "armcal/report/table.hpp"
 #include "command.hpp"
@@ -13,6 +14,8 @@
 #include "robot_args.hpp"
 
 namespace {
+
+using armcal::units::kRadPerDeg;
 
 struct Options {
   std::string robot = "phantomx_reactor";
@@ -24,6 +27,7 @@ struct Options {
   double length_dev_mm = 2.0, angle_dev_deg = 1.0;
   double joint_step_deg = 300.0 / 1024.0;
   std::string ee_T_cam, base_T_map;
+  std::vector<double> tool_poses;  // --tool-poses MM,DEG
   double blur = 0.8, noise = 2.0;
   armcal::cli::ImageFormationArgs formation;
   bool force = false;
@@ -47,6 +51,11 @@ int run(const Options& o) {
   s.joint_quantum = o.joint_step_deg * M_PI / 180;
   if (!o.ee_T_cam.empty()) s.ee_T_cam = cli::parsePoseOption(o.ee_T_cam, "--ee-T-cam");
   if (!o.base_T_map.empty()) s.base_T_map = cli::parsePoseOption(o.base_T_map, "--base-T-map");
+  if (!o.tool_poses.empty()) {
+    s.tool_poses = true;
+    s.tool_position_sigma = o.tool_poses[0] * 1e-3;
+    s.tool_rotation_sigma = o.tool_poses[1] * kRadPerDeg;
+  }
   s.render.blur_sigma_px = o.blur;
   s.render.noise_sigma = o.noise;
   cli::applyImageFormationArgs(o.formation, &s.render);
@@ -136,6 +145,12 @@ const bool registered = armcal::cli::registerCommand(
           ->capture_default_str();
       app.add_option("--ee-T-cam", o->ee_T_cam, "Camera mount 'x,y,z,roll,pitch,yaw' (m, deg)");
       app.add_option("--base-T-map", o->base_T_map, "Map placement 'x,y,z,roll,pitch,yaw' (m, deg)");
+      app.add_option("--tool-poses", o->tool_poses,
+                     "Also write robot-reported tool poses (base_T_tool: the true ee pose with Gaussian noise of "
+                     "sigma MM,DEG per axis) for `armcal handeye`, e.g. 0.2,0.02")
+          ->expected(2)
+          ->delimiter(',')
+          ->check(armcal::cli::inRange(armcal::NumberRange::between(1e-6, 1000)));
       app.add_option("--blur", o->blur, "Render blur sigma, px")
           ->check(armcal::cli::inRange(armcal::NumberRange::between(0, 50, "px")))
           ->capture_default_str();

@@ -55,6 +55,64 @@ Pose yamlPose(const YAML::Node& node, const std::string& key, const std::string&
   return poseFromRowMajor(yamlDoubles(node, key, 16, where), where + ": field '" + key + "'");
 }
 
+double lengthUnitToMetres(const std::string& units, const std::string& where) {
+  if (units == "m") return 1.0;
+  if (units == "mm") return 1e-3;
+  throw InputError(where + ": expected 'm' or 'mm', got '" + units + "'");
+}
+
+/// The rotation of a sample's tool pose from whichever of tool_quaternion / tool_rpy /
+/// tool_rotation_vector it gives (exactly one).
+Eigen::Matrix3d toolRotation(const YAML::Node& s, double to_rad, const std::string& w) {
+  const int given = (s["tool_quaternion"] ? 1 : 0) + (s["tool_rpy"] ? 1 : 0) + (s["tool_rotation_vector"] ? 1 : 0);
+  if (given != 1) {
+    throw InputError(w +
+                     ": field 'tool_position' needs exactly one of 'tool_quaternion' [x, y, z, w], 'tool_rpy' "
+                     "[roll, pitch, yaw] or 'tool_rotation_vector' [rx, ry, rz], got " +
+                     std::to_string(given));
+  }
+  if (s["tool_quaternion"]) {
+    const std::vector<double> v = yamlDoubles(s, "tool_quaternion", 4, w);
+    const Eigen::Quaterniond q(v[3], v[0], v[1], v[2]);
+    if (std::abs(q.norm() - 1.0) > 1e-4) {
+      throw InputError(w +
+                       ": field 'tool_quaternion': expected a unit quaternion [x, y, z, w] (norm 1 within 1e-4), "
+                       "got norm " +
+                       std::to_string(q.norm()));
+    }
+    return q.normalized().toRotationMatrix();
+  }
+  if (s["tool_rpy"]) {
+    const std::vector<double> v = yamlDoubles(s, "tool_rpy", 3, w);
+    return fromRollPitchYaw(v[0] * to_rad, v[1] * to_rad, v[2] * to_rad);
+  }
+  const std::vector<double> v = yamlDoubles(s, "tool_rotation_vector", 3, w);
+  const Eigen::Vector3d r = Eigen::Vector3d(v[0], v[1], v[2]) * to_rad;
+  if (r.norm() == 0) return Eigen::Matrix3d::Identity();
+  return Eigen::AngleAxisd(r.norm(), r / r.norm()).toRotationMatrix();
+}
+
+/// A sample's robot-reported tool pose, when it gives one.
+std::optional<Pose> toolPose(const YAML::Node& s, double to_m, double to_rad, const std::string& w) {
+  const bool matrix = static_cast<bool>(s["base_T_tool"]);
+  const bool split = s["tool_position"] || s["tool_quaternion"] || s["tool_rpy"] || s["tool_rotation_vector"];
+  if (!matrix && !split) return std::nullopt;
+  if (matrix && split) {
+    throw InputError(w + ": give the tool pose either as 'base_T_tool' or as 'tool_position' + a rotation, not both");
+  }
+  Pose T = Pose::Identity();
+  if (matrix) {
+    T = yamlPose(s, "base_T_tool", w);
+    T.translation() *= to_m;
+    return T;
+  }
+  if (!s["tool_position"]) throw InputError(w + ": a tool rotation is given but no 'tool_position' [x, y, z]");
+  const std::vector<double> p = yamlDoubles(s, "tool_position", 3, w);
+  T.linear() = toolRotation(s, to_rad, w);
+  T.translation() = Eigen::Vector3d(p[0], p[1], p[2]) * to_m;
+  return T;
+}
+
 std::vector<std::string> splitCsvLine(const std::string& line) {
   std::vector<std::string> out;
   std::string cur;
@@ -83,6 +141,26 @@ double jointUnitToRadians(const std::string& units, const std::string& where) {
   if (units == "rad") return 1.0;
   if (units == "deg") return M_PI / 180.0;
   throw InputError(where + ": joint units: expected 'rad' or 'deg', got '" + units + "'");
+}
+
+const char* handEyeSetupName(HandEyeSetup setup) {
+  return setup == HandEyeSetup::kEyeToHand ? "eye_to_hand" : "eye_in_hand";
+}
+
+fs::path Dataset::robotPath() const {
+  if (robot_file.empty()) {
+    throw InputError((folder / "dataset.yaml").string() +
+                     ": no field 'robot': this dataset has robot-reported tool poses only; this command needs a robot "
+                     "model and joint readings (`armcal handeye` works from the tool poses)");
+  }
+  return resolve(robot_file);
+}
+
+bool Dataset::hasToolPoses() const {
+  if (samples.empty()) return false;
+  for (const auto& s : samples)
+    if (!s.base_T_tool) return false;
+  return true;
 }
 
 fs::path Dataset::resolve(const fs::path& relative) const {
@@ -166,6 +244,37 @@ void saveJointCsv(const fs::path& csv, const std::vector<std::vector<double>>& q
   writeTextAtomically(csv, out.str(), policy);
 }
 
+/// `setup`, `pose_units` and `pose_sigma` (the latter in the pose units, stored in SI).
+static void readPoseFields(const YAML::Node& root, const std::string& file, Dataset& ds) {
+  if (root["setup"]) {
+    const std::string v = yamlString(root, "setup", file);
+    if (v != "eye_in_hand" && v != "eye_to_hand") {
+      throw InputError(file + ": field 'setup': expected 'eye_in_hand' or 'eye_to_hand', got '" + v + "'");
+    }
+    ds.setup = v == "eye_to_hand" ? HandEyeSetup::kEyeToHand : HandEyeSetup::kEyeInHand;
+  }
+  if (const YAML::Node u = root["pose_units"]) {
+    const std::string w = file + ": pose_units";
+    if (!u.IsMap()) throw InputError(w + ": expected a map {length: m|mm, angle: rad|deg}");
+    requireKnownKeys(u, {"length", "angle"}, w);
+    if (u["length"]) ds.pose_length_units = yamlString(u, "length", w);
+    if (u["angle"]) ds.pose_angle_units = yamlString(u, "angle", w);
+  }
+  const double to_m = lengthUnitToMetres(ds.pose_length_units, file + ": field 'pose_units.length'");
+  const double to_rad = jointUnitToRadians(ds.pose_angle_units, file + ": field 'pose_units.angle'");
+  if (const YAML::Node sg = root["pose_sigma"]) {
+    const std::string w = file + ": pose_sigma";
+    if (!sg.IsMap()) throw InputError(w + ": expected a map {position: σ, rotation: σ} in the pose units");
+    requireKnownKeys(sg, {"position", "rotation"}, w);
+    ds.pose_sigma_position = yamlDouble(sg, "position", w) * to_m;
+    ds.pose_sigma_rotation = yamlDouble(sg, "rotation", w) * to_rad;
+    if (!(ds.pose_sigma_position > 0) || !(ds.pose_sigma_rotation > 0) || !std::isfinite(ds.pose_sigma_position) ||
+        !std::isfinite(ds.pose_sigma_rotation)) {
+      throw InputError(w + ": expected position and rotation σ > 0 and finite");
+    }
+  }
+}
+
 static Dataset loadDatasetBody(const fs::path& dir_or_yaml) {
   fs::path yaml = dir_or_yaml;
   std::error_code ec;
@@ -173,14 +282,15 @@ static Dataset loadDatasetBody(const fs::path& dir_or_yaml) {
   const std::string file = yaml.string();
   const YAML::Node root = loadYamlFile(yaml);
   checkFormat(root, "armcal.dataset", kDatasetVersion, file);
-  requireKnownKeys(root,
-                   {"format", "format_version", "description", "robot", "camera", "map", "truth", "camera_source",
-                    "joint_source", "joint_units", "joint_resolution", "joints_csv", "samples"},
-                   file);
+  requireKnownKeys(
+      root,
+      {"format", "format_version", "description", "robot", "camera", "map", "truth", "camera_source", "joint_source",
+       "joint_units", "joint_resolution", "joints_csv", "samples", "setup", "pose_units", "pose_sigma"},
+      file);
 
   Dataset ds;
   ds.folder = yaml.parent_path().empty() ? fs::path(".") : yaml.parent_path();
-  ds.robot_file = yamlString(root, "robot", file);
+  if (root["robot"]) ds.robot_file = yamlString(root, "robot", file);
   ds.camera_file = yamlString(root, "camera", file);
   ds.map_file = yamlString(root, "map", file);
   if (root["truth"]) ds.truth_file = yamlString(root, "truth", file);
@@ -191,6 +301,9 @@ static Dataset loadDatasetBody(const fs::path& dir_or_yaml) {
   const double to_rad = jointUnitToRadians(ds.joint_units, file + ": field 'joint_units'");
   ds.joint_resolution = yamlDoubleOr(root, "joint_resolution", 0.0, file) * to_rad;
   if (ds.joint_resolution < 0) throw InputError(file + ": field 'joint_resolution': expected a value >= 0");
+  readPoseFields(root, file, ds);
+  const double to_m = lengthUnitToMetres(ds.pose_length_units, file + ": field 'pose_units.length'");
+  const double pose_to_rad = jointUnitToRadians(ds.pose_angle_units, file + ": field 'pose_units.angle'");
 
   if (root["joints_csv"]) {
     ds.joints_csv = yamlString(root, "joints_csv", file);
@@ -207,12 +320,17 @@ static Dataset loadDatasetBody(const fs::path& dir_or_yaml) {
       DatasetSample d;
       const std::string where = file + ": samples[" + std::to_string(i) + "]";
       requireKnownKeys(
-          s, {"name", "image", "role", "q", "q_true", "base_T_cam_true", "device_timestamp_ns", "joints_time_s"},
+          s,
+          {"name", "image", "role", "q", "q_true", "base_T_cam_true", "device_timestamp_ns", "joints_time_s",
+           "base_T_tool", "tool_position", "tool_quaternion", "tool_rpy", "tool_rotation_vector"},
           where);
       d.name = s["name"] ? yamlString(s, "name", where) : "s" + std::to_string(i);
       const std::string w = file + ": sample '" + d.name + "'";
       d.image = yamlString(s, "image", w);
-      for (double v : yamlDoubles(s, "q", -1, w)) d.q.push_back(v * to_rad);
+      d.base_T_tool = toolPose(s, to_m, pose_to_rad, w);
+      if (s["q"] || !d.base_T_tool) {
+        for (double v : yamlDoubles(s, "q", -1, w)) d.q.push_back(v * to_rad);
+      }
       if (s["role"]) {
         const std::string role = yamlString(s, "role", w);
         if (role != "calibration" && role != "held_out") {
@@ -235,6 +353,10 @@ static Dataset loadDatasetBody(const fs::path& dir_or_yaml) {
     }
   }
   if (ds.samples.empty()) throw InputError(file + ": no samples (field 'samples' or 'joints_csv')");
+  if (ds.robot_file.empty() && !ds.hasToolPoses()) {
+    throw InputError(file +
+                     ": field 'robot' is required (only a dataset whose every sample has a tool pose may omit it)");
+  }
   std::set<std::string> names;
   for (const auto& s : ds.samples) {
     if (!names.insert(s.name).second) throw InputError(file + ": duplicate sample name '" + s.name + "'");
@@ -252,6 +374,11 @@ void validateJointCount(const Dataset& ds, std::size_t n_joints) {
   const std::string file =
       ds.joints_csv.empty() ? (ds.folder / "dataset.yaml").string() : ds.resolve(ds.joints_csv).string();
   for (const auto& s : ds.samples) {
+    if (s.q.empty() && s.base_T_tool) {
+      throw InputError(file + ": sample '" + s.name +
+                       "': no joint readings (field 'q'); this command needs them (`armcal handeye` works from the "
+                       "tool poses alone)");
+    }
     if (s.q.size() != n_joints) {
       throw InputError(file + ": sample '" + s.name + "': expected " + std::to_string(n_joints) +
                        " joint values (the robot model " + ds.robot_file.string() + " has " + std::to_string(n_joints) +
@@ -272,7 +399,7 @@ void saveDataset(const Dataset& ds, Overwrite policy) {
   out << YAML::Key << "format" << YAML::Value << "armcal.dataset";
   out << YAML::Key << "format_version" << YAML::Value << kDatasetVersion;
   if (!ds.description.empty()) out << YAML::Key << "description" << YAML::Value << ds.description;
-  out << YAML::Key << "robot" << YAML::Value << ds.robot_file.generic_string();
+  if (!ds.robot_file.empty()) out << YAML::Key << "robot" << YAML::Value << ds.robot_file.generic_string();
   out << YAML::Key << "camera" << YAML::Value << ds.camera_file.generic_string();
   out << YAML::Key << "map" << YAML::Value << ds.map_file.generic_string();
   if (!ds.truth_file.empty()) out << YAML::Key << "truth" << YAML::Value << ds.truth_file.generic_string();
@@ -280,13 +407,31 @@ void saveDataset(const Dataset& ds, Overwrite policy) {
   if (!ds.joint_source.empty()) out << YAML::Key << "joint_source" << YAML::Value << ds.joint_source;
   out << YAML::Key << "joint_units" << YAML::Value << ds.joint_units;
   if (ds.joint_resolution > 0) out << YAML::Key << "joint_resolution" << YAML::Value << ds.joint_resolution / to_rad;
+  const double to_m = lengthUnitToMetres(ds.pose_length_units, "dataset pose units");
+  const double pose_to_rad = jointUnitToRadians(ds.pose_angle_units, "dataset pose units");
+  if (ds.setup != HandEyeSetup::kEyeInHand) out << YAML::Key << "setup" << YAML::Value << handEyeSetupName(ds.setup);
+  if (ds.pose_length_units != "m" || ds.pose_angle_units != "rad") {
+    out << YAML::Key << "pose_units" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "length"
+        << YAML::Value << ds.pose_length_units << YAML::Key << "angle" << YAML::Value << ds.pose_angle_units
+        << YAML::EndMap;
+  }
+  if (ds.pose_sigma_position > 0 && ds.pose_sigma_rotation > 0) {
+    out << YAML::Key << "pose_sigma" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "position"
+        << YAML::Value << ds.pose_sigma_position / to_m << YAML::Key << "rotation" << YAML::Value
+        << ds.pose_sigma_rotation / pose_to_rad << YAML::EndMap;
+  }
   out << YAML::Key << "samples" << YAML::Value << YAML::BeginSeq;
   for (const auto& s : ds.samples) {
     out << YAML::BeginMap;
     out << YAML::Key << "name" << YAML::Value << s.name;
     out << YAML::Key << "image" << YAML::Value << s.image.generic_string();
     out << YAML::Key << "role" << YAML::Value << (s.held_out ? "held_out" : "calibration");
-    emitJoints(out, "q", s.q, to_rad);
+    if (!s.q.empty() || !s.base_T_tool) emitJoints(out, "q", s.q, to_rad);
+    if (s.base_T_tool) {
+      Pose T = *s.base_T_tool;
+      T.translation() /= to_m;
+      emitPose(out, "base_T_tool", T);
+    }
     if (s.q_true) emitJoints(out, "q_true", *s.q_true, to_rad);
     if (s.base_T_cam_true) emitPose(out, "base_T_cam_true", *s.base_T_cam_true);
     if (s.device_timestamp_ns) out << YAML::Key << "device_timestamp_ns" << YAML::Value << *s.device_timestamp_ns;

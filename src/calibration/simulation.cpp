@@ -118,6 +118,10 @@ SimulationPlan planSimulation(const SimulationOptions& o) {
   if (o.held_out < 0) throw InputError("--held-out: expected 0 or more, got " + std::to_string(o.held_out));
   if (o.length_deviation < 0 || o.angle_deviation < 0) throw InputError("deviations must be >= 0");
   if (o.joint_quantum < 0) throw InputError("joint quantum must be >= 0");
+  if (o.tool_poses && !(o.tool_position_sigma > 0 && o.tool_rotation_sigma > 0 &&
+                        std::isfinite(o.tool_position_sigma) && std::isfinite(o.tool_rotation_sigma))) {
+    throw InputError("--tool-poses: expected position and rotation sigma > 0 and finite");
+  }
   std::mt19937_64 rng(o.seed);
   SimulationPlan plan;
   plan.truth = perturbRobotModel(o.nominal, o.length_deviation, o.angle_deviation, rng);
@@ -178,6 +182,18 @@ SimulationPlan planSimulation(const SimulationOptions& o) {
   return plan;
 }
 
+/// A robot-reported pose: the true base_T_ee with seeded Gaussian noise (SimulationOptions::tool_poses).
+static Pose noisyToolPose(const Pose& truth, const SimulationOptions& o, std::mt19937_64& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  Eigen::Vector3d dt, dw;
+  for (int k = 0; k < 3; ++k) dt(k) = n(rng) * o.tool_position_sigma;
+  for (int k = 0; k < 3; ++k) dw(k) = n(rng) * o.tool_rotation_sigma;
+  Pose T = truth;
+  T.translation() += dt;
+  if (dw.norm() > 0) T.linear() = Eigen::AngleAxisd(dw.norm(), dw / dw.norm()).toRotationMatrix() * truth.linear();
+  return T;
+}
+
 void writeSimulatedDataset(const fs::path& dir, const SimulationOptions& o, const SimulationPlan& plan,
                            Overwrite policy, const ProgressCallback& progress) {
   std::error_code ec;
@@ -197,6 +213,11 @@ void writeSimulatedDataset(const fs::path& dir, const SimulationOptions& o, cons
   ds.joint_resolution = o.joint_quantum;
   ds.description = "simulated by armcal simulate (seed " + std::to_string(o.seed) + ")";
 
+  if (o.tool_poses) {
+    ds.pose_sigma_position = o.tool_position_sigma;
+    ds.pose_sigma_rotation = o.tool_rotation_sigma;
+  }
+  std::mt19937_64 pose_rng(o.seed * 2654435761ULL + 99991ULL);
   const SimulationScene scene(o.map);
   for (std::size_t i = 0; i < plan.samples.size(); ++i) {
     const auto& s = plan.samples[i];
@@ -209,6 +230,7 @@ void writeSimulatedDataset(const fs::path& dir, const SimulationOptions& o, cons
     d.q_true = std::vector<double>(s.q_true.data(), s.q_true.data() + s.q_true.size());
     d.base_T_cam_true = s.base_T_cam;
     d.held_out = s.held_out;
+    if (o.tool_poses) d.base_T_tool = noisyToolPose(s.base_T_cam * o.ee_T_cam.inverse(), o, pose_rng);
     RenderOptions ro = o.render;
     ro.noise_seed = o.seed * 1000003ULL + i;
     const cv::Mat img = scene.render(o.camera, s.base_T_cam.inverse() * o.base_T_map, ro);

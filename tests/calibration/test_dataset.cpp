@@ -147,5 +147,107 @@ TEST(Dataset, BadInputNamesFileAndSample) {
   }
 }
 
+TEST(Dataset, ToolPosesRoundTripInMillimetresWithoutARobot) {
+  const auto dir = test::scratchDir("ds_tool");
+  std::mt19937 rng(5);
+  Dataset ds;
+  ds.folder = dir;
+  ds.camera_file = "camera.yaml";
+  ds.map_file = "map.yaml";
+  ds.setup = HandEyeSetup::kEyeToHand;
+  ds.pose_length_units = "mm";
+  ds.pose_angle_units = "deg";
+  ds.pose_sigma_position = 2e-4;
+  ds.pose_sigma_rotation = 0.02 * M_PI / 180;
+  for (int i = 0; i < 4; ++i) {
+    DatasetSample s;
+    s.name = "s" + std::to_string(i);
+    s.image = "images/" + s.name + ".png";
+    s.base_T_tool = randomPose(rng);
+    ds.samples.push_back(s);
+  }
+  saveDataset(ds, Overwrite::kRefuse);
+  const Dataset back = loadDataset(dir);
+  EXPECT_TRUE(back.robot_file.empty());
+  EXPECT_TRUE(back.hasToolPoses());
+  EXPECT_EQ(back.setup, HandEyeSetup::kEyeToHand);
+  EXPECT_NEAR(back.pose_sigma_position, 2e-4, 1e-15);
+  EXPECT_NEAR(back.pose_sigma_rotation, 0.02 * M_PI / 180, 1e-15);
+  ASSERT_EQ(back.samples.size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_TRUE(back.samples[i].q.empty());
+    EXPECT_LT((back.samples[i].base_T_tool->matrix() - ds.samples[i].base_T_tool->matrix()).norm(), 1e-12);
+  }
+  EXPECT_THROW(back.robotPath(), InputError);
+  try {
+    validateJointCount(back, 5);
+    FAIL() << "a sample without joints passed the joint count";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no joint readings"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Dataset, EveryToolRotationFormGivesTheSamePose) {
+  // One pose: translation (0.4, -0.05, 0.3) m, rotation 120° about (1, 1, 1)/√3 — as a matrix,
+  // a quaternion, ROS roll-pitch-yaw and a rotation vector, in mm and degrees.
+  const Eigen::Vector3d axis = Eigen::Vector3d(1, 1, 1).normalized();
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(2 * M_PI / 3, axis).toRotationMatrix();
+  const Eigen::Quaterniond qn(R);
+  const Eigen::Vector3d rpy = rollPitchYaw(R) * 180 / M_PI;
+  const Eigen::Vector3d rv = axis * 120.0;
+  char body[2048];
+  std::snprintf(body, sizeof body,
+                "format: armcal.dataset\nformat_version: 1\ncamera: c.yaml\nmap: m.yaml\n"
+                "pose_units: {length: mm, angle: deg}\nsamples:\n"
+                "  - {image: a.png, base_T_tool: [%.17g, %.17g, %.17g, 400, %.17g, %.17g, %.17g, -50, %.17g, %.17g, "
+                "%.17g, 300, 0, 0, 0, 1]}\n"
+                "  - {image: b.png, tool_position: [400, -50, 300], tool_quaternion: [%.17g, %.17g, %.17g, %.17g]}\n"
+                "  - {image: c.png, tool_position: [400, -50, 300], tool_rpy: [%.17g, %.17g, %.17g]}\n"
+                "  - {image: d.png, tool_position: [400, -50, 300], tool_rotation_vector: [%.17g, %.17g, %.17g]}\n",
+                R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2), qn.x(), qn.y(), qn.z(),
+                qn.w(), rpy.x(), rpy.y(), rpy.z(), rv.x(), rv.y(), rv.z());
+  const auto dir = test::scratchDir("ds_forms");
+  write(dir / "dataset.yaml", body);
+  const Dataset ds = loadDataset(dir);
+  ASSERT_EQ(ds.samples.size(), 4u);
+  for (const auto& s : ds.samples) {
+    ASSERT_TRUE(s.base_T_tool) << s.name;
+    EXPECT_LT((s.base_T_tool->linear() - R).norm(), 1e-9) << s.name;
+    EXPECT_LT((s.base_T_tool->translation() - Eigen::Vector3d(0.4, -0.05, 0.3)).norm(), 1e-12) << s.name;
+  }
+}
+
+TEST(Dataset, BadToolPosesNameTheFileTheSampleAndTheField) {
+  const auto dir = test::scratchDir("ds_bad_tool");
+  const std::string head = "format: armcal.dataset\nformat_version: 1\ncamera: c.yaml\nmap: m.yaml\nsamples:\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"  - {name: p, image: a.png, tool_position: [1, 2, 3], tool_quaternion: [0, 0, 0, 2]}\n",
+       "sample 'p': field 'tool_quaternion': expected a unit quaternion"},
+      {"  - {name: p, image: a.png, tool_position: [1, 2, 3]}\n", "needs exactly one of"},
+      {"  - {name: p, image: a.png, tool_quaternion: [0, 0, 0, 1]}\n", "no 'tool_position'"},
+      {"  - {name: p, image: a.png, base_T_tool: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1], "
+       "tool_position: [1, 2, 3], tool_rpy: [0, 0, 0]}\n",
+       "either as 'base_T_tool' or as 'tool_position'"},
+      {"  - {name: p, image: a.png, base_T_tool: [2, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]}\n", "base_T_tool"},
+      {"  - {name: p, image: a.png, q: [1, 2]}\n", "field 'robot' is required"},
+  };
+  for (const auto& [sample, expected] : cases) {
+    write(dir / "dataset.yaml", head + sample);
+    try {
+      loadDataset(dir);
+      ADD_FAILURE() << "accepted: " << sample;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("dataset.yaml"), std::string::npos) << e.what();
+    }
+  }
+  write(dir / "dataset.yaml",
+        head + "  - {image: a.png, tool_position: [1, 2, 3], tool_rpy: [0, 0, 0]}\n" + "pose_units: {length: inch}\n");
+  EXPECT_THROW(loadDataset(dir), InputError);
+  write(dir / "dataset.yaml",
+        head + "  - {image: a.png, tool_position: [1, 2, 3], tool_rpy: [0, 0, 0]}\n" + "setup: eye_on_hand\n");
+  EXPECT_THROW(loadDataset(dir), InputError);
+}
+
 }  // namespace
 }  // namespace armcal

@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "armcal/calibration/hand_eye.hpp"
 #include "armcal/core/atomic_file.hpp"
 #include "armcal/core/transform.hpp"
 
@@ -39,12 +40,17 @@ struct DatasetSample {
   /// Captured datasets: host times of the joint readings taken just before and just after the
   /// exposure, seconds (the joint source's clock).
   std::optional<std::array<double, 2>> joints_time_s;
+  /// Robot-reported pose of the tool (the frame whose pose the controller reports: flange or TCP)
+  /// in the robot base frame, metres — datasets of robot poses (`base_T_tool`, or `tool_position`
+  /// with `tool_quaternion`, `tool_rpy` or `tool_rotation_vector`; `armcal handeye`).
+  std::optional<Pose> base_T_tool;
 };
 
 /// A dataset folder as described by its dataset.yaml.
 struct Dataset {
   std::filesystem::path folder;        ///< The dataset folder (absolute or as given).
-  std::filesystem::path robot_file;    ///< Robot model file, relative to `folder`.
+  std::filesystem::path robot_file;    ///< Robot model file, relative to `folder` (empty: none, only
+                                       ///< allowed when every sample has a tool pose).
   std::filesystem::path camera_file;   ///< Camera file, relative to `folder`.
   std::filesystem::path map_file;      ///< Marker map file, relative to `folder`.
   std::filesystem::path truth_file;    ///< Simulation truth file (empty for real captures).
@@ -56,6 +62,17 @@ struct Dataset {
   std::string camera_source;           ///< Captured datasets: the camera's source spec (e.g. "aravis:…").
   std::string joint_source;            ///< Captured datasets: the joint source's spec (e.g. "dynamixel:…").
   std::vector<DatasetSample> samples;  ///< The samples, in capture order.
+  HandEyeSetup setup = HandEyeSetup::kEyeInHand;  ///< `setup:`; default eye_in_hand.
+  std::string pose_length_units = "m";            ///< Units of tool positions in the file: "m" or "mm".
+  std::string pose_angle_units = "rad";           ///< Units of tool rpy / rotation vectors: "rad" or "deg".
+  double pose_sigma_position = 0;  ///< Robot pose noise σ per axis, metres (`pose_sigma.position`); 0 = not stated.
+  double pose_sigma_rotation = 0;  ///< Robot pose noise σ per axis, radians (`pose_sigma.rotation`); 0 = not stated.
+
+  /// The robot model file resolved against `folder`. Throws InputError naming dataset.yaml when
+  /// the dataset names none (a dataset of tool poses only), saying what needs one.
+  std::filesystem::path robotPath() const;
+  /// True when every sample has a robot-reported tool pose.
+  bool hasToolPoses() const;
 
   /// `folder / relative` (an absolute path is returned unchanged).
   std::filesystem::path resolve(const std::filesystem::path& relative) const;

@@ -34,6 +34,15 @@
 
 namespace armcal {
 
+/// How the camera and the target sit on the robot (`setup:` in dataset.yaml).
+enum class HandEyeSetup {
+  kEyeInHand,  ///< Camera on the tool, target fixed in the world: solve tool_T_cam and base_T_target.
+  kEyeToHand,  ///< Camera fixed in the world, target on the tool: solve base_T_cam and tool_T_target.
+};
+
+/// "eye_in_hand" / "eye_to_hand".
+const char* handEyeSetupName(HandEyeSetup setup);
+
 /// One method's solution of AX = ZB.
 struct HandEyeSolution {
   std::string method;                  ///< "SHAH", "LI", "TSAI", "PARK", "HORAUD", "ANDREFF", "DANIILIDIS".

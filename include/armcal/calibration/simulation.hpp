@@ -83,6 +83,12 @@ struct SimulationOptions {
   /// planning the capture with `armcal plan-poses` would. Held-out samples are drawn at random.
   /// 0 (or ≤ poses): the calibration samples are random too. Default 400.
   int candidates = 400;
+  /// Robot-reported tool poses (`armcal handeye`): when true, every sample also gets `base_T_tool`,
+  /// the true base_T_ee perturbed by N(0, tool_position_sigma²) per axis of translation and
+  /// Exp(N(0, tool_rotation_sigma²) per axis)·R, seeded; the dataset states them as pose_sigma.
+  bool tool_poses = false;
+  double tool_position_sigma = 2e-4;               ///< Metres, ≥ 0. Default 0.2 mm.
+  double tool_rotation_sigma = 0.02 * M_PI / 180;  ///< Radians, ≥ 0. Default 0.02°.
 };
 
 /// One simulated sample.

@@ -1,0 +1,139 @@
+// `armcal handeye` end to end on rendered images: `armcal simulate --tool-poses 0.2,0.02` renders
+// the Reactor world (camera on the wrist, paper_a on the floor) with robot-reported tool poses
+// (true ee pose + Gaussian noise), `armcal handeye` detects the map in every image and solves
+// ee_T_cam and base_T_map; checked against the simulation's truth and the σ it reports, the
+// hand-eye reader reading its file, determinism, a dataset of poses only and bad datasets.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "armcal/calibration/dataset.hpp"
+#include "armcal/calibration/hand_eye_file.hpp"
+#include "armcal/core/units.hpp"
+#include "support/cli_run.hpp"
+#include "support/test_support.hpp"
+
+namespace armcal {
+namespace {
+
+namespace fs = std::filesystem;
+using armcal::units::kRadPerDeg;
+using test::CliRun;
+CliRun cli(const std::string& args) { return test::runArmcalCli(args); }
+std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+
+class CliHandEye : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = new fs::path(fs::path(ARMCAL_BINARY_DIR) / "test-scratch" / ("CliHandEye." + std::to_string(::getpid())));
+    fs::remove_all(*root_);
+    fs::create_directories(*root_);
+    const CliRun r =
+        cli("simulate --camera-preset paper --camera-scale 0.5 --map-preset paper_a --poses 30 "
+            "--held-out 6 --candidates 0 --seed 4 --tool-poses 0.2,0.02 -o " +
+            q(*root_ / "sim"));
+    ASSERT_EQ(r.code, 0) << r.output;
+  }
+  static void TearDownTestSuite() {
+    std::error_code ec;
+    fs::remove_all(*root_, ec);
+    delete root_;
+  }
+  static fs::path sim() { return *root_ / "sim"; }
+  static nlohmann::json readJson(const fs::path& p) { return nlohmann::json::parse(test::readFile(p)); }
+  static fs::path* root_;
+};
+fs::path* CliHandEye::root_ = nullptr;
+
+TEST_F(CliHandEye, SolvesTheRenderedStudyWithinTheTargets) {
+  const CliRun r = cli("handeye " + q(sim()) + " -o " + q(*root_ / "he"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("SHAH"), std::string::npos) << r.output;
+  const nlohmann::json j = readJson(*root_ / "he" / "hand_eye.json");
+  EXPECT_EQ(j["format"], "armcal.pose_hand_eye_report");
+  EXPECT_EQ(j["setup"], "eye_in_hand");
+  // Against the truth: within 4σ per axis of the σ it reports (the Reactor world's narrow camera
+  // 0.75 m above the map fixes the camera mount less tightly than a bench setup; the 0.2 mm / 0.05°
+  // targets are asserted on the bench geometry in tests/calibration/test_pose_hand_eye.cpp).
+  const SimulationTruth truth = loadSimulationTruth(sim() / "truth.yaml");
+  const Pose X = poseFromRowMajor(j["ee_T_cam"].get<std::vector<double>>(), "ee_T_cam");
+  const std::vector<double> sx = j["sigma"]["ee_T_cam_position_m"];
+  const Eigen::Vector3d dt = X.translation() - truth.ee_T_cam.translation();
+  for (int k = 0; k < 3; ++k) EXPECT_LT(std::abs(dt(k)), 4 * sx[static_cast<std::size_t>(k)]) << "axis " << k;
+  EXPECT_LT(j["truth"]["error"]["ee_T_cam_m"].get<double>(), 1e-3) << r.output;
+  EXPECT_LT(j["truth"]["error"]["ee_T_cam_rad"].get<double>(), 0.1 * kRadPerDeg) << r.output;
+  // The held-out samples, predicted from their robot poses alone, match their images.
+  EXPECT_EQ(j["samples"].size(), 36u);
+  EXPECT_GT(j["held_out"]["rms_px"].get<double>(), 0);
+  EXPECT_LT(j["held_out"]["gap_m"].get<double>(), 2e-3);
+  EXPECT_TRUE(j["suspect_samples"].empty()) << j["suspect_samples"];
+  // The YAML is a hand-eye file `armcal estimate --hand-eye` reads.
+  const HandEye he = loadHandEye(*root_ / "he" / "hand_eye.yaml");
+  EXPECT_EQ(he.source_format, "armcal.pose_hand_eye");
+  EXPECT_LT((he.ee_T_cam.matrix() - X.matrix()).norm(), 1e-12);
+  EXPECT_TRUE(fs::exists(*root_ / "he" / "samples.csv"));
+}
+
+TEST_F(CliHandEye, TheSameInputsGiveTheSameFiles) {
+  ASSERT_EQ(cli("handeye " + q(sim()) + " -o " + q(*root_ / "a")).code, 0);
+  ASSERT_EQ(cli("handeye " + q(sim()) + " -o " + q(*root_ / "b")).code, 0);
+  for (const char* f : {"hand_eye.yaml", "samples.csv"}) {
+    EXPECT_EQ(test::readFile(*root_ / "a" / f), test::readFile(*root_ / "b" / f)) << f;
+  }
+  nlohmann::json a = readJson(*root_ / "a" / "hand_eye.json"), b = readJson(*root_ / "b" / "hand_eye.json");
+  EXPECT_EQ(a, b);
+}
+
+TEST_F(CliHandEye, ADatasetOfPosesOnlyNeedsNoRobotAndTheJointCommandsSaySo) {
+  // Rewrite the dataset with tool poses only, in mm and as position + quaternion for one sample.
+  Dataset ds = loadDataset(sim());
+  const fs::path only = *root_ / "poses_only";
+  fs::create_directories(only);
+  for (const char* f : {"camera.yaml", "map.yaml"}) fs::copy_file(sim() / f, only / f);
+  fs::create_directory_symlink(fs::absolute(sim() / "images"), only / "images");
+  ds.folder = only;
+  ds.robot_file.clear();
+  ds.truth_file.clear();
+  ds.pose_length_units = "mm";
+  for (auto& s : ds.samples) s.q.clear(), s.q_true.reset();
+  saveDataset(ds, Overwrite::kRefuse);
+  const CliRun he = cli("handeye " + q(only) + " -o " + q(*root_ / "he_only"));
+  ASSERT_EQ(he.code, 0) << he.output;
+  const CliRun id = cli("identify " + q(only) + " -o " + q(*root_ / "id_only"));
+  EXPECT_EQ(id.code, 2) << id.output;
+  EXPECT_NE(id.output.find("no field 'robot'"), std::string::npos) << id.output;
+  EXPECT_FALSE(fs::exists(*root_ / "id_only" / "identification.yaml"));
+}
+
+TEST_F(CliHandEye, BadToolPosesAreRefusedNamingTheFileTheSampleAndTheField) {
+  const fs::path bad = *root_ / "bad";
+  fs::create_directories(bad);
+  const auto write = [&](const std::string& sample_fields) {
+    std::ofstream(bad / "dataset.yaml") << "format: armcal.dataset\nformat_version: 1\ncamera: camera.yaml\n"
+                                           "map: map.yaml\nsamples:\n  - name: s0\n    image: a.png\n"
+                                        << sample_fields;
+  };
+  write("    tool_position: [0.1, 0.2, 0.3]\n    tool_quaternion: [0, 0, 0.5, 0.5]\n");
+  CliRun r = cli("handeye " + q(bad) + " -o " + q(bad / "out"));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("sample 's0': field 'tool_quaternion': expected a unit quaternion"), std::string::npos)
+      << r.output;
+  write("    tool_position: [0.1, 0.2, 0.3]\n    tool_rpy: [0, 0, 1]\n    tool_rotation_vector: [0, 0, 1]\n");
+  r = cli("handeye " + q(bad) + " -o " + q(bad / "out"));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("exactly one of"), std::string::npos) << r.output;
+  write("    tool_rpy: [0, 0, 1]\n");
+  r = cli("handeye " + q(bad) + " -o " + q(bad / "out"));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("no 'tool_position'"), std::string::npos) << r.output;
+  write("    q: [0, 0, 0, 0, 0]\n");  // joints only, and no robot
+  r = cli("handeye " + q(bad) + " -o " + q(bad / "out"));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("field 'robot' is required"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(bad / "out" / "hand_eye.yaml"));
+}
+
+}  // namespace
+}  // namespace armcal
