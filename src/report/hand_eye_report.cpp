@@ -82,19 +82,10 @@ Table handEyeResultTable(const HandEyeReport& rep) {
   Table t(std::string("Hand-eye (") + handEyeSetupName(r.setup) + "), refined on every corner and robot pose");
   t.addColumn("transform").addColumn("x,y,z", "mm").addColumn("sigma x,y,z", "mm").addColumn("rpy", "deg");
   t.addColumn("sigma rotation", "deg");
-  if (rep.truth) t.addColumn("error", "mm", 3).addColumn("error", "deg", 4);
-  const auto row = [&](const std::string& name, const Pose& T, const Eigen::Vector3d& sp, const Eigen::Vector3d& sr,
-                       const Pose* truth) {
-    std::vector<Cell> cells{name, xyzMm(T.translation()), xyzMm(sp), xyzDeg(rollPitchYaw(T.linear())), xyzDeg(sr)};
-    if (truth) {
-      const auto [em, er] = errorOf(T, *truth);
-      cells.push_back(em * kMmPerM);
-      cells.push_back(er * kDegPerRad);
-    }
-    t.addRow(cells);
-  };
-  row(xn, r.X, r.X_position_sigma, r.X_rotation_sigma, rep.truth ? &rep.truth->X : nullptr);
-  row(zn, r.Z, r.Z_position_sigma, r.Z_rotation_sigma, rep.truth ? &rep.truth->Z : nullptr);
+  t.addRow({xn, xyzMm(r.X.translation()), xyzMm(r.X_position_sigma), xyzDeg(rollPitchYaw(r.X.linear())),
+            xyzDeg(r.X_rotation_sigma)});
+  t.addRow({zn, xyzMm(r.Z.translation()), xyzMm(r.Z_position_sigma), xyzDeg(rollPitchYaw(r.Z.linear())),
+            xyzDeg(r.Z_rotation_sigma)});
   t.addNote("rpy: R = Rz(yaw) Ry(pitch) Rx(roll); sigma rotation: about the parent frame's x, y, z");
   return t;
 }
@@ -134,6 +125,14 @@ std::string handEyeSummaryText(const HandEyeReport& rep) {
                   "held out: corner RMS %.3f px predicted from the robot poses; camera pose vs vision %.3f mm / %.4f "
                   "deg RMS\n",
                   r.held_out_rms_px, r.held_out_gap_m * kMmPerM, r.held_out_gap_rad * kDegPerRad);
+    out += b;
+  }
+  if (rep.truth) {
+    const auto [xn, zn] = handEyeTransformNames(r.setup);
+    const auto [xm, xr] = errorOf(r.X, rep.truth->X);
+    const auto [zm, zr] = errorOf(r.Z, rep.truth->Z);
+    std::snprintf(b, sizeof b, "against the truth: %s off by %.3f mm / %.4f deg, %s by %.3f mm / %.4f deg\n",
+                  xn.c_str(), xm * kMmPerM, xr * kDegPerRad, zn.c_str(), zm * kMmPerM, zr * kDegPerRad);
     out += b;
   }
   if (!r.suspect_samples.empty()) {

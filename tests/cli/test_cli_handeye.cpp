@@ -32,7 +32,7 @@ class CliHandEye : public ::testing::Test {
     fs::create_directories(*root_);
     const CliRun r =
         cli("simulate --camera-preset paper --camera-scale 0.5 --map-preset paper_a --poses 30 "
-            "--held-out 6 --candidates 0 --seed 4 --tool-poses 0.2,0.02 -o " +
+            "--held-out 6 --candidates 1 --seed 4 --tool-poses 0.2,0.02 -o " +
             q(*root_ / "sim"));
     ASSERT_EQ(r.code, 0) << r.output;
   }
@@ -47,7 +47,7 @@ class CliHandEye : public ::testing::Test {
 };
 fs::path* CliHandEye::root_ = nullptr;
 
-TEST_F(CliHandEye, SolvesTheRenderedStudyWithinTheTargets) {
+TEST_F(CliHandEye, SolvesTheRenderedStudyWithinItsSigma) {
   const CliRun r = cli("handeye " + q(sim()) + " -o " + q(*root_ / "he"));
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("SHAH"), std::string::npos) << r.output;

@@ -50,11 +50,11 @@ std::pair<std::string, std::string> handEyeTransformNames(HandEyeSetup setup);
 
 /// OpenCV's methods as a start (consistency RMS and translations of X and Z).
 Table handEyeStartTable(const HandEyeReport& report);
-/// The refined X and Z with σ, and their truth errors when known.
+/// The refined X and Z with σ (the truth errors are in handEyeSummaryText).
 Table handEyeResultTable(const HandEyeReport& report);
 /// Per-sample figures (fitted, then held-out).
 Table handEyeSamplesTable(const HandEyeReport& report);
-/// A few lines: fit RMS, χ², held-out figures, suspects.
+/// A few lines: fit RMS, χ², held-out figures, the truth errors when known, suspects.
 std::string handEyeSummaryText(const HandEyeReport& report);
 
 /// OUT/hand_eye.yaml's text (armcal.pose_hand_eye v1).
