@@ -132,7 +132,7 @@ DetectionsFile detectionsFromJson(const nlohmann::json& doc, const std::string& 
 std::string mapDetectionText(const std::string& file, const MapDetection& d, const MarkerMap& map) {
   std::ostringstream line;
   line << std::fixed << std::setprecision(2);
-  line << file << ": " << d.detections.markers.size() << "/" << map.markers.size() << " markers of map " << map.name;
+  line << d.detections.markers.size() << "/" << map.markers.size() << " markers of map " << map.name;
   if (d.map_pose) {
     const MapPose& mp = *d.map_pose;
     line << ", camera at (" << mp.map_p_cam.x() * 100 << ", " << mp.map_p_cam.y() * 100 << ", "
@@ -148,7 +148,12 @@ std::string mapDetectionText(const std::string& file, const MapDetection& d, con
     for (int id : d.detections.foreign_ids) line << " " << id;
     line << ")";
   }
-  return wrapText(line.str(), kConsoleColumns, "    ");
+  // The file name first; when the message does not fit on its line, the name stands alone and the
+  // message wraps below it, so that where it wraps does not depend on the path's length.
+  const std::string text = line.str();
+  const std::string one = file + ": " + text;
+  if (displayWidth(one.substr(0, one.find('\n'))) <= kConsoleColumns) return wrapText(one, kConsoleColumns, "    ");
+  return file + ":\n" + wrapText("    " + text, kConsoleColumns, "    ");
 }
 
 nlohmann::json mapDetectionJson(const std::string& file, const MapDetection& d) {
