@@ -10,6 +10,7 @@
 #include "armcal/camera/camera_io.hpp"
 #include "armcal/core/error.hpp"
 #include "armcal/core/transform.hpp"
+#include "armcal/core/units.hpp"
 #include "armcal/markers/marker_map.hpp"
 
 namespace armcal::cli {
@@ -30,14 +31,15 @@ inline Pose parsePoseOption(const std::string& text, const std::string& option) 
   if (v.size() != 6)
     throw InputError(option + ": expected 6 numbers 'x,y,z,roll,pitch,yaw' (m, deg), got '" + text + "'");
   Pose T = Pose::Identity();
-  T.linear() = fromRollPitchYaw(v[3] * M_PI / 180, v[4] * M_PI / 180, v[5] * M_PI / 180);
+  T.linear() = fromRollPitchYaw(units::radiansFromDegrees(v[3]), units::radiansFromDegrees(v[4]),
+                                units::radiansFromDegrees(v[5]));
   T.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
   return T;
 }
 
 /// "x,y,z,roll,pitch,yaw" text of a pose (metres, degrees).
 inline std::string poseOptionText(const Pose& T) {
-  const Eigen::Vector3d rpy = rollPitchYaw(T.linear()) * 180 / M_PI;
+  const Eigen::Vector3d rpy = rollPitchYaw(T.linear()).unaryExpr(&units::degreesFromRadians);
   std::ostringstream os;
   os.precision(6);
   os << T.translation().x() << "," << T.translation().y() << "," << T.translation().z() << "," << rpy.x() << ","

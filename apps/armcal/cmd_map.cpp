@@ -10,6 +10,7 @@
 #include "armcal/core/error.hpp"
 #include "armcal/core/json_document.hpp"
 #include "armcal/core/transform.hpp"
+#include "armcal/core/units.hpp"
 #include "armcal/markers/dictionary.hpp"
 #include "armcal/markers/free_markers.hpp"
 #include "armcal/markers/map_builder.hpp"
@@ -189,7 +190,7 @@ int runShow(const Options& o) {
         .addColumn("rotation", "deg", 2)
         .addColumn("side", "cm", 3);
     for (const auto& m : map.markers) {
-      markers.addRow({std::to_string(m.id), m.x * 100, m.y * 100, m.rotation * 180 / M_PI, m.size * 100});
+      markers.addRow({std::to_string(m.id), m.x * 100, m.y * 100, units::degreesFromRadians(m.rotation), m.size * 100});
     }
     const auto box = map.extent();
     note << "extent " << box.sizes().x() * 100 << " x " << box.sizes().y() * 100
@@ -208,7 +209,7 @@ int runShow(const Options& o) {
     for (std::size_t i = 0; i < map.markers.size(); ++i) {
       const auto& m = map.markers[i];
       const Pose T = map.mapTMarker(i);
-      const Eigen::Vector3d rpy = rollPitchYaw(T.linear()) * 180 / M_PI;
+      const Eigen::Vector3d rpy = rollPitchYaw(T.linear()).unaryExpr(&units::degreesFromRadians);
       const std::string sheet = m.sheet < 0 ? "(map plane)"
                                 : map.sheets[static_cast<std::size_t>(m.sheet)].name.empty()
                                     ? "(alone)"
@@ -295,7 +296,7 @@ int runBuild(const Options& o) {
   for (const BuiltMarker& m : r.markers) {
     const Eigen::Vector3d p = m.map_T_marker.translation() * 100;
     t.addRow({std::to_string(m.id), m.reference ? "(reference)" : m.sheet, static_cast<double>(m.views), m.rms_px,
-              p.x(), p.y(), p.z(), m.position_sigma.norm() * 1e3, m.orientation_sigma * 180 / M_PI});
+              p.x(), p.y(), p.z(), m.position_sigma.norm() * 1e3, units::degreesFromRadians(m.orientation_sigma)});
   }
   int used = 0;
   for (const auto& v : r.views) used += v.used;

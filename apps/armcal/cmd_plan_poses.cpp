@@ -9,6 +9,7 @@
 #include "armcal/calibration/dataset.hpp"
 #include "armcal/calibration/pose_selection.hpp"
 #include "armcal/calibration/simulation.hpp"
+#include "armcal/core/units.hpp"
 #include "armcal/kinematics/robot_model.hpp"
 #include "armcal/report/table.hpp"
 #include "command.hpp"
@@ -55,7 +56,7 @@ int run(const Options& o) {
   PoseSelectionOptions so;
   so.count = static_cast<std::size_t>(o.poses);
   so.pixel_sigma = o.pixel_sigma;
-  so.joint_sigma = o.joint_sigma_deg * M_PI / 180;
+  so.joint_sigma = armcal::units::radiansFromDegrees(o.joint_sigma_deg);
   so.seed = o.seed;
   const PoseSelection sel = selectPoses(model, camera, map, ee_T_cam, base_T_map, cand, so);
 

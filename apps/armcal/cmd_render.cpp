@@ -10,6 +10,7 @@
 #include "armcal/camera/camera_io.hpp"
 #include "armcal/camera/image_file.hpp"
 #include "armcal/core/error.hpp"
+#include "armcal/core/units.hpp"
 #include "armcal/markers/marker_map.hpp"
 #include "armcal/markers/marker_map_texture.hpp"
 #include "armcal/sim/charuco_texture.hpp"
@@ -63,7 +64,7 @@ armcal::Pose parsePose(const std::string& text, bool deg) {
     throw armcal::InputError("--pose '" + text + "': expected 6 numbers roll,pitch,yaw,x,y,z (got " +
                              std::to_string(v.size()) + ")");
   }
-  const double k = deg ? M_PI / 180.0 : 1.0;
+  const double k = deg ? armcal::units::kRadPerDeg : 1.0;
   armcal::Pose p = armcal::Pose::Identity();
   p.linear() = armcal::fromRollPitchYaw(v[0] * k, v[1] * k, v[2] * k);
   p.translation() = Eigen::Vector3d(v[3], v[4], v[5]);

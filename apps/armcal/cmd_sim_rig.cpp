@@ -8,6 +8,7 @@
 #include "arm_options.hpp"
 #include "armcal/capture/rig_truth.hpp"
 #include "armcal/capture/simulated_rig.hpp"
+#include "armcal/core/units.hpp"
 #include "armcal/kinematics/robot_model.hpp"
 #include "command.hpp"
 
@@ -39,7 +40,7 @@ int serve(const ServeOptions& o) {
   if (o.length_dev_mm < 0 || o.angle_dev_deg < 0)
     throw InputError("--length-deviation-mm, --angle-deviation-deg: expected >= 0");
   s.length_deviation = o.length_dev_mm * 1e-3;
-  s.angle_deviation = o.angle_dev_deg * M_PI / 180;
+  s.angle_deviation = armcal::units::radiansFromDegrees(o.angle_dev_deg);
   s.render.blur_sigma_px = o.blur;
   s.render.noise_sigma = o.noise;
   if (!(o.speed_scale > 0)) throw InputError("--speed-scale: expected a value > 0");

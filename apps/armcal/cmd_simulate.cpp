@@ -47,8 +47,8 @@ int run(const Options& o) {
     throw InputError("--length-deviation-mm, --angle-deviation-deg and --joint-step-deg must be >= 0");
   }
   s.length_deviation = o.length_dev_mm * 1e-3;
-  s.angle_deviation = o.angle_dev_deg * M_PI / 180;
-  s.joint_quantum = o.joint_step_deg * M_PI / 180;
+  s.angle_deviation = armcal::units::radiansFromDegrees(o.angle_dev_deg);
+  s.joint_quantum = armcal::units::radiansFromDegrees(o.joint_step_deg);
   if (!o.ee_T_cam.empty()) s.ee_T_cam = cli::parsePoseOption(o.ee_T_cam, "--ee-T-cam");
   if (!o.base_T_map.empty()) s.base_T_map = cli::parsePoseOption(o.base_T_map, "--base-T-map");
   if (!o.tool_poses.empty()) {

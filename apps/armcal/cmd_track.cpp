@@ -13,6 +13,7 @@
 #include "armcal/core/error.hpp"
 #include "armcal/core/json_document.hpp"
 #include "armcal/core/output_set.hpp"
+#include "armcal/core/units.hpp"
 #include "armcal/devices/frame_source.hpp"
 #include "armcal/devices/joint_map.hpp"
 #include "armcal/devices/joint_source.hpp"
@@ -177,7 +178,8 @@ std::string differenceLine(const armcal::RobotModel& robot, const armcal::Tracke
   for (int i = 0; i < robot.dof(); ++i) {
     double d = t.estimate.q[i] - r.q[i];
     if (robot.joints[i].type == armcal::JointType::kRevolute) d = std::remainder(d, 2 * M_PI);
-    s << (i ? " " : "") << robot.joints[i].name << (d >= 0 ? " +" : " ") << (deg ? d * 180 / M_PI : d);
+    s << (i ? " " : "") << robot.joints[i].name << (d >= 0 ? " +" : " ")
+      << (deg ? armcal::units::degreesFromRadians(d) : d);
   }
   s << (deg ? " deg" : " rad");
   return s.str();

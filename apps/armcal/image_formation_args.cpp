@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "armcal/core/error.hpp"
+#include "armcal/core/units.hpp"
 #include "option_checks.hpp"
 
 namespace armcal::cli {
@@ -97,7 +98,7 @@ void applyImageFormationArgs(const ImageFormationArgs& a, RenderOptions* o) {
     if (!(a.motion[0] > 0 && a.motion[0] <= 100)) throw InputError("--motion: LENGTH must be in (0, 100] px");
     o->psf.kind = PsfKind::kMotion;
     o->psf.length_px = a.motion[0];
-    o->psf.angle_rad = a.motion[1] * M_PI / 180;
+    o->psf.angle_rad = armcal::units::radiansFromDegrees(a.motion[1]);
   }
   o->vignetting.strength = a.vignetting;
   o->bayer.pattern = parseBayerPattern(a.bayer, "--bayer");

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "armcal/core/error.hpp"
+#include "armcal/core/units.hpp"
 #include "armcal/core/yaml_keys.hpp"
 #include "armcal/core/yaml_util.hpp"
 
@@ -139,7 +140,7 @@ std::vector<std::string> splitCsvLine(const std::string& line) {
 
 double jointUnitToRadians(const std::string& units, const std::string& where) {
   if (units == "rad") return 1.0;
-  if (units == "deg") return M_PI / 180.0;
+  if (units == "deg") return units::kRadPerDeg;
   throw InputError(where + ": joint units: expected 'rad' or 'deg', got '" + units + "'");
 }
 

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <opencv2/imgproc.hpp>
 
+#include "armcal/core/units.hpp"
 #include "armcal/kinematics/forward_kinematics.hpp"
 
 namespace armcal {
@@ -133,7 +134,7 @@ cv::Mat drawTrackingOverlay(const cv::Mat& image, const CameraOnArm& setup, cons
                             toString(e.status).c_str());
     if (e.status == EstimateStatus::kOk) {
       for (int i = 0; i < e.q.size() && len < 400; ++i)
-        len += std::snprintf(buf + len, sizeof buf - len, "  q%d %.2f", i + 1, e.q[i] * 180.0 / M_PI);
+        len += std::snprintf(buf + len, sizeof buf - len, "  q%d %.2f", i + 1, units::degreesFromRadians(e.q[i]));
       len += std::snprintf(buf + len, sizeof buf - len, " deg");
     }
     cv::putText(bgr, buf, cv::Point(thick * 4, static_cast<int>(24 * scale)), cv::FONT_HERSHEY_SIMPLEX, font,

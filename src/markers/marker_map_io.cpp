@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "armcal/core/error.hpp"
+#include "armcal/core/units.hpp"
 #include "armcal/core/yaml_keys.hpp"
 #include "armcal/core/yaml_util.hpp"
 #include "armcal/markers/dictionary.hpp"
@@ -66,7 +67,7 @@ Pose readPose(const YAML::Node& node, const char* matrix_key, const std::string&
   if (node["rpy"]) rpy = yamlDoubles(node, "rpy", 3, where);
   if (node["rpy_deg"]) {
     rpy = yamlDoubles(node, "rpy_deg", 3, where);
-    for (double& a : rpy) a *= M_PI / 180.0;
+    for (double& a : rpy) a *= units::kRadPerDeg;
   }
   for (const double a : rpy) {
     if (std::abs(a) > 100) throw InputError(where + ": field 'rpy': angles beyond ±100 rad are not angles");
@@ -136,8 +137,8 @@ void readLayout(const YAML::Node& node, const std::string& where, const Layout& 
       p.y = yamlDouble(m, "y", mw) * scale;
       if (m["rotation"] && m["rotation_deg"])
         throw InputError(mw + ": give 'rotation' (rad) or 'rotation_deg', not both");
-      p.rotation =
-          m["rotation_deg"] ? yamlDouble(m, "rotation_deg", mw) * M_PI / 180.0 : yamlDoubleOr(m, "rotation", 0.0, mw);
+      p.rotation = m["rotation_deg"] ? units::radiansFromDegrees(yamlDouble(m, "rotation_deg", mw))
+                                     : yamlDoubleOr(m, "rotation", 0.0, mw);
     }
     if (m["size"]) {
       p.size = yamlDouble(m, "size", mw) * scale;

@@ -5,6 +5,7 @@
 
 #include "armcal/core/error.hpp"
 #include "armcal/core/number_check.hpp"
+#include "armcal/core/units.hpp"
 #include "armcal/core/yaml_keys.hpp"
 #include "armcal/core/yaml_util.hpp"
 #include "armcal/kinematics/robot_model.hpp"
@@ -290,7 +291,7 @@ static RunConfig loadRunConfigBody(const fs::path& path) {
     if (n["joint_sigma_deg"]) {
       const double deg = yamlDouble(n, "joint_sigma_deg", iw);
       requireNumber(iw + ": field 'joint_sigma_deg'", deg, NumberRange::between(0, 90, "deg"));
-      id.joint_sigma = deg * M_PI / 180.0;
+      id.joint_sigma = units::radiansFromDegrees(deg);
     }
     if (n["refine_intrinsics"]) {
       try {

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "armcal/core/error.hpp"
+#include "armcal/core/units.hpp"
 #include "armcal/kinematics/forward_kinematics.hpp"
 
 namespace armcal {
@@ -229,11 +230,11 @@ void writeArmPlot(const std::filesystem::path& path, const RobotModel& model,
     // Legend.
     cairo_set_font_size(cr, 11);
     cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
-    const std::string legend = std::string(o.perspective ? "perspective" : "orthographic") + " view, azimuth " +
-                               std::to_string(static_cast<int>(std::lround(o.view_azimuth * 180 / M_PI))) +
-                               " deg, elevation " +
-                               std::to_string(static_cast<int>(std::lround(o.view_elevation * 180 / M_PI))) +
-                               " deg; frames x red, y green, z blue; targets x magenta";
+    const std::string legend =
+        std::string(o.perspective ? "perspective" : "orthographic") + " view, azimuth " +
+        std::to_string(static_cast<int>(std::lround(units::degreesFromRadians(o.view_azimuth)))) + " deg, elevation " +
+        std::to_string(static_cast<int>(std::lround(units::degreesFromRadians(o.view_elevation)))) +
+        " deg; frames x red, y green, z blue; targets x magenta";
     cairo_move_to(cr, 10, total_h - 6);
     cairo_show_text(cr, legend.c_str());
   };

@@ -5,12 +5,13 @@
 #include <limits>
 #include <stdexcept>
 
+#include "armcal/core/units.hpp"
 #include "armcal/report/nice_ticks.hpp"
 
 namespace armcal::plot {
 
 View3d View3d::fromDegrees(double azimuth_deg, double elevation_deg) {
-  return {azimuth_deg * M_PI / 180.0, elevation_deg * M_PI / 180.0};
+  return {units::radiansFromDegrees(azimuth_deg), units::radiansFromDegrees(elevation_deg)};
 }
 
 Eigen::Vector2d View3d::project(const Eigen::Vector3d& p) const {

@@ -20,6 +20,7 @@
 #include "armcal/calibration/map_observation.hpp"
 #include "armcal/camera/camera_model.hpp"
 #include "armcal/core/transform.hpp"
+#include "armcal/core/units.hpp"
 #include "armcal/kinematics/robot_model.hpp"
 
 namespace armcal {
@@ -63,11 +64,11 @@ struct IdentificationOptions {
   /// Accuracy targets of the statistical identifiability test: an estimated parameter is
   /// *identified to the target* when 3σ ≤ its target; directions of the target-normalised
   /// covariance with 3σ > 1 are reported as weakly identifiable combinations.
-  double target_length_m = 0.2e-3;              ///< Lengths. Default 0.2 mm.
-  double target_angle_rad = 0.05 * M_PI / 180;  ///< Angles. Default 0.05°.
-  double target_px = 1.0;                       ///< Intrinsics. Default 1 px.
-  int max_iterations = 100;                     ///< Levenberg–Marquardt iterations. Default 100.
-  int threads = 1;                              ///< Ceres threads. Default 1.
+  double target_length_m = 0.2e-3;                            ///< Lengths. Default 0.2 mm.
+  double target_angle_rad = units::radiansFromDegrees(0.05);  ///< Angles. Default 0.05°.
+  double target_px = 1.0;                                     ///< Intrinsics. Default 1 px.
+  int max_iterations = 100;                                   ///< Levenberg–Marquardt iterations. Default 100.
+  int threads = 1;                                            ///< Ceres threads. Default 1.
   /// False with the reason in *error for out-of-range values.
   bool IsValid(std::string* error) const;
 };

@@ -37,6 +37,7 @@
 #include "armcal/calibration/map_observation.hpp"
 #include "armcal/camera/camera_model.hpp"
 #include "armcal/core/progress.hpp"
+#include "armcal/core/units.hpp"
 #include "armcal/kinematics/robot_model.hpp"
 #include "armcal/markers/marker_map.hpp"
 #include "armcal/markers/marker_map_texture.hpp"
@@ -58,18 +59,18 @@ MarkerMapTexture simulationSheet(const MarkerMap& map);
 
 /// What to simulate.
 struct SimulationOptions {
-  RobotModel nominal;                   ///< Nominal arm (the model a user would start from).
-  CameraModel camera;                   ///< Camera (intrinsics are exact: no camera error is simulated).
-  MarkerMap map;                        ///< The map on the floor.
-  int poses = 40;                       ///< Calibration samples. Default 40.
-  int held_out = 0;                     ///< Extra samples marked `held_out` (validation). Default 0.
-  std::uint64_t seed = 1;               ///< Seeds the true model, the configurations and the noise. Default 1.
-  double length_deviation = 0.002;      ///< True b, a = nominal ± U(length_deviation), metres. Default 2 mm.
-  double angle_deviation = M_PI / 180;  ///< True θ offset, α = nominal ± U(·), radians. Default 1°.
-  Pose ee_T_cam = defaultEeTCam();      ///< True camera mount.
-  Pose base_T_map = defaultBaseTMap();  ///< True map placement.
-  double joint_quantum = 300.0 / 1024.0 * M_PI / 180.0;  ///< Reading step, radians (AX-12); 0 = none.
-  ViewCriteria view;                                     ///< Which views are accepted.
+  RobotModel nominal;                          ///< Nominal arm (the model a user would start from).
+  CameraModel camera;                          ///< Camera (intrinsics are exact: no camera error is simulated).
+  MarkerMap map;                               ///< The map on the floor.
+  int poses = 40;                              ///< Calibration samples. Default 40.
+  int held_out = 0;                            ///< Extra samples marked `held_out` (validation). Default 0.
+  std::uint64_t seed = 1;                      ///< Seeds the true model, the configurations and the noise. Default 1.
+  double length_deviation = 0.002;             ///< True b, a = nominal ± U(length_deviation), metres. Default 2 mm.
+  double angle_deviation = units::kRadPerDeg;  ///< True θ offset, α = nominal ± U(·), radians. Default 1°.
+  Pose ee_T_cam = defaultEeTCam();             ///< True camera mount.
+  Pose base_T_map = defaultBaseTMap();         ///< True map placement.
+  double joint_quantum = units::radiansFromDegrees(300.0 / 1024.0);  ///< Reading step, radians (AX-12); 0 = none.
+  ViewCriteria view;                                                 ///< Which views are accepted.
   RenderOptions render = [] {
     RenderOptions r;
     r.blur_sigma_px = 0.8;

@@ -7,7 +7,7 @@
 // kSettled or kTimedOut (no rest within `timeout_s` of start()). It never reads a clock itself:
 // the times are the readings' own, so tests and replays are exact.
 //
-//   armcal::SettleDetector settle({0.2 * M_PI / 180, 0.5, 10.0});
+//   armcal::SettleDetector settle({0.2 * armcal::units::kRadPerDeg, 0.5, 10.0});
 //   settle.start(t0);
 //   while (true) {
 //     const auto r = joints.read();

@@ -9,7 +9,7 @@
 // output goes through writeAtomically.
 //
 //   armcal::ArmPlotOptions opt;
-//   opt.view_azimuth = 30 * M_PI / 180;
+//   opt.view_azimuth = 30 * armcal::units::kRadPerDeg;
 //   armcal::ArmPlotConfiguration a{q_up, "elbow up"}, b{q_down, "elbow down"};
 //   armcal::writeArmPlot("arm.svg", arm, {a, b}, {target_p}, opt, armcal::Overwrite::kRefuse);
 #pragma once
