@@ -161,11 +161,133 @@ cv::Mat finishImage(cv::Mat1f& img, const cv::Rect& region, const CameraModel& c
 
 }  // namespace
 
-cv::Mat renderPlanarTarget(const CameraModel& camera, const PlanarTexture& source, const Pose& cam_T_target,
-                           const RenderOptions& opt) {
+namespace {
+
+// The checks both renderers start with.
+void checkRenderInputs(const CameraModel& camera, const RenderOptions& opt) {
   std::string why;
   if (!opt.isValid(&why)) throw InputError("render options: " + why);
   camera.validate("render camera");
+}
+
+// A plane z = 0 of a frame seen from the camera: normalised image coordinates (x, y, 1) ∝
+// [r1 r2 t]·(X, Y, 1) for plane points (X, Y, 0), so (X, Y, 1)·w = Hinv·(x, y, 1) with
+// w = 1/z_cam: positive when the plane point is in front.
+struct PlaneHomography {
+  Eigen::Matrix3d Hinv = Eigen::Matrix3d::Zero();
+  bool invertible = false;  // false when the camera centre lies in the plane
+};
+
+PlaneHomography planeHomography(const Pose& cam_T_plane) {
+  Eigen::Matrix3d H;
+  H.col(0) = cam_T_plane.linear().col(0);
+  H.col(1) = cam_T_plane.linear().col(1);
+  H.col(2) = cam_T_plane.translation();
+  const double detH = H.determinant();
+  PlaneHomography p;
+  p.invertible = std::abs(detH) > 1e-15;
+  if (p.invertible) p.Hinv = H.inverse();
+  return p;
+}
+
+// A pixel's ray: the pixel, its undistorted normalised coordinates and the inverse of the
+// distortion Jacobian there.
+struct PixelRay {
+  int u, v;
+  Eigen::Vector2d xy;
+  Eigen::Matrix2d Dinv;
+};
+
+// A plane point hit by a pixel's ray: plane coordinates, w = 1/z_cam (larger is nearer) and the
+// Jacobian M of pixel → plane (distortion + perspective, exact at the pixel centre).
+struct Hit {
+  double X, Y, w;
+  Eigen::Matrix2d M;
+  /// The plane point seen at pixel offset (du, dv) from the pixel centre, to first order.
+  double xAt(double du, double dv) const { return X + M(0, 0) * du + M(0, 1) * dv; }
+  double yAt(double du, double dv) const { return Y + M(1, 0) * du + M(1, 1) * dv; }
+};
+
+// Where the ray meets the plane of `Hinv`; false when it meets it behind the camera, or never.
+bool hitPlane(const Eigen::Matrix3d& Hinv, const PixelRay& ray, double inv_fx, double inv_fy, Hit& hit) {
+  const double x = ray.xy.x(), y = ray.xy.y();
+  const double w = Hinv(2, 0) * x + Hinv(2, 1) * y + Hinv(2, 2);
+  if (!(w > 0)) return false;
+  const double X = (Hinv(0, 0) * x + Hinv(0, 1) * y + Hinv(0, 2)) / w;
+  const double Y = (Hinv(1, 0) * x + Hinv(1, 1) * y + Hinv(1, 2)) / w;
+  // Jacobian pixel → plane: ∂(X, Y)/∂(x, y) of the homography times the inverse distortion
+  // Jacobian times diag(1/fx, 1/fy).
+  Eigen::Matrix2d A;
+  A << (Hinv(0, 0) - X * Hinv(2, 0)) / w, (Hinv(0, 1) - X * Hinv(2, 1)) / w, (Hinv(1, 0) - Y * Hinv(2, 0)) / w,
+      (Hinv(1, 1) - Y * Hinv(2, 1)) / w;
+  Eigen::Matrix2d M = A * ray.Dinv;
+  M.col(0) *= inv_fx;
+  M.col(1) *= inv_fy;
+  hit = Hit{X, Y, w, M};
+  return true;
+}
+
+// Shades every pixel of `region`, rows in parallel. Along a row each pixel is unprojected with a
+// warm start (the previous pixel's solution plus one pixel step through its Jacobian, so Newton
+// typically needs a single iteration). `make_shader()` gives each row its shader, called as
+// shader(ray, grey) → bool; a pixel whose ray does not converge or whose shader returns false
+// keeps its value.
+template <class MakeShader>
+void shadeRegion(const CameraModel& cam, const cv::Rect& region, int threads, cv::Mat1f& img,
+                 const MakeShader& make_shader) {
+  const double inv_fx = 1.0 / cam.fx;
+  parallelFor(
+      static_cast<std::size_t>(region.height),
+      [&](std::size_t row) {
+        const int v = region.y + static_cast<int>(row);
+        float* out = img.ptr<float>(v);
+        auto shade = make_shader();
+        bool have_guess = false;
+        Eigen::Vector2d guess(0, 0);
+        for (int u = region.x; u < region.x + region.width; ++u) {
+          const Eigen::Vector2d q(u, v);
+          const Unprojection un = have_guess ? cam.unproject(q, guess, 20) : cam.unproject(q);
+          if (!un.converged) {
+            have_guess = false;
+            continue;
+          }
+          const PixelRay ray{u, v, un.xy, un.jacobian.inverse()};
+          guess = un.xy + ray.Dinv.col(0) * inv_fx;
+          have_guess = true;
+          double grey = 0;
+          if (shade(ray, grey)) out[u] = static_cast<float>(grey);
+        }
+      },
+      threads);
+}
+
+// The mean of `sample(du, dv)` (grey at a pixel offset from the centre) over the pixel: the
+// centre's grey `centre` when the four corners agree with it or N = 1, else an N×N grid —
+// sheared (the canonical multi-jittered arrangement: N² distinct x and N² distinct y positions,
+// so edges along either pixel axis are resolved to 1/N² of a pixel) or plain (1/N, kGridArea).
+template <class Sample>
+double pixelMean(double centre, const Sample& sample, int N, bool sheared) {
+  const double g00 = sample(-0.5, -0.5), g10 = sample(0.5, -0.5);
+  const double g01 = sample(-0.5, 0.5), g11 = sample(0.5, 0.5);
+  const double lo = std::min({centre, g00, g10, g01, g11}), hi = std::max({centre, g00, g10, g01, g11});
+  if (hi - lo < 1e-9 || N == 1) return centre;
+  double sum = 0;
+  const double inv_n = 1.0 / N, inv_n2 = 1.0 / (N * N);
+  for (int j = 0; j < N; ++j) {
+    for (int i = 0; i < N; ++i) {
+      const double du = sheared ? i * inv_n + (j + 0.5) * inv_n2 - 0.5 : (i + 0.5) * inv_n - 0.5;
+      const double dv = sheared ? j * inv_n + (i + 0.5) * inv_n2 - 0.5 : (j + 0.5) * inv_n - 0.5;
+      sum += sample(du, dv);
+    }
+  }
+  return sum / (N * N);
+}
+
+}  // namespace
+
+cv::Mat renderPlanarTarget(const CameraModel& camera, const PlanarTexture& source, const Pose& cam_T_target,
+                           const RenderOptions& opt) {
+  checkRenderInputs(camera, opt);
   const CameraModel cam = renderedCamera(camera, opt);
   std::unique_ptr<RasterTexture> raster;
   if (opt.raster_texel_m > 0) raster = std::make_unique<RasterTexture>(source, opt.raster_texel_m, opt.threads);
@@ -175,18 +297,9 @@ cv::Mat renderPlanarTarget(const CameraModel& camera, const PlanarTexture& sourc
 
   cv::Mat1f img(cam.height, cam.width, static_cast<float>(opt.background));
   const cv::Rect region = renderRegion(cam, texture, cam_T_target);
-
-  // Normalised image coordinates (x, y, 1) ∝ [r1 r2 t]·(X, Y, 1) for plane points (X, Y, 0), so
-  // (X, Y, 1)·w = Hinv·(x, y, 1) with w = 1/z_cam: positive when the plane point is in front.
-  Eigen::Matrix3d H;
-  H.col(0) = cam_T_target.linear().col(0);
-  H.col(1) = cam_T_target.linear().col(1);
-  H.col(2) = cam_T_target.translation();
-  const double detH = H.determinant();  // zero when the camera centre lies in the plane
-  const Eigen::Matrix3d Hinv = std::abs(detH) > 1e-15 ? Eigen::Matrix3d(H.inverse()) : Eigen::Matrix3d::Zero();
+  const PlaneHomography plane = planeHomography(cam_T_target);
   const PlaneBounds b = texture.bounds();
   const double contrast = opt.white_level - opt.black_level;
-  const int N = opt.edge_samples;
   const double inv_fx = 1.0 / cam.fx, inv_fy = 1.0 / cam.fy;
 
   auto grey = [&](double X, double Y) -> double {
@@ -194,70 +307,19 @@ cv::Mat renderPlanarTarget(const CameraModel& camera, const PlanarTexture& sourc
     return opt.black_level + contrast * texture.reflectance(X, Y);
   };
 
-  if (!region.empty() && std::abs(detH) > 1e-15) {
-    parallelFor(
-        static_cast<std::size_t>(region.height),
-        [&](std::size_t row) {
-          const int v = region.y + static_cast<int>(row);
-          float* out = img.ptr<float>(v);
-          bool have_guess = false;
-          Eigen::Vector2d guess(0, 0);
-          for (int u = region.x; u < region.x + region.width; ++u) {
-            const Eigen::Vector2d q(u, v);
-            // Warm start: the previous pixel's solution plus one pixel step through its Jacobian,
-            // so Newton typically needs a single iteration.
-            const Unprojection un = have_guess ? cam.unproject(q, guess, 20) : cam.unproject(q);
-            if (!un.converged) {
-              have_guess = false;
-              continue;
-            }
-            const Eigen::Matrix2d Dinv = un.jacobian.inverse();
-            guess = un.xy + Dinv.col(0) * inv_fx;
-            have_guess = true;
-            const double x = un.xy.x(), y = un.xy.y();
-            const double w = Hinv(2, 0) * x + Hinv(2, 1) * y + Hinv(2, 2);
-            if (!(w > 0)) continue;  // the ray meets the plane behind the camera, or never
-            const double X = (Hinv(0, 0) * x + Hinv(0, 1) * y + Hinv(0, 2)) / w;
-            const double Y = (Hinv(1, 0) * x + Hinv(1, 1) * y + Hinv(1, 2)) / w;
-            // Jacobian pixel → plane: ∂(X, Y)/∂(x, y) of the homography times the inverse distortion
-            // Jacobian times diag(1/fx, 1/fy).
-            Eigen::Matrix2d A;
-            A << (Hinv(0, 0) - X * Hinv(2, 0)) / w, (Hinv(0, 1) - X * Hinv(2, 1)) / w,
-                (Hinv(1, 0) - Y * Hinv(2, 0)) / w, (Hinv(1, 1) - Y * Hinv(2, 1)) / w;
-            Eigen::Matrix2d M = A * Dinv;
-            M.col(0) *= inv_fx;
-            M.col(1) *= inv_fy;
-            const double gc = grey(X, Y);
-            if (point) {
-              out[u] = static_cast<float>(gc);
-              continue;
-            }
-            const Eigen::Vector2d h0 = 0.5 * M.col(0), h1 = 0.5 * M.col(1);
-            const double g00 = grey(X - h0.x() - h1.x(), Y - h0.y() - h1.y());
-            const double g10 = grey(X + h0.x() - h1.x(), Y + h0.y() - h1.y());
-            const double g01 = grey(X - h0.x() + h1.x(), Y - h0.y() + h1.y());
-            const double g11 = grey(X + h0.x() + h1.x(), Y + h0.y() + h1.y());
-            const double lo = std::min({gc, g00, g10, g01, g11}), hi = std::max({gc, g00, g10, g01, g11});
-            if (hi - lo < 1e-9 || N == 1) {
-              out[u] = static_cast<float>(gc);
-              continue;
-            }
-            // Sheared N×N grid (the canonical multi-jittered arrangement): N² distinct x and N²
-            // distinct y positions, so edges along either pixel axis are resolved to 1/N² of a
-            // pixel instead of 1/N with a plain grid (kGridArea).
-            double sum = 0;
-            const double inv_n = 1.0 / N, inv_n2 = 1.0 / (N * N);
-            for (int j = 0; j < N; ++j) {
-              for (int i = 0; i < N; ++i) {
-                const double du = sheared ? i * inv_n + (j + 0.5) * inv_n2 - 0.5 : (i + 0.5) * inv_n - 0.5;
-                const double dv = sheared ? j * inv_n + (i + 0.5) * inv_n2 - 0.5 : (j + 0.5) * inv_n - 0.5;
-                sum += grey(X + M(0, 0) * du + M(0, 1) * dv, Y + M(1, 0) * du + M(1, 1) * dv);
-              }
-            }
-            out[u] = static_cast<float>(sum / (N * N));
-          }
-        },
-        opt.threads);
+  if (!region.empty() && plane.invertible) {
+    shadeRegion(cam, region, opt.threads, img, [&] {
+      return [&](const PixelRay& ray, double& g) {
+        Hit h{};
+        if (!hitPlane(plane.Hinv, ray, inv_fx, inv_fy, h)) return false;
+        g = grey(h.X, h.Y);
+        if (!point) {
+          g = pixelMean(
+              g, [&](double du, double dv) { return grey(h.xAt(du, dv), h.yAt(du, dv)); }, opt.edge_samples, sheared);
+        }
+        return true;
+      };
+    });
   }
 
   return finishImage(img, region, cam, opt);
@@ -275,49 +337,71 @@ struct TracedPlane {
   bool blank;  // one-sided and seen from behind: background grey, still opaque
 };
 
-// A plane point hit by a pixel's ray: plane coordinates, w = 1/z_cam (larger is nearer) and the
-// Jacobian M of pixel → plane (distortion + perspective, exact at the pixel centre).
-struct Hit {
-  double X, Y, w;
-  Eigen::Matrix2d M;
-};
+std::vector<TracedPlane> tracedPlanes(const CameraModel& cam, const std::vector<ScenePlane>& planes) {
+  std::vector<TracedPlane> traced;
+  for (std::size_t k = 0; k < planes.size(); ++k) {
+    if (!planes[k].texture) throw InputError("render scene: plane " + std::to_string(k) + " has no texture");
+    const Pose& cam_T_plane = planes[k].cam_T_plane;
+    TracedPlane t;
+    t.texture = planes[k].texture;
+    t.b = t.texture->bounds();
+    t.region = renderRegion(cam, *t.texture, cam_T_plane);
+    const PlaneHomography h = planeHomography(cam_T_plane);
+    t.usable = h.invertible && !t.region.empty();
+    t.blank = !planes[k].double_sided && cam_T_plane.inverse().translation().z() < 0;
+    t.Hinv = t.usable ? h.Hinv : Eigen::Matrix3d::Zero();
+    traced.push_back(t);
+  }
+  return traced;
+}
+
+bool inside(const PlaneBounds& b, double X, double Y) {
+  return X >= b.min_x && X <= b.max_x && Y >= b.min_y && Y <= b.max_y;
+}
+
+using PlaneHits = std::vector<std::pair<const TracedPlane*, Hit>>;
+
+// The grey seen at pixel offset (du, dv) when several planes lie along a pixel's rays (an
+// occlusion, or sheets side by side): the nearest plane that contains the sample, `background`
+// when none does. Depth varies across a pixel, so each plane's w is carried to the sample
+// linearly (dw = ∂w/∂(plane point) · M · offset).
+template <class Grey>
+double nearestHitGrey(const PlaneHits& hits, const PixelRay& ray, double du, double dv, double inv_fx, double inv_fy,
+                      const Grey& grey, double background) {
+  if (hits.size() == 1) return grey(*hits[0].first, hits[0].second.xAt(du, dv), hits[0].second.yAt(du, dv));
+  const TracedPlane* best = nullptr;
+  double best_w = 0, bx = 0, by = 0;
+  for (const auto& [t, h] : hits) {
+    const double X = h.xAt(du, dv), Y = h.yAt(du, dv);
+    if (!inside(t->b, X, Y)) continue;
+    // w is affine in (x, y): w = Hinv.row(2)·(x, y, 1); (x, y) moves by Dinv·diag(1/f)·offset.
+    const Eigen::Vector2d dxy = ray.Dinv * Eigen::Vector2d(du * inv_fx, dv * inv_fy);
+    const double w = h.w + t->Hinv(2, 0) * dxy.x() + t->Hinv(2, 1) * dxy.y();
+    if (!best || w > best_w) {
+      best = t;
+      best_w = w;
+      bx = X;
+      by = Y;
+    }
+  }
+  return best ? grey(*best, bx, by) : background;
+}
 
 }  // namespace
 
 cv::Mat renderPlanarScene(const CameraModel& camera, const std::vector<ScenePlane>& planes, const RenderOptions& opt) {
-  std::string why;
-  if (!opt.isValid(&why)) throw InputError("render options: " + why);
-  camera.validate("render camera");
+  checkRenderInputs(camera, opt);
   if (opt.sampling != TextureSampling::kAdaptiveArea || opt.raster_texel_m > 0) {
     throw InputError("render scene: only the default texture sampling (adaptive area, exact texture) is supported");
   }
   const CameraModel cam = renderedCamera(camera, opt);
 
   cv::Mat1f img(cam.height, cam.width, static_cast<float>(opt.background));
+  const std::vector<TracedPlane> traced = tracedPlanes(cam, planes);
   cv::Rect region;  // union of the planes' regions
-  std::vector<TracedPlane> traced;
-  for (std::size_t k = 0; k < planes.size(); ++k) {
-    if (!planes[k].texture) throw InputError("render scene: plane " + std::to_string(k) + " has no texture");
-    const Pose& cam_T_target = planes[k].cam_T_plane;
-    TracedPlane t;
-    t.texture = planes[k].texture;
-    t.b = t.texture->bounds();
-    t.region = renderRegion(cam, *t.texture, cam_T_target);
-    // Normalised image coordinates (x, y, 1) ∝ [r1 r2 t]·(X, Y, 1) for plane points (X, Y, 0), so
-    // (X, Y, 1)·w = Hinv·(x, y, 1) with w = 1/z_cam: positive when the plane point is in front.
-    Eigen::Matrix3d H;
-    H.col(0) = cam_T_target.linear().col(0);
-    H.col(1) = cam_T_target.linear().col(1);
-    H.col(2) = cam_T_target.translation();
-    const double detH = H.determinant();  // zero when the camera centre lies in the plane
-    t.usable = std::abs(detH) > 1e-15 && !t.region.empty();
-    t.blank = !planes[k].double_sided && cam_T_target.inverse().translation().z() < 0;
-    t.Hinv = t.usable ? Eigen::Matrix3d(H.inverse()) : Eigen::Matrix3d::Zero();
+  for (const TracedPlane& t : traced)
     if (t.usable) region = region.empty() ? t.region : (region | t.region);
-    traced.push_back(t);
-  }
   const double contrast = opt.white_level - opt.black_level;
-  const int N = opt.edge_samples;
   const double inv_fx = 1.0 / cam.fx, inv_fy = 1.0 / cam.fy;
 
   auto grey = [&](const TracedPlane& t, double X, double Y) -> double {
@@ -325,101 +409,24 @@ cv::Mat renderPlanarScene(const CameraModel& camera, const std::vector<ScenePlan
     if (t.blank || X < b.min_x || X > b.max_x || Y < b.min_y || Y > b.max_y) return opt.background;
     return opt.black_level + contrast * t.texture->reflectance(X, Y);
   };
-  auto inside = [](const PlaneBounds& b, double X, double Y) {
-    return X >= b.min_x && X <= b.max_x && Y >= b.min_y && Y <= b.max_y;
-  };
 
   if (!region.empty()) {
-    parallelFor(
-        static_cast<std::size_t>(region.height),
-        [&](std::size_t row) {
-          const int v = region.y + static_cast<int>(row);
-          float* out = img.ptr<float>(v);
-          bool have_guess = false;
-          Eigen::Vector2d guess(0, 0);
-          std::vector<std::pair<const TracedPlane*, Hit>> hits;
-          for (int u = region.x; u < region.x + region.width; ++u) {
-            const Eigen::Vector2d q(u, v);
-            // Warm start: the previous pixel's solution plus one pixel step through its Jacobian,
-            // so Newton typically needs a single iteration.
-            const Unprojection un = have_guess ? cam.unproject(q, guess, 20) : cam.unproject(q);
-            if (!un.converged) {
-              have_guess = false;
-              continue;
-            }
-            const Eigen::Matrix2d Dinv = un.jacobian.inverse();
-            guess = un.xy + Dinv.col(0) * inv_fx;
-            have_guess = true;
-            const double x = un.xy.x(), y = un.xy.y();
-            hits.clear();
-            for (const TracedPlane& t : traced) {
-              if (!t.usable || !t.region.contains(cv::Point(u, v))) continue;
-              const Eigen::Matrix3d& Hinv = t.Hinv;
-              const double w = Hinv(2, 0) * x + Hinv(2, 1) * y + Hinv(2, 2);
-              if (!(w > 0)) continue;  // the ray meets the plane behind the camera, or never
-              const double X = (Hinv(0, 0) * x + Hinv(0, 1) * y + Hinv(0, 2)) / w;
-              const double Y = (Hinv(1, 0) * x + Hinv(1, 1) * y + Hinv(1, 2)) / w;
-              // Jacobian pixel → plane: ∂(X, Y)/∂(x, y) of the homography times the inverse distortion
-              // Jacobian times diag(1/fx, 1/fy).
-              Eigen::Matrix2d A;
-              A << (Hinv(0, 0) - X * Hinv(2, 0)) / w, (Hinv(0, 1) - X * Hinv(2, 1)) / w,
-                  (Hinv(1, 0) - Y * Hinv(2, 0)) / w, (Hinv(1, 1) - Y * Hinv(2, 1)) / w;
-              Eigen::Matrix2d M = A * Dinv;
-              M.col(0) *= inv_fx;
-              M.col(1) *= inv_fy;
-              hits.push_back({&t, Hit{X, Y, w, M}});
-            }
-            if (hits.empty()) continue;
-            // Several planes along this pixel's rays (an occlusion, or sheets side by side): each
-            // sample shows the nearest plane that contains it. Depth varies across a pixel, so each
-            // plane's w is carried to the sample linearly (dw = ∂w/∂(plane point) · M · offset).
-            auto sample = [&](double du, double dv) -> double {
-              if (hits.size() == 1) {
-                const Hit& h = hits[0].second;
-                return grey(*hits[0].first, h.X + h.M(0, 0) * du + h.M(0, 1) * dv,
-                            h.Y + h.M(1, 0) * du + h.M(1, 1) * dv);
-              }
-              const TracedPlane* best = nullptr;
-              double best_w = 0, bx = 0, by = 0;
-              for (const auto& [t, h] : hits) {
-                const double X = h.X + h.M(0, 0) * du + h.M(0, 1) * dv, Y = h.Y + h.M(1, 0) * du + h.M(1, 1) * dv;
-                if (!inside(t->b, X, Y)) continue;
-                // w is affine in (x, y): w = Hinv.row(2)·(x, y, 1); (x, y) moves by Dinv·diag(1/f)·offset.
-                const Eigen::Vector2d dxy = Dinv * Eigen::Vector2d(du * inv_fx, dv * inv_fy);
-                const double w = h.w + t->Hinv(2, 0) * dxy.x() + t->Hinv(2, 1) * dxy.y();
-                if (!best || w > best_w) {
-                  best = t;
-                  best_w = w;
-                  bx = X;
-                  by = Y;
-                }
-              }
-              return best ? grey(*best, bx, by) : opt.background;
-            };
-            const double gc = sample(0, 0);
-            const double g00 = sample(-0.5, -0.5), g10 = sample(0.5, -0.5);
-            const double g01 = sample(-0.5, 0.5), g11 = sample(0.5, 0.5);
-            const double lo = std::min({gc, g00, g10, g01, g11}), hi = std::max({gc, g00, g10, g01, g11});
-            if (hi - lo < 1e-9 || N == 1) {
-              out[u] = static_cast<float>(gc);
-              continue;
-            }
-            // Sheared N×N grid (the canonical multi-jittered arrangement): N² distinct x and N²
-            // distinct y positions, so edges along either pixel axis are resolved to 1/N² of a
-            // pixel instead of 1/N with a plain grid.
-            double sum = 0;
-            const double inv_n = 1.0 / N, inv_n2 = 1.0 / (N * N);
-            for (int j = 0; j < N; ++j) {
-              for (int i = 0; i < N; ++i) {
-                const double du = i * inv_n + (j + 0.5) * inv_n2 - 0.5;
-                const double dv = j * inv_n + (i + 0.5) * inv_n2 - 0.5;
-                sum += sample(du, dv);
-              }
-            }
-            out[u] = static_cast<float>(sum / (N * N));
-          }
-        },
-        opt.threads);
+    shadeRegion(cam, region, opt.threads, img, [&] {
+      return [&, hits = PlaneHits()](const PixelRay& ray, double& g) mutable {
+        hits.clear();
+        for (const TracedPlane& t : traced) {
+          if (!t.usable || !t.region.contains(cv::Point(ray.u, ray.v))) continue;
+          Hit h{};
+          if (hitPlane(t.Hinv, ray, inv_fx, inv_fy, h)) hits.push_back({&t, h});
+        }
+        if (hits.empty()) return false;
+        auto sample = [&](double du, double dv) {
+          return nearestHitGrey(hits, ray, du, dv, inv_fx, inv_fy, grey, opt.background);
+        };
+        g = pixelMean(sample(0, 0), sample, opt.edge_samples, true);
+        return true;
+      };
+    });
   }
 
   return finishImage(img, region, cam, opt);
