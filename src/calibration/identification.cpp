@@ -209,6 +209,14 @@ struct ResidualModel {
     return true;
   }
 
+  /// All parameters in table order: DH, ee_T_cam increments, base_T_map increments, intrinsics.
+  std::vector<double> values() const {
+    std::vector<double> v = dh;
+    v.insert(v.end(), ee, ee + kPoseSize);
+    v.insert(v.end(), map, map + kPoseSize);
+    v.insert(v.end(), intr, intr + kIntrSize);
+    return v;
+  }
   Pose eeTCam() const { return poseFromIncrementD(ee, R0_ee); }
   Pose baseTMap() const { return poseFromIncrementD(map, R0_map); }
 };
@@ -657,7 +665,10 @@ Eigen::MatrixXd weakDirections(const Eigen::MatrixXd& covariance, const std::vec
 
 }  // namespace
 
-IdentificationResult identifyKinematics(const IdentificationProblem& problem, const IdentificationOptions& options) {
+namespace {
+
+// The model, options and sample count identification takes (InputError naming what is wrong).
+void checkIdentificationInputs(const IdentificationProblem& problem, const IdentificationOptions& options) {
   std::string err;
   if (!options.IsValid(&err)) throw InputError("identification options: " + err);
   problem.nominal.validate("robot model");
@@ -668,13 +679,7 @@ IdentificationResult identifyKinematics(const IdentificationProblem& problem, co
         "' is a joint-origin (URDF) chain; identification takes a DH robot (robot YAML or preset) for now");
   }
   checkSamples(problem.nominal, problem.samples);
-  const auto t0 = std::chrono::steady_clock::now();
-
-  const std::vector<std::string> names = parameterNames(problem.nominal);
-  const std::vector<double> scales = parameterScales(problem.nominal);
-  const std::vector<std::string> units = parameterUnits(problem.nominal);
-  const std::size_t n_dh = 4 * static_cast<std::size_t>(problem.nominal.dof());
-  const std::size_t P = names.size() - (options.refine_intrinsics ? 0 : kIntrSize);
+  const std::size_t P = parameterNames(problem.nominal).size() - (options.refine_intrinsics ? 0 : kIntrSize);
   const std::size_t needed = minimumSamples(P);
   if (problem.samples.size() < needed) {
     throw InputError(
@@ -682,42 +687,46 @@ IdentificationResult identifyKinematics(const IdentificationProblem& problem, co
         " needed for " + std::to_string(P) +
         " unknowns (each image fixes at most 6 pose degrees of freedom; armcal asks for twice the unknowns)");
   }
+}
 
-  ResidualModel rm;
-  rm.init(problem.nominal, problem.camera, problem.ee_T_cam, problem.base_T_map, problem.samples,
-          1.0 / options.pixel_sigma);
-  const bool eiv = options.joint_sigma > 0;
+// The parameters' names, scales (the unit each is estimated in) and SI units, in table order.
+struct ParameterList {
+  std::vector<std::string> names;
+  std::vector<double> scales;
+  std::vector<std::string> units;
+};
 
-  // Which parameters are held fixed: intrinsics unless refined, user-fixed names, and the
-  // structurally unidentifiable ones found at the starting point.
-  std::vector<std::string> reason(names.size());
-  const std::vector<bool> excluded = heldParameters(names, options, reason);
-  Eigen::VectorXd r;
-  Eigen::MatrixXd J, Jq;
-  if (!rm.evaluate(&r, &J)) {
-    throw InputError(
-        "identification: at the starting point a map corner is behind the camera; check the "
-        "hand-eye initialisation (ee_T_cam, base_T_map)");
+ParameterList parameterList(const RobotModel& model) {
+  return {parameterNames(model), parameterScales(model), parameterUnits(model)};
+}
+
+// Which parameters the fit estimates: those not held (intrinsics unless refined, the user's fixed
+// names) and structurally identifiable at the starting point (Jacobian J there); `reason` says why
+// each other one is not.
+struct ParameterSelection {
+  std::vector<bool> estimated;
+  std::vector<std::string> reason;
+  IdentifiabilityAnalysis analysis;
+};
+
+ParameterSelection selectParameters(const ParameterList& par, const Eigen::MatrixXd& J,
+                                    const IdentificationOptions& options, int dof) {
+  ParameterSelection sel;
+  const std::size_t n = par.names.size();
+  sel.reason.resize(n);
+  const std::vector<bool> excluded = heldParameters(par.names, options, sel.reason);
+  sel.analysis = analyseIdentifiability(scaleColumns(J, par.scales), par.names, options.rank_tolerance, excluded,
+                                        identificationPriority(dof));
+  sel.estimated.assign(n, false);
+  for (std::size_t k = 0; k < n; ++k) {
+    sel.estimated[k] = !excluded[k] && sel.analysis.identifiable[k];
+    if (!excluded[k] && !sel.analysis.identifiable[k]) sel.reason[k] = "unidentifiable";
   }
-  IdentificationResult result;
-  result.initial_rms_px = std::sqrt(r.squaredNorm() / static_cast<double>(r.size() / 2)) * options.pixel_sigma;
-  const IdentifiabilityAnalysis ana = analyseIdentifiability(scaleColumns(J, scales), names, options.rank_tolerance,
-                                                             excluded, identificationPriority(problem.nominal.dof()));
-  std::vector<bool> estimated(names.size(), false);
-  for (std::size_t k = 0; k < names.size(); ++k) {
-    estimated[k] = !excluded[k] && ana.identifiable[k];
-    if (!excluded[k] && !ana.identifiable[k]) reason[k] = "unidentifiable";
-  }
-  const std::vector<double> start_dh = rm.dh;
-  const Pose start_ee = rm.eeTCam(), start_map = rm.baseTMap();
+  return sel;
+}
 
-  const double loss_scale = options.loss_scale_px / options.pixel_sigma;  // residuals are in σ units
-  const ceres::Solver::Summary summary = solveFit(rm, estimated, options, loss_scale);
-  result.converged = summary.termination_type == ceres::CONVERGENCE && summary.IsSolutionUsable();
-  result.message = summary.message;
-  result.iterations = static_cast<int>(summary.iterations.size()) - 1;
-
-  // Outputs.
+// The fitted model, hand-eye, map pose and intrinsics of `rm` into `result`.
+void storeFit(const IdentificationProblem& problem, const ResidualModel& rm, IdentificationResult& result) {
   result.model = problem.nominal;
   result.model.setDhParameters(rm.dh);
   result.ee_T_cam = rm.eeTCam();
@@ -727,7 +736,148 @@ IdentificationResult identifyKinematics(const IdentificationProblem& problem, co
   result.camera.fy = rm.intr[1];
   result.camera.cx = rm.intr[2];
   result.camera.cy = rm.intr[3];
+}
 
+// The covariance of the estimated parameters at the solution (scaled units, estimated order) with
+// what it is made from: the robust-weighted residuals r_w and the estimated columns.
+struct FitCovariance {
+  std::vector<std::size_t> est_idx;
+  std::vector<std::string> est_names;
+  Eigen::VectorXd r_w;
+  Eigen::MatrixXd cov;
+};
+
+// s²·info⁻¹ with the marginal information of the estimated parameters (joint corrections
+// eliminated) and s² = χ²/(m − L) (the δq and their priors cancel out); sets the result's
+// estimated count, observability and SI covariance.
+FitCovariance fitCovariance(const ResidualModel& rm, const Eigen::VectorXd& r, const Eigen::MatrixXd& J,
+                            Eigen::MatrixXd Jq, const std::vector<bool>& estimated, const ParameterList& par,
+                            const IdentificationOptions& options, double loss_scale, std::size_t samples,
+                            IdentificationResult& result) {
+  const bool eiv = options.joint_sigma > 0;
+  const std::size_t m = result.residual_count;
+  double prior_sq = 0;
+  for (double v : rm.dq) prior_sq += eiv ? (v / options.joint_sigma) * (v / options.joint_sigma) : 0.0;
+  FitCovariance fc;
+  for (std::size_t k = 0; k < par.names.size(); ++k)
+    if (estimated[k]) fc.est_idx.push_back(k);
+  result.estimated_count = fc.est_idx.size();
+  const Eigen::Index L = static_cast<Eigen::Index>(fc.est_idx.size());
+  Eigen::MatrixXd Je(J.rows(), L);
+  for (std::size_t k = 0; k < fc.est_idx.size(); ++k) {
+    Je.col(static_cast<Eigen::Index>(k)) = J.col(static_cast<Eigen::Index>(fc.est_idx[k])) * par.scales[fc.est_idx[k]];
+    fc.est_names.push_back(par.names[fc.est_idx[k]]);
+  }
+  fc.r_w = r;
+  applyRobustWeights(rm, r, options, loss_scale, fc.r_w, Je, Jq);
+  const Eigen::MatrixXd info = marginalInformation(rm, Je, Jq, eiv ? options.joint_sigma : 0.0);
+  result.observability = observabilityFromInformation(info, fc.est_names, samples);
+  const double dof = static_cast<double>(m) - static_cast<double>(L);
+  const double s2 = dof > 0 ? (fc.r_w.squaredNorm() + prior_sq) / dof : 0;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (info + info.transpose()));
+  Eigen::VectorXd inv = eig.eigenvalues();
+  for (Eigen::Index i = 0; i < inv.size(); ++i) inv(i) = inv(i) > 0 ? 1.0 / inv(i) : 0;
+  fc.cov = eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose() * s2;
+  // The covariance in SI units and the local parametrisation (rotation vectors on the left).
+  result.covariance = covarianceInSiUnits(fc.cov, rm, fc.est_idx, par.scales);
+  result.covariance_names = fc.est_names;
+  return fc;
+}
+
+// Each parameter's accuracy target, by its unit.
+std::vector<double> parameterTargets(const ParameterList& par, const IdentificationOptions& options) {
+  std::vector<double> targets(par.names.size());
+  for (std::size_t k = 0; k < par.names.size(); ++k) {
+    targets[k] = par.units[k] == "m"     ? options.target_length_m
+                 : par.units[k] == "rad" ? options.target_angle_rad
+                                         : options.target_px;
+  }
+  return targets;
+}
+
+// The parameter table: start and estimate in SI (pose rotations as increments about the frame
+// axes), σ and target for the estimated ones (with the weak combination that carries most of a
+// missed target's variance), what absorbed each unidentifiable one. Intrinsics only when refined.
+std::vector<IdentifiedParameter> parameterTable(const ParameterList& par, const std::vector<double>& start,
+                                                const std::vector<double>& value, const ParameterSelection& sel,
+                                                const std::vector<double>& targets, const Eigen::MatrixXd& cov,
+                                                const Eigen::MatrixXd& weak_v, const IdentificationOptions& options) {
+  std::vector<IdentifiedParameter> table;
+  std::size_t e = 0;
+  for (std::size_t k = 0; k < par.names.size(); ++k) {
+    if (!options.refine_intrinsics && k >= par.names.size() - kIntrSize) break;
+    IdentifiedParameter p;
+    p.name = par.names[k];
+    p.unit = par.units[k];
+    p.start = start[k];
+    p.estimate = value[k];
+    p.estimated = sel.estimated[k];
+    p.reason = sel.reason[k];
+    p.target = targets[k];
+    if (sel.estimated[k]) {
+      p.sigma =
+          std::sqrt(std::max(0.0, cov(static_cast<Eigen::Index>(e), static_cast<Eigen::Index>(e)))) * par.scales[k];
+      p.within_target = 3 * p.sigma <= p.target;
+      if (!p.within_target && weak_v.cols() > 0) {
+        Eigen::Index w;
+        weak_v.row(static_cast<Eigen::Index>(e)).cwiseAbs().maxCoeff(&w);
+        p.weak_direction = static_cast<int>(w);
+      }
+      ++e;
+    } else {
+      p.absorbed_into = sel.analysis.absorbed_into[k];
+    }
+    table.push_back(p);
+  }
+  return table;
+}
+
+// With noisy readings the joint prior's σ_q is known but the pixels' σ is a guess; a wrong guess
+// mis-weights pixels against readings, and no single scale s² can fix both. So the pixel σ is
+// estimated from the (robust-weighted) pixel residuals, σ̂² = Σr² / (m − L − N·n); returns σ̂ when
+// the problem should be solved once more with it (it differs from the guess by more than 25 %),
+// else 0.
+double refitPixelSigma(const IdentificationProblem& problem, const IdentificationOptions& options,
+                       const IdentificationResult& result, const FitCovariance& fc) {
+  if (!(options.joint_sigma > 0 && options.estimate_pixel_sigma)) return 0;
+  const double pixel_dof =
+      static_cast<double>(result.residual_count) - static_cast<double>(fc.est_idx.size()) -
+      static_cast<double>(problem.samples.size() * static_cast<std::size_t>(problem.nominal.dof()));
+  const double sigma_hat = pixel_dof > 0 ? std::sqrt(fc.r_w.squaredNorm() / pixel_dof) * options.pixel_sigma : 0;
+  return sigma_hat > 0 && std::abs(sigma_hat / options.pixel_sigma - 1) > 0.25 ? sigma_hat : 0;
+}
+
+double secondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+IdentificationResult identifyKinematics(const IdentificationProblem& problem, const IdentificationOptions& options) {
+  checkIdentificationInputs(problem, options);
+  const auto t0 = std::chrono::steady_clock::now();
+  const ParameterList par = parameterList(problem.nominal);
+  ResidualModel rm;
+  rm.init(problem.nominal, problem.camera, problem.ee_T_cam, problem.base_T_map, problem.samples,
+          1.0 / options.pixel_sigma);
+  Eigen::VectorXd r;
+  Eigen::MatrixXd J, Jq;
+  if (!rm.evaluate(&r, &J)) {
+    throw InputError(
+        "identification: at the starting point a map corner is behind the camera; check the "
+        "hand-eye initialisation (ee_T_cam, base_T_map)");
+  }
+  IdentificationResult result;
+  result.initial_rms_px = std::sqrt(r.squaredNorm() / static_cast<double>(r.size() / 2)) * options.pixel_sigma;
+  const ParameterSelection sel = selectParameters(par, J, options, problem.nominal.dof());
+  const std::vector<double> start = rm.values();
+
+  const double loss_scale = options.loss_scale_px / options.pixel_sigma;  // residuals are in σ units
+  const ceres::Solver::Summary summary = solveFit(rm, sel.estimated, options, loss_scale);
+  result.converged = summary.termination_type == ceres::CONVERGENCE && summary.IsSolutionUsable();
+  result.message = summary.message;
+  result.iterations = static_cast<int>(summary.iterations.size()) - 1;
+  storeFit(problem, rm, result);
   if (!rm.evaluate(&r, &J, &Jq)) {
     result.converged = false;
     result.message += " (a map corner ended behind the camera)";
@@ -735,110 +885,25 @@ IdentificationResult identifyKinematics(const IdentificationProblem& problem, co
   }
   // Pixel statistics with the joint corrections applied (what the fit explains).
   pixelStatistics(r, options, result);
-  const std::size_t m = result.residual_count;
-  double prior_sq = 0;
-  for (double v : rm.dq) prior_sq += eiv ? (v / options.joint_sigma) * (v / options.joint_sigma) : 0.0;
-
-  std::vector<std::size_t> est_idx;
-  for (std::size_t k = 0; k < names.size(); ++k)
-    if (estimated[k]) est_idx.push_back(k);
-  result.estimated_count = est_idx.size();
-  const Eigen::Index L = static_cast<Eigen::Index>(est_idx.size());
-  Eigen::MatrixXd Je(J.rows(), L);
-  std::vector<std::string> est_names;
-  for (std::size_t k = 0; k < est_idx.size(); ++k) {
-    Je.col(static_cast<Eigen::Index>(k)) = J.col(static_cast<Eigen::Index>(est_idx[k])) * scales[est_idx[k]];
-    est_names.push_back(names[est_idx[k]]);
-  }
-  Eigen::VectorXd r_w = r;
-  applyRobustWeights(rm, r, options, loss_scale, r_w, Je, Jq);
-  const Eigen::MatrixXd info = marginalInformation(rm, Je, Jq, eiv ? options.joint_sigma : 0.0);
-  result.observability = observabilityFromInformation(info, est_names, problem.samples.size());
-  // Covariance s²·info⁻¹ (scaled units), s² = χ²/(m − L) (the δq and their priors cancel out).
-  const double dof = static_cast<double>(m) - static_cast<double>(L);
-  const double s2 = dof > 0 ? (r_w.squaredNorm() + prior_sq) / dof : 0;
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (info + info.transpose()));
-  Eigen::VectorXd inv = eig.eigenvalues();
-  for (Eigen::Index i = 0; i < inv.size(); ++i) inv(i) = inv(i) > 0 ? 1.0 / inv(i) : 0;
-  const Eigen::MatrixXd cov = eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose() * s2;
-
-  // The covariance in SI units and the local parametrisation (rotation vectors on the left).
-  result.covariance = covarianceInSiUnits(cov, rm, est_idx, scales);
-  result.covariance_names = est_names;
+  const FitCovariance fc =
+      fitCovariance(rm, r, J, std::move(Jq), sel.estimated, par, options, loss_scale, problem.samples.size(), result);
   // Statistical identifiability against the accuracy targets.
-  std::vector<double> targets(names.size());
-  for (std::size_t k = 0; k < names.size(); ++k) {
-    targets[k] = units[k] == "m"     ? options.target_length_m
-                 : units[k] == "rad" ? options.target_angle_rad
-                                     : options.target_px;
-  }
-  const Eigen::MatrixXd weak_v = weakDirections(result.covariance, est_idx, targets, est_names, result.weak_directions);
-
-  // Parameter table: start/estimate in SI; pose rotations as increments about the frame axes.
-  std::vector<double> start(names.size()), value(names.size());
-  for (std::size_t k = 0; k < n_dh; ++k) {
-    start[k] = start_dh[k];
-    value[k] = rm.dh[k];
-  }
-  for (int k = 0; k < kPoseSize; ++k) {
-    start[n_dh + k] = k < 3 ? start_ee.translation()(k) : 0.0;
-    value[n_dh + k] = rm.ee[k];
-    start[n_dh + kPoseSize + k] = k < 3 ? start_map.translation()(k) : 0.0;
-    value[n_dh + kPoseSize + k] = rm.map[k];
-  }
-  const auto K0 = problem.camera.intrinsics();
-  for (int k = 0; k < kIntrSize; ++k) {
-    start[n_dh + 2 * kPoseSize + k] = K0[static_cast<std::size_t>(k)];
-    value[n_dh + 2 * kPoseSize + k] = rm.intr[k];
-  }
-  std::size_t e = 0;
-  for (std::size_t k = 0; k < names.size(); ++k) {
-    if (!options.refine_intrinsics && k >= names.size() - kIntrSize) break;
-    IdentifiedParameter p;
-    p.name = names[k];
-    p.unit = units[k];
-    p.start = start[k];
-    p.estimate = value[k];
-    p.estimated = estimated[k];
-    p.reason = reason[k];
-    p.target = targets[k];
-    if (estimated[k]) {
-      p.sigma = std::sqrt(std::max(0.0, cov(static_cast<Eigen::Index>(e), static_cast<Eigen::Index>(e)))) * scales[k];
-      p.within_target = 3 * p.sigma <= p.target;
-      if (!p.within_target && weak_v.cols() > 0) {
-        // The weak combination that carries most of this parameter's variance.
-        Eigen::Index w;
-        weak_v.row(static_cast<Eigen::Index>(e)).cwiseAbs().maxCoeff(&w);
-        p.weak_direction = static_cast<int>(w);
-      }
-      ++e;
-    } else {
-      p.absorbed_into = ana.absorbed_into[k];
-    }
-    result.parameters.push_back(p);
-  }
+  const std::vector<double> targets = parameterTargets(par, options);
+  const Eigen::MatrixXd weak_v =
+      weakDirections(result.covariance, fc.est_idx, targets, fc.est_names, result.weak_directions);
+  result.parameters = parameterTable(par, start, rm.values(), sel, targets, fc.cov, weak_v, options);
   result.pixel_sigma_used = options.pixel_sigma;
-  // With noisy readings the joint prior's σ_q is known but the pixels' σ is a guess; a wrong guess
-  // mis-weights pixels against readings, and no single scale s² can fix both. So the pixel σ is
-  // estimated from the (robust-weighted) pixel residuals, σ̂² = Σr² / (m − L − N·n), and the problem
-  // solved once more with it when it differs from the guess by more than 25 %.
-  if (eiv && options.estimate_pixel_sigma) {
-    const double pixel_dof =
-        static_cast<double>(m) - static_cast<double>(L) -
-        static_cast<double>(problem.samples.size() * static_cast<std::size_t>(problem.nominal.dof()));
-    const double sigma_hat = pixel_dof > 0 ? std::sqrt(r_w.squaredNorm() / pixel_dof) * options.pixel_sigma : 0;
-    if (sigma_hat > 0 && std::abs(sigma_hat / options.pixel_sigma - 1) > 0.25) {
-      IdentificationOptions again = options;
-      again.pixel_sigma = sigma_hat;
-      again.estimate_pixel_sigma = false;
-      IdentificationResult second = identifyKinematics(problem, again);
-      second.iterations += result.iterations;
-      second.initial_rms_px = result.initial_rms_px;
-      second.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      return second;
-    }
+  if (const double sigma_hat = refitPixelSigma(problem, options, result, fc); sigma_hat > 0) {
+    IdentificationOptions again = options;
+    again.pixel_sigma = sigma_hat;
+    again.estimate_pixel_sigma = false;
+    IdentificationResult second = identifyKinematics(problem, again);
+    second.iterations += result.iterations;
+    second.initial_rms_px = result.initial_rms_px;
+    second.seconds = secondsSince(t0);
+    return second;
   }
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  result.seconds = secondsSince(t0);
   return result;
 }
 

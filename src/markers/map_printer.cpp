@@ -314,7 +314,8 @@ struct Layout {
   RulerSpec h_ruler{}, v_ruler{};
 };
 
-Layout computeLayout(const MarkerMap& map, const PrintOptions& options) {
+// Maps with sheets (3-D maps) print sheet by sheet; a map itself prints only when it is flat.
+void checkPrintable(const MarkerMap& map, const PrintOptions& options) {
   const std::string bad = options.validate();
   if (!bad.empty()) throw InputError(bad);
   map.validate("marker map '" + map.name + "'");
@@ -324,10 +325,18 @@ Layout computeLayout(const MarkerMap& map, const PrintOptions& options) {
                        std::to_string(m.id) + " is on one; armcal map print prints every sheet)");
     }
   }
+}
+
+// The map's extent on the page: left/top corner and size, metres.
+struct MapOnPage {
+  double left, top, w, h;
+};
+
+// The sheet (the paper asked for, or the map plus margins for "fit"), the map centred on it (or
+// at the fit margins), and a warning when the markers come closer to the edge than printers print.
+MapOnPage placeMapOnPage(const MarkerMap& map, const PrintOptions& options, PrintLayout& out) {
   const Eigen::AlignedBox2d ext = map.extent();
   const double map_w = ext.sizes().x(), map_h = ext.sizes().y();
-  Layout L;
-  PrintLayout& out = L.out;
   double left = 0, top = 0;
   if (lower(options.paper) == "fit") {
     const double side = options.decorations ? 0.02 : 0.01;
@@ -352,66 +361,11 @@ Layout computeLayout(const MarkerMap& map, const PrintOptions& options) {
         "markers come within " + mm(out.min_margin, 1) +
         " of the sheet edge; many printers cannot print closer than 5 mm (try --paper fit or the other orientation)");
   }
-  if (!options.decorations) return L;
+  return {left, top, map_w, map_h};
+}
 
-  Planner planner{out.page_width, out.page_height, {}, {}};
-  for (std::size_t i = 0; i < map.markers.size(); ++i)
-    planner.obstacles.push_back(pageBox(map, i, out.map_origin).grown(kQuiet));
-  const TextMeasure tm;
-  const double map_l = left, map_t = top;
-  const auto addItem = [&](PrintItem item) {
-    planner.obstacles.push_back(Box{item.min, item.max}.grown(kGap));
-    out.items.push_back(std::move(item));
-  };
-
-  // Rulers along the map's top (horizontal) and left (vertical) sides, zero at the map's corner.
-  {
-    const double label_h = tm.extents("0123456789", kRulerFont).height;
-    const double len = std::floor(map_w * 1000 + 1e-6) / 1000;
-    const Box shape{{-0.001, -0.0004 - label_h}, {len + 0.001, kTickCm}};
-    const double preferred = map_t - kQuiet - kTickCm - kGap;
-    Eigen::Vector2d at = Eigen::Vector2d::Zero();
-    // Search only vertical offsets: the ruler stays aligned with the map's left edge.
-    double best = std::numeric_limits<double>::infinity();
-    for (double y = 0; y <= out.page_height; y += kStep) {
-      if (std::abs(y - preferred) < best && planner.free(shape.shifted({map_l, y}))) {
-        best = std::abs(y - preferred);
-        at = {map_l, y};
-      }
-    }
-    if (std::isfinite(best)) {
-      L.have_h = true;
-      L.h_ruler = {map_l, len, at.y()};
-      const Box b = shape.shifted(at);
-      addItem({"ruler_h", "", b.lo, b.hi});
-    } else {
-      out.warnings.push_back("no room for the horizontal ruler");
-    }
-  }
-  {
-    const double label_w = tm.extents("00", kRulerFont).width;
-    const double len = std::floor(map_h * 1000 + 1e-6) / 1000;
-    const Box shape{{-0.0004 - label_w, -0.001}, {kTickCm, len + 0.001}};
-    const double preferred = map_l - kQuiet - kTickCm - kGap;
-    double best = std::numeric_limits<double>::infinity();
-    Eigen::Vector2d at = Eigen::Vector2d::Zero();
-    for (double x = 0; x <= out.page_width; x += kStep) {
-      if (std::abs(x - preferred) < best && planner.free(shape.shifted({x, map_t}))) {
-        best = std::abs(x - preferred);
-        at = {x, map_t};
-      }
-    }
-    if (std::isfinite(best)) {
-      L.have_v = true;
-      L.v_ruler = {map_t, len, at.x()};
-      const Box b = shape.shifted(at);
-      addItem({"ruler_v", "", b.lo, b.hi});
-    } else {
-      out.warnings.push_back("no room for the vertical ruler");
-    }
-  }
-
-  // The instructions, as short lines placed one below the other where there is room.
+// The printed instructions, one (kind, text) per line: "text" lines and the "scale_bar".
+std::vector<std::pair<std::string, std::string>> instructionLines(const MarkerMap& map) {
   std::vector<double> sides, hpitch, vpitch;
   for (const auto& m : map.markers) sides.push_back(m.size);
   for (const auto& n : markerNeighbours(map)) (n.horizontal ? hpitch : vpitch).push_back(n.distance);
@@ -428,49 +382,108 @@ Layout computeLayout(const MarkerMap& map, const PrintOptions& options) {
   };
   if (!pitch_text.empty()) lines.push_back({"text", "centre pitch " + pitch_text + "."});
   lines.push_back({"scale_bar", ""});
-  // Lines flow down a column; when the next line does not fit below the previous one, a new column
-  // starts to the right of the current one (or wherever is nearest), and a line that fits nowhere
-  // is split at a space and retried.
-  const double line_h = kFont * 1.3;
-  Eigen::Vector2d column_top(map_l, map_t + map_h + kQuiet + kGap), below = column_top;
-  double column_w = 0;
-  bool first = true;
-  planner.avoid = {Box{{map_l, map_t}, {map_l + map_w, map_t + map_h}}};
-  // First choice: all lines as one block outside the map, word-wrapped narrower until it fits.
-  {
-    const auto wrapped = [&](double limit) {
-      std::vector<std::pair<std::string, double>> out_lines;  // text, width ("" = the scale bar)
-      for (const auto& [kind, text] : lines) {
-        if (kind == "scale_bar") {
-          const double bar = limit >= 0.075 ? kScaleBar : (limit >= 0.055 ? 0.03 : 0.02);
-          out_lines.push_back({"", bar});
-          continue;
-        }
-        std::istringstream words(text);
-        std::string word, current;
-        while (words >> word) {
-          const std::string trial = current.empty() ? word : current + " " + word;
-          if (!current.empty() && tm.extents(trial, kFont).x_advance > limit) {
-            out_lines.push_back({current, tm.extents(current, kFont).x_advance});
-            current = word;
-          } else {
-            current = trial;
-          }
-        }
-        if (!current.empty()) out_lines.push_back({current, tm.extents(current, kFont).x_advance});
+  return lines;
+}
+
+// The instruction lines word-wrapped to `limit` (metres): (text, width) per line, the scale bar as
+// ("", its length) — 50 mm, or 30 / 20 mm for a narrow block.
+std::vector<std::pair<std::string, double>> wrapLines(const std::vector<std::pair<std::string, std::string>>& lines,
+                                                      double limit, const TextMeasure& tm) {
+  std::vector<std::pair<std::string, double>> out_lines;
+  for (const auto& [kind, text] : lines) {
+    if (kind == "scale_bar") {
+      const double bar = limit >= 0.075 ? kScaleBar : (limit >= 0.055 ? 0.03 : 0.02);
+      out_lines.push_back({"", bar});
+      continue;
+    }
+    std::istringstream words(text);
+    std::string word, current;
+    while (words >> word) {
+      const std::string trial = current.empty() ? word : current + " " + word;
+      if (!current.empty() && tm.extents(trial, kFont).x_advance > limit) {
+        out_lines.push_back({current, tm.extents(current, kFont).x_advance});
+        current = word;
+      } else {
+        current = trial;
       }
-      return out_lines;
+    }
+    if (!current.empty()) out_lines.push_back({current, tm.extents(current, kFont).x_advance});
+  }
+  return out_lines;
+}
+
+// Places the decorations — rulers, instructions, id labels — around the map's markers, each where
+// there is room, and warns about what found none.
+class Decorator {
+ public:
+  Decorator(const MarkerMap& map, const MapOnPage& page, Layout& L)
+      : map_(map), page_(page), L_(L), out_(L.out), planner_{out_.page_width, out_.page_height, {}, {}} {
+    for (std::size_t i = 0; i < map.markers.size(); ++i)
+      planner_.obstacles.push_back(pageBox(map, i, out_.map_origin).grown(kQuiet));
+  }
+
+  void run() {
+    placeRuler(true);
+    placeRuler(false);
+    std::vector<std::pair<std::string, std::string>> lines = instructionLines(map_);
+    column_top_ = Eigen::Vector2d(page_.left, page_.top + page_.h + kQuiet + kGap);
+    below_ = column_top_;
+    planner_.avoid = {Box{{page_.left, page_.top}, {page_.left + page_.w, page_.top + page_.h}}};
+    if (!placeBlock(lines)) flowLines(lines);
+    placeIdLabels();
+  }
+
+ private:
+  void addItem(PrintItem item) {
+    planner_.obstacles.push_back(Box{item.min, item.max}.grown(kGap));
+    out_.items.push_back(std::move(item));
+  }
+
+  // A ruler along the map's top (horizontal) or left (vertical) side, zero at the map's corner:
+  // only offsets across it are searched, so it stays aligned with the map's edge.
+  void placeRuler(bool horizontal) {
+    const auto xy = [&](double along, double across) {
+      return horizontal ? Eigen::Vector2d(along, across) : Eigen::Vector2d(across, along);
     };
+    const double label =
+        horizontal ? tm_.extents("0123456789", kRulerFont).height : tm_.extents("00", kRulerFont).width;
+    const double len = std::floor((horizontal ? page_.w : page_.h) * 1000 + 1e-6) / 1000;
+    const double start = horizontal ? page_.left : page_.top;
+    const Box shape{xy(-0.001, -0.0004 - label), xy(len + 0.001, kTickCm)};
+    const double preferred = (horizontal ? page_.top : page_.left) - kQuiet - kTickCm - kGap;
+    const double page_across = horizontal ? out_.page_height : out_.page_width;
+    Eigen::Vector2d at = Eigen::Vector2d::Zero();
+    double best = std::numeric_limits<double>::infinity();
+    for (double c = 0; c <= page_across; c += kStep) {
+      if (std::abs(c - preferred) < best && planner_.free(shape.shifted(xy(start, c)))) {
+        best = std::abs(c - preferred);
+        at = xy(start, c);
+      }
+    }
+    if (!std::isfinite(best)) {
+      out_.warnings.push_back(std::string("no room for the ") + (horizontal ? "horizontal" : "vertical") + " ruler");
+      return;
+    }
+    (horizontal ? L_.have_h : L_.have_v) = true;
+    (horizontal ? L_.h_ruler : L_.v_ruler) = {start, len, horizontal ? at.y() : at.x()};
+    const Box b = shape.shifted(at);
+    addItem({horizontal ? "ruler_h" : "ruler_v", "", b.lo, b.hi});
+  }
+
+  // First choice: all instruction lines as one block outside the map, word-wrapped narrower until
+  // it fits; false when it fits nowhere.
+  bool placeBlock(const std::vector<std::pair<std::string, std::string>>& lines) {
+    const double line_h = kFont * 1.3;
     for (double limit = 1.0; limit >= 0.03; limit = limit > 0.5 ? 0.12 : limit - 0.01) {
-      const auto block = wrapped(limit);
+      const auto block = wrapLines(lines, limit, tm_);
       double width = 0;
       for (const auto& [text, w] : block) {
-        const double full = text.empty() ? w + 0.001 + tm.extents("scale bar " + mm(w, 0), kFont).x_advance : w;
+        const double full = text.empty() ? w + 0.001 + tm_.extents("scale bar " + mm(w, 0), kFont).x_advance : w;
         width = std::max(width, full);
       }
       const Box shape{{0, 0}, {width, block.size() * (line_h + kGap)}};
       Eigen::Vector2d at = Eigen::Vector2d::Zero();
-      if (!planner.place(shape, column_top, at, true)) continue;
+      if (!planner_.place(shape, column_top_, at, true)) continue;
       for (std::size_t k = 0; k < block.size(); ++k) {
         const auto& [text, w] = block[k];
         const Eigen::Vector2d p = at + Eigen::Vector2d(0, k * (line_h + kGap));
@@ -478,97 +491,128 @@ Layout computeLayout(const MarkerMap& map, const PrintOptions& options) {
         if (text.empty()) {
           item = {"scale_bar", "scale bar " + mm(w, 0), p, {}};
           item.length = w;
-          item.max = p + Eigen::Vector2d(w + 0.001 + tm.extents(item.text, kFont).x_advance, line_h);
+          item.max = p + Eigen::Vector2d(w + 0.001 + tm_.extents(item.text, kFont).x_advance, line_h);
         } else {
           item = {"text", text, p, p + Eigen::Vector2d(w, line_h)};
         }
         addItem(item);
       }
-      lines.clear();
-      break;
+      return true;
+    }
+    return false;
+  }
+
+  // Otherwise: the lines flow down a column; when the next line does not fit below the previous
+  // one, a new column starts to the right of the current one (or wherever is nearest), and a line
+  // that fits nowhere is split at a space and retried.
+  void flowLines(std::vector<std::pair<std::string, std::string>> lines) {
+    for (std::size_t li = 0; li < lines.size(); ++li) {
+      const auto [kind, text] = lines[li];
+      bool placed = false;
+      for (const bool outside_only : {true, false}) {
+        if (placeLine(kind, text, outside_only)) {
+          placed = true;
+          break;
+        }
+        // Wrap a long line at a space near its middle and retry the halves outside the map first.
+        const std::size_t c = text.find(' ', text.size() / 2) != std::string::npos ? text.find(' ', text.size() / 2)
+                                                                                   : text.rfind(' ', text.size() / 2);
+        if (outside_only && kind == "text" && text.size() > 16 && c != std::string::npos && c > 0) {
+          lines.insert(lines.begin() + static_cast<long>(li) + 1, {"text", text.substr(c + 1)});
+          lines[li].second = text.substr(0, c);
+          --li;
+          placed = true;  // retried as two lines
+          break;
+        }
+      }
+      if (!placed)
+        out_.warnings.push_back("no room for the " +
+                                (kind == "scale_bar" ? std::string("scale bar") : "text '" + text + "'"));
     }
   }
-  // Otherwise: flow the lines down columns wherever there is room.
-  for (std::size_t li = 0; li < lines.size(); ++li) {
-    const auto [kind, text] = lines[li];
-    // A scale bar of 50 mm, or 30 / 20 mm where that is all the room there is.
+
+  // One flowed line below the previous one or at the head of a new column; a scale bar of 50 mm,
+  // or 30 / 20 mm where that is all the room there is.
+  bool placeLine(const std::string& kind, const std::string& text, bool outside_only) {
+    const double line_h = kFont * 1.3;
     std::vector<double> bar_lengths = {0.0};
     if (kind == "scale_bar") bar_lengths = {kScaleBar, 0.03, 0.02};
-    bool placed = false;
-    for (const bool outside_only : {true, false}) {
-      for (const double bar : bar_lengths) {
-        const std::string shown = kind == "scale_bar" ? "scale bar " + mm(bar, 0) : text;
-        const double width = (bar > 0 ? bar + 0.001 : 0.0) + tm.extents(shown, kFont).x_advance;
-        const Box shape{{0, 0}, {width, line_h}};
-        Eigen::Vector2d at = below;
-        bool ok = !first && planner.clear(shape.shifted(at), outside_only);
-        if (!ok) {
-          const Eigen::Vector2d preferred =
-              first ? column_top : Eigen::Vector2d(column_top.x() + column_w + 0.003, column_top.y());
-          ok = planner.place(shape, preferred, at, outside_only);
-          if (ok) {
-            column_top = at;
-            column_w = 0;
-          }
+    for (const double bar : bar_lengths) {
+      const std::string shown = kind == "scale_bar" ? "scale bar " + mm(bar, 0) : text;
+      const double width = (bar > 0 ? bar + 0.001 : 0.0) + tm_.extents(shown, kFont).x_advance;
+      const Box shape{{0, 0}, {width, line_h}};
+      Eigen::Vector2d at = below_;
+      bool ok = !first_ && planner_.clear(shape.shifted(at), outside_only);
+      if (!ok) {
+        const Eigen::Vector2d preferred =
+            first_ ? column_top_ : Eigen::Vector2d(column_top_.x() + column_w_ + 0.003, column_top_.y());
+        ok = planner_.place(shape, preferred, at, outside_only);
+        if (ok) {
+          column_top_ = at;
+          column_w_ = 0;
         }
-        if (!ok) continue;
-        first = false;
-        column_w = std::max(column_w, width);
-        PrintItem item{kind, shown, at, at + Eigen::Vector2d(width, line_h)};
-        item.length = bar;
-        addItem(item);
-        below = at + Eigen::Vector2d(0, line_h + kGap);
-        placed = true;
-        break;
       }
-      if (placed) break;
-      // Wrap a long line at a space near its middle and retry the halves outside the map first.
-      const std::size_t c = text.find(' ', text.size() / 2) != std::string::npos ? text.find(' ', text.size() / 2)
-                                                                                 : text.rfind(' ', text.size() / 2);
-      if (outside_only && kind == "text" && text.size() > 16 && c != std::string::npos && c > 0) {
-        lines.insert(lines.begin() + static_cast<long>(li) + 1, {"text", text.substr(c + 1)});
-        lines[li].second = text.substr(0, c);
-        --li;
-        placed = true;  // retried as two lines
-        break;
-      }
+      if (!ok) continue;
+      first_ = false;
+      column_w_ = std::max(column_w_, width);
+      PrintItem item{kind, shown, at, at + Eigen::Vector2d(width, line_h)};
+      item.length = bar;
+      addItem(item);
+      below_ = at + Eigen::Vector2d(0, line_h + kGap);
+      return true;
     }
-    if (!placed)
-      out.warnings.push_back("no room for the " +
-                             (kind == "scale_bar" ? std::string("scale bar") : "text '" + text + "'"));
+    return false;
   }
 
   // Each marker's id beside it: below, above, right or left, in that order of preference.
-  std::vector<int> unlabelled;
-  for (std::size_t i = 0; i < map.markers.size(); ++i) {
-    const std::string text = "id " + std::to_string(map.markers[i].id);
-    const auto e = tm.extents(text, kFont);
-    const Box mb = pageBox(map, i, out.map_origin);
-    const double d = kQuiet + kGap, cx = (mb.lo.x() + mb.hi.x()) / 2, cy = (mb.lo.y() + mb.hi.y()) / 2;
-    const Eigen::Vector2d sz(e.width, kFont);
-    const Eigen::Vector2d tries[] = {{cx - sz.x() / 2, mb.hi.y() + d}, {cx - sz.x() / 2, mb.lo.y() - d - sz.y()},
-                                     {mb.hi.x() + d, cy - sz.y() / 2}, {mb.lo.x() - d - sz.x(), cy - sz.y() / 2},
-                                     {mb.lo.x(), mb.hi.y() + d},       {mb.hi.x() - sz.x(), mb.lo.y() - d - sz.y()}};
-    bool placed = false;
-    for (const auto& t : tries) {
-      const Box b{t, t + sz};
-      if (planner.free(b)) {
-        addItem({"id_label", text, b.lo, b.hi});
-        placed = true;
-        break;
+  void placeIdLabels() {
+    std::vector<int> unlabelled;
+    for (std::size_t i = 0; i < map_.markers.size(); ++i) {
+      const std::string text = "id " + std::to_string(map_.markers[i].id);
+      const auto e = tm_.extents(text, kFont);
+      const Box mb = pageBox(map_, i, out_.map_origin);
+      const double d = kQuiet + kGap, cx = (mb.lo.x() + mb.hi.x()) / 2, cy = (mb.lo.y() + mb.hi.y()) / 2;
+      const Eigen::Vector2d sz(e.width, kFont);
+      const Eigen::Vector2d tries[] = {{cx - sz.x() / 2, mb.hi.y() + d}, {cx - sz.x() / 2, mb.lo.y() - d - sz.y()},
+                                       {mb.hi.x() + d, cy - sz.y() / 2}, {mb.lo.x() - d - sz.x(), cy - sz.y() / 2},
+                                       {mb.lo.x(), mb.hi.y() + d},       {mb.hi.x() - sz.x(), mb.lo.y() - d - sz.y()}};
+      bool placed = false;
+      for (const auto& t : tries) {
+        const Box b{t, t + sz};
+        if (planner_.free(b)) {
+          addItem({"id_label", text, b.lo, b.hi});
+          placed = true;
+          break;
+        }
       }
+      if (!placed) unlabelled.push_back(map_.markers[i].id);
     }
-    if (!placed) unlabelled.push_back(map.markers[i].id);
-  }
-  if (!unlabelled.empty()) {
+    if (unlabelled.empty()) return;
     std::string list;
     for (std::size_t k = 0; k < unlabelled.size() && k < 10; ++k)
       list += (k ? ", " : "") + std::to_string(unlabelled[k]);
     if (unlabelled.size() > 10) list += ", ...";
-    out.warnings.push_back("no room beside " + std::to_string(unlabelled.size()) + " of " +
-                           std::to_string(map.markers.size()) + " markers for their id labels (ids " + list +
-                           "); `armcal map show` lists them");
+    out_.warnings.push_back("no room beside " + std::to_string(unlabelled.size()) + " of " +
+                            std::to_string(map_.markers.size()) + " markers for their id labels (ids " + list +
+                            "); `armcal map show` lists them");
   }
+
+  const MarkerMap& map_;
+  const MapOnPage page_;
+  Layout& L_;
+  PrintLayout& out_;
+  Planner planner_;
+  const TextMeasure tm_;
+  Eigen::Vector2d column_top_ = Eigen::Vector2d::Zero(), below_ = Eigen::Vector2d::Zero();
+  double column_w_ = 0;
+  bool first_ = true;
+};
+
+Layout computeLayout(const MarkerMap& map, const PrintOptions& options) {
+  checkPrintable(map, options);
+  Layout L;
+  const MapOnPage page = placeMapOnPage(map, options, L.out);
+  if (options.decorations) Decorator(map, page, L).run();
   return L;
 }
 

@@ -117,6 +117,11 @@ struct Layout {
   }
 };
 
+// Space around the plot rectangle, device px.
+struct Margins {
+  double top, bottom, left, right;
+};
+
 inline void setColor(cairo_t* cr, const Color& c) { cairo_set_source_rgba(cr, c.r, c.g, c.b, c.a); }
 void setFont(cairo_t* cr, double size, bool bold = false);
 double textWidth(cairo_t* cr, const std::string& s);
@@ -166,6 +171,13 @@ struct Figure::Impl {
   }
 
   Layout layout(cairo_t* cr) const;
+  // The steps of layout (plot_layout.cpp).
+  void dataBounds(Bounds& bx, Bounds& by) const;  // every series' extent
+  Margins titleMargins() const;                   // what the title and the note take
+  double widestTickLabel(cairo_t* cr, const AxisSpec& a, const NiceTicks& t, bool categorical) const;
+  void addLabelMargins(cairo_t* cr, double ytick_w, Margins& m) const;  // tick/axis labels, colour bar, legend
+  void placePlotRectangle(const Margins& m, double xtick_w, Layout& L) const;
+  void setQuiverScale(Layout& L) const;
   void render(cairo_t* cr) const;
   // The parts render draws, in its order (plot_render.cpp).
   void drawGrid(cairo_t* cr, const Layout& L) const;
