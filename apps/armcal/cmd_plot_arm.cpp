@@ -1,4 +1,4 @@
-// `armcal plot-arm`: draw an arm in 3-D in one or more configurations (SVG or PNG, cairo).
+// `armcal plot-arm`: draw an arm in 3-D in one or more configurations (SVG or PNG, report/plot3d).
 #include <iomanip>
 #include <iostream>
 #include <memory>

@@ -1,101 +1,153 @@
 #include "armcal/report/arm_plot.hpp"
 
-#include <cairo-svg.h>
-#include <cairo.h>
-
 #include <algorithm>
 #include <cmath>
 
 #include "armcal/core/error.hpp"
 #include "armcal/core/units.hpp"
 #include "armcal/kinematics/forward_kinematics.hpp"
+#include "armcal/report/figure_row.hpp"
+#include "armcal/report/plot3d.hpp"
 
 namespace armcal {
 
 namespace {
 
+using plot::Color;
+using plot::Style;
+
+const Color kLinkColor = Color::hex(0x59616F);
+const Color kAxisColor = Color::hex(0xE68C1A);
+const Color kToolColor = Color::hex(0x808080);
+const Color kJointColor = Color::hex(0xF2991A);
+const Color kTargetColor = Color::hex(0xD90099);
+const Color kTriadColors[3] = {Color::hex(0xD91A1A), Color::hex(0x1AA61A), Color::hex(0x1A1AE6)};
+
+Style link() { return Style().withColor(kLinkColor).withWidth(6.0).withRoundCaps(); }
+Style jointAxis() { return Style().withColor(kAxisColor).withWidth(3.0).withRoundCaps(); }
+
 struct Segment {
   Eigen::Vector3d a, b;
-  double width;
-  double r, g, bl;
+  Style style;
 };
 
-struct Scene {
+// One configuration's drawing in world (base) coordinates.
+struct ArmScene {
   std::vector<Segment> lines;
   std::vector<Eigen::Vector3d> joints;
-  std::vector<Eigen::Vector3d> targets;
   Eigen::Vector3d ee = Eigen::Vector3d::Zero();
 };
 
-Scene buildScene(const RobotModel& m, const Eigen::VectorXd& q, const std::vector<Eigen::Vector3d>& targets,
-                 double triad) {
-  RobotData data(m);
-  forwardKinematics(m, data, q);
-  Scene s;
-  s.targets = targets;
-  const auto& F = data.base_T_frame;
-  for (int i = 0; i < m.dof() && !m.isDh(); ++i) {
-    // Joint origins: straight links between the joint frames, the joint on its own axis.
+// Joint origins: straight links between the joint frames, the joint on its own axis.
+void addJointOriginLinks(const RobotModel& m, const std::vector<Pose>& F, ArmScene& s) {
+  for (int i = 0; i < m.dof(); ++i) {
     const Pose ax = i + 1 < m.dof() ? F[i + 1] : Pose(F.back() * m.n_T_ee.inverse());
-    s.lines.push_back({F[i].translation(), ax.translation(), 6.0, 0.35, 0.38, 0.45});
+    s.lines.push_back({F[i].translation(), ax.translation(), link()});
     s.joints.push_back(ax.translation());
     const Eigen::Vector3d z = ax.linear() * m.joints[i].axis * 0.012;
-    s.lines.push_back({ax.translation() - z, ax.translation() + z, 3.0, 0.9, 0.55, 0.1});
-    if (i + 1 == m.dof()) s.lines.push_back({ax.translation(), F.back().translation(), 6.0, 0.35, 0.38, 0.45});
+    s.lines.push_back({ax.translation() - z, ax.translation() + z, jointAxis()});
+    if (i + 1 == m.dof()) s.lines.push_back({ax.translation(), F.back().translation(), link()});
   }
-  for (int i = 0; i < m.dof() && m.isDh(); ++i) {
+}
+
+// DH links: for standard DH along z_{i-1} by b, then along x_i; for modified along x_{i-1} by a,
+// then along z_i. Joint i+1 sits on the axis z of frame i (standard) or frame i+1 (modified).
+void addDhLinks(const RobotModel& m, const std::vector<Pose>& F, const Eigen::VectorXd& q, ArmScene& s) {
+  for (int i = 0; i < m.dof(); ++i) {
     const Pose& prev = F[i];
     const Pose& next = F[i + 1];
     const DhJoint& j = m.joints[i];
     const double b = j.type == JointType::kRevolute ? j.b : j.b + q[i];
-    Eigen::Vector3d mid;
-    if (m.convention == DhConvention::kStandard) {
-      mid = prev.translation() + b * prev.linear().col(2);  // along z_{i-1}, then along x_i
-    } else {
-      mid = prev.translation() + j.a * prev.linear().col(0);  // along x_{i-1}, then along z_i
-    }
-    s.lines.push_back({prev.translation(), mid, 6.0, 0.35, 0.38, 0.45});
-    s.lines.push_back({mid, next.translation(), 6.0, 0.35, 0.38, 0.45});
-    // Joint i+1 sits on the axis z of frame i (standard) or frame i+1 (modified).
+    const Eigen::Vector3d mid = m.convention == DhConvention::kStandard
+                                    ? Eigen::Vector3d(prev.translation() + b * prev.linear().col(2))
+                                    : Eigen::Vector3d(prev.translation() + j.a * prev.linear().col(0));
+    s.lines.push_back({prev.translation(), mid, link()});
+    s.lines.push_back({mid, next.translation(), link()});
     const Pose& ax = m.convention == DhConvention::kStandard ? prev : next;
     s.joints.push_back(ax.translation());
     const Eigen::Vector3d z = ax.linear().col(2) * 0.012;
-    s.lines.push_back({ax.translation() - z, ax.translation() + z, 3.0, 0.9, 0.55, 0.1});
+    s.lines.push_back({ax.translation() - z, ax.translation() + z, jointAxis()});
   }
+}
+
+ArmScene buildScene(const RobotModel& m, const Eigen::VectorXd& q, double triad) {
+  RobotData data(m);
+  forwardKinematics(m, data, q);
+  const std::vector<Pose> F(data.base_T_frame.begin(), data.base_T_frame.end());
+  ArmScene s;
+  if (m.isDh())
+    addDhLinks(m, F, q, s);
+  else
+    addJointOriginLinks(m, F, s);
+  const bool has_tool = !m.ee_T_tool.isApprox(Pose::Identity());
   const Pose tool = F.back() * m.ee_T_tool;
-  if (!m.ee_T_tool.isApprox(Pose::Identity())) {
-    s.lines.push_back({F.back().translation(), tool.translation(), 3.0, 0.5, 0.5, 0.5});
-  }
+  if (has_tool)
+    s.lines.push_back({F.back().translation(), tool.translation(), Style(link()).withColor(kToolColor).withWidth(3.0)});
   s.ee = F.back().translation();
   if (triad > 0) {
-    std::vector<Pose> frames(F.begin(), F.end());
-    if (!m.ee_T_tool.isApprox(Pose::Identity())) frames.push_back(tool);
+    std::vector<Pose> frames = F;
+    if (has_tool) frames.push_back(tool);
     for (const Pose& T : frames) {
       for (int k = 0; k < 3; ++k) {
-        s.lines.push_back({T.translation(), T.translation() + triad * T.linear().col(k), 1.6, k == 0 ? 0.85 : 0.1,
-                           k == 1 ? 0.65 : 0.1, k == 2 ? 0.9 : 0.1});
+        s.lines.push_back({T.translation(), T.translation() + triad * T.linear().col(k),
+                           Style().withColor(kTriadColors[k]).withWidth(1.6).withRoundCaps()});
       }
     }
   }
   return s;
 }
 
-struct Camera {
-  Eigen::Vector3d right, up, back, center;
-  double dist = 1.0;
-  bool perspective = false;
-  Eigen::Vector3d project(const Eigen::Vector3d& p) const {  // (x, y, depth toward viewer)
-    const Eigen::Vector3d d = p - center;
-    double x = d.dot(right), y = d.dot(up);
-    const double z = d.dot(back);
-    if (perspective) {
-      const double k = dist / std::max(1e-6, dist - z);
-      x *= k;
-      y *= k;
-    }
-    return {x, y, z};
-  }
-};
+// The base plate's corners: a square of a quarter of the reach on z = 0.
+std::vector<Eigen::Vector3d> basePlate(const std::vector<ArmScene>& scenes,
+                                       const std::vector<Eigen::Vector3d>& targets) {
+  double reach = 0.05;
+  auto extend = [&](const Eigen::Vector3d& p) { reach = std::max(reach, std::hypot(p.x(), p.y())); };
+  for (const ArmScene& s : scenes)
+    for (const Segment& l : s.lines) extend(l.a), extend(l.b);
+  for (const auto& t : targets) extend(t);
+  const double plate = 0.25 * reach;
+  return {{-plate, -plate, 0}, {plate, -plate, 0}, {plate, plate, 0}, {-plate, plate, 0}};
+}
+
+// Every point the panels show (for their common view and scale).
+std::vector<Eigen::Vector3d> allPoints(const std::vector<ArmScene>& scenes, const std::vector<Eigen::Vector3d>& targets,
+                                       const std::vector<Eigen::Vector3d>& plate) {
+  std::vector<Eigen::Vector3d> pts = plate;
+  for (const ArmScene& s : scenes)
+    for (const Segment& l : s.lines) pts.push_back(l.a), pts.push_back(l.b);
+  pts.insert(pts.end(), targets.begin(), targets.end());
+  return pts;
+}
+
+// The view of the options: orthographic, or in perspective from 3 scene diagonals away.
+plot::View3d armView(const ArmPlotOptions& o, const std::vector<Eigen::Vector3d>& pts) {
+  plot::View3d view{o.view_azimuth, o.view_elevation};
+  if (!o.perspective) return view;
+  Eigen::Vector3d lo = pts[0], hi = pts[0];
+  for (const auto& p : pts) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  return view.perspective(0.5 * (lo + hi), 3.0 * (hi - lo).norm() + 1e-3);
+}
+
+plot::Figure panel(const ArmScene& s, const std::vector<Eigen::Vector3d>& targets,
+                   const std::vector<Eigen::Vector3d>& plate, const plot::View3d& view, const ArmPlotOptions& o,
+                   const std::string& caption) {
+  plot::Scene3d scene(view);
+  scene.polygon("", plate, Style().withColor(Color::hex(0x999999, 0.35)));
+  for (const Segment& l : s.lines) scene.stroke(l.a, l.b, l.style);
+  scene.points("", s.joints, Style().withColor(kJointColor).withMarker(plot::Marker::kCircle, 11));
+  scene.points("", {s.ee}, Style().withColor(Color::hex(0x1A1A1A)).withMarker(plot::Marker::kCircle, 7));
+  if (!targets.empty()) scene.points("", targets, Style().withColor(kTargetColor).withMarker(plot::Marker::kCross, 14));
+  plot::Figure f = scene.toFigure("", "m", o.panel_width, o.panel_height);
+  f.legend(plot::LegendPosition::kNone).note(caption);
+  return f;
+}
+
+std::string viewLegend(const ArmPlotOptions& o) {
+  return std::string(o.perspective ? "perspective" : "orthographic") + " view, azimuth " +
+         std::to_string(static_cast<int>(std::lround(units::degreesFromRadians(o.view_azimuth)))) + " deg, elevation " +
+         std::to_string(static_cast<int>(std::lround(units::degreesFromRadians(o.view_elevation)))) +
+         " deg; frames x red, y green, z blue; targets x magenta";
+}
 
 }  // namespace
 
@@ -108,155 +160,33 @@ void writeArmPlot(const std::filesystem::path& path, const RobotModel& model,
   }
   if (configurations.empty()) throw InputError("plot-arm: no configuration to draw");
   if (o.panel_width < 64 || o.panel_height < 64) throw InputError("plot-arm: panels must be at least 64 px");
-  std::vector<Scene> scenes;
+  std::vector<ArmScene> scenes;
   for (std::size_t i = 0; i < configurations.size(); ++i) {
     checkJointVector(model, configurations[i].q, "configuration " + std::to_string(i + 1));
-    scenes.push_back(buildScene(model, configurations[i].q, targets, o.triad_length));
+    scenes.push_back(buildScene(model, configurations[i].q, o.triad_length));
   }
   for (const Eigen::Vector3d& t : targets) {
     if (!t.allFinite()) throw InputError("plot-arm: target point is not finite");
   }
   checkWritable(path, policy);
 
-  // Common camera and scale for all panels: fit every point (and the base plate) of every scene.
-  Camera cam;
-  const double ca = std::cos(o.view_azimuth), sa = std::sin(o.view_azimuth);
-  const double ce = std::cos(o.view_elevation), se = std::sin(o.view_elevation);
-  cam.back = Eigen::Vector3d(ce * ca, ce * sa, se);
-  cam.right = Eigen::Vector3d(-sa, ca, 0);
-  cam.up = cam.back.cross(cam.right);
-  std::vector<Eigen::Vector3d> pts;
-  double reach = 0.05;
-  for (const Scene& s : scenes) {
-    for (const Segment& l : s.lines) pts.push_back(l.a), pts.push_back(l.b);
-    for (const auto& t : s.targets) pts.push_back(t);
-  }
-  for (const auto& p : pts) reach = std::max(reach, std::hypot(p.x(), p.y()));
-  const double plate = 0.25 * reach;
-  for (double x : {-plate, plate})
-    for (double y : {-plate, plate}) pts.emplace_back(x, y, 0);
-  Eigen::Vector3d lo = pts[0], hi = pts[0];
-  for (const auto& p : pts) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-  cam.center = 0.5 * (lo + hi);
-  cam.dist = 3.0 * (hi - lo).norm() + 1e-3;
-  cam.perspective = o.perspective;
+  // One view and one scale for all panels: every panel's ranges fit every point of every scene.
+  const std::vector<Eigen::Vector3d> plate = basePlate(scenes, targets);
+  const std::vector<Eigen::Vector3d> pts = allPoints(scenes, targets, plate);
+  const plot::View3d view = armView(o, pts);
   double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
   for (const auto& p : pts) {
-    const Eigen::Vector3d s = cam.project(p);
-    xmin = std::min(xmin, s.x()), xmax = std::max(xmax, s.x());
-    ymin = std::min(ymin, s.y()), ymax = std::max(ymax, s.y());
+    const Eigen::Vector2d q = view.project(p);
+    xmin = std::min(xmin, q.x()), xmax = std::max(xmax, q.x());
+    ymin = std::min(ymin, q.y()), ymax = std::max(ymax, q.y());
   }
-  const int W = o.panel_width, H = o.panel_height;
-  const double title_h = o.title.empty() ? 0 : 28, caption_h = 40, margin = 24;
-  const double scale = std::min((W - 2 * margin) / std::max(1e-9, xmax - xmin),
-                                (H - caption_h - 2 * margin) / std::max(1e-9, ymax - ymin));
-  const int total_w = W * static_cast<int>(scenes.size());
-  const int total_h = H + static_cast<int>(title_h);
-
-  auto draw = [&](cairo_t* cr) {
-    cairo_set_source_rgb(cr, 1, 1, 1);
-    cairo_paint(cr);
-    cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-    if (!o.title.empty()) {
-      cairo_set_source_rgb(cr, 0, 0, 0);
-      cairo_set_font_size(cr, 16);
-      cairo_move_to(cr, 10, 20);
-      cairo_show_text(cr, o.title.c_str());
-    }
-    for (std::size_t k = 0; k < scenes.size(); ++k) {
-      const double ox = W * static_cast<double>(k), oy = title_h;
-      auto toPx = [&](const Eigen::Vector3d& p) {
-        const Eigen::Vector3d s = cam.project(p);
-        return Eigen::Vector2d(ox + margin + (s.x() - xmin) * scale, oy + margin + (ymax - s.y()) * scale);
-      };
-      // Panel frame.
-      cairo_set_source_rgb(cr, 0.85, 0.85, 0.85);
-      cairo_set_line_width(cr, 1);
-      cairo_rectangle(cr, ox + 0.5, oy + 0.5, W - 1, H - 1);
-      cairo_stroke(cr);
-      // Base plate and base axes.
-      cairo_set_source_rgba(cr, 0.6, 0.6, 0.6, 0.35);
-      const Eigen::Vector2d c0 = toPx({-plate, -plate, 0}), c1 = toPx({plate, -plate, 0}), c2 = toPx({plate, plate, 0}),
-                            c3 = toPx({-plate, plate, 0});
-      cairo_move_to(cr, c0.x(), c0.y());
-      cairo_line_to(cr, c1.x(), c1.y());
-      cairo_line_to(cr, c2.x(), c2.y());
-      cairo_line_to(cr, c3.x(), c3.y());
-      cairo_close_path(cr);
-      cairo_fill(cr);
-      // Lines, far ones first.
-      std::vector<const Segment*> order;
-      for (const Segment& l : scenes[k].lines) order.push_back(&l);
-      std::stable_sort(order.begin(), order.end(), [&](const Segment* a, const Segment* b) {
-        return cam.project(0.5 * (a->a + a->b)).z() < cam.project(0.5 * (b->a + b->b)).z();
-      });
-      cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
-      for (const Segment* l : order) {
-        const Eigen::Vector2d a = toPx(l->a), b = toPx(l->b);
-        cairo_set_source_rgb(cr, l->r, l->g, l->bl);
-        cairo_set_line_width(cr, l->width);
-        cairo_move_to(cr, a.x(), a.y());
-        cairo_line_to(cr, b.x(), b.y());
-        cairo_stroke(cr);
-      }
-      for (const auto& jp : scenes[k].joints) {
-        const Eigen::Vector2d p = toPx(jp);
-        cairo_set_source_rgb(cr, 0.95, 0.6, 0.1);
-        cairo_arc(cr, p.x(), p.y(), 5.5, 0, 2 * M_PI);
-        cairo_fill_preserve(cr);
-        cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
-        cairo_set_line_width(cr, 1);
-        cairo_stroke(cr);
-      }
-      const Eigen::Vector2d e = toPx(scenes[k].ee);
-      cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-      cairo_arc(cr, e.x(), e.y(), 3.5, 0, 2 * M_PI);
-      cairo_fill(cr);
-      for (const auto& t : scenes[k].targets) {
-        const Eigen::Vector2d p = toPx(t);
-        cairo_set_source_rgb(cr, 0.85, 0.0, 0.6);
-        cairo_set_line_width(cr, 2);
-        cairo_move_to(cr, p.x() - 7, p.y() - 7);
-        cairo_line_to(cr, p.x() + 7, p.y() + 7);
-        cairo_move_to(cr, p.x() - 7, p.y() + 7);
-        cairo_line_to(cr, p.x() + 7, p.y() - 7);
-        cairo_stroke(cr);
-      }
-      cairo_set_source_rgb(cr, 0, 0, 0);
-      cairo_set_font_size(cr, 13);
-      cairo_move_to(cr, ox + 10, oy + H - caption_h + 18);
-      cairo_show_text(cr, configurations[k].caption.c_str());
-    }
-    // Legend.
-    cairo_set_font_size(cr, 11);
-    cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
-    const std::string legend =
-        std::string(o.perspective ? "perspective" : "orthographic") + " view, azimuth " +
-        std::to_string(static_cast<int>(std::lround(units::degreesFromRadians(o.view_azimuth)))) + " deg, elevation " +
-        std::to_string(static_cast<int>(std::lround(units::degreesFromRadians(o.view_elevation)))) +
-        " deg; frames x red, y green, z blue; targets x magenta";
-    cairo_move_to(cr, 10, total_h - 6);
-    cairo_show_text(cr, legend.c_str());
-  };
-
-  writeAtomically(
-      path,
-      [&](const std::filesystem::path& tmp) {
-        cairo_surface_t* surface = ext == ".svg" ? cairo_svg_surface_create(tmp.string().c_str(), total_w, total_h)
-                                                 : cairo_image_surface_create(CAIRO_FORMAT_ARGB32, total_w, total_h);
-        cairo_t* cr = cairo_create(surface);
-        draw(cr);
-        cairo_destroy(cr);
-        cairo_status_t st = CAIRO_STATUS_SUCCESS;
-        if (ext == ".png") st = cairo_surface_write_to_png(surface, tmp.string().c_str());
-        cairo_surface_finish(surface);
-        if (st == CAIRO_STATUS_SUCCESS) st = cairo_surface_status(surface);
-        cairo_surface_destroy(surface);
-        if (st != CAIRO_STATUS_SUCCESS) {
-          throw InputError(path.string() + ": cairo could not write the drawing: " + cairo_status_to_string(st));
-        }
-      },
-      policy);
+  const double pad = 0.04 * std::max(xmax - xmin, ymax - ymin) + 1e-9;
+  std::vector<plot::Figure> panels;
+  for (std::size_t k = 0; k < scenes.size(); ++k) {
+    panels.push_back(panel(scenes[k], targets, plate, view, o, configurations[k].caption));
+    panels.back().xRange(xmin - pad, xmax + pad).yRange(ymin - pad, ymax + pad);
+  }
+  plot::writeFigureRow(path, panels, o.title, viewLegend(o), policy);
 }
 
 }  // namespace armcal

@@ -126,6 +126,15 @@ Figure& Figure::line(const std::string& name, const std::vector<double>& x, cons
   return *this;
 }
 
+Figure& Figure::polygon(const std::string& name, const std::vector<double>& x, const std::vector<double>& y,
+                        Style style) {
+  checkSizes("polygon", name, x.size(), {y.size()});
+  LineSeries s{name, x, y, style, impl_->nextColor(style.color), false};
+  s.fill = true;
+  impl_->series.emplace_back(std::move(s));
+  return *this;
+}
+
 Figure& Figure::scatter(const std::string& name, const std::vector<double>& x, const std::vector<double>& y,
                         Style style) {
   checkSizes("scatter", name, x.size(), {y.size()});

@@ -41,6 +41,7 @@ struct LineSeries {
   Style style;
   Color color;
   bool markers_only = false;
+  bool fill = false;  // polygon(): a filled, closed path instead of a line
 };
 struct BarSeries {
   std::vector<std::string> categories;

@@ -7,7 +7,21 @@ void Figure::Impl::drawSeries(cairo_t* cr, const Layout& L) const {
     cairo_save(cr);
     cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
     cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
-    if (const auto* l = std::get_if<LineSeries>(&s)) {
+    if (const auto* l = std::get_if<LineSeries>(&s); l && l->fill) {
+      bool pen = false;
+      for (std::size_t i = 0; i < l->x.size(); ++i) {
+        if (!std::isfinite(l->x[i]) || !std::isfinite(l->y[i])) continue;
+        if (pen)
+          cairo_line_to(cr, L.X(l->x[i]), L.Y(l->y[i]));
+        else
+          cairo_move_to(cr, L.X(l->x[i]), L.Y(l->y[i]));
+        pen = true;
+      }
+      cairo_close_path(cr);
+      setColor(cr, l->color);
+      cairo_fill(cr);
+    } else if (l) {
+      if (l->style.round_caps) cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
       if (!l->markers_only && l->style.line_width > 0) {
         bool pen = false;
         for (std::size_t i = 0; i < l->x.size(); ++i) {

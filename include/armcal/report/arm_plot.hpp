@@ -5,8 +5,9 @@
 // → o_i, i.e. along the joint offset then the common normal), the joints (dots with a short stroke
 // along each joint axis), small RGB triads for the frames (x red, y green, z blue) and optional
 // target points (crosses), projected orthographically or in perspective from a chosen view
-// (azimuth about base z, elevation above the xy plane). Written with cairo as SVG or PNG; the
-// output goes through writeAtomically.
+// (azimuth about base z, elevation above the xy plane). Each panel is a report/plot3d Scene3d
+// (one Figure each, with a scale bar and the world axes), the panels written side by side by
+// plot::writeFigureRow as SVG or PNG through writeAtomically.
 //
 //   armcal::ArmPlotOptions opt;
 //   opt.view_azimuth = 30 * armcal::units::kRadPerDeg;

@@ -70,6 +70,7 @@ struct Style {
   Marker marker = Marker::kNone;  ///< Marker at each point (scatter default: circle).
   double marker_size = 7.0;       ///< Marker diameter, CSS px.
   bool filled = true;             ///< Filled (true) or outlined markers.
+  bool round_caps = false;        ///< Round line ends (thick segments that meet at joints).
 
   Style& withColor(Color c) {
     color = c;
@@ -90,6 +91,10 @@ struct Style {
   }
   Style& hollow() {
     filled = false;
+    return *this;
+  }
+  Style& withRoundCaps() {
+    round_caps = true;
     return *this;
   }
 };
@@ -149,6 +154,10 @@ class Figure {
   /// Polyline through (x[i], y[i]); a non-finite coordinate breaks the line. Sizes must match
   /// (std::invalid_argument otherwise; the name is in the message).
   Figure& line(const std::string& name, const std::vector<double>& x, const std::vector<double>& y, Style style = {});
+  /// A filled polygon through (x[i], y[i]) (closed; non-finite points skipped), in the style's
+  /// colour and its alpha, without outline or markers; drawn in the order of the series.
+  Figure& polygon(const std::string& name, const std::vector<double>& x, const std::vector<double>& y,
+                  Style style = {});
   /// Markers at (x[i], y[i]) (default marker: circle).
   Figure& scatter(const std::string& name, const std::vector<double>& x, const std::vector<double>& y,
                   Style style = {});
