@@ -19,12 +19,17 @@
 #include "armcal/calibration/hand_eye_file.hpp"
 #include "armcal/camera/camera_io.hpp"
 #include "armcal/camera/image_file.hpp"
+#include "armcal/capture/planned_capture.hpp"
 #include "armcal/core/error.hpp"
 #include "armcal/devices/joint_map.hpp"
 #include "armcal/kinematics/robot_model.hpp"
 #include "armcal/kinematics/urdf_robot.hpp"
 #include "armcal/markers/marker_map.hpp"
 #include "armcal/pipeline/run_config.hpp"
+#include "armcal/pipeline/stage_stamp.hpp"
+#include "armcal/report/calibration_report.hpp"
+#include "armcal/report/detection_report.hpp"
+#include "armcal/report/fk_check_report.hpp"
 #include "armcal/sim/render_truth.hpp"
 
 namespace armcal::fuzz {
@@ -92,6 +97,19 @@ inline const std::vector<Reader>& readers() {
         {"run/calib/c.png", ""},
         {"run/views/v1.png", ""}},
        [](const fs::path& p) { (void)loadRunConfig(p); }},
+      // The JSON documents `detect`, `calibrate` and the run's fk stage write, which the run's later
+      // stages and its report read back.
+      {"detections", "detections.json", {}, [](const fs::path& p) { (void)readDetections(p); }},
+      {"calibration_report", "calibration_report.json", {}, [](const fs::path& p) { (void)readCalibrationReport(p); }},
+      {"fk_check", "fk_check.json", {}, [](const fs::path& p) { (void)readFkCheck(p); }},
+      // A plan-poses CSV as `armcal capture --poses plan.csv --held-out-poses held.csv` takes it
+      // (degrees, a 5-joint arm).
+      {"capture_poses",
+       "plan.csv",
+       {{"held.csv", "sample,image,q1,q2,q3,q4,q5\nh900,images/h900.png,0,10,-20,30,5\n"}},
+       [](const fs::path& p) { (void)loadCapturePoses(p, p.parent_path() / "held.csv", "deg", 5); }},
+      // A run stage's record, read to decide whether a stage can be reused.
+      {"stage_stamp", "stage/stamp.json", {}, [](const fs::path& p) { (void)readStageStamp(p.parent_path()); }},
   };
   return table;
 }

@@ -4,14 +4,11 @@
 #include <memory>
 
 #include "armcal/calibration/dataset.hpp"
-#include "armcal/calibration/map_observation.hpp"
+#include "armcal/calibration/dataset_observation.hpp"
 #include "armcal/calibration/pose_hand_eye.hpp"
 #include "armcal/camera/camera_io.hpp"
-#include "armcal/camera/image_file.hpp"
 #include "armcal/core/error.hpp"
 #include "armcal/core/units.hpp"
-#include "armcal/markers/map_pose.hpp"
-#include "armcal/markers/marker_detector.hpp"
 #include "armcal/markers/marker_map.hpp"
 #include "armcal/report/hand_eye_report.hpp"
 #include "command.hpp"
@@ -76,30 +73,22 @@ armcal::PoseHandEyeOptions solverOptions(const Options& o, const armcal::Dataset
   return opt;
 }
 
-/// Detects the target in every image; samples without a robust map pose on ≥ 2 markers are skipped.
+/// Detects the target in every image (calibration/dataset_observation.hpp); samples without a
+/// robust map pose on >= 2 markers are skipped.
 std::vector<armcal::PoseHandEyeSample> observeSamples(const Inputs& in, armcal::HandEyeReport& rep) {
   using namespace armcal;
-  std::vector<PoseHandEyeSample> out;
-  for (std::size_t i = 0; i < in.ds.samples.size(); ++i) {
+  const auto progress = [](std::size_t done, std::size_t n, const std::string& image) {
+    cli::printProgress("detect", done, n, image);
     if (cli::interrupted()) throw Error("interrupted", ExitCode::kInterrupted);
-    const DatasetSample& s = in.ds.samples[i];
-    const MarkerDetections d = detectMapMarkers(readGrayImage(in.ds.resolve(s.image)), in.map, in.camera);
-    std::optional<MapPose> pose;
-    std::string pose_error;
-    if (!d.markers.empty()) {
-      try {
-        pose = estimateMapPose(d.markers, in.map, in.camera);
-      } catch (const Error& e) {
-        pose_error = e.what();
-      }
-    }
-    cli::printProgress("detect", i + 1, in.ds.samples.size(), s.image.string());
-    const std::string skip = identificationSkipReason(d.markers.size(), pose_error, pose ? pose->used_ids.size() : 0);
-    if (!skip.empty()) {
-      rep.skipped.emplace_back(s.name, skip);
+  };
+  std::vector<PoseHandEyeSample> out;
+  for (DatasetSampleView& v : observeDataset(in.ds, in.map, in.camera, progress)) {
+    const DatasetSample& s = in.ds.samples[v.index];
+    if (!v.usable()) {
+      rep.skipped.emplace_back(s.name, v.skip_reason);
       continue;
     }
-    out.push_back({s.name, *s.base_T_tool, observationOfUsedMarkers(d.markers, in.map, pose->used_ids), s.held_out});
+    out.push_back({s.name, *s.base_T_tool, std::move(v.observation), s.held_out});
   }
   return out;
 }

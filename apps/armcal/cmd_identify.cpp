@@ -7,17 +7,14 @@
 
 #include "arm_options.hpp"
 #include "armcal/calibration/dataset.hpp"
+#include "armcal/calibration/dataset_observation.hpp"
 #include "armcal/calibration/hand_eye.hpp"
 #include "armcal/calibration/identification.hpp"
 #include "armcal/calibration/identification_check.hpp"
 #include "armcal/calibration/identification_truth.hpp"
-#include "armcal/calibration/map_observation.hpp"
-#include "armcal/camera/image_file.hpp"
 #include "armcal/core/plausibility.hpp"
 #include "armcal/core/units.hpp"
 #include "armcal/kinematics/forward_kinematics.hpp"
-#include "armcal/markers/map_pose.hpp"
-#include "armcal/markers/marker_detector.hpp"
 #include "armcal/report/identification_report.hpp"
 #include "command.hpp"
 #include "entry_checks.hpp"
@@ -105,34 +102,24 @@ armcal::IdentificationOptions identificationOptions(const Options& o, const armc
 }
 
 // 1. Detect the map in every image: the corners of the markers its robust map pose rests on, as the
-// run's poses and identify stages take them.
+// run's poses and identify stages take them (calibration/dataset_observation.hpp).
 SeenSamples detectSamples(const Inputs& in) {
   using namespace armcal;
   SeenSamples out;
-  for (std::size_t i = 0; i < in.ds.samples.size(); ++i) {
-    const auto& s = in.ds.samples[i];
+  const auto progress = [](std::size_t done, std::size_t n, const std::string& image) {
+    cli::printProgress("detect", done, n, image);
     if (cli::interrupted()) throw Error("interrupted", ExitCode::kInterrupted);
-    const cv::Mat img = readGrayImage(in.ds.resolve(s.image));
-    const MarkerDetections d = detectMapMarkers(img, in.map, in.camera);
-    std::optional<MapPose> pose;
-    std::string pose_error;
-    if (!d.markers.empty()) {
-      try {
-        pose = estimateMapPose(d.markers, in.map, in.camera);
-      } catch (const Error& e) {
-        pose_error = e.what();
-      }
-    }
-    cli::printProgress("detect", i + 1, in.ds.samples.size(), s.image.string());
-    const std::string skip = identificationSkipReason(d.markers.size(), pose_error, pose ? pose->used_ids.size() : 0);
-    if (!skip.empty()) {
-      out.skipped.emplace_back(s.name, skip);
+  };
+  for (DatasetSampleView& v : observeDataset(in.ds, in.map, in.camera, progress)) {
+    const auto& s = in.ds.samples[v.index];
+    if (!v.usable()) {
+      out.skipped.emplace_back(s.name, v.skip_reason);
       continue;
     }
-    Seen seen{i,
+    Seen seen{v.index,
               {s.name, Eigen::Map<const Eigen::VectorXd>(s.q.data(), static_cast<Eigen::Index>(s.q.size())),
-               observationOfUsedMarkers(d.markers, in.map, pose->used_ids)},
-              pose->cam_T_map};
+               std::move(v.observation)},
+              v.cam_T_map};
     (s.held_out ? out.held : out.cal).push_back(std::move(seen));
   }
   return out;

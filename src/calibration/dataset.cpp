@@ -93,6 +93,19 @@ Eigen::Matrix3d toolRotation(const YAML::Node& s, double to_rad, const std::stri
   return Eigen::AngleAxisd(r.norm(), r / r.norm()).toRotationMatrix();
 }
 
+/// Refuses a tool position farther than 1 km from the base: finite, but no robot's (most likely a
+/// value in other units than pose_units says, or a corrupt number).
+void checkToolReach(const Pose& base_T_tool, const std::string& field, const std::string& w) {
+  constexpr double kMaxReach = 1000.0;  // metres
+  const double d = base_T_tool.translation().norm();
+  if (d <= kMaxReach) return;
+  std::ostringstream m;
+  m.precision(6);
+  m << w << ": field '" << field << "': expected a tool position within 1 km of the robot base, got " << d
+    << " m from it (check the numbers and pose_units)";
+  throw InputError(m.str());
+}
+
 /// A sample's robot-reported tool pose, when it gives one.
 std::optional<Pose> toolPose(const YAML::Node& s, double to_m, double to_rad, const std::string& w) {
   const bool matrix = static_cast<bool>(s["base_T_tool"]);
@@ -105,12 +118,14 @@ std::optional<Pose> toolPose(const YAML::Node& s, double to_m, double to_rad, co
   if (matrix) {
     T = yamlPose(s, "base_T_tool", w);
     T.translation() *= to_m;
+    checkToolReach(T, "base_T_tool", w);
     return T;
   }
   if (!s["tool_position"]) throw InputError(w + ": a tool rotation is given but no 'tool_position' [x, y, z]");
   const std::vector<double> p = yamlDoubles(s, "tool_position", 3, w);
   T.linear() = toolRotation(s, to_rad, w);
   T.translation() = Eigen::Vector3d(p[0], p[1], p[2]) * to_m;
+  checkToolReach(T, "tool_position", w);
   return T;
 }
 

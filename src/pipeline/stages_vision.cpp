@@ -7,6 +7,7 @@
 #include <mutex>
 #include <optional>
 
+#include "armcal/calibration/dataset_observation.hpp"
 #include "armcal/camera/calibration.hpp"
 #include "armcal/camera/camera_io.hpp"
 #include "armcal/camera/image_file.hpp"
@@ -213,13 +214,9 @@ StageRun runValidateStage(const Context& c, const fs::path& dir) {
     cv::Mat gray = readGrayImage(files[i]);
     checkImageSize(gray, cam, files[i], "stages/camera/camera.yaml");
     imgs[i].name = files[i].string();  // as `armcal validate` names the images it is given
-    imgs[i].detections = detectMapMarkers(gray, c.map, cam);
-    if (!imgs[i].detections.markers.empty()) {
-      try {
-        imgs[i].map_pose = estimateMapPose(imgs[i].detections.markers, c.map, cam);
-      } catch (const Error&) {
-      }
-    }
+    MapDetection d = detectMapInDatasetImage(gray, c.map, cam);
+    imgs[i].detections = std::move(d.detections);
+    imgs[i].map_pose = std::move(d.map_pose);
     if (static_cast<int>(i) < c.cfg.report_thumbnails) grays[i] = gray;
   });
   for (std::size_t i = 0; i < files.size(); ++i) c.progress(i + 1, files.size(), files[i].filename().string());
@@ -268,16 +265,8 @@ StageRun runPosesStage(const Context& c, const fs::path& dir) {
     const fs::path file = c.dataset.resolve(samples[i].image);
     const cv::Mat gray = readGrayImage(file);
     checkImageSize(gray, cam, file, "stages/camera/camera.yaml");
-    MapDetection& d = found[i];
-    d.detections = detectMapMarkers(gray, c.map, cam);
-    if (!d.detections.markers.empty()) {
-      // Any failure of the pose leaves the sample without one, as `armcal identify` takes it.
-      try {
-        d.map_pose = estimateMapPose(d.detections.markers, c.map, cam);
-      } catch (const Error& err) {
-        d.map_pose_error = err.what();
-      }
-    }
+    // Any failure of the pose leaves the sample without one, as `armcal identify` takes it.
+    found[i] = detectMapInDatasetImage(gray, c.map, cam);
     const std::size_t n = ++done;
     std::lock_guard<std::mutex> lock(mu);
     c.progress(n, samples.size(), samples[i].name);

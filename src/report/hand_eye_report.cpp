@@ -58,22 +58,8 @@ std::pair<std::string, std::string> handEyeTransformNames(HandEyeSetup setup) {
 
 Table handEyeStartTable(const HandEyeReport& rep) {
   const auto [xn, zn] = handEyeTransformNames(rep.result.setup);
-  const HandEyeResult& he = rep.result.start;
-  Table t("Start: OpenCV's hand-eye methods on the per-image target poses");
-  t.addColumn("method").addColumn("consistency", "mm", 3).addColumn("consistency", "deg", 4);
-  t.addColumn(xn + " x,y,z", "mm").addColumn(zn + " x,y,z", "mm");
-  for (const auto& s : he.solutions) {
-    if (!s.valid) {
-      t.addRow({s.method, std::monostate{}, std::monostate{}, std::string("failed"), std::string("failed")});
-      continue;
-    }
-    const std::string mark = &s == &he.best() ? " (start)" : s.consistent ? "" : " (degenerate)";
-    t.addRow({s.method + mark, s.rms_position * kMmPerM, s.rms_rotation * kDegPerRad, xyzMm(s.ee_T_cam.translation()),
-              xyzMm(s.base_T_map.translation())});
-  }
-  const std::string left_out = he.inconsistentMethods();
-  if (!left_out.empty()) t.addNote("degenerate for these motions, left out of the agreement: " + left_out);
-  return t;
+  return handEyeMethodsTable(rep.result.start, "Start: OpenCV's hand-eye methods on the per-image target poses", xn,
+                             zn);
 }
 
 Table handEyeResultTable(const HandEyeReport& rep) {

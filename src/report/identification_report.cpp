@@ -167,13 +167,14 @@ nlohmann::json handEyeMethodsJson(const HandEyeResult& he) {
   return a;
 }
 
-Table handEyeTable(const HandEyeResult& he) {
-  Table het("Hand-eye initialisation (AX = ZB, nominal model)");
+Table handEyeMethodsTable(const HandEyeResult& he, const std::string& title, const std::string& x_name,
+                          const std::string& z_name) {
+  Table het(title);
   het.addColumn("method")
       .addColumn("consistency_rms", "mm", 3)
       .addColumn("consistency_rms", "deg", 4)
-      .addColumn("ee_T_cam x,y,z", "mm")
-      .addColumn("base_T_map x,y,z", "mm");
+      .addColumn(x_name + " x,y,z", "mm")
+      .addColumn(z_name + " x,y,z", "mm");
   for (const auto& s : he.solutions) {
     if (!s.valid) {
       het.addRow({s.method, std::monostate{}, std::monostate{}, std::string("failed"), std::string("failed")});
@@ -185,10 +186,9 @@ Table handEyeTable(const HandEyeResult& he) {
                 s.rms_position * 1e3, s.rms_rotation / kRadPerDeg, xyzMm(s.ee_T_cam), xyzMm(s.base_T_map)});
   }
   char spread[256];
-  std::snprintf(spread, sizeof(spread),
-                "consistent methods agree within: ee_T_cam %.3f mm / %.4f deg, base_T_map %.3f mm / %.4f deg",
-                he.ee_T_cam_spread_m * 1e3, he.ee_T_cam_spread_rad / kRadPerDeg, he.base_T_map_spread_m * 1e3,
-                he.base_T_map_spread_rad / kRadPerDeg);
+  std::snprintf(spread, sizeof(spread), "consistent methods agree within: %s %.3f mm / %.4f deg, %s %.3f mm / %.4f deg",
+                x_name.c_str(), he.ee_T_cam_spread_m * 1e3, he.ee_T_cam_spread_rad / kRadPerDeg, z_name.c_str(),
+                he.base_T_map_spread_m * 1e3, he.base_T_map_spread_rad / kRadPerDeg);
   het.addNote(spread);
   const std::string left_out = he.inconsistentMethods();
   if (!left_out.empty()) {
@@ -197,6 +197,11 @@ Table handEyeTable(const HandEyeResult& he) {
     het.addNote("degenerate for these motions (consistency RMS > " + std::string(factor) +
                 " x the best's), left out: " + left_out);
   }
+  return het;
+}
+
+Table handEyeTable(const HandEyeResult& he) {
+  Table het = handEyeMethodsTable(he, "Hand-eye initialisation (AX = ZB, nominal model)", "ee_T_cam", "base_T_map");
   het.addNote("consistent methods differ by about the nominal model's error (mm); cm means a wrong reading or image");
   return het;
 }

@@ -133,6 +133,41 @@ TEST_F(CliHandEye, BadToolPosesAreRefusedNamingTheFileTheSampleAndTheField) {
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("field 'robot' is required"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(bad / "out" / "hand_eye.yaml"));
+  // Numbers that are no position: NaN, infinite, or beyond any robot's reach (1 km).
+  for (const char* position : {"[.nan, 0.2, 0.3]", "[0.1, .inf, 0.3]", "[1e300, 0.2, 0.3]"}) {
+    write(std::string("    tool_position: ") + position + "\n    tool_rpy: [0, 0, 1]\n");
+    r = cli("handeye " + q(bad) + " -o " + q(bad / "out"));
+    EXPECT_EQ(r.code, 2) << position << ": " << r.output;
+    EXPECT_NE(r.output.find("sample 's0': field 'tool_position"), std::string::npos) << position << ": " << r.output;
+  }
+  EXPECT_NE(r.output.find("expected a tool position within 1 km of the robot base"), std::string::npos) << r.output;
+  write("    base_T_tool: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 2e6, 0, 0, 0, 1]\n");
+  r = cli("handeye " + q(bad) + " -o " + q(bad / "out"));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("field 'base_T_tool': expected a tool position within 1 km"), std::string::npos) << r.output;
+  write("    tool_position: [0.1, 0.2, 0.3]\n    tool_rpy: [0, .nan, 1]\n");
+  r = cli("handeye " + q(bad) + " -o " + q(bad / "out"));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("sample 's0': field 'tool_rpy[1]': expected a finite number"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(bad / "out" / "hand_eye.yaml"));
+}
+
+// Writes beyond 8 blocks of 512 bytes fail as on a full disk: the command fails naming the problem,
+// leaves none of its files (they are one output set), and the same command then runs.
+TEST_F(CliHandEye, OnAFullDiskNoFileIsLeftAndTheRerunWorks) {
+  const fs::path out = *root_ / "full";
+  const std::string args = "handeye " + q(sim()) + " -o " + q(out);
+  const CliRun r = test::runArmcalCli(args, "trap '' XFSZ; ulimit -f 8;");
+  EXPECT_NE(r.code, 0) << r.output;
+  for (const char* raw : {"std::", "basic_filebuf", "filesystem error", "[json.exception", "yaml-cpp", "terminate"})
+    EXPECT_EQ(r.output.find(raw), std::string::npos) << raw << " reached the user:\n" << r.output;
+  std::vector<std::string> left;
+  if (fs::exists(out))
+    for (const auto& e : fs::directory_iterator(out)) left.push_back(e.path().filename().string());
+  EXPECT_TRUE(left.empty()) << left.size() << " files left, e.g. " << (left.empty() ? "" : left.front());
+  const CliRun again = cli(args);
+  ASSERT_EQ(again.code, 0) << again.output;
+  EXPECT_GT(fs::file_size(out / "hand_eye.json"), 4096u) << "the limit above must cut a file of the set";
 }
 
 }  // namespace

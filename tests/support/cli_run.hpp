@@ -15,9 +15,10 @@ struct CliRun {
   std::string output;
 };
 
-/// Runs `ARMCAL_EXE args` through the shell (stderr merged into stdout).
-inline CliRun runArmcalCli(const std::string& args) {
-  const std::string cmd = std::string(ARMCAL_EXE) + " " + args + " 2>&1";
+/// Runs `ARMCAL_EXE args` through the shell (stderr merged into stdout), after `shell_prefix`
+/// (e.g. "ulimit -f 8;" to make writes beyond 4 KiB fail as on a full disk).
+inline CliRun runArmcalCli(const std::string& args, const std::string& shell_prefix = "") {
+  const std::string cmd = shell_prefix + std::string(ARMCAL_EXE) + " " + args + " 2>&1";
   CliRun r;
   FILE* p = ::popen(cmd.c_str(), "r");
   if (!p) return r;

@@ -111,7 +111,15 @@ void compareIdentification(IdentificationReport& report, const IdentificationPro
                            const std::vector<ComparedSample>& samples,
                            const std::optional<IdentificationTrueSetup>& truth);
 
-/// "Hand-eye initialisation (AX = ZB, nominal model)": every method's consistency and translations.
+/// Every OpenCV hand-eye method of `hand_eye`: its consistency RMS (mm, deg), the translations of
+/// its X (named `x_name`: ee_T_cam, or base_T_cam eye-to-hand) and Z (`z_name`: base_T_map, or
+/// ee_T_map), mm; the start and degenerate methods marked; notes with the consistent methods'
+/// spread and the methods left out. Used by `identify` (handEyeTable) and `handeye`.
+Table handEyeMethodsTable(const HandEyeResult& hand_eye, const std::string& title, const std::string& x_name,
+                          const std::string& z_name);
+
+/// "Hand-eye initialisation (AX = ZB, nominal model)": handEyeMethodsTable for ee_T_cam and
+/// base_T_map, with a note on what the methods' differences mean.
 Table handEyeTable(const HandEyeResult& hand_eye);
 /// "Skipped samples": sample, reason.
 Table skippedSamplesTable(const std::vector<std::pair<std::string, std::string>>& skipped);
