@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "armcal/core/error.hpp"
+#include "armcal/core/markup_escape.hpp"
 
 namespace armcal {
 
@@ -303,29 +304,6 @@ std::string num(double v) {
   return s.str();
 }
 
-std::string xmlEscape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
 std::string originElement(const Pose& T) {
   const Eigen::Vector3d p = T.translation(), rpy = rollPitchYaw(T.linear());
   return "    <origin xyz=\"" + num(p.x()) + " " + num(p.y()) + " " + num(p.z()) + "\" rpy=\"" + num(rpy[0]) + " " +
@@ -336,7 +314,7 @@ std::string jointElement(const DhJoint& j, const std::string& parent, const std:
   const bool rev = j.type == JointType::kRevolute;
   const bool limited = j.q_min > -1e299 || j.q_max < 1e299;
   const std::string type = !rev ? "prismatic" : limited ? "revolute" : "continuous";
-  std::string s = "  <joint name=\"" + xmlEscape(j.name) + "\" type=\"" + type + "\">\n";
+  std::string s = "  <joint name=\"" + escapeMarkup(j.name) + "\" type=\"" + type + "\">\n";
   s += "    <parent link=\"" + parent + "\"/>\n    <child link=\"" + child + "\"/>\n";
   s += originElement(origin);
   s += "    <axis xyz=\"" + num(j.axis.x()) + " " + num(j.axis.y()) + " " + num(j.axis.z()) + "\"/>\n";
@@ -383,9 +361,9 @@ RobotModel loadUrdfRobot(const std::filesystem::path& path, const std::string& b
 std::string robotModelToUrdf(const RobotModel& model) {
   model.validate("robotModelToUrdf");
   const RobotModel m = jointOriginModel(model);
-  std::string s = "<?xml version=\"1.0\"?>\n<!-- written by armcal from the robot model '" + xmlEscape(m.name) +
+  std::string s = "<?xml version=\"1.0\"?>\n<!-- written by armcal from the robot model '" + escapeMarkup(m.name) +
                   "' (docs/formats/urdf.md); the ee is the link ee_link -->\n";
-  s += "<robot name=\"" + xmlEscape(m.name) + "\">\n  <link name=\"base_link\"/>\n";
+  s += "<robot name=\"" + escapeMarkup(m.name) + "\">\n  <link name=\"base_link\"/>\n";
   const int n = m.dof();
   for (int i = 1; i <= n; ++i) s += "  <link name=\"link_" + std::to_string(i) + "\"/>\n";
   s += "  <link name=\"ee_link\"/>\n";

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "armcal/core/error.hpp"
+#include "armcal/core/markup_escape.hpp"
 #include "armcal/report/workbook.hpp"
 
 namespace armcal {
@@ -283,12 +284,12 @@ std::string Report::toHtml() const {
     << "<meta name=\"generator\" content=\"armcal\">\n"
     << "<meta name=\"armcal-format\" content=\"" << kReportFormat << "\">\n"
     << "<meta name=\"armcal-format-version\" content=\"" << kReportFormatVersion << "\">\n"
-    << "<title>" << htmlEscape(title_) << "</title>\n<style>" << kCss
+    << "<title>" << escapeMarkup(title_) << "</title>\n<style>" << kCss
     << "</style>\n</head>\n<body>\n<div class=\"page\">\n";
-  o << "<header class=\"top\">\n<h1>" << htmlEscape(title_) << "</h1>\n";
+  o << "<header class=\"top\">\n<h1>" << escapeMarkup(title_) << "</h1>\n";
   if (!meta_.empty()) {
     o << "<dl class=\"meta\">";
-    for (const auto& [k, v] : meta_) o << "<dt>" << htmlEscape(k) << "</dt><dd>" << htmlEscape(v) << "</dd>";
+    for (const auto& [k, v] : meta_) o << "<dt>" << escapeMarkup(k) << "</dt><dd>" << escapeMarkup(v) << "</dd>";
     o << "</dl>\n";
   }
   o << "</header>\n";
@@ -305,15 +306,15 @@ std::string Report::toHtml() const {
           open_sub = false;
         }
         if (open_item) o << "</li>";
-        o << "\n<li><a href=\"#" << b.anchor << "\"><span class=\"no\">" << b.number << "</span>" << htmlEscape(b.text)
-          << "</a>";
+        o << "\n<li><a href=\"#" << b.anchor << "\"><span class=\"no\">" << b.number << "</span>"
+          << escapeMarkup(b.text) << "</a>";
         open_item = true;
       } else if (b.kind == Block::kSubsection) {
         if (!open_sub) {
           o << "<ol>";
           open_sub = true;
         }
-        o << "<li><a href=\"#" << b.anchor << "\"><span class=\"no\">" << b.number << "</span>" << htmlEscape(b.text)
+        o << "<li><a href=\"#" << b.anchor << "\"><span class=\"no\">" << b.number << "</span>" << escapeMarkup(b.text)
           << "</a></li>";
       }
     }
@@ -330,19 +331,19 @@ std::string Report::toHtml() const {
     }
     switch (b.kind) {
       case Block::kSection:
-        o << "<h2 id=\"" << b.anchor << "\"><span class=\"no\">" << b.number << "</span>" << htmlEscape(b.text)
+        o << "<h2 id=\"" << b.anchor << "\"><span class=\"no\">" << b.number << "</span>" << escapeMarkup(b.text)
           << "</h2>\n";
         break;
       case Block::kSubsection:
-        o << "<h3 id=\"" << b.anchor << "\"><span class=\"no\">" << b.number << "</span>" << htmlEscape(b.text)
+        o << "<h3 id=\"" << b.anchor << "\"><span class=\"no\">" << b.number << "</span>" << escapeMarkup(b.text)
           << "</h3>\n";
         break;
       case Block::kParagraph:
-        o << "<p>" << htmlEscape(b.text) << "</p>\n";
+        o << "<p>" << escapeMarkup(b.text) << "</p>\n";
         break;
       case Block::kCallout:
         o << "<div class=\"callout " << calloutClass(b.level) << "\"><strong>" << calloutWord(b.level) << ":</strong> "
-          << htmlEscape(b.text) << "</div>\n";
+          << escapeMarkup(b.text) << "</div>\n";
         break;
       case Block::kTable: {
         const Table& t = tables_[b.index];
@@ -366,7 +367,7 @@ std::string Report::toHtml() const {
         const std::size_t root = svg.find("<svg ");
         if (root != std::string::npos) svg.insert(root + 5, "style=\"max-width:" + std::to_string(f.width()) + "px\" ");
         o << "<figure class=\"plot\" id=\"" << b.anchor << "\">\n"
-          << svg << "\n<figcaption><span class=\"lbl\">Figure " << b.number << ".</span>" << htmlEscape(b.text)
+          << svg << "\n<figcaption><span class=\"lbl\">Figure " << b.number << ".</span>" << escapeMarkup(b.text)
           << "</figcaption>\n</figure>\n";
         break;
       }
@@ -378,8 +379,8 @@ std::string Report::toHtml() const {
         const Thumbnail& t = images_[b.index];
         o << "<figure class=\"thumb\" id=\"" << b.anchor << "\"><img src=\"data:image/jpeg;base64,"
           << base64Encode(t.jpeg) << "\" width=\"" << t.width << "\" height=\"" << t.height << "\" alt=\""
-          << htmlEscape(b.text) << "\">"
-          << "<figcaption>" << htmlEscape(b.text) << " <span class=\"dim\">(" << t.source_width << "×"
+          << escapeMarkup(b.text) << "\">"
+          << "<figcaption>" << escapeMarkup(b.text) << " <span class=\"dim\">(" << t.source_width << "×"
           << t.source_height << " px)</span></figcaption></figure>\n";
         break;
       }

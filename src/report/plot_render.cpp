@@ -5,6 +5,7 @@
 #include <string>
 
 #include "armcal/core/error.hpp"
+#include "armcal/core/markup_escape.hpp"
 #include "armcal/report/table.hpp"
 
 namespace armcal::plot {
@@ -304,7 +305,7 @@ std::string Figure::toSvg(const std::string& id_prefix) const {
     if (head.find("role=") == std::string::npos) head += " role=\"img\"";
     svg.replace(open, close - open, head);
     const std::size_t after = svg.find('>', open) + 1;
-    if (!impl_->title.empty()) svg.insert(after, "\n<title>" + htmlEscape(impl_->title) + "</title>");
+    if (!impl_->title.empty()) svg.insert(after, "\n<title>" + escapeMarkup(impl_->title) + "</title>");
   }
   return svg;
 }

@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "armcal/core/markup_escape.hpp"
+
 namespace armcal {
 
 Table& Table::addColumn(const std::string& header, const std::string& unit, int precision) {
@@ -290,50 +292,26 @@ std::string Table::toMarkdown() const {
   return o.str();
 }
 
-std::string htmlEscape(const std::string& s) {
-  std::string out;
-  out.reserve(s.size());
-  for (char ch : s) {
-    switch (ch) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += ch;
-    }
-  }
-  return out;
-}
-
 std::string Table::toHtml() const {
   std::ostringstream o;
   o << "<table>";
-  if (!title_.empty()) o << "<caption>" << htmlEscape(title_) << "</caption>";
+  if (!title_.empty()) o << "<caption>" << escapeMarkup(title_) << "</caption>";
   o << "<thead><tr>";
   for (std::size_t c = 0; c < columns_.size(); ++c) {
     const bool numeric = !rows_.empty() && std::holds_alternative<double>(rows_[0][c]);  // as toText
-    o << (numeric ? "<th class=\"num\">" : "<th>") << htmlEscape(headerText(c)) << "</th>";
+    o << (numeric ? "<th class=\"num\">" : "<th>") << escapeMarkup(headerText(c)) << "</th>";
   }
   o << "</tr></thead><tbody>";
   for (std::size_t r = 0; r < rows_.size(); ++r) {
     o << "<tr>";
     for (std::size_t c = 0; c < columns_.size(); ++c) {
       const bool numeric = std::holds_alternative<double>(rows_[r][c]);
-      o << (numeric ? "<td class=\"num\">" : "<td>") << htmlEscape(cellText(r, c)) << "</td>";
+      o << (numeric ? "<td class=\"num\">" : "<td>") << escapeMarkup(cellText(r, c)) << "</td>";
     }
     o << "</tr>";
   }
   o << "</tbody></table>";
-  for (const auto& n : notes_) o << "<p class=\"note\">" << htmlEscape(n) << "</p>";
+  for (const auto& n : notes_) o << "<p class=\"note\">" << escapeMarkup(n) << "</p>";
   return o.str();
 }
 

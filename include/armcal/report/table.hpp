@@ -105,7 +105,4 @@ class Table {
   std::vector<std::string> notes_;
 };
 
-/// Escapes &, <, >, " for HTML.
-std::string htmlEscape(const std::string& s);
-
 }  // namespace armcal
