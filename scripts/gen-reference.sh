@@ -7,7 +7,9 @@ exe=${1:-build/bin/armcal}
 here=$(cd "$(dirname "$0")/.." && pwd)
 out=${2:-$here/docs/reference.md}
 head_file="$here/docs/reference_head.md"
-cmds=$("$exe" --help | awk '/^(SUBCOMMANDS|Subcommands):/{on=1;next} on && NF {print $1}')
+# The command list: a command's line starts with two blanks; a wrapped description continues on
+# lines indented further (help_formatter.hpp).
+cmds=$("$exe" --help | awk '/^(SUBCOMMANDS|Subcommands):/{on=1;next} on && /^  [^ ]/ {print $1}')
 tmp=$(mktemp)
 {
   cat "$head_file"
@@ -19,7 +21,12 @@ tmp=$(mktemp)
   echo
   echo "| command | what it does |"
   echo "|---|---|"
-  "$exe" --help | awk '/^(SUBCOMMANDS|Subcommands):/{on=1;next} on && NF {c=$1; $1=""; sub(/^ +/, ""); printf "| [`%s`](#armcal-%s) | %s |\n", c, c, $0}'
+  "$exe" --help | awk '
+    function row() { if (c != "") printf "| [`%s`](#armcal-%s) | %s |\n", c, c, d }
+    /^(SUBCOMMANDS|Subcommands):/ {on=1; next}
+    on && /^  [^ ]/ {row(); c=$1; $1=""; sub(/^ +/, ""); d=$0; next}
+    on && /^   / {sub(/^ +/, ""); d=d " " $0}
+    END {row()}'
   echo
   for c in $cmds; do
     echo "### armcal $c"

@@ -15,6 +15,7 @@
 #include "armcal/devices/frame_source.hpp"
 #include "armcal/devices/joint_source.hpp"
 #include "armcal/kinematics/robot_model.hpp"
+#include "armcal/report/table.hpp"
 #include "command.hpp"
 
 namespace {
@@ -111,9 +112,12 @@ int runPlanned(const Options& o, armcal::JointMap& map, armcal::CaptureDataset& 
   JointSourceOptions jo;
   jo.cancelled = [] { return cli::interrupted(); };
   std::unique_ptr<JointDriver> arm = openJointDriver(o.joints, map, jo);
-  std::cerr << "capture: " << poses.size() << " poses from " << o.poses
-            << (o.held_out_poses.empty() ? "" : " + " + o.held_out_poses) << "; " << ds.size() << " already in "
-            << o.output << "\n  arm: " << arm->description() << "\n  camera: " << cam.description() << "\n";
+  std::cerr << wrapText("capture: " + std::to_string(poses.size()) + " poses from " + o.poses +
+                            (o.held_out_poses.empty() ? "" : " + " + o.held_out_poses) + "; " +
+                            std::to_string(ds.size()) + " already in " + o.output + "\n  arm: " + arm->description() +
+                            "\n  camera: " + cam.description(),
+                        kConsoleColumns, "    ")
+            << "\n";
   const PlannedCaptureSummary sum = runPlannedCapture(
       *arm, cam, ds, poses, po,
       [](const PoseReport& r) {
@@ -129,8 +133,9 @@ int runPlanned(const Options& o, armcal::JointMap& map, armcal::CaptureDataset& 
         std::fprintf(stderr, "\n");
       },
       [] { return cli::interrupted(); });
-  std::cout << "wrote " << o.output << "/dataset.yaml: " << ds.size() << " samples (" << sum.captured
-            << " captured now, " << sum.already_done << " from before, " << sum.rejected << " poses rejected)\n";
+  std::cout << wrapText("wrote " + o.output + "/dataset.yaml", kConsoleColumns, "    ") << "\n  " << ds.size()
+            << " samples (" << sum.captured << " captured now, " << sum.already_done << " from before, " << sum.rejected
+            << " poses rejected)\n";
   if (sum.stopped)
     throw Error("interrupted; the " + std::to_string(ds.size()) + " samples written are kept (continue with --resume)",
                 ExitCode::kInterrupted);
@@ -163,7 +168,10 @@ int runManual(const Options& o, armcal::JointMap& map, armcal::CaptureDataset& d
             << (o.auto_still > 0
                     ? "; a sample is also taken when the arm has been still for " + std::to_string(o.auto_still) + " s"
                     : "")
-            << "\n  joints: " << joints->description() << "\n  camera: " << cam.description() << "\n";
+            << "\n"
+            << wrapText("  joints: " + joints->description() + "\n  camera: " + cam.description(), kConsoleColumns,
+                        "    ")
+            << "\n";
   bool quit = false;
   std::string last_event;
   const ManualCaptureSummary sum = runManualCapture(
@@ -180,8 +188,8 @@ int runManual(const Options& o, armcal::JointMap& map, armcal::CaptureDataset& d
       },
       [&] { return stdinLineReady(&quit); }, [&] { return quit || cli::interrupted(); });
   if (tty) std::cerr << "\n";
-  std::cout << "wrote " << o.output << "/dataset.yaml: " << ds.size() << " samples (" << sum.captured << " now, "
-            << sum.rejected << " attempts rejected)\n";
+  std::cout << wrapText("wrote " + o.output + "/dataset.yaml", kConsoleColumns, "    ") << "\n  " << ds.size()
+            << " samples (" << sum.captured << " now, " << sum.rejected << " attempts rejected)\n";
   return 0;
 }
 

@@ -46,8 +46,8 @@ int run(Options o) {
             << " px, fx " << cam.fx << " px\n"
             << "  camera calibration: " << o.study.chessboard_views
             << " views of a 7x9-square chessboard (6x8 inner corners, 20 mm) at 1.0-1.5 m\n"
-            << "  arm     PhantomX Reactor (Table 4 nominal; the simulated arm deviates by up to 2 mm / 1 deg per DH "
-               "parameter), AX-12 joint readings (0.29 deg steps)\n"
+            << "  arm     PhantomX Reactor (Table 4 nominal; the simulated arm deviates by up to 2 mm / 1 deg per DH\n"
+               "          parameter), AX-12 joint readings (0.29 deg steps)\n"
             << "  map     paper_a (2x3 markers of 8 cm, DICT_6X6_250, ids 14-19) on the floor 0.75 m below the base\n"
             << "  samples " << o.study.poses << " calibration + " << o.study.held_out << " held-out arm poses\n\n";
   std::cerr << "[inputs] generating the study in " << (out / "inputs").string() << "\n";
@@ -71,13 +71,13 @@ int run(Options o) {
   const PipelineResult r =
       runPipeline(cfg, armcal::cli::terminalPipelineOptions(o.output, o.force || fresh, o.from, cmd));
   armcal::cli::printPipelineResult(r);
-  std::cout << "\nThe same run on your own arm: armcal run CONFIG.yaml (docs/user_guide.md); this demo's config is "
+  std::cout << "\nThe same run on your own arm: armcal run CONFIG.yaml (docs/user_guide.md); this demo's config:\n  "
             << d.config.string() << "\n";
   return 0;
 }
 
 const bool registered = armcal::cli::registerCommand(
-    "demo", "Run the built-in study: a simulated PhantomX Reactor at the paper's geometry, end to end, with a report",
+    "demo", "The built-in study, end to end: the paper's PhantomX Reactor simulated, with a report",
     [](CLI::App& app) -> armcal::cli::Runner {
       auto o = std::make_shared<Options>();
       app.footer(

@@ -109,13 +109,15 @@ int run(const Options& o) {
     if (est.status != EstimateStatus::kOk) std::cerr << "armcal estimate: " << it.name << ": " << est.message << "\n";
   }
 
-  std::cout << estimatesTable(setup.robot, records, AngleUnit::kDeg).toText();
+  // Console and CSV in the units of --deg (docs/cli.md; the CSV's are in its header).
+  const AngleUnit unit = o.deg ? AngleUnit::kDeg : AngleUnit::kRad;
+  const Table table = estimatesTable(setup.robot, records, unit);
+  std::cout << table.toText();
   bool any_known = false;
   for (const auto& r : records) any_known |= r.reading.has_value() || r.truth.has_value();
-  if (any_known) std::cout << "\n" << estimateSummaryTable(setup.robot, records, AngleUnit::kDeg).toText();
+  if (any_known) std::cout << "\n" << estimateSummaryTable(setup.robot, records, unit).toText();
   if (!o.csv.empty()) {
-    writeTextAtomically(o.csv, estimatesTable(setup.robot, records, o.deg ? AngleUnit::kDeg : AngleUnit::kRad).toCsv(),
-                        policy);
+    writeTextAtomically(o.csv, table.toCsv(), policy);
     std::cout << "wrote " << o.csv << "\n";
   }
   if (!o.json.empty()) {
@@ -165,7 +167,8 @@ const bool registered = armcal::cli::registerCommand(
           "  armcal estimate --robot calibrated.yaml --camera camera.yaml --map paper_a \\\n"
           "                  --hand-eye identified.yaml img_001.png img_002.png --json est.json\n"
           "  armcal estimate ... --reading 10,45,-30,20,5 --deg img.png   # choose nearest to a reading\n"
-          "Outputs: CSV and JSON (docs/formats/estimates.md); the table is printed in degrees.");
+          "Units: joint angles in radians, or degrees with --deg, on the console and in the CSV (headers name\n"
+          "them: q1 [rad]); the JSON is always radians. Outputs: CSV and JSON (docs/formats/estimates.md).");
       armcal::cli::addSetupOptions(app, o->setup, false);
       app.add_option("images", o->images, "Images of the map taken by the arm's camera");
       app.add_option("--dataset", o->dataset,
@@ -174,7 +177,8 @@ const bool registered = armcal::cli::registerCommand(
       app.add_option("--reading", o->reading, "Joint reading for every image (radians, or degrees with --deg)")
           ->delimiter(',')
           ->expected(-1);
-      app.add_flag("--deg", o->deg, "--reading in degrees, and CSV joint columns in degrees (default radians)");
+      app.add_flag("--deg", o->deg,
+                   "--reading, the printed angles and the CSV's angle columns in degrees (default radians)");
       app.add_option("-o,--csv", o->csv, "Write the per-image table as CSV");
       armcal::cli::addJsonOption(app, o->json, "Write everything (all solutions, covariances) as JSON");
       app.add_flag("--force", o->force, "Overwrite existing output files");

@@ -29,6 +29,7 @@ struct Options {
   std::string image_size;  // --image-size WxH of a dataset camera file without one
   double loss_scale = 1.0, pixel_sigma = 0.2, joint_sigma_deg = -1;
   bool refine_intrinsics = false, force = false;
+  bool deg = false, mm = false;  // console units (docs/cli.md); the files keep theirs
   std::vector<std::string> fix;
   int folds = 5, max_iterations = 100;
 };
@@ -170,6 +171,7 @@ int run(const Options& o) {
   if (o.refine_intrinsics) checkWritable(camera_out, policy);
   loadTruth(in);
 
+  const DisplayUnits units{o.mm ? LengthUnit::kMm : LengthUnit::kM, o.deg ? AngleUnit::kDeg : AngleUnit::kRad};
   const SeenSamples seen = detectSamples(in);
   if (!seen.skipped.empty()) std::cout << skippedSamplesTable(seen.skipped).toText() << "\n";
   std::cout << seen.cal.size() << " calibration samples, " << seen.held.size() << " held-out samples, "
@@ -186,7 +188,7 @@ int run(const Options& o) {
   rep.options = opt;
   rep.skipped = seen.skipped;
   rep.hand_eye = initialHandEye(in.nominal, seen.cal);
-  std::cout << handEyeTable(rep.hand_eye).toText() << "\n";
+  std::cout << handEyeTable(rep.hand_eye, units).toText() << "\n";
 
   // 3. Identification.
   IdentificationProblem problem;
@@ -215,21 +217,21 @@ int run(const Options& o) {
     rep.truth_raw = t.raw;
     rep.truth_identifiable = t.identifiable;
   }
-  std::cout << identifiedParametersTable(rep).toText() << "\n";
+  std::cout << identifiedParametersTable(rep, units).toText() << "\n";
   if (!r.weak_directions.empty()) std::cout << weakCombinationsTable(r).toText() << "\n";
-  std::cout << identificationSummaryText(rep);
+  std::cout << identificationSummaryText(rep, units);
 
   // 4. Cross-validation on the calibration samples.
   if (o.folds >= 2 && problem.samples.size() >= static_cast<std::size_t>(o.folds) &&
       problem.samples.size() * (o.folds - 1) / o.folds >= minimumSamples(r.parameters.size())) {
     rep.cross_validation = crossValidate(problem, opt, o.folds);
-    std::cout << crossValidationText(rep.cross_validation);
+    std::cout << crossValidationText(rep.cross_validation, units);
   }
 
   std::optional<IdentificationTrueSetup> true_setup;
   if (in.have_truth) true_setup = IdentificationTrueSetup{in.truth, in.truth_robot};
   compareIdentification(rep, problem, comparedSamples(in, seen), true_setup);
-  std::cout << identificationValidationTable(rep.validation).toText() << "\n";
+  std::cout << identificationValidationTable(rep.validation, units).toText() << "\n";
 
   // 6. Outputs.
   saveRobotModel(robot_out, r.model, policy);
@@ -268,9 +270,14 @@ const bool registered = armcal::cli::registerCommand(
           "(ee_T_cam, base_T_map and the parameter covariance, which `armcal estimate --hand-eye` reads to\n"
           "propagate the model's uncertainty into the joint sigmas), identification.json, parameters.csv,\n"
           "validation.csv.\n"
+          "Units: the console prints lengths in metres (millimetres with --mm) and angles in radians\n"
+          "(degrees with --deg), each table naming them in its headers; the files keep their documented\n"
+          "units (docs/formats/identification.md: identification.json SI, parameters.csv and\n"
+          "validation.csv mm / deg / px, robot_calibrated.yaml those of the input robot file).\n"
           "Exit 5 when the solver does not converge (nothing is written).\n\n"
           "Examples:\n"
           "  armcal identify sim_reactor -o sim_reactor/calibrated\n"
+          "  armcal identify sim_reactor -o sim_reactor/calibrated --mm --deg   # console in mm and degrees\n"
           "  armcal identify capture/ --joints readings.csv --loss cauchy --loss-scale 2 -o calib\n");
       app.add_option("dataset", o->dataset, "Dataset folder (or its dataset.yaml)")->required();
       app.add_option("-o,--output", o->output, "Output folder")->required();
@@ -287,6 +294,8 @@ const bool registered = armcal::cli::registerCommand(
                      "Joint reading noise sigma, deg (default: joint_resolution/sqrt(12); 0 = exact readings)")
           ->check(armcal::cli::inRange(armcal::NumberRange::between(0, 90, "deg")));
       app.add_flag("--refine-intrinsics", o->refine_intrinsics, "Also estimate fx, fy, cx, cy");
+      app.add_flag("--deg", o->deg, "Printed angles in degrees (default radians; the files keep their units)");
+      app.add_flag("--mm", o->mm, "Printed lengths in millimetres (default metres; the files keep their units)");
       armcal::cli::imageSizeOption(app, o->image_size);
       app.add_option("--fix", o->fix, "Hold a parameter at its start value (repeatable), e.g. q2.alpha");
       app.add_option("--folds", o->folds, "k of k-fold cross-validation (0 = none)")

@@ -15,6 +15,7 @@
 #include "armcal/devices/joint_source.hpp"
 #include "armcal/devices/line_feed.hpp"
 #include "armcal/kinematics/robot_model.hpp"
+#include "armcal/report/table.hpp"
 #include "command.hpp"
 #include "robot_args.hpp"
 
@@ -88,7 +89,7 @@ int run(const Options& o) {
   so.faults = FaultPolicy::kReport;
   so.cancelled = [] { return cli::interrupted(); };
   auto src = openJointSource(o.source, map, so);
-  std::cout << src->description() << "\n";
+  std::cout << wrapText(src->description(), kConsoleColumns, "  ") << "\n";
   std::cout << "joints (model convention, " << o.units << "); [servo ticks]; faults on their own lines\n";
   const auto period = std::chrono::duration<double>(1.0 / o.rate);
   const bool deg = o.units == "deg";

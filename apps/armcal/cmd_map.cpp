@@ -20,7 +20,9 @@
 #include "armcal/report/table.hpp"
 #include "command.hpp"
 #include "entry_checks.hpp"
+#include "json_output.hpp"
 #include "option_checks.hpp"
+#include "renamed_option.hpp"
 
 namespace {
 
@@ -40,7 +42,9 @@ struct Options {
   // show
   std::string format = "text";
   // build
-  std::string camera_file, image_size, marker_sizes, sheets, report, plot;
+  std::string camera_file, image_size, marker_sizes, sheets, plot;
+  // show, build
+  std::string json;
   double marker_size = 0;
   int reference = -1;
   std::vector<std::string> images;
@@ -164,19 +168,26 @@ int runPrint(const Options& o) {
   return 0;
 }
 
+/// `--format`'s rendering; `--format json` was replaced by `--json FILE|-` (docs/cli.md).
 std::string render(const armcal::Table& t, const std::string& format) {
   if (format == "text") return t.toText();
   if (format == "csv") return t.toCsv();
   if (format == "md") return t.toMarkdown();
-  if (format == "json") return t.toJson().dump(2) + "\n";
-  throw armcal::InputError("--format: expected text, csv, md or json, got '" + format + "'");
+  if (format == "json")
+    throw armcal::InputError(
+        "--format json is now --json FILE ('--json -' prints the JSON on stdout), as on every "
+        "command");
+  throw armcal::InputError("--format: expected text, csv or md, got '" + format + "'");
 }
 
 int runShow(const Options& o) {
   using namespace armcal;
+  render(Table(), o.format);  // a bad --format is refused before anything is written
+  const Overwrite policy = o.force ? Overwrite::kAllow : Overwrite::kRefuse;
+  cli::requireDistinctOutputs({o.plot, o.json});
+  cli::checkJsonOutput(o.json, policy);
   const MarkerMap map = inputMap(o);
   if (!o.plot.empty()) {
-    const Overwrite policy = o.force ? Overwrite::kAllow : Overwrite::kRefuse;
     checkWritable(o.plot, policy);
     markerMapFigure(map, {}, "Marker map '" + map.name + "'").writeSvg(o.plot, policy);
     std::cout << "wrote " << o.plot << "\n";
@@ -234,11 +245,13 @@ int runShow(const Options& o) {
     neighbours.addRow({std::to_string(n.id_a) + "-" + std::to_string(n.id_b), n.horizontal ? "horizontal" : "vertical",
                        n.dx * 100, n.dy * 100, n.distance * 100});
   }
-  if (o.format == "json") {
-    nlohmann::json j = {{"markers", markers.toJson()}, {"neighbours", neighbours.toJson()}};
-    std::cout << j.dump(2) << "\n";
-  } else {
-    std::cout << render(markers, o.format) << "\n" << render(neighbours, o.format);
+  std::cout << render(markers, o.format) << "\n" << render(neighbours, o.format);
+  if (!o.json.empty()) {
+    nlohmann::json doc = jsonDocument("armcal.map_show", 1);
+    doc["map"] = map.name;
+    doc["markers"] = markers.toJson();
+    doc["neighbours"] = neighbours.toJson();
+    cli::writeJsonOutput(o.json, doc, policy);
   }
   return 0;
 }
@@ -249,12 +262,9 @@ int runBuild(const Options& o) {
   if (o.output.empty()) throw InputError("-o/--output: required (the map file to write)");
   cli::requireInputFiles(o.images);
   checkWritable(o.output, policy);
-  if (!o.report.empty()) checkWritable(o.report, policy);
+  cli::checkJsonOutput(o.json, policy);
   if (!o.plot.empty()) checkWritable(o.plot, policy);
-  std::vector<std::filesystem::path> outputs{o.output};
-  for (const auto& extra : {o.report, o.plot})
-    if (!extra.empty()) outputs.push_back(extra);
-  cli::requireDistinctOutputs(outputs);
+  cli::requireDistinctOutputs({o.output, o.json, o.plot});
   if (o.marker_size == 0 && o.marker_sizes.empty())
     throw InputError("give --marker-size SIDE (metres) and/or --marker-sizes ID=SIDE,...");
   const MarkerSizes sizes = MarkerSizes::parse(o.marker_size, o.marker_sizes, "--marker-size/--marker-sizes");
@@ -309,15 +319,14 @@ int runBuild(const Options& o) {
   for (const auto& w : r.warnings) std::cerr << "armcal map build: warning: " << w << "\n";
   saveMarkerMap(o.output, r.map, policy);
   std::cout << "wrote " << o.output << "\n";
-  if (!o.report.empty()) {
+  if (!o.json.empty()) {
     nlohmann::json doc = jsonDocument("armcal.map_build", 1);
     doc["camera_file"] = o.camera_file;
     doc["dictionary"] = o.dictionary;
     doc["map_file"] = o.output;
     doc["seconds_detection"] = detect_s;
     doc.update(mapBuildReportJson(r));
-    writeJsonAtomically(o.report, doc, policy);
-    std::cout << "wrote " << o.report << "\n";
+    cli::writeJsonOutput(o.json, doc, policy);
   }
   if (!o.plot.empty()) {
     std::vector<Pose> map_T_cams;
@@ -330,7 +339,7 @@ int runBuild(const Options& o) {
 }
 
 const bool registered = armcal::cli::registerCommand(
-    "map", "Define a marker map, print it at exact size, show its true geometry, build one from photographs",
+    "map", "Define, print at exact size and show a marker map; build one from photographs",
     [](CLI::App& app) -> armcal::cli::Runner {
       auto o = std::make_shared<Options>();
       app.require_subcommand(1);
@@ -341,7 +350,7 @@ const bool registered = armcal::cli::registerCommand(
           "  armcal map print a.yaml -o a.pdf                 # A4, vector, exact size\n"
           "  armcal map print --preset paper_c -o c.png --dpi 300 --paper fit\n"
           "  armcal map show a.yaml                           # markers and neighbour distances\n"
-          "  armcal map build --camera cam.yaml --marker-size 0.07 -o built.yaml --report r.json img_*.png\n"
+          "  armcal map build --camera cam.yaml --marker-size 0.07 -o built.yaml --json r.json img_*.png\n"
           "Map files: docs/formats/marker_map.md. How to print and check a map: docs/markers_maps.md.");
 
       CLI::App* make = app.add_subcommand("make", "Write a map file from the grid shorthand or a preset");
@@ -383,9 +392,10 @@ const bool registered = armcal::cli::registerCommand(
       CLI::App* show = app.add_subcommand("show", "Print a map's markers and true neighbour distances");
       show->add_option("file", o->input, "Map file");
       show->add_option("--preset", o->preset, "Show a built-in map instead: paper_a, paper_b, paper_c");
-      show->add_option("--format", o->format, "text, csv, md or json")->capture_default_str();
+      show->add_option("--format", o->format, "Console tables as text, csv or md")->capture_default_str();
+      armcal::cli::addJsonOption(*show, o->json, "Write both tables as JSON (armcal.map_show v1)");
       show->add_option("--plot", o->plot, "Also write an SVG drawing the map in 3-D");
-      show->add_flag("--force", o->force, "Overwrite an existing --plot");
+      show->add_flag("--force", o->force, "Overwrite an existing --plot or --json file");
 
       CLI::App* build = app.add_subcommand("build", "Build a 3-D map from photographs of markers placed by hand");
       build->add_option("images", o->images, "Images of the markers")->required();
@@ -400,7 +410,8 @@ const bool registered = armcal::cli::registerCommand(
       build->add_option("--sheets", o->sheets, "Map file whose sheets are kept rigid (markers printed on one sheet)");
       build->add_option("--name", o->name, "Map name (default: output file stem)");
       build->add_option("-o,--output", o->output, "Map file to write (armcal.marker_map v2)")->required();
-      build->add_option("--report", o->report, "JSON report to write (armcal.map_build v1)");
+      armcal::cli::addJsonOption(*build, o->json, "Write the build report as JSON (armcal.map_build v1)");
+      armcal::cli::addRenamedOption(*build, "--report", "--json", "every command's JSON document is --json FILE");
       build->add_option("--plot", o->plot, "SVG to write: the markers and camera poses in 3-D");
       build->add_flag("--force", o->force, "Overwrite existing outputs");
       build->footer(

@@ -214,7 +214,7 @@ int run(const Options& o) {
 }
 
 const bool registered = armcal::cli::registerCommand(
-    "render", "Render synthetic views (chessboard, ChArUco board, marker map) with exact ground truth (PNG + JSON)",
+    "render", "Render views of a chessboard, ChArUco board or marker map with exact truth (PNG + JSON)",
     [](CLI::App& app) -> armcal::cli::Runner {
       auto o = std::make_shared<Options>();
       app.footer(
@@ -222,8 +222,8 @@ const bool registered = armcal::cli::registerCommand(
           "  armcal render --random 24 --distance 1.0 1.5 --blur 1.2 --noise 2 -o views/   # paper camera\n"
           "  armcal render --camera camera.yaml --pose 0,0,0,-0.05,-0.07,1.2 -o views/\n"
           "  armcal render --deg --pose 20,-10,5,-0.05,-0.07,1.2 --cols 9 --rows 6 --square 0.025 -o views/\n"
-          "  armcal render --pattern charuco --squares-x 5 --squares-y 7 --square 0.04 --marker 0.02 --random 20 "
-          "--distance 1.3 1.8 -o charuco/\n"
+          "  armcal render --pattern charuco --squares-x 5 --squares-y 7 --square 0.04 --marker 0.02 \\\n"
+          "                --random 20 --distance 1.3 1.8 -o charuco/\n"
           "  armcal render --pattern map --map paper_a --random 12 --distance 1.4 2.0 -o shots/   # map photographs\n"
           "--pose is cam_T_target as roll,pitch,yaw (radians, or degrees with --deg; R = Rz(yaw)Ry(pitch)Rx(roll))\n"
           "and x,y,z (metres) of the target frame in the camera frame: the chessboard's first inner corner, the\n"

@@ -28,8 +28,7 @@ int run(const Options& o) {
 }
 
 const bool registered = armcal::cli::registerCommand(
-    "run",
-    "Run the whole pipeline from one config: camera, map check, poses, FK, identification, IK, estimation, report",
+    "run", "Run the pipeline from one config: camera, map, poses, FK, identify, IK, estimate, report",
     [](CLI::App& app) -> armcal::cli::Runner {
       auto o = std::make_shared<Options>();
       app.footer(

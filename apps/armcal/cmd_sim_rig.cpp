@@ -3,6 +3,7 @@
 #include <chrono>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <thread>
 
 #include "arm_options.hpp"
@@ -10,6 +11,7 @@
 #include "armcal/capture/simulated_rig.hpp"
 #include "armcal/core/units.hpp"
 #include "armcal/kinematics/robot_model.hpp"
+#include "armcal/report/table.hpp"
 #include "command.hpp"
 
 namespace {
@@ -59,8 +61,10 @@ int serve(const ServeOptions& o) {
   std::cout << "simulated rig running (Ctrl-C stops it" << (o.duration > 0 ? ", or after --duration" : "") << ")\n"
             << "  joints: " << rig.jointSpec() << "\n"
             << "  camera: " << rig.cameraSpec() << "\n"
-            << "  wrote " << o.output
-            << "/rig.yaml, truth.yaml, robot_true.yaml, joint_map.yaml, robot.yaml, camera.yaml, map.yaml\n"
+            << wrapText("  wrote " + o.output +
+                            "/rig.yaml, truth.yaml, robot_true.yaml, joint_map.yaml, robot.yaml, camera.yaml, map.yaml",
+                        kConsoleColumns, "    ")
+            << "\n"
             << std::flush;
   const auto t0 = std::chrono::steady_clock::now();
   while (!cli::interrupted()) {
@@ -76,12 +80,14 @@ int truth(const TruthOptions& o) {
   using namespace armcal;
   const Dataset ds = annotateRigCapture(o.capture, o.rig, o.output, o.force ? Overwrite::kAllow : Overwrite::kRefuse);
   const SimulationTruth t = loadSimulationTruth(std::filesystem::path(o.output) / "truth.yaml");
-  std::cout.precision(4);
-  std::cout << "wrote " << o.output << "/dataset.yaml (" << ds.samples.size() << " samples of " << o.capture
-            << " with q_true and base_T_cam_true), truth.yaml, robot_true.yaml\n"
-            << "quantisation floor (true model at the readings vs true camera position): "
-            << (ds.heldOutIndices().empty() ? "all" : "held-out") << " mean " << t.floor_mean_m * 1e3 << " mm, max "
-            << t.floor_max_m * 1e3 << " mm\n";
+  std::ostringstream s;
+  s.precision(4);
+  s << "wrote " << o.output << "/dataset.yaml, truth.yaml, robot_true.yaml\n  " << ds.samples.size() << " samples of "
+    << o.capture << " with q_true and base_T_cam_true\n"
+    << "quantisation floor (true model at the readings vs true camera position): "
+    << (ds.heldOutIndices().empty() ? "all" : "held-out") << " mean " << t.floor_mean_m * 1e3 << " mm, max "
+    << t.floor_max_m * 1e3 << " mm";
+  std::cout << wrapText(s.str(), kConsoleColumns, "    ") << "\n";
   return 0;
 }
 

@@ -83,7 +83,7 @@ int run(const Options& o) {
 }
 
 const bool registered = armcal::cli::registerCommand(
-    "sources", "List the cameras this computer can see (V4L2 and GigE/USB3 Vision), with the spec that opens each",
+    "sources", "List the cameras this computer sees (V4L2, GigE/USB3 Vision) and the spec that opens each",
     [](CLI::App& app) -> armcal::cli::Runner {
       auto o = std::make_shared<Options>();
       app.footer(

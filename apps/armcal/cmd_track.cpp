@@ -387,7 +387,8 @@ const bool registered = armcal::cli::registerCommand(
       app.add_option("--max-frames", o->max_frames, "Stop after this many frames (0 = all)")
           ->check(armcal::cli::inRange(armcal::NumberRange::count(0, 1e15)));
       app.add_flag("--no-hints", o->no_hints, "Do not seed detection with the previous frame's pose");
-      app.add_flag("--deg", o->deg, "CSV joint columns in degrees (default radians)");
+      app.add_flag("--deg", o->deg,
+                   "The CSV's angle columns and the printed estimate - reading in degrees (default radians)");
       app.add_flag("--quiet", o->quiet, "Do not print a line for every failed frame");
       app.add_flag("--force", o->force, "Overwrite existing output files");
       return [o]() { return run(*o); };

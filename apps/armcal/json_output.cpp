@@ -24,6 +24,16 @@ bool looksLikeNumber(const std::string& s) {
 const char* const kNewForm =
     "--json takes a FILE ('-' for stdout): write '--json -' to print the JSON on stdout, or '--json out.json'";
 
+/// The `--json` option given on the command line of `sub` or of its parsed subcommand (`map show`,
+/// `map build`), or nullptr.
+const CLI::Option* givenJsonOption(const CLI::App& sub) {
+  const CLI::Option* opt = sub.get_option_no_throw("--json");
+  if (opt && opt->count() > 0) return opt;
+  for (const CLI::App* nested : sub.get_subcommands())
+    if (const CLI::Option* o = givenJsonOption(*nested)) return o;
+  return nullptr;
+}
+
 }  // namespace
 
 CLI::Option* addJsonOption(CLI::App& app, std::string& path, const std::string& help) {
@@ -31,8 +41,8 @@ CLI::Option* addJsonOption(CLI::App& app, std::string& path, const std::string& 
 }
 
 std::string checkJsonUsage(const CLI::App& sub) {
-  const CLI::Option* opt = sub.get_option_no_throw("--json");
-  if (!opt || opt->count() == 0) return {};
+  const CLI::Option* opt = givenJsonOption(sub);
+  if (!opt) return {};
   const std::string value = opt->as<std::string>();
   if (value.empty()) return std::string(kNewForm) + " (it was given without a FILE)";
   if (looksLikeNumber(value))
@@ -41,8 +51,8 @@ std::string checkJsonUsage(const CLI::App& sub) {
 }
 
 bool jsonToStdout(const CLI::App& sub) {
-  const CLI::Option* opt = sub.get_option_no_throw("--json");
-  return opt && opt->count() > 0 && opt->as<std::string>() == kJsonStdout;
+  const CLI::Option* opt = givenJsonOption(sub);
+  return opt && opt->as<std::string>() == kJsonStdout;
 }
 
 void checkJsonOutput(const std::string& path, Overwrite policy) {

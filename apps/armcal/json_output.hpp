@@ -28,11 +28,11 @@ inline const std::string kJsonStdout = "-";
 /// refused by checkJsonUsage with a message giving the new form.
 CLI::Option* addJsonOption(CLI::App& app, std::string& path, const std::string& help);
 
-/// After parsing `sub`: "" when its `--json` (if any) was given properly, else the error message
-/// (main prints it and exits 2).
+/// After parsing `sub`: "" when its `--json` (if any; also that of its parsed subcommand, as
+/// `map build`'s) was given properly, else the error message (main prints it and exits 2).
 std::string checkJsonUsage(const CLI::App& sub);
 
-/// True when the parsed subcommand `sub` has `--json -`.
+/// True when the parsed subcommand `sub` (or its parsed subcommand) has `--json -`.
 bool jsonToStdout(const CLI::App& sub);
 
 /// Before any work: throws InputError when FILE cannot be written (checkWritable); `-` and "" pass.

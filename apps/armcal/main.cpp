@@ -39,6 +39,7 @@
 #include "armcal/core/resource_limits.hpp"
 #include "armcal/core/version.hpp"
 #include "command.hpp"
+#include "help_formatter.hpp"
 #include "json_output.hpp"
 #include "option_checks.hpp"
 #include "renamed_option.hpp"
@@ -244,6 +245,7 @@ int main(int argc, char** argv) {
       "Exit codes: 0 ok, 1 internal failure, 2 bad input, 3 pattern/map not found,\n"
       "4 unreachable pose, 5 solver did not converge, 6 device failure, 7 implausible result,\n"
       "130 interrupted (SIGINT), 143 terminated (SIGTERM). Output rules: docs/cli.md."};
+  app.formatter(std::make_shared<HelpFormatter>());  // inherited by every subcommand added below
   app.require_subcommand(1);
   app.fallthrough();  // --max-megapixels may also follow the command name
   double max_megapixels = armcal::kDefaultMaxImageMegapixels;

@@ -58,8 +58,9 @@ std::pair<std::string, std::string> handEyeTransformNames(HandEyeSetup setup) {
 
 Table handEyeStartTable(const HandEyeReport& rep) {
   const auto [xn, zn] = handEyeTransformNames(rep.result.setup);
-  return handEyeMethodsTable(rep.result.start, "Start: OpenCV's hand-eye methods on the per-image target poses", xn,
-                             zn);
+  // handeye's tables are in mm and deg, on the console as in its files (docs/formats/hand_eye.md).
+  return handEyeMethodsTable(rep.result.start, "Start: OpenCV's hand-eye methods on the per-image target poses", xn, zn,
+                             DisplayUnits{LengthUnit::kMm, AngleUnit::kDeg});
 }
 
 Table handEyeResultTable(const HandEyeReport& rep) {

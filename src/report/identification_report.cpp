@@ -13,20 +13,31 @@ namespace armcal {
 
 namespace {
 
-using units::kRadPerDeg;
-
 constexpr const char* kCovarianceParametrisation =
     "SI units (m, rad, px); DH values; ee_T_cam / base_T_map translations in the ee / base frame; their rotations "
     "as left rotation vectors, R = Exp(w) * R_estimate, about the ee / base axes";
 
-/// Display value: m → mm, rad → deg, px → px.
-double shown(double v, const std::string& unit) { return unit == "m" ? v * 1e3 : unit == "rad" ? v / kRadPerDeg : v; }
-std::string shownUnit(const std::string& unit) { return unit == "m" ? "mm" : unit == "rad" ? "deg" : unit; }
+/// "x, y, z" of T's translation in `u`'s length unit (2 decimals in mm).
+std::string xyzText(const Pose& T, const DisplayUnits& u) {
+  char b[128];
+  const int d = u.lengthDecimals(2);
+  std::snprintf(b, sizeof(b), "%.*f, %.*f, %.*f", d, u.length(T.translation().x()), d, u.length(T.translation().y()), d,
+                u.length(T.translation().z()));
+  return std::string(b);
+}
 
-std::string xyzMm(const Pose& T) {
+/// "V UNIT / V UNIT": a length and an angle in `u` (3 decimals in mm, 4 in deg).
+std::string lengthAngleText(double m, double rad, const DisplayUnits& u) {
   char b[96];
-  std::snprintf(b, sizeof(b), "%.2f, %.2f, %.2f", T.translation().x() * 1e3, T.translation().y() * 1e3,
-                T.translation().z() * 1e3);
+  std::snprintf(b, sizeof(b), "%.*f %s / %.*f %s", u.lengthDecimals(3), u.length(m), u.lengthName().c_str(),
+                u.angleDecimals(4), u.angle(rad), u.angleName().c_str());
+  return std::string(b);
+}
+
+/// A number as %g.
+std::string shortNumber(double v) {
+  char b[32];
+  std::snprintf(b, sizeof(b), "%g", v);
   return std::string(b);
 }
 
@@ -168,13 +179,13 @@ nlohmann::json handEyeMethodsJson(const HandEyeResult& he) {
 }
 
 Table handEyeMethodsTable(const HandEyeResult& he, const std::string& title, const std::string& x_name,
-                          const std::string& z_name) {
+                          const std::string& z_name, const DisplayUnits& u) {
   Table het(title);
   het.addColumn("method")
-      .addColumn("consistency_rms", "mm", 3)
-      .addColumn("consistency_rms", "deg", 4)
-      .addColumn(x_name + " x,y,z", "mm")
-      .addColumn(z_name + " x,y,z", "mm");
+      .addColumn("consistency_rms", u.lengthName(), u.lengthDecimals(3))
+      .addColumn("consistency_rms", u.angleName(), u.angleDecimals(4))
+      .addColumn(x_name + " x,y,z", u.lengthName())
+      .addColumn(z_name + " x,y,z", u.lengthName());
   for (const auto& s : he.solutions) {
     if (!s.valid) {
       het.addRow({s.method, std::monostate{}, std::monostate{}, std::string("failed"), std::string("failed")});
@@ -183,13 +194,11 @@ Table handEyeMethodsTable(const HandEyeResult& he, const std::string& title, con
     het.addRow({s.method + (&s == &he.best() ? " (start)"
                             : s.consistent   ? ""
                                              : " (degenerate)"),
-                s.rms_position * 1e3, s.rms_rotation / kRadPerDeg, xyzMm(s.ee_T_cam), xyzMm(s.base_T_map)});
+                u.length(s.rms_position), u.angle(s.rms_rotation), xyzText(s.ee_T_cam, u), xyzText(s.base_T_map, u)});
   }
-  char spread[256];
-  std::snprintf(spread, sizeof(spread), "consistent methods agree within: %s %.3f mm / %.4f deg, %s %.3f mm / %.4f deg",
-                x_name.c_str(), he.ee_T_cam_spread_m * 1e3, he.ee_T_cam_spread_rad / kRadPerDeg, z_name.c_str(),
-                he.base_T_map_spread_m * 1e3, he.base_T_map_spread_rad / kRadPerDeg);
-  het.addNote(spread);
+  het.addNote("consistent methods agree within: " + x_name + " " +
+              lengthAngleText(he.ee_T_cam_spread_m, he.ee_T_cam_spread_rad, u) + ", " + z_name + " " +
+              lengthAngleText(he.base_T_map_spread_m, he.base_T_map_spread_rad, u));
   const std::string left_out = he.inconsistentMethods();
   if (!left_out.empty()) {
     char factor[16];
@@ -200,8 +209,8 @@ Table handEyeMethodsTable(const HandEyeResult& he, const std::string& title, con
   return het;
 }
 
-Table handEyeTable(const HandEyeResult& he) {
-  Table het = handEyeMethodsTable(he, "Hand-eye initialisation (AX = ZB, nominal model)", "ee_T_cam", "base_T_map");
+Table handEyeTable(const HandEyeResult& he, const DisplayUnits& u) {
+  Table het = handEyeMethodsTable(he, "Hand-eye initialisation (AX = ZB, nominal model)", "ee_T_cam", "base_T_map", u);
   het.addNote("consistent methods differ by about the nominal model's error (mm); cm means a wrong reading or image");
   return het;
 }
@@ -213,26 +222,28 @@ Table skippedSamplesTable(const std::vector<std::pair<std::string, std::string>>
   return t;
 }
 
-Table identifiedParametersTable(const IdentificationReport& rep) {
+Table identifiedParametersTable(const IdentificationReport& rep, const DisplayUnits& u) {
   const IdentificationResult& r = rep.result;
   const bool truth = !rep.truth_raw.empty();
+  // 4 decimals in mm and deg; in m (7) and rad (6) the same resolution.
+  const int prec = std::max(u.lengthDecimals(4), u.angleDecimals(4));
   Table pt("Identified parameters");
   pt.addColumn("parameter")
       .addColumn("unit")
-      .addColumn("start", "", 4)
-      .addColumn("estimate", "", 4)
-      .addColumn("sigma", "", 4);
-  if (truth) pt.addColumn("truth", "", 4).addColumn("truth_identifiable", "", 4).addColumn("error", "", 4);
+      .addColumn("start", "", prec)
+      .addColumn("estimate", "", prec)
+      .addColumn("sigma", "", prec);
+  if (truth) pt.addColumn("truth", "", prec).addColumn("truth_identifiable", "", prec).addColumn("error", "", prec);
   pt.addColumn("status");
   for (std::size_t k = 0; k < r.parameters.size(); ++k) {
     const auto& p = r.parameters[k];
-    std::vector<Cell> row = {p.name, shownUnit(p.unit), shown(p.start, p.unit), shown(p.estimate, p.unit)};
-    row.push_back(p.estimated ? Cell(shown(p.sigma, p.unit)) : Cell());
+    std::vector<Cell> row = {p.name, u.shownName(p.unit), u.shown(p.start, p.unit), u.shown(p.estimate, p.unit)};
+    row.push_back(p.estimated ? Cell(u.shown(p.sigma, p.unit)) : Cell());
     if (truth) {
-      row.push_back(k < rep.truth_raw.size() ? Cell(shown(rep.truth_raw[k], p.unit)) : Cell());
+      row.push_back(k < rep.truth_raw.size() ? Cell(u.shown(rep.truth_raw[k], p.unit)) : Cell());
       const bool eq = k < rep.truth_identifiable.size() && p.estimated;
-      row.push_back(eq ? Cell(shown(rep.truth_identifiable[k], p.unit)) : Cell());
-      row.push_back(eq ? Cell(shown(p.estimate - rep.truth_identifiable[k], p.unit)) : Cell());
+      row.push_back(eq ? Cell(u.shown(rep.truth_identifiable[k], p.unit)) : Cell());
+      row.push_back(eq ? Cell(u.shown(p.estimate - rep.truth_identifiable[k], p.unit)) : Cell());
     }
     row.push_back(parameterStatus(p));
     pt.addRow(row);
@@ -245,9 +256,12 @@ Table identifiedParametersTable(const IdentificationReport& rep) {
         "truth_identifiable: the truth expressed with the unidentifiable parameters held at their nominal "
         "values (the same solver on exact corners at the true joint angles).");
   }
-  pt.addNote(
-      "within target: 3 sigma <= target (0.2 mm, 0.05 deg, 1 px); weak: structurally identifiable but the data fix "
-      "it less well, along the combinations W listed below.");
+  const IdentificationOptions& opt = rep.options;
+  pt.addNote("within target: 3 sigma <= target (" + shortNumber(u.length(opt.target_length_m)) + " " + u.lengthName() +
+             ", " + shortNumber(u.angle(opt.target_angle_rad)) + " " + u.angleName() + ", " +
+             shortNumber(opt.target_px) +
+             " px); weak: structurally identifiable but the data fix it less well, along the combinations W listed "
+             "below.");
   return pt;
 }
 
@@ -261,18 +275,18 @@ Table weakCombinationsTable(const IdentificationResult& r) {
   return wt;
 }
 
-Table identificationValidationTable(const IdentificationValidation& v) {
+Table identificationValidationTable(const IdentificationValidation& v, const DisplayUnits& u) {
   Table vt(std::string("Camera pose error on ") + (v.held_out ? "held-out samples" : "the calibration samples") +
            " (map frame, vs " + v.reference + ")");
   vt.addColumn("model")
       .addColumn("samples")
-      .addColumn("position_mean", "mm", 3)
-      .addColumn("position_max", "mm", 3)
-      .addColumn("rotation_mean", "deg", 4)
-      .addColumn("rotation_max", "deg", 4);
+      .addColumn("position_mean", u.lengthName(), u.lengthDecimals(3))
+      .addColumn("position_max", u.lengthName(), u.lengthDecimals(3))
+      .addColumn("rotation_mean", u.angleName(), u.angleDecimals(4))
+      .addColumn("rotation_max", u.angleName(), u.angleDecimals(4));
   auto addErr = [&](const std::string& name, const PoseErrors& e) {
-    vt.addRow({name, static_cast<double>(e.position_m.size()), e.mean_position_m() * 1e3, e.max_position_m() * 1e3,
-               e.mean_rotation_rad() / kRadPerDeg, e.max_rotation_rad() / kRadPerDeg});
+    vt.addRow({name, static_cast<double>(e.position_m.size()), u.length(e.mean_position_m()),
+               u.length(e.max_position_m()), u.angle(e.mean_rotation_rad()), u.angle(e.max_rotation_rad())});
   };
   addErr("nominal + hand-eye", v.nominal);
   addErr("calibrated", v.calibrated);
@@ -288,7 +302,7 @@ Table identificationValidationTable(const IdentificationValidation& v) {
   return vt;
 }
 
-std::string identificationSummaryText(const IdentificationReport& rep) {
+std::string identificationSummaryText(const IdentificationReport& rep, const DisplayUnits& u) {
   const IdentificationResult& r = rep.result;
   const IdentificationOptions& opt = rep.options;
   char obs_line[512];
@@ -306,20 +320,20 @@ std::string identificationSummaryText(const IdentificationReport& rep) {
             : std::string())
     << "\n";
   s << "joint readings: "
-    << (opt.joint_sigma > 0
-            ? "noisy, sigma " + std::to_string(opt.joint_sigma / kRadPerDeg) + " deg (errors in variables)"
-            : std::string("taken as exact"))
+    << (opt.joint_sigma > 0 ? "noisy, sigma " + std::to_string(u.angle(opt.joint_sigma)) + " " + u.angleName() +
+                                  " (errors in variables)"
+                            : std::string("taken as exact"))
     << "\n\n";
   return wrapText(s.str(), kConsoleColumns, "  ");
 }
 
-std::string crossValidationText(const CrossValidation& cv) {
+std::string crossValidationText(const CrossValidation& cv, const DisplayUnits& u) {
   if (cv.folds == 0) return {};
   char b[640];
   int n = std::snprintf(
       b, sizeof(b),
-      "%d-fold cross-validation: left-out RMS %.3f px, camera position vs vision %.3f mm mean, %d failed folds\n",
-      cv.folds, cv.rms_px, cv.mean_position_m * 1e3, cv.failed_folds);
+      "%d-fold cross-validation: left-out RMS %.3f px, camera position vs vision %.*f %s mean, %d failed folds\n",
+      cv.folds, cv.rms_px, u.lengthDecimals(3), u.length(cv.mean_position_m), u.lengthName().c_str(), cv.failed_folds);
   if (cv.expected_rms_px > 0) {
     const double ratio = cv.rms_px / cv.expected_rms_px;
     std::snprintf(
@@ -423,8 +437,9 @@ nlohmann::json identificationJson(const IdentificationReport& rep) {
                        {"nominal", poseErrorsJson(v.nominal)},
                        {"calibrated", poseErrorsJson(v.calibrated)}};
   if (v.true_model) doc["validation"]["true_model"] = poseErrorsJson(*v.true_model);
-  doc["tables"] = {identifiedParametersTable(rep).toJson(), identificationValidationTable(v).toJson(),
-                   handEyeTable(he).toJson(), weakCombinationsTable(r).toJson()};
+  const DisplayUnits& u = kIdentificationFileUnits;
+  doc["tables"] = {identifiedParametersTable(rep, u).toJson(), identificationValidationTable(v, u).toJson(),
+                   handEyeTable(he, u).toJson(), weakCombinationsTable(r).toJson()};
   return doc;
 }
 
@@ -435,8 +450,9 @@ std::vector<std::string> identificationFileNames() {
 void writeIdentificationFiles(const std::filesystem::path& dir, const IdentificationReport& rep, Overwrite policy) {
   writeTextAtomically(dir / "identification.yaml", identificationYaml(rep), policy);
   writeJsonAtomically(dir / "identification.json", identificationJson(rep), policy);
-  writeTextAtomically(dir / "parameters.csv", identifiedParametersTable(rep).toCsv(), policy);
-  writeTextAtomically(dir / "validation.csv", identificationValidationTable(rep.validation).toCsv(), policy);
+  writeTextAtomically(dir / "parameters.csv", identifiedParametersTable(rep, kIdentificationFileUnits).toCsv(), policy);
+  writeTextAtomically(dir / "validation.csv",
+                      identificationValidationTable(rep.validation, kIdentificationFileUnits).toCsv(), policy);
 }
 
 }  // namespace armcal

@@ -21,6 +21,7 @@
 #include "armcal/core/units.hpp"
 #include "estimation/estimation_study.hpp"
 #include "support/cli_run.hpp"
+#include "support/console_width.hpp"
 #include "support/test_support.hpp"
 
 namespace {
@@ -151,6 +152,7 @@ TEST(CliCapture, PlannedCaptureOnTheSimulatedRigMatchesSimulate) {
   const std::vector<double> at_start = rig.servoPositions();
   const CliRun refused = armcal(capture + fresh);
   EXPECT_EQ(refused.code, 2) << refused.output;
+  armcal::test::expectConsoleFits(refused.output, "armcal capture (without --move)");
   EXPECT_NE(refused.output.find("--move"), std::string::npos) << refused.output;
   EXPECT_EQ(rig.servoPositions(), at_start);
   EXPECT_EQ(samplesIn(cap), 0u);
@@ -165,6 +167,7 @@ TEST(CliCapture, PlannedCaptureOnTheSimulatedRigMatchesSimulate) {
   done = true;
   fault.join();
   EXPECT_EQ(broken.code, 6) << broken.output;
+  armcal::test::expectConsoleFits(broken.output, "armcal capture (a servo fault)");
   EXPECT_NE(broken.output.find("servo 6"), std::string::npos) << broken.output;
   const std::size_t kept = samplesIn(cap);
   EXPECT_GE(kept, 5u);
@@ -188,6 +191,7 @@ TEST(CliCapture, PlannedCaptureOnTheSimulatedRigMatchesSimulate) {
   }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ASSERT_EQ(resumed.code, 0) << resumed.output;
+  armcal::test::expectConsoleFits(resumed.output, "armcal capture --resume");
   std::printf("capture --resume: %zu poses in %.1f s\n", 60 - kept, secs);
   EXPECT_NE(resumed.output.find(std::to_string(before_last) + " from before"), std::string::npos) << resumed.output;
   const armcal::Dataset got = armcal::loadDataset(cap);
@@ -207,6 +211,7 @@ TEST(CliCapture, PlannedCaptureOnTheSimulatedRigMatchesSimulate) {
   const fs::path truth = root / "cap_truth";
   const CliRun t = armcal("sim-rig truth --rig " + q(rigdir) + " --capture " + q(cap) + " -o " + q(truth));
   ASSERT_EQ(t.code, 0) << t.output;
+  armcal::test::expectConsoleFits(t.output, "armcal sim-rig truth");
   expectTargets(identifyAndEstimate(sim), "simulate");
   expectTargets(identifyAndEstimate(truth), "capture on the rig");
 }

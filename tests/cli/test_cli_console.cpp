@@ -1,6 +1,9 @@
 // docs/cli.md's console and output conventions, checked on every command a user runs on small
 // inputs (a simulated study at 0.4 of the paper camera, rendered chessboard views):
-//  - no line a command prints, on stdout or stderr, is wider than 120 columns (UTF-8 code points);
+//  - no line a command prints, on stdout or stderr, is wider than 120 columns (UTF-8 code points),
+//    nor any line of any command's --help (every subcommand's too);
+//  - the console's units are the flags': radians unless --deg, metres unless --mm, named in the
+//    headers; the files keep their documented units whatever the flags;
 //  - `--json -` puts the command's JSON document, alone, on stdout (the console tables go to
 //    stderr) and writes no file named `-`; `--json FILE` writes FILE;
 //  - the old `fk --json q...` / `ik ... --json` flag form and renamed options are refused (exit 2)
@@ -9,14 +12,17 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "armcal/camera/camera_io.hpp"
 #include "armcal/core/atomic_file.hpp"
+#include "support/console_width.hpp"
 #include "support/pinhole_camera.hpp"
 #include "support/test_support.hpp"
 
@@ -42,42 +48,45 @@ Output runArmcal(const std::string& args, const fs::path& dir) {
   return r;
 }
 
-/// Columns of a terminal line: UTF-8 code points (continuation bytes 10xxxxxx do not count).
-std::size_t columns(const std::string& line) {
-  std::size_t n = 0;
-  for (char c : line) n += (static_cast<unsigned char>(c) & 0xC0) != 0x80;
-  return n;
-}
-
-/// The widest line of `text` (lines end at '\n'; a progress line's '\r' starts a new one).
-std::string widestLine(const std::string& text) {
-  std::string widest, line;
-  for (char c : text + "\n") {
-    if (c == '\n' || c == '\r') {
-      if (columns(line) > columns(widest)) widest = line;
-      line.clear();
-    } else {
-      line += c;
-    }
-  }
-  return widest;
-}
-
-constexpr std::size_t kMaxColumns = 120;
-
 /// Runs `args` and checks that it succeeds and that no console line of it exceeds 120 columns
 /// (stdout is not console output when it carries the JSON document: `json_on_stdout`).
 Output fits(const std::string& args, const fs::path& dir, int expected_code = 0, bool json_on_stdout = false) {
   const Output r = runArmcal(args, dir);
   EXPECT_EQ(r.code, expected_code) << "armcal " << args << "\n" << r.out << r.err;
-  for (const std::string* s : {&r.out, &r.err}) {
-    if (s == &r.out && json_on_stdout) continue;
-    const std::string w = widestLine(*s);
-    EXPECT_LE(columns(w), kMaxColumns) << "armcal " << args << (s == &r.out ? ": stdout" : ": stderr")
-                                       << " has a line of " << columns(w) << " columns:\n"
-                                       << w;
-  }
+  if (!json_on_stdout) armcal::test::expectConsoleFits(r.out, "armcal " + args + ": stdout");
+  armcal::test::expectConsoleFits(r.err, "armcal " + args + ": stderr");
   return r;
+}
+
+/// `armcal <args>` as a user types it: the tool found on PATH, so that --help's usage line reads
+/// "armcal ..." (not the build folder's path); stdout and stderr together.
+std::string helpText(const std::string& args) {
+  const std::string bin = fs::path(ARMCAL_EXE).parent_path().string();
+  const std::string cmd = "PATH='" + bin + "':\"$PATH\" armcal " + args + " 2>&1";
+  std::string text;
+  if (FILE* p = ::popen(cmd.c_str(), "r")) {
+    char buf[4096];
+    for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) text.append(buf, n);
+    EXPECT_EQ(::pclose(p), 0) << cmd << "\n" << text;
+  }
+  return text;
+}
+
+/// The names in the "Subcommands:" list of a --help text (each on a line indented by two blanks;
+/// a wrapped description continues on lines indented further).
+std::vector<std::string> subcommandsOf(const std::string& help) {
+  std::vector<std::string> names;
+  std::istringstream in(help);
+  bool on = false;
+  for (std::string line; std::getline(in, line);) {
+    if (line == "Subcommands:")
+      on = true;
+    else if (on && line.size() > 2 && line.compare(0, 2, "  ") == 0 && line[2] != ' ')
+      names.push_back(line.substr(2, line.find(' ', 2) - 2));
+    else if (on && !line.empty() && line[0] != ' ')
+      on = false;
+  }
+  return names;
 }
 
 /// `args` with `--json -`: valid JSON of `format` alone on stdout, no file named '-', and lines
@@ -132,8 +141,24 @@ TEST(CliConsole, EveryCommandFits120ColumnsAndJsonDashIsStdout) {
       "--poses 24 --held-out 6 --seed 5 -o sim",
       dir);
   ASSERT_TRUE(fs::exists(dir / "sim" / "truth.yaml"));
-  fits("identify sim -o sim/cal", dir);
+  const Output id = fits("identify sim -o sim/cal", dir);
   ASSERT_TRUE(fs::exists(dir / "sim" / "cal" / "identification.yaml"));
+  // Units: the console in metres and radians, or --mm / --deg, named in the headers; the files in
+  // their documented units (parameters.csv mm / deg / px) whatever the flags.
+  for (const char* h : {"consistency_rms [m]", "position_mean [m]", "rotation_mean [rad]", "q2.a             m "})
+    EXPECT_NE(id.out.find(h), std::string::npos) << h << "\n" << id.out;
+  EXPECT_EQ(id.out.find("[mm]"), std::string::npos) << id.out;
+  EXPECT_EQ(id.out.find("[deg]"), std::string::npos) << id.out;
+  const Output id_mm = fits("identify sim -o sim/cal_mm_deg --mm --deg", dir);
+  for (const char* h : {"consistency_rms [mm]", "position_mean [mm]", "rotation_mean [deg]", "q2.a             mm "})
+    EXPECT_NE(id_mm.out.find(h), std::string::npos) << h << "\n" << id_mm.out;
+  EXPECT_EQ(id_mm.out.find("[m]"), std::string::npos) << id_mm.out;
+  EXPECT_EQ(id_mm.out.find("[rad]"), std::string::npos) << id_mm.out;
+  for (const char* f : {"parameters.csv", "validation.csv", "identification.yaml", "robot_calibrated.yaml"}) {
+    EXPECT_EQ(armcal::readTextFile(dir / "sim" / "cal" / f), armcal::readTextFile(dir / "sim" / "cal_mm_deg" / f))
+        << f << ": the console flags changed a file";
+  }
+  EXPECT_NE(armcal::readTextFile(dir / "sim" / "cal" / "parameters.csv").find("q2.a,mm,"), std::string::npos);
   const std::string setup =
       "--robot sim/cal/robot_calibrated.yaml --camera sim/camera.yaml --map sim/map.yaml "
       "--hand-eye sim/cal/identification.yaml";
@@ -141,6 +166,18 @@ TEST(CliConsole, EveryCommandFits120ColumnsAndJsonDashIsStdout) {
       "estimate --dataset sim --robot sim/cal/robot_calibrated.yaml --hand-eye sim/cal/identification.yaml "
       "-o est.csv --force",
       "armcal.estimates", dir, "wrote est.csv");
+  // estimate: the console and the CSV in radians, or degrees with --deg (the JSON is radians).
+  const std::string est =
+      "estimate --dataset sim --robot sim/cal/robot_calibrated.yaml --hand-eye sim/cal/identification.yaml --force";
+  const Output rad = fits(est + " -o est_rad.csv", dir);
+  const Output deg = fits(est + " --deg -o est_deg.csv", dir);
+  for (const Output* o : {&rad, &deg}) {
+    const std::string u = o == &rad ? "[rad]" : "[deg]", other = o == &rad ? "[deg]" : "[rad]";
+    EXPECT_NE(o->out.find(u), std::string::npos) << o->out;
+    EXPECT_EQ(o->out.find(other), std::string::npos) << "estimate" << (o == &rad ? "" : " --deg") << ":\n" << o->out;
+  }
+  EXPECT_NE(armcal::readTextFile(dir / "est_rad.csv").find("q1 [rad]"), std::string::npos);
+  EXPECT_NE(armcal::readTextFile(dir / "est_deg.csv").find("q1 [deg]"), std::string::npos);
   jsonToStdout("track " + setup + " sim/images -o joints.csv --force", "armcal.estimates", dir, "Tracking summary");
   const std::string shots = images("sim/images", 4);
   jsonToStdout("detect --camera sim/camera.yaml --map sim/map.yaml --overlay ov --force" + shots, "armcal.detections",
@@ -150,7 +187,9 @@ TEST(CliConsole, EveryCommandFits120ColumnsAndJsonDashIsStdout) {
   jsonToStdout("validate --camera sim/camera.yaml --map sim/map.yaml --csv tables --force" + shots, "armcal.validation",
                dir, "");
   fits("map show sim/map.yaml", dir);
-  fits("map build --camera sim/camera.yaml --marker-size 0.08 -o built.yaml --report build.json" + shots, dir);
+  jsonToStdout("map show sim/map.yaml", "armcal.map_show", dir, "Neighbour distances");
+  jsonToStdout("map build --camera sim/camera.yaml --marker-size 0.08 -o built.yaml" + shots, "armcal.map_build", dir,
+               "Built map");
   fits("camera sim/camera.yaml", dir);
   fits("undistort --camera sim/camera.yaml -o und" + images("sim/images", 2), dir);
   fits("plan-poses --camera-preset paper --camera-scale 0.4 --map-preset paper_a --poses 8 --candidates 40 -o plan.csv",
@@ -192,6 +231,16 @@ TEST(CliConsole, EveryCommandFits120ColumnsAndJsonDashIsStdout) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--azimuth is now --azimuth-deg 60"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "a2.svg"));
+  // map build --report and map show --format json were the maps' JSON before --json FILE|-.
+  r = runArmcal("map build --camera sim/camera.yaml --marker-size 0.08 -o b2.yaml --report b2.json" + shots, dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--report is now --json b2.json"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "b2.yaml"));
+  EXPECT_FALSE(fs::exists(dir / "b2.json"));
+  r = runArmcal("map show sim/map.yaml --format json", dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--format json is now --json FILE"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
   // An unreachable target (exit 4): the table of the closest solutions, and no JSON (nothing written).
   r = runArmcal(std::string("ik ") + kTable5 + " --roll -90 --json -", dir);
   EXPECT_EQ(r.code, 4) << r.err;
@@ -203,4 +252,23 @@ TEST(CliConsole, EveryCommandFits120ColumnsAndJsonDashIsStdout) {
   EXPECT_NE(r.err.find("warning: --marker-size 8 means 8 metres"), std::string::npos) << r.err;
   r = runArmcal("map make --grid 2x3 --size 80 --pitch 0.1,0.1 -o big.yaml", dir);
   EXPECT_NE(r.err.find("warning: --size 80 means 80 metres"), std::string::npos) << r.err;
+}
+
+TEST(CliConsole, EveryCommandsHelpFits120Columns) {
+  const std::string top = helpText("--help");
+  armcal::test::expectConsoleFits(top, "armcal --help");
+  const std::vector<std::string> commands = subcommandsOf(top);
+  EXPECT_GE(commands.size(), 23u) << top;  // every command of docs/cli.md's table
+  std::size_t pages = 0;
+  for (const std::string& c : commands) {
+    const std::string help = helpText(c + " --help");
+    EXPECT_NE(help.find("Usage: armcal " + c), std::string::npos) << help;
+    armcal::test::expectConsoleFits(help, "armcal " + c + " --help");
+    ++pages;
+    for (const std::string& sub : subcommandsOf(help)) {  // map make/print/show/build, sim-rig serve/truth
+      armcal::test::expectConsoleFits(helpText(c + " " + sub + " --help"), "armcal " + c + " " + sub + " --help");
+      ++pages;
+    }
+  }
+  EXPECT_GE(pages, 29u);  // 23 commands, map's 4 and sim-rig's 2 subcommands
 }

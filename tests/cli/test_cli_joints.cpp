@@ -6,6 +6,7 @@
 
 #include "armcal/devices/simulated_dynamixel_bus.hpp"
 #include "support/cli_run.hpp"
+#include "support/console_width.hpp"
 #include "support/test_support.hpp"
 
 namespace {
@@ -25,6 +26,7 @@ TEST(CliJoints, OnceOnTheSimulatedReactor) {
   const auto r = runArmcalCli("joints --source dynamixel:" + bus.slavePath() + " --map " + kMap +
                               " --robot phantomx_reactor --once");
   ASSERT_EQ(r.code, 0) << r.output;
+  armcal::test::expectConsoleFits(r.output, "armcal joints --once");
   EXPECT_NE(r.output.find("servos 1 2 3 4 5 6 7 (one read per servo)"), std::string::npos) << r.output;
   // q2 = (600 − 512) · 300/1024 = 25.78°; q5 = (100 − 512) · 300/1024 = −120.70°.
   EXPECT_NE(r.output.find("q2 +25.78° [600]"), std::string::npos) << r.output;
@@ -37,6 +39,7 @@ TEST(CliJoints, FaultsAndFailuresGiveExitCode6) {
   bus.setErrorBits(6, 0x04);
   auto r = runArmcalCli("joints --source dynamixel:" + bus.slavePath() + " --map " + kMap + " --once");
   EXPECT_EQ(r.code, 6) << r.output;
+  armcal::test::expectConsoleFits(r.output, "armcal joints (a servo fault)");
   EXPECT_NE(r.output.find("FAULT " + bus.slavePath() + ": servo 6 (joint 4 'q4'): overheating error"),
             std::string::npos)
       << r.output;
@@ -55,6 +58,7 @@ TEST(CliJoints, LineFeedFromAFileAndBadInput) {
   std::ofstream(dir / "feed.txt") << "# units: deg\n0 1 2\n0.1 3 4\n";
   auto r = runArmcalCli("joints --source lines:" + (dir / "feed.txt").string() + " --joints 2 --rate 1000");
   ASSERT_EQ(r.code, 0) << r.output;
+  armcal::test::expectConsoleFits(r.output, "armcal joints --source lines:FILE");
   EXPECT_NE(r.output.find("q2 +4.00°"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("end of the feed after 2 readings"), std::string::npos) << r.output;
   std::ofstream(dir / "bad.txt") << "# units: deg\n0 1 2\n0.1 3\n";

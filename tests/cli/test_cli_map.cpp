@@ -58,8 +58,9 @@ TEST(CliMap, MakeShowPrintRoundTrip) {
   ASSERT_EQ(r.code, 0) << r.output;
   r = armcal("map make --preset paper_c -o " + q(dir / "c.yaml"));
   ASSERT_EQ(r.code, 0) << r.output;
-  r = armcal("map show " + q(dir / "c.yaml") + " --format json");
+  r = armcal("map show " + q(dir / "c.yaml") + " --json -");
   ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("\"format\": \"armcal.map_show\""), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("\"neighbours\""), std::string::npos);
   EXPECT_EQ(armcal("map --help").code, 0);
   EXPECT_NE(armcal("map print --help").output.find("actual size"), std::string::npos);

@@ -75,7 +75,7 @@ TEST(CliMapBuild, DetectWithoutMapThenBuildAndUseTheMap) {
   EXPECT_EQ(r.code, 2) << r.output;
   // Build.
   r = cli("map build --camera " + q(dir / "cam.yaml") + sizes + " --reference 5 -o " + q(dir / "built.yaml") +
-          " --report " + q(dir / "built.json") + " --plot " + q(dir / "built.svg") + " --force" + images);
+          " --json " + q(dir / "built.json") + " --plot " + q(dir / "built.svg") + " --force" + images);
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find(" markers, reference 5"), std::string::npos) << r.output;
   std::ifstream rj(dir / "built.json");
@@ -97,7 +97,7 @@ TEST(CliMapBuild, DetectWithoutMapThenBuildAndUseTheMap) {
   EXPECT_TRUE(fs::exists(dir / "built_marker_5.pdf")) << r.output;
   // Bad input: images that never show two markers together — an error, nothing written.
   r = cli("map build --camera " + q(dir / "cam.yaml") + " --dictionary DICT_6X6_250 --marker-sizes 99=0.05 -o " +
-          q(dir / "none.yaml") + " --report " + q(dir / "none.json") + images);
+          q(dir / "none.yaml") + " --json " + q(dir / "none.json") + images);
   EXPECT_NE(r.code, 0);
   EXPECT_FALSE(fs::exists(dir / "none.yaml"));
   EXPECT_FALSE(fs::exists(dir / "none.json"));
@@ -130,7 +130,7 @@ TEST(CliMapBuild, RigidSheetsKeepTheirLayoutAndMatchTheRenderedTruth) {
       " --dictionary DICT_6X6_250 --marker-size 0.07 --marker-sizes 14=0.06,15=0.06,18=0.06,19=0.06";
   const CliRun r =
       cli("map build --camera " + q(dir / "cam.yaml") + sizes + " --reference 5 --sheets " + q(dir / "layout.yaml") +
-          " -o " + q(dir / "built.yaml") + " --report " + q(dir / "built.json") + " --force" + images);
+          " -o " + q(dir / "built.yaml") + " --json " + q(dir / "built.json") + " --force" + images);
   ASSERT_EQ(r.code, 0) << r.output;
   const MarkerMap built = loadMarkerMap(dir / "built.yaml");
   std::ifstream rj(dir / "built.json");

@@ -22,6 +22,7 @@
 #include "armcal/kinematics/robot_model.hpp"
 #include "support/browser_check.hpp"
 #include "support/cli_run.hpp"
+#include "support/console_width.hpp"
 #include "support/test_support.hpp"
 
 namespace {
@@ -41,6 +42,7 @@ const fs::path& quickDemo() {
     fs::remove_all(d);
     const CliRun r = armcal("demo --quick --output " + q(d));
     EXPECT_EQ(r.code, 0) << r.output;
+    armcal::test::expectConsoleFits(r.output, "armcal demo --quick");
     return d;
   }();
   return dir;
@@ -65,6 +67,7 @@ void quickDemoPrintsTheReportAndEveryStage() {
   // A second run reuses everything.
   const CliRun r = armcal("demo --quick --output " + q(d));
   ASSERT_EQ(r.code, 0) << r.output;
+  armcal::test::expectConsoleFits(r.output, "armcal demo --quick (again)");
   EXPECT_NE(r.output.find("[inputs] up to date"), std::string::npos) << r.output;
   for (const char* s : {"camera", "validate", "poses", "fk", "identify", "ik", "estimate", "report"}) {
     EXPECT_NE(r.output.find(std::string("[") + s + "] up to date"), std::string::npos) << s << "\n" << r.output;
@@ -338,6 +341,7 @@ void identifyStageFilesAreTheIdentifyCommandsFiles() {
   fs::copy(quickDemo() / "stages" / "camera", run / "stages" / "camera", fs::copy_options::recursive);
   CliRun r = ::armcal::test::runArmcalCli("run " + q(in / "dataset_files.yaml") + " -o " + q(run) + " --force");
   ASSERT_EQ(r.code, 0) << r.output;
+  armcal::test::expectConsoleFits(r.output, "armcal run");
   EXPECT_NE(r.output.find("[camera] up to date"), std::string::npos) << r.output;
   const fs::path stage = run / "stages" / "identify";
   ASSERT_TRUE(fs::exists(stage / "identification.json")) << "the identify stage writes no identification.json";

@@ -25,12 +25,10 @@
 #include <vector>
 
 #include "armcal/estimation/joint_estimator.hpp"
+#include "armcal/report/display_units.hpp"
 #include "armcal/report/table.hpp"
 
 namespace armcal {
-
-/// Angle unit of a table's joint columns.
-enum class AngleUnit { kRad, kDeg };
 
 /// One image's or frame's estimate, ready for reporting.
 struct EstimateRecord {

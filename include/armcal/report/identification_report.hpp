@@ -9,12 +9,14 @@
 //   * identification.json (same format and version): everything — solver, observability, the
 //     hand-eye starts, every parameter with its σ (and the truth of a simulated dataset), the weak
 //     combinations, the covariance, the skipped samples, the cross-validation, the validation;
-//   * parameters.csv and validation.csv: the two main tables;
-//   * the console tables and summary lines (Table::toText).
+//   * parameters.csv and validation.csv: the two main tables, in their documented units
+//     (kIdentificationFileUnits: mm, deg, px), as are the tables inside identification.json;
+//   * the console tables and summary lines (Table::toText), in the units the caller chooses
+//     (`armcal identify`: metres and radians, --mm, --deg).
 // docs/formats/identification.md documents the fields.
 //
 //   armcal::IdentificationReport rep{...};      // the results, filled by the caller
-//   std::cout << armcal::identifiedParametersTable(rep).toText();
+//   std::cout << armcal::identifiedParametersTable(rep, armcal::DisplayUnits{}).toText();   // m, rad
 //   armcal::writeIdentificationFiles("calibrated/", rep, armcal::Overwrite::kRefuse);
 #pragma once
 
@@ -29,6 +31,7 @@
 #include "armcal/calibration/hand_eye.hpp"
 #include "armcal/calibration/identification.hpp"
 #include "armcal/core/atomic_file.hpp"
+#include "armcal/report/display_units.hpp"
 #include "armcal/report/table.hpp"
 
 namespace armcal {
@@ -40,6 +43,10 @@ namespace armcal {
 /// the run's identify stage writes identification.json through this header instead of its own
 /// result.json).
 inline constexpr int kIdentificationFormatVersion = 4;
+
+/// The units of parameters.csv, validation.csv and the tables inside identification.json
+/// (docs/formats/identification.md): millimetres and degrees (pixels as they are).
+inline constexpr DisplayUnits kIdentificationFileUnits{LengthUnit::kMm, AngleUnit::kDeg};
 
 /// The camera pose predicted by the nominal and the calibrated model against a reference.
 struct IdentificationValidation {
@@ -111,30 +118,32 @@ void compareIdentification(IdentificationReport& report, const IdentificationPro
                            const std::vector<ComparedSample>& samples,
                            const std::optional<IdentificationTrueSetup>& truth);
 
-/// Every OpenCV hand-eye method of `hand_eye`: its consistency RMS (mm, deg), the translations of
-/// its X (named `x_name`: ee_T_cam, or base_T_cam eye-to-hand) and Z (`z_name`: base_T_map, or
-/// ee_T_map), mm; the start and degenerate methods marked; notes with the consistent methods'
-/// spread and the methods left out. Used by `identify` (handEyeTable) and `handeye`.
+/// Every OpenCV hand-eye method of `hand_eye`: its consistency RMS, the translations of its X
+/// (named `x_name`: ee_T_cam, or base_T_cam eye-to-hand) and Z (`z_name`: base_T_map, or
+/// ee_T_map), lengths and angles in `units`; the start and degenerate methods marked; notes with
+/// the consistent methods' spread and the methods left out. Used by `identify` (handEyeTable) and
+/// `handeye`.
 Table handEyeMethodsTable(const HandEyeResult& hand_eye, const std::string& title, const std::string& x_name,
-                          const std::string& z_name);
+                          const std::string& z_name, const DisplayUnits& units);
 
 /// "Hand-eye initialisation (AX = ZB, nominal model)": handEyeMethodsTable for ee_T_cam and
-/// base_T_map, with a note on what the methods' differences mean.
-Table handEyeTable(const HandEyeResult& hand_eye);
+/// base_T_map in `units`, with a note on what the methods' differences mean.
+Table handEyeTable(const HandEyeResult& hand_eye, const DisplayUnits& units);
 /// "Skipped samples": sample, reason.
 Table skippedSamplesTable(const std::vector<std::pair<std::string, std::string>>& skipped);
-/// "Identified parameters": start, estimate, σ (mm, deg, px), truth and status.
-Table identifiedParametersTable(const IdentificationReport& report);
+/// "Identified parameters": start, estimate, σ, truth and status; lengths and angles in `units`
+/// (each row's unit in its "unit" column, pixels as px).
+Table identifiedParametersTable(const IdentificationReport& report, const DisplayUnits& units);
 /// "Weakly identifiable combinations": 3σ in target units and the direction.
 Table weakCombinationsTable(const IdentificationResult& result);
-/// "Camera pose error on …": nominal, calibrated (and true) model vs the reference.
-Table identificationValidationTable(const IdentificationValidation& validation);
-/// The fit, observability, corner-noise and joint-reading lines printed after the tables,
-/// word-wrapped to kConsoleColumns.
-std::string identificationSummaryText(const IdentificationReport& report);
-/// The cross-validation lines ("5-fold cross-validation: …", word-wrapped to kConsoleColumns),
-/// empty when none ran.
-std::string crossValidationText(const CrossValidation& cv);
+/// "Camera pose error on …": nominal, calibrated (and true) model vs the reference, in `units`.
+Table identificationValidationTable(const IdentificationValidation& validation, const DisplayUnits& units);
+/// The fit, observability, corner-noise and joint-reading lines printed after the tables (the
+/// joint reading σ in `units`), word-wrapped to kConsoleColumns.
+std::string identificationSummaryText(const IdentificationReport& report, const DisplayUnits& units);
+/// The cross-validation lines ("5-fold cross-validation: …", the camera position error in
+/// `units`, word-wrapped to kConsoleColumns), empty when none ran.
+std::string crossValidationText(const CrossValidation& cv, const DisplayUnits& units);
 
 /// The hand-eye starts as JSON: per method its validity, consistency (rms_position_m,
 /// rms_rotation_rad) and ee_T_cam, base_T_map (row-major 4×4) — identification.json's "hand_eye"
