@@ -1,6 +1,7 @@
 // docs/cli.md's console rule, for the tests that run the built tool: no line a command prints is
 // wider than 120 columns (UTF-8 code points, not bytes; a progress line's '\r' starts a new line),
-// but its error line: "armcal <command>: error: ..." is one line however long (docs/cli.md).
+// but two kinds docs/cli.md allows: its error line ("armcal <command>: error: ..." is one line
+// however long) and a line holding a single word (a long file path is printed whole).
 //
 //   const CliRun r = runArmcalCli("demo --quick -o d");
 //   armcal::test::expectConsoleFits(r.output, "armcal demo --quick");
@@ -29,13 +30,20 @@ inline bool isErrorLine(const std::string& line) {
          line.find(": error: ") == line.find(':');
 }
 
-/// The widest line of `text` but error lines (lines end at '\n'; a progress line's '\r' starts a
-/// new one).
+/// True for a line of one word after its indentation (a path too long for any line).
+inline bool isSingleWordLine(const std::string& line) {
+  const std::size_t start = line.find_first_not_of(' ');
+  return start != std::string::npos && line.find(' ', start) == std::string::npos;
+}
+
+/// The widest line of `text` but error and single-word lines (lines end at '\n'; a progress line's
+/// '\r' starts a new one).
 inline std::string widestConsoleLine(const std::string& text) {
   std::string widest, line;
   for (char c : text + "\n") {
     if (c == '\n' || c == '\r') {
-      if (!isErrorLine(line) && consoleColumns(line) > consoleColumns(widest)) widest = line;
+      const bool allowed = isErrorLine(line) || isSingleWordLine(line);
+      if (!allowed && consoleColumns(line) > consoleColumns(widest)) widest = line;
       line.clear();
     } else {
       line += c;
@@ -44,7 +52,8 @@ inline std::string widestConsoleLine(const std::string& text) {
   return widest;
 }
 
-/// Expects every line of `text` (what `what` printed) but its error line within kConsoleLimit columns.
+/// Expects every line of `text` (what `what` printed) but error and single-word lines within
+/// kConsoleLimit columns.
 inline void expectConsoleFits(const std::string& text, const std::string& what) {
   const std::string w = widestConsoleLine(text);
   EXPECT_LE(consoleColumns(w), kConsoleLimit) << what << " printed a line of " << consoleColumns(w) << " columns:\n"
