@@ -26,11 +26,12 @@ struct Options {
   std::string json;
   bool force = false;
   bool numeric = false;
+  bool refine_idealised = false;
   bool all = false;
   bool allow_outside = false;
   std::string prefer = "nearest";
-  double tolerance = 1e-4;
-  double angle_tolerance_deg = 0.1;
+  double tolerance = armcal::kIkDefaultToleranceM;
+  double angle_tolerance_deg = armcal::kIkDefaultAngleToleranceDeg;
   std::uint64_t seed = 1;
 };
 
@@ -49,7 +50,6 @@ int run(const Options& o, bool roll_given) {
   const int n = arm.dof();
   if (!(o.tolerance > 0) || !(o.angle_tolerance_deg > 0))
     throw InputError("--tolerance and --angle-tolerance-deg must be > 0");
-  const double angle_tol = o.angle_tolerance_deg * kRadPerDeg;
 
   // The target.
   IkPoseTarget target;
@@ -80,33 +80,28 @@ int run(const Options& o, bool roll_given) {
   else if (o.prefer != "nearest")
     throw InputError("--prefer: expected 'nearest' or 'low-elbow', got '" + o.prefer + "'");
 
+  if (o.numeric && o.refine_idealised) throw InputError("give either --numeric or --refine-idealised, not both");
   IkOptions ik_options;
   ik_options.force_numeric = o.numeric;
   ik_options.seed = o.seed;
   ik_options.respect_limits = !o.allow_outside;
+  ik_options.refine_idealised = o.refine_idealised;
   const IkResult ik = solveIk(arm, target, q_current, ik_options);
   const std::vector<IkSolution>& sols = ik.solutions;
   const double pos_res = ik.position_residual, ang_res = ik.angle_residual;
   const bool numeric_converged = ik.converged;
-  ReactorIkResult pick;
-  pick.solutions = sols;
-  IkReport report;
-  report.arm = &arm;
-  report.target = target;
-  report.result = ik;
+  IkReport report = makeIkReport(arm, target, ik, q_current, pref, o.tolerance, o.angle_tolerance_deg);
   report.show_other_branch = o.all;
   report.deg = o.deg;
-  report.preference = pref;
-  report.preferred = preferredSolution(pick, q_current, pref);
-  report.tolerance_m = o.tolerance;
-  report.angle_tolerance_deg = o.angle_tolerance_deg;
-  report.reachable = pos_res <= o.tolerance && ang_res <= angle_tol && numeric_converged;
   const bool reachable = report.reachable;
   const int preferred_in_limits = report.preferred >= 0 && sols[report.preferred].within_limits ? report.preferred : -1;
   std::cout << ikSolutionsTable(report).toText();
   if (!numeric_converged) {
-    throw NotConvergedError("numeric IK did not converge: closest pose found is " + fmtG(pos_res) + " m and " +
-                            fmtG(ang_res / kRadPerDeg) + " deg away (the target may be unreachable)");
+    throw NotConvergedError(std::string(ik.method == IkMethod::kNumeric
+                                            ? "numeric IK did not converge"
+                                            : "no refined branch of the idealisation came within 5 mm") +
+                            ": closest pose found is " + fmtG(pos_res) + " m and " + fmtG(ang_res / kRadPerDeg) +
+                            " deg away (the target may be unreachable)");
   }
   if (!reachable) {
     throw UnreachableError("unreachable: closest pose is " + fmtG(pos_res) + " m and " + fmtG(ang_res / kRadPerDeg) +
@@ -138,8 +133,12 @@ const bool registered = armcal::cli::registerCommand(
           "onto the arm's plane, best roll) with the residual; if the residual exceeds --tolerance /\n"
           "--angle-tolerance-deg the command fails with exit 4 ('unreachable: closest pose is ... away').\n"
           "Other arms (or --numeric) use Levenberg-Marquardt with seeded random restarts (exit 5 if it\n"
-          "does not converge). Solutions outside the joint limits are listed but not preferred; if none is\n"
-          "inside, exit 4 unless --allow-outside-limits.\n\n"
+          "does not converge). An arm only near the class (e.g. a calibrated model, robot_calibrated.yaml)\n"
+          "with --refine-idealised: every closed-form solution of its idealisation (twists snapped to\n"
+          "multiples of 90 deg, a4 = 0; both shoulder roots) refined on the arm itself, every branch that\n"
+          "comes within 5 mm listed (what `armcal run`'s ik stage does; exit 5 if none does). Solutions\n"
+          "outside the joint limits are listed but not preferred; if none is inside, exit 4 unless\n"
+          "--allow-outside-limits.\n\n"
           "Examples:\n"
           "  # the paper's Table 5 target, 5-D (roll free):\n"
           "  armcal ik --robot phantomx_reactor --deg --position 0.0334 -0.1908 0.1834 --approach 0.33983 -0.94049 0\n"
@@ -177,6 +176,8 @@ const bool registered = armcal::cli::registerCommand(
                                     "an option named ...-deg is in degrees whatever --deg says; docs/cli.md");
       app.add_flag("--deg", o->deg, "Angles (--roll, --current, printed joints) in degrees");
       app.add_flag("--numeric", o->numeric, "Use the numeric solver even for Reactor-class arms");
+      app.add_flag("--refine-idealised", o->refine_idealised,
+                   "Arm near the Reactor class: every closed-form solution of its idealisation refined on it");
       app.add_flag("--all", o->all, "Also list the other shoulder root's configurations (they reach another pose)");
       app.add_flag("--allow-outside-limits", o->allow_outside, "Accept solutions outside the joint limits");
       app.add_option("--seed", o->seed, "Seed of the numeric solver's random restarts")->capture_default_str();

@@ -852,7 +852,7 @@ class IkResult:
     """Every inverse-kinematics configuration of one target."""
     @property
     def method(self) -> str:
-        """"closed form" (Reactor-class arms) or "numeric"."""
+        """"closed form" (Reactor-class arms), "refined closed form" (refine_idealised: the idealisation's closed form refined on the arm) or "numeric"."""
     @property
     def solutions(self) -> List[IkSolution]:
         """Configurations reaching the closest reachable target (up to 4 in closed form)."""
@@ -1303,8 +1303,8 @@ class RobotModel:
         """base_T_i for i = 0..n (frame 0 is base_T_0, frame n the ee), a list of 4×4."""
     def jacobian(self: RobotModel, q: numpy.typing.NDArray[numpy.float64], point: str = ...) -> numpy.typing.NDArray[numpy.float64]:
         """Geometric Jacobian (6×n, base frame, rows vx vy vz ωx ωy ωz) at q, for the ee origin or the tool point."""
-    def ik(self: RobotModel, target: Optional[numpy.typing.NDArray[numpy.float64]] = ..., *, position: Optional[numpy.typing.NDArray[numpy.float64]] = ..., approach: Optional[numpy.typing.NDArray[numpy.float64]] = ..., roll: Optional[float] = ..., q_reference: Optional[numpy.typing.NDArray[numpy.float64]] = ..., numeric: bool = ..., seed: int = ..., respect_limits: bool = ...) -> IkResult:
-        """Every IK configuration of the ee for a 4×4 target pose, or a position + approach axis (5-D, roll free; with roll a 6-D target), base frame, metres. Reactor-class arms: the closed form, all branches (as `armcal ik`); other arms (or numeric=True): numeric IK from q_reference (seeded restarts)."""
+    def ik(self: RobotModel, target: Optional[numpy.typing.NDArray[numpy.float64]] = ..., *, position: Optional[numpy.typing.NDArray[numpy.float64]] = ..., approach: Optional[numpy.typing.NDArray[numpy.float64]] = ..., roll: Optional[float] = ..., q_reference: Optional[numpy.typing.NDArray[numpy.float64]] = ..., numeric: bool = ..., seed: int = ..., respect_limits: bool = ..., refine_idealised: bool = ...) -> IkResult:
+        """Every IK configuration of the ee for a 4×4 target pose, or a position + approach axis (5-D, roll free; with roll a 6-D target), base frame, metres. Reactor-class arms: the closed form, all branches (as `armcal ik`); an arm near the class (a calibrated model) with refine_idealised=True: every closed-form configuration of its idealisation refined on the arm (`armcal ik --refine-idealised`); other arms (or numeric=True): numeric IK from q_reference (seeded restarts)."""
     def joints_outside_limits(self: RobotModel, q: numpy.typing.NDArray[numpy.float64]) -> List[int]:
         """Indices of the joints of q outside [q_min, q_max]."""
     def __repr__(self: RobotModel) -> str:

@@ -26,13 +26,14 @@ IkPoseTarget targetOf(const std::optional<Pose>& pose, const std::optional<Eigen
 
 // armcal.ik: the library's one closed-form-or-numeric choice (inverse_kinematics.hpp), as `armcal ik`.
 IkResult solveIkFromPython(const RobotModel& arm, const IkPoseTarget& target, const Eigen::VectorXd& q_reference,
-                           bool numeric, std::uint64_t seed, bool respect_limits) {
+                           bool numeric, std::uint64_t seed, bool respect_limits, bool refine_idealised) {
   const Eigen::VectorXd q_ref = q_reference.size() ? q_reference : Eigen::VectorXd::Zero(arm.dof());
   checkJointVector(arm, q_ref, "q_reference");
   IkOptions options;
   options.force_numeric = numeric;
   options.seed = seed;
   options.respect_limits = respect_limits;
+  options.refine_idealised = refine_idealised;
   return solveIk(arm, target, q_ref, options);
 }
 
@@ -73,8 +74,14 @@ void bindKinematics(pyb::module_& m) {
       .def_readonly("elbow_height", &IkSolution::elbow_height, "z of the elbow in the base frame, m.")
       .def_property_readonly("branch", [](const IkSolution& s) { return branchName(s); }, "\"shoulder front, elbow up\" etc.");
   pyb::class_<IkResult>(m, "IkResult", "Every inverse-kinematics configuration of one target.")
-      .def_property_readonly("method", [](const IkResult& r) { return std::string(r.method == IkMethod::kClosedForm ? "closed form" : "numeric"); },
-                             "\"closed form\" (Reactor-class arms) or \"numeric\".")
+      .def_property_readonly("method",
+                             [](const IkResult& r) {
+                               return std::string(r.method == IkMethod::kClosedForm ? "closed form"
+                                                  : r.method == IkMethod::kNumeric  ? "numeric"
+                                                                                    : "refined closed form");
+                             },
+                             "\"closed form\" (Reactor-class arms), \"refined closed form\" (refine_idealised: the "
+                             "idealisation's closed form refined on the arm) or \"numeric\".")
       .def_readonly("solutions", &IkResult::solutions, "Configurations reaching the closest reachable target (up to 4 in closed form).")
       .def_readonly("other_branch", &IkResult::other_branch, "Closed form: the other θ1 root's configurations, which reach a different pose.")
       .def_readonly("reached", &IkResult::reached, "The pose the solutions reach (4×4).")
@@ -119,14 +126,19 @@ void bindKinematics(pyb::module_& m) {
            "Geometric Jacobian (6×n, base frame, rows vx vy vz ωx ωy ωz) at q, for the ee origin or the tool point.")
       .def("ik", [](const RobotModel& r, const std::optional<Pose>& target, const std::optional<Eigen::Vector3d>& position,
                     const std::optional<Eigen::Vector3d>& approach, const std::optional<double>& roll,
-                    const std::optional<Eigen::VectorXd>& q_reference, bool numeric, std::uint64_t seed, bool respect_limits) {
-             return solveIkFromPython(r, targetOf(target, position, approach, roll), q_reference.value_or(Eigen::VectorXd()), numeric, seed, respect_limits);
+                    const std::optional<Eigen::VectorXd>& q_reference, bool numeric, std::uint64_t seed, bool respect_limits,
+                    bool refine_idealised) {
+             return solveIkFromPython(r, targetOf(target, position, approach, roll), q_reference.value_or(Eigen::VectorXd()), numeric, seed,
+                                      respect_limits, refine_idealised);
            },
            "target"_a = pyb::none(), pyb::kw_only(), "position"_a = pyb::none(), "approach"_a = pyb::none(), "roll"_a = pyb::none(),
            "q_reference"_a = pyb::none(), "numeric"_a = false, "seed"_a = 1, "respect_limits"_a = true,
+           "refine_idealised"_a = false,
            "Every IK configuration of the ee for a 4×4 target pose, or a position + approach axis (5-D, roll free; "
            "with roll a 6-D target), base frame, metres. Reactor-class arms: the closed form, all branches "
-           "(as `armcal ik`); other arms (or numeric=True): numeric IK from q_reference (seeded restarts).")
+           "(as `armcal ik`); an arm near the class (a calibrated model) with refine_idealised=True: every "
+           "closed-form configuration of its idealisation refined on the arm (`armcal ik --refine-idealised`); "
+           "other arms (or numeric=True): numeric IK from q_reference (seeded restarts).")
       .def("joints_outside_limits", &jointsOutsideLimits, "q"_a, "Indices of the joints of q outside [q_min, q_max].")
       .def("__repr__", [](const RobotModel& r) { return "RobotModel('" + r.name + "', " + std::to_string(r.dof()) + " joints)"; });
 

@@ -57,6 +57,30 @@ def test_ik_of_a_full_pose_recovers_the_configuration():
     assert np.linalg.norm(r.fk(num.solutions[0].q)[:3, 3] - r.fk(q)[:3, 3]) < 1e-9
 
 
+def test_refined_idealisation_equals_cli(tmp_path: Path):
+    # A Reactor with its twists a little off, as identification leaves them: outside the class.
+    r = armcal.phantomx_reactor()
+    joints = r.joints
+    for i, d in enumerate([0.004, -0.003, 0.002, -0.005]):
+        joints[i].alpha += d
+    r.joints = joints
+    armcal.save_robot(str(tmp_path / "near.yaml"), r)
+    r = armcal.load_robot(str(tmp_path / "near.yaml"))
+    q = np.array([0.3, 1.1, -0.6, -0.4, 0.2])
+    T = r.fk(q)
+    htm = [f"{v:.17g}" for v in T.reshape(-1)]
+    cli = json.loads(run_cli("ik", "--robot", tmp_path / "near.yaml", "--refine-idealised", "--htm", *htm,
+                             "--tolerance", 1, "--angle-tolerance-deg", 180, "--json", "-").stdout)
+    ik = r.ik(T, refine_idealised=True)
+    assert ik.method == "refined closed form" and cli["method"].startswith("refined closed form")
+    assert len(ik.solutions) == len(cli["solutions"]) >= 1
+    for s, c in zip(ik.solutions, cli["solutions"]):
+        assert_close(s.q, c["q"], TOL, "q")
+        assert s.branch == c["branch"]
+    assert min(np.max(np.abs(s.q - q)) for s in ik.solutions) < 1e-7
+    assert r.ik(T).method == "numeric"  # without the option: one numeric solution, as before
+
+
 def test_robot_files_round_trip(tmp_path: Path):
     r = armcal.phantomx_reactor()
     armcal.save_robot(str(tmp_path / "r.yaml"), r)

@@ -43,7 +43,7 @@ std::vector<IkSeed> closedFormSeeds(const RobotModel& model, const IkPoseTarget&
   if (ideal.dof() == 0) return seeds;
   const ReactorIkResult r = solveReactorIk(ideal, target, q_reference);
   for (const auto* list : {&r.solutions, &r.other_branch}) {
-    for (const IkSolution& s : *list) seeds.push_back({s.q, branchName(s)});
+    for (const IkSolution& s : *list) seeds.push_back({s.q, branchName(s), s.shoulder_front, s.elbow_up});
   }
   return seeds;
 }

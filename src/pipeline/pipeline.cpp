@@ -35,18 +35,6 @@ void Context::checkCancelled() const {
   }
 }
 
-nlohmann::json readStageResult(const Context& c, const std::string& stage) {
-  nlohmann::json j = readJsonDocument(c.stageDir(stage) / "result.json", kStageResultFormat, 1);
-  return j.at("data");
-}
-
-void writeStageResult(const fs::path& dir, const std::string& stage, nlohmann::json data) {
-  nlohmann::json j = jsonDocument(kStageResultFormat, 1);
-  j["stage"] = stage;
-  j["data"] = std::move(data);
-  writeJsonAtomically(dir / "result.json", j, Overwrite::kAllow);
-}
-
 nlohmann::json toJson(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 nlohmann::json toJson(const Eigen::Vector3d& v) { return std::vector<double>{v.x(), v.y(), v.z()}; }
 Pose poseFromJson(const nlohmann::json& j, const std::string& what) {

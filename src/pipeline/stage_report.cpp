@@ -19,6 +19,8 @@
 #include "armcal/report/fk_check_report.hpp"
 #include "armcal/report/html_report.hpp"
 #include "armcal/report/identification_report.hpp"
+#include "armcal/report/ik_targets_report.hpp"
+#include "armcal/report/kinematics_report.hpp"
 #include "armcal/report/plot3d.hpp"
 #include "armcal/report/validation_report.hpp"
 #include "armcal/report/verdict.hpp"
@@ -580,7 +582,7 @@ void identificationSection(Report& rep, const Context& c, const json& id, const 
 }
 
 // The paper's Table 5 layout (rows θ1…θ5, X, Y, Z, error; one column per solution) for `cols`.
-Table table5Layout(const std::string& title, const json& cols, const char* head) {
+Table table5Layout(const std::string& title, const std::vector<PaperTable5Column>& cols, const char* head) {
   Table tb(title);
   tb.addColumn("solution");
   for (std::size_t k = 0; k < cols.size(); ++k) tb.addColumn(std::string(head) + std::to_string(k + 1));
@@ -590,29 +592,29 @@ Table table5Layout(const std::string& title, const json& cols, const char* head)
     tb.addRow(row);
   };
   for (int j = 0; j < 5; ++j) {
-    add("θ" + std::to_string(j + 1) + " [deg]", [&](const json& c) {
-      const double deg = c.at("q")[j].get<double>() * kDegPerRad;
+    add("θ" + std::to_string(j + 1) + " [deg]", [&](const PaperTable5Column& c) {
+      const double deg = c.q[j] * kDegPerRad;
       return Cell(fmt("%.2f", std::abs(deg) < 0.005 ? 0.0 : deg));  // no "-0.00"
     });
   }
   const char* axis[3] = {"X [m]", "Y [m]", "Z [m]"};
   for (int i = 0; i < 3; ++i) {
-    add(axis[i], [&](const json& c) { return Cell(fmt("%.4f", c.at("reached")[i].get<double>())); });
+    add(axis[i], [&](const PaperTable5Column& c) { return Cell(fmt("%.4f", c.reached[i])); });
   }
   add("error between actual and calculated [m]",
-      [](const json& c) { return Cell(fmt("%.3g", c.at("position_error_m").get<double>())); });
+      [](const PaperTable5Column& c) { return Cell(fmt("%.3g", c.position_error_m)); });
   add("approach error [deg]",
-      [](const json& c) { return Cell(fmt("%.2f", c.at("approach_error_rad").get<double>() * kDegPerRad)); });
+      [](const PaperTable5Column& c) { return Cell(fmt("%.2f", c.approach_error_rad * kDegPerRad)); });
   return tb;
 }
 
-void paperTable5Section(Report& rep, const json& t5) {
-  const auto target = t5.at("target_m").get<std::vector<double>>();
+void paperTable5Section(Report& rep, const PaperTable5Check& t5) {
+  const Eigen::Vector3d& target = t5.target_m;
   const std::string where =
       "(" + fmt("%.4f", target[0]) + ", " + fmt("%.4f", target[1]) + ", " + fmt("%.4f", target[2]) + ") m";
   Table printed =
       table5Layout("The paper's Table 5 as printed, checked by forward kinematics (nominal model, paper Table 4)",
-                   t5.at("printed"), "printed ");
+                   t5.printed, "printed ");
   printed.addNote(
       "The paper's four columns evaluated by forward kinematics (eqs. 15–18) against its target " + where +
       ". The paper prints errors 0.2874, 0.2874, 2.082e-17 and 1.388e-17: only column 3 reaches the target "
@@ -621,10 +623,10 @@ void paperTable5Section(Report& rep, const json& t5) {
   rep.table(printed, "table5_printed");
   Table truth =
       table5Layout("The paper's Table 5 corrected: every closed-form solution for the same target (nominal model)",
-                   t5.at("true"), "");
+                   t5.closed_form, "");
   std::string branches;
-  for (std::size_t k = 0; k < t5.at("true").size(); ++k) {
-    branches += (k ? "; " : "") + std::to_string(k + 1) + ": " + t5.at("true")[k].value("branch", std::string("?"));
+  for (std::size_t k = 0; k < t5.closed_form.size(); ++k) {
+    branches += (k ? "; " : "") + std::to_string(k + 1) + ": " + t5.closed_form[k].branch;
   }
   truth.addNote(
       "Columns in the paper's order — 1–2 of the θ1 = 90° root (they reach the position, but their approach "
@@ -634,60 +636,76 @@ void paperTable5Section(Report& rep, const json& t5) {
   rep.table(truth, "table5_corrected");
 }
 
+// One target's solutions (its armcal.ik document; x, y, z by forward kinematics of the model solved).
+Table ikTargetTable(const RobotModel& model, const IkTargetEntry& t, const IkDocument& doc) {
+  const bool paper = t.kind == "paper";
+  Table tb(paper ? "All solutions for the paper's target (0.0334, −0.1908, 0.1834) m (the paper's Table 5)"
+                 : "All solutions for sample " + t.name);
+  tb.addColumn("solution").addColumn("branch");
+  for (int j = 1; j <= 5; ++j) tb.addColumn("θ" + std::to_string(j), "deg", 2);
+  tb.addColumn("x", "m", 4).addColumn("y", "m", 4).addColumn("z", "m", 4).addColumn("error", "mm", 3);
+  tb.addColumn(paper ? "approach error" : "angle error", "deg", 3).addColumn("in limits");
+  if (!paper) tb.addColumn("to reading", "deg", 2);
+  for (std::size_t k = 0; k < doc.solutions.size(); ++k) {
+    const IkSolution& s = doc.solutions[k].solution;
+    std::string branch = doc.solutions[k].branch;
+    for (const char* w : {"shoulder ", "elbow "}) {
+      for (std::size_t at; (at = branch.find(w)) != std::string::npos;) branch.erase(at, std::string(w).size());
+    }
+    std::vector<Cell> row = {static_cast<double>(k + 1), branch};
+    for (Eigen::Index j = 0; j < 5; ++j) row.push_back(j < s.q.size() ? Cell(s.q[j] * kDegPerRad) : Cell());
+    const Eigen::Vector3d p = forwardKinematics(model, s.q).translation();
+    row.push_back(p.x()), row.push_back(p.y()), row.push_back(p.z());
+    row.push_back(s.position_error * kMmPerM);
+    row.push_back(s.angle_error * kDegPerRad);
+    row.push_back(std::string(s.within_limits ? "yes" : "no"));
+    if (!paper) {
+      if (t.distance_to_reading_rad.size() != doc.solutions.size()) {
+        throw InputError("target '" + t.name + "': " + std::to_string(t.distance_to_reading_rad.size()) +
+                         " distances to the reading for " + std::to_string(doc.solutions.size()) + " solutions in " +
+                         t.document);
+      }
+      row.push_back(t.distance_to_reading_rad[k] * kDegPerRad);
+    }
+    tb.addRow(row);
+  }
+  if (!paper) {
+    std::string r;
+    for (Eigen::Index j = 0; j < t.q_reading.size(); ++j)
+      r += (r.empty() ? "" : ", ") + fmt("%.2f", t.q_reading[j] * kDegPerRad);
+    tb.addNote(
+        "Joint reading: (" + r +
+        ") deg. Target: the end-effector pose measured by vision, base_T_map · "
+        "cam_T_map⁻¹ · ee_T_cam⁻¹ (6-D; the angle error is what a 5-DOF arm cannot follow). 'to reading': wrapped "
+        "joint distance to the reading.");
+  } else {
+    tb.addNote(
+        "Target: the printed position with the approach axis of the paper's solution 3 (a 5-D target: a 5-DOF "
+        "arm cannot take an arbitrary orientation). The paper's own rows 1, 2 and 4 do not reach its target under "
+        "its Table 4 model (docs/kinematics.md); every solution above does, to the stated error.");
+  }
+  return tb;
+}
+
 // GCC 12 at -O2 reports -Wmaybe-uninitialized inside std::string for the Cell (std::variant)
 // temporaries of the Table 5 rows: a known false positive of its variant analysis. Silenced for
 // this function only.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-void ikSection(Report& rep, const json& ik) {
+// The ik stage's targets.json (armcal.ik_targets) and each target's armcal.ik document, read back.
+void ikSection(Report& rep, const Context& c) {
+  const fs::path dir = c.stageDir("ik");
+  const IkTargets ik = readIkTargets(dir / kIkTargetsFile);
+  const RobotModel model = loadRobotModel(c.stageDir("identify") / "robot_calibrated.yaml");
   rep.section("Inverse kinematics of the calibrated model (paper Table 5)");
-  if (ik.contains("paper_table5")) paperTable5Section(rep, ik.at("paper_table5"));
+  if (ik.paper_table5) paperTable5Section(rep, *ik.paper_table5);
   rep.paragraph(
       "All closed-form solutions (shoulder front/back × elbow up/down) are computed on the Reactor-class "
       "idealisation of the calibrated model and refined numerically on the calibrated model itself. Targets: the "
       "paper's Table 5 end-effector position, and the end-effector poses measured by vision for the held-out samples.");
-  for (const auto& t : ik.at("targets")) {
-    const bool paper = t.at("kind") == "paper";
-    Table tb(paper ? "All solutions for the paper's target (0.0334, −0.1908, 0.1834) m (the paper's Table 5)"
-                   : "All solutions for sample " + t.at("name").get<std::string>());
-    tb.addColumn("solution").addColumn("branch");
-    for (int j = 1; j <= 5; ++j) tb.addColumn("θ" + std::to_string(j), "deg", 2);
-    tb.addColumn("x", "m", 4).addColumn("y", "m", 4).addColumn("z", "m", 4).addColumn("error", "mm", 3);
-    tb.addColumn(paper ? "approach error" : "angle error", "deg", 3).addColumn("in limits");
-    if (!paper) tb.addColumn("to reading", "deg", 2);
-    int k = 1;
-    for (const auto& s : t.at("solutions")) {
-      std::string branch = s.at("branch").get<std::string>();
-      for (const char* w : {"shoulder ", "elbow "}) {
-        for (std::size_t at; (at = branch.find(w)) != std::string::npos;) branch.erase(at, std::string(w).size());
-      }
-      std::vector<Cell> row = {static_cast<double>(k++), branch};
-      const auto q = s.at("q").get<std::vector<double>>();
-      for (std::size_t j = 0; j < 5; ++j) row.push_back(j < q.size() ? Cell(q[j] * kDegPerRad) : Cell());
-      const Eigen::Vector3d p = vec3(s.at("reached"));
-      row.push_back(p.x()), row.push_back(p.y()), row.push_back(p.z());
-      row.push_back(s.at("position_error_m").get<double>() * kMmPerM);
-      row.push_back(s.at("angle_error_rad").get<double>() * kDegPerRad);
-      row.push_back(std::string(s.at("within_limits").get<bool>() ? "yes" : "no"));
-      if (!paper) row.push_back(s.at("distance_to_reading_rad").get<double>() * kDegPerRad);
-      tb.addRow(row);
-    }
-    if (!paper) {
-      const auto qr = t.at("q_reading").get<std::vector<double>>();
-      std::string r;
-      for (double v : qr) r += (r.empty() ? "" : ", ") + fmt("%.2f", v * kDegPerRad);
-      tb.addNote(
-          "Joint reading: (" + r +
-          ") deg. Target: the end-effector pose measured by vision, base_T_map · "
-          "cam_T_map⁻¹ · ee_T_cam⁻¹ (6-D; the angle error is what a 5-DOF arm cannot follow). 'to reading': wrapped "
-          "joint distance to the reading.");
-    } else {
-      tb.addNote(
-          "Target: the printed position with the approach axis of the paper's solution 3 (a 5-D target: a 5-DOF "
-          "arm cannot take an arbitrary orientation). The paper's own rows 1, 2 and 4 do not reach its target under "
-          "its Table 4 model (docs/kinematics.md); every solution above does, to the stated error.");
-    }
-    rep.table(tb, paper ? "table5_paper_target" : "ik_" + t.at("name").get<std::string>());
+  for (const IkTargetEntry& t : ik.targets) {
+    const IkDocument doc = readIkDocument(dir / t.document);
+    rep.table(ikTargetTable(model, t, doc), t.kind == "paper" ? "table5_paper_target" : "ik_" + t.name);
   }
 }
 #pragma GCC diagnostic pop
@@ -790,7 +808,6 @@ StageRun runReportStage(const Context& c, const fs::path& dir) {
   const StageCameraResult cam = readStageCamera(c);
   const std::vector<DetectionRecord> poses = stageDetections(c);
   const FkVisionCheck fk = readFkCheck(c.stageDir("fk") / kFkCheckFile);
-  const json ik = readStageResult(c, "ik");
   // The validate, identify and estimate stages write the documents of `armcal validate`,
   // `armcal identify` and `armcal estimate`.
   const json est = readJsonDocument(c.stageDir("estimate") / "estimates.json", "armcal.estimates", 1);
@@ -820,15 +837,15 @@ StageRun runReportStage(const Context& c, const fs::path& dir) {
   }
   st.addNote(
       "Outputs of every stage are in stages/<stage>/ (camera.yaml, calibration_report.json, validation.json, "
-      "detections.json, fk_check.json, identification.json, estimates.json, result.json, robot_calibrated.yaml, "
-      "identification.yaml).");
+      "detections.json, fk_check.json, identification.json, estimates.json, robot_calibrated.yaml, "
+      "identification.yaml, ik/targets.json and one armcal.ik document per IK target).");
   rep.table(st, "stages");
 
   cameraSection(rep, c, cam);
   validationSection(rep, c, val, c.stageDir("validate"));
   posesSection(rep, poses, fk);
   identificationSection(rep, c, id, fk, poses);
-  ikSection(rep, ik);
+  ikSection(rep, c);
   estimationSection(rep, c, est);
 
   const auto written = rep.write(c.out, Overwrite::kAllow);

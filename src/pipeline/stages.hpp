@@ -58,10 +58,6 @@ StageRun runIkStage(const Context& c, const std::filesystem::path& dir);
 StageRun runEstimateStage(const Context& c, const std::filesystem::path& dir);
 StageRun runReportStage(const Context& c, const std::filesystem::path& dir);
 
-/// Reads OUTPUT/stages/<stage>/result.json (the ik stage's).
-nlohmann::json readStageResult(const Context& c, const std::string& stage);
-/// Writes `dir`/result.json (format armcal.stage_result v1, with the stage name).
-void writeStageResult(const std::filesystem::path& dir, const std::string& stage, nlohmann::json data);
 /// The validate stage's overlay of `image`: "overlays/<stem>.jpg" (relative to its folder).
 std::string validationOverlayName(const std::string& image);
 /// The calibrated (or given) camera of the camera stage.
@@ -74,6 +70,8 @@ inline constexpr const char* kDetectionsFile = "detections.json";
 std::vector<DetectionRecord> stageDetections(const Context& c);
 /// The fk stage's hand-eye initialisation and nominal FK vs vision check (armcal.fk_check).
 inline constexpr const char* kFkCheckFile = "fk_check.json";
+/// The ik stage's list of targets (armcal.ik_targets), naming each target's armcal.ik document.
+inline constexpr const char* kIkTargetsFile = "targets.json";
 
 /// JSON of a vector; a pose from JSON (16 row-major numbers, checked, bit for bit).
 nlohmann::json toJson(const Eigen::VectorXd& v);

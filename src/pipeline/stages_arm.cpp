@@ -22,13 +22,15 @@
 #include "armcal/estimation/joint_estimator.hpp"
 #include "armcal/kinematics/forward_kinematics.hpp"
 #include "armcal/kinematics/ik_seeds.hpp"
-#include "armcal/kinematics/numeric_ik.hpp"
+#include "armcal/kinematics/inverse_kinematics.hpp"
 #include "armcal/kinematics/paper_table5.hpp"
 #include "armcal/kinematics/reactor_ik.hpp"
 #include "armcal/markers/marker_detector.hpp"
 #include "armcal/report/estimate_report.hpp"
 #include "armcal/report/fk_check_report.hpp"
 #include "armcal/report/identification_report.hpp"
+#include "armcal/report/ik_targets_report.hpp"
+#include "armcal/report/kinematics_report.hpp"
 #include "stages.hpp"
 
 namespace armcal::pipeline_detail {
@@ -98,84 +100,21 @@ std::string mm(double m) {
   return b;
 }
 
-// Every IK configuration of `model` for base_T_ee (the full pose, or with `position_approach` only
-// its position and approach axis — a 5-D target): closed-form seeds on the Reactor-class
-// idealisation, each refined numerically on the model itself (which may not be in the class).
-json allIkSolutions(const RobotModel& model, const Pose& base_T_ee, const Eigen::VectorXd& q_reading,
-                    bool position_approach = false) {
-  const Eigen::Vector3d p = base_T_ee.translation(), approach = base_T_ee.linear().col(2);
-  std::vector<Eigen::VectorXd> seeds;
-  std::vector<std::string> branches;
-  // For a target that is not exactly reachable the closed form keeps the θ1 root with the smaller
-  // residual; the other root's configurations seed too (after refinement on the model either may win).
-  const IkPoseTarget closed_target =
-      position_approach ? IkPoseTarget::fromPositionApproach(p, approach) : IkPoseTarget::fromPose(base_T_ee);
-  for (IkSeed& s : closedFormSeeds(model, closed_target, q_reading)) {
-    seeds.push_back(std::move(s.q));
-    branches.push_back(std::move(s.branch));
+// The armcal.ik document of one target, as `armcal ik --robot ROBOT --refine-idealised [--current
+// READING] --json` writes it (solveIk with refine_idealised, the command's default tolerances and
+// preference), with the entry's distances of every solution to the reading.
+nlohmann::json solveIkTarget(const RobotModel& model, IkTargetEntry& entry) {
+  IkOptions o;
+  o.refine_idealised = true;
+  const IkPoseTarget target = entry.target();
+  const Eigen::VectorXd q_current = entry.q_reading.size() ? entry.q_reading : Eigen::VectorXd::Zero(model.dof());
+  const IkResult r = solveIk(model, target, q_current, o);
+  for (const IkSolution& s : r.solutions) {
+    if (entry.q_reading.size())
+      entry.distance_to_reading_rad.push_back(wrappedJointDistance(model, s.q, entry.q_reading));
   }
-  if (seeds.empty()) {
-    seeds.push_back(q_reading.size() ? q_reading : Eigen::VectorXd::Zero(model.dof()));
-    branches.push_back("numeric");
-  }
-  json out = json::array();
-  std::vector<Eigen::VectorXd> found;
-  NumericIkOptions o;
-  o.max_restarts = 0;
-  o.respect_limits = false;
-  // A 5-D target need not be exactly reachable by a calibrated arm (its approach must lie in the arm's
-  // plane): after the balanced fit, keep the position and give way on the approach from there, as the
-  // closed form's closest reachable pose does.
-  NumericIkOptions keep_position = o;
-  keep_position.angle_weight = 1e-4;
-  for (std::size_t k = 0; k < seeds.size(); ++k) {
-    const NumericIkTarget target =
-        position_approach ? NumericIkTarget::positionDirection(p, approach) : NumericIkTarget::pose(base_T_ee);
-    NumericIkResult n = solveNumericIk(model, target, seeds[k], o);
-    if (position_approach) n = solveNumericIk(model, target, n.q, keep_position);
-    if (!(n.position_error < 0.005)) continue;  // the seed's branch cannot reach the target
-    bool dup = false;
-    for (const auto& f : found) dup = dup || wrappedJointDistance(model, f, n.q) < 1e-6;
-    if (dup) continue;
-    found.push_back(n.q);
-    const Pose reached = forwardKinematics(model, n.q);
-    json s = {{"branch", branches[k]},
-              {"q", toJson(n.q)},
-              {"reached", toJson(Eigen::Vector3d(reached.translation()))},
-              {"position_error_m", n.position_error},
-              {"angle_error_rad", n.angle_error},
-              {"within_limits", jointsOutsideLimits(model, n.q).empty()}};
-    if (q_reading.size()) s["distance_to_reading_rad"] = wrappedJointDistance(model, n.q, q_reading);
-    out.push_back(s);
-  }
-  return out;
-}
-
-// The paper's Table 5 in its own layout, on the *nominal* model (the paper's Table 4): each printed
-// column evaluated by forward kinematics against the printed target, and the true closed-form
-// solutions in the same four columns — the two of row 3's θ1 root that reach the target pose, and
-// the two of the other root (θ1 = 90°, as in rows 1–2) that reach its position with the approach
-// they can take.
-json paperTable5Json(const RobotModel& nominal, const Pose& target) {
-  auto column = [&](const Eigen::VectorXd& q) {
-    const Pose reached = forwardKinematics(nominal, q);
-    const double cos_approach = std::clamp(reached.linear().col(2).dot(target.linear().col(2)), -1.0, 1.0);
-    return json{{"q", toJson(q)},
-                {"reached", toJson(Eigen::Vector3d(reached.translation()))},
-                {"position_error_m", (reached.translation() - target.translation()).norm()},
-                {"approach_error_rad", std::acos(cos_approach)}};
-  };
-  json printed = json::array(), truth = json::array();
-  for (int k = 0; k < 4; ++k) printed.push_back(column(paperTable5PrintedColumn(k)));
-  const ReactorIkResult r = solveReactorIk(nominal, IkPoseTarget::fromPose(target));
-  for (const auto* list : {&r.other_branch, &r.solutions}) {
-    for (const IkSolution& s : *list) {
-      json col = column(s.q);
-      col["branch"] = branchName(s);
-      truth.push_back(col);
-    }
-  }
-  return {{"target_m", toJson(Eigen::Vector3d(target.translation()))}, {"printed", printed}, {"true", truth}};
+  return ikJson(makeIkReport(model, target, r, q_current, IkPreference::kNearest, kIkDefaultToleranceM,
+                             kIkDefaultAngleToleranceDeg));
 }
 
 // The hand-eye initialisation on the nominal model from the calibration samples the identification
@@ -309,22 +248,22 @@ StageRun runIdentifyStage(const Context& c, const fs::path& dir) {
 }
 
 StageRun runIkStage(const Context& c, const fs::path& dir) {
-  const RobotModel model = loadRobotModel(c.stageDir("identify") / "robot_calibrated.yaml");
+  IkTargets t;
+  t.robot_file = (c.stageDir("identify") / "robot_calibrated.yaml").string();
+  const RobotModel model = loadRobotModel(t.robot_file);
   const HandEye he = loadHandEye(c.stageDir("identify") / "identification.yaml");
-  json targets = json::array();
-  json paper_table5;
-  if (c.cfg.paper_ik_target && !reactorIkInapplicableReason(reactorIdealisation(c.nominal)).size()) {
-    // The paper's Table 5: the printed position (0.0334, −0.1908, 0.1834) m with the orientation of
-    // its solution 3 (θ = −70.14°, 0.59°, 90°, −0.59°, −180°) under the nominal model.
-    if (c.nominal.dof() == 5) {
-      Pose target = forwardKinematics(c.nominal, paperTable5PrintedColumn(2));
-      target.translation() = paperTable5Target();
-      targets.push_back({{"name", "paper Table 5 target"},
-                         {"kind", "paper"},
-                         {"base_T_ee", poseToRowMajor(target)},
-                         {"solutions", allIkSolutions(model, target, Eigen::VectorXd(), true)}});
-      paper_table5 = paperTable5Json(c.nominal, target);
-    }
+  if (c.cfg.paper_ik_target && c.nominal.dof() == 5 &&
+      reactorIkInapplicableReason(reactorIdealisation(c.nominal)).empty()) {
+    // The paper's Table 5: the printed position (0.0334, −0.1908, 0.1834) m with the approach of its
+    // solution 3 under the nominal model (a 5-D target), and the table checked on the nominal model.
+    const Pose target = paperTable5TargetPose(c.nominal);
+    IkTargetEntry e;
+    e.name = "paper Table 5 target";
+    e.kind = "paper";
+    e.position_m = target.translation();
+    e.approach = target.linear().col(2);
+    t.targets.push_back(e);
+    t.paper_table5 = checkPaperTable5(c.nominal, target);
   }
   // Held-out samples (or, without any, up to 5 calibration samples): the ee pose measured by vision.
   std::vector<PosedSample> samples = posedSamples(c);
@@ -339,28 +278,35 @@ StageRun runIkStage(const Context& c, const fs::path& dir) {
       chosen.push_back(samples[i]);
     }
   }
-  int ok = 0;
   for (const auto& s : chosen) {
-    c.checkCancelled();
-    const Pose base_T_ee = he.base_T_map * s.cam_T_map.inverse() * he.ee_T_cam.inverse();
-    json sol = allIkSolutions(model, base_T_ee, s.q);
-    double best = 1e300;
-    for (const auto& x : sol) best = std::min(best, x.at("distance_to_reading_rad").get<double>());
-    ok += best < 2.0 / kDegPerRad;
-    targets.push_back({{"name", s.name},
-                       {"kind", have_held ? "held_out" : "sample"},
-                       {"base_T_ee", poseToRowMajor(base_T_ee)},
-                       {"q_reading", toJson(s.q)},
-                       {"solutions", sol},
-                       {"nearest_distance_rad", best}});
+    IkTargetEntry e;
+    e.name = s.name;
+    e.kind = have_held ? "held_out" : "sample";
+    e.htm = poseToRowMajor(he.base_T_map * s.cam_T_map.inverse() * he.ee_T_cam.inverse());
+    e.q_reading = s.q;
+    t.targets.push_back(e);
   }
-  json data = {{"targets", targets}};
-  if (!paper_table5.is_null()) data["paper_table5"] = paper_table5;
-  writeStageResult(dir, "ik", data);
-  std::string summary = std::to_string(targets.size()) + " targets; for " + std::to_string(ok) + " of " +
+  // One armcal.ik document per target (target_1.json, …), then the list that names them.
+  std::vector<std::string> outputs;
+  int ok = 0;
+  for (std::size_t k = 0; k < t.targets.size(); ++k) {
+    c.checkCancelled();
+    IkTargetEntry& e = t.targets[k];
+    e.document = "target_" + std::to_string(k + 1) + ".json";
+    writeJsonAtomically(dir / e.document, solveIkTarget(model, e), Overwrite::kAllow);
+    outputs.push_back(e.document);
+    if (e.q_reading.size()) {
+      double best = 1e300;
+      for (double d : e.distance_to_reading_rad) best = std::min(best, d);
+      ok += best < 2.0 / kDegPerRad;
+    }
+  }
+  writeJsonAtomically(dir / kIkTargetsFile, ikTargetsJson(t), Overwrite::kAllow);
+  outputs.push_back(kIkTargetsFile);
+  std::string summary = std::to_string(t.targets.size()) + " targets; for " + std::to_string(ok) + " of " +
                         std::to_string(chosen.size()) + (have_held ? " held-out" : "") +
                         " measured poses one solution is within 2 deg of the reading";
-  return {{"result.json"}, summary};
+  return {outputs, summary};
 }
 
 StageRun runEstimateStage(const Context& c, const fs::path& dir) {

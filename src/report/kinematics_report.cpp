@@ -7,6 +7,7 @@
 #include "armcal/core/json_document.hpp"
 #include "armcal/core/transform.hpp"
 #include "armcal/core/units.hpp"
+#include "json_read.hpp"
 
 namespace armcal {
 
@@ -86,8 +87,29 @@ nlohmann::json fkJson(const RobotModel& arm, const Eigen::VectorXd& q, const Rob
   return doc;
 }
 
+IkReport makeIkReport(const RobotModel& arm, const IkPoseTarget& target, const IkResult& result,
+                      const Eigen::VectorXd& q_current, IkPreference preference, double tolerance_m,
+                      double angle_tolerance_deg) {
+  IkReport report;
+  report.arm = &arm;
+  report.target = target;
+  report.result = result;
+  report.preference = preference;
+  ReactorIkResult pick;
+  pick.solutions = result.solutions;
+  report.preferred = preferredSolution(pick, q_current, preference);
+  report.tolerance_m = tolerance_m;
+  report.angle_tolerance_deg = angle_tolerance_deg;
+  report.reachable = result.position_residual <= tolerance_m &&
+                     result.angle_residual <= angle_tolerance_deg * kRadPerDeg && result.converged;
+  return report;
+}
+
 std::string ikMethodText(const IkResult& r) {
   if (r.method == IkMethod::kClosedForm) return "closed form (Reactor class)";
+  if (r.method == IkMethod::kRefinedIdealisation) {
+    return "refined closed form (Reactor-class idealisation, " + std::to_string(r.starts) + " seeds)";
+  }
   return "numeric (Levenberg-Marquardt, " + std::to_string(r.starts) + " starts)" +
          (r.closed_form_inapplicable.empty() ? "" : "; closed form not applicable: " + r.closed_form_inapplicable);
 }
@@ -109,7 +131,7 @@ Table ikSolutionsTable(const IkReport& rep) {
   const RobotModel& arm = armOf(rep);
   const int n = arm.dof();
   const IkResult& ik = rep.result;
-  const bool closed = ik.method == IkMethod::kClosedForm;
+  const bool closed = ik.method != IkMethod::kNumeric;  // branches named
   const bool six_d = rep.target.base_v_x.has_value();
   const std::vector<IkSolution> others = otherRows(rep);
   Table table(std::string("Inverse kinematics of ") + arm.name + " — " + ikMethodText(ik));
@@ -168,8 +190,8 @@ nlohmann::json ikJson(const IkReport& rep) {
   const RobotModel& arm = armOf(rep);
   const IkResult& ik = rep.result;
   const IkPoseTarget& target = rep.target;
-  const bool closed = ik.method == IkMethod::kClosedForm;
-  nlohmann::json doc = jsonDocument("armcal.ik", 1);
+  const bool closed = ik.method != IkMethod::kNumeric;  // branches named
+  nlohmann::json doc = jsonDocument("armcal.ik", kIkFormatVersion);
   doc["robot"] = arm.name;
   doc["method"] = ikMethodText(ik);
   doc["target"] = {{"position_m", {target.base_p_ee.x(), target.base_p_ee.y(), target.base_p_ee.z()}},
@@ -196,6 +218,58 @@ nlohmann::json ikJson(const IkReport& rep) {
   doc["preferred"] = rep.preferred;
   if (!closed) doc["iterations"] = ik.iterations;
   return doc;
+}
+
+namespace {
+
+using report_detail::field;
+
+std::vector<IkDocumentSolution> ikSolutionsFromJson(const nlohmann::json& a, const std::string& where) {
+  if (!a.is_array()) throw InputError(where + ": expected an array");
+  std::vector<IkDocumentSolution> out;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const std::string w = where + "[" + std::to_string(i) + "]";
+    IkDocumentSolution d;
+    const std::vector<double> q = field(a[i], "q", w).get<std::vector<double>>();
+    d.solution.q = Eigen::Map<const Eigen::VectorXd>(q.data(), static_cast<Eigen::Index>(q.size()));
+    d.branch = field(a[i], "branch", w).get<std::string>();
+    d.solution.position_error = field(a[i], "position_error_m", w).get<double>();
+    d.solution.angle_error = field(a[i], "angle_error_rad", w).get<double>();
+    d.solution.within_limits = field(a[i], "within_limits", w).get<bool>();
+    d.solution.elbow_height = field(a[i], "elbow_height_m", w).get<double>();
+    out.push_back(std::move(d));
+  }
+  return out;
+}
+
+IkDocument ikDocumentFromJson(const nlohmann::json& doc, const std::string& where) {
+  IkDocument d;
+  d.robot = field(doc, "robot", where).get<std::string>();
+  d.method = field(doc, "method", where).get<std::string>();
+  const nlohmann::json& t = field(doc, "target", where);
+  d.target.base_p_ee =
+      report_detail::vector3FromJson(field(t, "position_m", where + ": target"), where + ": target: position_m");
+  d.target.base_v_approach =
+      report_detail::vector3FromJson(field(t, "approach", where + ": target"), where + ": target: approach");
+  if (t.contains("x_axis")) d.target.base_v_x = report_detail::vector3FromJson(t["x_axis"], where + ": target: x_axis");
+  d.reachable = field(doc, "reachable", where).get<bool>();
+  d.position_residual_m = field(doc, "position_residual_m", where).get<double>();
+  d.angle_residual_rad = field(doc, "angle_residual_rad", where).get<double>();
+  d.solutions = ikSolutionsFromJson(field(doc, "solutions", where), where + ": solutions");
+  if (doc.contains("other_branch")) d.other_branch = ikSolutionsFromJson(doc["other_branch"], where + ": other_branch");
+  d.preferred = field(doc, "preferred", where).get<int>();
+  if (d.preferred < -1 || d.preferred >= static_cast<int>(d.solutions.size())) {
+    throw InputError(where + ": field 'preferred': " + std::to_string(d.preferred) + " is not an index into " +
+                     std::to_string(d.solutions.size()) + " solutions (or -1)");
+  }
+  return d;
+}
+
+}  // namespace
+
+IkDocument readIkDocument(const std::filesystem::path& file) {
+  return report_detail::readDocument(file, "armcal.ik", kIkFormatVersion, "IK document", "docs/kinematics.md",
+                                     ikDocumentFromJson);
 }
 
 }  // namespace armcal

@@ -364,6 +364,64 @@ void identifyStageFilesAreTheIdentifyCommandsFiles() {
   }
 }
 
+// " x1 x2 …" with every number to 17 significant digits (read back bit for bit).
+std::string numbers(const nlohmann::json& a) {
+  std::string out;
+  char b[40];
+  for (const auto& v : a) {
+    std::snprintf(b, sizeof b, " %.17g", v.get<double>());
+    out += b;
+  }
+  return out;
+}
+
+// The run's ik stage writes one armcal.ik document per target through the solver and writer of
+// `armcal ik --refine-idealised`: for the robot, target and reading targets.json records, the
+// command's document is byte for byte the stage's. A target the stage's document calls unreachable
+// (beyond armcal ik's default tolerances) makes the command exit 4 and write nothing; with wider
+// tolerances it writes the stage's document except for "reachable".
+void ikStageDocumentsAreTheIkCommandsDocuments() {
+  SCOPED_TRACE("IkStageDocumentsAreTheIkCommandsDocuments");
+  const fs::path stage = quickDemo() / "stages" / "ik";
+  EXPECT_FALSE(fs::exists(stage / "result.json"));
+  ASSERT_TRUE(fs::exists(stage / "targets.json")) << "the ik stage writes no targets.json";
+  const nlohmann::json list = nlohmann::json::parse(readFile(stage / "targets.json"));
+  EXPECT_EQ(list.at("format"), "armcal.ik_targets");
+  const fs::path out = armcal::test::scratchDir("ik-command");
+  int byte_equal = 0, unreachable = 0;
+  ASSERT_GE(list.at("targets").size(), 2u);
+  for (const auto& t : list.at("targets")) {
+    const std::string name = t.at("name").get<std::string>();
+    const fs::path doc_file = stage / t.at("document").get<std::string>();
+    const nlohmann::json doc = nlohmann::json::parse(readFile(doc_file));
+    std::string args = "ik --robot " + q(list.at("robot_file").get<std::string>()) + " --refine-idealised";
+    args += t.contains("htm") ? " --htm" + numbers(t.at("htm"))
+                              : " --position" + numbers(t.at("position_m")) + " --approach" + numbers(t.at("approach"));
+    if (t.contains("q_reading")) args += " --current" + numbers(t.at("q_reading"));
+    const fs::path cmd_file = out / (t.at("document").get<std::string>());
+    const CliRun r = ::armcal::test::runArmcalCli(args + " --json " + q(cmd_file));
+    if (doc.at("reachable").get<bool>()) {
+      ASSERT_EQ(r.code, 0) << name << ": " << r.output;
+      EXPECT_EQ(readFile(cmd_file), readFile(doc_file)) << name;
+      ++byte_equal;
+    } else {
+      EXPECT_EQ(r.code, 4) << name << ": " << r.output;
+      EXPECT_FALSE(fs::exists(cmd_file)) << name;
+      const CliRun wide =
+          ::armcal::test::runArmcalCli(args + " --tolerance 1 --angle-tolerance-deg 180 --json " + q(cmd_file));
+      ASSERT_EQ(wide.code, 0) << name << ": " << wide.output;
+      nlohmann::json cli = nlohmann::json::parse(readFile(cmd_file));
+      EXPECT_TRUE(cli.at("reachable").get<bool>()) << name;
+      cli["reachable"] = false;
+      EXPECT_EQ(cli, doc) << name << ": " << jsonDiff(cli, doc);
+      ++unreachable;
+    }
+  }
+  EXPECT_GE(byte_equal, 1) << "no target of the quick demo is reachable within armcal ik's default tolerances";
+  ::testing::Test::RecordProperty("ik_documents_byte_equal", byte_equal);
+  ::testing::Test::RecordProperty("ik_documents_beyond_default_tolerances", unreachable);
+}
+
 // ctest runs every TEST in its own process: the quick demo is made once, inside this one TEST, and
 // each check is a step of it.
 TEST(CliRun, DemoReportBadInputAndResume) {
@@ -373,6 +431,7 @@ TEST(CliRun, DemoReportBadInputAndResume) {
   estimateStageFilesAreTheEstimateCommandsFiles();
   validateStageDocumentIsTheValidateCommandsDocument();
   identifyStageFilesAreTheIdentifyCommandsFiles();
+  ikStageDocumentsAreTheIkCommandsDocuments();
   missingFilesAreNamed();
   cameraOfAnotherSizeIsRefused();
   mapOfAnotherDictionaryIsRefused();

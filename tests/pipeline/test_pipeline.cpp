@@ -22,6 +22,8 @@
 #include "armcal/report/calibration_report.hpp"
 #include "armcal/report/detection_report.hpp"
 #include "armcal/report/fk_check_report.hpp"
+#include "armcal/report/ik_targets_report.hpp"
+#include "armcal/report/kinematics_report.hpp"
 #include "support/test_support.hpp"
 
 namespace {
@@ -47,10 +49,6 @@ armcal::PipelineOptions options(const fs::path& out) {
   armcal::PipelineOptions o;
   o.output_dir = out;
   return o;
-}
-
-json stageData(const fs::path& out, const std::string& stage) {
-  return armcal::readJsonDocument(out / "stages" / stage / "result.json", armcal::kStageResultFormat, 1).at("data");
 }
 
 // The validate and identify stages write the documents of `armcal validate` / `armcal identify`.
@@ -177,18 +175,23 @@ void identificationBeatsTheNominalModelAgainstTruth() {
 
 void ikReachesThePapersTargetWithEverySolution() {
   SCOPED_TRACE("IkReachesThePapersTargetWithEverySolution");
-  const json ik = stageData(fullRun(), "ik");
+  const fs::path dir = fullRun() / "stages" / "ik";
+  EXPECT_FALSE(fs::exists(dir / "result.json"));
+  const armcal::IkTargets ik = armcal::readIkTargets(dir / "targets.json");
   bool paper = false;
-  for (const auto& t : ik.at("targets")) {
-    if (t.at("kind") != "paper") continue;
+  for (const armcal::IkTargetEntry& t : ik.targets) {
+    const armcal::IkDocument doc = armcal::readIkDocument(dir / t.document);
+    EXPECT_EQ(doc.method.rfind("refined closed form", 0), 0u) << t.name << ": " << doc.method;
+    EXPECT_EQ(t.distance_to_reading_rad.size(), t.q_reading.size() ? doc.solutions.size() : 0u) << t.name;
+    if (t.kind != "paper") continue;
     paper = true;
     // Every listed configuration puts the ee at the target; two of them (shoulder front, elbow up/down,
     // as the paper's rows 3-4) also keep the approach axis, up to what the calibrated arm cannot follow;
     // the other θ1 root reaches the point with another approach (the paper's rows 1-2).
     int keep_approach = 0;
-    for (const auto& s : t.at("solutions")) {
-      EXPECT_LT(s.at("position_error_m").get<double>(), 1e-5);
-      keep_approach += s.at("angle_error_rad").get<double>() < 0.05;
+    for (const armcal::IkDocumentSolution& s : doc.solutions) {
+      EXPECT_LT(s.solution.position_error, 1e-5);
+      keep_approach += s.solution.angle_error < 0.05;
     }
     EXPECT_EQ(keep_approach, 2);
   }
@@ -197,21 +200,21 @@ void ikReachesThePapersTargetWithEverySolution() {
   // The paper's Table 5 in its own layout, on the nominal model: of the printed columns only the third
   // reaches the printed target (to the rounding of its angles); the corrected columns all reach it,
   // 3-4 with the target's approach, 1-2 (θ1 = 90°) with the approach turned by 90° - 70.14°.
-  ASSERT_TRUE(ik.contains("paper_table5"));
-  const json& t5 = ik.at("paper_table5");
-  ASSERT_EQ(t5.at("printed").size(), 4u);
-  ASSERT_EQ(t5.at("true").size(), 4u);
+  ASSERT_TRUE(ik.paper_table5.has_value());
+  const armcal::PaperTable5Check& t5 = *ik.paper_table5;
+  ASSERT_EQ(t5.printed.size(), 4u);
+  ASSERT_EQ(t5.closed_form.size(), 4u);
   for (int k = 0; k < 4; ++k) {
-    const double err = t5.at("printed")[k].at("position_error_m").get<double>();
+    const double err = t5.printed[k].position_error_m;
     if (k == 2) {
       EXPECT_LT(err, 1e-4) << "printed column 3";
     } else {
       EXPECT_GT(err, 0.05) << "printed column " << k + 1 << " is an erratum";
     }
-    const json& tc = t5.at("true")[k];
-    EXPECT_LT(tc.at("position_error_m").get<double>(), 1e-9) << "corrected column " << k + 1;
-    const double approach_deg = tc.at("approach_error_rad").get<double>() * 180 / M_PI;
-    const double theta1_deg = tc.at("q")[0].get<double>() * 180 / M_PI;
+    const armcal::PaperTable5Column& tc = t5.closed_form[k];
+    EXPECT_LT(tc.position_error_m, 1e-9) << "corrected column " << k + 1;
+    const double approach_deg = tc.approach_error_rad * 180 / M_PI;
+    const double theta1_deg = tc.q[0] * 180 / M_PI;
     if (k < 2) {
       EXPECT_NEAR(theta1_deg, 90.0, 0.01);
       EXPECT_NEAR(approach_deg, 90.0 - 70.14, 0.01);
@@ -221,8 +224,8 @@ void ikReachesThePapersTargetWithEverySolution() {
     }
   }
   // Corrected column 3 is the printed column 3; corrected column 4 has θ2 = 90°, not the printed -180.59°.
-  EXPECT_NEAR(t5.at("true")[2].at("q")[1].get<double>() * 180 / M_PI, 0.59, 0.01);
-  EXPECT_NEAR(t5.at("true")[3].at("q")[1].get<double>() * 180 / M_PI, 90.0, 0.01);
+  EXPECT_NEAR(t5.closed_form[2].q[1] * 180 / M_PI, 0.59, 0.01);
+  EXPECT_NEAR(t5.closed_form[3].q[1] * 180 / M_PI, 90.0, 0.01);
 }
 
 void jointEstimatesMatchTheTruth() {

@@ -3,11 +3,12 @@
 //
 // A calibrated arm is not exactly in the Reactor class (its identified twists are a little off
 // 0/±90°, a4 a little off 0), so the closed form (reactor_ik.hpp) does not apply to it directly.
-// Every consumer that needs all the IK configurations of such a model — the joint estimator, the
-// pipeline's IK stage — seeds a local refinement on the model itself with the closed-form
-// solutions of its *Reactor-class idealisation* (twists snapped to multiples of 90°, a4 = 0), of
-// both θ1 roots; when the model has no idealisation (another class), the caller falls back to
-// numeric IK (numeric_ik.hpp). `armcal ik` on a model in the class uses the closed form directly.
+// Every consumer that needs all the IK configurations of such a model — the joint estimator, and
+// solveIk with IkOptions::refine_idealised (the pipeline's ik stage, `armcal ik --refine-idealised`)
+// — seeds a local refinement on the model itself with the closed-form solutions of its
+// *Reactor-class idealisation* (twists snapped to multiples of 90°, a4 = 0), of both θ1 roots; when
+// the model has no idealisation (another class), the caller falls back to numeric IK
+// (numeric_ik.hpp). `armcal ik` on a model in the class uses the closed form directly.
 //
 //   const std::vector<armcal::IkSeed> seeds =
 //       armcal::closedFormSeeds(calibrated, armcal::IkPoseTarget::fromPose(base_T_ee), q_reading);
@@ -36,8 +37,10 @@ double wrappedJointDistance(const RobotModel& model, const Eigen::VectorXd& a, c
 
 /// A starting configuration for a local IK refinement and the closed-form branch it came from.
 struct IkSeed {
-  Eigen::VectorXd q;   ///< Joint values [rad].
-  std::string branch;  ///< branchName() of the closed-form solution ("shoulder front, elbow up", …).
+  Eigen::VectorXd q;           ///< Joint values [rad].
+  std::string branch;          ///< branchName() of the closed-form solution ("shoulder front, elbow up", …).
+  bool shoulder_front = true;  ///< The closed-form solution's IkSolution::shoulder_front.
+  bool elbow_up = true;        ///< The closed-form solution's IkSolution::elbow_up.
 };
 
 /// The closed-form configurations of reactorIdealisation(model) for `target`: the closest root's

@@ -37,8 +37,6 @@ namespace armcal {
 
 /// The run folder's identity (OUTPUT/run.json).
 inline constexpr const char* kRunFormat = "armcal.run";
-/// Stage results (OUTPUT/stages/<stage>/result.json).
-inline constexpr const char* kStageResultFormat = "armcal.stage_result";
 
 /// The stage names, in execution order.
 const std::vector<std::string>& pipelineStageNames();

@@ -1,6 +1,6 @@
 // armcal/pipeline/stage_stamp.hpp — "is this stage's output still the output of these inputs?"
 //
-// Every stage of `armcal run` ends by writing a stamp file (stamp.json, format armcal.stage_stamp v3)
+// Every stage of `armcal run` ends by writing a stamp file (stamp.json, format armcal.stage_stamp, version kStageStampVersion)
 // into its folder, after all of its outputs: the 64-bit FNV-1a hash of its inputs (the stage's
 // options, the contents of every input file, the output hashes of the stages it reads) and the
 // hash of every output file it wrote. A rerun recomputes the input hash; the stage is skipped when
@@ -27,10 +27,12 @@ namespace armcal {
 /// stage wrote a private result.json; 2: the validate and identify stages write the documents of
 /// `armcal validate` and `armcal identify`, validation.json and identification.json; 3: the
 /// estimate stage's estimates.json, the file of `armcal estimate`, is its only result; 4: the camera
-/// stage writes the files of `armcal calibrate`, camera.yaml and calibration_report.json). A stamp
+/// stage writes the files of `armcal calibrate`, camera.yaml and calibration_report.json; 5: the ik
+/// stage writes one armcal.ik document per target, the file of `armcal ik --refine-idealised`, and
+/// targets.json (armcal.ik_targets) instead of result.json — no stage writes a private result). A stamp
 /// of another version is not read: runPipeline refuses such a folder (unless forced) instead of
 /// misreading it.
-inline constexpr int kStageStampVersion = 4;
+inline constexpr int kStageStampVersion = 5;
 
 /// Incremental FNV-1a (64 bit) over labelled strings and file contents.
 class StampHasher {

@@ -4,8 +4,9 @@
 //   * FK: the base_T_ee matrix table, the frames table (position and roll/pitch/yaw of the ee,
 //     the tool and optionally every joint frame) and the armcal.fk JSON (version 1);
 //   * IK: the solutions table (every configuration of solveIk with its FK error, limits and the
-//     preferred one, notes on the target and the closest reachable pose) and the armcal.ik JSON
-//     (version 1). docs/kinematics.md documents both formats.
+//     preferred one, notes on the target and the closest reachable pose), the armcal.ik JSON
+//     (version 1) and its reader (the run's report reads the ik stage's documents back).
+//     docs/kinematics.md documents both formats.
 //
 //   RobotData data(arm);
 //   const Pose base_T_ee = forwardKinematics(arm, data, q);
@@ -14,6 +15,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -55,12 +57,52 @@ struct IkReport {
   bool reachable = false;  ///< The residuals are within the tolerances (and numeric IK converged).
 };
 
-/// "closed form (Reactor class)" or "numeric (Levenberg-Marquardt, N starts)[; closed form not
+/// The IkReport of `result` as `armcal ik` makes it: `preferred` by preferredSolution among the
+/// solutions (q_current [rad]: the reference of kNearest), `reachable` when the residuals are
+/// within tolerance_m [m] and angle_tolerance_deg [deg] and the solver converged.
+IkReport makeIkReport(const RobotModel& arm, const IkPoseTarget& target, const IkResult& result,
+                      const Eigen::VectorXd& q_current, IkPreference preference, double tolerance_m,
+                      double angle_tolerance_deg);
+
+/// `armcal ik`'s default --tolerance [m], which the run's ik stage uses too.
+inline constexpr double kIkDefaultToleranceM = 1e-4;
+/// `armcal ik`'s default --angle-tolerance-deg [deg], which the run's ik stage uses too.
+inline constexpr double kIkDefaultAngleToleranceDeg = 0.1;
+
+/// "closed form (Reactor class)", "refined closed form (Reactor-class idealisation, N seeds)" or "numeric (Levenberg-Marquardt, N starts)[; closed form not
 /// applicable: WHY]".
 std::string ikMethodText(const IkResult& result);
 /// "Inverse kinematics of NAME — METHOD": one row per solution (and per other-branch one).
 Table ikSolutionsTable(const IkReport& report);
+/// Version of the armcal.ik format written by ikJson.
+inline constexpr int kIkFormatVersion = 1;
+
 /// The armcal.ik document.
 nlohmann::json ikJson(const IkReport& report);
+
+/// One configuration of an armcal.ik document read back.
+struct IkDocumentSolution {
+  /// q [rad], position_error [m], angle_error [rad], within_limits, elbow_height [m] as written
+  /// (shoulder_front and elbow_up are not in the document: see `branch`).
+  IkSolution solution;
+  std::string branch;  ///< "shoulder front, elbow up", … or "numeric".
+};
+
+/// An armcal.ik document (ikJson) read back.
+struct IkDocument {
+  std::string robot;                             ///< The arm's name.
+  std::string method;                            ///< ikMethodText of the result.
+  IkPoseTarget target;                           ///< The requested target (base frame, m).
+  bool reachable = false;                        ///< IkReport::reachable.
+  double position_residual_m = 0;                ///< IkResult::position_residual [m].
+  double angle_residual_rad = 0;                 ///< IkResult::angle_residual [rad].
+  std::vector<IkDocumentSolution> solutions;     ///< IkResult::solutions, in order.
+  std::vector<IkDocumentSolution> other_branch;  ///< Listed other-root configurations (empty when not written).
+  int preferred = -1;                            ///< Index into solutions, −1 for none.
+};
+
+/// Reads an armcal.ik document (version ≤ kIkFormatVersion; numbers bit for bit). Throws InputError
+/// naming the file and field when it is not such a document.
+IkDocument readIkDocument(const std::filesystem::path& file);
 
 }  // namespace armcal
