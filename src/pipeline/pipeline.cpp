@@ -280,9 +280,9 @@ PipelineResult runPipeline(const RunConfig& config, const PipelineOptions& optio
       throw InputError(
           "stage '" + def.name + "': " + (dir / "stamp.json").string() + " is a stage record of version " +
           std::to_string(v) + ", made by another armcal (this one reads version " + std::to_string(kStageStampVersion) +
-          ": the camera, validate, poses, identify and estimate stages write the files of `armcal "
-          "calibrate`, `validate`, `detect`, `identify` and `estimate`, the fk stage fk_check.json, instead "
-          "of result.json); its results are not read. Pass --force to recompute them, or choose another -o "
+          ": the camera, validate, poses, identify, ik and estimate stages write the files of `armcal "
+          "calibrate`, `validate`, `detect`, `identify`, `ik` and `estimate`, the fk stage fk_check.json, "
+          "instead of result.json); its results are not read. Pass --force to recompute them, or choose another -o "
           "folder");
     }
     if (!forced && stampIsFresh(dir, input_hash)) {
