@@ -39,7 +39,12 @@ Pose noisy(const Pose& truth, std::mt19937_64& rng) {
 MapObservation observed(const MarkerMap& map, const CameraModel& cam, const Pose& cam_T_map, std::mt19937_64& rng) {
   std::normal_distribution<double> n(0.0, kPixelSigma);
   MapObservation obs = projectMap(map, cam, cam_T_map);
-  for (auto& q : obs.q_px) q += Eigen::Vector2d(n(rng), n(rng));
+  for (auto& q : obs.q_px) {
+    // Drawn in sequence (function arguments are evaluated in a compiler's own order): v, then u.
+    const double dv = n(rng);
+    const double du = n(rng);
+    q += Eigen::Vector2d(du, dv);
+  }
   return obs;
 }
 
@@ -96,10 +101,12 @@ Study benchStudy(HandEyeSetup setup, int poses, int held_out, std::uint64_t seed
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   while (static_cast<int>(s.samples.size()) < poses + held_out) {
     Pose cam_T_map = Pose::Identity();
-    cam_T_map.linear() = fromRollPitchYaw(M_PI + u(rng) * 30 * kRadPerDeg, u(rng) * 30 * kRadPerDeg,
-                                          u(rng) * M_PI);  // map facing the camera
-    cam_T_map.translation() =
-        Eigen::Vector3d(u(rng) * 0.04, u(rng) * 0.04, 0.45 + u(rng) * 0.05) - cam_T_map.linear() * centre;
+    // Drawn in sequence (function arguments are evaluated in a compiler's own order): yaw, pitch,
+    // roll, then z, y, x.
+    const double yaw = u(rng) * M_PI, pitch = u(rng) * 30 * kRadPerDeg, roll = M_PI + u(rng) * 30 * kRadPerDeg;
+    cam_T_map.linear() = fromRollPitchYaw(roll, pitch, yaw);  // map facing the camera
+    const double z = 0.45 + u(rng) * 0.05, y = u(rng) * 0.04, x = u(rng) * 0.04;
+    cam_T_map.translation() = Eigen::Vector3d(x, y, z) - cam_T_map.linear() * centre;
     MapObservation obs = observed(map, s.camera, cam_T_map, rng);
     if (obs.markers() < 4) continue;
     const Pose base_T_tool = setup == HandEyeSetup::kEyeInHand
