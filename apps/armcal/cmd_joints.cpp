@@ -11,12 +11,14 @@
 #include <thread>
 
 #include "armcal/core/error.hpp"
+#include "armcal/core/units.hpp"
 #include "armcal/devices/joint_map.hpp"
 #include "armcal/devices/joint_source.hpp"
 #include "armcal/devices/line_feed.hpp"
 #include "armcal/kinematics/robot_model.hpp"
 #include "armcal/report/table.hpp"
 #include "command.hpp"
+#include "renamed_option.hpp"
 #include "robot_args.hpp"
 
 namespace {
@@ -29,7 +31,7 @@ struct Options {
   bool once = false;
   double rate = 10.0;
   long count = 0;
-  std::string units = "deg";
+  bool deg = false;  // printed angles in degrees (docs/cli.md: radians unless --deg)
 };
 
 armcal::JointMap loadMap(const Options& o) {
@@ -64,14 +66,22 @@ void checkOptions(const Options& o) {
   using armcal::InputError;
   if (!(o.rate > 0 && o.rate <= 1000)) throw InputError("--rate: expected 0 < rate <= 1000 readings per second");
   if (o.count < 0) throw InputError("--count: expected a number >= 0");
-  if (o.units != "deg" && o.units != "rad") throw InputError("--units: expected deg or rad, got '" + o.units + "'");
+}
+
+/// The message refusing the old `--units deg|rad` (docs/cli.md: radians unless --deg).
+std::string unitsRefusal(const std::string& value) {
+  const std::string rule = " (printed angles are radians unless --deg, as on every command; docs/cli.md)";
+  if (value == "deg") return "--units deg is now --deg" + rule;
+  if (value == "rad") return "--units rad is now the default: leave it out" + rule;
+  return "--units is now --deg" + rule;
 }
 
 std::string formatReading(const armcal::JointReading& r, const armcal::JointMap& map, bool deg) {
   std::ostringstream os;
   os << std::fixed << std::setprecision(3) << "t " << std::setw(9) << r.timestamp_s << " s";
   for (std::size_t j = 0; j < map.size(); ++j) {
-    const double v = r.q[static_cast<Eigen::Index>(j)] / (deg ? armcal::cli::kRadPerDeg : 1.0);
+    const double v =
+        deg ? armcal::units::degreesFromRadians(r.q[static_cast<Eigen::Index>(j)]) : r.q[static_cast<Eigen::Index>(j)];
     os << "  " << map.joints[j].name << " " << std::showpos << std::setprecision(deg ? 2 : 4) << v << std::noshowpos
        << (deg ? "°" : "");
     if (j < r.ticks.size())
@@ -90,9 +100,10 @@ int run(const Options& o) {
   so.cancelled = [] { return cli::interrupted(); };
   auto src = openJointSource(o.source, map, so);
   std::cout << wrapText(src->description(), kConsoleColumns, "  ") << "\n";
-  std::cout << "joints (model convention, " << o.units << "); [servo ticks]; faults on their own lines\n";
+  std::cout << "joints [" << (o.deg ? "deg" : "rad")
+            << "] (model convention); [servo ticks]; faults on their own lines\n";
   const auto period = std::chrono::duration<double>(1.0 / o.rate);
-  const bool deg = o.units == "deg";
+  const bool deg = o.deg;
   const long limit = o.once ? 1 : o.count;
   bool faulty = false;
   auto next = std::chrono::steady_clock::now();
@@ -123,7 +134,7 @@ const bool registered = armcal::cli::registerCommand(
       auto o = std::make_shared<Options>();
       app.footer(
           "Reads the arm's joints from a joint source and prints each reading in the robot model's\n"
-          "convention (degrees, or radians with --units rad), with the raw servo ticks in brackets,\n"
+          "convention (radians, or degrees with --deg), with the raw servo ticks in brackets,\n"
           "'moving' per servo and every fault (error bits such as overload or overheating, readings\n"
           "outside the joint limits, a mirrored servo that disagrees) on its own line.\n\n"
           "Sources (docs/devices.md):\n"
@@ -135,12 +146,12 @@ const bool registered = armcal::cli::registerCommand(
           "The joint map (--map, docs/formats/joint_map.md) says which servo drives which joint and how\n"
           "ticks become angles; a line feed may use --joints N instead. --robot takes the joint limits\n"
           "from the robot model. To check zero and direction: pose each joint by hand (torque is not\n"
-          "switched on) at the model's zero and at +90 degrees and compare with the printed angles.\n\n"
+          "switched on) at the model's zero and at +90 degrees and compare with the printed angles (--deg).\n\n"
           "Examples:\n"
           "  armcal joints --source dynamixel:/dev/ttyUSB0 --map examples/joint_map_reactor.yaml --robot "
           "phantomx_reactor\n"
           "  armcal joints --source 'dynamixel:/dev/ttyUSB0?baud=57600' --map arm.yaml --once\n"
-          "  my_bridge | armcal joints --source 'lines:-?units=deg' --joints 6 --rate 20\n"
+          "  my_bridge | armcal joints --source 'lines:-?units=deg' --joints 6 --rate 20 --deg\n"
           "Exit codes: 0 ok, 2 bad input (options, joint map, malformed feed line), 6 device failure\n"
           "(no answer, wrong baud, checksum errors, a missing servo) or a reading with faults, 130 Ctrl-C.");
       app.add_option("--source", o->source, "Joint source spec (see below)")->required();
@@ -151,7 +162,14 @@ const bool registered = armcal::cli::registerCommand(
       app.add_option("--rate", o->rate, "Readings per second")->capture_default_str();
       app.add_option("--count", o->count, "Stop after this many readings (0 = until Ctrl-C or the feed ends)")
           ->capture_default_str();
-      app.add_option("--units", o->units, "Angle units printed: deg or rad")->capture_default_str();
+      app.add_flag("--deg", o->deg, "Printed angles in degrees (default radians)");
+      // The old --units deg|rad is refused with the new form (docs/cli.md).
+      app.add_option_function<std::string>("--units",
+                                           [](const std::string& value) {
+                                             if (armcal::cli::renamedOptionError().empty())
+                                               armcal::cli::renamedOptionError() = unitsRefusal(value);
+                                           })
+          ->group("");
       return [o]() { return run(*o); };
     },
     62);

@@ -46,8 +46,11 @@ int run(const Options& o) {
   std::mt19937_64 rng(o.seed);
   long trials = 0;
   ViewCriteria view;
-  const auto cand = sampleVisibleConfigurations(model, camera, map, ee_T_cam, base_T_map, view,
-                                                static_cast<std::size_t>(o.candidates), rng, 20000000, &trials);
+  const auto cand = sampleVisibleConfigurations(
+      model, camera, map, ee_T_cam, base_T_map, view, static_cast<std::size_t>(o.candidates), rng, 20000000, &trials,
+      [](std::size_t done, std::size_t total, const std::string& what) {
+        cli::printProgress("plan-poses: candidates that see the map", done, total, what);
+      });
   if (cand.size() < static_cast<std::size_t>(o.poses)) {
     throw NotFoundError("only " + std::to_string(cand.size()) + " configurations see the map after " +
                         std::to_string(trials) + " trials; check --base-T-map / --ee-T-cam");
@@ -58,6 +61,9 @@ int run(const Options& o) {
   so.pixel_sigma = o.pixel_sigma;
   so.joint_sigma = armcal::units::radiansFromDegrees(o.joint_sigma_deg);
   so.seed = o.seed;
+  so.progress = [](std::size_t done, std::size_t total, const std::string& what) {
+    cli::printProgress("plan-poses: choose", done, total, what);
+  };
   const PoseSelection sel = selectPoses(model, camera, map, ee_T_cam, base_T_map, cand, so);
 
   std::vector<std::vector<double>> q;

@@ -134,6 +134,7 @@ class JointSampledSource : public armcal::FrameSource {
   armcal::FrameSourceKind kind() const override { return frames_.kind(); }
   std::string description() const override { return frames_.description(); }
   cv::Size frameSize() const override { return frames_.frameSize(); }
+  std::size_t frameCount() const override { return frames_.frameCount(); }
   std::string endMessage() const override { return frames_.endMessage(); }
   std::size_t droppedFrames() const override { return frames_.droppedFrames(); }
   std::size_t incompleteFrames() const override { return frames_.incompleteFrames(); }
@@ -230,6 +231,7 @@ int run(const Options& o) {
   std::vector<EstimateRecord> kept;  // for --json only
   std::vector<double> t_detect, t_pose, t_ik, t_total, t_cpu;
   const auto run_start = std::chrono::steady_clock::now();
+  bool progress_open = false;  // a progress line of a folder or video is not finished
   const TrackingOutcome outcome = runTracking(
       *source, tracker,
       [&](const Frame& frame, const TrackedFrame& t) {
@@ -270,8 +272,13 @@ int run(const Options& o) {
       [&](const Frame& frame, const std::string& why) {
         std::cerr << "armcal track: frame " << frame.index << " (" << frame.name << "): " << why << "; skipped\n";
       },
-      o.max_frames, o.setup.camera, [&](const Frame&) { return sampled ? sampled->latest().q : Eigen::VectorXd(); });
-  if (live_line) std::cerr << "\n";
+      o.max_frames, o.setup.camera, [&](const Frame&) { return sampled ? sampled->latest().q : Eigen::VectorXd(); },
+      [&](std::size_t done, std::size_t total, const std::string& what) {
+        if (live_line) return;  // the live line has the terminal
+        cli::printProgress("track", done, total, what);
+        progress_open = done < total;
+      });
+  if (live_line || (progress_open && ::isatty(2))) std::cerr << "\n";  // a run stopped early ends the line
   int code = 0;
   std::string stop_reason = toString(outcome.stop);
   if (outcome.stop == TrackingStop::kEndOfStream && !outcome.message.empty())

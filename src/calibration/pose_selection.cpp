@@ -42,6 +42,12 @@ PoseSelection selectPoses(const RobotModel& model, const CameraModel& camera, co
   // Predicted observations and per-candidate scaled Jacobians (all unknowns but intrinsics).
   std::vector<Eigen::MatrixXd> J(M), Jq(M);
   std::vector<std::string> names;
+  const std::size_t steps = M + N * (1 + static_cast<std::size_t>(std::max(options.exchange_passes, 0)));
+  std::size_t step = 0;
+  const auto advance = [&](const std::string& what) {
+    ++step;
+    if (options.progress) options.progress(step, steps, what);
+  };
   for (std::size_t c = 0; c < M; ++c) {
     IdentificationSample s;
     s.name = "candidate " + std::to_string(c);
@@ -50,6 +56,7 @@ PoseSelection selectPoses(const RobotModel& model, const CameraModel& camera, co
     s.observation = projectMap(map, camera, cam_T_map);
     if (s.observation.q_px.empty()) throw InputError("pose selection: " + s.name + " does not see the map");
     J[c] = scaledJacobian(model, camera, ee_T_cam, base_T_map, {s}, false, &names, &Jq[c]);
+    advance("Jacobian of candidate " + std::to_string(c + 1) + " of " + std::to_string(M));
   }
   // Identifiable columns: the analysis identifyKinematics runs, on all candidates stacked.
   Eigen::Index rows = 0;
@@ -101,6 +108,7 @@ PoseSelection selectPoses(const RobotModel& model, const CameraModel& camera, co
     in[best_c] = true;
     sel.chosen.push_back(best_c);
     S += A[best_c];
+    advance("greedy choice " + std::to_string(n + 1) + " of " + std::to_string(N));
   }
   double current = logDet(S - ridge);
   for (int pass = 0; pass < options.exchange_passes; ++pass) {
@@ -126,10 +134,13 @@ PoseSelection selectPoses(const RobotModel& model, const CameraModel& camera, co
         current = best;
         ++swaps;
       }
+      advance("exchange pass " + std::to_string(pass + 1) + ", pose " + std::to_string(k + 1) + " of " +
+              std::to_string(N));
     }
     sel.exchanges += swaps;
     if (swaps == 0) break;
   }
+  if (options.progress && step < steps) options.progress(steps, steps, "exchange passes done");
   sel.o1 = o1FromLogDet(current, L, N);
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(S - ridge);
   const double lmin = std::max(eig.eigenvalues()(0), 0.0);

@@ -88,7 +88,7 @@ std::vector<Eigen::VectorXd> sampleVisibleConfigurations(const RobotModel& model
                                                          const MarkerMap& map, const Pose& ee_T_cam,
                                                          const Pose& base_T_map, const ViewCriteria& view,
                                                          std::size_t count, std::mt19937_64& rng, long max_trials,
-                                                         long* trials) {
+                                                         long* trials, const ProgressCallback& progress) {
   std::vector<Eigen::VectorXd> out;
   std::vector<std::uniform_real_distribution<double>> dist;
   for (const auto& j : model.joints) {
@@ -104,7 +104,9 @@ std::vector<Eigen::VectorXd> sampleVisibleConfigurations(const RobotModel& model
     for (int i = 0; i < model.dof(); ++i) q(i) = dist[static_cast<std::size_t>(i)](rng);
     const Pose base_T_cam = forwardKinematics(model, data, q) * ee_T_cam;
     const Pose cam_T_map = base_T_cam.inverse() * base_T_map;
-    if (predictMapView(map, camera, cam_T_map, view).usable) out.push_back(q);
+    if (!predictMapView(map, camera, cam_T_map, view).usable) continue;
+    out.push_back(q);
+    if (progress) progress(out.size(), count, std::to_string(t) + " drawn");
   }
   if (trials) *trials = t;
   return out;

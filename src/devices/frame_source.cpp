@@ -53,6 +53,7 @@ class FolderSource : public FrameSource {
     return "image folder '" + dir_.string() + "' (" + std::to_string(files_.size()) + " images)";
   }
   cv::Size frameSize() const override { return size_; }
+  std::size_t frameCount() const override { return files_.size(); }
 
  private:
   fs::path dir_;
@@ -145,6 +146,9 @@ class CaptureSource : public FrameSource {
     return d + ")";
   }
   cv::Size frameSize() const override { return size_; }
+  std::size_t frameCount() const override {
+    return !camera_ && frame_count_ > 0 ? static_cast<std::size_t>(frame_count_) : 0;
+  }
   std::string endMessage() const override { return end_message_; }
 
  private:

@@ -3,6 +3,8 @@
 // pose selection and the failure modes. The rendered end-to-end run is in tests/cli.
 #include <gtest/gtest.h>
 
+#include <numeric>
+
 #include <random>
 
 #include "armcal/calibration/hand_eye.hpp"
@@ -388,11 +390,17 @@ TEST(HandEye, InconsistentMethodsAreMarkedAndLeftOutOfTheSpread) {
   EXPECT_GT(best_p, 1e-4) << "the model error must put the methods above the floor for this test to mean something";
 }
 
-TEST(PoseSelection, GreedyExchangeBeatsRandomSubsets) {
+/// The Reactor, the paper's camera and map A in the simulator's layout.
+SimulationOptions reactorPaperLayout() {
   SimulationOptions o;
   o.nominal = phantomxReactor();
   o.camera = paperBaslerCamera();
   o.map = markerMapPreset("paper_a");
+  return o;
+}
+
+TEST(PoseSelection, GreedyExchangeBeatsRandomSubsets) {
+  const SimulationOptions o = reactorPaperLayout();
   std::mt19937_64 rng(4);
   const auto cand =
       sampleVisibleConfigurations(o.nominal, o.camera, o.map, o.ee_T_cam, o.base_T_map, o.view, 200, rng, 5000000);
@@ -424,6 +432,45 @@ TEST(PoseSelection, GreedyExchangeBeatsRandomSubsets) {
     kept.push_back(names[k]);
   }
   EXPECT_NEAR(observability(Jk, kept, chosen.size()).o1 / sel.o1, 1.0, 1e-6);
+}
+
+TEST(PoseSelection, ReportsProgressThroughItsCallbackAndChoosesTheSame) {
+  const SimulationOptions o = reactorPaperLayout();
+  std::mt19937_64 rng(4);
+  std::vector<std::size_t> found;
+  const auto cand =
+      sampleVisibleConfigurations(o.nominal, o.camera, o.map, o.ee_T_cam, o.base_T_map, o.view, 60, rng, 5000000,
+                                  nullptr, [&](std::size_t done, std::size_t total, const std::string&) {
+                                    EXPECT_EQ(total, 60u);
+                                    found.push_back(done);
+                                  });
+  ASSERT_EQ(cand.size(), 60u);
+  std::vector<std::size_t> expected_found(60);
+  std::iota(expected_found.begin(), expected_found.end(), std::size_t{1});
+  EXPECT_EQ(found, expected_found);
+  PoseSelectionOptions so;
+  so.count = 10;
+  const PoseSelection plain = selectPoses(o.nominal, o.camera, o.map, o.ee_T_cam, o.base_T_map, cand, so);
+  std::vector<std::pair<std::size_t, std::size_t>> calls;
+  std::vector<std::string> whats;
+  so.progress = [&](std::size_t done, std::size_t total, const std::string& what) {
+    calls.emplace_back(done, total);
+    whats.push_back(what);
+  };
+  const PoseSelection reported = selectPoses(o.nominal, o.camera, o.map, o.ee_T_cam, o.base_T_map, cand, so);
+  EXPECT_EQ(reported.chosen, plain.chosen);
+  EXPECT_EQ(reported.o1, plain.o1);
+  const std::size_t total = 60 + 10 * (1 + static_cast<std::size_t>(so.exchange_passes));
+  ASSERT_GE(calls.size(), 70u);  // every Jacobian and greedy choice, then the exchanges
+  for (std::size_t k = 0; k < calls.size(); ++k) {
+    EXPECT_EQ(calls[k].second, total) << k;
+    if (k > 0) {
+      EXPECT_GT(calls[k].first, calls[k - 1].first) << k;
+    }
+  }
+  EXPECT_EQ(calls.back().first, total);
+  EXPECT_EQ(whats.front(), "Jacobian of candidate 1 of 60");
+  EXPECT_EQ(whats[60], "greedy choice 1 of 10");
 }
 
 }  // namespace

@@ -244,6 +244,11 @@ TEST_F(CliEstimate, TrackVideoWithAFrameWithoutTheMap) {
   for (const auto& l : csv) EXPECT_EQ(commas(l), commas(csv[0])) << l;
   EXPECT_NE(csv[4].find("map_not_found"), std::string::npos) << csv[4];
   EXPECT_NE(r.out.find("map not found"), std::string::npos);
+  // Progress on stderr (a line every ~10 % when stderr is not a terminal), the video's length known.
+  EXPECT_NE(r.err.find("track [" + std::to_string(n) + "/" + std::to_string(n) + "] frame " + std::to_string(n - 1)),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.out.find("track ["), std::string::npos) << r.out;
   // The frames after the blank one are tracked again and match the truth.
   const nlohmann::json j = nlohmann::json::parse(readTextFile(dir / "track.json"));
   ASSERT_EQ(j["estimates"].size(), n);
@@ -267,6 +272,23 @@ TEST_F(CliEstimate, TrackVideoWithAFrameWithoutTheMap) {
   const CliRun again = armcal("track " + setupArgs() + " run.avi -o joints.csv", dir);
   EXPECT_EQ(again.code, 2);
   EXPECT_EQ(lines(dir / "joints.csv").size(), 1 + n);
+}
+
+TEST_F(CliEstimate, TrackOnAnImageFolderShowsProgress) {
+  const fs::path dir = test::scratchDir("run");
+  fs::create_directories(dir / "frames");
+  const std::size_t n = 4;
+  for (std::size_t k = 0; k < n; ++k)
+    fs::create_symlink(*root_ / "sim" / "images" / sampleImage(k), dir / "frames" / sampleImage(k));
+  const CliRun r = armcal("track " + setupArgs() + " frames -o j.csv", dir);
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  // Every frame of a folder this short is a tenth or more: one progress line each, on stderr.
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::string line = "track [" + std::to_string(k + 1) + "/" + std::to_string(n) + "] " + sampleImage(k) + "\n";
+    EXPECT_NE(r.err.find(line), std::string::npos) << line << r.err;
+  }
+  EXPECT_EQ(r.out.find("track ["), std::string::npos) << r.out;
+  EXPECT_EQ(lines(dir / "j.csv").size(), 1 + n);
 }
 
 TEST_F(CliEstimate, TrackRefusesOtherSizesAndCamerasThatCannotOpen) {

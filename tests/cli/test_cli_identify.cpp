@@ -316,6 +316,13 @@ TEST(CliPlanPoses, ChoosesConfigurationsBetterThanRandom) {
   for (const auto& s : samples)
     for (double v : s.q) EXPECT_LE(std::abs(v), 150 * M_PI / 180 + 1e-9);
   EXPECT_NE(r.output.find("chosen (greedy + exchange)"), std::string::npos) << r.output;
+  // Progress on stderr (merged here; a line every tenth, 22 steps, when not a terminal): the
+  // candidates drawn, then the choice to its last step (150 Jacobians + 15 greedy choices + 4
+  // exchange passes of 15).
+  EXPECT_NE(r.output.find("plan-poses: candidates that see the map [150/150] "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("plan-poses: choose [22/225] Jacobian of candidate 22 of 150\n"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("plan-poses: choose [225/225] "), std::string::npos) << r.output;
   const CliRun again = armcal("plan-poses --camera-preset paper --map-preset paper_a --poses 15 --candidates 150 -o " +
                               q(dir / "plan.csv"));
   EXPECT_EQ(again.code, 2) << again.output;

@@ -23,15 +23,42 @@ std::vector<armcal::SimulatedServo> reactor() {
 
 TEST(CliJoints, OnceOnTheSimulatedReactor) {
   armcal::SimulatedDynamixelBus bus(reactor());
-  const auto r = runArmcalCli("joints --source dynamixel:" + bus.slavePath() + " --map " + kMap +
-                              " --robot phantomx_reactor --once");
+  const std::string cmd =
+      "joints --source dynamixel:" + bus.slavePath() + " --map " + kMap + " --robot phantomx_reactor --once";
+  auto r = runArmcalCli(cmd);
   ASSERT_EQ(r.code, 0) << r.output;
   armcal::test::expectConsoleFits(r.output, "armcal joints --once");
   EXPECT_NE(r.output.find("servos 1 2 3 4 5 6 7 (one read per servo)"), std::string::npos) << r.output;
-  // q2 = (600 − 512) · 300/1024 = 25.78°; q5 = (100 − 512) · 300/1024 = −120.70°.
+  // Radians by default (docs/cli.md): q2 = (600 − 512) · 300/1024 = 25.78° = 0.4500 rad;
+  // q5 = (100 − 512) · 300/1024 = −120.70° = −2.1067 rad.
+  EXPECT_NE(r.output.find("joints [rad]"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("q2 +0.4500 [600]"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("q5 -2.1067 [100]"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("°"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("FAULT"), std::string::npos) << r.output;
+  // Degrees with --deg.
+  r = runArmcalCli(cmd + " --deg");
+  ASSERT_EQ(r.code, 0) << r.output;
+  armcal::test::expectConsoleFits(r.output, "armcal joints --once --deg");
+  EXPECT_NE(r.output.find("joints [deg]"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("q2 +25.78° [600]"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("q5 -120.70° [100]"), std::string::npos) << r.output;
-  EXPECT_EQ(r.output.find("FAULT"), std::string::npos) << r.output;
+}
+
+TEST(CliJoints, TheOldUnitsOptionIsRefusedWithTheNewForm) {
+  // `--units deg|rad` gave way to --deg (docs/cli.md): refused before the source is opened.
+  const std::string cmd = "joints --source lines:x --joints 2 --units ";
+  auto r = runArmcalCli(cmd + "deg");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("armcal joints: error: --units deg is now --deg (printed angles are radians unless --deg"),
+            std::string::npos)
+      << r.output;
+  r = runArmcalCli(cmd + "rad");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--units rad is now the default: leave it out"), std::string::npos) << r.output;
+  r = runArmcalCli(cmd + "grad");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--units is now --deg"), std::string::npos) << r.output;
 }
 
 TEST(CliJoints, FaultsAndFailuresGiveExitCode6) {
@@ -59,7 +86,7 @@ TEST(CliJoints, LineFeedFromAFileAndBadInput) {
   auto r = runArmcalCli("joints --source lines:" + (dir / "feed.txt").string() + " --joints 2 --rate 1000");
   ASSERT_EQ(r.code, 0) << r.output;
   armcal::test::expectConsoleFits(r.output, "armcal joints --source lines:FILE");
-  EXPECT_NE(r.output.find("q2 +4.00°"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("q2 +0.0698"), std::string::npos) << r.output;  // 4° in radians
   EXPECT_NE(r.output.find("end of the feed after 2 readings"), std::string::npos) << r.output;
   std::ofstream(dir / "bad.txt") << "# units: deg\n0 1 2\n0.1 3\n";
   r = runArmcalCli("joints --source lines:" + (dir / "bad.txt").string() + " --joints 2 --rate 1000");
@@ -70,8 +97,6 @@ TEST(CliJoints, LineFeedFromAFileAndBadInput) {
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("--joints: only a line feed"), std::string::npos) << r.output;
   r = runArmcalCli("joints --source lines:- --joints 2 --rate 0");
-  EXPECT_EQ(r.code, 2) << r.output;
-  r = runArmcalCli("joints --source lines:x --map " + kMap + " --robot phantomx_reactor --units grad");
   EXPECT_EQ(r.code, 2) << r.output;
 }
 

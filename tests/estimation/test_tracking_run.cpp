@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <memory>
+#include <opencv2/imgcodecs.hpp>
 
 #include "armcal/core/error.hpp"
 #include "armcal/estimation/line_log.hpp"
@@ -84,6 +86,34 @@ TEST_F(TrackingRun, DisconnectMidStreamKeepsWhatWasMeasured) {
   std::ifstream in(dir / "j.csv");
   std::string all((std::istreambuf_iterator<char>(in)), {});
   EXPECT_EQ(all, "ok\nmap_not_found\nok\n");
+}
+
+TEST_F(TrackingRun, ProgressCountsTheFramesOfAFolderAndNothingForACamera) {
+  const CameraOnArm& s = study_->truth_setup;
+  const Eigen::VectorXd q = study_->plan.samples[0].q_true;
+  const std::filesystem::path dir = test::scratchDir("progress");
+  ASSERT_TRUE(cv::imwrite((dir / "a.png").string(), test::renderAt(*study_, q, 1)));
+  std::ofstream(dir / "b.png") << "not a PNG";  // dropped, and counted
+  ASSERT_TRUE(cv::imwrite((dir / "c.png").string(), test::renderAt(*study_, q, 2)));
+  const std::unique_ptr<FrameSource> folder = openFrameSource(dir.string(), {});
+  EXPECT_EQ(folder->frameCount(), 3u);
+  ArmTracker tracker(s);
+  std::vector<std::string> calls;
+  const auto record = [&](std::size_t done, std::size_t total, const std::string& what) {
+    calls.push_back(std::to_string(done) + "/" + std::to_string(total) + " " + what);
+  };
+  const TrackingOutcome out = runTracking(
+      *folder, tracker, [](const Frame&, const TrackedFrame&) {}, {}, {}, 0, "camera", {}, record);
+  EXPECT_EQ(out.processed, 2u);
+  EXPECT_EQ(calls, (std::vector<std::string>{"1/3 a.png", "2/3 b.png", "3/3 c.png"}));
+  // A live camera does not know its length: no progress.
+  ScriptedCamera cam(std::vector<cv::Mat>{test::renderAt(*study_, q, 3)});
+  ArmTracker live(s);
+  calls.clear();
+  runTracking(
+      cam, live, [](const Frame&, const TrackedFrame&) {}, {}, {}, 0, "camera", {}, record);
+  EXPECT_EQ(cam.frameCount(), 0u);
+  EXPECT_TRUE(calls.empty());
 }
 
 TEST_F(TrackingRun, AStreamOfAnotherSizeIsRefusedNamingBothSizes) {

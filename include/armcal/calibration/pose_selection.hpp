@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "armcal/camera/camera_model.hpp"
+#include "armcal/core/progress.hpp"
 #include "armcal/core/transform.hpp"
 #include "armcal/kinematics/robot_model.hpp"
 #include "armcal/markers/marker_map.hpp"
@@ -34,6 +35,10 @@ struct PoseSelectionOptions {
   unsigned seed = 1;             ///< Seed of the random comparison. Default 1.
   double pixel_sigma = 0.2;      ///< Corner noise σ, px (as IdentificationOptions). Default 0.2 px.
   double joint_sigma = 0;        ///< Joint reading noise σ, rad (as IdentificationOptions). Default 0.
+  /// Called after every step (may be empty): each candidate's Jacobian, each greedy choice and
+  /// each exchange of a pass, out of candidates + count·(1 + exchange_passes) steps; the last call
+  /// is (total, total) also when the exchange passes stop early. `what` names the step.
+  ProgressCallback progress;
 };
 
 /// Chosen configurations and their quality.

@@ -121,11 +121,12 @@ Eigen::VectorXd quantiseJoints(const Eigen::VectorXd& q, double quantum);
 /// Random configurations within the joint limits (finite limits required; ±π otherwise) from which
 /// `camera` on `model` (mount ee_T_cam) sees `map` at base_T_map under `view`. Returns up to
 /// `count` of them, having drawn at most `max_trials`; *trials receives the number drawn.
+/// `progress` (may be empty) is called with (found, count) at every configuration found.
 std::vector<Eigen::VectorXd> sampleVisibleConfigurations(const RobotModel& model, const CameraModel& camera,
                                                          const MarkerMap& map, const Pose& ee_T_cam,
                                                          const Pose& base_T_map, const ViewCriteria& view,
                                                          std::size_t count, std::mt19937_64& rng, long max_trials,
-                                                         long* trials = nullptr);
+                                                         long* trials = nullptr, const ProgressCallback& progress = {});
 
 /// Builds the true arm and the samples. Throws InputError on invalid options and NotFoundError when
 /// not enough configurations see the map within max_trials (naming how many were found).

@@ -71,6 +71,9 @@ class FrameSource {
   virtual std::string description() const = 0;
   /// Frame size announced by the source (0×0 when unknown before the first frame).
   virtual cv::Size frameSize() const = 0;
+  /// Frames in the whole sequence when the source knows it (an image folder's images, a video's
+  /// announced frame count); 0 for a live camera or when unknown.
+  virtual std::size_t frameCount() const { return 0; }
   /// Why the sequence ended, when it ended abnormally (else empty).
   virtual std::string endMessage() const { return {}; }
   /// Frames the device sent that never reached the reader (buffer pool exhausted, lost in

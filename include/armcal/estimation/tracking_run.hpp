@@ -17,6 +17,7 @@
 #include <functional>
 #include <string>
 
+#include "armcal/core/progress.hpp"
 #include "armcal/devices/frame_source.hpp"
 #include "armcal/estimation/arm_tracker.hpp"
 
@@ -45,12 +46,16 @@ struct TrackingOutcome {
 /// `max_frames` ≤ 0 means no limit. The source's frames must match tracker.setup().camera.
 /// `reading_of` (may be empty) gives the joint reading taken with a frame (n values, or empty when
 /// none); it is the tracker's IK reference until a frame succeeds (ArmTracker::process), so the
-/// first frame picks the IK solution nearest to the arm's actual configuration.
+/// first frame picks the IK solution nearest to the arm's actual configuration. `progress` (may be
+/// empty) is called after every frame read, processed or dropped, with (frames read,
+/// source.frameCount(), frame name) when the source knows its length (an image folder, a video),
+/// never for a live camera.
 TrackingOutcome runTracking(FrameSource& source, ArmTracker& tracker,
                             const std::function<void(const Frame&, const TrackedFrame&)>& on_frame,
                             const std::function<bool()>& stop_requested = {},
                             const std::function<void(const Frame&, const std::string&)>& on_skipped = {},
                             long max_frames = 0, const std::string& camera_what = "camera",
-                            const std::function<Eigen::VectorXd(const Frame&)>& reading_of = {});
+                            const std::function<Eigen::VectorXd(const Frame&)>& reading_of = {},
+                            const ProgressCallback& progress = {});
 
 }  // namespace armcal
