@@ -91,9 +91,40 @@ int findRoot(std::vector<int>& parent, int i) {
   return i;
 }
 
+// The angle between a detected marker's normal and the line of sight, radians (the same for both
+// IPPE candidates, mirror images about the line of sight).
+double viewAngle(const FreeMarker& d) {
+  const Pose& T = d.pose.cam_T_marker[0];
+  return std::acos(std::min(1.0, std::abs(T.linear().col(2).dot(T.translation().normalized()))));
+}
+
 double obsRms(const CameraModel& cam, const Pose& cam_T_marker, const MarkerInfo& m, const FreeMarker& d) {
   const auto obj = markerCornersInMarker(m.side);
   return reprojectionRms(cam, cam_T_marker, obj.data(), d.corners_px.data(), 4);
+}
+
+// A placed marker none of whose observations survived the outlier rounds has nothing left to
+// determine its pose: it is left out of the map (and of the covariance), with a warning.
+void leaveOutUnobserved(const std::vector<MarkerInfo>& markers, const std::vector<Obs>& obs, int ref,
+                        const std::vector<MapBuildView>& views, std::vector<char>& connected, MapBuildResult& out) {
+  for (std::size_t k = 0; k < markers.size(); ++k) {
+    if (!connected[k] || static_cast<int>(k) == ref) continue;
+    std::vector<std::string> images;
+    bool any = false;
+    for (int oi : markers[k].obs) {
+      const Obs& ob = obs[static_cast<std::size_t>(oi)];
+      any = any || ob.used;
+      images.push_back(views[static_cast<std::size_t>(ob.view)].image);
+    }
+    if (any) continue;
+    connected[k] = 0;
+    out.unused_ids.push_back(markers[k].id);
+    std::ostringstream w;
+    w << "marker " << markers[k].id << " disagrees with the other markers in every image that shows it (";
+    for (std::size_t i = 0; i < images.size(); ++i) w << (i ? ", " : "") << images[i];
+    w << "): left out of the map";
+    out.warnings.push_back(w.str());
+  }
 }
 
 }  // namespace
@@ -107,6 +138,7 @@ bool MapBuildOptions::IsValid(std::string* error) const {
   if (!(outlier_px > 0)) return fail("outlier_px must be > 0");
   if (max_iterations < 1) return fail("max_iterations must be >= 1");
   if (threads < 1) return fail("threads must be >= 1");
+  if (!(max_view_angle_deg > 0 && max_view_angle_deg <= 90)) return fail("max_view_angle_deg must be in (0, 90]");
   return true;
 }
 
@@ -126,9 +158,15 @@ MapBuildResult buildMarkerMap(const std::vector<MapBuildView>& views, const Came
   std::vector<MarkerInfo> markers;
   std::map<int, int> index_of;  // id -> markers index
   std::vector<Obs> obs;
+  std::map<int, int> oblique;  // id -> images where it is too oblique
   for (std::size_t v = 0; v < views.size(); ++v) {
     for (const FreeMarker& d : views[v].detections.markers) {
       if (!d.has_pose) continue;
+      if (viewAngle(d) > o.max_view_angle_deg * M_PI / 180) {
+        out.views[v].oblique_ids.push_back(d.id);
+        ++oblique[d.id];
+        continue;
+      }
       auto it = index_of.find(d.id);
       if (it == index_of.end()) {
         it = index_of.emplace(d.id, static_cast<int>(markers.size())).first;
@@ -145,6 +183,14 @@ MapBuildResult buildMarkerMap(const std::vector<MapBuildView>& views, const Came
       m.obs.push_back(static_cast<int>(obs.size()));
       obs.push_back({static_cast<int>(v), it->second, &d});
     }
+  }
+  for (const auto& [id, n] : oblique) {
+    if (index_of.count(id)) continue;
+    out.unused_ids.push_back(id);
+    std::ostringstream w;
+    w << "marker " << id << " is seen only more than " << o.max_view_angle_deg << " deg off its normal (in " << n
+      << (n == 1 ? " image" : " images") << "): left out of the map; take images that face it more";
+    out.warnings.push_back(w.str());
   }
   if (markers.empty())
     throw NotFoundError("map build: no marker of known side was found in any of the " + std::to_string(views.size()) +
@@ -389,6 +435,8 @@ MapBuildResult buildMarkerMap(const std::vector<MapBuildView>& views, const Came
     if (!dropped) break;
   }
   out.solve_seconds = std::chrono::duration<double>(Clock::now() - t1).count();
+  leaveOutUnobserved(markers, obs, ref, views, connected, out);
+  std::sort(out.unused_ids.begin(), out.unused_ids.end());
 
   // Residuals, per marker and per view; the normal equations for the covariance.
   std::vector<int> free_index(bodies.size(), -1);
@@ -571,7 +619,11 @@ nlohmann::json mapBuildReportJson(const MapBuildResult& r) {
   }
   nlohmann::json views = nlohmann::json::array();
   for (const BuiltView& v : r.views) {
-    nlohmann::json j = {{"image", v.image}, {"used", v.used}, {"markers", v.markers}, {"dropped_ids", v.dropped_ids}};
+    nlohmann::json j = {{"image", v.image},
+                        {"used", v.used},
+                        {"markers", v.markers},
+                        {"dropped_ids", v.dropped_ids},
+                        {"oblique_ids", v.oblique_ids}};
     if (v.used) {
       j["cam_T_map"] = poseToRowMajor(v.cam_T_map);
       j["map_p_cam"] = vec(v.cam_T_map.inverse().translation());
@@ -588,6 +640,7 @@ nlohmann::json mapBuildReportJson(const MapBuildResult& r) {
           {"views", views},
           {"disconnected_ids", r.disconnected_ids},
           {"single_view_ids", r.single_view_ids},
+          {"unused_ids", r.unused_ids},
           {"warnings", r.warnings}};
 }
 

@@ -10,6 +10,7 @@
 #include <map>
 #include <queue>
 #include <random>
+#include <set>
 
 #include "armcal/core/error.hpp"
 #include "armcal/markers/dictionary.hpp"
@@ -67,6 +68,14 @@ const std::vector<MapBuildView>& renderedViews() {
     return out;
   }();
   return views;
+}
+
+// The ids detected in any of `views`.
+std::set<int> all_ids(const std::vector<MapBuildView>& views) {
+  std::set<int> ids;
+  for (const auto& v : views)
+    for (const auto& m : v.detections.markers) ids.insert(m.id);
+  return ids;
 }
 
 // Similarity (Umeyama) of built marker centres onto the true ones; RMS centre error and the largest
@@ -253,6 +262,31 @@ TEST(MapBuild, BadInputIsNamed) {
   for (const auto& w : r1.warnings)
     warned = warned || (w.find("marker 18") != std::string::npos && w.find(where) != std::string::npos);
   EXPECT_TRUE(warned);
+  // ... and when that one view is wrong (a corner 20 px off, as a marker cut by the image border or
+  // half hidden gives), no observation of it survives: left out of the map, named with the image,
+  // and the other markers' covariance is still there.
+  for (auto& v : once) {
+    if (v.image != where) continue;
+    for (auto& m : v.detections.markers) {
+      if (m.id != 18) continue;
+      m.corners_px[0] += Eigen::Vector2d(20, 12);
+      m.pose = estimateSingleMarkerPose(m.corners_px, m.side, cam);
+    }
+  }
+  const MapBuildResult r2 = buildMarkerMap(once, cam, "DICT_6X6_250", "once_wrong", o);
+  ASSERT_EQ(r2.unused_ids, std::vector<int>{18});
+  EXPECT_EQ(r2.map.indexOf(18), -1);
+  EXPECT_EQ(r2.markers.size(), all_ids(all).size() - 1);
+  bool left_out = false;
+  for (const auto& w : r2.warnings)
+    left_out = left_out || (w.find("marker 18 disagrees") != std::string::npos && w.find(where) != std::string::npos &&
+                            w.find("left out of the map") != std::string::npos);
+  EXPECT_TRUE(left_out);
+  for (const auto& m : r2.markers) {
+    if (!m.reference) {
+      EXPECT_GT(m.position_sigma.norm(), 0) << m.id;
+    }
+  }
   // A marker declared with the wrong side (7 cm declared for a printed 6 cm marker): warned.
   std::vector<MapBuildView> wrong = all;
   const auto wrong_sizes = [] {
@@ -289,6 +323,40 @@ TEST(MapBuild, BadInputIsNamed) {
   EXPECT_THROW(buildMarkerMap(lonely, cam, "DICT_6X6_250", "x"), NotFoundError);
   o.reference_id = 200;
   EXPECT_THROW(buildMarkerMap(all, cam, "DICT_6X6_250", "x", o), InputError);
+  o.reference_id = 5;
+  o.max_view_angle_deg = 0;
+  EXPECT_THROW(buildMarkerMap(all, cam, "DICT_6X6_250", "x", o), InputError);
+}
+
+// Markers seen more than 80 degrees off their normal are not used: every one listed is that
+// oblique in truth, every other one is not (within a degree: the test reads the true poses, the
+// builder the detected ones).
+TEST(MapBuild, ObliqueViewsOfAMarkerAreLeftOut) {
+  const auto& views = renderedViews();
+  const MarkerMap truth = test::boxAndWallMap();
+  const auto poses = test::boxAndWallViews(40, 7);
+  MapBuildOptions o;
+  o.reference_id = 5;
+  const MapBuildResult r = buildMarkerMap(views, binnedPaperCamera(), "DICT_6X6_250", "built", o);
+  int oblique = 0;
+  for (std::size_t v = 0; v < views.size(); ++v) {
+    const auto& listed = r.views[v].oblique_ids;
+    for (const auto& m : views[v].detections.markers) {
+      const Pose cam_T_marker = poses[v] * truth.mapTMarker(static_cast<std::size_t>(truth.indexOf(m.id)));
+      const double angle_deg =
+          std::acos(std::abs(cam_T_marker.linear().col(2).dot(cam_T_marker.translation().normalized()))) * 180 / M_PI;
+      const bool is_listed = std::find(listed.begin(), listed.end(), m.id) != listed.end();
+      oblique += is_listed;
+      if (is_listed) {
+        EXPECT_GT(angle_deg, 79.0) << views[v].image << " marker " << m.id;
+      } else {
+        EXPECT_LT(angle_deg, 81.0) << views[v].image << " marker " << m.id;
+      }
+    }
+  }
+  std::cout << "[ map build ] " << oblique << " observations more than 80 deg off their marker's normal left out\n";
+  EXPECT_GE(oblique, 1);
+  EXPECT_EQ(mapBuildReportJson(r)["views"][0].count("oblique_ids"), 1u);
 }
 
 }  // namespace

@@ -113,20 +113,66 @@ inline Pose lookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, do
   return map_T_cam.inverse();
 }
 
-/// `count` camera poses around the box-and-wall scene: 0.6-1.5 m from an aim point that wanders
-/// over the scene, within 50 degrees of the wall's normal, seeded.
-inline std::vector<Pose> boxAndWallViews(int count, unsigned seed, double min_d = 0.6, double max_d = 1.5) {
+/// How viewsAround spreads its cameras: each looks at an aim point drawn uniformly in a rectangle
+/// (map x, y) around `aim_centre`, from `min_d`-`max_d` metres along a direction within `max_az_deg`
+/// (towards ±x) and `max_el_deg` (towards ±y, shifted by `el_offset_rad`) of the map's +z, rolled
+/// by up to ±`max_roll_rad` about the line of sight.
+struct ViewSpread {
+  double min_d = 0.6, max_d = 1.5;          ///< Distance to the aim point, metres.
+  Eigen::Vector3d aim_centre{0, 0, 0};      ///< Centre of the aim points, map frame, metres.
+  double aim_half_x = 0, aim_half_y = 0;    ///< Half sides of the aim rectangle, metres.
+  double max_az_deg = 50, max_el_deg = 40;  ///< Largest azimuth and elevation, degrees.
+  double el_offset_rad = 0;                 ///< Added to every elevation, radians.
+  double max_roll_rad = 0.3;                ///< Largest roll about the line of sight, radians.
+};
+
+/// `count` camera poses (cam_T_map) spread as `s` says, seeded. Every random number is drawn in a
+/// statement of its own, so GCC and clang build the same views.
+inline std::vector<Pose> viewsAround(int count, unsigned seed, const ViewSpread& s) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0, 1);
   std::vector<Pose> out;
   for (int i = 0; i < count; ++i) {
-    const double d = min_d + (max_d - min_d) * u(rng);
-    const double az = (u(rng) * 2 - 1) * 50 * M_PI / 180, el = (u(rng) * 2 - 1) * 40 * M_PI / 180 + 0.1;
-    const Eigen::Vector3d aim(0.2 * (u(rng) * 2 - 1), -0.1 + 0.15 * (u(rng) * 2 - 1), 0.05);
+    const double d = s.min_d + (s.max_d - s.min_d) * u(rng);
+    const double az = (u(rng) * 2 - 1) * s.max_az_deg * M_PI / 180;
+    const double el = (u(rng) * 2 - 1) * s.max_el_deg * M_PI / 180 + s.el_offset_rad;
+    const double aim_y = s.aim_centre.y() + s.aim_half_y * (u(rng) * 2 - 1);
+    const double aim_x = s.aim_centre.x() + s.aim_half_x * (u(rng) * 2 - 1);
+    const double roll = s.max_roll_rad * (u(rng) * 2 - 1);
+    const Eigen::Vector3d aim(aim_x, aim_y, s.aim_centre.z());
     const Eigen::Vector3d dir(std::sin(az) * std::cos(el), std::sin(el), std::cos(az) * std::cos(el));
-    out.push_back(lookAt(aim + d * dir, aim, 0.3 * (u(rng) * 2 - 1)));
+    out.push_back(lookAt(aim + d * dir, aim, roll));
   }
   return out;
+}
+
+/// `count` camera poses around the box-and-wall scene: 0.6-1.5 m from an aim point that wanders
+/// over the scene, within 50 degrees of the wall's normal, seeded. (The aim's y is drawn before
+/// its x: the order GCC evaluated the two draws in when they were arguments of one call, so the
+/// views are those the tests were measured with.)
+inline std::vector<Pose> boxAndWallViews(int count, unsigned seed, double min_d = 0.6, double max_d = 1.5) {
+  ViewSpread s;
+  s.min_d = min_d;
+  s.max_d = max_d;
+  s.aim_centre = {0, -0.1, 0.05};
+  s.aim_half_x = 0.2;
+  s.aim_half_y = 0.15;
+  s.el_offset_rad = 0.1;
+  return viewsAround(count, seed, s);
+}
+
+/// `count` mapping photographs of the box on the floor (boxOnFloorMap), as the user guide asks for
+/// them: 0.7-1.3 m from an aim point within ±12 cm (x) and ±9 cm (y) of the box's centre, 4 cm
+/// above the floor (so the floor's markers are in many images too), within 50 degrees (towards the
+/// box's east and west faces) and 40 degrees of the vertical, seeded.
+inline std::vector<Pose> boxOnFloorViews(int count, unsigned seed) {
+  ViewSpread s;
+  s.min_d = 0.7;
+  s.max_d = 1.3;
+  s.aim_centre = {0, 0, 0.04};
+  s.aim_half_x = 0.12;
+  s.aim_half_y = 0.09;
+  return viewsAround(count, seed, s);
 }
 
 }  // namespace armcal::test

@@ -7,6 +7,7 @@
 //  1. **Graph.** Markers seen together in an image are connected; markers not connected to the
 //     reference marker (the gauge: `reference_id`, default the marker seen in most images) are
 //     reported as disconnected and left out, as are images that see none of the rest.
+//     A marker seen more than `max_view_angle_deg` off its normal is not used in that image.
 //  2. **Initialisation** from single-marker poses, with the planar ambiguity resolved across views:
 //     starting from the reference marker (map_T_marker = identity), an image is posed from the
 //     markers already placed (estimateMapPose on them: both IPPE candidates of each seed the pose,
@@ -20,7 +21,7 @@
 //     by the known marker sides. With `rigid_sheets`, markers printed on one sheet of that layout
 //     share one unknown sheet pose (their placement on the sheet is taken as printed). Markers
 //     whose corner RMS stays above `outlier_px` in an image are dropped from that image and the
-//     adjustment is repeated.
+//     adjustment is repeated; a marker left without any observation is left out of the map.
 //  4. **Uncertainty**: the covariance of every marker pose from the Gauss–Newton normal equations
 //     (the camera poses eliminated by their Schur complement, σ² from the residuals), reported
 //     as the position σ (m) and the orientation σ (rad, the RMS of the rotation error's axes).
@@ -58,6 +59,11 @@ struct MapBuildOptions {
   /// A marker whose corner RMS in an image exceeds this (px) after the adjustment is dropped from
   /// that image and the adjustment repeated. Default 3 px.
   double outlier_px = 3.0;
+  /// A marker seen more than this from its normal (the angle between its z axis and the line of
+  /// sight, degrees) is not used in that image: foreshortened below cos 80° ≈ 1/6 of its side, its
+  /// corners are found poorly (about 1 px off at 83° in renders, within 0.05 px up to 80°), yet
+  /// within `outlier_px`, and they bend the map. 90 uses every view. Default 80.
+  double max_view_angle_deg = 80.0;
   /// Levenberg–Marquardt iteration limit per adjustment. Default 100.
   int max_iterations = 100;
   /// Optional layout of sheets (a map file's sheets): the markers of each of its sheets keep their
@@ -91,16 +97,20 @@ struct BuiltView {
   int markers = 0;                    ///< Markers of it in the adjustment.
   double rms_px = 0;                  ///< RMS corner residual, px.
   std::vector<int> dropped_ids;       ///< Markers dropped from this image as outliers.
+  std::vector<int> oblique_ids;       ///< Markers seen more than max_view_angle_deg off their normal (not used).
 };
 
 /// The built map and how well it is determined.
 struct MapBuildResult {
-  MarkerMap map;                               ///< Every placed marker (free markers each a sheet of their own).
-  std::vector<BuiltMarker> markers;            ///< Per marker, ascending id.
-  std::vector<BuiltView> views;                ///< Per input image, in input order.
-  int reference_id = 0;                        ///< The gauge marker.
-  std::vector<int> disconnected_ids;           ///< Markers never connected to the reference marker (left out).
-  std::vector<int> single_view_ids;            ///< Placed markers seen in only one image (poorly determined).
+  MarkerMap map;                      ///< Every placed marker (free markers each a sheet of their own).
+  std::vector<BuiltMarker> markers;   ///< Per marker, ascending id.
+  std::vector<BuiltView> views;       ///< Per input image, in input order.
+  int reference_id = 0;               ///< The gauge marker.
+  std::vector<int> disconnected_ids;  ///< Markers never connected to the reference marker (left out).
+  std::vector<int> single_view_ids;   ///< Placed markers seen in only one image (poorly determined).
+  /// Markers seen but left out of the map because no observation of them could be used: every one
+  /// was an outlier, or too oblique (max_view_angle_deg).
+  std::vector<int> unused_ids;
   std::vector<std::string> warnings;           ///< Human-readable warnings (disconnected, single views, ...).
   double rms_px = 0;                           ///< RMS corner residual over all used corners, px.
   double sigma_px = 0;                         ///< Corner noise σ estimated from the residuals, px.
