@@ -58,7 +58,7 @@ int run(const Options& o) {
     const Dataset ds = loadDataset(o.dataset);
     if (robot.empty()) robot = ds.robotPath().string();
     if (camera.empty()) camera = ds.resolve(ds.camera_file).string();
-    if (map.empty()) map = ds.resolve(ds.map_file).string();
+    if (map.empty()) map = ds.mapPath().string();
     for (const DatasetSample& s : ds.samples) {
       Item it{s.name, ds.resolve(s.image), toVector(s.q), std::nullopt};
       if (s.q_true) it.truth = toVector(*s.q_true);

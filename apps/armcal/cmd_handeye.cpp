@@ -30,7 +30,7 @@ struct Options {
 struct Inputs {
   armcal::Dataset ds;
   armcal::CameraModel camera;
-  armcal::MarkerMap map;
+  armcal::MarkerMap map;  // when the dataset's target is a map (else ds.target is the board)
 };
 
 Inputs loadInputs(const Options& o) {
@@ -51,7 +51,7 @@ Inputs loadInputs(const Options& o) {
   for (const auto& s : in.ds.samples) images.push_back(in.ds.resolve(s.image));
   cli::requireInputFiles(images);
   in.camera = loadCamera(in.ds.resolve(in.ds.camera_file), nullptr, cli::parseImageSize(o.image_size));
-  in.map = loadMarkerMap(in.ds.resolve(in.ds.map_file));
+  if (!in.ds.target) in.map = loadMarkerMap(in.ds.mapPath());
   return in;
 }
 
@@ -74,7 +74,7 @@ armcal::PoseHandEyeOptions solverOptions(const Options& o, const armcal::Dataset
 }
 
 /// Detects the target in every image (calibration/dataset_observation.hpp); samples without a
-/// robust map pose on >= 2 markers are skipped.
+/// robust map pose on >= 2 markers, or with too few board corners, are skipped.
 std::vector<armcal::PoseHandEyeSample> observeSamples(const Inputs& in, armcal::HandEyeReport& rep) {
   using namespace armcal;
   const auto progress = [](std::size_t done, std::size_t n, const std::string& image) {
@@ -82,7 +82,9 @@ std::vector<armcal::PoseHandEyeSample> observeSamples(const Inputs& in, armcal::
     if (cli::interrupted()) throw Error("interrupted", ExitCode::kInterrupted);
   };
   std::vector<PoseHandEyeSample> out;
-  for (DatasetSampleView& v : observeDataset(in.ds, in.map, in.camera, progress)) {
+  std::vector<DatasetSampleView> views = in.ds.target ? observeDataset(in.ds, *in.ds.target, in.camera, progress)
+                                                      : observeDataset(in.ds, in.map, in.camera, progress);
+  for (DatasetSampleView& v : views) {
     const DatasetSample& s = in.ds.samples[v.index];
     if (!v.usable()) {
       rep.skipped.emplace_back(s.name, v.skip_reason);
@@ -106,6 +108,7 @@ int run(const Options& o) {
   HandEyeReport rep;
   rep.dataset = fs::absolute(in.ds.folder).lexically_normal().string();
   rep.options = solverOptions(o, in.ds);
+  rep.target = in.ds.target ? in.ds.target->describe() : "map '" + in.map.name + "'";
   const Overwrite policy = o.force ? Overwrite::kAllow : Overwrite::kRefuse;
   const fs::path out(o.output);
   std::error_code ec;
@@ -141,11 +144,13 @@ const bool registered = armcal::cli::registerCommand(
       app.footer(
           "For arms whose controller reports the tool pose (base_T_tool) instead of a DH table: a dataset\n"
           "(docs/formats/dataset.md) whose samples give `base_T_tool` (or `tool_position` with\n"
-          "`tool_quaternion`, `tool_rpy` or `tool_rotation_vector`) and an image of a fixed marker map.\n"
-          "eye-in-hand (camera on the tool, map fixed) solves ee_T_cam and base_T_map; eye-to-hand\n"
-          "(camera fixed, map on the tool) solves base_T_cam and ee_T_map; 'ee' is the reported tool frame.\n"
+          "`tool_quaternion`, `tool_rpy` or `tool_rotation_vector`) and an image of a rigid target: a marker\n"
+          "map (`map:`) or a chessboard / ChArUco board (`target:`, e.g. simulate --target charuco:...).\n"
+          "eye-in-hand (camera on the tool, target fixed) solves ee_T_cam and base_T_map; eye-to-hand\n"
+          "(camera fixed, target on the tool) solves base_T_cam and ee_T_map; 'ee' is the reported tool\n"
+          "frame, 'map' the target's frame (a board's: docs/conventions.md).\n"
           "Starts from every OpenCV hand-eye method (calibrateRobotWorldHandEye SHAH/LI, calibrateHandEye\n"
-          "TSAI/PARK/HORAUD/ANDREFF/DANIILIDIS) on the per-image map poses, then fits every map corner's\n"
+          "TSAI/PARK/HORAUD/ANDREFF/DANIILIDIS) on the per-image target poses, then fits every corner's\n"
           "pixel and every robot pose as noisy measurements (Ceres; sigma per axis from the options, else the\n"
           "dataset's pose_sigma, else 0.2 mm / 0.02 deg). Held-out samples are predicted from their robot\n"
           "poses alone and compared with their images. Samples whose pose the fit moves by more than 4 sigma\n"
@@ -154,6 +159,9 @@ const bool registered = armcal::cli::registerCommand(
           "Exit 5 when the refinement does not converge (nothing is written).\n\n"
           "Examples:\n"
           "  armcal simulate --tool-poses 0.2,0.02 -o sim_poses && armcal handeye sim_poses -o sim_poses/he\n"
+          "  armcal simulate --target charuco:squares_x=5,squares_y=7,square=0.03,marker=0.022,dictionary=DICT_5X5_100 "
+          "\\\n"
+          "      --tool-poses 0.2,0.02 -o sim_board && armcal handeye sim_board -o sim_board/he\n"
           "  armcal handeye ur5e_capture/ --setup eye-to-hand --position-sigma-mm 0.1 -o he\n");
       app.add_option("dataset", o->dataset, "Dataset folder (or its dataset.yaml) with tool poses")->required();
       app.add_option("-o,--output", o->output, "Output folder")->required();

@@ -75,7 +75,7 @@ Inputs loadInputs(const Options& o) {
   }
   in.nominal = loadRobotModel(in.ds.robotPath());
   in.camera = loadCamera(in.ds.resolve(in.ds.camera_file), nullptr, armcal::cli::parseImageSize(o.image_size));
-  in.map = loadMarkerMap(in.ds.resolve(in.ds.map_file));
+  in.map = loadMarkerMap(in.ds.mapPath());
   validateJointCount(in.ds, static_cast<std::size_t>(in.nominal.dof()));
   return in;
 }

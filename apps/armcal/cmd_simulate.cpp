@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "arm_options.hpp"
+#include "armcal/calibration/pattern_spec.hpp"
 #include "armcal/calibration/simulation.hpp"
 #include "armcal/core/units.hpp"
 #include "armcal/kinematics/robot_model.hpp"
@@ -20,7 +21,7 @@ using armcal::units::kRadPerDeg;
 struct Options {
   std::string robot = "phantomx_reactor";
   std::string base, tip;
-  std::string camera, camera_preset, map, map_preset, output;
+  std::string camera, camera_preset, map, map_preset, target, output;
   double camera_scale = 1.0;
   int poses = 40, held_out = 0, candidates = 400;
   std::uint64_t seed = 1;
@@ -38,7 +39,14 @@ int run(const Options& o) {
   SimulationOptions s;
   s.nominal = robotModelByName(o.robot, o.base, o.tip);
   s.camera = cli::cameraOption(o.camera, o.camera_preset, o.camera_scale);
-  s.map = cli::mapOption(o.map, o.map_preset);
+  if (!o.target.empty()) {
+    if (!o.map.empty() || !o.map_preset.empty())
+      throw InputError("--target: give a board or a map (--map, --map-preset), not both");
+    s.board = parsePatternSpec(o.target, "--target");
+    s.base_T_map = defaultBaseTBoard();
+  } else {
+    s.map = cli::mapOption(o.map, o.map_preset);
+  }
   s.poses = o.poses;
   s.held_out = o.held_out;
   s.seed = o.seed;
@@ -66,8 +74,8 @@ int run(const Options& o) {
 
   const SimulationPlan plan = planSimulation(s);
   std::ostringstream planned;
-  planned << "simulate: " << plan.samples.size() << " configurations see the map (" << plan.trials
-          << " drawn within the joint limits)";
+  planned << "simulate: " << plan.samples.size() << " configurations see the " << (s.board ? "board" : "map") << " ("
+          << plan.trials << " drawn within the joint limits)";
   if (plan.planned_o1 > 0)
     planned << "; calibration samples chosen among " << o.candidates << " candidates by O1 (" << plan.planned_o1 << ")";
   std::cerr << wrapText(planned.str(), kConsoleColumns, "  ") << "\n";
@@ -78,8 +86,9 @@ int run(const Options& o) {
   wrote.precision(4);
   wrote << "wrote " << o.output << "/dataset.yaml (" << o.poses << " calibration + " << o.held_out
         << " held-out samples), truth.yaml, robot_true.yaml, images/\n"
-        << "camera " << s.camera.width << "x" << s.camera.height << " px, map " << s.map.name << ", base_T_map "
-        << cli::poseOptionText(s.base_T_map) << ", ee_T_cam " << cli::poseOptionText(s.ee_T_cam) << " (m, deg)\n"
+        << "camera " << s.camera.width << "x" << s.camera.height << " px, "
+        << (s.board ? s.board->describe() : "map " + s.map.name) << ", base_T_map " << cli::poseOptionText(s.base_T_map)
+        << ", ee_T_cam " << cli::poseOptionText(s.ee_T_cam) << " (m, deg)\n"
         << "quantisation floor (true model at the " << o.joint_step_deg
         << " deg readings vs true camera position): " << (o.held_out > 0 ? "held-out" : "all") << " mean "
         << plan.floor_mean_m * 1e3 << " mm, max " << plan.floor_max_m * 1e3 << " mm (all samples mean "
@@ -118,6 +127,10 @@ const bool registered = armcal::cli::registerCommand(
           ->capture_default_str();
       app.add_option("--map", o->map, "Marker map file");
       app.add_option("--map-preset", o->map_preset, "Built-in map: paper_a, paper_b, paper_c");
+      app.add_option("--target", o->target,
+                     "A board as the target instead of the map: 'chessboard:cols=9,rows=6,square=0.025' or "
+                     "'charuco:squares_x=5,squares_y=7,square=0.04,marker=0.02,dictionary=DICT_6X6_250' (metres; "
+                     "placed face up where the map would lie unless --base-T-map; samples drawn at random)");
       app.add_option("--poses", o->poses, "Calibration samples")
           ->check(armcal::cli::inRange(armcal::NumberRange::count(1, 100000)))
           ->capture_default_str();
@@ -144,7 +157,8 @@ const bool registered = armcal::cli::registerCommand(
           ->check(armcal::cli::inRange(armcal::NumberRange::between(0, 90, "deg")))
           ->capture_default_str();
       app.add_option("--ee-T-cam", o->ee_T_cam, "Camera mount 'x,y,z,roll,pitch,yaw' (m, deg)");
-      app.add_option("--base-T-map", o->base_T_map, "Map placement 'x,y,z,roll,pitch,yaw' (m, deg)");
+      app.add_option("--base-T-map", o->base_T_map,
+                     "Map (or --target board) placement 'x,y,z,roll,pitch,yaw' (m, deg)");
       app.add_option("--tool-poses", o->tool_poses,
                      "Also write robot-reported tool poses (base_T_tool: the true ee pose with Gaussian noise of "
                      "sigma MM,DEG per axis) for `armcal handeye`, e.g. 0.2,0.02")

@@ -7,6 +7,8 @@
 #include <set>
 #include <sstream>
 
+#include "armcal/calibration/board_observation.hpp"
+#include "armcal/calibration/pattern_spec.hpp"
 #include "armcal/core/error.hpp"
 #include "armcal/core/units.hpp"
 #include "armcal/core/yaml_keys.hpp"
@@ -17,7 +19,7 @@ namespace armcal {
 namespace fs = std::filesystem;
 
 namespace {
-constexpr int kDatasetVersion = 1;
+constexpr int kDatasetVersion = 2;  // 2: `target` (a board instead of a map); a dataset without one is written as 1
 constexpr int kTruthVersion = 1;
 
 void checkFormat(const YAML::Node& root, const std::string& format, int max_version, const std::string& where) {
@@ -172,6 +174,14 @@ fs::path Dataset::robotPath() const {
   return resolve(robot_file);
 }
 
+fs::path Dataset::mapPath() const {
+  if (map_file.empty()) {
+    throw InputError((folder / "dataset.yaml").string() + ": no field 'map': this dataset's target is a board (field " +
+                     "'target'); this command needs a marker map (`armcal handeye` works with a board)");
+  }
+  return resolve(map_file);
+}
+
 bool Dataset::hasToolPoses() const {
   if (samples.empty()) return false;
   for (const auto& s : samples)
@@ -291,6 +301,34 @@ static void readPoseFields(const YAML::Node& root, const std::string& file, Data
   }
 }
 
+/// `map` or (version 2) `target`: exactly one names what the images show.
+static void readTarget(const YAML::Node& root, const std::string& file, Dataset& ds) {
+  if (root["map"] && root["target"]) {
+    throw InputError(file + ": give the target either as 'map' (a marker map file) or as 'target' (a board), not both");
+  }
+  if (root["map"]) {
+    ds.map_file = yamlString(root, "map", file);
+    return;
+  }
+  if (!root["target"]) {
+    throw InputError(file + ": missing field 'map' (a marker map file) or 'target' (a chessboard or ChArUco board)");
+  }
+  const std::string w = file + ": target";
+  if (yamlInt(root, "format_version", file) < 2) throw InputError(w + ": needs format_version: 2");
+  const YAML::Node t = root["target"];
+  if (!t.IsMap()) {
+    throw InputError(w + ": expected a map {type: chessboard|charuco, ...} (docs/formats/dataset.md)");
+  }
+  PatternFields fields;
+  for (const auto& kv : t) {
+    const std::string key = kv.first.as<std::string>();
+    if (!kv.second.IsScalar()) throw InputError(w + ": field '" + key + "': expected a single value");
+    fields.emplace_back(key, kv.second.Scalar());
+  }
+  ds.target = patternFromFields(fields, w);
+  requireOrientableBoard(*ds.target, w);
+}
+
 static Dataset loadDatasetBody(const fs::path& dir_or_yaml) {
   fs::path yaml = dir_or_yaml;
   std::error_code ec;
@@ -301,14 +339,14 @@ static Dataset loadDatasetBody(const fs::path& dir_or_yaml) {
   requireKnownKeys(
       root,
       {"format", "format_version", "description", "robot", "camera", "map", "truth", "camera_source", "joint_source",
-       "joint_units", "joint_resolution", "joints_csv", "samples", "setup", "pose_units", "pose_sigma"},
+       "joint_units", "joint_resolution", "joints_csv", "samples", "setup", "pose_units", "pose_sigma", "target"},
       file);
 
   Dataset ds;
   ds.folder = yaml.parent_path().empty() ? fs::path(".") : yaml.parent_path();
   if (root["robot"]) ds.robot_file = yamlString(root, "robot", file);
   ds.camera_file = yamlString(root, "camera", file);
-  ds.map_file = yamlString(root, "map", file);
+  readTarget(root, file, ds);
   if (root["truth"]) ds.truth_file = yamlString(root, "truth", file);
   if (root["description"]) ds.description = yamlString(root, "description", file);
   if (root["camera_source"]) ds.camera_source = yamlString(root, "camera_source", file);
@@ -413,11 +451,17 @@ void saveDataset(const Dataset& ds, Overwrite policy) {
   out.SetDoublePrecision(12);
   out << YAML::BeginMap;
   out << YAML::Key << "format" << YAML::Value << "armcal.dataset";
-  out << YAML::Key << "format_version" << YAML::Value << kDatasetVersion;
+  out << YAML::Key << "format_version" << YAML::Value << (ds.target ? kDatasetVersion : 1);
   if (!ds.description.empty()) out << YAML::Key << "description" << YAML::Value << ds.description;
   if (!ds.robot_file.empty()) out << YAML::Key << "robot" << YAML::Value << ds.robot_file.generic_string();
   out << YAML::Key << "camera" << YAML::Value << ds.camera_file.generic_string();
-  out << YAML::Key << "map" << YAML::Value << ds.map_file.generic_string();
+  if (ds.target) {
+    out << YAML::Key << "target" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    for (const auto& [k, v] : patternFields(*ds.target)) out << YAML::Key << k << YAML::Value << v;
+    out << YAML::EndMap;
+  } else {
+    out << YAML::Key << "map" << YAML::Value << ds.map_file.generic_string();
+  }
   if (!ds.truth_file.empty()) out << YAML::Key << "truth" << YAML::Value << ds.truth_file.generic_string();
   if (!ds.camera_source.empty()) out << YAML::Key << "camera_source" << YAML::Value << ds.camera_source;
   if (!ds.joint_source.empty()) out << YAML::Key << "joint_source" << YAML::Value << ds.joint_source;

@@ -30,16 +30,46 @@ DatasetSampleView viewOfDetection(std::size_t index, const MapDetection& d, cons
   return v;
 }
 
-std::vector<DatasetSampleView> observeDataset(const Dataset& dataset, const MarkerMap& map, const CameraModel& camera,
-                                              const DatasetProgress& after_each) {
+DatasetSampleView viewOfBoardDetection(std::size_t index, const BoardDetection& d) {
+  DatasetSampleView v;
+  v.index = index;
+  v.skip_reason = d.rejection;
+  if (!v.usable()) return v;
+  v.cam_T_map = *d.cam_T_target;
+  v.observation = d.observation;
+  return v;
+}
+
+namespace {
+
+/// Every sample of `dataset` in order: its image read as 8-bit grey and viewed by `view_of(i, gray)`.
+template <typename ViewOf>
+std::vector<DatasetSampleView> walkDataset(const Dataset& dataset, const DatasetProgress& after_each,
+                                           const ViewOf& view_of) {
   std::vector<DatasetSampleView> out;
   out.reserve(dataset.samples.size());
   for (std::size_t i = 0; i < dataset.samples.size(); ++i) {
     const cv::Mat gray = readGrayImage(dataset.resolve(dataset.samples[i].image));
-    out.push_back(viewOfDetection(i, detectMapInDatasetImage(gray, map, camera), map));
+    out.push_back(view_of(i, gray));
     if (after_each) after_each(i + 1, dataset.samples.size(), dataset.samples[i].image.string());
   }
   return out;
+}
+
+}  // namespace
+
+std::vector<DatasetSampleView> observeDataset(const Dataset& dataset, const MarkerMap& map, const CameraModel& camera,
+                                              const DatasetProgress& after_each) {
+  return walkDataset(dataset, after_each, [&](std::size_t i, const cv::Mat& gray) {
+    return viewOfDetection(i, detectMapInDatasetImage(gray, map, camera), map);
+  });
+}
+
+std::vector<DatasetSampleView> observeDataset(const Dataset& dataset, const CalibrationPattern& board,
+                                              const CameraModel& camera, const DatasetProgress& after_each) {
+  return walkDataset(dataset, after_each, [&](std::size_t i, const cv::Mat& gray) {
+    return viewOfBoardDetection(i, detectBoard(gray, board, camera));
+  });
 }
 
 }  // namespace armcal

@@ -45,16 +45,23 @@ struct PoseBlock {
   void recentre() { set(pose()); }
 };
 
-/// The four corners of one marker in one image: 8 residuals (q_px − projection) / σ_px, over
-/// X, Z and the sample's robot-pose correction δ = (δt, δω).
-struct MarkerCost {
+struct Fit {
+  PoseBlock X, Z;
+  std::vector<std::array<double, 6>> d;  // per fitted sample
+  std::vector<std::size_t> fitted;       // sample indices
+};
+
+/// The N corners of one id in one image (a map marker's 4, a board's single corner): 2N residuals
+/// (q_px − projection) / σ_px, over X, Z and the sample's robot-pose correction δ = (δt, δω).
+template <int N>
+struct CornerCost {
   const CameraModel* camera;
   const PoseBlock* X;
   const PoseBlock* Z;
   Pose base_T_tool;  // measured
   HandEyeSetup setup;
-  std::array<Eigen::Vector3d, 4> target_p;
-  std::array<Eigen::Vector2d, 4> q_px;
+  std::array<Eigen::Vector3d, N> target_p;
+  std::array<Eigen::Vector2d, N> q_px;
   double weight;  // 1 / σ_px
 
   template <typename T>
@@ -63,8 +70,8 @@ struct MarkerCost {
     const Mat3<T> Ri = leftRotate(d + 3, base_T_tool.linear());
     const Vec3<T> tx(x[0], x[1], x[2]), tz(z[0], z[1], z[2]);
     const Vec3<T> ti = base_T_tool.translation().cast<T>() + Vec3<T>(d[0], d[1], d[2]);
-    for (int j = 0; j < 4; ++j) {
-      const Vec3<T> in_z = Rz * target_p[j].cast<T>() + tz;  // base (eye-in-hand) or tool frame
+    for (int j = 0; j < N; ++j) {
+      const Vec3<T> in_z = Rz * target_p[j].template cast<T>() + tz;  // base (eye-in-hand) or tool frame
       const Vec3<T> in_x_parent =
           setup == HandEyeSetup::kEyeInHand ? Vec3<T>(Ri.transpose() * (in_z - ti)) : Vec3<T>(Ri * in_z + ti);
       const Vec3<T> cam_p = Rx.transpose() * (in_x_parent - tx);
@@ -76,6 +83,18 @@ struct MarkerCost {
     return true;
   }
 };
+
+/// The cost of the N corners from `first` of a sample's observation.
+template <int N>
+ceres::CostFunction* cornerCost(const CameraModel& cam, const Fit& f, const PoseHandEyeSample& s,
+                                const PoseHandEyeOptions& o, std::size_t first) {
+  auto* c = new CornerCost<N>{&cam, &f.X, &f.Z, s.base_T_tool, o.setup, {}, {}, 1.0 / o.pixel_sigma};
+  for (int j = 0; j < N; ++j) {
+    c->target_p[static_cast<std::size_t>(j)] = s.observation.map_p[first + static_cast<std::size_t>(j)];
+    c->q_px[static_cast<std::size_t>(j)] = s.observation.q_px[first + static_cast<std::size_t>(j)];
+  }
+  return new ceres::AutoDiffCostFunction<CornerCost<N>, 2 * N, 6, 6, 6>(c);
+}
 
 /// The robot pose prior: r = (δt / σ_t, δω / σ_ω).
 struct PosePrior {
@@ -123,12 +142,6 @@ double cornerRms(const MapObservation& obs, const CameraModel& cam, const Pose& 
   return observationRms(obs, cam, cam_T_target);
 }
 
-struct Fit {
-  PoseBlock X, Z;
-  std::vector<std::array<double, 6>> d;  // per fitted sample
-  std::vector<std::size_t> fitted;       // sample indices
-};
-
 /// Builds and solves the bundle; returns the Ceres summary.
 ceres::Solver::Summary solveBundle(const std::vector<PoseHandEyeSample>& samples, const CameraModel& cam,
                                    const PoseHandEyeOptions& o, Fit& f, std::unique_ptr<ceres::Problem>& problem) {
@@ -138,14 +151,11 @@ ceres::Solver::Summary solveBundle(const std::vector<PoseHandEyeSample>& samples
   for (std::size_t k = 0; k < f.fitted.size(); ++k) {
     const PoseHandEyeSample& s = samples[f.fitted[k]];
     double* d = f.d[k].data();
-    for (std::size_t m = 0; m + 3 < s.observation.q_px.size(); m += 4) {
-      auto* c = new MarkerCost{&cam, &f.X, &f.Z, s.base_T_tool, o.setup, {}, {}, 1.0 / o.pixel_sigma};
-      for (int j = 0; j < 4; ++j) {
-        c->target_p[j] = s.observation.map_p[m + j];
-        c->q_px[j] = s.observation.q_px[m + j];
-      }
+    const std::size_t n = s.observation.corners_per_id == 1 ? 1 : 4;
+    for (std::size_t m = 0; m + n <= s.observation.q_px.size(); m += n) {
+      ceres::CostFunction* c = n == 1 ? cornerCost<1>(cam, f, s, o, m) : cornerCost<4>(cam, f, s, o, m);
       ceres::LossFunction* loss = o.huber_scale > 0 ? new ceres::HuberLoss(o.huber_scale) : nullptr;
-      problem->AddResidualBlock(new ceres::AutoDiffCostFunction<MarkerCost, 8, 6, 6, 6>(c), loss, f.X.p, f.Z.p, d);
+      problem->AddResidualBlock(c, loss, f.X.p, f.Z.p, d);
     }
     problem->AddResidualBlock(
         new ceres::AutoDiffCostFunction<PosePrior, 6, 6>(new PosePrior{1.0 / o.position_sigma, 1.0 / o.rotation_sigma}),
@@ -208,6 +218,7 @@ void summarise(const std::vector<PoseHandEyeSample>& samples, const CameraModel&
     PoseHandEyeSampleFit sf;
     sf.name = s.name;
     sf.markers = s.observation.markers();
+    sf.corners = s.observation.q_px.size();
     sf.rms_px = cornerRms(s.observation, cam, predictCamTTarget(X, Z, corrected(s.base_T_tool, d), o.setup));
     const Eigen::Vector3d dt(d[0], d[1], d[2]), dw(d[3], d[4], d[5]);
     sf.correction_m = dt.norm();
@@ -229,6 +240,7 @@ void summarise(const std::vector<PoseHandEyeSample>& samples, const CameraModel&
     sf.name = s.name;
     sf.held_out = true;
     sf.markers = s.observation.markers();
+    sf.corners = s.observation.q_px.size();
     const Pose predicted = predictCamTTarget(X, Z, s.base_T_tool, o.setup);
     sf.rms_px = cornerRms(s.observation, cam, predicted);
     const Pose vision = estimateCamTMap(s.observation, cam);
@@ -262,8 +274,16 @@ PoseHandEyeResult solvePoseHandEye(const std::vector<PoseHandEyeSample>& samples
   Fit f;
   std::vector<Pose> A, B;
   for (std::size_t i = 0; i < samples.size(); ++i) {
-    if (samples[i].observation.markers() == 0) {
+    const MapObservation& obs = samples[i].observation;
+    if (obs.markers() == 0) {
       throw InputError("hand-eye: sample '" + samples[i].name + "' has no target marker in view");
+    }
+    if ((obs.corners_per_id != 1 && obs.corners_per_id != 4) || obs.map_p.size() != obs.q_px.size() ||
+        obs.q_px.size() != obs.markers() * obs.corners_per_id) {
+      throw InputError("hand-eye: sample '" + samples[i].name + "': an observation of " +
+                       std::to_string(obs.markers()) + " ids in groups of " + std::to_string(obs.corners_per_id) +
+                       " with " + std::to_string(obs.map_p.size()) + " target points and " +
+                       std::to_string(obs.q_px.size()) + " pixels (expected groups of 4 or 1, all matching)");
     }
     if (samples[i].held_out) continue;
     f.fitted.push_back(i);

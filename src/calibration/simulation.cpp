@@ -2,6 +2,8 @@
 
 #include "armcal/calibration/pose_selection.hpp"
 
+#include "armcal/calibration/board_observation.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -50,6 +52,8 @@ Pose defaultEeTCam() { return makePose(0.030, 0.0, 0.015, 1.0, -1.5, 90.0); }
 
 Pose defaultBaseTMap() { return makePose(0.20, 0.0, -0.75, 2.0, -1.0, 15.0); }
 
+Pose defaultBaseTBoard() { return defaultBaseTMap() * makePose(0, 0, 0, 180.0, 0, 0); }
+
 RobotModel perturbRobotModel(const RobotModel& nominal, double length, double angle, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> ul(-length, length), ua(-angle, angle);
   RobotModel truth = nominal;
@@ -84,9 +88,9 @@ Eigen::VectorXd quantiseJoints(const Eigen::VectorXd& q, double quantum) {
   return r;
 }
 
-std::vector<Eigen::VectorXd> sampleVisibleConfigurations(const RobotModel& model, const CameraModel& camera,
-                                                         const MarkerMap& map, const Pose& ee_T_cam,
-                                                         const Pose& base_T_map, const ViewCriteria& view,
+std::vector<Eigen::VectorXd> sampleVisibleConfigurations(const RobotModel& model, const Pose& ee_T_cam,
+                                                         const Pose& base_T_target,
+                                                         const std::function<bool(const Pose&)>& visible,
                                                          std::size_t count, std::mt19937_64& rng, long max_trials,
                                                          long* trials, const ProgressCallback& progress) {
   std::vector<Eigen::VectorXd> out;
@@ -103,8 +107,7 @@ std::vector<Eigen::VectorXd> sampleVisibleConfigurations(const RobotModel& model
     ++t;
     for (int i = 0; i < model.dof(); ++i) q(i) = dist[static_cast<std::size_t>(i)](rng);
     const Pose base_T_cam = forwardKinematics(model, data, q) * ee_T_cam;
-    const Pose cam_T_map = base_T_cam.inverse() * base_T_map;
-    if (!predictMapView(map, camera, cam_T_map, view).usable) continue;
+    if (!visible(base_T_cam.inverse() * base_T_target)) continue;
     out.push_back(q);
     if (progress) progress(out.size(), count, std::to_string(t) + " drawn");
   }
@@ -112,10 +115,26 @@ std::vector<Eigen::VectorXd> sampleVisibleConfigurations(const RobotModel& model
   return out;
 }
 
+std::vector<Eigen::VectorXd> sampleVisibleConfigurations(const RobotModel& model, const CameraModel& camera,
+                                                         const MarkerMap& map, const Pose& ee_T_cam,
+                                                         const Pose& base_T_map, const ViewCriteria& view,
+                                                         std::size_t count, std::mt19937_64& rng, long max_trials,
+                                                         long* trials, const ProgressCallback& progress) {
+  return sampleVisibleConfigurations(
+      model, ee_T_cam, base_T_map,
+      [&](const Pose& cam_T_map) { return predictMapView(map, camera, cam_T_map, view).usable; }, count, rng,
+      max_trials, trials, progress);
+}
+
 SimulationPlan planSimulation(const SimulationOptions& o) {
   o.nominal.validate("nominal robot model");
   o.camera.validate("camera");
-  o.map.validate("marker map");
+  if (o.board) {
+    o.board->validate("--target");
+    requireOrientableBoard(*o.board, "--target");
+  } else {
+    o.map.validate("marker map");
+  }
   if (o.poses < 1) throw InputError("--poses: expected at least 1, got " + std::to_string(o.poses));
   if (o.held_out < 0) throw InputError("--held-out: expected 0 or more, got " + std::to_string(o.held_out));
   if (o.length_deviation < 0 || o.angle_deviation < 0) throw InputError("deviations must be >= 0");
@@ -129,15 +148,19 @@ SimulationPlan planSimulation(const SimulationOptions& o) {
   plan.truth = perturbRobotModel(o.nominal, o.length_deviation, o.angle_deviation, rng);
   if (o.candidates < 0) throw InputError("--candidates: expected 0 or more, got " + std::to_string(o.candidates));
   // O1 planning uses the DH identification Jacobian: joint-origin (URDF) robots draw their poses.
-  const bool planned = o.candidates > o.poses && o.nominal.isDh();
+  const bool planned = o.candidates > o.poses && o.nominal.isDh() && !o.board;
   const std::size_t total = static_cast<std::size_t>(o.poses + o.held_out);
   const std::size_t drawn = planned ? static_cast<std::size_t>(o.candidates + o.held_out) : total;
-  auto qs = sampleVisibleConfigurations(plan.truth, o.camera, o.map, o.ee_T_cam, o.base_T_map, o.view, drawn, rng,
-                                        o.max_trials, &plan.trials);
+  const auto visible = [&](const Pose& cam_T_target) {
+    return o.board ? predictBoardView(*o.board, o.camera, cam_T_target, o.view).usable
+                   : predictMapView(o.map, o.camera, cam_T_target, o.view).usable;
+  };
+  auto qs = sampleVisibleConfigurations(plan.truth, o.ee_T_cam, o.base_T_map, visible, drawn, rng, o.max_trials,
+                                        &plan.trials);
   if (qs.size() < drawn) {
     throw NotFoundError("simulation: only " + std::to_string(qs.size()) + " of " + std::to_string(drawn) +
-                        " joint configurations see the map after " + std::to_string(plan.trials) +
-                        " trials; move the map (base_T_map) or relax the view criteria" +
+                        " joint configurations see the " + std::string(o.board ? "board" : "map") + " after " +
+                        std::to_string(plan.trials) + " trials; move the map (base_T_map) or relax the view criteria" +
                         (planned ? " (or ask for fewer --candidates)" : ""));
   }
   if (planned) {
@@ -209,7 +232,11 @@ void writeSimulatedDataset(const fs::path& dir, const SimulationOptions& o, cons
   ds.folder = dir;
   ds.robot_file = "robot.yaml";
   ds.camera_file = "camera.yaml";
-  ds.map_file = "map.yaml";
+  if (o.board) {
+    ds.target = o.board;
+  } else {
+    ds.map_file = "map.yaml";
+  }
   ds.truth_file = "truth.yaml";
   ds.joint_units = o.nominal.file_units.angle == "deg" ? "deg" : "rad";
   ds.joint_resolution = o.joint_quantum;
@@ -220,7 +247,7 @@ void writeSimulatedDataset(const fs::path& dir, const SimulationOptions& o, cons
     ds.pose_sigma_rotation = o.tool_rotation_sigma;
   }
   std::mt19937_64 pose_rng(o.seed * 2654435761ULL + 99991ULL);
-  const SimulationScene scene(o.map);
+  const SimulationScene scene = o.board ? SimulationScene(*o.board) : SimulationScene(o.map);
   for (std::size_t i = 0; i < plan.samples.size(); ++i) {
     const auto& s = plan.samples[i];
     char name[32];
@@ -244,7 +271,7 @@ void writeSimulatedDataset(const fs::path& dir, const SimulationOptions& o, cons
   saveRobotModel(dir / "robot_true.yaml", plan.truth, Overwrite::kAllow);
   CameraFileInfo info;
   saveCamera(dir / ds.camera_file, o.camera, info, Overwrite::kAllow);
-  saveMarkerMap(dir / ds.map_file, o.map, Overwrite::kAllow);
+  if (!o.board) saveMarkerMap(dir / ds.map_file, o.map, Overwrite::kAllow);
   SimulationTruth truth;
   truth.robot_file = "robot_true.yaml";
   truth.ee_T_cam = o.ee_T_cam;

@@ -30,38 +30,44 @@ CalibrationPattern CalibrationPattern::charuco(int squares_x, int squares_y, dou
   return p;
 }
 
-void CalibrationPattern::validate() const {
+void CalibrationPattern::validate(const std::string& where) const {
   auto num = [](double v) {
     std::ostringstream s;
     s << v;
     return s.str();
   };
+  // The command-line option, or the field of a target spec / dataset file.
+  auto name = [&](const char* option, const char* field) {
+    return where.empty() ? std::string(option) : where + ": field '" + field + "'";
+  };
   if (!(square > 0) || !std::isfinite(square)) {
-    throw InputError("--square: the square size must be positive (metres), got " + num(square));
+    throw InputError(name("--square", "square") + ": the square size must be positive (metres), got " + num(square));
   }
   if (kind == PatternKind::kChessboard) {
     if (cols < 2 || rows < 2) {
-      throw InputError("--cols/--rows: a chessboard needs at least 2x2 inner corners, got " + std::to_string(cols) +
-                       "x" + std::to_string(rows));
+      throw InputError(name("--cols/--rows", "cols/rows") + ": a chessboard needs at least 2x2 inner corners, got " +
+                       std::to_string(cols) + "x" + std::to_string(rows));
     }
     return;
   }
   if (squares_x < 2 || squares_y < 2) {
-    throw InputError("--squares-x/--squares-y: a ChArUco board needs at least 2x2 squares, got " +
-                     std::to_string(squares_x) + "x" + std::to_string(squares_y));
+    throw InputError(name("--squares-x/--squares-y", "squares_x/squares_y") +
+                     ": a ChArUco board needs at least 2x2 squares, got " + std::to_string(squares_x) + "x" +
+                     std::to_string(squares_y));
   }
   if (!(marker > 0) || !std::isfinite(marker)) {
-    throw InputError("--marker: the marker size must be positive (metres), got " + num(marker));
+    throw InputError(name("--marker", "marker") + ": the marker size must be positive (metres), got " + num(marker));
   }
   if (marker >= square) {
-    throw InputError("--marker: the marker (" + num(marker) + " m) must be smaller than the square (" + num(square) +
-                     " m)");
+    throw InputError(name("--marker", "marker") + ": the marker (" + num(marker) +
+                     " m) must be smaller than the square (" + num(square) + " m)");
   }
-  if (!dictionary) throw InputError("--dictionary: no dictionary given");
+  if (!dictionary) throw InputError(name("--dictionary", "dictionary") + ": no dictionary given");
   const int needed = (squares_x * squares_y) / 2;
   if (dictionary->bytesList.rows < needed) {
-    throw InputError("--dictionary: " + dictionary_name + " has " + std::to_string(dictionary->bytesList.rows) +
-                     " markers, the board needs " + std::to_string(needed));
+    throw InputError(name("--dictionary", "dictionary") + ": " + dictionary_name + " has " +
+                     std::to_string(dictionary->bytesList.rows) + " markers, the board needs " +
+                     std::to_string(needed));
   }
 }
 

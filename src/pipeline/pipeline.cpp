@@ -91,8 +91,8 @@ void loadInputs(Context& c) {
 
   if (!cfg.map.empty()) {
     c.map_source = cfg.map;
-  } else if (!c.dataset.map_file.empty()) {
-    c.map_source = c.dataset.resolve(c.dataset.map_file).string();
+  } else if (!c.dataset.map_file.empty() || c.dataset.target) {
+    c.map_source = c.dataset.mapPath().string();  // a board's dataset: refused, naming it
   } else {
     throw InputError(cfg.file.string() + ": field 'map': missing, and " + ds_file + " names no map file");
   }

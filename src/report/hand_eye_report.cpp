@@ -17,7 +17,7 @@ using units::kDegPerRad;
 using units::kMmPerM;
 
 constexpr int kHandEyeFileVersion = 1;
-constexpr int kHandEyeReportVersion = 1;
+constexpr int kHandEyeReportVersion = 2;  // 2: target, per-sample corners
 constexpr const char* kParametrisation =
     "[X.t, X.w, Z.t, Z.w]: m, rad; translations in the parent frame; rotations as left rotation vectors, "
     "R = Exp(w) * R_estimate, about the parent frame's axes";
@@ -79,15 +79,16 @@ Table handEyeResultTable(const HandEyeReport& rep) {
 
 Table handEyeSamplesTable(const HandEyeReport& rep) {
   Table t("Samples");
-  t.addColumn("sample").addColumn("role").addColumn("markers").addColumn("rms", "px", 3);
+  t.addColumn("sample").addColumn("role").addColumn("markers").addColumn("corners").addColumn("rms", "px", 3);
   t.addColumn("pose correction", "mm", 3).addColumn("pose correction", "deg", 4);
   t.addColumn("vs vision", "mm", 3).addColumn("vs vision", "deg", 4);
   for (const auto& s : rep.result.samples) {
     const Cell none = std::monostate{};
-    t.addRow(
-        {s.name, std::string(s.held_out ? "held_out" : "fitted"), static_cast<double>(s.markers), s.rms_px,
-         s.held_out ? none : Cell(s.correction_m * kMmPerM), s.held_out ? none : Cell(s.correction_rad * kDegPerRad),
-         s.held_out ? Cell(s.vision_gap_m * kMmPerM) : none, s.held_out ? Cell(s.vision_gap_rad * kDegPerRad) : none});
+    t.addRow({s.name, std::string(s.held_out ? "held_out" : "fitted"), static_cast<double>(s.markers),
+              static_cast<double>(s.corners), s.rms_px, s.held_out ? none : Cell(s.correction_m * kMmPerM),
+              s.held_out ? none : Cell(s.correction_rad * kDegPerRad),
+              s.held_out ? Cell(s.vision_gap_m * kMmPerM) : none,
+              s.held_out ? Cell(s.vision_gap_rad * kDegPerRad) : none});
   }
   t.addNote(
       "fitted: the fit's correction of the robot-reported pose; held_out: predicted from the robot pose alone, "
@@ -166,6 +167,7 @@ nlohmann::json handEyeJson(const HandEyeReport& rep) {
   const auto [xn, zn] = handEyeTransformNames(r.setup);
   nlohmann::json doc = jsonDocument("armcal.pose_hand_eye_report", kHandEyeReportVersion);
   doc["dataset"] = rep.dataset;
+  doc["target"] = rep.target;
   doc["setup"] = handEyeSetupName(r.setup);
   doc[xn] = poseToRowMajor(r.X);
   doc[zn] = poseToRowMajor(r.Z);
@@ -188,6 +190,7 @@ nlohmann::json handEyeJson(const HandEyeReport& rep) {
     samples.push_back({{"name", s.name},
                        {"held_out", s.held_out},
                        {"markers", s.markers},
+                       {"corners", s.corners},
                        {"rms_px", s.rms_px},
                        {"correction_m", s.correction_m},
                        {"correction_rad", s.correction_rad},

@@ -1,7 +1,8 @@
 // armcal/calibration/dataset.hpp — a camera-on-arm capture: joint readings + images of a marker map.
 //
-// A dataset is a folder. Its `dataset.yaml` (docs/formats/dataset.md, format armcal.dataset v1)
-// names the robot model, the camera and the marker map (paths relative to the folder) and lists the
+// A dataset is a folder. Its `dataset.yaml` (docs/formats/dataset.md, format armcal.dataset v2)
+// names the robot model, the camera and the target — a marker map file, or (version 2) a chessboard
+// or ChArUco board by its fields (`target:`, calibration/pattern_spec.hpp) — and lists the
 // samples: for each, the joint readings (in the file's declared `joint_units`) and the image file.
 // Simulated datasets add per-sample ground truth (true joint angles, true base_T_cam) and a separate
 // truth file (true robot model, true ee_T_cam, true base_T_map; format armcal.simulation_truth).
@@ -22,6 +23,7 @@
 #include <vector>
 
 #include "armcal/calibration/hand_eye.hpp"
+#include "armcal/camera/calibration_pattern.hpp"
 #include "armcal/core/atomic_file.hpp"
 #include "armcal/core/transform.hpp"
 
@@ -48,11 +50,14 @@ struct DatasetSample {
 
 /// A dataset folder as described by its dataset.yaml.
 struct Dataset {
-  std::filesystem::path folder;        ///< The dataset folder (absolute or as given).
-  std::filesystem::path robot_file;    ///< Robot model file, relative to `folder` (empty: none, only
-                                       ///< allowed when every sample has a tool pose).
-  std::filesystem::path camera_file;   ///< Camera file, relative to `folder`.
-  std::filesystem::path map_file;      ///< Marker map file, relative to `folder`.
+  std::filesystem::path folder;       ///< The dataset folder (absolute or as given).
+  std::filesystem::path robot_file;   ///< Robot model file, relative to `folder` (empty: none, only
+                                      ///< allowed when every sample has a tool pose).
+  std::filesystem::path camera_file;  ///< Camera file, relative to `folder`.
+  std::filesystem::path map_file;     ///< Marker map file, relative to `folder` (empty when `target` is given).
+  /// The board the images show instead of a map (file field `target`, format version 2): a chessboard
+  /// or ChArUco board, sizes in metres; its frame and corner ids are calibration/board_observation.hpp's.
+  std::optional<CalibrationPattern> target;
   std::filesystem::path truth_file;    ///< Simulation truth file (empty for real captures).
   std::filesystem::path joints_csv;    ///< CSV the joint readings came from (empty: inline).
   std::string joint_units = "rad";     ///< Units of joint values in the files: "rad" or "deg".
@@ -71,6 +76,9 @@ struct Dataset {
   /// The robot model file resolved against `folder`. Throws InputError naming dataset.yaml when
   /// the dataset names none (a dataset of tool poses only), saying what needs one.
   std::filesystem::path robotPath() const;
+  /// The marker map file resolved against `folder`. Throws InputError naming dataset.yaml when the
+  /// dataset's target is a board (field 'target'), saying what needs a map.
+  std::filesystem::path mapPath() const;
   /// True when every sample has a robot-reported tool pose.
   bool hasToolPoses() const;
 

@@ -5,7 +5,10 @@
 // map pose, and keep the corners of the markers that pose rests on (observationOfUsedMarkers). A
 // sample whose image shows no map marker, whose pose fails (no consistent pose, an implausible
 // scale, no convergence) or rests on fewer than 2 markers is skipped with a reason
-// (identificationSkipReason) — one bad image does not stop a dataset.
+// (identificationSkipReason) — one bad image does not stop a dataset. A dataset whose target is a
+// board (its `target` field) is looked at the same way with the board detector
+// (calibration/board_observation.hpp detectBoard): a view where too few corners are found is a
+// skipped sample with the detector's reason.
 //
 //   const auto views = armcal::observeDataset(dataset, map, camera, [&](std::size_t done, std::size_t n,
 //                                             const std::string& image) { /* progress, or throw to stop */ });
@@ -18,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "armcal/calibration/board_observation.hpp"
 #include "armcal/calibration/dataset.hpp"
 #include "armcal/calibration/map_observation.hpp"
 #include "armcal/camera/camera_model.hpp"
@@ -38,8 +42,10 @@ MapDetection detectMapInDatasetImage(const cv::Mat& image, const MarkerMap& map,
 struct DatasetSampleView {
   std::size_t index = 0;              ///< Index into Dataset::samples.
   std::string skip_reason;            ///< Why it cannot enter a fit (identificationSkipReason), "" when it can.
-  Pose cam_T_map = Pose::Identity();  ///< The robust map pose (camera ← map, metres); identity when skipped.
-  MapObservation observation;         ///< Corners of the markers the map pose rests on; empty when skipped.
+  Pose cam_T_map = Pose::Identity();  ///< The robust map pose, or the board's pose (camera ← target, metres);
+                                      ///< identity when skipped.
+  MapObservation observation;         ///< Corners of the markers the map pose rests on, or the board corners
+                                      ///< found; empty when skipped.
   /// True when the sample can enter a fit (skip_reason is empty).
   bool usable() const { return skip_reason.empty(); }
 };
@@ -47,6 +53,10 @@ struct DatasetSampleView {
 /// What the map detection of one image gives a fit: the skip reason, the map pose and the
 /// observation of the markers it rests on (the same rule for every caller).
 DatasetSampleView viewOfDetection(std::size_t index, const MapDetection& detection, const MarkerMap& map);
+
+/// What a board detection of one image gives a fit: the detector's rejection as the skip reason,
+/// the board's pose and its corners.
+DatasetSampleView viewOfBoardDetection(std::size_t index, const BoardDetection& detection);
 
 /// Called after each image with (images done, images in all, the image's path as dataset.yaml
 /// gives it). It may throw to stop the walk (an interruption); the exception propagates.
@@ -56,5 +66,10 @@ using DatasetProgress = std::function<void(std::size_t, std::size_t, const std::
 /// name the file), detected with detectMapInDatasetImage and viewed with viewOfDetection.
 std::vector<DatasetSampleView> observeDataset(const Dataset& dataset, const MarkerMap& map, const CameraModel& camera,
                                               const DatasetProgress& after_each = {});
+
+/// The same walk for a board target: each image detected with detectBoard and viewed with
+/// viewOfBoardDetection.
+std::vector<DatasetSampleView> observeDataset(const Dataset& dataset, const CalibrationPattern& board,
+                                              const CameraModel& camera, const DatasetProgress& after_each = {});
 
 }  // namespace armcal

@@ -26,12 +26,16 @@
 
 namespace armcal {
 
-/// The map corners found in one image, in groups of 4 per marker (conventions' corner order).
+/// The target corners found in one image: a map's, in groups of 4 per marker (conventions' corner
+/// order), or a board's (calibration/board_observation.hpp), one per corner id.
 struct MapObservation {
-  std::vector<int> marker_ids;         ///< Ids of the detected markers (one per group of 4).
-  std::vector<Eigen::Vector3d> map_p;  ///< Corner positions in the map frame, metres (4 per marker).
-  std::vector<Eigen::Vector2d> q_px;   ///< Detected corner pixels (4 per marker).
-  /// Number of markers observed.
+  std::vector<int> marker_ids;         ///< Ids of the detected markers, or the board's corner ids (one per group).
+  std::vector<Eigen::Vector3d> map_p;  ///< Corner positions in the target frame (map or board), metres.
+  std::vector<Eigen::Vector2d> q_px;   ///< Detected corner pixels, parallel to map_p.
+  /// Corners per id: 4 for a map's markers, 1 for a board's corners (the size of the groups a fit
+  /// takes together, e.g. under one robust loss).
+  std::size_t corners_per_id = 4;
+  /// Number of ids observed: markers of a map, corners of a board.
   std::size_t markers() const { return marker_ids.size(); }
 };
 

@@ -1,7 +1,8 @@
 // armcal/calibration/pose_hand_eye.hpp — hand-eye calibration from robot-reported tool poses.
 //
 // Most arms' controllers report the tool pose base_T_tool (flange or TCP) rather than a DH table.
-// With such poses and images of a rigid target (a marker map), two setups are solved:
+// With such poses and images of a rigid target (a marker map, or a chessboard or ChArUco board:
+// calibration/board_observation.hpp), two setups are solved:
 //
 //   eye-in-hand  camera on the tool, target fixed:   base_T_tool_i · X · cam_T_target_i = Z
 //                X = tool_T_cam, Z = base_T_target;  cam_T_target_i = X⁻¹ · base_T_tool_i⁻¹ · Z
@@ -41,8 +42,8 @@ namespace armcal {
 struct PoseHandEyeSample {
   std::string name;                     ///< Sample name (for reports).
   Pose base_T_tool = Pose::Identity();  ///< Robot-reported tool pose in the base frame, metres.
-  MapObservation observation;           ///< Target corners: map frame (m) and image (px); ≥ 1 marker.
-  bool held_out = false;                ///< Validation only, never fitted.
+  MapObservation observation;  ///< Target corners: target frame (m) and image (px); ≥ 1 marker or board corner.
+  bool held_out = false;       ///< Validation only, never fitted.
 };
 
 /// The noise model and the solver's settings.
@@ -59,7 +60,8 @@ struct PoseHandEyeOptions {
 struct PoseHandEyeSampleFit {
   std::string name;           ///< Sample name.
   bool held_out = false;      ///< Validation sample (predicted from its robot pose, not fitted).
-  std::size_t markers = 0;    ///< Markers observed.
+  std::size_t markers = 0;    ///< Ids observed: map markers, or board corners.
+  std::size_t corners = 0;    ///< Target corners observed (4 per map marker).
   double rms_px = 0;          ///< Corner reprojection RMS, px (fitted: with the pose correction).
   double correction_m = 0;    ///< |δt|: the fit's correction of the robot position, metres (0 held out).
   double correction_rad = 0;  ///< |δω|: ... of the robot rotation, radians (0 held out).
@@ -94,8 +96,10 @@ struct PoseHandEyeResult {
 };
 
 /// Solves the hand-eye problem of `options.setup` from ≥ 3 fitted samples. Throws InputError on
-/// invalid options (non-positive or non-finite σ), fewer than 3 fitted samples or a sample without
-/// markers, and NotConvergedError when no OpenCV method gives a start.
+/// invalid options (non-positive or non-finite σ), fewer than 3 fitted samples, a sample without
+/// markers or whose observation is not in groups of 4 (map) or 1 (board), and NotConvergedError
+/// when no OpenCV method gives a start. A map's corners enter the robust loss by marker (4 at a
+/// time), a board's one by one.
 PoseHandEyeResult solvePoseHandEye(const std::vector<PoseHandEyeSample>& samples, const CameraModel& camera,
                                    const PoseHandEyeOptions& options);
 

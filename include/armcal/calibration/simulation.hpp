@@ -19,6 +19,12 @@
 // Reactor's home pose, so the arm can look at the map from every azimuth of joint 1 and every roll of
 // joint 5 — a good spread for identification.
 //
+// The target may be a chessboard or ChArUco board instead (SimulationOptions::board, `armcal
+// simulate --target`): placed at base_T_map (its target frame, printed face toward −z, so
+// defaultBaseTBoard() lays it face up where the map would lie), views accepted when every corner is
+// in the image (predictBoardView), rendered as the board's texture with a white margin of one
+// square; the dataset then names the board (`target:`) and no map.
+//
 // The quantisation floor: even the TRUE model, evaluated at the quantised readings, misses the true
 // camera position (≈0.6 mm mean at this layout); the plan reports it, and no calibration can beat it.
 //
@@ -30,11 +36,14 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
+#include <optional>
 #include <random>
 #include <vector>
 
 #include "armcal/calibration/dataset.hpp"
 #include "armcal/calibration/map_observation.hpp"
+#include "armcal/camera/calibration_pattern.hpp"
 #include "armcal/camera/camera_model.hpp"
 #include "armcal/core/progress.hpp"
 #include "armcal/core/units.hpp"
@@ -53,22 +62,30 @@ Pose defaultEeTCam();
 /// rotated 15° about the vertical and tilted by (2°, −1°): translation (0.20, 0.0, −0.75) m.
 Pose defaultBaseTMap();
 
+/// The default board placement: defaultBaseTMap() turned by 180° about its x axis, so the board's
+/// printed face (toward its −z) looks up as the map's does.
+Pose defaultBaseTBoard();
+
 /// The printed sheet the simulator renders: A4 portrait when the map fits on it with 1 cm to spare
 /// (the paper's maps do), else the map's extent with the texture's default quiet zone.
 MarkerMapTexture simulationSheet(const MarkerMap& map);
 
 /// What to simulate.
 struct SimulationOptions {
-  RobotModel nominal;                          ///< Nominal arm (the model a user would start from).
-  CameraModel camera;                          ///< Camera (intrinsics are exact: no camera error is simulated).
-  MarkerMap map;                               ///< The map on the floor.
+  RobotModel nominal;  ///< Nominal arm (the model a user would start from).
+  CameraModel camera;  ///< Camera (intrinsics are exact: no camera error is simulated).
+  MarkerMap map;       ///< The map on the floor (unused when `board` is set).
+  /// A chessboard or ChArUco board as the target instead of the map (validated, orientable:
+  /// board_observation.hpp); base_T_map then places its target frame. Calibration samples are then
+  /// drawn at random (the O1 planning needs a map).
+  std::optional<CalibrationPattern> board;
   int poses = 40;                              ///< Calibration samples. Default 40.
   int held_out = 0;                            ///< Extra samples marked `held_out` (validation). Default 0.
   std::uint64_t seed = 1;                      ///< Seeds the true model, the configurations and the noise. Default 1.
   double length_deviation = 0.002;             ///< True b, a = nominal ± U(length_deviation), metres. Default 2 mm.
   double angle_deviation = units::kRadPerDeg;  ///< True θ offset, α = nominal ± U(·), radians. Default 1°.
   Pose ee_T_cam = defaultEeTCam();             ///< True camera mount.
-  Pose base_T_map = defaultBaseTMap();         ///< True map placement.
+  Pose base_T_map = defaultBaseTMap();         ///< True target placement (the map's, or the board's).
   double joint_quantum = units::radiansFromDegrees(300.0 / 1024.0);  ///< Reading step, radians (AX-12); 0 = none.
   ViewCriteria view;                                                 ///< Which views are accepted.
   RenderOptions render = [] {
@@ -128,13 +145,20 @@ std::vector<Eigen::VectorXd> sampleVisibleConfigurations(const RobotModel& model
                                                          std::size_t count, std::mt19937_64& rng, long max_trials,
                                                          long* trials = nullptr, const ProgressCallback& progress = {});
 
+/// As above, with any target: a configuration is kept when `visible(cam_T_target)` is true.
+std::vector<Eigen::VectorXd> sampleVisibleConfigurations(const RobotModel& model, const Pose& ee_T_cam,
+                                                         const Pose& base_T_target,
+                                                         const std::function<bool(const Pose&)>& visible,
+                                                         std::size_t count, std::mt19937_64& rng, long max_trials,
+                                                         long* trials = nullptr, const ProgressCallback& progress = {});
+
 /// Builds the true arm and the samples. Throws InputError on invalid options and NotFoundError when
 /// not enough configurations see the map within max_trials (naming how many were found).
 SimulationPlan planSimulation(const SimulationOptions& options);
 
 /// Renders every sample and writes the dataset folder `dir` (created if missing): dataset.yaml,
-/// robot.yaml (nominal, in its file units), camera.yaml, map.yaml, truth.yaml, robot_true.yaml,
-/// images/sNNN.png. Refuses to overwrite dataset.yaml unless `policy` is kAllow; dataset.yaml is
+/// robot.yaml (nominal, in its file units), camera.yaml, map.yaml (not for a board), truth.yaml,
+/// robot_true.yaml, images/sNNN.png. Refuses to overwrite dataset.yaml unless `policy` is kAllow; dataset.yaml is
 /// written last, so an interrupted run never leaves a loadable half dataset.
 void writeSimulatedDataset(const std::filesystem::path& dir, const SimulationOptions& options,
                            const SimulationPlan& plan, Overwrite policy, const ProgressCallback& progress);

@@ -58,11 +58,18 @@ struct CameraCalibrationOptions {
   ChessboardDetectorOptions detector;  ///< Chessboard detector settings (cols/rows come from the pattern).
   bool refine_markers = false;         ///< ChArUco: recover missed markers with refineDetectedMarkers. Default false.
   int min_charuco_corners = 6;         ///< A ChArUco view needs at least this many corners. Default 6.
-  int min_views = 3;                   ///< Fewest usable views to solve. Default 3.
-  double outlier_factor = 2.5;         ///< A view is an outlier when its RMS > factor × median view RMS
-                                       ///< and > median + 5·σ_MAD. Default 2.5.
-  double edge_band = 0.10;             ///< Width of the image border bands checked for corners, fraction. Default 0.1.
-  int threads = 0;                     ///< Detection threads; 0 = armcal::defaultThreadCount(). Default 0.
+  /// ChArUco: refine the interpolated corners again with cv::cornerSubPix (half window 40 % of the
+  /// white gap between a corner and its markers). On the hand-eye renders of `armcal simulate
+  /// --target` (squares of ~50 px) OpenCV 4.6's corners are (+0.49, +0.49) px off and this removes
+  /// the offset; on the lens-model calibration renders (smaller, distorted squares) it raises the
+  /// calibration RMS (fisheye 0.07 → 0.18 px), so calibration leaves it off. Default false; the
+  /// board detection of the arm's fits (calibration/board_observation.hpp) turns it on.
+  bool refine_charuco_corners = false;
+  int min_views = 3;            ///< Fewest usable views to solve. Default 3.
+  double outlier_factor = 2.5;  ///< A view is an outlier when its RMS > factor × median view RMS
+                                ///< and > median + 5·σ_MAD. Default 2.5.
+  double edge_band = 0.10;      ///< Width of the image border bands checked for corners, fraction. Default 0.1.
+  int threads = 0;              ///< Detection threads; 0 = armcal::defaultThreadCount(). Default 0.
 };
 
 /// The pattern found (or not) in one image.

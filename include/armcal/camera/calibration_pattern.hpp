@@ -40,8 +40,9 @@ struct CalibrationPattern {
 
   /// Throws InputError with the offending option (e.g. "--square: must be positive, got -0.02")
   /// for non-positive sizes, fewer than 2 corners/squares, marker ≥ square, missing dictionary or
-  /// a dictionary with fewer markers than the board needs.
-  void validate() const;
+  /// a dictionary with fewer markers than the board needs. With `where` (a file or a target spec)
+  /// the message names the field instead: "<where>: field 'square': ...".
+  void validate(const std::string& where = {}) const;
   /// Chessboard object points, target frame, metres, OpenCV's corner order.
   std::vector<cv::Point3f> chessboardPoints() const;
   /// The OpenCV ChArUco board (validate() first).

@@ -7,7 +7,7 @@
 //                       transforms (eye-in-hand: ee_T_cam and base_T_map, which `armcal estimate
 //                       --hand-eye` and loadHandEye read; eye-to-hand: base_T_cam and ee_T_map), their
 //                       σ and 12×12 covariance. "ee" is the frame whose pose the robot reports (tool).
-//   OUT/hand_eye.json   format armcal.pose_hand_eye_report v1: the same plus OpenCV's methods, the
+//   OUT/hand_eye.json   format armcal.pose_hand_eye_report v2: the same plus OpenCV's methods, the
 //                       noise model, per-sample figures, held-out validation, suspect samples and,
 //                       for simulated datasets, the errors against the truth.
 //   OUT/samples.csv     the per-sample table.
@@ -38,9 +38,10 @@ struct HandEyeTruth {
 
 /// Everything `armcal handeye` reports.
 struct HandEyeReport {
-  std::string dataset;                                       ///< Dataset folder, absolute.
-  PoseHandEyeOptions options;                                ///< The noise model used.
-  PoseHandEyeResult result;                                  ///< The solution.
+  std::string dataset;         ///< Dataset folder, absolute.
+  std::string target;          ///< What the images show: "map 'NAME'" or the board (CalibrationPattern::describe).
+  PoseHandEyeOptions options;  ///< The noise model used.
+  PoseHandEyeResult result;    ///< The solution.
   std::vector<std::pair<std::string, std::string>> skipped;  ///< (sample, reason) not used.
   std::optional<HandEyeTruth> truth;                         ///< Simulated datasets.
 };
@@ -59,7 +60,7 @@ std::string handEyeSummaryText(const HandEyeReport& report);
 
 /// OUT/hand_eye.yaml's text (armcal.pose_hand_eye v1).
 std::string handEyeYaml(const HandEyeReport& report);
-/// OUT/hand_eye.json's document (armcal.pose_hand_eye_report v1).
+/// OUT/hand_eye.json's document (armcal.pose_hand_eye_report v2).
 nlohmann::json handEyeJson(const HandEyeReport& report);
 /// Writes hand_eye.yaml, hand_eye.json and samples.csv into `dir`, each atomically.
 void writeHandEyeFiles(const std::filesystem::path& dir, const HandEyeReport& report, Overwrite policy);
