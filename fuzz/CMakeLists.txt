@@ -3,7 +3,7 @@
 # libFuzzer's coverage instrumentation. fuzz_<name> starts from the committed seeds in
 # corpus/<name>/ and regressions/<name>/; scripts/fuzz.sh runs them all for a time budget.
 set(ARMCAL_FUZZERS marker_map dictionary robot_model urdf dataset joints_csv simulation_truth camera hand_eye
-    image render_truth run_config joint_map detections calibration_report fk_check capture_poses stage_stamp)
+    image render_truth run_config joint_map detections calibration_report fk_check capture_poses stage_stamp ik ik_targets)
 add_custom_target(fuzzers)
 foreach(name ${ARMCAL_FUZZERS})
   add_executable(fuzz_${name} fuzz_reader.cpp)

@@ -30,6 +30,8 @@
 #include "armcal/report/calibration_report.hpp"
 #include "armcal/report/detection_report.hpp"
 #include "armcal/report/fk_check_report.hpp"
+#include "armcal/report/ik_targets_report.hpp"
+#include "armcal/report/kinematics_report.hpp"
 #include "armcal/sim/render_truth.hpp"
 
 namespace armcal::fuzz {
@@ -110,6 +112,10 @@ inline const std::vector<Reader>& readers() {
        [](const fs::path& p) { (void)loadCapturePoses(p, p.parent_path() / "held.csv", "deg", 5); }},
       // A run stage's record, read to decide whether a stage can be reused.
       {"stage_stamp", "stage/stamp.json", {}, [](const fs::path& p) { (void)readStageStamp(p.parent_path()); }},
+      // The documents of `armcal ik --json` and the run's ik stage (one per target, and the list of
+      // targets with the paper's Table 5 check), which the run's report reads back.
+      {"ik", "target_1.json", {}, [](const fs::path& p) { (void)readIkDocument(p); }},
+      {"ik_targets", "targets.json", {}, [](const fs::path& p) { (void)readIkTargets(p); }},
   };
   return table;
 }

@@ -11,6 +11,7 @@ namespace armcal {
 namespace {
 
 using report_detail::field;
+using report_detail::fieldAs;
 using report_detail::pointsFromJson;
 
 // fx fy cx cy and the lens model's coefficients, their names and standard deviations.
@@ -48,10 +49,10 @@ cv::Vec3d vec3FromJson(const nlohmann::json& j, const std::string& where) {
 
 // fx fy cx cy, the lens model (distortion_model, brown when absent) and its coefficients (dist).
 void intrinsicsFromJson(const nlohmann::json& c, const std::string& where, CameraModel& cam) {
-  cam.fx = field(c, "fx", where).get<double>();
-  cam.fy = field(c, "fy", where).get<double>();
-  cam.cx = field(c, "cx", where).get<double>();
-  cam.cy = field(c, "cy", where).get<double>();
+  cam.fx = fieldAs<double>(c, "fx", where);
+  cam.fy = fieldAs<double>(c, "fy", where);
+  cam.cx = fieldAs<double>(c, "cx", where);
+  cam.cy = fieldAs<double>(c, "cy", where);
   const std::string model = c.value("distortion_model", std::string("brown"));
   const auto lens = lensModelFromName(model);
   if (!lens) {
@@ -65,21 +66,21 @@ void intrinsicsFromJson(const nlohmann::json& c, const std::string& where, Camer
     throw InputError(where + ": field 'dist': expected " + std::to_string(n) + " numbers (" + lensModelName(cam.lens) +
                      " model)");
   }
-  for (std::size_t i = 0; i < n; ++i) cam.dist[i] = d[i].get<double>();
+  for (std::size_t i = 0; i < n; ++i) cam.dist[i] = report_detail::valueAs<double>(d[i], where + ": field 'dist'");
 }
 
 ViewReport viewFromJson(const nlohmann::json& j, const std::string& where) {
   ViewReport v;
-  v.name = field(j, "name", where).get<std::string>();
-  v.used = field(j, "used", where).get<bool>();
+  v.name = fieldAs<std::string>(j, "name", where);
+  v.used = fieldAs<bool>(j, "used", where);
   v.corners = jsonInt(field(j, "corners", where), where + ": field 'corners'", 0);
-  v.outlier = field(j, "outlier", where).get<bool>();
+  v.outlier = fieldAs<bool>(j, "outlier", where);
   if (!v.used) {
-    v.rejection = field(j, "rejection", where).get<std::string>();
+    v.rejection = fieldAs<std::string>(j, "rejection", where);
     return v;
   }
-  v.rms_px = field(j, "rms_px", where).get<double>();
-  v.worst_px = field(j, "worst_px", where).get<double>();
+  v.rms_px = fieldAs<double>(j, "rms_px", where);
+  v.worst_px = fieldAs<double>(j, "worst_px", where);
   const nlohmann::json& T = field(j, "cam_T_target", where);
   v.cam_T_target =
       fromRvecTvec(vec3FromJson(field(T, "rvec", where + ": cam_T_target"), where + ": cam_T_target.rvec"),
@@ -95,7 +96,7 @@ ViewReport viewFromJson(const nlohmann::json& j, const std::string& where) {
 CalibrationReportFile calibrationReportFromJson(const nlohmann::json& doc, const std::string& where) {
   CalibrationReportFile f;
   CameraCalibrationResult& r = f.result;
-  r.pattern = field(doc, "pattern", where).get<std::string>();
+  r.pattern = fieldAs<std::string>(doc, "pattern", where);
   const nlohmann::json& c = field(doc, "camera", where);
   r.camera.width = jsonInt(field(c, "image_width", where + ": camera"), where + ": camera: field 'image_width'", 1);
   r.camera.height = jsonInt(field(c, "image_height", where + ": camera"), where + ": camera: field 'image_height'", 1);
@@ -103,27 +104,27 @@ CalibrationReportFile calibrationReportFromJson(const nlohmann::json& doc, const
   const nlohmann::json& sd = field(doc, "std_dev", where);
   const auto names = paramNames(r.camera.lens);
   for (std::size_t i = 0; i < names.size(); ++i) {
-    const double v = field(sd, names[i].c_str(), where + ": std_dev").get<double>();
+    const double v = report_detail::fieldAs<double>(sd, names[i].c_str(), where + ": std_dev");
     if (i < r.std_dev.size()) r.std_dev[i] = v;
     if (i >= 4) r.lens_std_dev.push_back(v);
   }
-  r.rms_px = field(doc, "rms_px", where).get<double>();
-  r.worst_px = field(doc, "worst_px", where).get<double>();
-  r.worst_view = field(doc, "worst_view", where).get<std::string>();
+  r.rms_px = fieldAs<double>(doc, "rms_px", where);
+  r.worst_px = fieldAs<double>(doc, "worst_px", where);
+  r.worst_view = fieldAs<std::string>(doc, "worst_view", where);
   r.views_used = jsonInt(field(doc, "views_used", where), where + ": field 'views_used'", 0);
   r.corners_used = jsonInt(field(doc, "corners_used", where), where + ": field 'corners_used'", 0);
   const nlohmann::json& cov = field(doc, "coverage", where);
-  r.coverage.fraction = field(cov, "fraction", where + ": coverage").get<double>();
-  r.coverage.left = field(cov, "left", where + ": coverage").get<bool>();
-  r.coverage.right = field(cov, "right", where + ": coverage").get<bool>();
-  r.coverage.top = field(cov, "top", where + ": coverage").get<bool>();
-  r.coverage.bottom = field(cov, "bottom", where + ": coverage").get<bool>();
+  r.coverage.fraction = fieldAs<double>(cov, "fraction", where + ": coverage");
+  r.coverage.left = fieldAs<bool>(cov, "left", where + ": coverage");
+  r.coverage.right = fieldAs<bool>(cov, "right", where + ": coverage");
+  r.coverage.top = fieldAs<bool>(cov, "top", where + ": coverage");
+  r.coverage.bottom = fieldAs<bool>(cov, "bottom", where + ": coverage");
   const nlohmann::json& views = field(doc, "views", where);
   if (!views.is_array()) throw InputError(where + ": field 'views': expected an array");
   for (std::size_t i = 0; i < views.size(); ++i) {
     r.views.push_back(viewFromJson(views[i], where + ": views[" + std::to_string(i) + "]"));
   }
-  r.warnings = field(doc, "warnings", where).get<std::vector<std::string>>();
+  r.warnings = fieldAs<std::vector<std::string>>(doc, "warnings", where);
   if (doc.contains("truth")) {
     CameraModel t;
     intrinsicsFromJson(doc["truth"], where + ": truth", t);

@@ -14,6 +14,7 @@ namespace armcal {
 namespace {
 
 using report_detail::field;
+using report_detail::fieldAs;
 
 nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
@@ -80,15 +81,16 @@ MarkerCorners cornersFromJson(const nlohmann::json& j, const std::string& where)
   MarkerCorners c;
   for (std::size_t k = 0; k < 4; ++k) {
     if (!j[k].is_array() || j[k].size() != 2) throw InputError(where + ": expected 4 corners [u, v]");
-    c[k] = Eigen::Vector2d(j[k][0].get<double>(), j[k][1].get<double>());
+    c[k] =
+        Eigen::Vector2d(report_detail::valueAs<double>(j[k][0], where), report_detail::valueAs<double>(j[k][1], where));
   }
   return c;
 }
 
 DetectionRecord detectionRecordFromJson(const nlohmann::json& j, const std::string& where) {
   DetectionRecord r;
-  r.file = field(j, "file", where).get<std::string>();
-  r.status = field(j, "status", where).get<std::string>();
+  r.file = fieldAs<std::string>(j, "file", where);
+  r.status = fieldAs<std::string>(j, "status", where);
   const nlohmann::json& markers = field(j, "markers", where);
   if (!markers.is_array()) throw InputError(where + ": field 'markers': expected an array");
   for (std::size_t i = 0; i < markers.size(); ++i) {
@@ -96,12 +98,12 @@ DetectionRecord detectionRecordFromJson(const nlohmann::json& j, const std::stri
     r.markers.emplace_back(jsonInt(field(markers[i], "id", mw), mw + ": field 'id'"),
                            cornersFromJson(field(markers[i], "corners_px", mw), mw + ": corners_px"));
   }
-  r.foreign_ids = field(j, "foreign_ids", where).get<std::vector<int>>();
+  r.foreign_ids = fieldAs<std::vector<int>>(j, "foreign_ids", where);
   const nlohmann::json& pose = field(j, "cam_T_map", where);
   if (!pose.is_null()) {
     r.cam_T_map =
         report_detail::poseBitForBit(field(pose, "matrix", where + ": cam_T_map"), where + ": cam_T_map.matrix");
-    r.used_ids = field(pose, "used_ids", where + ": cam_T_map").get<std::vector<int>>();
+    r.used_ids = fieldAs<std::vector<int>>(pose, "used_ids", where + ": cam_T_map");
   }
   r.map_pose_error = j.value("map_pose_error", std::string());
   const bool ok = r.status == "ok";
@@ -116,14 +118,14 @@ DetectionRecord detectionRecordFromJson(const nlohmann::json& j, const std::stri
 
 DetectionsFile detectionsFromJson(const nlohmann::json& doc, const std::string& where) {
   DetectionsFile f;
-  f.camera_file = field(doc, "camera_file", where).get<std::string>();
-  f.map_source = field(field(doc, "map", where), "source", where + ": map").get<std::string>();
+  f.camera_file = fieldAs<std::string>(doc, "camera_file", where);
+  f.map_source = fieldAs<std::string>(field(doc, "map", where), "source", where + ": map");
   const nlohmann::json& images = field(doc, "images", where);
   if (!images.is_array()) throw InputError(where + ": field 'images': expected an array");
   for (std::size_t i = 0; i < images.size(); ++i) {
     f.images.push_back(detectionRecordFromJson(images[i], where + ": images[" + std::to_string(i) + "]"));
   }
-  f.images_without_map = field(doc, "images_without_map", where).get<std::vector<std::string>>();
+  f.images_without_map = fieldAs<std::vector<std::string>>(doc, "images_without_map", where);
   return f;
 }
 

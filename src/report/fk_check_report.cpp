@@ -12,16 +12,17 @@ namespace armcal {
 namespace {
 
 using report_detail::field;
+using report_detail::fieldAs;
 
 nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
 HandEyeSolution handEyeSolutionFromJson(const nlohmann::json& j, const std::string& where) {
   HandEyeSolution s;
-  s.method = field(j, "method", where).get<std::string>();
-  s.valid = field(j, "valid", where).get<bool>();
-  s.rms_position = field(j, "rms_position_m", where).get<double>();
-  s.rms_rotation = field(j, "rms_rotation_rad", where).get<double>();
-  s.consistent = field(j, "consistent", where).get<bool>();
+  s.method = fieldAs<std::string>(j, "method", where);
+  s.valid = fieldAs<bool>(j, "valid", where);
+  s.rms_position = fieldAs<double>(j, "rms_position_m", where);
+  s.rms_rotation = fieldAs<double>(j, "rms_rotation_rad", where);
+  s.consistent = fieldAs<bool>(j, "consistent", where);
   s.ee_T_cam = report_detail::poseBitForBit(field(j, "ee_T_cam", where), where + ": ee_T_cam");
   s.base_T_map = report_detail::poseBitForBit(field(j, "base_T_map", where), where + ": base_T_map");
   return s;
@@ -35,17 +36,17 @@ HandEyeResult handEyeFromJson(const nlohmann::json& doc, const std::string& wher
   for (std::size_t i = 0; i < methods.size(); ++i) {
     he.solutions.push_back(handEyeSolutionFromJson(methods[i], where + ": hand_eye[" + std::to_string(i) + "]"));
   }
-  const std::string best = field(doc, "best", where).get<std::string>();
+  const std::string best = fieldAs<std::string>(doc, "best", where);
   const auto it = std::find_if(he.solutions.begin(), he.solutions.end(),
                                [&](const HandEyeSolution& s) { return s.method == best; });
   if (it == he.solutions.end())
     throw InputError(where + ": field 'best': '" + best + "' is none of hand_eye's methods");
   he.best_index = static_cast<std::size_t>(it - he.solutions.begin());
   const nlohmann::json& spread = field(doc, "hand_eye_spread", where);
-  he.ee_T_cam_spread_m = field(spread, "ee_T_cam_m", where + ": hand_eye_spread").get<double>();
-  he.ee_T_cam_spread_rad = field(spread, "ee_T_cam_rad", where + ": hand_eye_spread").get<double>();
-  he.base_T_map_spread_m = field(spread, "base_T_map_m", where + ": hand_eye_spread").get<double>();
-  he.base_T_map_spread_rad = field(spread, "base_T_map_rad", where + ": hand_eye_spread").get<double>();
+  he.ee_T_cam_spread_m = fieldAs<double>(spread, "ee_T_cam_m", where + ": hand_eye_spread");
+  he.ee_T_cam_spread_rad = fieldAs<double>(spread, "ee_T_cam_rad", where + ": hand_eye_spread");
+  he.base_T_map_spread_m = fieldAs<double>(spread, "base_T_map_m", where + ": hand_eye_spread");
+  he.base_T_map_spread_rad = fieldAs<double>(spread, "base_T_map_rad", where + ": hand_eye_spread");
   return he;
 }
 
@@ -58,16 +59,16 @@ FkVisionCheck fkCheckFromJson(const nlohmann::json& doc, const std::string& wher
     const std::string sw = where + ": samples[" + std::to_string(i) + "]";
     const nlohmann::json& j = samples[i];
     FkVisionSample s;
-    s.name = field(j, "name", sw).get<std::string>();
-    s.held_out = field(j, "held_out", sw).get<bool>();
+    s.name = fieldAs<std::string>(j, "name", sw);
+    s.held_out = fieldAs<bool>(j, "held_out", sw);
     s.base_p_cam_fk = report_detail::vector3FromJson(field(j, "P", sw), sw + ": P");
     s.base_p_cam_vision = report_detail::vector3FromJson(field(j, "P_c", sw), sw + ": P_c");
-    s.position_error_m = field(j, "error_m", sw).get<double>();
-    s.rotation_error_rad = field(j, "angle_rad", sw).get<double>();
+    s.position_error_m = fieldAs<double>(j, "error_m", sw);
+    s.rotation_error_rad = fieldAs<double>(j, "angle_rad", sw);
     c.samples.push_back(std::move(s));
   }
-  c.mean_error_m = field(doc, "mean_error_m", where).get<double>();
-  c.max_error_m = field(doc, "max_error_m", where).get<double>();
+  c.mean_error_m = fieldAs<double>(doc, "mean_error_m", where);
+  c.max_error_m = fieldAs<double>(doc, "max_error_m", where);
   return c;
 }
 

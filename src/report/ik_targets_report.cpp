@@ -10,12 +10,13 @@ namespace armcal {
 namespace {
 
 using report_detail::field;
+using report_detail::fieldAs;
 
 nlohmann::json vec(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
 Eigen::VectorXd vecFromJson(const nlohmann::json& j, const std::string& where) {
   if (!j.is_array()) throw InputError(where + ": expected an array of numbers");
-  const std::vector<double> v = j.get<std::vector<double>>();
+  const std::vector<double> v = report_detail::valueAs<std::vector<double>>(j, where);
   return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
 
@@ -41,9 +42,9 @@ std::vector<PaperTable5Column> columnsFromJson(const nlohmann::json& a, const st
     c.q = vecFromJson(field(a[i], "q", w), w + ": q");
     if (c.q.size() != 5) throw InputError(w + ": q: expected 5 joint values");
     c.reached = report_detail::vector3FromJson(field(a[i], "reached", w), w + ": reached");
-    c.position_error_m = field(a[i], "position_error_m", w).get<double>();
-    c.approach_error_rad = field(a[i], "approach_error_rad", w).get<double>();
-    if (with_branch) c.branch = field(a[i], "branch", w).get<std::string>();
+    c.position_error_m = fieldAs<double>(a[i], "position_error_m", w);
+    c.approach_error_rad = fieldAs<double>(a[i], "approach_error_rad", w);
+    if (with_branch) c.branch = fieldAs<std::string>(a[i], "branch", w);
     out.push_back(std::move(c));
   }
   return out;
@@ -51,14 +52,14 @@ std::vector<PaperTable5Column> columnsFromJson(const nlohmann::json& a, const st
 
 IkTargetEntry entryFromJson(const nlohmann::json& j, const std::string& w) {
   IkTargetEntry e;
-  e.name = field(j, "name", w).get<std::string>();
-  e.kind = field(j, "kind", w).get<std::string>();
+  e.name = fieldAs<std::string>(j, "name", w);
+  e.kind = fieldAs<std::string>(j, "kind", w);
   if (e.kind != "paper" && e.kind != "held_out" && e.kind != "sample") {
     throw InputError(w + ": field 'kind': expected 'paper', 'held_out' or 'sample', got '" + e.kind + "'");
   }
-  e.document = field(j, "document", w).get<std::string>();
+  e.document = fieldAs<std::string>(j, "document", w);
   if (j.contains("htm")) {
-    e.htm = j["htm"].get<std::vector<double>>();
+    e.htm = report_detail::fieldAs<std::vector<double>>(j, "htm", w);
     (void)matrixFromRowMajor(e.htm, w + ": htm");
   } else {
     e.position_m = report_detail::vector3FromJson(field(j, "position_m", w), w + ": position_m");
@@ -66,14 +67,14 @@ IkTargetEntry entryFromJson(const nlohmann::json& j, const std::string& w) {
   }
   if (j.contains("q_reading")) {
     e.q_reading = vecFromJson(j["q_reading"], w + ": q_reading");
-    e.distance_to_reading_rad = field(j, "distance_to_reading_rad", w).get<std::vector<double>>();
+    e.distance_to_reading_rad = fieldAs<std::vector<double>>(j, "distance_to_reading_rad", w);
   }
   return e;
 }
 
 IkTargets ikTargetsFromJson(const nlohmann::json& doc, const std::string& where) {
   IkTargets t;
-  t.robot_file = field(doc, "robot_file", where).get<std::string>();
+  t.robot_file = fieldAs<std::string>(doc, "robot_file", where);
   const nlohmann::json& targets = field(doc, "targets", where);
   if (!targets.is_array()) throw InputError(where + ": field 'targets': expected an array");
   for (std::size_t i = 0; i < targets.size(); ++i) {

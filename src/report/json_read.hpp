@@ -4,9 +4,12 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <climits>
+#include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "armcal/core/error.hpp"
@@ -21,11 +24,80 @@ inline const nlohmann::json& field(const nlohmann::json& j, const char* key, con
   return j[key];
 }
 
+/// What a field of type T must hold, for messages ("a number", "an array of strings", …).
+template <class T>
+const char* expectedKind();
+template <>
+inline const char* expectedKind<double>() {
+  return "a number";
+}
+template <>
+inline const char* expectedKind<int>() {
+  return "an integer";
+}
+template <>
+inline const char* expectedKind<bool>() {
+  return "true or false";
+}
+template <>
+inline const char* expectedKind<std::string>() {
+  return "a string";
+}
+template <>
+inline const char* expectedKind<std::vector<double>>() {
+  return "an array of numbers";
+}
+template <>
+inline const char* expectedKind<std::vector<int>>() {
+  return "an array of integers";
+}
+template <>
+inline const char* expectedKind<std::vector<std::string>>() {
+  return "an array of strings";
+}
+
+/// True when `v` holds a T exactly: a number for double (not a boolean), an integer within int's range
+/// for int, and so on element by element for arrays.
+template <class T>
+bool holds(const nlohmann::json& v) {
+  if constexpr (std::is_same_v<T, double>) {
+    return v.is_number();
+  } else if constexpr (std::is_same_v<T, int>) {
+    if (v.is_number_unsigned()) return v.get<std::uint64_t>() <= static_cast<std::uint64_t>(INT_MAX);
+    return v.is_number_integer() && v.get<std::int64_t>() >= INT_MIN && v.get<std::int64_t>() <= INT_MAX;
+  } else if constexpr (std::is_same_v<T, bool>) {
+    return v.is_boolean();
+  } else if constexpr (std::is_same_v<T, std::string>) {
+    return v.is_string();
+  } else {
+    if (!v.is_array()) return false;
+    for (const auto& e : v)
+      if (!holds<typename T::value_type>(e)) return false;
+    return true;
+  }
+}
+
+/// j[key] as a T; throws InputError "<where>: field '<key>' missing" or "<where>: field '<key>':
+/// expected <kind>" (so a reader's messages name the field and what it must hold).
+template <class T>
+T fieldAs(const nlohmann::json& j, const char* key, const std::string& where) {
+  const nlohmann::json& v = field(j, key, where);
+  if (!holds<T>(v)) throw InputError(where + ": field '" + key + "': expected " + expectedKind<T>());
+  return v.get<T>();
+}
+
+/// `v` as a T; throws InputError "<where>: expected <kind>".
+template <class T>
+T valueAs(const nlohmann::json& v, const std::string& where) {
+  if (!holds<T>(v)) throw InputError(where + ": expected " + expectedKind<T>());
+  return v.get<T>();
+}
+
 /// A pose written as poseToRowMajor: checked as a rigid transform (InputError naming `where`), then
 /// taken bit for bit, so a reader computes with exactly the pose the writer had.
 inline Pose poseBitForBit(const nlohmann::json& j, const std::string& where) {
   if (!j.is_array()) throw InputError(where + ": expected 16 numbers (row-major 4x4)");
-  const Eigen::Matrix4d M = matrixFromRowMajor(j.get<std::vector<double>>(), where);
+  const Eigen::Matrix4d M = matrixFromRowMajor(valueAs<std::vector<double>>(j, where), where);
   (void)poseFromMatrix(M, where);
   Pose T = Pose::Identity();
   T.matrix() = M;
@@ -38,7 +110,7 @@ inline std::vector<Eigen::Vector2d> pointsFromJson(const nlohmann::json& j, cons
   std::vector<Eigen::Vector2d> points;
   for (const auto& p : j) {
     if (!p.is_array() || p.size() != 2) throw InputError(where + ": expected an array of [x, y] pairs");
-    points.emplace_back(p[0].get<double>(), p[1].get<double>());
+    points.emplace_back(valueAs<double>(p[0], where), valueAs<double>(p[1], where));
   }
   return points;
 }
@@ -46,7 +118,7 @@ inline std::vector<Eigen::Vector2d> pointsFromJson(const nlohmann::json& j, cons
 /// 3 numbers.
 inline Eigen::Vector3d vector3FromJson(const nlohmann::json& j, const std::string& where) {
   if (!j.is_array() || j.size() != 3) throw InputError(where + ": expected 3 numbers");
-  return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
+  return {valueAs<double>(j[0], where), valueAs<double>(j[1], where), valueAs<double>(j[2], where)};
 }
 
 /// Reads the armcal document `file` of `format` (version ≤ max_version, readJsonDocument) and

@@ -223,6 +223,7 @@ nlohmann::json ikJson(const IkReport& rep) {
 namespace {
 
 using report_detail::field;
+using report_detail::fieldAs;
 
 std::vector<IkDocumentSolution> ikSolutionsFromJson(const nlohmann::json& a, const std::string& where) {
   if (!a.is_array()) throw InputError(where + ": expected an array");
@@ -230,13 +231,13 @@ std::vector<IkDocumentSolution> ikSolutionsFromJson(const nlohmann::json& a, con
   for (std::size_t i = 0; i < a.size(); ++i) {
     const std::string w = where + "[" + std::to_string(i) + "]";
     IkDocumentSolution d;
-    const std::vector<double> q = field(a[i], "q", w).get<std::vector<double>>();
+    const std::vector<double> q = fieldAs<std::vector<double>>(a[i], "q", w);
     d.solution.q = Eigen::Map<const Eigen::VectorXd>(q.data(), static_cast<Eigen::Index>(q.size()));
-    d.branch = field(a[i], "branch", w).get<std::string>();
-    d.solution.position_error = field(a[i], "position_error_m", w).get<double>();
-    d.solution.angle_error = field(a[i], "angle_error_rad", w).get<double>();
-    d.solution.within_limits = field(a[i], "within_limits", w).get<bool>();
-    d.solution.elbow_height = field(a[i], "elbow_height_m", w).get<double>();
+    d.branch = fieldAs<std::string>(a[i], "branch", w);
+    d.solution.position_error = fieldAs<double>(a[i], "position_error_m", w);
+    d.solution.angle_error = fieldAs<double>(a[i], "angle_error_rad", w);
+    d.solution.within_limits = fieldAs<bool>(a[i], "within_limits", w);
+    d.solution.elbow_height = fieldAs<double>(a[i], "elbow_height_m", w);
     out.push_back(std::move(d));
   }
   return out;
@@ -244,20 +245,20 @@ std::vector<IkDocumentSolution> ikSolutionsFromJson(const nlohmann::json& a, con
 
 IkDocument ikDocumentFromJson(const nlohmann::json& doc, const std::string& where) {
   IkDocument d;
-  d.robot = field(doc, "robot", where).get<std::string>();
-  d.method = field(doc, "method", where).get<std::string>();
+  d.robot = fieldAs<std::string>(doc, "robot", where);
+  d.method = fieldAs<std::string>(doc, "method", where);
   const nlohmann::json& t = field(doc, "target", where);
   d.target.base_p_ee =
       report_detail::vector3FromJson(field(t, "position_m", where + ": target"), where + ": target: position_m");
   d.target.base_v_approach =
       report_detail::vector3FromJson(field(t, "approach", where + ": target"), where + ": target: approach");
   if (t.contains("x_axis")) d.target.base_v_x = report_detail::vector3FromJson(t["x_axis"], where + ": target: x_axis");
-  d.reachable = field(doc, "reachable", where).get<bool>();
-  d.position_residual_m = field(doc, "position_residual_m", where).get<double>();
-  d.angle_residual_rad = field(doc, "angle_residual_rad", where).get<double>();
+  d.reachable = fieldAs<bool>(doc, "reachable", where);
+  d.position_residual_m = fieldAs<double>(doc, "position_residual_m", where);
+  d.angle_residual_rad = fieldAs<double>(doc, "angle_residual_rad", where);
   d.solutions = ikSolutionsFromJson(field(doc, "solutions", where), where + ": solutions");
   if (doc.contains("other_branch")) d.other_branch = ikSolutionsFromJson(doc["other_branch"], where + ": other_branch");
-  d.preferred = field(doc, "preferred", where).get<int>();
+  d.preferred = fieldAs<int>(doc, "preferred", where);
   if (d.preferred < -1 || d.preferred >= static_cast<int>(d.solutions.size())) {
     throw InputError(where + ": field 'preferred': " + std::to_string(d.preferred) + " is not an index into " +
                      std::to_string(d.solutions.size()) + " solutions (or -1)");

@@ -3,6 +3,8 @@
 // for bit; a missing or wrong field is an InputError naming the file and the field.
 #include <gtest/gtest.h>
 
+#include <functional>
+
 #include "armcal/core/atomic_file.hpp"
 #include "armcal/core/error.hpp"
 #include "armcal/core/json_document.hpp"
@@ -67,21 +69,26 @@ TEST(IkTargetsReport, IkDocumentReadsBackBitForBit) {
     EXPECT_EQ(d.solutions[i].solution.elbow_height, r.solutions[i].elbow_height);
   }
 
-  nlohmann::json broken = j;
-  broken["solutions"][0].erase("within_limits");
-  writeJsonAtomically(file, broken, Overwrite::kAllow);
-  std::string m = readError(file, readIkDocument);
+  // Each broken copy of the document is refused with the file, the field and what it must hold.
+  const auto refusal = [&](const std::function<void(nlohmann::json&)>& breakIt) {
+    nlohmann::json broken = j;
+    breakIt(broken);
+    writeJsonAtomically(file, broken, Overwrite::kAllow);
+    return readError(file, readIkDocument);
+  };
+  std::string m = refusal([](nlohmann::json& b) { b["solutions"][0].erase("within_limits"); });
   EXPECT_NE(m.find(file.string() + ": solutions[0]: field 'within_limits' missing"), std::string::npos) << m;
-  broken = j;
-  broken["preferred"] = 17;
-  writeJsonAtomically(file, broken, Overwrite::kAllow);
-  m = readError(file, readIkDocument);
+  m = refusal([](nlohmann::json& b) { b["preferred"] = 17; });
   EXPECT_NE(m.find("field 'preferred': 17 is not an index"), std::string::npos) << m;
-  broken = j;
-  broken["reachable"] = "yes";
-  writeJsonAtomically(file, broken, Overwrite::kAllow);
-  m = readError(file, readIkDocument);
-  EXPECT_NE(m.find("malformed IK document"), std::string::npos) << m;
+  m = refusal([](nlohmann::json& b) { b["reachable"] = "yes"; });
+  EXPECT_NE(m.find(file.string() + ": field 'reachable': expected true or false"), std::string::npos) << m;
+  // A boolean is no number (nlohmann's get<double> would take it as 1).
+  m = refusal([](nlohmann::json& b) { b["solutions"][1]["position_error_m"] = true; });
+  EXPECT_NE(m.find("solutions[1]: field 'position_error_m': expected a number"), std::string::npos) << m;
+  m = refusal([](nlohmann::json& b) { b["preferred"] = 0.5; });
+  EXPECT_NE(m.find("field 'preferred': expected an integer"), std::string::npos) << m;
+  m = refusal([](nlohmann::json& b) { b["solutions"][0]["q"][2] = "x"; });
+  EXPECT_NE(m.find("solutions[0]: field 'q': expected an array of numbers"), std::string::npos) << m;
 }
 
 TEST(IkTargetsReport, TargetsAndPaperTable5ReadBackBitForBit) {
@@ -153,6 +160,11 @@ TEST(IkTargetsReport, TargetsAndPaperTable5ReadBackBitForBit) {
   writeJsonAtomically(file, broken, Overwrite::kAllow);
   m = readError(file, readIkTargets);
   EXPECT_NE(m.find("paper_table5: true[0]: q: expected 5 joint values"), std::string::npos) << m;
+  broken = ikTargetsJson(t);
+  broken["targets"][0]["document"] = 7;
+  writeJsonAtomically(file, broken, Overwrite::kAllow);
+  m = readError(file, readIkTargets);
+  EXPECT_NE(m.find("targets[0]: field 'document': expected a string"), std::string::npos) << m;
   broken = ikTargetsJson(t);
   broken["format"] = "armcal.ik";
   writeJsonAtomically(file, broken, Overwrite::kAllow);
