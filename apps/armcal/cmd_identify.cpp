@@ -47,14 +47,14 @@ struct Inputs {
   armcal::SimulationTruth truth;
 };
 
-/// One sample whose image shows the map.
+/// One sample whose image shows the target (map or board).
 struct Seen {
   std::size_t index;
   armcal::IdentificationSample sample;
   armcal::Pose cam_T_map;
 };
 
-/// The samples that show the map, split into calibration and held-out, and those skipped.
+/// The samples that show the target, split into calibration and held-out, and those skipped.
 struct SeenSamples {
   std::vector<Seen> cal, held;
   std::vector<std::pair<std::string, std::string>> skipped;
@@ -75,7 +75,7 @@ Inputs loadInputs(const Options& o) {
   }
   in.nominal = loadRobotModel(in.ds.robotPath());
   in.camera = loadCamera(in.ds.resolve(in.ds.camera_file), nullptr, armcal::cli::parseImageSize(o.image_size));
-  in.map = loadMarkerMap(in.ds.mapPath());
+  if (!in.ds.target) in.map = loadMarkerMap(in.ds.mapPath());  // else the board, in.ds.target
   validateJointCount(in.ds, static_cast<std::size_t>(in.nominal.dof()));
   return in;
 }
@@ -102,7 +102,7 @@ armcal::IdentificationOptions identificationOptions(const Options& o, const armc
   return opt;
 }
 
-// 1. Detect the map in every image: the corners of the markers its robust map pose rests on, as the
+// 1. Detect the target in every image: a map's markers its robust map pose rests on, or the board's corners, as the
 // run's poses and identify stages take them (calibration/dataset_observation.hpp).
 SeenSamples detectSamples(const Inputs& in) {
   using namespace armcal;
@@ -111,7 +111,9 @@ SeenSamples detectSamples(const Inputs& in) {
     cli::printProgress("detect", done, n, image);
     if (cli::interrupted()) throw Error("interrupted", ExitCode::kInterrupted);
   };
-  for (DatasetSampleView& v : observeDataset(in.ds, in.map, in.camera, progress)) {
+  std::vector<DatasetSampleView> views = in.ds.target ? observeDataset(in.ds, *in.ds.target, in.camera, progress)
+                                                      : observeDataset(in.ds, in.map, in.camera, progress);
+  for (DatasetSampleView& v : views) {
     const auto& s = in.ds.samples[v.index];
     if (!v.usable()) {
       out.skipped.emplace_back(s.name, v.skip_reason);
@@ -136,7 +138,7 @@ armcal::HandEyeResult initialHandEye(const armcal::RobotModel& nominal, const st
   return armcal::solveHandEye(base_T_ee, cam_T_map);
 }
 
-// 5. Every sample that shows the map, in dataset order, for the validation (identification_report.hpp).
+// 5. Every sample that shows the target, in dataset order, for the validation (identification_report.hpp).
 std::vector<armcal::ComparedSample> comparedSamples(const Inputs& in, const SeenSamples& seen) {
   std::vector<const Seen*> all;
   for (const auto* list : {&seen.cal, &seen.held}) {
@@ -178,7 +180,7 @@ int run(const Options& o) {
             << seen.skipped.size() << " skipped\n";
   if (seen.cal.size() < 3) {
     throw InputError(
-        o.dataset + ": only " + std::to_string(seen.cal.size()) + " calibration samples show the map; at least " +
+        o.dataset + ": only " + std::to_string(seen.cal.size()) + " calibration samples show the target; at least " +
         std::to_string(minimumSamples(static_cast<std::size_t>(4 * in.nominal.dof() + 12))) + " are needed");
   }
 
@@ -213,7 +215,9 @@ int run(const Options& o) {
   if (in.have_truth) {
     std::vector<std::size_t> used;
     for (const auto& s : seen.cal) used.push_back(s.index);
-    const IdentificationTruth t = identificationTruth(problem, opt, r, in.ds, in.truth, in.truth_robot, in.map, used);
+    const IdentificationTruth t =
+        in.ds.target ? identificationTruth(problem, opt, r, in.ds, in.truth, in.truth_robot, *in.ds.target, used)
+                     : identificationTruth(problem, opt, r, in.ds, in.truth, in.truth_robot, in.map, used);
     rep.truth_raw = t.raw;
     rep.truth_identifiable = t.identifiable;
   }
@@ -254,9 +258,11 @@ const bool registered = armcal::cli::registerCommand(
     [](CLI::App& app) -> armcal::cli::Runner {
       auto o = std::make_shared<Options>();
       app.footer(
-          "Detects the map in every image (samples without it are skipped and listed), initialises\n"
-          "ee_T_cam and base_T_map by robot-world/hand-eye calibration (OpenCV SHAH, LI, TSAI, PARK,\n"
-          "HORAUD, ANDREFF, DANIILIDIS; their agreement is printed), then fits every map corner's pixel\n"
+          "Detects the target in every image (samples without it are skipped and listed): the dataset's\n"
+          "marker map, or its chessboard / ChArUco board (`target:`, e.g. from simulate --target; 'map'\n"
+          "in base_T_map is then the board's frame, docs/conventions.md). Initialises ee_T_cam and\n"
+          "base_T_map by robot-world/hand-eye calibration (OpenCV SHAH, LI, TSAI, PARK, HORAUD, ANDREFF,\n"
+          "DANIILIDIS; their agreement is printed), then fits every target corner's pixel\n"
           "with Ceres: DH corrections, ee_T_cam, base_T_map (and intrinsics with --refine-intrinsics, written as\n"
           "OUT/camera_refined.yaml: estimate with that camera, since the model was fitted with it).\n"
           "Unidentifiable parameters are found from the Jacobian, held at nominal and named with what\n"

@@ -176,8 +176,9 @@ fs::path Dataset::robotPath() const {
 
 fs::path Dataset::mapPath() const {
   if (map_file.empty()) {
-    throw InputError((folder / "dataset.yaml").string() + ": no field 'map': this dataset's target is a board (field " +
-                     "'target'); this command needs a marker map (`armcal handeye` works with a board)");
+    throw InputError(
+        (folder / "dataset.yaml").string() + ": no field 'map': this dataset's target is a board (field " +
+        "'target'); this command needs a marker map (`armcal handeye` and `armcal identify` work with a board)");
   }
   return resolve(map_file);
 }

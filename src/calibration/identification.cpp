@@ -60,7 +60,8 @@ Pose poseFromIncrementD(const double* p, const Eigen::Matrix3d& R0) {
   return out;
 }
 
-/// Residuals of the 4 corners of one marker in one sample.
+/// Residuals of one group of corners in one sample: the 4 corners of a marker, or one corner of a
+/// board (MapObservation::corners_per_id); 2 per corner.
 struct MarkerResidual {
   const RobotModel* model;
   Eigen::VectorXd q;
@@ -70,6 +71,7 @@ struct MarkerResidual {
   std::array<Eigen::Vector3d, 4> map_p;
   std::array<Eigen::Vector2d, 4> q_px;
   double weight = 1;  // 1 / σ_px
+  int corners = 4;    // corners used of map_p / q_px (1..4)
 
   template <typename T>
   bool operator()(T const* const* p, T* r) const {
@@ -81,7 +83,7 @@ struct MarkerResidual {
     const Isometry3<T> cam_T_map = (base_T_ee * ee_T_cam).inverse(Eigen::Isometry) * base_T_map;
     T dist_t[kMaxLensCoefficients];
     for (int k = 0; k < kMaxLensCoefficients; ++k) dist_t[k] = T(dist[static_cast<std::size_t>(k)]);
-    for (int j = 0; j < 4; ++j) {
+    for (int j = 0; j < corners; ++j) {
       const Eigen::Matrix<T, 3, 1> cam_p = cam_T_map * map_p[j].cast<T>();
       if (!(cam_p(2) > T(1e-9))) return false;
       T px[2];
@@ -133,6 +135,7 @@ struct ResidualModel {
   double weight = 1;  // 1 / σ_px
   std::vector<std::unique_ptr<ceres::CostFunction>> costs;
   std::vector<std::size_t> cost_sample;  // sample index of each cost
+  std::vector<Eigen::Index> cost_row;    // first residual row of each cost (2 per corner), and the total last
 
   std::size_t n_dh() const { return dh.size(); }
   std::size_t n_params() const { return dh.size() + 2 * kPoseSize + kIntrSize; }
@@ -154,13 +157,15 @@ struct ResidualModel {
     }
     const auto K = cam.intrinsics();
     std::copy(K.begin(), K.end(), intr);
+    cost_row.assign(1, 0);
     for (std::size_t s = 0; s < samples.size(); ++s) {
       const auto& obs = samples[s].observation;
-      for (std::size_t m4 = 0; m4 + 3 < obs.q_px.size(); m4 += 4) {
-        auto* f = new MarkerResidual{&m, samples[s].q, R0_ee, R0_map, cam.lens, cam.dist, {}, {}, weight};
-        for (int j = 0; j < 4; ++j) {
-          f->map_p[j] = obs.map_p[m4 + j];
-          f->q_px[j] = obs.q_px[m4 + j];
+      const int g = static_cast<int>(obs.corners_per_id);
+      for (std::size_t m0 = 0; m0 + static_cast<std::size_t>(g) <= obs.q_px.size(); m0 += static_cast<std::size_t>(g)) {
+        auto* f = new MarkerResidual{&m, samples[s].q, R0_ee, R0_map, cam.lens, cam.dist, {}, {}, weight, g};
+        for (int j = 0; j < g; ++j) {
+          f->map_p[static_cast<std::size_t>(j)] = obs.map_p[m0 + static_cast<std::size_t>(j)];
+          f->q_px[static_cast<std::size_t>(j)] = obs.q_px[m0 + static_cast<std::size_t>(j)];
         }
         auto* cost = new ceres::DynamicAutoDiffCostFunction<MarkerResidual, 16>(f);
         cost->AddParameterBlock(static_cast<int>(dh.size()));
@@ -168,9 +173,10 @@ struct ResidualModel {
         cost->AddParameterBlock(kPoseSize);
         cost->AddParameterBlock(kIntrSize);
         cost->AddParameterBlock(m.dof());
-        cost->SetNumResiduals(8);
+        cost->SetNumResiduals(2 * g);
         costs.emplace_back(cost);
         cost_sample.push_back(s);
+        cost_row.push_back(cost_row.back() + 2 * g);
       }
     }
   }
@@ -178,7 +184,7 @@ struct ResidualModel {
   /// Residuals (weighted) and optionally the Jacobians (weighted, unscaled): J over the model
   /// parameters (all columns) and Jq over each row's own joint corrections (n columns).
   bool evaluate(Eigen::VectorXd* r, Eigen::MatrixXd* J, Eigen::MatrixXd* Jq = nullptr) {
-    const std::size_t m = costs.size() * 8;
+    const std::size_t m = static_cast<std::size_t>(cost_row.back());
     const int n = model->dof();
     r->resize(static_cast<Eigen::Index>(m));
     if (J) J->setZero(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(n_params()));
@@ -191,18 +197,19 @@ struct ResidualModel {
       double res[8];
       std::vector<double*> b = blocks(cost_sample[c]);
       if (!costs[c]->Evaluate(b.data(), res, (J || Jq) ? jp : nullptr)) return false;
-      for (int i = 0; i < 8; ++i) (*r)(static_cast<Eigen::Index>(8 * c + i)) = res[i];
-      const Eigen::Index row0 = static_cast<Eigen::Index>(8 * c);
+      const Eigen::Index row0 = cost_row[c];
+      const int rows = static_cast<int>(cost_row[c + 1] - row0);
+      for (int i = 0; i < rows; ++i) (*r)(row0 + i) = res[i];
       if (J) {
         int col0 = 0;
         for (int k = 0; k < 4; ++k) {
-          for (int i = 0; i < 8; ++i)
+          for (int i = 0; i < rows; ++i)
             for (int j = 0; j < sizes[k]; ++j) (*J)(row0 + i, col0 + j) = jac[k][i * sizes[k] + j];
           col0 += sizes[k];
         }
       }
       if (Jq) {
-        for (int i = 0; i < 8; ++i)
+        for (int i = 0; i < rows; ++i)
           for (int j = 0; j < n; ++j) (*Jq)(row0 + i, j) = jac[4][i * n + j];
       }
     }
@@ -266,9 +273,13 @@ void checkSamples(const RobotModel& model, const std::vector<IdentificationSampl
                        " joint values for robot '" + model.name + "', got " + std::to_string(s.q.size()));
     }
     if (!s.q.allFinite()) throw InputError("sample '" + s.name + "': non-finite joint value");
-    if (s.observation.q_px.empty() || s.observation.q_px.size() % 4 != 0 ||
+    const std::size_t g = s.observation.corners_per_id;
+    if (g < 1 || g > 4) {
+      throw InputError("sample '" + s.name + "': corners per id must be 1 to 4, got " + std::to_string(g));
+    }
+    if (s.observation.q_px.empty() || s.observation.q_px.size() % g != 0 ||
         s.observation.map_p.size() != s.observation.q_px.size()) {
-      throw InputError("sample '" + s.name + "': expected map corners in groups of 4, got " +
+      throw InputError("sample '" + s.name + "': expected target corners in groups of " + std::to_string(g) + ", got " +
                        std::to_string(s.observation.q_px.size()));
     }
   }
@@ -547,9 +558,10 @@ ceres::Solver::Summary solveFit(ResidualModel& rm, const std::vector<bool>& esti
   return summary;
 }
 
-// Residual count, pixel RMS and maximum, and the markers beyond 3 loss scales, of the residuals `r`
-// (σ units, 8 per marker).
-void pixelStatistics(const Eigen::VectorXd& r, const IdentificationOptions& options, IdentificationResult& result) {
+// Residual count, pixel RMS and maximum, and the markers (a board's corners) beyond 3 loss scales, of
+// the residuals `r` (σ units, rm.cost_row's groups).
+void pixelStatistics(const ResidualModel& rm, const Eigen::VectorXd& r, const IdentificationOptions& options,
+                     IdentificationResult& result) {
   const std::size_t m = static_cast<std::size_t>(r.size());
   result.residual_count = m;
   const Eigen::VectorXd r_px = r * options.pixel_sigma;
@@ -558,8 +570,12 @@ void pixelStatistics(const Eigen::VectorXd& r, const IdentificationOptions& opti
     max_sq = std::max(max_sq, r_px(i) * r_px(i) + r_px(i + 1) * r_px(i + 1));
   result.rms_px = std::sqrt(r_px.squaredNorm() / static_cast<double>(m / 2));
   result.max_px = std::sqrt(max_sq);
-  for (Eigen::Index c = 0; c < r_px.size(); c += 8) {
-    if (std::sqrt(r_px.segment(c, 8).squaredNorm() / 4) > 3 * options.loss_scale_px) ++result.outlier_markers;
+  for (std::size_t c = 0; c < rm.costs.size(); ++c) {
+    const Eigen::Index row0 = rm.cost_row[c], rows = rm.cost_row[c + 1] - row0;
+    const double corners = static_cast<double>(rows / 2);
+    if (std::sqrt(r_px.segment(row0, rows).squaredNorm() / corners) > 3 * options.loss_scale_px) {
+      ++result.outlier_markers;
+    }
   }
 }
 
@@ -569,16 +585,16 @@ void pixelStatistics(const Eigen::VectorXd& r, const IdentificationOptions& opti
 void applyRobustWeights(const ResidualModel& rm, const Eigen::VectorXd& r, const IdentificationOptions& options,
                         double loss_scale, Eigen::VectorXd& r_w, Eigen::MatrixXd& Je, Eigen::MatrixXd& Jq) {
   for (std::size_t c = 0; c < rm.costs.size(); ++c) {
-    const Eigen::Index row0 = static_cast<Eigen::Index>(8 * c);
-    const double sq = r.segment(row0, 8).squaredNorm();
+    const Eigen::Index row0 = rm.cost_row[c], rows = rm.cost_row[c + 1] - row0;
+    const double sq = r.segment(row0, rows).squaredNorm();
     const double a2 = loss_scale * loss_scale;
     double w = 1;
     if (options.loss == RobustLoss::kHuber && sq > a2) w = loss_scale / std::sqrt(sq);
     if (options.loss == RobustLoss::kCauchy) w = 1.0 / (1.0 + sq / a2);
     const double sw = std::sqrt(w);
-    r_w.segment(row0, 8) *= sw;
-    Je.middleRows(row0, 8) *= sw;
-    Jq.middleRows(row0, 8) *= sw;
+    r_w.segment(row0, rows) *= sw;
+    Je.middleRows(row0, rows) *= sw;
+    Jq.middleRows(row0, rows) *= sw;
   }
 }
 
@@ -591,7 +607,7 @@ Eigen::MatrixXd marginalInformation(const ResidualModel& rm, const Eigen::Matrix
   while (c < rm.costs.size()) {
     std::size_t e = c;
     while (e < rm.costs.size() && rm.cost_sample[e] == rm.cost_sample[c]) ++e;
-    const Eigen::Index row0 = static_cast<Eigen::Index>(8 * c), rows = static_cast<Eigen::Index>(8 * (e - c));
+    const Eigen::Index row0 = rm.cost_row[c], rows = rm.cost_row[e] - row0;
     info += sampleInformation(Je.middleRows(row0, rows), Jq.middleRows(row0, rows), 1.0, joint_sigma);
     c = e;
   }
@@ -884,7 +900,7 @@ IdentificationResult identifyKinematics(const IdentificationProblem& problem, co
     return result;
   }
   // Pixel statistics with the joint corrections applied (what the fit explains).
-  pixelStatistics(r, options, result);
+  pixelStatistics(rm, r, options, result);
   const FitCovariance fc =
       fitCovariance(rm, r, J, std::move(Jq), sel.estimated, par, options, loss_scale, problem.samples.size(), result);
   // Statistical identifiability against the accuracy targets.

@@ -3,7 +3,8 @@
 // 1280×800 camera (fx 1000 px) on the wrist and robot-reported tool poses (±0.2 mm / 0.02° per
 // axis); `armcal handeye` detects the board in every image and solves ee_T_cam — checked against the
 // issue's target (0.2 mm / 0.05°) and the σ it reports; bad targets refused naming the file and the
-// field, a view without the board skipped with its reason, the map commands saying they need a map.
+// field, a view without the board skipped with its reason, estimate saying it needs a map (identify
+// takes a board: tests/cli/test_cli_identify.cpp).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -173,13 +174,16 @@ TEST_F(CliHandEyeBoard, BadTargetsAreRefusedNamingTheFileAndTheField) {
   EXPECT_FALSE(fs::exists(bad / "out" / "hand_eye.yaml"));
 }
 
+// identify takes a board's dataset too (tests/cli/test_cli_identify.cpp); estimate does not yet.
 TEST_F(CliHandEyeBoard, TheMapCommandsSayTheyNeedAMap) {
-  const CliRun r = cli("identify " + q(dir("charuco")) + " -o " + q(*root_ / "id"));
+  const CliRun r = cli("estimate --dataset " + q(dir("charuco")) + " --robot phantomx_reactor --hand-eye " +
+                       q(*root_ / "none.yaml") + " -o " + q(*root_ / "est.csv"));
   EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find("this dataset's target is a board (field 'target'); this command needs a marker map"),
+  EXPECT_NE(r.output.find("this dataset's target is a board (field 'target'); this command needs a marker map "
+                          "(`armcal handeye` and `armcal identify` work with a board)"),
             std::string::npos)
       << r.output;
-  EXPECT_FALSE(fs::exists(*root_ / "id" / "identification.yaml"));
+  EXPECT_FALSE(fs::exists(*root_ / "est.csv"));
 }
 
 }  // namespace

@@ -305,6 +305,35 @@ TEST(CliIdentify, SimulateWithA3dMapIdentifiesAsWellAsWithAFlatMap) {
   simulateThenIdentifyMeetsTheTargets();
 }
 
+// The same study with a ChArUco board as the target (issue 15 §3): `simulate --target` renders the
+// board where the map would lie, `identify` detects its corners (one residual group per corner, not
+// per marker) and must meet exactly the map's targets against the truth files.
+TEST(CliIdentify, SimulateWithABoardIdentifiesAsWellAsWithAMap) {
+  fs::path dir = fs::path(ARMCAL_BINARY_DIR) / "test-scratch" / "CliIdentify.dataset_charuco";
+  fs::remove_all(dir);
+  CliRun sim = armcal(
+      "simulate --robot phantomx_reactor --camera-preset paper --camera-scale 0.5 "
+      "--target charuco:squares_x=7,squares_y=5,square=0.04,marker=0.03,dictionary=DICT_5X5_100 "
+      "--poses 40 --held-out 20 --seed 3 -o " +
+      q(dir));
+  dir_ = &dir;
+  simulate_ = &sim;
+  ASSERT_EQ(sim.code, 0) << sim.output;
+  const armcal::Dataset ds = armcal::loadDataset(dir);
+  ASSERT_TRUE(ds.target.has_value());
+  EXPECT_TRUE(ds.map_file.empty());
+  {
+    SCOPED_TRACE("simulate (ChArUco board) -> identify meets the map's targets");
+    simulateThenIdentifyMeetsTheTargets();
+  }
+  // The fit took the board's corners: at most its 6 x 4 inner corners per sample, at least 6.
+  const nlohmann::json j = nlohmann::json::parse(armcal::readTextFile(dir / "out" / "identification.json"));
+  EXPECT_EQ(j["samples_fitted"], 40);
+  const int corners = j["residual_count"].get<int>() / 2;
+  EXPECT_LE(corners, 40 * 24);
+  EXPECT_GE(corners, 40 * 6);
+}
+
 TEST(CliPlanPoses, ChoosesConfigurationsBetterThanRandom) {
   const auto dir = armcal::test::scratchDir("plan");
   const CliRun r = armcal("plan-poses --camera-preset paper --map-preset paper_a --poses 15 --candidates 150 -o " +

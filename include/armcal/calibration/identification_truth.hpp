@@ -12,6 +12,7 @@
 //     fixed — the same solver run on exact corners projected at the true joint angles.
 //
 //   IdentificationTruth t = identificationTruth(problem, options, result, dataset, truth, true_robot, map, used);
+//   (or `board` instead of `map` for a study of a chessboard / ChArUco board, calibration/pattern_spec.hpp)
 //   double err = result.parameters[k].estimate - t.identifiable[k];
 #pragma once
 
@@ -20,6 +21,7 @@
 
 #include "armcal/calibration/dataset.hpp"
 #include "armcal/calibration/identification.hpp"
+#include "armcal/camera/calibration_pattern.hpp"
 #include "armcal/markers/marker_map.hpp"
 
 namespace armcal {
@@ -38,5 +40,11 @@ IdentificationTruth identificationTruth(const IdentificationProblem& problem, co
                                         const IdentificationResult& result, const Dataset& dataset,
                                         const SimulationTruth& truth, const RobotModel& true_robot,
                                         const MarkerMap& map, const std::vector<std::size_t>& used);
+
+/// The same for a study whose target is a board (the exact corners: projectBoard).
+IdentificationTruth identificationTruth(const IdentificationProblem& problem, const IdentificationOptions& options,
+                                        const IdentificationResult& result, const Dataset& dataset,
+                                        const SimulationTruth& truth, const RobotModel& true_robot,
+                                        const CalibrationPattern& board, const std::vector<std::size_t>& used);
 
 }  // namespace armcal
