@@ -15,6 +15,7 @@
 #include "armcal/markers/free_markers.hpp"
 #include "armcal/report/detection_report.hpp"
 #include "armcal/report/table.hpp"
+#include "armcal/report/table_units.hpp"
 #include "command.hpp"
 #include "entry_checks.hpp"
 #include "json_output.hpp"
@@ -148,7 +149,7 @@ int runWithoutMap(const Options& o) {
       }
     }
     for (const auto& r : d.rejected) t.addNote("dropped: " + r.reason);
-    std::cout << t.toText() << "\n";
+    std::cout << tableInUnits(t, o.run.console.units()).toText() << "\n";
     if (d.markers.empty()) without.push_back(file);
     nlohmann::json j = freeMarkerDetectionsJson(d);
     j["file"] = file;
@@ -243,7 +244,9 @@ const bool registered = armcal::cli::registerCommand(
           "Without a map (--dictionary, --marker-size and/or --marker-sizes instead of --map): every marker\n"
           "of the dictionary with its corners, both IPPE poses and the camera position in each marker's\n"
           "frame (the paper's Table 1), as a table per image and as JSON (docs/formats/markers.md). An id\n"
-          "seen twice in one image is dropped (nothing tells the copies apart).");
+          "seen twice in one image is dropped (nothing tells the copies apart).\n"
+          "The console is in metres and radians (--mm, --deg), its units named; the JSON keeps its\n"
+          "documented units whatever the flags.");
       armcal::cli::addMarkerRunOptions(app, o->run, false);
       app.add_option("--dictionary", o->dictionary,
                      "Without --map: the markers' dictionary (DICT_6X6_250, ... or a dictionary file)");

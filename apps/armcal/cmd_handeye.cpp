@@ -11,7 +11,9 @@
 #include "armcal/core/units.hpp"
 #include "armcal/markers/marker_map.hpp"
 #include "armcal/report/hand_eye_report.hpp"
+#include "armcal/report/table_units.hpp"
 #include "command.hpp"
+#include "console_units.hpp"
 #include "entry_checks.hpp"
 #include "option_checks.hpp"
 
@@ -25,6 +27,7 @@ struct Options {
   double pixel_sigma = 0.2, position_sigma_mm = -1, rotation_sigma_deg = -1;
   int max_iterations = 200;
   bool force = false;
+  armcal::cli::ConsoleUnitFlags console;  // --deg / --mm: the printed units (the files keep theirs)
 };
 
 struct Inputs {
@@ -128,10 +131,11 @@ int run(const Options& o) {
     throw NotConvergedError("the hand-eye refinement did not converge after " + std::to_string(rep.result.iterations) +
                             " iterations; nothing was written");
   }
-  std::cout << handEyeStartTable(rep).toText() << "\n"
-            << handEyeResultTable(rep).toText() << "\n"
-            << handEyeSamplesTable(rep).toText() << "\n"
-            << handEyeSummaryText(rep);
+  const DisplayUnits shown = o.console.units();
+  std::cout << handEyeStartTable(rep, shown).toText() << "\n"
+            << handEyeResultTable(rep, shown).toText() << "\n"
+            << tableInUnits(handEyeSamplesTable(rep), shown).toText() << "\n"
+            << handEyeSummaryText(rep, shown);
   writeHandEyeFiles(out, rep, policy);
   std::cout << "wrote hand_eye.yaml, hand_eye.json, samples.csv in " << out.string() << "\n";
   return 0;
@@ -155,7 +159,8 @@ const bool registered = armcal::cli::registerCommand(
           "dataset's pose_sigma, else 0.2 mm / 0.02 deg). Held-out samples are predicted from their robot\n"
           "poses alone and compared with their images. Samples whose pose the fit moves by more than 4 sigma\n"
           "are named. Writes OUT/hand_eye.yaml (for eye-in-hand readable by `armcal estimate --hand-eye`),\n"
-          "hand_eye.json and samples.csv (docs/formats/hand_eye.md).\n"
+          "hand_eye.json and samples.csv (docs/formats/hand_eye.md). The console is in metres and radians\n"
+          "(--mm, --deg), each header naming its unit; the files keep theirs (samples.csv mm and deg).\n"
           "Exit 5 when the refinement does not converge (nothing is written).\n\n"
           "Examples:\n"
           "  armcal simulate --tool-poses 0.2,0.02 -o sim_poses && armcal handeye sim_poses -o sim_poses/he\n"
@@ -181,6 +186,7 @@ const bool registered = armcal::cli::registerCommand(
           ->check(armcal::cli::inRange(armcal::NumberRange::count(1, 100000)))
           ->capture_default_str();
       app.add_flag("--force", o->force, "Overwrite existing outputs");
+      armcal::cli::addConsoleUnitFlags(app, o->console);
       return [o]() { return run(*o); };
     },
     72);

@@ -17,6 +17,7 @@
 #include "armcal/kinematics/forward_kinematics.hpp"
 #include "armcal/report/identification_report.hpp"
 #include "command.hpp"
+#include "console_units.hpp"
 #include "entry_checks.hpp"
 #include "option_checks.hpp"
 
@@ -29,7 +30,7 @@ struct Options {
   std::string image_size;  // --image-size WxH of a dataset camera file without one
   double loss_scale = 1.0, pixel_sigma = 0.2, joint_sigma_deg = -1;
   bool refine_intrinsics = false, force = false;
-  bool deg = false, mm = false;  // console units (docs/cli.md); the files keep theirs
+  armcal::cli::ConsoleUnitFlags console;  // --deg / --mm (docs/cli.md); the files keep their units
   std::vector<std::string> fix;
   int folds = 5, max_iterations = 100;
 };
@@ -173,7 +174,7 @@ int run(const Options& o) {
   if (o.refine_intrinsics) checkWritable(camera_out, policy);
   loadTruth(in);
 
-  const DisplayUnits units{o.mm ? LengthUnit::kMm : LengthUnit::kM, o.deg ? AngleUnit::kDeg : AngleUnit::kRad};
+  const DisplayUnits units = o.console.units();
   const SeenSamples seen = detectSamples(in);
   if (!seen.skipped.empty()) std::cout << skippedSamplesTable(seen.skipped).toText() << "\n";
   std::cout << seen.cal.size() << " calibration samples, " << seen.held.size() << " held-out samples, "
@@ -300,8 +301,7 @@ const bool registered = armcal::cli::registerCommand(
                      "Joint reading noise sigma, deg (default: joint_resolution/sqrt(12); 0 = exact readings)")
           ->check(armcal::cli::inRange(armcal::NumberRange::between(0, 90, "deg")));
       app.add_flag("--refine-intrinsics", o->refine_intrinsics, "Also estimate fx, fy, cx, cy");
-      app.add_flag("--deg", o->deg, "Printed angles in degrees (default radians; the files keep their units)");
-      app.add_flag("--mm", o->mm, "Printed lengths in millimetres (default metres; the files keep their units)");
+      armcal::cli::addConsoleUnitFlags(app, o->console);
       armcal::cli::imageSizeOption(app, o->image_size);
       app.add_option("--fix", o->fix, "Hold a parameter at its start value (repeatable), e.g. q2.alpha");
       app.add_option("--folds", o->folds, "k of k-fold cross-validation (0 = none)")

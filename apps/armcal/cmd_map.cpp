@@ -18,7 +18,9 @@
 #include "armcal/markers/marker_map.hpp"
 #include "armcal/report/marker_map_plot.hpp"
 #include "armcal/report/table.hpp"
+#include "armcal/report/table_units.hpp"
 #include "command.hpp"
+#include "console_units.hpp"
 #include "entry_checks.hpp"
 #include "json_output.hpp"
 #include "option_checks.hpp"
@@ -45,6 +47,7 @@ struct Options {
   std::string camera_file, image_size, marker_sizes, sheets, plot;
   // show, build
   std::string json;
+  armcal::cli::ConsoleUnitFlags console;  // --deg / --mm: the printed units (the JSON keeps cm and deg)
   double marker_size = 0;
   int reference = -1;
   std::vector<std::string> images;
@@ -193,7 +196,9 @@ int runShow(const Options& o) {
     std::cout << "wrote " << o.plot << "\n";
   }
   Table markers("Marker map '" + map.name + "' (" + map.dictionary_name + ")");
-  std::ostringstream note;
+  // The note's extent in the file's cm (armcal.map_show) and in the console's units.
+  const DisplayUnits shown = o.console.units();
+  std::ostringstream note, shown_note;
   if (map.sheets.empty()) {
     markers.addColumn("id")
         .addColumn("x", "cm", 3)
@@ -206,6 +211,8 @@ int runShow(const Options& o) {
     const auto box = map.extent();
     note << "extent " << box.sizes().x() * 100 << " x " << box.sizes().y() * 100
          << " cm; map frame x right, y up, origin as the file states";
+    shown_note << "extent " << shown.length(box.sizes().x()) << " x " << shown.length(box.sizes().y()) << " "
+               << shown.lengthName() << "; map frame x right, y up, origin as the file states";
   } else {
     // A 3-D map: every marker's pose map_T_marker (centre and roll/pitch/yaw) in the map frame.
     markers.addColumn("id")
@@ -232,8 +239,13 @@ int runShow(const Options& o) {
     note << "3-D map, " << map.sheets.size() << " sheets; extent " << box.sizes().x() * 100 << " x "
          << box.sizes().y() * 100 << " x " << box.sizes().z() * 100
          << " cm; marker poses map_T_marker in the map frame";
+    shown_note << "3-D map, " << map.sheets.size() << " sheets; extent " << shown.length(box.sizes().x()) << " x "
+               << shown.length(box.sizes().y()) << " x " << shown.length(box.sizes().z()) << " " << shown.lengthName()
+               << "; marker poses map_T_marker in the map frame";
   }
+  Table shown_markers = tableInUnits(markers, shown);
   markers.addNote(note.str());
+  shown_markers.addNote(shown_note.str());
   Table neighbours(map.sheets.empty() ? "Neighbour distances, truth (cf. the paper's Table 2)"
                                       : "Neighbour distances on each sheet, truth");
   neighbours.addColumn("pair")
@@ -245,7 +257,7 @@ int runShow(const Options& o) {
     neighbours.addRow({std::to_string(n.id_a) + "-" + std::to_string(n.id_b), n.horizontal ? "horizontal" : "vertical",
                        n.dx * 100, n.dy * 100, n.distance * 100});
   }
-  std::cout << render(markers, o.format) << "\n" << render(neighbours, o.format);
+  std::cout << render(shown_markers, o.format) << "\n" << render(tableInUnits(neighbours, shown), o.format);
   if (!o.json.empty()) {
     nlohmann::json doc = jsonDocument("armcal.map_show", 1);
     doc["map"] = map.name;
@@ -315,7 +327,7 @@ int runBuild(const Options& o) {
        << " px); detection " << detect_s << " s, initialisation " << r.init_seconds << " s, adjustment "
        << r.solve_seconds << " s";
   t.addNote(note.str());
-  std::cout << t.toText();
+  std::cout << tableInUnits(t, o.console.units()).toText();
   for (const auto& w : r.warnings) std::cerr << "armcal map build: warning: " << w << "\n";
   saveMarkerMap(o.output, r.map, policy);
   std::cout << "wrote " << o.output << "\n";
@@ -396,6 +408,10 @@ const bool registered = armcal::cli::registerCommand(
       armcal::cli::addJsonOption(*show, o->json, "Write both tables as JSON (armcal.map_show v1)");
       show->add_option("--plot", o->plot, "Also write an SVG drawing the map in 3-D");
       show->add_flag("--force", o->force, "Overwrite an existing --plot or --json file");
+      armcal::cli::addConsoleUnitFlags(*show, o->console);
+      show->footer(
+          "The console tables are in metres and radians (--mm, --deg), each header naming its unit; the\n"
+          "JSON (armcal.map_show) keeps the paper's cm and deg whatever the flags.");
 
       CLI::App* build = app.add_subcommand("build", "Build a 3-D map from photographs of markers placed by hand");
       build->add_option("images", o->images, "Images of the markers")->required();
@@ -414,12 +430,15 @@ const bool registered = armcal::cli::registerCommand(
       armcal::cli::addRenamedOption(*build, "--report", "--json", "every command's JSON document is --json FILE");
       build->add_option("--plot", o->plot, "SVG to write: the markers and camera poses in 3-D");
       build->add_flag("--force", o->force, "Overwrite existing outputs");
+      armcal::cli::addConsoleUnitFlags(*build, o->console);
       build->footer(
           "Detects every marker in each image, initialises each marker's pose from single-marker poses\n"
           "(the IPPE ambiguity resolved across images), then bundle-adjusts all marker and camera poses\n"
           "on every corner (docs/markers_maps.md, 'Build a map from photographs'). Prints per marker the\n"
           "images, corner RMS and position/orientation sigma; warns about markers never connected to\n"
-          "the rest, seen in one image, or disagreeing (wrong size?). Nothing is written on failure.");
+          "the rest, seen in one image, or disagreeing (wrong size?). Nothing is written on failure.\n"
+          "The console table is in metres and radians (--mm, --deg); the map file and the JSON keep their documented "
+          "units.");
 
       return [o, make, print, show, build]() {
         if (build->parsed()) return runBuild(*o);

@@ -9,6 +9,7 @@
 #include "armcal/core/error.hpp"
 #include "armcal/core/json_document.hpp"
 #include "armcal/markers/map_validation.hpp"
+#include "armcal/report/table_units.hpp"
 #include "armcal/report/validation_report.hpp"
 #include "command.hpp"
 #include "json_output.hpp"
@@ -45,7 +46,8 @@ int run(const Options& o) {
   const std::optional<double> truth = o.true_distance > 0 ? std::optional<double>(o.true_distance) : std::nullopt;
   const MapValidation v = validateMap(imgs, run.map, truth);
   const std::vector<Table> tables = {validationMarkerTable(v), validationNeighbourTable(v), validationSummaryTable(v)};
-  for (const auto& t : tables) std::cout << "\n" << t.toText();
+  // The console in the --deg/--mm units; the CSV and JSON keep the paper's cm and deg.
+  for (const auto& t : tables) std::cout << "\n" << tableInUnits(t, o.run.console.units()).toText();
   if (!o.csv_dir.empty()) {
     for (std::size_t i = 0; i < tables.size(); ++i) {
       const fs::path p = fs::path(o.csv_dir) / csv_names[i];
@@ -73,7 +75,8 @@ const bool registered = armcal::cli::registerCommand(
           "horizontally and vertically neighbouring markers measured from single-marker poses vs the\n"
           "map's truth (Table 2), and their averages, errors and % errors with the map-to-camera\n"
           "distance (Table 3). Images without the map are warned about; exit 3 when none had it.\n"
-          "Formats: docs/formats/validation.md.");
+          "The console is in metres and radians (--mm, --deg), each header naming its unit; the CSV and\n"
+          "JSON keep the paper's cm and deg whatever the flags. Formats: docs/formats/validation.md.");
       armcal::cli::addMarkerRunOptions(app, o->run);
       app.add_option("--csv", o->csv_dir, "Write the three tables as CSV into DIR");
       armcal::cli::addJsonOption(app, o->json, "Write the validation as JSON (armcal.validation v2)");

@@ -27,6 +27,7 @@ void addMarkerRunOptions(CLI::App& app, MarkerRunOptions& o, bool map_required) 
       ->check(armcal::cli::inRange(armcal::NumberRange::positive("px").upTo(1e4)))
       ->capture_default_str();
   app.add_flag("--force", o.force, "Overwrite existing output files");
+  addConsoleUnitFlags(app, o.console);
 }
 
 MarkerRun runMarkerPipeline(const MarkerRunOptions& o, bool keep_images) {
@@ -53,7 +54,7 @@ MarkerRun runMarkerPipeline(const MarkerRunOptions& o, bool keep_images) {
     }
     static_cast<MapDetection&>(r) = detectMapWithPose(gray, run.map, run.camera, dopt, popt);
     if (r.detections.markers.empty()) run.without_map.push_back(r.file);
-    std::cout << mapDetectionText(r.file, r, run.map) << "\n";
+    std::cout << mapDetectionText(r.file, r, run.map, o.console.units()) << "\n";
     if (keep_images) r.gray = gray;
     run.results.push_back(std::move(r));
     printProgress("detect", i + 1, o.images.size(), o.images[i]);

@@ -10,6 +10,7 @@
 #include "armcal/camera/camera_model.hpp"
 #include "armcal/markers/map_detection.hpp"
 #include "armcal/markers/marker_map.hpp"
+#include "console_units.hpp"
 
 namespace armcal::cli {
 
@@ -22,10 +23,11 @@ struct MarkerRunOptions {
   std::string refinement = "edges";
   double outlier_px = 2.0;
   bool force = false;
+  ConsoleUnitFlags console;  ///< --deg / --mm: the printed units (the files keep theirs).
 };
 
 /// Adds --camera, --image-size, --map (required unless `map_required` is false), IMAGES...,
-/// --refine, --outlier-px, --force to `app`.
+/// --refine, --outlier-px, --force, --deg and --mm to `app`.
 void addMarkerRunOptions(CLI::App& app, MarkerRunOptions& o, bool map_required = true);
 
 /// One processed image: its markers and map pose (markers/map_detection.hpp), its file and pixels.

@@ -131,15 +131,18 @@ DetectionsFile detectionsFromJson(const nlohmann::json& doc, const std::string& 
 
 }  // namespace
 
-std::string mapDetectionText(const std::string& file, const MapDetection& d, const MarkerMap& map) {
+std::string mapDetectionText(const std::string& file, const MapDetection& d, const MarkerMap& map,
+                             const DisplayUnits& u) {
   std::ostringstream line;
   line << std::fixed << std::setprecision(2);
   line << d.detections.markers.size() << "/" << map.markers.size() << " markers of map " << map.name;
   if (d.map_pose) {
     const MapPose& mp = *d.map_pose;
-    line << ", camera at (" << mp.map_p_cam.x() * 100 << ", " << mp.map_p_cam.y() * 100 << ", "
-         << mp.map_p_cam.z() * 100 << ") cm in the map frame, distance " << mp.map_p_cam.norm() * 100
-         << " cm, reprojection RMS " << std::setprecision(3) << mp.rms_px << " px, max " << mp.max_px << " px";
+    const Eigen::Vector3d p = mp.map_p_cam;
+    line << std::setprecision(u.lengthDecimals(1)) << ", camera at (" << u.length(p.x()) << ", " << u.length(p.y())
+         << ", " << u.length(p.z()) << ") " << u.lengthName() << " in the map frame, distance " << u.length(p.norm())
+         << " " << u.lengthName() << ", reprojection RMS " << std::setprecision(3) << mp.rms_px << " px, max "
+         << mp.max_px << " px";
     for (const auto& rej : mp.rejected) line << "\n  rejected from the map pose: " << rej.reason;
   } else if (!d.detections.markers.empty()) {
     line << ", no map pose: " << d.map_pose_error;

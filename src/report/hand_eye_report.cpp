@@ -22,15 +22,27 @@ constexpr const char* kParametrisation =
     "[X.t, X.w, Z.t, Z.w]: m, rad; translations in the parent frame; rotations as left rotation vectors, "
     "R = Exp(w) * R_estimate, about the parent frame's axes";
 
-std::string xyzMm(const Eigen::Vector3d& v) {
-  char b[96];
-  std::snprintf(b, sizeof b, "%.3f, %.3f, %.3f", v.x() * kMmPerM, v.y() * kMmPerM, v.z() * kMmPerM);
+/// "x, y, z" of a position in `u`'s length unit (0.001 mm resolution).
+std::string xyzLength(const Eigen::Vector3d& v, const DisplayUnits& u) {
+  char b[128];
+  const int d = u.lengthDecimals(3);
+  std::snprintf(b, sizeof b, "%.*f, %.*f, %.*f", d, u.length(v.x()), d, u.length(v.y()), d, u.length(v.z()));
   return b;
 }
 
-std::string xyzDeg(const Eigen::Vector3d& v) {
-  char b[96];
-  std::snprintf(b, sizeof b, "%.4f, %.4f, %.4f", v.x() * kDegPerRad, v.y() * kDegPerRad, v.z() * kDegPerRad);
+/// "x, y, z" of angles in `u`'s angle unit (0.0001 deg resolution).
+std::string xyzAngle(const Eigen::Vector3d& v, const DisplayUnits& u) {
+  char b[128];
+  const int d = u.angleDecimals(4);
+  std::snprintf(b, sizeof b, "%.*f, %.*f, %.*f", d, u.angle(v.x()), d, u.angle(v.y()), d, u.angle(v.z()));
+  return b;
+}
+
+/// "0.123 mm / 0.0100 deg" of a position and an angle in `u`'s units.
+std::string lengthAndAngle(double m, double rad, const DisplayUnits& u) {
+  char b[128];
+  std::snprintf(b, sizeof b, "%.*f %s / %.*f %s", u.lengthDecimals(3), u.length(m), u.lengthName().c_str(),
+                u.angleDecimals(4), u.angle(rad), u.angleName().c_str());
   return b;
 }
 
@@ -56,23 +68,22 @@ std::pair<std::string, std::string> handEyeTransformNames(HandEyeSetup setup) {
   return {"ee_T_cam", "base_T_map"};
 }
 
-Table handEyeStartTable(const HandEyeReport& rep) {
+Table handEyeStartTable(const HandEyeReport& rep, const DisplayUnits& u) {
   const auto [xn, zn] = handEyeTransformNames(rep.result.setup);
-  // handeye's tables are in mm and deg, on the console as in its files (docs/formats/hand_eye.md).
   return handEyeMethodsTable(rep.result.start, "Start: OpenCV's hand-eye methods on the per-image target poses", xn, zn,
-                             DisplayUnits{LengthUnit::kMm, AngleUnit::kDeg});
+                             u);
 }
 
-Table handEyeResultTable(const HandEyeReport& rep) {
+Table handEyeResultTable(const HandEyeReport& rep, const DisplayUnits& u) {
   const PoseHandEyeResult& r = rep.result;
   const auto [xn, zn] = handEyeTransformNames(r.setup);
   Table t(std::string("Hand-eye (") + handEyeSetupName(r.setup) + "), refined on every corner and robot pose");
-  t.addColumn("transform").addColumn("x,y,z", "mm").addColumn("sigma x,y,z", "mm").addColumn("rpy", "deg");
-  t.addColumn("sigma rotation", "deg");
-  t.addRow({xn, xyzMm(r.X.translation()), xyzMm(r.X_position_sigma), xyzDeg(rollPitchYaw(r.X.linear())),
-            xyzDeg(r.X_rotation_sigma)});
-  t.addRow({zn, xyzMm(r.Z.translation()), xyzMm(r.Z_position_sigma), xyzDeg(rollPitchYaw(r.Z.linear())),
-            xyzDeg(r.Z_rotation_sigma)});
+  t.addColumn("transform").addColumn("x,y,z", u.lengthName()).addColumn("sigma x,y,z", u.lengthName());
+  t.addColumn("rpy", u.angleName()).addColumn("sigma rotation", u.angleName());
+  t.addRow({xn, xyzLength(r.X.translation(), u), xyzLength(r.X_position_sigma, u),
+            xyzAngle(rollPitchYaw(r.X.linear()), u), xyzAngle(r.X_rotation_sigma, u)});
+  t.addRow({zn, xyzLength(r.Z.translation(), u), xyzLength(r.Z_position_sigma, u),
+            xyzAngle(rollPitchYaw(r.Z.linear()), u), xyzAngle(r.Z_rotation_sigma, u)});
   t.addNote("rpy: R = Rz(yaw) Ry(pitch) Rx(roll); sigma rotation: about the parent frame's x, y, z");
   return t;
 }
@@ -96,7 +107,7 @@ Table handEyeSamplesTable(const HandEyeReport& rep) {
   return t;
 }
 
-std::string handEyeSummaryText(const HandEyeReport& rep) {
+std::string handEyeSummaryText(const HandEyeReport& rep, const DisplayUnits& u) {
   const PoseHandEyeResult& r = rep.result;
   char b[512];
   std::string out;
@@ -110,17 +121,16 @@ std::string handEyeSummaryText(const HandEyeReport& rep) {
   out += b;
   if (r.held_out_rms_px > 0) {
     std::snprintf(b, sizeof b,
-                  "held out: corner RMS %.3f px predicted from the robot poses; camera pose vs vision %.3f mm / %.4f "
-                  "deg RMS\n",
-                  r.held_out_rms_px, r.held_out_gap_m * kMmPerM, r.held_out_gap_rad * kDegPerRad);
+                  "held out: corner RMS %.3f px predicted from the robot poses; camera pose vs vision %s RMS\n",
+                  r.held_out_rms_px, lengthAndAngle(r.held_out_gap_m, r.held_out_gap_rad, u).c_str());
     out += b;
   }
   if (rep.truth) {
     const auto [xn, zn] = handEyeTransformNames(r.setup);
     const auto [xm, xr] = errorOf(r.X, rep.truth->X);
     const auto [zm, zr] = errorOf(r.Z, rep.truth->Z);
-    std::snprintf(b, sizeof b, "against the truth: %s off by %.3f mm / %.4f deg, %s by %.3f mm / %.4f deg\n",
-                  xn.c_str(), xm * kMmPerM, xr * kDegPerRad, zn.c_str(), zm * kMmPerM, zr * kDegPerRad);
+    std::snprintf(b, sizeof b, "against the truth: %s off by %s, %s by %s\n", xn.c_str(),
+                  lengthAndAngle(xm, xr, u).c_str(), zn.c_str(), lengthAndAngle(zm, zr, u).c_str());
     out += b;
   }
   if (!r.suspect_samples.empty()) {

@@ -188,6 +188,39 @@ TEST(CliConsole, EveryCommandFits120ColumnsAndJsonDashIsStdout) {
                dir, "");
   fits("map show sim/map.yaml", dir);
   jsonToStdout("map show sim/map.yaml", "armcal.map_show", dir, "Neighbour distances");
+  // map show, detect, validate, map build: the console in metres and radians (or --mm, --deg),
+  // named in the headers; their files in their documented units (the paper's cm and deg) whatever
+  // the flags.
+  const auto consoleUnits = [&](const std::string& args, const std::string& files_si, const std::string& files_mm,
+                                const std::vector<std::string>& shown_si, const std::vector<std::string>& shown_mm) {
+    const Output si = fits(args + files_si, dir);
+    const Output mm = fits(args + files_mm + " --mm --deg", dir);
+    for (const auto& u : shown_si) EXPECT_NE(si.out.find(u), std::string::npos) << u << " " << args << si.out;
+    for (const char* u : {"[cm]", "[mm]", "[deg]", " cm "}) EXPECT_EQ(si.out.find(u), std::string::npos) << u << si.out;
+    for (const auto& u : shown_mm) EXPECT_NE(mm.out.find(u), std::string::npos) << u << " " << args << mm.out;
+    for (const char* u : {"[cm]", "[m]", "[rad]", " cm "}) EXPECT_EQ(mm.out.find(u), std::string::npos) << u << mm.out;
+  };
+  consoleUnits("map show sim/map.yaml --force", " --json ms_si.json", " --json ms_mm.json", {"[m]", "[rad]", " m;"},
+               {"[mm]", "[deg]", " mm;"});
+  EXPECT_EQ(armcal::readTextFile(dir / "ms_si.json"), armcal::readTextFile(dir / "ms_mm.json"));
+  EXPECT_NE(armcal::readTextFile(dir / "ms_si.json").find("\"cm\""), std::string::npos) << "the JSON keeps cm";
+  consoleUnits("detect --camera sim/camera.yaml --map sim/map.yaml --force" + shots, " --json det_si.json",
+               " --json det_mm.json", {" m in the map frame, distance "}, {" mm in the map frame, distance "});
+  EXPECT_EQ(armcal::readTextFile(dir / "det_si.json"), armcal::readTextFile(dir / "det_mm.json"));
+  consoleUnits("detect --camera sim/camera.yaml --dictionary DICT_6X6_250 --marker-size 0.08 --force" + shots,
+               " --json free_si.json", " --json free_mm.json", {"[m]"}, {"[mm]"});
+  EXPECT_EQ(armcal::readTextFile(dir / "free_si.json"), armcal::readTextFile(dir / "free_mm.json"));
+  consoleUnits("validate --camera sim/camera.yaml --map sim/map.yaml --force" + shots,
+               " --csv val_si --json val_si.json", " --csv val_mm --json val_mm.json", {"[m]", "[rad]"},
+               {"[mm]", "[deg]"});
+  EXPECT_EQ(armcal::readTextFile(dir / "val_si.json"), armcal::readTextFile(dir / "val_mm.json"));
+  for (const char* f : {"table1_marker_poses.csv", "table2_neighbour_distances.csv", "table3_summary.csv"}) {
+    EXPECT_EQ(armcal::readTextFile(dir / "val_si" / f), armcal::readTextFile(dir / "val_mm" / f)) << f;
+    EXPECT_NE(armcal::readTextFile(dir / "val_si" / f).find("[cm]"), std::string::npos) << f << ": the paper's cm";
+  }
+  consoleUnits("map build --camera sim/camera.yaml --marker-size 0.08 --name built --force" + shots,
+               " -o built_si.yaml", " -o built_mm.yaml", {"[m]", "[rad]"}, {"[mm]", "[deg]"});
+  EXPECT_EQ(armcal::readTextFile(dir / "built_si.yaml"), armcal::readTextFile(dir / "built_mm.yaml"));
   jsonToStdout("map build --camera sim/camera.yaml --marker-size 0.08 -o built.yaml" + shots, "armcal.map_build", dir,
                "Built map");
   fits("camera sim/camera.yaml", dir);

@@ -76,14 +76,28 @@ TEST_F(CliHandEye, SolvesTheRenderedStudyWithinItsSigma) {
   EXPECT_TRUE(fs::exists(*root_ / "he" / "samples.csv"));
 }
 
-TEST_F(CliHandEye, TheSameInputsGiveTheSameFiles) {
-  ASSERT_EQ(cli("handeye " + q(sim()) + " -o " + q(*root_ / "a")).code, 0);
-  ASSERT_EQ(cli("handeye " + q(sim()) + " -o " + q(*root_ / "b")).code, 0);
-  for (const char* f : {"hand_eye.yaml", "samples.csv"}) {
-    EXPECT_EQ(test::readFile(*root_ / "a" / f), test::readFile(*root_ / "b" / f)) << f;
+TEST_F(CliHandEye, TheSameInputsGiveTheSameFilesWhateverTheConsoleUnits) {
+  const CliRun a = cli("handeye " + q(sim()) + " -o " + q(*root_ / "a"));
+  ASSERT_EQ(a.code, 0) << a.output;
+  const CliRun b = cli("handeye " + q(sim()) + " -o " + q(*root_ / "b") + " --mm --deg");
+  ASSERT_EQ(b.code, 0) << b.output;
+  // The console: metres and radians by default, mm and deg with --mm --deg, named in the headers.
+  for (const char* h :
+       {"consistency_rms [m]", "sigma x,y,z", "pose correction [m]", "vs vision [rad]", " m / ", " rad RMS"})
+    EXPECT_NE(a.output.find(h), std::string::npos) << h << "\n" << a.output;
+  EXPECT_EQ(a.output.find("[mm]"), std::string::npos) << a.output;
+  EXPECT_EQ(a.output.find("[deg]"), std::string::npos) << a.output;
+  for (const char* h :
+       {"consistency_rms [mm]", "sigma x,y,z", "pose correction [mm]", "vs vision [deg]", " mm / ", " deg RMS"})
+    EXPECT_NE(b.output.find(h), std::string::npos) << h << "\n" << b.output;
+  EXPECT_EQ(b.output.find("[m]"), std::string::npos) << b.output;
+  EXPECT_EQ(b.output.find("[rad]"), std::string::npos) << b.output;
+  // samples.csv keeps mm and deg (docs/formats/hand_eye.md).
+  EXPECT_NE(test::readFile(*root_ / "a" / "samples.csv").find("pose correction [mm]"), std::string::npos);
+  for (const char* f : {"hand_eye.yaml", "hand_eye.json", "samples.csv"}) {
+    EXPECT_EQ(test::readFile(*root_ / "a" / f), test::readFile(*root_ / "b" / f)) << f << ": byte for byte";
   }
-  nlohmann::json a = readJson(*root_ / "a" / "hand_eye.json"), b = readJson(*root_ / "b" / "hand_eye.json");
-  EXPECT_EQ(a, b);
+  EXPECT_EQ(readJson(*root_ / "a" / "hand_eye.json"), readJson(*root_ / "b" / "hand_eye.json"));
 }
 
 TEST_F(CliHandEye, ADatasetOfPosesOnlyNeedsNoRobotAndTheJointCommandsSaySo) {

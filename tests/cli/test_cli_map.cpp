@@ -33,10 +33,15 @@ TEST(CliMap, MakeShowPrintRoundTrip) {
   EXPECT_NE(r.output.find("6 markers"), std::string::npos) << r.output;
   r = armcal("map show " + q(dir / "a.yaml"));
   ASSERT_EQ(r.code, 0) << r.output;
+  // Metres by default on the console (docs/cli.md), millimetres with --mm.
   EXPECT_NE(r.output.find("14-17"), std::string::npos) << r.output;  // horizontal pair, 11.35 cm
-  EXPECT_NE(r.output.find("11.350"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("0.11350"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("14-15"), std::string::npos) << r.output;  // vertical pair, 9.45 cm
-  EXPECT_NE(r.output.find("9.450"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("0.09450"), std::string::npos) << r.output;
+  r = armcal("map show " + q(dir / "a.yaml") + " --mm");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("113.50"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("94.50"), std::string::npos) << r.output;
   // The grid shorthand equals the preset (same table).
   const CliRun preset = armcal("map show --preset paper_a --format csv");
   const CliRun file = armcal("map show " + q(dir / "a.yaml") + " --format csv");

@@ -27,7 +27,7 @@ TEST(DetectionReport, StatusesPoseBlockAndConsoleLine) {
   EXPECT_EQ(jn.at("status"), "map_not_found");
   EXPECT_TRUE(jn.at("cam_T_map").is_null());
   EXPECT_FALSE(jn.contains("map_pose_error"));
-  EXPECT_EQ(mapDetectionText("a.png", none, map),
+  EXPECT_EQ(mapDetectionText("a.png", none, map, DisplayUnits{}),
             "a.png: 0/" + std::to_string(map.markers.size()) + " markers of map " + map.name);
 
   MapDetection failed;
@@ -40,7 +40,8 @@ TEST(DetectionReport, StatusesPoseBlockAndConsoleLine) {
   EXPECT_EQ(jf.at("markers")[0].at("corners_px")[2], nlohmann::json({30.0, 40.0}));
   // The camera 2 m in front of the marker: the marker sees it at (0, 0, −2).
   EXPECT_EQ(jf.at("markers")[0].at("marker_p_cam"), nlohmann::json({0.0, 0.0, -2.0}));
-  EXPECT_NE(mapDetectionText("b.png", failed, map).find(", no map pose: did not converge"), std::string::npos);
+  EXPECT_NE(mapDetectionText("b.png", failed, map, DisplayUnits{}).find(", no map pose: did not converge"),
+            std::string::npos);
 
   MapDetection ok = failed;
   ok.map_pose_error.clear();
@@ -56,9 +57,13 @@ TEST(DetectionReport, StatusesPoseBlockAndConsoleLine) {
   EXPECT_EQ(p.at("matrix"),
             nlohmann::json({1.0, 0.0, 0.0, 0.1, 0.0, 1.0, 0.0, -0.2, 0.0, 0.0, 1.0, 1.5, 0.0, 0.0, 0.0, 1.0}));
   EXPECT_DOUBLE_EQ(p.at("distance_m").get<double>(), 1.3);
-  EXPECT_NE(mapDetectionText("c.png", ok, map)
-                .find("camera at (30.00, 40.00, 120.00) cm in the map frame, distance 130.00 cm"),
-            std::string::npos);
+  // The console's units: metres by default, millimetres with --mm, named (docs/cli.md).
+  const std::string si = mapDetectionText("c.png", ok, map, DisplayUnits{});
+  EXPECT_NE(si.find("camera at (0.3000, 0.4000, 1.2000) m in the map frame, distance 1.3000 m"), std::string::npos)
+      << si;
+  const std::string mm = mapDetectionText("c.png", ok, map, DisplayUnits{LengthUnit::kMm, AngleUnit::kDeg});
+  EXPECT_NE(mm.find("camera at (300.0, 400.0, 1200.0) mm in the map frame, distance 1300.0 mm"), std::string::npos)
+      << mm;
 
   DetectionsDocument doc{"cam.yaml", "paper_a", &map, "edges", 2.0, {{"a.png", none}, {"c.png", ok}}, {"a.png"}};
   const nlohmann::json all = detectionsJson(doc);

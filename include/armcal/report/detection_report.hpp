@@ -7,7 +7,7 @@
 // docs/formats/detections.md (format armcal.detections, version kDetectionsFormatVersion).
 //
 //   const armcal::MapDetection d = armcal::detectMapWithPose(gray, map, camera);
-//   std::cout << armcal::mapDetectionText("img.png", d, map) << "\n";
+//   std::cout << armcal::mapDetectionText("img.png", d, map, armcal::DisplayUnits{}) << "\n";
 //   armcal::DetectionsDocument doc{"cam.yaml", "paper_a", &map, "edges", 2.0, {{"img.png", d}}, {}};
 //   armcal::writeJsonAtomically("det.json", armcal::detectionsJson(doc), armcal::Overwrite::kRefuse);
 //   for (const armcal::DetectionRecord& im : armcal::readDetections("det.json").images) use(im.cam_T_map);
@@ -24,6 +24,7 @@
 #include "armcal/markers/map_detection.hpp"
 #include "armcal/markers/marker_map.hpp"
 #include "armcal/markers/marker_pose.hpp"
+#include "armcal/report/display_units.hpp"
 
 namespace armcal {
 
@@ -41,11 +42,12 @@ struct DetectionsDocument {
   std::vector<std::string> images_without_map;               ///< Files without a marker of the map.
 };
 
-/// The console text of one image: "FILE: n/N markers of map NAME, camera at (x, y, z) cm in the
-/// map frame, distance d cm, reprojection RMS r px, max m px", then one indented line per marker
-/// rejected from the map pose, dropped detection and the ignored foreign ids, each word-wrapped
-/// to kConsoleColumns. No final newline.
-std::string mapDetectionText(const std::string& file, const MapDetection& d, const MarkerMap& map);
+/// The console text of one image: "FILE: n/N markers of map NAME, camera at (x, y, z) m in the
+/// map frame, distance d m, reprojection RMS r px, max m px" (lengths in `units`, named), then one
+/// indented line per marker rejected from the map pose, dropped detection and the ignored foreign
+/// ids, each word-wrapped to kConsoleColumns. No final newline.
+std::string mapDetectionText(const std::string& file, const MapDetection& d, const MarkerMap& map,
+                             const DisplayUnits& units);
 
 /// One entry of "images" (docs/formats/detections.md): status, search, markers with both IPPE
 /// poses, dropped detections, foreign ids and cam_T_map (null without a pose).

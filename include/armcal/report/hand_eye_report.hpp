@@ -13,7 +13,7 @@
 //   OUT/samples.csv     the per-sample table.
 //
 //   armcal::HandEyeReport rep;  rep.result = armcal::solvePoseHandEye(samples, camera, options);
-//   std::cout << armcal::handEyeResultTable(rep).toText();
+//   std::cout << armcal::handEyeResultTable(rep, armcal::DisplayUnits{}).toText();   // m, rad
 //   armcal::writeHandEyeFiles("out", rep, armcal::Overwrite::kRefuse);
 #pragma once
 
@@ -26,6 +26,7 @@
 
 #include "armcal/calibration/pose_hand_eye.hpp"
 #include "armcal/core/atomic_file.hpp"
+#include "armcal/report/display_units.hpp"
 #include "armcal/report/table.hpp"
 
 namespace armcal {
@@ -49,14 +50,16 @@ struct HandEyeReport {
 /// File names of X and Z for a setup: {"ee_T_cam", "base_T_map"} or {"base_T_cam", "ee_T_map"}.
 std::pair<std::string, std::string> handEyeTransformNames(HandEyeSetup setup);
 
-/// OpenCV's methods as a start (consistency RMS and translations of X and Z).
-Table handEyeStartTable(const HandEyeReport& report);
-/// The refined X and Z with σ (the truth errors are in handEyeSummaryText).
-Table handEyeResultTable(const HandEyeReport& report);
-/// Per-sample figures (fitted, then held-out).
+/// OpenCV's methods as a start (consistency RMS and translations of X and Z), in `units`.
+Table handEyeStartTable(const HandEyeReport& report, const DisplayUnits& units);
+/// The refined X and Z with σ (the truth errors are in handEyeSummaryText), in `units`.
+Table handEyeResultTable(const HandEyeReport& report, const DisplayUnits& units);
+/// Per-sample figures (fitted, then held-out) in mm and deg, the units of samples.csv; the console
+/// shows it through tableInUnits (report/table_units.hpp).
 Table handEyeSamplesTable(const HandEyeReport& report);
-/// A few lines: fit RMS, χ², held-out figures, the truth errors when known, suspects.
-std::string handEyeSummaryText(const HandEyeReport& report);
+/// A few lines: fit RMS, χ², held-out figures, the truth errors when known, suspects; lengths and
+/// angles in `units`, named.
+std::string handEyeSummaryText(const HandEyeReport& report, const DisplayUnits& units);
 
 /// OUT/hand_eye.yaml's text (armcal.pose_hand_eye v1).
 std::string handEyeYaml(const HandEyeReport& report);
