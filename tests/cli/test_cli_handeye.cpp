@@ -81,14 +81,13 @@ TEST_F(CliHandEye, TheSameInputsGiveTheSameFilesWhateverTheConsoleUnits) {
   ASSERT_EQ(a.code, 0) << a.output;
   const CliRun b = cli("handeye " + q(sim()) + " -o " + q(*root_ / "b") + " --mm --deg");
   ASSERT_EQ(b.code, 0) << b.output;
-  // The console: metres and radians by default, mm and deg with --mm --deg, named in the headers.
-  for (const char* h :
-       {"consistency_rms [m]", "sigma x,y,z", "pose correction [m]", "vs vision [rad]", " m / ", " rad RMS"})
+  // The console: metres and radians by default, mm and deg with --mm --deg, named in the headers
+  // (the wide samples table puts its units on a line of their own: no [mm] or [deg] anywhere in SI).
+  for (const char* h : {"consistency_rms [m]", "sigma x,y,z", " m / ", " rad RMS"})
     EXPECT_NE(a.output.find(h), std::string::npos) << h << "\n" << a.output;
   EXPECT_EQ(a.output.find("[mm]"), std::string::npos) << a.output;
   EXPECT_EQ(a.output.find("[deg]"), std::string::npos) << a.output;
-  for (const char* h :
-       {"consistency_rms [mm]", "sigma x,y,z", "pose correction [mm]", "vs vision [deg]", " mm / ", " deg RMS"})
+  for (const char* h : {"consistency_rms [mm]", "sigma x,y,z", " mm / ", " deg RMS"})
     EXPECT_NE(b.output.find(h), std::string::npos) << h << "\n" << b.output;
   EXPECT_EQ(b.output.find("[m]"), std::string::npos) << b.output;
   EXPECT_EQ(b.output.find("[rad]"), std::string::npos) << b.output;
