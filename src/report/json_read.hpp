@@ -4,8 +4,6 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <climits>
-#include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -32,10 +30,6 @@ inline const char* expectedKind<double>() {
   return "a number";
 }
 template <>
-inline const char* expectedKind<int>() {
-  return "an integer";
-}
-template <>
 inline const char* expectedKind<bool>() {
   return "true or false";
 }
@@ -56,15 +50,12 @@ inline const char* expectedKind<std::vector<std::string>>() {
   return "an array of strings";
 }
 
-/// True when `v` holds a T exactly: a number for double (not a boolean), an integer within int's range
-/// for int, and so on element by element for arrays.
+/// True when `v` holds a T exactly: a number for double (not a boolean), and so on element by element
+/// for arrays (integers are checked by jsonInt, core/json_document.hpp).
 template <class T>
 bool holds(const nlohmann::json& v) {
   if constexpr (std::is_same_v<T, double>) {
     return v.is_number();
-  } else if constexpr (std::is_same_v<T, int>) {
-    if (v.is_number_unsigned()) return v.get<std::uint64_t>() <= static_cast<std::uint64_t>(INT_MAX);
-    return v.is_number_integer() && v.get<std::int64_t>() >= INT_MIN && v.get<std::int64_t>() <= INT_MAX;
   } else if constexpr (std::is_same_v<T, bool>) {
     return v.is_boolean();
   } else if constexpr (std::is_same_v<T, std::string>) {
@@ -77,20 +68,28 @@ bool holds(const nlohmann::json& v) {
   }
 }
 
+/// `v` as a T; throws InputError "<where>: expected <kind>". Integers go through jsonInt, so a
+/// fraction or a number beyond int's range is refused with it.
+template <class T>
+T valueAs(const nlohmann::json& v, const std::string& where) {
+  if constexpr (std::is_same_v<T, int>) {
+    return jsonInt(v, where);
+  } else if constexpr (std::is_same_v<T, std::vector<int>>) {
+    if (!v.is_array()) throw InputError(where + ": expected " + expectedKind<T>());
+    std::vector<int> out;
+    for (std::size_t i = 0; i < v.size(); ++i) out.push_back(jsonInt(v[i], where + "[" + std::to_string(i) + "]"));
+    return out;
+  } else {
+    if (!holds<T>(v)) throw InputError(where + ": expected " + expectedKind<T>());
+    return v.get<T>();
+  }
+}
+
 /// j[key] as a T; throws InputError "<where>: field '<key>' missing" or "<where>: field '<key>':
 /// expected <kind>" (so a reader's messages name the field and what it must hold).
 template <class T>
 T fieldAs(const nlohmann::json& j, const char* key, const std::string& where) {
-  const nlohmann::json& v = field(j, key, where);
-  if (!holds<T>(v)) throw InputError(where + ": field '" + key + "': expected " + expectedKind<T>());
-  return v.get<T>();
-}
-
-/// `v` as a T; throws InputError "<where>: expected <kind>".
-template <class T>
-T valueAs(const nlohmann::json& v, const std::string& where) {
-  if (!holds<T>(v)) throw InputError(where + ": expected " + expectedKind<T>());
-  return v.get<T>();
+  return valueAs<T>(field(j, key, where), where + ": field '" + key + "'");
 }
 
 /// A pose written as poseToRowMajor: checked as a rigid transform (InputError naming `where`), then
